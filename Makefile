@@ -1,0 +1,31 @@
+# Everything runs in a project-local virtual environment (.venv), created on first use.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+
+.PHONY: demo test test-slow lint urdf bench clean
+
+$(BIN)/.installed: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install -q --upgrade pip
+	$(BIN)/python -m pip install -q -e ".[test]"
+	touch $@
+
+demo: $(BIN)/.installed        ## install, then run the main job
+	$(BIN)/pinleg demo
+
+test: $(BIN)/.installed        ## install, then run the test suite (what CI runs)
+	$(BIN)/ruff check pinleg tests benchmarks
+	$(BIN)/python -m pytest -q -m "not slow"
+
+test-slow: $(BIN)/.installed   ## the long studies
+	$(BIN)/python -m pytest -q -m slow
+
+urdf: $(BIN)/.installed        ## regenerate urdf/ from robots/
+	$(BIN)/pinleg urdf
+
+bench: $(BIN)/.installed
+	$(BIN)/python benchmarks/bench_kinematics.py
+
+clean:
+	rm -rf $(VENV) build *.egg-info

@@ -1,0 +1,84 @@
+"""The ``pinleg`` command line.
+
+Examples::
+
+    pinleg demo                      # load, assemble and tabulate every bundled robot
+    pinleg demo ostrich_leg cassie   # only these
+    pinleg urdf                      # regenerate urdf/ from robots/
+    pinleg urdf --check              # exit 1 if a committed URDF is stale
+
+User errors print one line (``pinleg: error: ...``) and exit with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from pinleg.exceptions import PinlegError
+
+
+def _cmd_urdf(args: argparse.Namespace) -> int:
+    from pinleg import robots
+
+    names = args.robots or None
+    if args.check:
+        stale = robots.generate(names, check=True)
+        if stale:
+            print("stale URDFs (run `pinleg urdf`): " + ", ".join(stale))
+            return 1
+        print(f"urdf/ is up to date ({len(names or robots.BUNDLED)} robots)")
+        return 0
+    written = robots.generate(names)
+    for name in written:
+        path = robots.bundled(name).urdf
+        print(
+            f"wrote {path.relative_to(robots.ROOT) if path.is_relative_to(robots.ROOT) else path}"
+        )
+    return 0
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    from pinleg.demo import run
+
+    print(run(args.robots or None))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``pinleg``."""
+    parser = argparse.ArgumentParser(
+        prog="pinleg",
+        description="Kinematics and dynamics of legged robots with closed-chain legs.",
+        epilog=__doc__.split("Examples::", 1)[1] if __doc__ else None,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("urdf", help="regenerate urdf/ from the xacro sources in robots/")
+    p.add_argument("robots", nargs="*", help="robots to process (default: all)")
+    p.add_argument("--check", action="store_true", help="write nothing; exit 1 if stale")
+    p.set_defaults(func=_cmd_urdf)
+
+    p = sub.add_parser("demo", help="load, assemble and tabulate robots")
+    p.add_argument("robots", nargs="*", help="robots (default: all bundled robots and cassie)")
+    p.set_defaults(func=_cmd_demo)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``pinleg`` console script."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except PinlegError as err:
+        print(f"pinleg: error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:  # pragma: no cover
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

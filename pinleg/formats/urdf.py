@@ -1,0 +1,175 @@
+"""URDF (and xacro) with closed loops -> :class:`~pinleg.mechanism.Mechanism`.
+
+The format is plain URDF plus elements that URDF parsers ignore (so the files stay valid URDF
+for Pinocchio, yourdfpy and ``check_urdf``):
+
+* ``<loop_joint name type>`` with ``<link1 link xyz rpy/>``, ``<link2 link xyz rpy/>`` and
+  ``<axis xyz/>``: a cut joint, as read by legacy Drake, the Isaac Sim importer and
+  RigidBodyDynamics.jl. ``type`` is ``revolute``, ``spherical`` (or ``ball``) or ``fixed``.
+* ``<transmission>`` with ``<joint name>`` and ``<actuator name>`` (standard URDF): actuated
+  joints, in order of appearance. Stroke and force limits are the joint's ``<limit>``.
+* In the ``urn:pinleg`` namespace (``xmlns:pinleg="urn:pinleg"`` on ``<robot>``):
+  ``<pinleg:foot link/>`` (a foot/contact frame), ``<pinleg:base type="fixed|free_flyer"/>``,
+  ``<pinleg:gravity xyz/>`` [m/s²] and ``<pinleg:reference joint value/>`` (an assembly guess
+  for the reference posture; joints default to 0).
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg import loops as _loops
+from pinleg.exceptions import DescriptionError, UnknownName
+from pinleg.mechanism import Mechanism, build_mechanism
+
+NS = "urn:pinleg"
+
+
+def _floats(text: str | None, n: int, default: float, source: str, what: str) -> np.ndarray:
+    if text is None:
+        return np.full(n, default)
+    try:
+        vals = np.array([float(t) for t in text.split()])
+    except ValueError as err:
+        raise DescriptionError(source, f"{what}: not numbers: {text!r}") from err
+    if vals.shape != (n,) or not np.all(np.isfinite(vals)):
+        raise DescriptionError(source, f"{what}: expected {n} finite numbers, got {text!r}")
+    return vals
+
+
+def _placement(el: ET.Element, source: str, what: str) -> pin.SE3:
+    xyz = _floats(el.get("xyz"), 3, 0.0, source, f"{what} xyz")
+    rpy = _floats(el.get("rpy"), 3, 0.0, source, f"{what} rpy")
+    return pin.SE3(pin.rpy.rpyToMatrix(*rpy), xyz)
+
+
+def xacro_to_urdf(path: str | Path, mappings: dict[str, str] | None = None) -> str:
+    """Run xacro on a file and return the URDF text.
+
+    Raises:
+        DescriptionError: xacro or XML errors, with the file name.
+    """
+    import xacro
+
+    path = Path(path)
+    if not path.is_file():
+        raise DescriptionError(str(path), "no such file")
+    try:
+        doc = xacro.process_file(str(path), mappings=mappings or {})
+    except Exception as err:  # xacro raises XacroException, ExpatError, NameError, ...
+        raise DescriptionError(str(path), f"xacro failed: {err}") from err
+    return doc.toprettyxml(indent="  ")
+
+
+def load_urdf_text(text: str, source: str, name: str | None = None) -> Mechanism:
+    """Build a mechanism from URDF text with pinleg's loop/actuator/foot elements.
+
+    Args:
+        text: URDF XML.
+        source: Where it came from (for messages).
+        name: Robot name (default: the ``<robot name>``).
+
+    Raises:
+        DescriptionError: Malformed XML or inconsistent elements.
+        UnknownLink: A ``<loop_joint>`` naming an unknown link.
+        UnknownName: A transmission naming an unknown joint, or an unknown foot link.
+    """
+    try:
+        root = ET.fromstring(text)
+    except ET.ParseError as err:
+        raise DescriptionError(source, f"malformed XML: {err}") from err
+    if root.tag != "robot":
+        raise DescriptionError(source, f"root element is <{root.tag}>, expected <robot>")
+
+    base = root.find(f"{{{NS}}}base")
+    base_type = "fixed" if base is None else base.get("type", "fixed")
+    try:
+        if base_type == "fixed":
+            model = pin.buildModelFromXML(text)
+        elif base_type == "free_flyer":
+            model = pin.buildModelFromXML(text, pin.JointModelFreeFlyer())
+        else:
+            raise DescriptionError(source, f"pinleg:base type {base_type!r}: fixed or free_flyer")
+    except (RuntimeError, ValueError) as err:
+        raise DescriptionError(source, f"Pinocchio could not parse the URDF: {err}") from err
+
+    grav = root.find(f"{{{NS}}}gravity")
+    if grav is not None:
+        model.gravity.linear = _floats(grav.get("xyz"), 3, 0.0, source, "pinleg:gravity")
+
+    closures = []
+    for el in root.findall("loop_joint"):
+        lname = el.get("name") or f"loop{len(closures)}"
+        l1, l2 = el.find("link1"), el.find("link2")
+        if l1 is None or l2 is None or not l1.get("link") or not l2.get("link"):
+            raise DescriptionError(
+                source, f"loop_joint {lname!r} needs <link1 link> and <link2 link>"
+            )
+        axis_el = el.find("axis")
+        axis = _floats(None if axis_el is None else axis_el.get("xyz"), 3, 0.0, source, "axis")
+        if axis_el is None:
+            axis = np.array([1.0, 0.0, 0.0])
+        closures.append(
+            _loops.make_closure(
+                model,
+                lname,
+                el.get("type", "revolute"),
+                l1.get("link", ""),
+                _placement(l1, source, f"loop_joint {lname} link1"),
+                l2.get("link", ""),
+                _placement(l2, source, f"loop_joint {lname} link2"),
+                axis,
+                source,
+            )
+        )
+
+    actuators, actuator_joints = [], []
+    for tr in root.findall("transmission"):
+        j = tr.find("joint")
+        if j is None or not j.get("name"):
+            raise DescriptionError(source, f"transmission {tr.get('name')!r} has no <joint name>")
+        act = tr.find("actuator")
+        actuator_joints.append(j.get("name", ""))
+        actuators.append(act.get("name") if act is not None and act.get("name") else j.get("name"))
+
+    links = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
+    feet = []
+    for el in root.findall(f"{{{NS}}}foot"):
+        link = el.get("link", "")
+        if link not in links:
+            raise UnknownName("link", link, links, f"pinleg:foot of {source}")
+        feet.append(link)
+
+    q_guess = pin.neutral(model)
+    for el in root.findall(f"{{{NS}}}reference"):
+        jn = el.get("joint", "")
+        if not model.existJointName(jn):
+            raise UnknownName("joint", jn, list(model.names)[1:], f"pinleg:reference of {source}")
+        q_guess[model.joints[model.getJointId(jn)].idx_q] = float(el.get("value", "0"))
+
+    return build_mechanism(
+        name=name or root.get("name", "robot"),
+        source=source,
+        model=model,
+        closures=closures,
+        actuators=actuators,
+        actuator_joints=actuator_joints,
+        feet=feet,
+        q_guess=q_guess,
+    )
+
+
+def load_urdf(path: str | Path, name: str | None = None) -> Mechanism:
+    """Load a ``.urdf`` file, or a ``.xacro`` file (run through xacro first)."""
+    path = Path(path)
+    if path.suffix == ".xacro":
+        text = xacro_to_urdf(path)
+    else:
+        if not path.is_file():
+            raise DescriptionError(str(path), "no such file")
+        text = path.read_text()
+    return load_urdf_text(text, str(path), name)

@@ -1,0 +1,278 @@
+"""The :class:`Mechanism`: a Pinocchio model plus its loops, actuators, feet and posture.
+
+Every description format (xacro/URDF with ``<loop_joint>``, SDF, MJCF, example-robot-data)
+produces the same :class:`Mechanism` through :func:`build_mechanism`, which also derives the
+independent velocities and assembles the reference posture.
+
+Layouts:
+    * ``q`` and ``v`` are Pinocchio's (joint order of ``model.names``).
+    * Actuator vectors (``q_act``, ``tau_act``) are ordered as ``mech.actuators``.
+    * ``v_ind`` (the columns of the velocity basis ``G``) is ordered as ``mech.independent_v``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg import _solve
+from pinleg import loops as _loops
+from pinleg.exceptions import DescriptionError, UnknownName, UnsupportedLoop
+
+#: Tolerance [m] on the loop residual of an assembled configuration.
+ASSEMBLY_TOL = 1e-11
+
+
+@dataclass(frozen=True, eq=False)
+class Mechanism:
+    """A legged robot or leg whose kinematic loops are closed by constraints.
+
+    Attributes:
+        name: Robot name.
+        source: File or registry entry the robot came from.
+        model: Pinocchio model of the spanning tree.
+        closures: The loop closures (cut joints), as :class:`~pinleg.loops.LoopClosure`.
+        loops: The same closures as Pinocchio constraint models (``LOCAL``), ready for
+            ``initConstraintDynamics``/``constraintDynamics``.
+        actuators: Actuator names; actuator vectors are ordered like this.
+        actuator_joints: Joint name of each actuator (one-dof revolute or prismatic joints).
+        actuated_q: Index of each actuator coordinate in ``q``, shape ``(n_act,)``.
+        actuated_v: Index of each actuator coordinate in ``v``, shape ``(n_act,)``.
+        independent_v: Indices into ``v`` of the independent velocities ``v_ind`` (actuators
+            plus passive coordinates no loop determines: a floating base, an unactuated stance
+            angle), sorted.
+        feet: Names of the foot (contact) frames.
+        foot_actuators: For each foot, the indices (into ``actuators``) of the actuators that
+            move it.
+        q0: Reference posture, assembled, shape ``(nq,)``.
+        data: Scratch ``pin.Data`` for convenience functions (not part of equality).
+    """
+
+    name: str
+    source: str
+    model: pin.Model
+    closures: tuple[_loops.LoopClosure, ...]
+    loops: pin.StdVec_RigidConstraintModel
+    actuators: tuple[str, ...]
+    actuator_joints: tuple[str, ...]
+    actuated_q: np.ndarray
+    actuated_v: np.ndarray
+    independent_v: np.ndarray
+    feet: tuple[str, ...]
+    foot_actuators: dict[str, tuple[int, ...]]
+    q0: np.ndarray
+    data: pin.Data = field(repr=False)
+
+    @property
+    def nq(self) -> int:
+        """Dimension of ``q``."""
+        return int(self.model.nq)
+
+    @property
+    def nv(self) -> int:
+        """Dimension of ``v``."""
+        return int(self.model.nv)
+
+    @property
+    def n_act(self) -> int:
+        """Number of actuators."""
+        return len(self.actuators)
+
+    @property
+    def dependent_v(self) -> np.ndarray:
+        """Indices into ``v`` of the velocities that the loops determine."""
+        return np.setdiff1d(np.arange(self.nv), self.independent_v)
+
+    @property
+    def actuator_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper limits of the actuator coordinates [m or rad]."""
+        lo = np.asarray(self.model.lowerPositionLimit)[self.actuated_q]
+        hi = np.asarray(self.model.upperPositionLimit)[self.actuated_q]
+        return lo, hi
+
+    @property
+    def actuator_effort_limits(self) -> np.ndarray:
+        """Force or torque limit of each actuator [N or N·m] (from the URDF ``<limit>``)."""
+        return np.asarray(self.model.effortLimit)[self.actuated_v]
+
+    def frame_id(self, name: str) -> int:
+        """Frame id of a frame name.
+
+        Raises:
+            UnknownName: The model has no such frame (the message lists the frames).
+        """
+        if not self.model.existFrame(name):
+            raise UnknownName("frame", name, [f.name for f in self.model.frames], self.name)
+        return int(self.model.getFrameId(name))
+
+    def actuator_index(self, name: str) -> int:
+        """Position of an actuator in ``actuators``.
+
+        Raises:
+            UnknownName: No actuator of that name.
+        """
+        if name not in self.actuators:
+            raise UnknownName("actuator", name, self.actuators, self.name)
+        return self.actuators.index(name)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Mechanism):
+            return NotImplemented
+        return (
+            self.name == other.name
+            and self.model == other.model
+            and self.closures == other.closures
+            and self.actuators == other.actuators
+            and self.actuator_joints == other.actuator_joints
+            and self.feet == other.feet
+            and np.array_equal(self.independent_v, other.independent_v)
+            and np.allclose(self.q0, other.q0, atol=1e-12)
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+def _actuator_indices(model: pin.Model, joints: Sequence[str], source: str) -> tuple[list, list]:
+    names = list(model.names)
+    aq, av = [], []
+    for jn in joints:
+        if jn not in names:
+            raise UnknownName("joint", jn, names[1:], f"actuators of {source}")
+        j = model.joints[model.getJointId(jn)]
+        if j.nq != 1 or j.nv != 1:
+            raise DescriptionError(
+                source, f"actuated joint {jn!r} must be revolute or prismatic (nq = nv = 1)"
+            )
+        aq.append(j.idx_q)
+        av.append(j.idx_v)
+    return aq, av
+
+
+def _check_revolute_closures(
+    model: pin.Model, data: pin.Data, closures: Sequence[_loops.LoopClosure], g: np.ndarray
+) -> None:
+    """A revolute closure done by a 3D point constraint is exact only if the loop is planar."""
+    for loop in closures:
+        if loop.kind != "revolute":
+            continue
+        j1 = pin.getFrameJacobian(model, data, loop.joint1, loop.placement1, pin.WORLD)
+        j2 = pin.getFrameJacobian(model, data, loop.joint2, loop.placement2, pin.WORLD)
+        w = (j1[3:] - j2[3:]) @ g
+        axis = (data.oMi[loop.joint1] * loop.placement1).rotation @ loop.axis
+        off_axis = w - np.outer(axis, axis @ w)
+        if np.max(np.abs(off_axis), initial=0.0) > 1e-8 * max(1.0, np.max(np.abs(w), initial=0)):
+            raise UnsupportedLoop(
+                loop.name,
+                "revolute closure of a non-planar loop: the two closure frames also rotate "
+                "about axes other than the closure axis; use a 'fixed' closure with an extra "
+                "revolute body, or 'spherical' if that is what the joint is",
+            )
+
+
+def build_mechanism(
+    *,
+    name: str,
+    source: str,
+    model: pin.Model,
+    closures: Sequence[_loops.LoopClosure],
+    actuators: Sequence[str],
+    actuator_joints: Sequence[str],
+    feet: Sequence[str],
+    q_guess: np.ndarray | None = None,
+) -> Mechanism:
+    """Validate a description and assemble its reference posture.
+
+    Args:
+        name: Robot name.
+        source: Where it came from (for messages).
+        model: Pinocchio model of the spanning tree.
+        closures: Loop closures.
+        actuators: Actuator names.
+        actuator_joints: The joint each actuator drives.
+        feet: Foot frame names.
+        q_guess: Start of the reference-posture assembly (default ``pin.neutral``).
+
+    Returns:
+        The mechanism, with ``q0`` closed to :data:`ASSEMBLY_TOL`.
+
+    Raises:
+        DescriptionError: Inconsistent description (actuation that does not match the loops,
+            a loop that does not close near the reference posture, ...).
+        UnknownName: Unknown joint or frame names.
+        UnsupportedLoop: A closure pinleg cannot model exactly.
+    """
+    from pinleg.kinematics import velocity_basis_from
+
+    closures = tuple(closures)
+    data = model.createData()
+    aq, av = _actuator_indices(model, actuator_joints, source)
+    for foot in feet:
+        if not model.existFrame(foot):
+            raise UnknownName("frame", foot, [f.name for f in model.frames], f"feet of {source}")
+    on_loops = set(_loops.loop_path_dofs(model, closures).tolist())
+    independent = sorted(set(av) | {d for d in range(model.nv) if d not in on_loops})
+
+    q = pin.neutral(model) if q_guess is None else np.array(q_guess, dtype=float)
+    if closures:
+
+        def fn(qq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            return (
+                _loops.residual(model, data, closures, qq),
+                _loops.jacobian(model, data, closures, qq),
+            )
+
+        free = np.setdiff1d(np.arange(model.nv), independent)
+        res = _solve.least_squares(model, fn, q, free, tol=ASSEMBLY_TOL, limits=False)
+        if not res.converged:
+            raise DescriptionError(
+                source,
+                f"the loops do not close near the reference posture (residual {res.norm:.3e} m)",
+            )
+        q = res.q
+        jac = _loops.jacobian(model, data, closures, q)
+        rank = int(np.linalg.matrix_rank(jac, tol=1e-9 * max(1.0, np.abs(jac).max())))
+        dof = model.nv - rank
+        if dof != len(independent):
+            raise DescriptionError(
+                source,
+                f"the loops leave {dof} degrees of freedom but {len(independent)} coordinates are "
+                f"independent ({len(av)} actuated, {len(independent) - len(av)} free passive): "
+                "check the transmissions and loop joints",
+            )
+        g = velocity_basis_from(jac, np.array(independent, int))
+        _check_revolute_closures(model, data, closures, g)
+    else:
+        g = np.eye(model.nv)[:, independent]
+
+    # Which actuators move which foot: nonzero columns of J_foot G in the actuated directions.
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    foot_act: dict[str, tuple[int, ...]] = {}
+    col_of = {v: k for k, v in enumerate(independent)}
+    for foot in feet:
+        jf = pin.getFrameJacobian(model, data, model.getFrameId(foot), pin.LOCAL_WORLD_ALIGNED)
+        jg = jf[:3] @ g
+        scale = max(1e-12, float(np.abs(jg).max(initial=0.0)))
+        foot_act[foot] = tuple(
+            k for k, v in enumerate(av) if np.abs(jg[:, col_of[v]]).max() > 1e-9 * scale
+        )
+
+    return Mechanism(
+        name=name,
+        source=source,
+        model=model,
+        closures=closures,
+        loops=_loops.constraint_models(model, closures),
+        actuators=tuple(actuators),
+        actuator_joints=tuple(actuator_joints),
+        actuated_q=np.array(aq, dtype=int),
+        actuated_v=np.array(av, dtype=int),
+        independent_v=np.array(independent, dtype=int),
+        feet=tuple(feet),
+        foot_actuators=foot_act,
+        q0=q,
+        data=data,
+    )

@@ -1,0 +1,80 @@
+"""Seed 002: forward and inverse kinematics of the planar five-bar leg O-A-B-C-D-E.
+
+Plane coordinates ``(x, y)`` of the seed, O at the origin, D at ``(L5, 0)``; angles are
+measured counter-clockwise from +x. In pinleg's URDF the seed's ``y`` is the world ``z``.
+Lengths: OA = L1, DC = L2, AB = L3, BC = L4, OD = L5, BE = L6 [m].
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class FiveBar:
+    """Link lengths of the five-bar [m]."""
+
+    L1: float
+    L2: float
+    L3: float
+    L4: float
+    L5: float
+    L6: float
+
+
+def _half_angle(a: float, b: float, c: float, sign: int) -> float:
+    """Solve ``a cos x + b sin x = c`` as the seed does: ``x = 2 atan((b ± √(a²+b²-c²))/(a+c))``."""
+    disc = a * a + b * b - c * c
+    if disc < 0:
+        raise ValueError(f"no real solution: a²+b²-c² = {disc:.3e} < 0")
+    return float(2.0 * np.arctan2(b + sign * np.sqrt(disc), a + c))
+
+
+def forward(fb: FiveBar, alpha: float, beta: float, branch: int = -1) -> np.ndarray:
+    """Foot E from the crank angles (seed: θ = 2 atan((B ± √(A²+B²-C²))/(A+C))).
+
+    Args:
+        fb: Lengths.
+        alpha: Angle of OA [rad].
+        beta: Angle of DC [rad].
+        branch: Sign of the square root (``-1``: B below AC, the walking branch).
+
+    Returns:
+        ``(x, y)`` of E [m].
+    """
+    xa, ya = fb.L1 * np.cos(alpha), fb.L1 * np.sin(alpha)
+    xc, yc = fb.L5 + fb.L2 * np.cos(beta), fb.L2 * np.sin(beta)
+    ac2 = (xc - xa) ** 2 + (yc - ya) ** 2
+    a = 2 * fb.L3 * (xc - xa)
+    b = 2 * fb.L3 * (yc - ya)
+    c = fb.L3**2 + ac2 - fb.L4**2
+    theta = _half_angle(a, b, c, branch)
+    r = fb.L3 + fb.L6
+    return np.array([xa + r * np.cos(theta), ya + r * np.sin(theta)])
+
+
+def inverse(fb: FiveBar, x: float, y: float, branch_alpha: int, branch_beta: int) -> tuple:
+    """Crank angles from the foot E (seed: α and β each with a ± branch).
+
+    Returns:
+        ``(alpha, beta)`` [rad].
+    """
+    r = fb.L3 + fb.L6
+    alpha = _half_angle(
+        2 * x * fb.L1, 2 * y * fb.L1, x * x + y * y + fb.L1**2 - r * r, branch_alpha
+    )
+    ct = (x - fb.L1 * np.cos(alpha)) / r
+    st = (y - fb.L1 * np.sin(alpha)) / r
+    xb, yb = x - fb.L6 * ct, y - fb.L6 * st
+    d = 2 * fb.L2 * (xb - fb.L5)
+    e = 2 * fb.L2 * yb
+    f = (xb - fb.L5) ** 2 + fb.L2**2 + yb**2 - fb.L4**2
+    beta = _half_angle(d, e, f, branch_beta)
+    return alpha, beta
+
+
+def from_params(p: dict[str, float], prefix: str = "ost_") -> FiveBar:
+    """Lengths from :func:`pinleg.robots.parameters` of ``ostrich_leg``."""
+    return FiveBar(*(p[f"{prefix}L{i}"] for i in range(1, 7)))

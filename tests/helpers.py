@@ -1,0 +1,36 @@
+"""Sampling helpers for the tests."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+import pinleg
+from pinleg import kinematics as kin
+
+
+def sample_actuators(
+    m: pinleg.Mechanism, rng: np.random.Generator, n: int, spread: float
+) -> list[np.ndarray]:
+    """``n`` assembled configurations with actuators moved randomly around ``q0``.
+
+    Each sample moves every actuator by up to ``spread`` times its half-range (capped), starting
+    the assembly from the previous sample so the solver stays on the reference branch.
+    """
+    lo, hi = m.actuator_limits
+    q0a = m.q0[m.actuated_q]
+    half = np.minimum(np.minimum(hi - q0a, q0a - lo), 1.0)
+    out = []
+    for _ in range(n):
+        qa = q0a + spread * half * rng.uniform(-1, 1, m.n_act)
+        out.append(kin.assemble(m, q_act=qa, q_guess=m.q0))
+    return out
+
+
+def random_independent(m: pinleg.Mechanism, q: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """A random velocity of the independent coordinates, shape ``(len(independent_v),)``."""
+    return rng.normal(size=len(m.independent_v))
+
+
+def integrate(m: pinleg.Mechanism, q: np.ndarray, v: np.ndarray, dt: float) -> np.ndarray:
+    return pin.integrate(m.model, q, v * dt)

@@ -1,0 +1,211 @@
+"""Closed-chain kinematics on every bundled robot: assembly, G, J_v, FK/IK, errors."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import mech
+from helpers import sample_actuators
+
+import pinleg
+from pinleg import kinematics as kin
+from pinleg.exceptions import (
+    InvalidInput,
+    LoopNotClosed,
+    SingularConfiguration,
+    StrokeExceeded,
+    TargetOutOfWorkspace,
+    UnknownName,
+)
+from pinleg.robots import BUNDLED
+
+ROBOTS = list(BUNDLED)
+LOOPED = [n for n in ROBOTS if mech(n).closures]
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_reference_posture_is_closed(name):
+    m = mech(name)
+    assert np.max(np.abs(kin.loop_residual(m, m.q0)), initial=0.0) <= 1e-10
+
+
+@pytest.mark.parametrize("name", LOOPED)
+def test_assembly_residual_over_workspace(name, rng):
+    """≥ 200 seeded samples of the actuator workspace close to ≤ 1e-10 m."""
+    m = mech(name)
+    samples = sample_actuators(m, rng, 200, spread=0.5)
+    worst = max(np.max(np.abs(kin.loop_residual(m, q))) for q in samples)
+    assert worst <= 1e-10
+    # actuators are held exactly where they were asked to be
+    q = samples[-1]
+    assert np.allclose(kin.assemble(m, q_act=q[m.actuated_q])[m.actuated_q], q[m.actuated_q])
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_dof_equals_independent_coordinates(name):
+    m = mech(name)
+    assert m.nv - kin.loop_rank(m, m.q0) == len(m.independent_v)
+    assert set(m.actuated_v.tolist()) <= set(m.independent_v.tolist())
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_velocity_basis_satisfies_loops_and_matches_fd(name, rng):
+    """J G = 0, G[ind] = I, and G agrees with finite differences of assembly (1e-6 rel)."""
+    m = mech(name)
+    for q in sample_actuators(m, rng, 5, spread=0.5):
+        g = kin.velocity_basis(m, q)
+        assert g.shape == (m.nv, len(m.independent_v))
+        assert np.allclose(g[m.independent_v], np.eye(len(m.independent_v)), atol=0)
+        if m.closures:
+            assert np.abs(kin.loop_jacobian(m, q) @ g).max() <= 1e-10 * max(1, np.abs(g).max())
+        # finite differences: move one independent coordinate, re-assemble, difference q
+        h = 1e-6
+        for k, iv in enumerate(m.independent_v):
+            dv = np.zeros(m.nv)
+            dv[iv] = h
+            qp = kin.assemble(m, q_guess=pin.integrate(m.model, q, dv))
+            qm = kin.assemble(m, q_guess=pin.integrate(m.model, q, -dv))
+            fd = pin.difference(m.model, qm, qp) / (2 * h)
+            scale = max(1.0, np.abs(g[:, k]).max())
+            assert np.abs(fd - g[:, k]).max() <= 1e-6 * scale, (name, k)
+
+
+@pytest.mark.parametrize("name", [n for n in ROBOTS if mech(n).feet])
+def test_actuator_jacobian_matches_fd(name, rng):
+    """J_v inverts the foot Jacobian; J_p agrees with finite differences (1e-6 rel)."""
+    m = mech(name)
+    for q in sample_actuators(m, rng, 4, spread=0.5):
+        for foot in m.feet:
+            acts = m.foot_actuators[foot]
+            if not acts:
+                continue
+            jp = kin.foot_jacobian(m, q, foot)
+            h = 1e-6
+            for k, iv in enumerate(m.independent_v):
+                qa_p = q.copy()
+                dv = np.zeros(m.nv)
+                dv[iv] = h
+                qp = kin.assemble(m, q_guess=pin.integrate(m.model, qa_p, dv))
+                qm = kin.assemble(m, q_guess=pin.integrate(m.model, qa_p, -dv))
+                fd = (kin.foot_position(m, qp, foot) - kin.foot_position(m, qm, foot)) / (2 * h)
+                assert np.abs(fd - jp[:, k]).max() <= 1e-6 * max(1.0, np.abs(jp).max())
+            jv = kin.actuator_jacobian(m, q, foot)
+            cols = [list(m.independent_v).index(int(m.actuated_v[a])) for a in acts]
+            assert np.allclose(jv @ jp[:, cols], np.eye(len(acts)), atol=1e-9)
+
+
+@pytest.mark.parametrize("name", [n for n in LOOPED if mech(n).feet])
+def test_fk_ik_round_trip(name, rng):
+    """IK of the FK of a random posture returns the same feet to ≤ 1e-9 m."""
+    m = mech(name)
+    for q in sample_actuators(m, rng, 20, spread=0.6):
+        targets = {f: p for f, p in kin.foot_positions(m, q).items() if m.foot_actuators[f]}
+        sol = kin.inverse_kinematics(m, targets, q_guess=m.q0)
+        reached = kin.foot_positions(m, sol.q)
+        assert max(np.linalg.norm(reached[f] - p) for f, p in targets.items()) <= 1e-9
+        assert np.max(np.abs(kin.loop_residual(m, sol.q)), initial=0) <= 1e-10
+        assert np.allclose(sol.q_act, sol.q[m.actuated_q])
+
+
+def test_loading_twice_gives_equal_mechanisms():
+    assert pinleg.load("ostrich_leg") == pinleg.load("ostrich_leg")
+    assert pinleg.load("ostrich_leg") != pinleg.load("ostrich")
+
+
+def test_unreachable_target_names_target_and_distance():
+    m = mech("ostrich_leg")
+    target = np.array([0.0, 0.0, -1.0])
+    with pytest.raises(TargetOutOfWorkspace) as info:
+        kin.inverse_kinematics(m, target)
+    err = info.value
+    assert err.foot == "foot_E" and np.allclose(err.target, target)
+    # the reported distance is the real distance from the reported reachable point
+    assert err.distance == pytest.approx(np.linalg.norm(err.reached - target))
+    assert 0.5 < err.distance < 0.7
+    assert "mm away" in str(err)
+
+
+def test_out_of_plane_target_is_out_of_workspace():
+    m = mech("ostrich_leg")
+    p = kin.foot_position(m, m.q0) + [0.0, 0.01, 0.0]
+    with pytest.raises(TargetOutOfWorkspace) as info:
+        kin.inverse_kinematics(m, p)
+    assert info.value.distance == pytest.approx(0.01, abs=1e-9)
+
+
+def test_nan_and_shape_errors():
+    m = mech("ostrich_leg")
+    with pytest.raises(InvalidInput, match="NaN"):
+        kin.assemble(m, q_act=[np.nan, 0, 0])
+    with pytest.raises(InvalidInput, match="shape"):
+        kin.assemble(m, q_act=[0.0, 0.0])
+    with pytest.raises(InvalidInput, match="NaN"):
+        kin.foot_position(m, np.full(m.nq, np.inf))
+    with pytest.raises(UnknownName, match="foot_E"):
+        kin.foot_position(m, m.q0, "toe")
+
+
+def test_stroke_exceeded():
+    m = mech("ostrich_leg")
+    lo, hi = m.actuator_limits
+    qa = m.q0[m.actuated_q].copy()
+    qa[0] = hi[0] + 0.1
+    with pytest.raises(StrokeExceeded) as info:
+        kin.assemble(m, q_act=qa)
+    assert info.value.actuator == "crank_O" and info.value.upper == pytest.approx(hi[0])
+
+
+FOURBAR = Path(__file__).parent / "data" / "fourbar.urdf.xacro"
+
+
+def test_user_xacro_loads_and_assembles():
+    m = pinleg.load(FOURBAR)
+    assert m.actuators == ("crank",) and len(m.closures) == 1
+    assert kin.loop_rank(m, m.q0) == 2 and m.nv - 2 == 1
+    q = kin.assemble(m, q_act=[0.1])
+    assert np.abs(kin.loop_residual(m, q)).max() <= 1e-10
+
+
+def test_loop_that_cannot_close():
+    """A non-Grashof crank turned half a turn: |AQ| > AB + QB, the loop cannot close."""
+    m = pinleg.load(FOURBAR)
+    with pytest.raises(LoopNotClosed, match="joint_B") as info:
+        kin.assemble(m, q_act=[np.pi])
+    assert info.value.residual > 1e-3
+
+
+def test_singular_pose_is_reported():
+    """Five-bar with A = C (L1 = L2, L3 = L4): AB and CB are parallel, G is undefined."""
+    from pinleg.robots import parameters
+
+    p = parameters("ostrich_leg")
+    m = mech("ostrich_leg")
+    l1, l3, l5 = p["ost_L1"], p["ost_L3"], p["ost_L5"]
+    assert p["ost_L2"] == l1 and p["ost_L4"] == l3
+    a = np.array([l5 / 2, -np.sqrt(l1**2 - (l5 / 2) ** 2)])  # A = C, below the hip
+    b = a + [0.0, -l3]  # B straight below
+    idx = {
+        n: m.model.joints[m.model.getJointId(n)].idx_q
+        for n in ("crank_O", "crank_D", "knee_A", "knee_C")
+    }
+    pin.framesForwardKinematics(m.model, m.data, m.q0)
+    loop = m.closures[0]
+    b0 = (m.data.oMi[loop.joint1] * loop.placement1).translation[[0, 2]]
+    a0 = np.array([l1 * np.cos(p["ost_alpha0"]), l1 * np.sin(p["ost_alpha0"])])
+    c0 = np.array([l5 + l1 * np.cos(p["ost_beta0"]), l1 * np.sin(p["ost_beta0"])])
+
+    def ang(v: np.ndarray) -> float:
+        return float(np.arctan2(v[1], v[0]))
+
+    q = m.q0.copy()
+    q[idx["crank_O"]] = ang(a) - p["ost_alpha0"]
+    q[idx["crank_D"]] = ang(a - [l5, 0.0]) - p["ost_beta0"]
+    q[idx["knee_A"]] = ang(b - a) - ang(b0 - a0) - q[idx["crank_O"]]
+    q[idx["knee_C"]] = ang(b - a) - ang(b0 - c0) - q[idx["crank_D"]]
+    assert np.abs(kin.loop_residual(m, q)).max() < 1e-12  # a closed pose with A = C
+    with pytest.raises(SingularConfiguration) as info:
+        kin.velocity_basis(m, q)
+    assert info.value.condition_number > 1e9
