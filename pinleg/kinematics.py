@@ -24,7 +24,7 @@ from pinleg.exceptions import (
     TargetOutOfWorkspace,
     UnknownName,
 )
-from pinleg.mechanism import ASSEMBLY_TOL, Mechanism
+from pinleg.mechanism import ASSEMBLY_TOL, FOOT_TOL, Mechanism
 
 #: Condition number of the dependent block of the loop Jacobian above which a pose is singular.
 LOOP_COND_MAX = 1e9
@@ -203,6 +203,7 @@ def assemble(
     foot: Mapping[str, np.ndarray] | np.ndarray | None = None,
     q_guess: np.ndarray | None = None,
     tol: float = ASSEMBLY_TOL,
+    foot_tol: float = FOOT_TOL,
 ) -> np.ndarray:
     """Close every loop, given the actuator coordinates or foot targets.
 
@@ -218,7 +219,8 @@ def assemble(
         foot: Foot targets in the world frame [m]: ``{foot_name: (3,)}``, or a ``(3,)`` array
             for a one-foot mechanism.
         q_guess: Start configuration, shape ``(nq,)``.
-        tol: Tolerance on the loop residual [m] (and on the foot error).
+        tol: Tolerance on the loop residual [m].
+        foot_tol: Tolerance on the distance of each foot to its target [m].
 
     Returns:
         ``q`` with closed loops, shape ``(nq,)``.
@@ -233,7 +235,7 @@ def assemble(
         raise InvalidInput("assemble", "give q_act or foot targets, not both")
     q = mech.q0.copy() if q_guess is None else _q(mech, q_guess).copy()
     if foot is not None:
-        return _assemble_feet(mech, foot, q, tol)
+        return _assemble_feet(mech, foot, q, tol, foot_tol)
     if q_act is None:
         return _close(mech, q, mech.dependent_v, tol) if mech.closures else q
     qa = as_vector(q_act, mech.n_act, "q_act")
@@ -281,9 +283,17 @@ def _targets(mech: Mechanism, foot: Mapping[str, np.ndarray] | np.ndarray) -> di
 
 
 def _assemble_feet(
-    mech: Mechanism, foot: Mapping[str, np.ndarray] | np.ndarray, q: np.ndarray, tol: float
+    mech: Mechanism,
+    foot: Mapping[str, np.ndarray] | np.ndarray,
+    q: np.ndarray,
+    tol: float,
+    foot_tol: float,
 ) -> np.ndarray:
-    """Newton in the space of the moved actuators, loops closed exactly after every step."""
+    """Newton in the space of the moved actuators, loops closed exactly after every step.
+
+    The trial configurations are closed 100 times tighter than ``tol`` (when the solver can),
+    so that the loop residual does not limit how close the foot gets to its target.
+    """
     targets = _targets(mech, foot)
     model, data = mech.model, mech.data
     moved = sorted({a for f in targets for a in mech.foot_actuators[f]})
@@ -295,10 +305,12 @@ def _assemble_feet(
     def close(qq: np.ndarray) -> np.ndarray | None:
         if not mech.closures:
             return qq
-        try:
-            return _close(mech, qq, mech.dependent_v, tol)
-        except LoopNotClosed:
-            return None
+        for t in (1e-2 * tol, tol):
+            try:
+                return _close(mech, qq, mech.dependent_v, t)
+            except LoopNotClosed:
+                continue
+        return None
 
     def fn(qq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         g = velocity_basis(mech, qq)
@@ -313,7 +325,7 @@ def _assemble_feet(
         return r, jac
 
     q = _close(mech, q, mech.dependent_v, tol) if mech.closures else q
-    res = _solve.least_squares(model, fn, q, free, tol=tol, max_iter=100, project=close)
+    res = _solve.least_squares(model, fn, q, free, tol=foot_tol, max_iter=100, project=close)
     if res.converged:
         return res.q
     pos = foot_positions(mech, res.q)
@@ -342,6 +354,7 @@ def inverse_kinematics(
     foot: Mapping[str, np.ndarray] | np.ndarray,
     q_guess: np.ndarray | None = None,
     tol: float = ASSEMBLY_TOL,
+    foot_tol: float = FOOT_TOL,
 ) -> IKSolution:
     """Actuator coordinates that put the feet on their targets (all legs at once).
 
@@ -349,7 +362,8 @@ def inverse_kinematics(
         mech: The mechanism.
         foot: Foot targets in the world frame [m] (see :func:`assemble`).
         q_guess: Start configuration; picks the assembly branch (default ``mech.q0``).
-        tol: Tolerance [m].
+        tol: Tolerance on the loop residual [m].
+        foot_tol: Tolerance on the distance of each foot to its target [m].
 
     Returns:
         The :class:`IKSolution`.
@@ -357,7 +371,7 @@ def inverse_kinematics(
     Raises:
         TargetOutOfWorkspace: A target is not reachable within the joint and stroke limits.
     """
-    q = assemble(mech, foot=foot, q_guess=q_guess, tol=tol)
+    q = assemble(mech, foot=foot, q_guess=q_guess, tol=tol, foot_tol=foot_tol)
     return IKSolution(q=q, q_act=q[mech.actuated_q].copy())
 
 

@@ -23,7 +23,9 @@ from pinleg import loops as _loops
 from pinleg.exceptions import DescriptionError, UnknownName, UnsupportedLoop
 
 #: Tolerance [m] on the loop residual of an assembled configuration.
-ASSEMBLY_TOL = 1e-11
+ASSEMBLY_TOL = 1e-12
+#: Tolerance [m] on the distance of a foot to its target in foot-target assembly.
+FOOT_TOL = 1e-10
 
 
 @dataclass(frozen=True, eq=False)

@@ -190,7 +190,9 @@ def _eval(expr: str, env: dict[str, float], source: str) -> float:
 
 
 def parameters(name: str) -> dict[str, float]:
-    """Numeric properties of a bundled robot's ``params.xacro`` (SI units, see that file).
+    """Numeric properties of a bundled robot's ``params.xacro`` (units as that file states).
+
+    ``$(arg ...)`` takes the robot's variant mappings (for example ``units:=si``).
 
     Raises:
         DescriptionError: The file is malformed or a value is not a number.
@@ -201,7 +203,12 @@ def parameters(name: str) -> dict[str, float]:
         root = ET.parse(path).getroot()
     except (ET.ParseError, OSError) as err:
         raise DescriptionError(str(path), f"cannot read parameters: {err}") from err
+    args = {el.get("name", ""): el.get("default", "") for el in root.iter(f"{{{XACRO_NS}}}arg")}
+    args.update(dict(robot.mappings))
     env: dict[str, float] = {}
     for el in root.iter(f"{{{XACRO_NS}}}property"):
-        env[el.get("name", "")] = _eval(el.get("value", ""), env, str(path))
+        value = el.get("value", "")
+        for arg, text in args.items():
+            value = value.replace(f"$(arg {arg})", text)
+        env[el.get("name", "")] = _eval(value, env, str(path))
     return env

@@ -62,12 +62,12 @@ def test_velocity_basis_satisfies_loops_and_matches_fd(name, rng):
         if m.closures:
             assert np.abs(kin.loop_jacobian(m, q) @ g).max() <= 1e-10 * max(1, np.abs(g).max())
         # finite differences: move one independent coordinate, re-assemble, difference q
-        h = 1e-6
+        h = 1e-5
         for k, iv in enumerate(m.independent_v):
             dv = np.zeros(m.nv)
             dv[iv] = h
-            qp = kin.assemble(m, q_guess=pin.integrate(m.model, q, dv))
-            qm = kin.assemble(m, q_guess=pin.integrate(m.model, q, -dv))
+            qp = kin.assemble(m, q_guess=pin.integrate(m.model, q, dv), tol=1e-14)
+            qm = kin.assemble(m, q_guess=pin.integrate(m.model, q, -dv), tol=1e-14)
             fd = pin.difference(m.model, qm, qp) / (2 * h)
             scale = max(1.0, np.abs(g[:, k]).max())
             assert np.abs(fd - g[:, k]).max() <= 1e-6 * scale, (name, k)
@@ -83,13 +83,13 @@ def test_actuator_jacobian_matches_fd(name, rng):
             if not acts:
                 continue
             jp = kin.foot_jacobian(m, q, foot)
-            h = 1e-6
+            h = 1e-5
             for k, iv in enumerate(m.independent_v):
                 qa_p = q.copy()
                 dv = np.zeros(m.nv)
                 dv[iv] = h
-                qp = kin.assemble(m, q_guess=pin.integrate(m.model, qa_p, dv))
-                qm = kin.assemble(m, q_guess=pin.integrate(m.model, qa_p, -dv))
+                qp = kin.assemble(m, q_guess=pin.integrate(m.model, qa_p, dv), tol=1e-14)
+                qm = kin.assemble(m, q_guess=pin.integrate(m.model, qa_p, -dv), tol=1e-14)
                 fd = (kin.foot_position(m, qp, foot) - kin.foot_position(m, qm, foot)) / (2 * h)
                 assert np.abs(fd - jp[:, k]).max() <= 1e-6 * max(1.0, np.abs(jp).max())
             jv = kin.actuator_jacobian(m, q, foot)

@@ -55,3 +55,120 @@ def test_fivebar_inverse_outside_workspace():
     fb = fivebar.from_params(parameters("ostrich_leg"))
     with pytest.raises(ValueError, match="no real solution"):
         fivebar.inverse(fb, 0.0, -1.0, -1, 1)
+
+
+def _q_of(m, joint: str, q: np.ndarray) -> float:
+    return float(q[m.model.joints[m.model.getJointId(joint)].idx_q])
+
+
+@pytest.mark.parametrize("name,prefix", [("hybrid_quadruped_leg", ""), ("hybrid_quadruped", "FR_")])
+def test_pantograph_foot_matches_seed000_closed_form(name, prefix, rng):
+    """Foot I = 4 l cosθ (−sinψ, cosψ sinφ, −cosψ cosφ) for the leg's (φ, θ, ψ), ≤ 1e-9 m."""
+    from pinleg.references import pantograph
+
+    m = mech(name)
+    p = parameters("hybrid_quadruped_leg")
+    hip = np.zeros(3)
+    if prefix:
+        hip = np.array([p["hq_hip_x"], -p["hq_hip_y"], 0.0])
+    worst = 0.0
+    for q in sample_actuators(m, rng, 200, spread=0.8):
+        phi = _q_of(m, f"{prefix}abad", q)
+        q_f, q_e = _q_of(m, f"{prefix}joint_O_F", q), _q_of(m, f"{prefix}joint_O_E", q)
+        theta = p["hq_theta0"] + (q_f - q_e) / 2
+        psi = (q_f + q_e) / 2
+        ref = pantograph.foot(p["hq_l"], phi, theta, psi)
+        worst = max(worst, np.abs(kin.foot_position(m, q, f"{prefix}foot") - hip - ref).max())
+        # and the seed's inverse recovers the angles
+        back = pantograph.angles(p["hq_l"], ref)
+        assert np.allclose(back, (phi, theta, psi), atol=1e-9)
+    assert worst <= 1e-9
+
+
+def test_demirel_foot_matches_eq2_eq3(rng):
+    """Seed 001: the foot point H from (θ1, θ2, s) in closed form, and Eq. 2-3 with θ2 = 0."""
+    from pinleg.references import demirel
+
+    m = mech("demirel_leg")
+    p = parameters("demirel_leg")
+    l1, l2 = p["dml_l1"], p["dml_l2"]
+    worst = 0.0
+    for q in sample_actuators(m, rng, 200, spread=0.9):
+        t1, t2, s = (q[m.actuated_q[m.actuator_index(n)]] for n in ("theta1", "theta2", "s"))
+        h = kin.foot_position(m, q)
+        worst = max(worst, np.abs(h - demirel.foot(l1, l2, t1, t2, s)).max())
+        assert np.allclose(demirel.inverse(l1, l2, h), (t1, t2, s), atol=1e-9)
+    assert worst <= 1e-9
+    # θ2 = 0: the paper's Eq. (2) and (3) in its own frame (z down)
+    for t1, s in [(0.3, 0.01), (-0.6, -0.02), (0.73, 0.0)]:
+        q = kin.assemble(m, q_act=[t1, 0.0, s])
+        x, _, z = kin.foot_position(m, q)
+        assert demirel.eq2_theta1(l1, x) == pytest.approx(t1, abs=1e-12)
+        assert demirel.eq3_stroke(l1, l2, -z, t1) == pytest.approx(s, abs=1e-12)
+
+
+def test_demirel_foot_translates_only(rng):
+    """The cable parallelograms keep the foot's orientation constant to 1e-9 rad."""
+    import pinocchio as pin
+
+    m = mech("demirel_leg")
+    fid = m.model.getFrameId("foot_H")
+    worst = 0.0
+    for q in sample_actuators(m, rng, 200, spread=0.9):
+        pin.framesForwardKinematics(m.model, m.data, q)
+        worst = max(worst, np.linalg.norm(pin.log3(m.data.oMf[fid].rotation)))
+    assert worst <= 1e-9
+
+
+def test_demirel_cables_are_redundant():
+    """Four cables, 12 rows, rank 10: the two redundant rows are found, not assumed."""
+    m = mech("demirel_leg")
+    assert len(m.closures) == 4 and kin.loop_jacobian(m, m.q0).shape[0] == 12
+    assert kin.loop_rank(m, m.q0) == 10
+
+
+def test_three_link_biped_geometry():
+    """Hip at r above the stance foot; swing foot at r from the hip; absolute angles."""
+    m = mech("three_link_biped")
+    p = parameters("three_link_biped")
+    q = np.array([0.2, -0.5, 0.1])  # stance, swing_hip, torso_hip
+    feet = kin.foot_positions(m, q)
+    r = p["tlb_r"]
+    hip = np.array([-r * np.sin(0.2), 0.0, r * np.cos(0.2)])  # ccw about -y leans back
+    swing_abs = 0.2 - 0.5
+    assert np.allclose(feet["stance_foot"], 0.0, atol=1e-15)
+    assert np.allclose(
+        feet["swing_foot"], hip + r * np.array([np.sin(swing_abs), 0, -np.cos(swing_abs)])
+    )
+
+
+def test_floating_biped_matches_pinned():
+    """The floating variant with the base at the pinned hip gives the same feet."""
+    fl, pn = mech("three_link_biped_floating"), mech("three_link_biped")
+    q = np.array([0.2, -0.5, 0.1])
+    hip = kin.foot_positions(pn, q)["stance_foot"] + [-np.sin(0.2), 0, np.cos(0.2)]
+    qf = np.concatenate([[hip[0], hip[2] - 1.0], q])
+    for f in pn.feet:
+        assert np.allclose(kin.foot_positions(fl, qf)[f], kin.foot_positions(pn, q)[f])
+    assert list(fl.independent_v) == [0, 1, 2, 3, 4]
+
+
+@pytest.mark.parametrize("name", ["sea_hopper", "sea_hopper_si"])
+def test_sea_hopper_table1(name):
+    """Masses and inertias of Table I (scaled to SI for the prototype)."""
+    import pinocchio as pin
+
+    m = mech(name)
+    p = parameters(name)
+    assert pin.computeTotalMass(m.model) == pytest.approx(p["sea_m0"])
+    body = m.model.inertias[m.model.getJointId("base_pitch")]
+    assert body.mass == pytest.approx(0.85 * p["sea_m0"])
+    assert body.inertia[1, 1] == pytest.approx(0.4 * p["sea_m0"] * p["sea_l0"] ** 2)
+    # the foot touches the ground (contact point r_foot below the foot centre) at q0
+    foot = kin.foot_position(m, m.q0)
+    assert foot[2] - p["sea_rfoot"] == pytest.approx(0.0, abs=1e-15)
+    # leg coordinate = l - l0: extending by 0.01 l0 moves the foot down by that much
+    q = m.q0.copy()
+    q[m.actuated_q[m.actuator_index("leg")]] = -0.1 * p["sea_l0"]
+    assert kin.foot_position(m, q)[2] == pytest.approx(foot[2] + 0.1 * p["sea_l0"])
+    assert m.model.gravity.linear[2] == pytest.approx(-p["sea_g"])
