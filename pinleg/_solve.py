@@ -59,14 +59,54 @@ def bounded_v(model: pin.Model) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def _box_qp(
     h: np.ndarray, g: np.ndarray, rows: np.ndarray, lo: np.ndarray, hi: np.ndarray
 ) -> np.ndarray:
+    """``min ½xᵀhx + gᵀx`` s.t. ``lo ≤ x[rows] ≤ hi``, exactly.
+
+    proxsuite finds the active set; the solution is then polished by an exact solve on the
+    free coordinates (proxsuite alone is inaccurate when ``h`` is ill-conditioned, as a
+    Gauss-Newton matrix with little damping is), releasing bounds whose multiplier has the
+    wrong sign and adding violated ones, until the KKT conditions hold.
+    """
     import proxsuite
 
-    c = np.zeros((len(rows), h.shape[0]))
+    n = h.shape[0]
+    c = np.zeros((len(rows), n))
     c[np.arange(len(rows)), rows] = 1.0
     res = proxsuite.proxqp.dense.solve(
-        h, g, None, None, c, lo, hi, eps_abs=1e-12, max_iter=2000, verbose=False
+        h, g, None, None, c, lo, hi, eps_abs=1e-10, max_iter=1000, verbose=False
     )
-    return np.asarray(res.x)
+    x = np.asarray(res.x, dtype=float)
+    span = np.maximum(hi - lo, 1e-12)
+    at_lo = x[rows] <= lo + 1e-6 * span
+    at_hi = ~at_lo & (x[rows] >= hi - 1e-6 * span)
+    for _ in range(4 * len(rows) + 4):
+        fixed = np.zeros(n, bool)
+        fixed[rows[at_lo]] = True
+        fixed[rows[at_hi]] = True
+        x = np.zeros(n)
+        x[rows[at_lo]] = lo[at_lo]
+        x[rows[at_hi]] = hi[at_hi]
+        free = ~fixed
+        if free.any():
+            rhs = -(g[free] + h[np.ix_(free, fixed)] @ x[fixed])
+            x[free] = np.linalg.solve(h[np.ix_(free, free)], rhs)
+        mult = h @ x + g  # gradient: ≥ 0 at a lower bound, ≤ 0 at an upper bound
+        viol_lo = ~at_lo & ~at_hi & (x[rows] < lo - 1e-12 * span)
+        viol_hi = ~at_lo & ~at_hi & (x[rows] > hi + 1e-12 * span)
+        wrong_lo = at_lo & (mult[rows] < -1e-12 * (1 + np.abs(g[rows])))
+        wrong_hi = at_hi & (mult[rows] > 1e-12 * (1 + np.abs(g[rows])))
+        if not (viol_lo.any() or viol_hi.any() or wrong_lo.any() or wrong_hi.any()):
+            return x
+        at_lo = (at_lo & ~wrong_lo) | viol_lo
+        at_hi = (at_hi & ~wrong_hi) | viol_hi
+    return np.clip(x, *_full_bounds(n, rows, lo, hi))
+
+
+def _full_bounds(
+    n: int, rows: np.ndarray, lo: np.ndarray, hi: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    full_lo, full_hi = np.full(n, -np.inf), np.full(n, np.inf)
+    full_lo[rows], full_hi[rows] = lo, hi
+    return full_lo, full_hi
 
 
 def least_squares(
@@ -139,7 +179,7 @@ def least_squares(
                     continue
             r_new, jac_new = fn(q_new)
             cost_new = 0.5 * float(r_new @ r_new)
-            if np.isfinite(cost_new) and cost_new <= cost:
+            if np.isfinite(cost_new) and (cost_new < cost or cost_new == 0.0):
                 q, r, jac, cost = q_new, r_new, jac_new, cost_new
                 lam = max(lam * 0.1, 1e-15)
                 accepted = True

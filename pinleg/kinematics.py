@@ -24,7 +24,7 @@ from pinleg.exceptions import (
     TargetOutOfWorkspace,
     UnknownName,
 )
-from pinleg.mechanism import ASSEMBLY_TOL, FOOT_TOL, Mechanism
+from pinleg.mechanism import FOOT_TOL, Mechanism
 
 #: Condition number of the dependent block of the loop Jacobian above which a pose is singular.
 LOOP_COND_MAX = 1e9
@@ -184,7 +184,7 @@ def _close(
 def _worst_loops(mech: Mechanism, r: np.ndarray) -> list[str]:
     row, out = 0, []
     for loop in mech.closures:
-        if np.max(np.abs(r[row : row + loop.rows])) > ASSEMBLY_TOL:
+        if np.max(np.abs(r[row : row + loop.rows])) > mech.assembly_tol:
             out.append(loop.name)
         row += loop.rows
     return out[:5]
@@ -202,7 +202,7 @@ def assemble(
     q_act: np.ndarray | None = None,
     foot: Mapping[str, np.ndarray] | np.ndarray | None = None,
     q_guess: np.ndarray | None = None,
-    tol: float = ASSEMBLY_TOL,
+    tol: float | None = None,
     foot_tol: float = FOOT_TOL,
 ) -> np.ndarray:
     """Close every loop, given the actuator coordinates or foot targets.
@@ -219,7 +219,7 @@ def assemble(
         foot: Foot targets in the world frame [m]: ``{foot_name: (3,)}``, or a ``(3,)`` array
             for a one-foot mechanism.
         q_guess: Start configuration, shape ``(nq,)``.
-        tol: Tolerance on the loop residual [m].
+        tol: Tolerance on the loop residual [m] (default ``mech.assembly_tol``).
         foot_tol: Tolerance on the distance of each foot to its target [m].
 
     Returns:
@@ -233,6 +233,7 @@ def assemble(
     """
     if q_act is not None and foot is not None:
         raise InvalidInput("assemble", "give q_act or foot targets, not both")
+    tol = mech.assembly_tol if tol is None else tol
     q = mech.q0.copy() if q_guess is None else _q(mech, q_guess).copy()
     if foot is not None:
         return _assemble_feet(mech, foot, q, tol, foot_tol)
@@ -353,7 +354,7 @@ def inverse_kinematics(
     mech: Mechanism,
     foot: Mapping[str, np.ndarray] | np.ndarray,
     q_guess: np.ndarray | None = None,
-    tol: float = ASSEMBLY_TOL,
+    tol: float | None = None,
     foot_tol: float = FOOT_TOL,
 ) -> IKSolution:
     """Actuator coordinates that put the feet on their targets (all legs at once).

@@ -51,6 +51,8 @@ class Mechanism:
             move it.
         q0: Reference posture, assembled, shape ``(nq,)``.
         data: Scratch ``pin.Data`` for convenience functions (not part of equality).
+        assembly_tol: Loop-residual tolerance [m] of this mechanism's assembly (default
+            :data:`ASSEMBLY_TOL`; looser only for a description with a near-singular loop).
     """
 
     name: str
@@ -67,6 +69,7 @@ class Mechanism:
     foot_actuators: dict[str, tuple[int, ...]]
     q0: np.ndarray
     data: pin.Data = field(repr=False)
+    assembly_tol: float = ASSEMBLY_TOL
 
     @property
     def nq(self) -> int:

@@ -34,10 +34,12 @@ def load_mjcf(path: str | Path) -> Mechanism:
     except ET.ParseError as err:
         raise DescriptionError(str(path), f"malformed XML: {err}") from err
     try:
-        model, constraints = pin.buildModelAndConstraintsFromMJCF(str(path))
+        model, constraints, frame_anchors = pin.buildModelAndConstraintsFromMJCF(str(path))
     except Exception as err:  # Pinocchio raises ValueError/RuntimeError
         raise DescriptionError(str(path), f"Pinocchio could not read the MJCF: {err}") from err
 
+    if len(frame_anchors):
+        raise DescriptionError(str(path), "<equality><weld> constraints are not supported yet")
     closures = []
     for k, c in enumerate(constraints):
         rc = pin.convertToRigidConstraintModel(model, c)

@@ -1,0 +1,399 @@
+"""SDF with closed loops -> :class:`~pinleg.mechanism.Mechanism` (pinleg's own reader).
+
+The PyPI Pinocchio wheel is built without SDFormat, so pinleg reads SDF itself. An SDF model
+is a graph of links and joints; pinleg
+
+1. picks a spanning tree from the root link (the link that is no joint's child), preferring
+   joints in the order fixed, prismatic, revolute, ball (Kruskal on that order), so that ball
+   joints, which close exactly as 3D point constraints, are the ones cut; a tree joint may run
+   against its SDF parent -> child direction, in which case it is emitted reversed;
+2. builds the Pinocchio model of the tree (joint frames at the SDF joint poses, inertias
+   transformed into the joint frames);
+3. turns every joint not in the tree into a loop closure (ball -> spherical, revolute ->
+   revolute, fixed -> fixed) at the joint's pose;
+4. turns every ``gearbox`` joint (a motor rotor geared to an output) into a Pinocchio mimic
+   joint, so the rotor has no coordinate of its own but its inertia is kept: Gazebo's
+   definition ``θ_out = −ratio · θ_rotor`` gives the rotor ``θ_rotor = −θ_out / ratio``.
+
+Supported: SDF 1.4-1.7 poses relative to the model (``frame=""``) and joint poses relative to
+the child link; axes in the joint frame, or in the model frame with
+``<use_parent_model_frame>1``.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg import loops as _loops
+from pinleg.exceptions import DescriptionError
+from pinleg.mechanism import Mechanism, build_mechanism
+
+_TREE_PRIORITY = {"fixed": 0, "prismatic": 1, "revolute": 2, "continuous": 2, "ball": 3}
+
+
+@dataclass
+class _Link:
+    name: str
+    pose: pin.SE3  # in the model frame
+    inertia: pin.Inertia  # in the link frame
+
+
+@dataclass
+class _Joint:
+    name: str
+    type: str
+    parent: str
+    child: str
+    pose: pin.SE3  # in the model frame
+    axis: np.ndarray  # in the joint frame
+    lower: float
+    upper: float
+    effort: float
+    velocity: float
+    ratio: float = 0.0
+
+
+def _pose(el: ET.Element | None, source: str) -> pin.SE3:
+    if el is None or not (el.text or "").strip():
+        return pin.SE3.Identity()
+    if el.get("frame") or el.get("relative_to"):
+        raise DescriptionError(
+            source,
+            f"pose relative to {el.get('frame') or el.get('relative_to')!r}"
+            " is not supported (poses must be relative to the model)",
+        )
+    try:
+        v = [float(t) for t in (el.text or "").split()]
+    except ValueError as err:
+        raise DescriptionError(source, f"bad pose {el.text!r}") from err
+    if len(v) != 6:
+        raise DescriptionError(source, f"pose needs 6 numbers, got {el.text!r}")
+    return pin.SE3(pin.rpy.rpyToMatrix(*v[3:]), np.array(v[:3]))
+
+
+def _num(el: ET.Element, path: str, default: float) -> float:
+    found = el.find(path)
+    return default if found is None or found.text is None else float(found.text)
+
+
+def _parse(path: Path) -> tuple[str, list[_Link], list[_Joint]]:
+    source = str(path)
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError) as err:
+        raise DescriptionError(source, f"cannot read SDF: {err}") from err
+    model = root.find("model")
+    if model is None:
+        raise DescriptionError(source, "no <model> element")
+    links = []
+    for el in model.findall("link"):
+        pose = _pose(el.find("pose"), source)
+        inertial = el.find("inertial")
+        if inertial is None:
+            inertia = pin.Inertia.Zero()
+        else:
+            ip = _pose(inertial.find("pose"), source)
+            mass = _num(inertial, "mass", 0.0)
+            m = inertial.find("inertia")
+            comps = {
+                k: _num(m, k, 0.0) if m is not None else 0.0
+                for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")
+            }
+            i_com = np.array(
+                [
+                    [comps["ixx"], comps["ixy"], comps["ixz"]],
+                    [comps["ixy"], comps["iyy"], comps["iyz"]],
+                    [comps["ixz"], comps["iyz"], comps["izz"]],
+                ]
+            )
+            inertia = pin.Inertia(mass, ip.translation, ip.rotation @ i_com @ ip.rotation.T)
+        links.append(_Link(el.get("name", ""), pose, inertia))
+    link_pose = {ln.name: ln.pose for ln in links}
+    joints = []
+    for el in model.findall("joint"):
+        name, jtype = el.get("name", ""), el.get("type", "")
+        parent = (el.findtext("parent") or "").strip()
+        child = (el.findtext("child") or "").strip()
+        for end in (parent, child):
+            if end not in link_pose and end != "world":
+                raise DescriptionError(source, f"joint {name!r} names unknown link {end!r}")
+        pose = link_pose[child] * _pose(el.find("pose"), source)
+        axis_el = el.find("axis")
+        axis = np.array([1.0, 0.0, 0.0])
+        lower, upper, effort, velocity = -np.inf, np.inf, np.inf, np.inf
+        if axis_el is not None:
+            xyz = axis_el.find("xyz")
+            if xyz is not None and xyz.text:
+                axis = np.array([float(t) for t in xyz.text.split()])
+            in_model = (axis_el.findtext("use_parent_model_frame") or "0").strip() in ("1", "true")
+            if xyz is not None and xyz.get("expressed_in") == "__model__":
+                in_model = True
+            if in_model:
+                axis = pose.rotation.T @ axis
+            lower = _num(axis_el, "limit/lower", -np.inf)
+            upper = _num(axis_el, "limit/upper", np.inf)
+            effort = _num(axis_el, "limit/effort", np.inf)
+            velocity = _num(axis_el, "limit/velocity", np.inf)
+        norm = np.linalg.norm(axis)
+        joints.append(
+            _Joint(
+                name,
+                jtype,
+                parent,
+                child,
+                pose,
+                axis / norm if norm else axis,
+                lower,
+                upper,
+                effort,
+                velocity,
+                ratio=_num(el, "gearbox_ratio", 0.0),
+            )
+        )
+    return model.get("name", path.stem), links, joints
+
+
+def _joint_model(jtype: str, axis: np.ndarray, source: str, name: str) -> pin.JointModel:
+    if jtype in ("revolute", "continuous"):
+        for k, cls in enumerate((pin.JointModelRX, pin.JointModelRY, pin.JointModelRZ)):
+            if np.allclose(axis, np.eye(3)[k], atol=1e-12):
+                return cls()
+        return pin.JointModelRevoluteUnaligned(axis)
+    if jtype == "prismatic":
+        for k, cls in enumerate((pin.JointModelPX, pin.JointModelPY, pin.JointModelPZ)):
+            if np.allclose(axis, np.eye(3)[k], atol=1e-12):
+                return cls()
+        return pin.JointModelPrismaticUnaligned(axis)
+    if jtype == "ball":
+        return pin.JointModelSpherical()
+    raise DescriptionError(source, f"joint {name!r} of type {jtype!r} is not supported")
+
+
+def load_sdf(
+    path: str | Path,
+    name: str | None = None,
+    actuators: list[str] | None = None,
+    feet: list[str] | None = None,
+    free_flyer: bool = True,
+) -> Mechanism:
+    """Load an SDF model with its loops.
+
+    Args:
+        path: The ``.sdf`` file.
+        name: Robot name (default: the model's).
+        actuators: Actuated joint names (default: the outputs of ``gearbox`` joints).
+        feet: Foot link names (default: links whose name ends in ``foot``).
+        free_flyer: Root the model on a free-flyer joint (a legged robot) or fix it.
+
+    Raises:
+        DescriptionError: Malformed or unsupported SDF.
+    """
+    path = Path(path)
+    source = str(path)
+    if not path.is_file():
+        raise DescriptionError(source, "no such file")
+    model_name, links, joints = _parse(path)
+    by_name = {ln.name: ln for ln in links}
+    kinematic = [j for j in joints if j.type != "gearbox"]
+    gearboxes = [j for j in joints if j.type == "gearbox"]
+    children = {j.child for j in kinematic}
+    roots = [ln.name for ln in links if ln.name not in children]
+    if not roots:
+        raise DescriptionError(source, "every link is some joint's child: no root link")
+    root = roots[0]
+
+    # 1. spanning tree (Kruskal in priority order), then orientation by breadth-first search
+    parent_of = {ln.name: ln.name for ln in links}
+
+    def find(a: str) -> str:
+        while parent_of[a] != a:
+            parent_of[a] = parent_of[parent_of[a]]
+            a = parent_of[a]
+        return a
+
+    order = sorted(
+        range(len(kinematic)), key=lambda k: (_TREE_PRIORITY.get(kinematic[k].type, 9), k)
+    )
+    tree, cuts = [], []
+    for k in order:
+        j = kinematic[k]
+        if j.parent == "world":
+            raise DescriptionError(source, f"joint {j.name!r} attaches to the world: not supported")
+        a, b = find(j.parent), find(j.child)
+        if a == b:
+            cuts.append(j)
+        else:
+            parent_of[a] = b
+            tree.append(j)
+    adjacency: dict[str, list[_Joint]] = {ln.name: [] for ln in links}
+    rotors = {gb.parent for gb in gearboxes}
+    # rotor joints last: a mimic joint must come after the joint it follows
+    for j in sorted(tree, key=lambda j: j.child in rotors):
+        adjacency[j.parent].append(j)
+        adjacency[j.child].append(j)
+
+    # 2. Pinocchio model of the tree
+    model = pin.Model()
+    model.name = model_name
+    joint_world: dict[int, pin.SE3] = {0: pin.SE3.Identity()}
+    link_joint: dict[str, int] = {}
+    link_frame: dict[str, int] = {}
+    parent_frame = model.getFrameId("universe")
+    if free_flyer:
+        jid = model.addJoint(0, pin.JointModelFreeFlyer(), by_name[root].pose, "root_joint")
+        joint_world[jid] = by_name[root].pose
+        parent_frame = model.addJointFrame(jid, parent_frame)
+    else:
+        jid = 0
+    placement = joint_world[jid].inverse() * by_name[root].pose
+    model.appendBodyToJoint(jid, placement.act(by_name[root].inertia), pin.SE3.Identity())
+    link_frame[root] = model.addBodyFrame(root, jid, placement, parent_frame)
+    link_joint[root] = jid
+    tree_joint_of: dict[str, tuple[int, bool]] = {}
+    queue, seen = [root], {root}
+    while queue:
+        here = queue.pop(0)
+        for j in adjacency[here]:
+            there = j.child if j.parent == here else j.parent
+            if there in seen:
+                continue
+            seen.add(there)
+            reversed_ = j.parent != here
+            pid = link_joint[here]
+            frame = link_frame[here]
+            if j.type == "fixed":
+                cid = pid
+            else:
+                axis = -j.axis if reversed_ else j.axis
+                jm = _joint_model(j.type, axis, source, j.name)
+                cid = model.addJoint(pid, jm, joint_world[pid].inverse() * j.pose, j.name)
+                joint_world[cid] = j.pose
+                tree_joint_of[j.name] = (cid, reversed_)
+                frame = model.addJointFrame(cid, frame)
+                if jm.nq == 1:
+                    lo, hi = (-j.upper, -j.lower) if reversed_ else (j.lower, j.upper)
+                    iq, iv = model.joints[cid].idx_q, model.joints[cid].idx_v
+                    model.lowerPositionLimit[iq] = lo if np.isfinite(lo) else -1e4
+                    model.upperPositionLimit[iq] = hi if np.isfinite(hi) else 1e4
+                    model.effortLimit[iv] = j.effort if np.isfinite(j.effort) else 1e4
+                    model.velocityLimit[iv] = j.velocity if np.isfinite(j.velocity) else 1e4
+            placement = joint_world[cid].inverse() * by_name[there].pose
+            model.appendBodyToJoint(cid, placement.act(by_name[there].inertia), pin.SE3.Identity())
+            link_frame[there] = model.addBodyFrame(there, cid, placement, frame)
+            link_joint[there] = cid
+            queue.append(there)
+    missing = [ln.name for ln in links if ln.name not in seen]
+    if missing:
+        raise DescriptionError(source, f"links not connected to the root {root!r}: {missing}")
+
+    # 4. gearboxes -> mimic joints (rotor follows the output)
+    for gb in gearboxes:
+        rotor = next((j for j in tree if j.child == gb.parent), None)
+        output = next((j for j in tree if j.child == gb.child), None)
+        if rotor is None or output is None or gb.ratio == 0.0:
+            raise DescriptionError(source, f"gearbox {gb.name!r}: rotor or output joint not found")
+        rid, rrev = tree_joint_of[rotor.name]
+        oid, orev = tree_joint_of[output.name]
+        scaling = -1.0 / gb.ratio * (-1.0 if rrev != orev else 1.0)
+        model = pin.transformJointIntoMimic(model, oid, rid, scaling, 0.0)
+
+    # 3. cut joints -> loop closures at the joint pose
+    closures = []
+    for j in cuts:
+        kind = {
+            "ball": "spherical",
+            "revolute": "revolute",
+            "continuous": "revolute",
+            "fixed": "fixed",
+        }.get(j.type)
+        if kind is None:
+            raise DescriptionError(source, f"cut joint {j.name!r} of type {j.type!r} not supported")
+        closures.append(
+            _loops.make_closure(
+                model,
+                j.name,
+                kind,
+                j.child,
+                by_name[j.child].pose.inverse() * j.pose,
+                j.parent,
+                by_name[j.parent].pose.inverse() * j.pose,
+                j.axis,
+                source,
+            )
+        )
+
+    if actuators is None:
+        actuators = [next(j.name for j in tree if j.child == gb.child) for gb in gearboxes]
+    _drop_inconsistent_limits(model, set(actuators), source)
+    if feet is None:
+        feet = [ln.name for ln in links if ln.name.lower().endswith("foot")]
+    return build_mechanism(
+        name=name or model_name,
+        source=source,
+        model=model,
+        closures=closures,
+        actuators=actuators,
+        actuator_joints=actuators,
+        feet=feet,
+    )
+
+
+def _drop_inconsistent_limits(model: pin.Model, actuated: set[str], source: str) -> None:
+    """Drop passive-joint limits that exclude the SDF's own zero pose, with a warning.
+
+    The zero pose is where the file puts every link, so limits excluding it contradict the file
+    (cassie.sdf gives its passive tarsus-crank joints the foot motor's limits). Actuator limits
+    are kept: an actuator stroke is the user's to honour.
+    """
+    import warnings
+
+    dropped = []
+    for name, j in zip(model.names, model.joints, strict=True):
+        if name in actuated or j.nq != 1 or j.idx_q < 0:
+            continue
+        lo, hi = model.lowerPositionLimit[j.idx_q], model.upperPositionLimit[j.idx_q]
+        if not lo <= 0.0 <= hi:
+            model.lowerPositionLimit[j.idx_q], model.upperPositionLimit[j.idx_q] = -1e4, 1e4
+            dropped.append(f"{name} [{lo:.4g}, {hi:.4g}]")
+    if dropped:
+        warnings.warn(
+            f"{source}: limits of passive joints exclude the file's zero pose and were dropped: "
+            + ", ".join(dropped),
+            stacklevel=3,
+        )
+
+
+def cassie_path() -> Path:
+    """Path of ``cassie.sdf`` shipped inside example-robot-data."""
+    import example_robot_data
+
+    base = Path(example_robot_data.getModelPath("cassie_description/robots/cassie.sdf"))
+    path = base / "cassie_description" / "robots" / "cassie.sdf"
+    if not path.is_file():
+        raise DescriptionError(str(path), "cassie.sdf not found in example-robot-data")
+    return path
+
+
+def load_cassie() -> Mechanism:
+    """Cassie from the SDF in example-robot-data: gearbox motors, achilles and plantar loops.
+
+    The SDF's zero pose has the foot motors outside their joint limits; the reference posture
+    ``q0`` is re-assembled with every motor clipped into its limits. The file's knee-spring
+    loop (knee, knee spring, shin: revolute-prismatic-revolute) is nearly degenerate (its
+    Jacobian's singular values are about 1 and 1e-6), which limits the loop residual that
+    Gauss-Newton reaches when other loops pull on the shin: Cassie's assembly tolerance is
+    therefore 1e-10 m instead of :data:`~pinleg.mechanism.ASSEMBLY_TOL`.
+    """
+    import dataclasses
+
+    from pinleg.kinematics import assemble
+
+    mech = dataclasses.replace(load_sdf(cassie_path(), name="cassie"), assembly_tol=1e-10)
+    lo, hi = mech.actuator_limits
+    q_act = np.clip(mech.q0[mech.actuated_q], lo, hi)
+    return dataclasses.replace(mech, q0=assemble(mech, q_act=q_act))

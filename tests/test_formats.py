@@ -1,0 +1,137 @@
+"""Other description formats: SDF (Cassie), MJCF <connect>, example-robot-data by name."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import mech
+from helpers import sample_actuators
+
+import pinleg
+from pinleg import kinematics as kin
+from pinleg.exceptions import DescriptionError
+
+FOURBAR = Path(__file__).parent / "data" / "fourbar.urdf.xacro"
+
+
+def test_cassie_loads_with_its_loops():
+    m = mech("cassie")
+    kinds = sorted(c.kind for c in m.closures)
+    # achilles rods and plantar rods end in balls; the knee-shin joint closes a planar loop
+    assert kinds == ["revolute"] * 2 + ["spherical"] * 4
+    assert len(m.actuators) == 10 and m.feet == ("left-foot", "right-foot")
+    assert m.nv - kin.loop_rank(m, m.q0) == len(m.independent_v) == 16  # 6 base + 10 motors
+
+
+def test_cassie_rotors_are_mimic_joints():
+    """The gearbox rotors keep their inertia but no coordinate of their own."""
+    m = mech("cassie")
+    mimic = [
+        n for n, j in zip(m.model.names, m.model.joints, strict=True) if "Mimic" in j.shortname()
+    ]
+    assert len(mimic) == 10 and all(n.endswith("-ip") for n in mimic)
+    import xml.etree.ElementTree as ET
+
+    from pinleg.formats.sdf import cassie_path
+
+    masses = [float(e.text) for e in ET.parse(cassie_path()).getroot().iter("mass")]
+    assert pin.computeTotalMass(m.model) == pytest.approx(sum(masses), rel=1e-12)
+
+
+def test_cassie_reference_posture_within_limits():
+    m = mech("cassie")
+    lo, hi = m.actuator_limits
+    qa = m.q0[m.actuated_q]
+    assert np.all(qa >= lo) and np.all(qa <= hi)
+    assert m.assembly_tol == 1e-10
+    assert np.abs(kin.loop_residual(m, m.q0)).max() <= 1e-10
+
+
+def test_cassie_contradictory_limits_are_reported():
+    """cassie.sdf gives the passive crank joints limits that exclude its own zero pose."""
+    from pinleg.formats import sdf
+
+    with pytest.warns(UserWarning, match="left-tarsus-crank-joint"):
+        sdf.load_sdf(sdf.cassie_path())
+
+
+def test_cassie_assembles_over_its_workspace(rng):
+    m = mech("cassie")
+    worst = max(
+        np.abs(kin.loop_residual(m, q)).max() for q in sample_actuators(m, rng, 50, spread=0.5)
+    )
+    assert worst <= 1e-10
+
+
+def test_sdf_errors(tmp_path):
+    with pytest.raises(DescriptionError, match="no such file"):
+        pinleg.load(tmp_path / "missing.sdf")
+    bad = tmp_path / "bad.sdf"
+    bad.write_text(
+        "<sdf><model name='m'><link name='a'/><joint name='j' type='revolute'>"
+        "<parent>a</parent><child>nowhere</child></joint></model></sdf>"
+    )
+    with pytest.raises(DescriptionError, match="nowhere"):
+        pinleg.load(bad)
+
+
+def _fourbar_mjcf(path: Path) -> None:
+    l_oa, l_ab, l_qb, xq, a0 = 0.08, 0.05, 0.06, 0.10, np.radians(60)
+    a = np.array([l_oa * np.cos(a0), l_oa * np.sin(a0)])
+    d = np.hypot(xq - a[0], a[1])
+    ad = (l_ab**2 - l_qb**2 + d**2) / (2 * d)
+    hd = np.sqrt(l_ab**2 - ad**2)
+    u = (np.array([xq, 0.0]) - a) / d
+    b = a + ad * u + hd * np.array([-u[1], u[0]])  # the branch of the xacro four-bar
+    ab, qb = b - a, b - [xq, 0.0]
+    inertial = '<inertial pos="{} 0 {}" mass="0.1" diaginertia="1e-4 1e-4 1e-4"/>'
+    path.write_text(f"""<mujoco model="fourbar_mjcf">
+  <compiler angle="radian"/>
+  <worldbody>
+    <body name="ground">
+      <inertial pos="0 0 0" mass="1" diaginertia="1e-3 1e-3 1e-3"/>
+      <body name="crank" pos="0 0 0">
+        <joint name="crank" type="hinge" axis="0 -1 0" range="-3 3"/>
+        {inertial.format(a[0] / 2, a[1] / 2)}
+        <body name="coupler" pos="{a[0]} 0 {a[1]}">
+          <joint name="joint_A" type="hinge" axis="0 -1 0"/>
+          {inertial.format(ab[0] / 2, ab[1] / 2)}
+          <site name="tip_foot" pos="{ab[0]} 0 {ab[1]}"/>
+        </body>
+      </body>
+      <body name="rocker" pos="{xq} 0 0">
+        <joint name="joint_Q" type="hinge" axis="0 -1 0"/>
+        {inertial.format(qb[0] / 2, qb[1] / 2)}
+      </body>
+    </body>
+  </worldbody>
+  <equality><connect body1="coupler" body2="rocker" anchor="{ab[0]} 0 {ab[1]}"/></equality>
+  <actuator><motor joint="crank"/></actuator>
+</mujoco>
+""")
+
+
+def test_mjcf_connect_loop_matches_the_xacro_fourbar(tmp_path):
+    """The same four-bar in MJCF (<connect>) and in xacro (<loop_joint>) moves the same."""
+    path = tmp_path / "fourbar.xml"
+    _fourbar_mjcf(path)
+    mj = pinleg.load(path)
+    ur = pinleg.load(FOURBAR)
+    assert mj.actuators == ("crank",) and len(mj.closures) == 1
+    assert kin.loop_rank(mj, mj.q0) == 2
+    assert np.abs(kin.loop_residual(mj, mj.q0)).max() <= 1e-12
+    tip = mj.model.getFrameId("tip_foot")
+    for crank in (-0.2, 0.0, 0.1, 0.15):  # (0.3 is past the non-Grashof crank range)
+        qm = kin.assemble(mj, q_act=[crank])
+        qu = kin.assemble(ur, q_act=[crank])
+        pin.framesForwardKinematics(mj.model, mj.data, qm)
+        assert np.allclose(mj.data.oMf[tip].translation, kin.foot_position(ur, qu), atol=1e-10)
+
+
+def test_example_robot_data_by_name():
+    m = pinleg.load("solo12")
+    assert m.n_act == 12 and not m.closures and len(m.feet) == 4
+    assert len(m.independent_v) == m.nv  # free flyer + 12 joints, nothing dependent
