@@ -90,7 +90,10 @@ def format_summary(s: RobotSummary) -> str:
     for foot in s.feet:
         p = s.foot_positions[foot]
         rows.append((f"{foot} at q0 [m]", f"({p[0]:+.4f}, {p[1]:+.4f}, {p[2]:+.4f})"))
-        rows.append((f"{foot} cond(J_p)", f"{s.conditions[foot]:.3g}"))
+        cond = s.conditions[foot]
+        rows.append(
+            (f"{foot} cond(J_p)", "- (no actuator moves it)" if np.isnan(cond) else f"{cond:.3g}")
+        )
     width = max(len(k) for k, _ in rows)
     line = "-" * (width + 50)
     body = "\n".join(f"  {k:<{width}}  {v}" for k, v in rows)

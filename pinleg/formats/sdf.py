@@ -373,7 +373,7 @@ def cassie_path() -> Path:
     import example_robot_data
 
     base = Path(example_robot_data.getModelPath("cassie_description/robots/cassie.sdf"))
-    path = base / "cassie_description" / "robots" / "cassie.sdf"
+    path = (base / "cassie_description" / "robots" / "cassie.sdf").resolve()
     if not path.is_file():
         raise DescriptionError(str(path), "cassie.sdf not found in example-robot-data")
     return path
