@@ -231,3 +231,28 @@ def make_closure(
         placement2=placements[1],
         axis=axis / norm if norm > 0 else np.zeros(3),
     )
+
+
+def drift(
+    model: pin.Model, data: pin.Data, loops: Sequence[LoopClosure], q: np.ndarray, v: np.ndarray
+) -> np.ndarray:
+    """Acceleration drift ``γ = J̇ v`` of all loops, so that ``φ̈ = J a + γ`` [m/s², rad/s²].
+
+    Computed as the relative classical acceleration of the closure frames at zero joint
+    acceleration (frame ``LOCAL_WORLD_ALIGNED``).
+
+    Returns:
+        Shape ``(n_rows(loops),)``.
+    """
+    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+    out = np.empty(n_rows(loops))
+    row = 0
+    lwa = pin.LOCAL_WORLD_ALIGNED
+    for loop in loops:
+        a1 = pin.getFrameClassicalAcceleration(model, data, loop.joint1, loop.placement1, lwa)
+        a2 = pin.getFrameClassicalAcceleration(model, data, loop.joint2, loop.placement2, lwa)
+        out[row : row + 3] = a1.linear - a2.linear
+        if loop.rows == 6:
+            out[row + 3 : row + 6] = a1.angular - a2.angular
+        row += loop.rows
+    return out

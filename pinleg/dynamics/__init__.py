@@ -1,0 +1,58 @@
+"""Closed-chain dynamics: inverse and forward dynamics, impacts, consistent motions, energy.
+
+Layouts: ``q (nq,)``, ``v, a (nv,)`` as Pinocchio's; actuator vectors ordered as
+``mech.actuators``; forces in world axes unless a docstring says otherwise.
+"""
+
+from pinleg.dynamics.energy import (
+    Work,
+    actuator_power,
+    kinetic_energy,
+    mechanical_energy,
+    potential_energy,
+    work,
+)
+from pinleg.dynamics.forward import ForwardDynamics, Simulation, forward_dynamics, simulate
+from pinleg.dynamics.impact import Impact, ImpactInfeasible, impact, swap_legs_three_link
+from pinleg.dynamics.inverse import (
+    FootSpaceDynamics,
+    InverseDynamics,
+    foot_space_dynamics,
+    inverse_dynamics,
+)
+from pinleg.dynamics.motion import (
+    Motion,
+    motion_from_actuators,
+    motion_from_feet,
+    state_from_actuators,
+    state_from_feet,
+)
+from pinleg.dynamics.trajectory import TrajectoryInverseDynamics, inverse_dynamics_trajectory
+
+__all__ = [
+    "FootSpaceDynamics",
+    "ForwardDynamics",
+    "Impact",
+    "ImpactInfeasible",
+    "InverseDynamics",
+    "Motion",
+    "Simulation",
+    "TrajectoryInverseDynamics",
+    "Work",
+    "actuator_power",
+    "foot_space_dynamics",
+    "forward_dynamics",
+    "impact",
+    "inverse_dynamics",
+    "inverse_dynamics_trajectory",
+    "kinetic_energy",
+    "mechanical_energy",
+    "motion_from_actuators",
+    "motion_from_feet",
+    "potential_energy",
+    "simulate",
+    "state_from_actuators",
+    "state_from_feet",
+    "swap_legs_three_link",
+    "work",
+]

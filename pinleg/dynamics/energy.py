@@ -1,0 +1,83 @@
+"""Energetics: kinetic and potential energy, actuator power, and work over a trajectory."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg.dynamics._common import check_state, has_mimic, mass_matrix
+from pinleg.exceptions import InvalidInput
+from pinleg.mechanism import Mechanism
+
+
+def kinetic_energy(mech: Mechanism, q: np.ndarray, v: np.ndarray) -> float:
+    """Kinetic energy ``½ vᵀ M(q) v`` [J]."""
+    q, v = check_state(mech, q, v)
+    if has_mimic(mech.model):  # computeKineticEnergy refuses mimic joints
+        return float(0.5 * v @ mass_matrix(mech, q) @ v)
+    return float(pin.computeKineticEnergy(mech.model, mech.data, q, v))
+
+
+def potential_energy(mech: Mechanism, q: np.ndarray) -> float:
+    """Gravitational potential energy ``−m gᵀ c`` [J] (model gravity, zero at the origin)."""
+    q, _ = check_state(mech, q, np.zeros(mech.nv))
+    return float(pin.computePotentialEnergy(mech.model, mech.data, q))
+
+
+def mechanical_energy(mech: Mechanism, q: np.ndarray, v: np.ndarray) -> float:
+    """Kinetic plus potential energy [J]."""
+    return kinetic_energy(mech, q, v) + potential_energy(mech, q)
+
+
+def actuator_power(tau_act: np.ndarray, qd_act: np.ndarray) -> np.ndarray:
+    """Mechanical power of each actuator ``τ q̇`` [W], same shape as the inputs."""
+    tau, qd = np.asarray(tau_act, dtype=float), np.asarray(qd_act, dtype=float)
+    if tau.shape != qd.shape:
+        raise InvalidInput("actuator_power", f"shapes {tau.shape} and {qd.shape} differ")
+    return tau * qd
+
+
+@dataclass(frozen=True)
+class Work:
+    """Work of each actuator over a trajectory [J], each of shape ``(n_act,)``.
+
+    Attributes:
+        net: ``∫ P dt``.
+        positive: ``∫ max(P, 0) dt``.
+        negative: ``∫ min(P, 0) dt`` (≤ 0).
+        absolute: ``∫ |P| dt``.
+    """
+
+    net: np.ndarray
+    positive: np.ndarray
+    negative: np.ndarray
+    absolute: np.ndarray
+
+
+def work(t: np.ndarray, power: np.ndarray) -> Work:
+    """Integrate sampled actuator power ``(N, n_act)`` [W] over times ``(N,)`` [s].
+
+    The trapezoid rule; the positive and negative parts are integrated exactly on each
+    interval where the power changes sign (linear interpolation), so that
+    ``positive + negative = net`` holds to rounding.
+    """
+    t = np.asarray(t, dtype=float)
+    p = np.asarray(power, dtype=float)
+    if p.ndim == 1:
+        p = p[:, None]
+    if t.ndim != 1 or len(t) != len(p) or len(t) < 2:
+        raise InvalidInput("work", f"times {t.shape} and power {p.shape} do not match")
+    dt = np.diff(t)[:, None]
+    p0, p1 = p[:-1], p[1:]
+    net = np.sum(0.5 * (p0 + p1) * dt, axis=0)
+    # positive part of a linear segment from p0 to p1 over dt
+    same = p0 * p1 >= 0
+    pos_same = np.where(p0 + p1 > 0, 0.5 * (p0 + p1) * dt, 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        frac = np.where(same, 0.0, p0 / (p0 - p1))  # fraction of dt before the crossing
+    pos_cross = np.where(p0 > 0, 0.5 * p0 * frac * dt, 0.5 * p1 * (1 - frac) * dt)
+    positive = np.sum(np.where(same, pos_same, pos_cross), axis=0)
+    negative = net - positive
+    return Work(net=net, positive=positive, negative=negative, absolute=positive - negative)

@@ -1,0 +1,151 @@
+"""Impact maps: touchdown with the loops kept closed, and the biped's relabelling.
+
+A rigid impact at feet ``c`` changes the velocity by ``M Δv = Jᵀ Λ`` where the rows of ``J`` are
+the contacts, the loops and (``actuators="locked"``) the actuated coordinates, and the
+post-impact velocity satisfies
+
+    J_c v⁺ = −e J_c v⁻,   J_loop v⁺ = 0,   Δv_act = 0 (locked actuators).
+
+``Λ = (J M⁻¹ Jᵀ)⁺ b`` (minimum norm: redundant loop rows are harmless) gives the impulses at
+the contacts, at every cut joint and at every actuator [N·s]. Pinocchio 4.1's
+``impulseDynamics`` with constraint models leaves ``J_loop v⁺ ≠ 0`` on loop closures; this
+map is checked against its raw-Jacobian overload where that is full rank.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg import loops as _loops
+from pinleg.dynamics._common import check_state, foot_ids, mass_matrix
+from pinleg.exceptions import InvalidInput, PinlegError
+from pinleg.mechanism import Mechanism
+
+
+class ImpactInfeasible(PinlegError):
+    """The impact constraints contradict each other.
+
+    For example locked actuators on a fixed-base leg: its foot cannot stop without the
+    actuators moving.
+    """
+
+    def __init__(self, residual: float):
+        self.residual = float(residual)
+        super().__init__(
+            f"impact constraints cannot all hold (residual {self.residual:.3e} m/s): "
+            "a fixed-base leg with locked actuators cannot stop its foot; use "
+            "actuators='free' or a floating base"
+        )
+
+
+@dataclass(frozen=True)
+class Impact:
+    """Result of :func:`impact`.
+
+    Attributes:
+        v_plus: Post-impact velocity, shape ``(nv,)``.
+        contact_impulses: Impulse of the ground on each foot, world axes [N·s],
+            shape ``(n_contacts, 3)``.
+        loop_impulses: Impulse that link2 exerts on link1 at each cut joint, world axes
+            [N·s], stacked as the loop rows.
+        actuator_impulses: Impulse each actuator delivers [N·s or N·m·s], shape ``(n_act,)``
+            (zero with ``actuators="free"``).
+        kinetic_energy_loss: ``T⁻ − T⁺`` [J] (≥ 0 for ``restitution ≤ 1``).
+    """
+
+    v_plus: np.ndarray
+    contact_impulses: np.ndarray
+    loop_impulses: np.ndarray
+    actuator_impulses: np.ndarray
+    kinetic_energy_loss: float
+
+
+def impact(
+    mech: Mechanism,
+    q: np.ndarray,
+    v_minus: np.ndarray,
+    contacts: Sequence[str],
+    restitution: float = 0.0,
+    actuators: str = "locked",
+) -> Impact:
+    """Rigid impact of feet on the ground, loops kept closed.
+
+    Args:
+        mech: The mechanism.
+        q: Configuration at impact (closed loops), shape ``(nq,)``.
+        v_minus: Pre-impact velocity, shape ``(nv,)``.
+        contacts: Feet that strike (3D point contacts).
+        restitution: Coefficient ``e`` in ``[0, 1]`` of the contact normal and tangential
+            velocities (0: perfectly inelastic, the seed 004 collision). It applies to the
+            contact rows only: locked actuators hold their rates, which absorbs energy even
+            at ``e = 1``.
+        actuators: ``"locked"`` (stiff actuators: their rates do not jump, they take an
+            impulse) or ``"free"`` (no impulsive actuator force).
+
+    Raises:
+        InvalidInput: Bad restitution or actuator mode.
+        ImpactInfeasible: The constraints contradict each other.
+    """
+    q, v = check_state(mech, q, v_minus)
+    if not 0.0 <= restitution <= 1.0:
+        raise InvalidInput("restitution", f"must be in [0, 1], got {restitution}")
+    if actuators not in ("locked", "free"):
+        raise InvalidInput("actuators", f"'locked' or 'free', got {actuators!r}")
+    model, data = mech.model, mech.data
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    fids = foot_ids(mech, contacts)
+    jc = (
+        np.vstack([pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)[:3] for f in fids])
+        if fids
+        else np.zeros((0, mech.nv))
+    )
+    jl = _loops.jacobian(model, data, mech.closures) if mech.closures else np.zeros((0, mech.nv))
+    ja = np.eye(mech.nv)[mech.actuated_v] if actuators == "locked" else np.zeros((0, mech.nv))
+    jac = np.vstack([jc, jl, ja])
+    b = np.concatenate([-(1.0 + restitution) * (jc @ v), -(jl @ v), np.zeros(len(ja))])
+    m = mass_matrix(mech, q)
+    minv_jt = np.linalg.solve(m, jac.T)
+    lam = np.linalg.pinv(jac @ minv_jt, rcond=1e-12) @ b
+    v_plus = v + minv_jt @ lam
+    target = np.concatenate([-restitution * (jc @ v), np.zeros(len(jl)), ja @ v])
+    residual = float(np.max(np.abs(jac @ v_plus - target), initial=0.0))
+    if residual > 1e-8 * max(1.0, float(np.max(np.abs(v)))):
+        raise ImpactInfeasible(residual)
+    nc, nl = len(jc), len(jl)
+    t_minus = 0.5 * v @ m @ v
+    t_plus = 0.5 * v_plus @ m @ v_plus
+    return Impact(
+        v_plus=v_plus,
+        contact_impulses=lam[:nc].reshape(-1, 3),
+        loop_impulses=lam[nc : nc + nl],
+        actuator_impulses=lam[nc + nl :] if actuators == "locked" else np.zeros(mech.n_act),
+        kinetic_energy_loss=float(t_minus - t_plus),
+    )
+
+
+def swap_legs_three_link(q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Relabel the three-link biped after touchdown: the swing leg becomes the stance leg.
+
+    In ``three_link_biped`` coordinates ``(stance, swing_hip, torso_hip)`` (stance absolute,
+    the others relative to the stance leg), the new stance angle is the old swing leg's
+    absolute angle, and the relative angles are re-measured from it:
+    ``(θ1 + θ2, −θ2, θ3 − θ2)``; velocities map the same way (the map is linear). For the
+    floating variant the base coordinates are kept.
+
+    Args:
+        q: Configuration, shape ``(3,)`` (pinned) or ``(5,)`` (floating, base first).
+        v: Velocity of the same shape.
+    """
+    r = np.array([[1.0, 1.0, 0.0], [0.0, -1.0, 0.0], [0.0, -1.0, 1.0]])
+    q, v = np.asarray(q, dtype=float), np.asarray(v, dtype=float)
+    if q.shape != v.shape or q.shape not in ((3,), (5,)):
+        raise InvalidInput("q, v", f"shapes {q.shape}, {v.shape}: expected (3,) or (5,)")
+    base = len(q) - 3
+    qn, vn = q.copy(), v.copy()
+    qn[base:], vn[base:] = r @ q[base:], r @ v[base:]
+    return qn, vn

@@ -1,0 +1,232 @@
+"""Closed-chain inverse dynamics: actuator forces, loop and joint reactions.
+
+For a motion ``(q, v, a)`` that satisfies the loops, the tree needs the generalized forces
+
+    τ_tree = RNEA(q, v, a) − Σ_feet J_footᵀ F_foot,
+
+which the actuators ``S τ_act`` and the loop reactions ``J_loopᵀ λ`` supply:
+``S τ_act + J_loopᵀ λ = τ_tree``. Projecting on the velocity basis (``Gᵀ J_loopᵀ = 0``) gives
+
+    τ_act = (Gᵀ τ_tree)[actuators],       Gᵀ τ_tree [free coordinates] = "unbalanced",
+
+the seed 000 formula ``τ = J_v⁻ᵀ (M(p) v̇ + C(p, v) v + G(p) − Q)`` written with RNEA. The
+unbalanced part is zero for a dynamically consistent motion (for a floating base, when the
+foot forces carry the robot). See ``docs/derivations.md``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg import kinematics as kin
+from pinleg import loops as _loops
+from pinleg.dynamics._common import (
+    check_state,
+    foot_forces,
+    independent_columns,
+    min_norm_reactions,
+    wrench_in_joint,
+)
+from pinleg.mechanism import Mechanism
+
+
+@dataclass(frozen=True)
+class InverseDynamics:
+    """Result of :func:`inverse_dynamics` at one state.
+
+    Attributes:
+        tau_act: Actuator forces/torques [N or N·m], shape ``(n_act,)``, ordered as
+            ``mech.actuators``.
+        loop_forces: Reaction at each cut joint, stacked as the loop rows: the force [N] (and
+            for a weld the torque [N·m]) that link2 exerts on link1, world axes, shape
+            ``(n_rows,)``. Minimum-norm where rows are redundant (a planar loop's third
+            row carries no information and gets 0).
+        joint_forces: Spatial force each tree joint transmits from its parent body to its
+            child, in the joint's frame (``LOCAL``), linear [N] then angular [N·m], shape
+            ``(njoints - 1, 6)`` in ``model.names[1:]`` order (None unless requested).
+        tau_tree: ``RNEA(q, v, a) − Σ J_footᵀ F``, shape ``(nv,)`` [N or N·m].
+        unbalanced: Generalized force on the free passive coordinates (``independent_v``
+            that are not actuated) that nothing supplies, shape ``(n_free,)``; zero for a
+            consistent motion.
+        residual: ``max |S τ_act + J_loopᵀ λ − τ_tree|`` [N or N·m]: how well the actuators and
+            loop reactions balance the tree (zero up to rounding when ``unbalanced`` is).
+    """
+
+    tau_act: np.ndarray
+    loop_forces: np.ndarray
+    joint_forces: np.ndarray | None
+    tau_tree: np.ndarray
+    unbalanced: np.ndarray
+    residual: float
+
+    def loop_force(self, mech: Mechanism, name: str) -> np.ndarray:
+        """Reaction at one cut joint (see ``loop_forces``), shape ``(3,)`` or ``(6,)``."""
+        row = 0
+        for loop in mech.closures:
+            if loop.name == name:
+                return self.loop_forces[row : row + loop.rows]
+            row += loop.rows
+        from pinleg.exceptions import UnknownName
+
+        raise UnknownName("loop", name, [c.name for c in mech.closures], mech.name)
+
+
+def _tree_forces(
+    mech: Mechanism, q: np.ndarray, v: np.ndarray, a: np.ndarray, forces: list
+) -> np.ndarray:
+    model, data = mech.model, mech.data
+    tau = pin.rnea(model, data, q, v, a).copy()
+    if forces:
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        for fid, f in forces:
+            jf = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+            tau -= jf.T @ f
+    return tau
+
+
+def inverse_dynamics(
+    mech: Mechanism,
+    q: np.ndarray,
+    v: np.ndarray,
+    a: np.ndarray,
+    foot_forces_world: Mapping[str, np.ndarray] | None = None,
+    joint_forces: bool = False,
+) -> InverseDynamics:
+    """Actuator forces and reactions for a loop-consistent motion.
+
+    Args:
+        mech: The mechanism.
+        q: Configuration with closed loops, shape ``(nq,)``.
+        v: Velocity with ``J_loop v = 0``, shape ``(nv,)`` [m/s, rad/s].
+        a: Acceleration with ``J_loop a + J̇_loop v = 0``, shape ``(nv,)``.
+        foot_forces_world: External forces on feet ``{foot: F (3,)}`` in world axes [N]
+            (ground reaction: what the ground exerts on the foot).
+        joint_forces: Also compute the joint reaction forces (one more RNEA pass).
+
+    Returns:
+        The :class:`InverseDynamics`.
+
+    Raises:
+        InvalidInput: Bad shapes, NaN or inf.
+        SingularConfiguration: At a singular pose of the loops.
+    """
+    q, v, a = check_state(mech, q, v, a)
+    forces = foot_forces(mech, foot_forces_world)
+    tau_tree = _tree_forces(mech, q, v, a, forces)
+    g = kin.velocity_basis(mech, q)
+    t_ind = g.T @ tau_tree
+    act, free = independent_columns(mech)
+    tau_act = t_ind[act]
+    rhs = tau_tree.copy()
+    rhs[mech.actuated_v] -= tau_act
+    if mech.closures:
+        jac = _loops.jacobian(mech.model, mech.data, mech.closures, q)
+        lam = min_norm_reactions(jac, rhs)
+        residual = float(np.max(np.abs(jac.T @ lam - rhs), initial=0.0))
+    else:
+        lam = np.zeros(0)
+        residual = float(np.max(np.abs(rhs), initial=0.0))
+    jf = None
+    if joint_forces:
+        jf = _joint_forces(mech, q, v, a, forces, lam)
+    return InverseDynamics(
+        tau_act=tau_act,
+        loop_forces=lam,
+        joint_forces=jf,
+        tau_tree=tau_tree,
+        unbalanced=t_ind[free],
+        residual=residual,
+    )
+
+
+def _joint_forces(
+    mech: Mechanism, q: np.ndarray, v: np.ndarray, a: np.ndarray, forces: list, lam: np.ndarray
+) -> np.ndarray:
+    """RNEA with the foot forces and loop reactions as external forces: ``data.f``."""
+    model, data = mech.model, mech.data
+    pin.framesForwardKinematics(model, data, q)
+    fext = [pin.Force.Zero() for _ in range(model.njoints)]
+    for fid, f in forces:
+        frame = model.frames[fid]
+        fext[frame.parentJoint] += wrench_in_joint(
+            data, frame.parentJoint, data.oMf[fid].translation, f
+        )
+    row = 0
+    for loop in mech.closures:
+        f = lam[row : row + 3]
+        t = lam[row + 3 : row + 6] if loop.rows == 6 else None
+        p1 = (data.oMi[loop.joint1] * loop.placement1).translation
+        p2 = (data.oMi[loop.joint2] * loop.placement2).translation
+        fext[loop.joint1] += wrench_in_joint(data, loop.joint1, p1, f, t)
+        fext[loop.joint2] += wrench_in_joint(data, loop.joint2, p2, -f, None if t is None else -t)
+        row += loop.rows
+    pin.rnea(model, data, q, v, a, fext)
+    return np.array([data.f[j].vector for j in range(1, model.njoints)])
+
+
+@dataclass(frozen=True)
+class FootSpaceDynamics:
+    """Seed 000's Lagrangian form in foot coordinates: ``M(p) p̈ + C(p, v) v + G(p) = F``.
+
+    Attributes:
+        M: Inertia in foot coordinates [kg], shape ``(3, 3)``.
+        Cv: Coriolis and centrifugal force ``C(p, v) v`` [N], shape ``(3,)``.
+        G: Gravity force [N], shape ``(3,)``.
+        J_v: Actuator Jacobian (``q̇_act = J_v ṗ``), shape ``(3, 3)``; ``τ = J_v⁻ᵀ F``.
+    """
+
+    M: np.ndarray
+    Cv: np.ndarray
+    G: np.ndarray
+    J_v: np.ndarray
+
+
+def foot_space_dynamics(
+    mech: Mechanism, q: np.ndarray, foot_velocity: np.ndarray, foot: str | None = None
+) -> FootSpaceDynamics:
+    """The leg's dynamics in foot coordinates, for a leg whose three actuators set its foot.
+
+    Computed from the closed-chain inverse dynamics, which is affine in ``p̈`` and quadratic in
+    ``ṗ``: ``F(ṗ, p̈) = J_vᵀ τ_act``, ``G = F(0, 0)``, ``C v = F(ṗ, 0) − G``,
+    ``M e_i = F(0, e_i) − G``.
+
+    Args:
+        mech: A mechanism with one foot moved by exactly three actuators and no other
+            independent coordinates (a fixed-base leg).
+        q: Configuration with closed loops.
+        foot_velocity: ``ṗ`` [m/s], shape ``(3,)``.
+        foot: The foot (may be omitted for a one-foot mechanism).
+
+    Raises:
+        InvalidInput: The mechanism is not such a leg.
+    """
+    from pinleg.dynamics.motion import state_from_feet
+    from pinleg.exceptions import InvalidInput
+
+    foot_name = foot or (mech.feet[0] if len(mech.feet) == 1 else None)
+    if (
+        foot_name is None
+        or len(mech.foot_actuators.get(foot_name, ())) != 3
+        or (len(mech.independent_v) != 3)
+    ):
+        raise InvalidInput(
+            "foot_space_dynamics", "needs a fixed-base leg whose 3 actuators set one foot"
+        )
+    pd = kin.as_vector(foot_velocity, 3, "foot_velocity")
+    p = kin.foot_position(mech, q, foot_name)
+
+    def force(pdot: np.ndarray, pddot: np.ndarray) -> np.ndarray:
+        q1, v1, a1 = state_from_feet(mech, {foot_name: (p, pdot, pddot)}, q)
+        tau = inverse_dynamics(mech, q1, v1, a1).tau_act
+        return jv.T @ tau
+
+    jv = kin.actuator_jacobian(mech, q, foot_name)
+    zero = np.zeros(3)
+    g = force(zero, zero)
+    m = np.column_stack([force(zero, e) - g for e in np.eye(3)])
+    return FootSpaceDynamics(M=m, Cv=force(pd, zero) - g, G=g, J_v=jv)

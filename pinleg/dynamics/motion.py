@@ -1,0 +1,201 @@
+"""Motions consistent with the loops, from actuator or foot trajectories.
+
+Given actuator (or foot) positions, velocities and accelerations, produce ``q, v, a`` with
+
+    φ(q) = 0,   J v = 0,   J a + J̇ v = 0,
+
+so that inverse dynamics sees a motion the mechanism can make. Velocities are ``v = G v_ind``;
+accelerations ``a = G a_ind + a_p`` with the particular part ``a_p[dep] = −J_dep⁺ J̇ v``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg import kinematics as kin
+from pinleg import loops as _loops
+from pinleg.dynamics._common import independent_columns
+from pinleg.exceptions import InvalidInput
+from pinleg.mechanism import Mechanism
+
+
+@dataclass(frozen=True)
+class Motion:
+    """A sampled loop-consistent motion.
+
+    Attributes:
+        q: Configurations, shape ``(N, nq)``.
+        v: Velocities, shape ``(N, nv)`` [m/s, rad/s].
+        a: Accelerations, shape ``(N, nv)`` [m/s², rad/s²].
+    """
+
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.q)
+
+
+def _particular_acceleration(mech: Mechanism, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``a_p`` with ``a_p[ind] = 0`` and ``J a_p = −J̇ v``."""
+    a_p = np.zeros(mech.nv)
+    if not mech.closures:
+        return a_p
+    gamma = _loops.drift(mech.model, mech.data, mech.closures, q, v)
+    jac = _loops.jacobian(mech.model, mech.data, mech.closures, q)
+    dep = mech.dependent_v
+    a_p[dep] = -np.linalg.lstsq(jac[:, dep], gamma, rcond=1e-10)[0]
+    return a_p
+
+
+def state_from_actuators(
+    mech: Mechanism,
+    q_act: np.ndarray,
+    qd_act: np.ndarray,
+    qdd_act: np.ndarray,
+    q_guess: np.ndarray | None = None,
+    v_free: np.ndarray | None = None,
+    a_free: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(q, v, a)`` for actuator positions [m, rad], rates and accelerations.
+
+    ``v_free``/``a_free`` are the velocities and accelerations of the free passive
+    coordinates (a floating base, an unactuated stance angle); default zero.
+    """
+    q = kin.assemble(mech, q_act=q_act, q_guess=q_guess)
+    act, free = independent_columns(mech)
+    n_ind = len(mech.independent_v)
+    v_ind, a_ind = np.zeros(n_ind), np.zeros(n_ind)
+    v_ind[act] = kin.as_vector(qd_act, mech.n_act, "qd_act")
+    a_ind[act] = kin.as_vector(qdd_act, mech.n_act, "qdd_act")
+    if len(free):
+        if v_free is not None:
+            v_ind[free] = kin.as_vector(v_free, len(free), "v_free")
+        if a_free is not None:
+            a_ind[free] = kin.as_vector(a_free, len(free), "a_free")
+    g = kin.velocity_basis(mech, q)
+    v = g @ v_ind
+    a = g @ a_ind + _particular_acceleration(mech, q, v)
+    return q, v, a
+
+
+def state_from_feet(
+    mech: Mechanism,
+    feet: Mapping[str, tuple[np.ndarray, np.ndarray, np.ndarray]],
+    q_guess: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(q, v, a)`` for foot positions, velocities and accelerations (world frame).
+
+    Args:
+        mech: The mechanism.
+        feet: ``{foot: (p [m], ṗ [m/s], p̈ [m/s²])}``, each of shape ``(3,)``. The actuators
+            of these feet follow them; every other independent coordinate is held still.
+        q_guess: Start of the assembly (picks the branch).
+
+    Raises:
+        TargetOutOfWorkspace: A foot position is not reachable.
+        SingularConfiguration: The feet's Jacobian is singular there.
+    """
+    targets = {f: p for f, (p, _, _) in feet.items()}
+    q = kin.assemble(mech, foot=targets, q_guess=q_guess)
+    moved = sorted({a for f in feet for a in mech.foot_actuators[f]})
+    ind = list(mech.independent_v)
+    cols = [ind.index(int(mech.actuated_v[k])) for k in moved]
+    g = kin.velocity_basis(mech, q)
+    model, data = mech.model, mech.data
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    rows_j, rows_v = [], []
+    fids = []
+    for name, (_, pd, _) in feet.items():
+        fid = model.getFrameId(name)
+        fids.append((fid, name))
+        jf = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+        rows_j.append((jf @ g)[:, cols])
+        rows_v.append(kin.as_vector(pd, 3, f"velocity of {name!r}"))
+    jp = np.vstack(rows_j)
+    rank = np.linalg.matrix_rank(jp, tol=1e-9 * max(1.0, np.abs(jp).max()))
+    if rank < len(cols):
+        from pinleg.exceptions import SingularConfiguration
+
+        s = np.linalg.svd(jp, compute_uv=False)
+        raise SingularConfiguration("the feet's Jacobian", s[0] / max(s[-1], 1e-300), 1e8)
+    v_ind = np.zeros(len(ind))
+    v_ind[cols] = np.linalg.lstsq(jp, np.concatenate(rows_v), rcond=None)[0]
+    v = g @ v_ind
+    a_p = _particular_acceleration(mech, q, v)
+    # foot acceleration at a = a_p: classical acceleration with the particular part only
+    pin.forwardKinematics(model, data, q, v, a_p)
+    rhs = []
+    for (fid, name), (_, _, pdd) in zip(fids, feet.values(), strict=True):
+        acc0 = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED).linear
+        rhs.append(kin.as_vector(pdd, 3, f"acceleration of {name!r}") - acc0)
+    a_ind = np.zeros(len(ind))
+    a_ind[cols] = np.linalg.lstsq(jp, np.concatenate(rhs), rcond=None)[0]
+    return q, v, g @ a_ind + a_p
+
+
+def motion_from_actuators(
+    mech: Mechanism,
+    q_act: np.ndarray,
+    qd_act: np.ndarray,
+    qdd_act: np.ndarray,
+    q_guess: np.ndarray | None = None,
+) -> Motion:
+    """A consistent motion from sampled actuator trajectories, each of shape ``(N, n_act)``.
+
+    Each sample is assembled from the previous one (the branch of ``q_guess`` is followed).
+    """
+    qa, qda, qdda = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q_act, qd_act, qdd_act))
+    if not qa.shape == qda.shape == qdda.shape or qa.shape[1] != mech.n_act:
+        raise InvalidInput(
+            "actuator trajectories",
+            f"shapes {qa.shape}, {qda.shape}, {qdda.shape}; expected (N, {mech.n_act}) each",
+        )
+    out_q, out_v, out_a = [], [], []
+    prev = mech.q0 if q_guess is None else q_guess
+    for k in range(len(qa)):
+        q, v, a = state_from_actuators(mech, qa[k], qda[k], qdda[k], q_guess=prev)
+        out_q.append(q)
+        out_v.append(v)
+        out_a.append(a)
+        prev = q
+    return Motion(np.array(out_q), np.array(out_v), np.array(out_a))
+
+
+def motion_from_feet(
+    mech: Mechanism,
+    feet: Mapping[str, tuple[np.ndarray, np.ndarray, np.ndarray]],
+    q_guess: np.ndarray | None = None,
+) -> Motion:
+    """A consistent motion from sampled foot trajectories.
+
+    Args:
+        mech: The mechanism.
+        feet: ``{foot: (p, ṗ, p̈)}``, each ``(N, 3)`` in the world frame [m, m/s, m/s²].
+        q_guess: Start of the first assembly (default ``mech.q0``); each sample starts
+            from the previous one.
+    """
+    arrays = {
+        f: tuple(np.atleast_2d(np.asarray(x, dtype=float)) for x in t) for f, t in feet.items()
+    }
+    n = {x.shape for t in arrays.values() for x in t}
+    if len(n) != 1 or next(iter(n))[1] != 3:
+        raise InvalidInput("foot trajectories", f"shapes {sorted(n)}; expected (N, 3) each")
+    count = next(iter(n))[0]
+    out_q, out_v, out_a = [], [], []
+    prev = mech.q0 if q_guess is None else q_guess
+    for k in range(count):
+        q, v, a = state_from_feet(
+            mech, {f: (p[k], pd[k], pdd[k]) for f, (p, pd, pdd) in arrays.items()}, prev
+        )
+        out_q.append(q)
+        out_v.append(v)
+        out_a.append(a)
+        prev = q
+    return Motion(np.array(out_q), np.array(out_v), np.array(out_a))

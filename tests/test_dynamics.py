@@ -1,0 +1,333 @@
+"""Closed-chain dynamics against independent references and its own invariants."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import mech
+from helpers import sample_actuators
+
+from pinleg import dynamics as dyn
+from pinleg import kinematics as kin
+from pinleg import loops
+from pinleg.exceptions import InvalidInput
+from pinleg.references import three_link as tl
+from pinleg.robots import parameters
+
+FULLY_ACTUATED_LOOPED = ["ostrich_leg", "demirel_leg", "hybrid_quadruped_leg"]
+UNDERACTUATED = [
+    "three_link_biped",
+    "three_link_biped_floating",
+    "sea_hopper",
+    "ostrich",
+    "hybrid_quadruped",
+    "cassie",
+]
+
+# pinleg's (stance, swing_hip, torso_hip) = T φ with φ the seed's absolute angles
+T = np.array([[1.0, 0, 0], [-1, 1, 0], [-1, 0, 1]])
+
+
+def random_state(m, rng, spread=0.3):
+    qa = m.q0[m.actuated_q] + 0.05 * rng.uniform(-1, 1, m.n_act)
+    lo, hi = m.actuator_limits
+    qa = np.clip(qa, lo, hi)
+    _, free = dyn._common.independent_columns(m)
+    return dyn.state_from_actuators(
+        m,
+        qa,
+        rng.normal(size=m.n_act),
+        rng.normal(size=m.n_act),
+        v_free=spread * rng.normal(size=len(free)),
+        a_free=rng.normal(size=len(free)),
+    )
+
+
+def test_three_link_matrices_match_seed003(rng):
+    """D, C, G, B of seed 003 (Eq. 22-26) equal pinleg's M, Coriolis, gravity to 1e-9."""
+    m = mech("three_link_biped")
+    b = tl.from_params(parameters("three_link_biped"))
+    s = np.zeros((3, 2))
+    s[1:, :] = np.eye(2)
+    for _ in range(50):
+        phi, dphi = rng.uniform(-1, 1, 3), rng.normal(size=3)
+        q, qd = T @ phi, T @ dphi
+        mm = pin.crba(m.model, m.data, q)
+        mm = np.triu(mm) + np.triu(mm, 1).T
+        assert np.allclose(T.T @ mm @ T, tl.D(b, phi), atol=1e-9)
+        g = pin.computeGeneralizedGravity(m.model, m.data, q)
+        assert np.allclose(T.T @ g, tl.G(b, phi), atol=1e-9)
+        cor = pin.nle(m.model, m.data, q, qd) - g
+        assert np.allclose(T.T @ cor, tl.C(b, phi, dphi) @ dphi, atol=1e-9)
+        assert np.allclose(T.T @ s, tl.B(), atol=0)
+
+
+def test_three_link_impact_matches_seed003(rng):
+    """Swing-foot touchdown on the floating biped equals the seed's impact map to 1e-9."""
+    m = mech("three_link_biped_floating")
+    b = tl.from_params(parameters("three_link_biped"))
+    for _ in range(20):
+        phi = np.array([-0.2, 0.2, 0.05]) + 0.05 * rng.normal(size=3)
+        dqe = rng.normal(size=5)  # (φ̇, ẋ_h, ż_h)
+        q = np.concatenate([[0.3, 0.1], T @ phi])
+        v = np.concatenate([dqe[3:], T @ dqe[:3]])
+        out = dyn.impact(m, q, v, ["swing_foot"], actuators="free")
+        ref_v, ref_f = tl.impact(b, phi, dqe)
+        assert np.allclose(out.v_plus[2:], T @ ref_v[:3], atol=1e-9)
+        assert np.allclose(out.v_plus[:2], ref_v[3:], atol=1e-9)
+        assert np.allclose(out.contact_impulses[0][[0, 2]], ref_f, atol=1e-9)
+        # relabelling: swing leg becomes the stance leg
+        qn, _ = dyn.swap_legs_three_link(q, out.v_plus)
+        assert np.allclose(np.linalg.solve(T, qn[2:]), tl.relabel(phi))
+
+
+@pytest.mark.parametrize("name", FULLY_ACTUATED_LOOPED)
+def test_forward_of_inverse_recovers_acceleration(name, rng):
+    m = mech(name)
+    for _ in range(10):
+        q, v, a = random_state(m, rng)
+        ident = dyn.inverse_dynamics(m, q, v, a)
+        fwd = dyn.forward_dynamics(m, q, v, ident.tau_act)
+        assert np.abs(fwd.a - a).max() <= 1e-8 * max(1.0, np.abs(a).max())
+        assert np.allclose(fwd.loop_forces, ident.loop_forces, atol=1e-8)
+        assert ident.residual <= 1e-9 * max(1.0, np.abs(ident.tau_tree).max())
+
+
+@pytest.mark.parametrize("name", UNDERACTUATED)
+def test_inverse_of_forward_recovers_torques(name, rng):
+    """Underactuated: τ -> forward -> inverse gives τ back and nothing unbalanced."""
+    m = mech(name)
+    for _ in range(5):
+        q, v, _ = random_state(m, rng)
+        tau = rng.normal(size=m.n_act)
+        fwd = dyn.forward_dynamics(m, q, v, tau)
+        if m.closures:
+            res = kin.loop_jacobian(m, q) @ fwd.a + loops.drift(m.model, m.data, m.closures, q, v)
+            assert np.abs(res).max() <= 1e-8
+        ident = dyn.inverse_dynamics(m, q, v, fwd.a)
+        assert np.allclose(ident.tau_act, tau, atol=1e-8)
+        assert np.abs(ident.unbalanced).max() <= 1e-8
+
+
+def test_unbalanced_reports_an_inconsistent_motion():
+    """A floating biped asked to hold still in the air: gravity is unbalanced."""
+    m = mech("three_link_biped_floating")
+    z = np.zeros(m.nv)
+    ident = dyn.inverse_dynamics(m, m.q0, z, z)
+    total = sum(inertia.mass for inertia in m.model.inertias)
+    assert ident.unbalanced[1] == pytest.approx(total * 9.81)  # z of the base carries m g
+
+
+@pytest.mark.parametrize("name", ["hybrid_quadruped_leg", "demirel_leg", "ostrich_leg"])
+def test_statics_is_virtual_work(name, rng):
+    """Without gravity and motion, τ_act = −J_pᵀ F (the seed's τ = J_v⁻ᵀ(−Q))."""
+    m = mech(name)
+    model = m.model.copy()
+    model.gravity.setZero()
+    m0 = dataclasses.replace(m, model=model, data=model.createData())
+    foot = m.feet[0]
+    for q in sample_actuators(m0, rng, 5, spread=0.5):
+        f = rng.normal(size=3) * 100
+        ident = dyn.inverse_dynamics(m0, q, np.zeros(m.nv), np.zeros(m.nv), {foot: f})
+        jp = kin.foot_jacobian(m0, q, foot)
+        acts = m.foot_actuators[foot]
+        cols = [list(m.independent_v).index(int(m.actuated_v[k])) for k in acts]
+        assert np.allclose(ident.tau_act[list(acts)], -jp[:, cols].T @ f, atol=1e-8)
+
+
+def test_joint_reactions_balance_every_body(rng):
+    """RNEA with the reactions applied reproduces τ_act on actuated joints, 0 on passive."""
+    m = mech("hybrid_quadruped_leg")
+    q, v, a = random_state(m, rng)
+    ident = dyn.inverse_dynamics(
+        m, q, v, a, {"foot": np.array([0.0, 0.0, 1200.0])}, joint_forces=True
+    )
+    assert ident.joint_forces.shape == (m.model.njoints - 1, 6)
+    # RNEA with the foot force and loop reactions as external forces (the last pass, whose
+    # joint torques are left in data.tau) needs τ_act on actuated joints and 0 on passive ones
+    for j in range(1, m.model.njoints):
+        joint = m.model.joints[j]
+        tau_j = m.data.tau[joint.idx_v]
+        expected = 0.0
+        if joint.idx_v in m.actuated_v:
+            expected = ident.tau_act[list(m.actuated_v).index(joint.idx_v)]
+        assert tau_j == pytest.approx(expected, abs=1e-7)
+
+
+def test_foot_space_dynamics_is_the_lagrangian_form(rng):
+    """M(p) symmetric positive definite and M p̈ + C v + G = J_vᵀ τ for any p̈."""
+    m = mech("hybrid_quadruped_leg")
+    q = sample_actuators(m, rng, 1, spread=0.3)[0]
+    pd = rng.normal(size=3) * 0.5
+    fs = dyn.foot_space_dynamics(m, q, pd)
+    assert np.allclose(fs.M, fs.M.T, atol=1e-9 * np.abs(fs.M).max())
+    assert np.all(np.linalg.eigvalsh(0.5 * (fs.M + fs.M.T)) > 0)
+    pdd = rng.normal(size=3)
+    p = kin.foot_position(m, q)
+    q1, v1, a1 = dyn.state_from_feet(m, {"foot": (p, pd, pdd)}, q)
+    tau = dyn.inverse_dynamics(m, q1, v1, a1).tau_act
+    assert np.allclose(fs.M @ pdd + fs.Cv + fs.G, fs.J_v.T @ tau, atol=1e-7)
+
+
+@pytest.mark.parametrize("name", FULLY_ACTUATED_LOOPED)
+def test_motion_from_actuators_is_consistent(name):
+    """J v = 0, J a + J̇ v = 0 on every sample, and v, a are the derivatives of q."""
+    m = mech(name)
+    t = np.linspace(0.0, 0.5, 101)
+    w = 2 * np.pi
+    amp = 0.1 * np.minimum(*(np.abs(b) for b in m.actuator_limits))
+    qa = m.q0[m.actuated_q] + amp * np.sin(w * t)[:, None]
+    qda = amp * w * np.cos(w * t)[:, None]
+    qdda = -amp * w**2 * np.sin(w * t)[:, None]
+    mo = dyn.motion_from_actuators(m, qa, qda, qdda)
+    for k in range(len(t)):
+        jac = kin.loop_jacobian(m, mo.q[k])
+        assert np.abs(jac @ mo.v[k]).max() <= 1e-10
+        gam = loops.drift(m.model, m.data, m.closures, mo.q[k], mo.v[k])
+        assert np.abs(jac @ mo.a[k] + gam).max() <= 1e-9
+    dt = t[1] - t[0]
+    for k in range(1, len(t) - 1):
+        fd_v = pin.difference(m.model, mo.q[k - 1], mo.q[k + 1]) / (2 * dt)
+        assert np.abs(fd_v - mo.v[k]).max() <= 2e-3 * max(1, np.abs(mo.v[k]).max())
+        fd_a = (mo.v[k + 1] - mo.v[k - 1]) / (2 * dt)
+        assert np.abs(fd_a - mo.a[k]).max() <= 2e-2 * max(1, np.abs(mo.a[k]).max())
+
+
+@pytest.mark.parametrize("name", ["hybrid_quadruped_leg", "demirel_leg", "hybrid_quadruped"])
+def test_trajectory_form_equals_per_sample_form(name, rng):
+    m = mech(name)
+    states = [random_state(m, rng) for _ in range(20)]
+    motion = dyn.Motion(*(np.array(x) for x in zip(*states, strict=True)))
+    forces = {m.feet[0]: rng.normal(size=(20, 3)) * 300}
+    traj = dyn.inverse_dynamics_trajectory(m, motion, forces)
+    for k, (q, v, a) in enumerate(states):
+        one = dyn.inverse_dynamics(m, q, v, a, {m.feet[0]: forces[m.feet[0]][k]})
+        assert np.allclose(traj.tau_act[k], one.tau_act, atol=1e-8)
+        assert np.allclose(traj.unbalanced[k], one.unbalanced, atol=1e-8)
+
+
+def test_passive_closed_chain_conserves_energy():
+    """Passive ostrich leg swinging about its hanging equilibrium under gravity: 5 s at 1 kHz,
+    relative energy drift ≤ 1e-6 and loop residual ≤ 1e-9.
+
+    (Released far from equilibrium, the free five-bar sweeps towards its A = C singularity,
+    where the dynamics become stiff; near a stable equilibrium it stays regular.)
+    """
+    import scipy.optimize
+
+    m = mech("ostrich_leg")
+    z = np.zeros(m.nv)
+
+    def static_torque(x: np.ndarray) -> np.ndarray:
+        q = kin.assemble(m, q_act=[x[0], x[1], 0.0])
+        return dyn.inverse_dynamics(m, q, z, z).tau_act[:2]
+
+    eq = scipy.optimize.root(static_torque, [0.0, 0.0]).x
+    assert np.abs(static_torque(eq)).max() < 1e-10
+    q0 = kin.assemble(m, q_act=[eq[0] + 0.05, eq[1] - 0.03, 0.0])
+    sim = dyn.simulate(m, q0, z, duration=5.0, dt=1e-3)
+    states = list(zip(sim.q, sim.v, strict=True))
+    energy = np.array([dyn.mechanical_energy(m, q, v) for q, v in states])
+    kinetic = np.array([dyn.kinetic_energy(m, q, v) for q, v in states])
+    potential = np.array([dyn.potential_energy(m, q) for q in sim.q])
+    assert kinetic.max() > 0.5 * (potential[0] - potential.min())  # it really swings
+    assert np.abs(energy - energy[0]).max() / kinetic.max() <= 1e-6
+    assert max(np.abs(kin.loop_residual(m, q)).max() for q in sim.q) <= 1e-9
+
+
+def test_impact_on_a_closed_chain(rng):
+    """Ostrich touchdown: feet stop, loops stay closed, idempotent, energy never increases."""
+    m = mech("ostrich")
+    for _ in range(5):
+        q, v, _ = random_state(m, rng, spread=1.0)
+        out = dyn.impact(m, q, v, ["left_foot_E"])
+        jf = pin.getFrameJacobian(
+            m.model, m.data, m.model.getFrameId("left_foot_E"), pin.LOCAL_WORLD_ALIGNED
+        )[:3]
+        pin.computeJointJacobians(m.model, m.data, q)
+        jf = pin.getFrameJacobian(
+            m.model, m.data, m.model.getFrameId("left_foot_E"), pin.LOCAL_WORLD_ALIGNED
+        )[:3]
+        assert np.abs(jf @ out.v_plus).max() <= 1e-10
+        assert np.abs(kin.loop_jacobian(m, q) @ out.v_plus).max() <= 1e-10
+        assert out.kinetic_energy_loss >= -1e-12
+        again = dyn.impact(m, q, out.v_plus, ["left_foot_E"])
+        assert np.abs(again.v_plus - out.v_plus).max() <= 1e-10
+        assert np.abs(again.contact_impulses).max() <= 1e-8
+        assert out.actuator_impulses.shape == (m.n_act,)
+        # e = 1 with free actuators conserves energy (locked actuators absorb by design)
+        elastic = dyn.impact(m, q, v, ["left_foot_E"], restitution=1.0, actuators="free")
+        assert abs(elastic.kinetic_energy_loss) <= 1e-9 * max(1, dyn.kinetic_energy(m, q, v))
+
+
+def test_impact_matches_pinocchio_raw_jacobian_overload(rng):
+    """Full-row-rank case (three-link, contact rows x and z): pinleg = impulseDynamics."""
+    m = mech("three_link_biped_floating")
+    q = np.concatenate([[0.0, 0.0], T @ np.array([-0.2, 0.2, 0.05])])
+    v = rng.normal(size=5)
+    pin.computeJointJacobians(m.model, m.data, q)
+    jac = pin.getFrameJacobian(
+        m.model, m.data, m.model.getFrameId("swing_foot"), pin.LOCAL_WORLD_ALIGNED
+    )[[0, 2]]
+    ref = pin.impulseDynamics(m.model, m.model.createData(), q, v, jac, 0.0, 0.0)
+    out = dyn.impact(m, q, v, ["swing_foot"], actuators="free")
+    assert np.allclose(out.v_plus, ref, atol=1e-10)
+
+
+def test_impact_locked_actuators_on_fixed_leg_is_infeasible():
+    m = mech("hybrid_quadruped_leg")
+    v = kin.velocity_basis(m, m.q0) @ np.array([0.1, -0.1, 0.05])
+    with pytest.raises(dyn.ImpactInfeasible):
+        dyn.impact(m, m.q0, v, ["foot"], actuators="locked")
+    free = dyn.impact(m, m.q0, v, ["foot"], actuators="free")
+    assert np.abs(free.v_plus).max() <= 1e-9  # a fully actuated leg with its foot stopped
+    with pytest.raises(InvalidInput):
+        dyn.impact(m, m.q0, v, ["foot"], restitution=1.5)
+
+
+def test_quadruped_touchdown_loads_the_actuators(rng):
+    """Free-flyer quadruped, front-left foot strikes with the actuators locked (stiff
+    hydraulics): every FL cylinder takes an impulse, the loops stay closed."""
+    m = mech("hybrid_quadruped")
+    v = np.zeros(m.nv)
+    v[2] = -0.5  # body falling at 0.5 m/s
+    v = kin.velocity_basis(m, m.q0) @ v[m.independent_v]
+    out = dyn.impact(m, m.q0, v, ["FL_foot"], actuators="locked")
+    fl = [m.actuator_index(f"FL_{c}") for c in ("cyl2", "cyl4", "cyl8")]
+    assert np.all(np.abs(out.actuator_impulses[fl]) > 1e-3)
+    assert out.contact_impulses[0][2] > 0  # the ground pushes up
+    assert np.abs(kin.loop_jacobian(m, m.q0) @ out.v_plus).max() <= 1e-9
+
+
+def test_cassie_forward_dynamics_under_gravity():
+    """Cassie with its loops, hanging (no contact), zero motor torque: a short fall."""
+    m = mech("cassie")
+    fwd = dyn.forward_dynamics(m, m.q0, np.zeros(m.nv), np.zeros(m.n_act))
+    assert fwd.a[2] == pytest.approx(-9.81, abs=0.5)  # the base falls
+    res = kin.loop_jacobian(m, m.q0) @ fwd.a
+    assert np.abs(res).max() <= 1e-8
+    sim = dyn.simulate(m, m.q0, np.zeros(m.nv), duration=0.02, dt=2e-3)
+    assert max(np.abs(kin.loop_residual(m, q)).max() for q in sim.q) <= 1e-9
+
+
+def test_work_on_a_hand_checkable_case():
+    """P = sin t over [0, 2π]: net 0, positive 2, negative −2, absolute 4 (to the rule's error)."""
+    t = np.linspace(0, 2 * np.pi, 20001)
+    w = dyn.work(t, np.sin(t)[:, None])
+    assert w.net[0] == pytest.approx(0.0, abs=1e-9)
+    assert w.positive[0] == pytest.approx(2.0, rel=1e-7)
+    assert w.negative[0] == pytest.approx(-2.0, rel=1e-7)
+    assert w.absolute[0] == pytest.approx(4.0, rel=1e-7)
+    with pytest.raises(InvalidInput):
+        dyn.work(t[:5], np.ones((4, 1)))
+
+
+def test_dynamics_input_errors():
+    m = mech("ostrich_leg")
+    with pytest.raises(InvalidInput, match="NaN"):
+        dyn.inverse_dynamics(m, m.q0, np.full(m.nv, np.nan), np.zeros(m.nv))
+    with pytest.raises(InvalidInput, match="shape"):
+        dyn.forward_dynamics(m, m.q0, np.zeros(m.nv), [0.0])
