@@ -25,7 +25,7 @@ urdf: $(BIN)/.installed        ## regenerate urdf/ from robots/
 	$(BIN)/pinleg urdf
 
 bench: $(BIN)/.installed
-	$(BIN)/python benchmarks/bench_kinematics.py
+	cd benchmarks && ../$(BIN)/python bench_kinematics.py && ../$(BIN)/python bench_dynamics.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

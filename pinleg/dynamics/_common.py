@@ -68,9 +68,15 @@ def wrench_in_joint(
     return data.oMi[joint].actInv(pin.Force(force, tau))
 
 
+_MIMIC: dict[int, tuple[pin.Model, bool]] = {}
+
+
 def has_mimic(model: pin.Model) -> bool:
-    """Whether the model has mimic joints (Cassie's geared rotors)."""
-    return any("Mimic" in j.shortname() for j in model.joints)
+    """Whether the model has mimic joints (Cassie's geared rotors); cached per model."""
+    entry = _MIMIC.get(id(model))
+    if entry is None or entry[0] is not model:
+        entry = _MIMIC[id(model)] = (model, any("Mimic" in j.shortname() for j in model.joints))
+    return entry[1]
 
 
 def mass_matrix(mech: Mechanism, q: np.ndarray) -> np.ndarray:

@@ -28,9 +28,13 @@ from pinleg.dynamics._common import (
 from pinleg.mechanism import Mechanism
 
 #: Proximal settings of constraintDynamics: absolute/relative accuracy, mu, max iterations.
-PROX_ACCURACY = 1e-13
-PROX_MU = 1e-9
-PROX_MAX_ITER = 200
+#: With redundant rows (a planar loop closed by a 3D point) the multiplier's component along
+#: the redundant direction never settles, so the stopping test never fires; the accelerations
+#: are exact after two to five iterations (1e-13 relative to a KKT solve on every bundled
+#: looped robot), so the iterations are capped at 10 instead of spending 200 on nothing.
+PROX_ACCURACY = 1e-12
+PROX_MU = 1e-8
+PROX_MAX_ITER = 10
 
 
 @dataclass(frozen=True)

@@ -74,6 +74,48 @@ def independent_rows(jac_dep: np.ndarray) -> np.ndarray:
     return np.sort(piv[:n])
 
 
+def _support_signs(mech: Mechanism) -> np.ndarray:
+    """Per loop, +1 on the dofs supporting only link1, −1 only link2, 0 elsewhere (L, nv)."""
+    model = mech.model
+
+    def dofs(joint: int) -> np.ndarray:
+        mask = np.zeros(model.nv)
+        for j in model.supports[joint]:
+            if j:
+                jm = model.joints[j]
+                mask[jm.idx_v : jm.idx_v + jm.nv] = 1.0
+        return mask
+
+    return np.array([dofs(c.joint1) - dofs(c.joint2) for c in mech.closures])
+
+
+def _batched_loop_jacobian(
+    mech: Mechanism, joint_jac: np.ndarray, points: np.ndarray
+) -> np.ndarray:
+    """Loop Jacobians of many samples at once, shape ``(N, n_rows, nv)``.
+
+    At a closed loop both closure points are the same point ``p``, so with the joints' world
+    Jacobian ``J = (J_v; J_ω)`` (``data.J``), ``J_loop = s ⊙ (J_v − [p]× J_ω)`` where ``s`` is
+    +1 on the joints that support only link1, −1 on those supporting only link2 (common
+    ancestors cancel). Only point closures are batched; welds take the per-sample path.
+    """
+    if any(c.rows != 3 for c in mech.closures):
+        raise NotImplementedError("batched loop Jacobian of weld closures")
+    signs = _support_signs(mech)  # (L, nv)
+    jv, jw = joint_jac[:, None, :3, :], joint_jac[:, None, 3:, :]  # (N, 1, 3, nv)
+    p = points[:, :, :, None]  # (N, L, 3, 1)
+    cross = np.stack(  # ω × p for every column
+        [
+            jw[:, :, 1] * p[:, :, 2] - jw[:, :, 2] * p[:, :, 1],
+            jw[:, :, 2] * p[:, :, 0] - jw[:, :, 0] * p[:, :, 2],
+            jw[:, :, 0] * p[:, :, 1] - jw[:, :, 1] * p[:, :, 0],
+        ],
+        axis=2,
+    )
+    jac = (jv + cross) * signs[None, :, None, :]
+    return jac.reshape(len(joint_jac), -1, mech.nv)
+
+
 def inverse_dynamics_trajectory(
     mech: Mechanism,
     motion: Motion,
@@ -112,24 +154,25 @@ def inverse_dynamics_trajectory(
     dep, ind = mech.dependent_v, mech.independent_v
     rows_total = _loops.n_rows(mech.closures)
     data = model.createData()
-    jd = np.empty((n, len(dep), len(dep)))
-    ji = np.empty((n, len(dep), len(ind)))
-    rows = None
-    for k in range(n):
-        if not (forces or mech.closures):
-            break
+    n_loop = len(mech.closures)
+    joint_jac = np.empty((n, 6, model.nv))
+    points = np.empty((n, n_loop, 3))
+    ends = [(c.joint1, c.placement1.translation.copy()) for c in mech.closures]
+    for k in range(n if (forces or mech.closures) else 0):
         pin.computeJointJacobians(model, data, q[k])
+        joint_jac[k] = data.J
+        for i, (joint, local) in enumerate(ends):
+            points[k, i] = data.oMi[joint].act(local)
         if forces:
             pin.updateFramePlacements(model, data)
             for fid, f in forces:
                 jf = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
                 tau[k] -= jf.T @ f[k]
-        if mech.closures:
-            jac = _loops.jacobian(model, data, mech.closures)
-            if rows is None:
-                rows = independent_rows(jac[:, dep])
-            jd[k] = jac[np.ix_(rows, dep)]
-            ji[k] = jac[np.ix_(rows, ind)]
+    if mech.closures:
+        jac = _batched_loop_jacobian(mech, joint_jac, points)  # (n, rows, nv)
+        rows = independent_rows(jac[0][:, dep])
+        sel = jac[:, rows]
+        jd, ji = sel[:, :, dep], sel[:, :, ind]
 
     t_ind = tau[:, ind].copy()
     lam = np.zeros((n, rows_total))

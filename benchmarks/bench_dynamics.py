@@ -1,0 +1,125 @@
+"""Dynamics cost, next to the bare Pinocchio calls, measured in the same process.
+
+For the planar five-bar (``ostrich_leg``) and ``hybrid_quadruped_leg``:
+
+* per-sample inverse dynamics with the actuator mapping: pinleg's ``inverse_dynamics`` and a
+  minimal hand-written Pinocchio implementation of the same (RNEA, loop Jacobian, one solve),
+  against a bare ``pin.rnea`` call (the floor);
+* trajectory inverse dynamics of 10 000 samples (samples per second, and time per sample
+  against the same bare ``pin.rnea`` floor; target ≤ 3×);
+* a forward step (``forward_dynamics`` without reactions) against a bare
+  ``pin.constraintDynamics`` call (target ≤ 2×).
+
+Run ``python benchmarks/bench_dynamics.py`` (or ``make bench``). Figures, not tests.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+import pinocchio as pin
+from bench_kinematics import per_call
+
+import pinleg
+from pinleg import dynamics as dyn
+from pinleg import kinematics as kin
+from pinleg import loops
+
+
+def hand_written_id(m: pinleg.Mechanism, data: pin.Data, q, v, a, rows, act_cols) -> np.ndarray:
+    """The closed-chain inverse dynamics in a few lines of plain Pinocchio and numpy."""
+    tau = pin.rnea(m.model, data, q, v, a)
+    pin.computeJointJacobians(m.model, data, q)
+    jac = np.vstack(
+        [
+            pin.getFrameJacobian(m.model, data, c.joint1, c.placement1, pin.LOCAL_WORLD_ALIGNED)[:3]
+            - pin.getFrameJacobian(m.model, data, c.joint2, c.placement2, pin.LOCAL_WORLD_ALIGNED)[
+                :3
+            ]
+            for c in m.closures
+        ]
+    )[rows]
+    dep, ind = m.dependent_v, m.independent_v
+    mu = np.linalg.solve(jac[:, dep].T, tau[dep])
+    return (tau[ind] - jac[:, ind].T @ mu)[act_cols]
+
+
+def bench(name: str, n_traj: int = 10_000) -> None:
+    m = pinleg.load(name)
+    rng = np.random.default_rng(0)
+    q, v, a = dyn.state_from_actuators(
+        m,
+        m.q0[m.actuated_q] + 0.02 * rng.normal(size=m.n_act),
+        rng.normal(size=m.n_act),
+        rng.normal(size=m.n_act),
+    )
+    data = m.model.createData()
+    jac = kin.loop_jacobian(m, q)
+    from pinleg.dynamics.trajectory import independent_rows
+
+    rows = independent_rows(jac[:, m.dependent_v])
+    act_cols, _ = dyn._common.independent_columns(m)
+    ref = dyn.inverse_dynamics(m, q, v, a).tau_act
+    assert np.allclose(hand_written_id(m, data, q, v, a, rows, act_cols), ref, atol=1e-8)
+
+    t_rnea = per_call(lambda: pin.rnea(m.model, data, q, v, a))
+    t_hand = per_call(lambda: hand_written_id(m, data, q, v, a, rows, act_cols))
+    t_pl = per_call(lambda: dyn.inverse_dynamics(m, q, v, a))
+
+    # trajectory: a sinusoidal actuator motion, 10 000 samples
+    t = np.linspace(0.0, 1.0, n_traj)
+    amp = 0.1 * np.minimum(*(np.abs(b) for b in m.actuator_limits))
+    w = 2 * np.pi
+    qa = m.q0[m.actuated_q] + amp * np.sin(w * t)[:, None]
+    t0 = time.perf_counter()
+    motion = dyn.motion_from_actuators(
+        m, qa, amp * w * np.cos(w * t)[:, None], -amp * w**2 * np.sin(w * t)[:, None]
+    )
+    t_motion = (time.perf_counter() - t0) / n_traj
+    t0 = time.perf_counter()
+    reps = 3
+    for _ in range(reps):
+        dyn.inverse_dynamics_trajectory(m, motion)
+    t_traj = (time.perf_counter() - t0) / reps / n_traj
+    t_rnea_loop = (
+        per_call(
+            lambda: [
+                pin.rnea(m.model, data, motion.q[k], motion.v[k], motion.a[k]) for k in range(100)
+            ]
+        )
+        / 100
+    )
+
+    # forward step
+    c = dyn.forward._cache(m, ())
+    tau = np.zeros(m.nv)
+    tau[m.actuated_v] = ref
+    t_cd = per_call(
+        lambda: pin.constraintDynamics(m.model, c.data, q, v, tau, c.models, c.datas, c.prox)
+    )
+    t_fwd = per_call(lambda: dyn.forward_dynamics(m, q, v, ref, forces=False))
+    t_fwd_f = per_call(lambda: dyn.forward_dynamics(m, q, v, ref))
+
+    print(f"\n{name} (nv = {m.nv}, {len(m.closures)} loops)")
+    rows_out = [
+        ("pin.rnea, one call (floor)", t_rnea, t_rnea),
+        ("hand-written closed-chain ID", t_hand, t_rnea),
+        ("pinleg inverse_dynamics (one sample)", t_pl, t_rnea),
+        (f"pinleg inverse_dynamics_trajectory, per sample of {n_traj}", t_traj, t_rnea),
+        ("  same, against pin.rnea in a Python loop", t_traj, t_rnea_loop),
+        ("pinleg motion_from_actuators, per sample", t_motion, t_rnea),
+        ("pin.constraintDynamics (floor)", t_cd, t_cd),
+        ("pinleg forward_dynamics, no reactions", t_fwd, t_cd),
+        ("pinleg forward_dynamics with reactions", t_fwd_f, t_cd),
+    ]
+    print(f"  {'operation':<58} {'time':>10} {'x floor':>8}")
+    for label, tt, floor in rows_out:
+        print(f"  {label:<58} {tt * 1e6:>7.2f} µs {tt / floor:>8.2f}")
+    print(f"  trajectory inverse dynamics: {1 / t_traj:,.0f} samples/s")
+
+
+if __name__ == "__main__":
+    for robot in sys.argv[1:] or ["ostrich_leg", "hybrid_quadruped_leg"]:
+        bench(robot)
