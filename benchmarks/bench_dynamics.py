@@ -25,7 +25,6 @@ from bench_kinematics import per_call
 import pinleg
 from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
-from pinleg import loops
 
 
 def hand_written_id(m: pinleg.Mechanism, data: pin.Data, q, v, a, rows, act_cols) -> np.ndarray:
