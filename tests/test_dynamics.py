@@ -331,3 +331,29 @@ def test_dynamics_input_errors():
         dyn.inverse_dynamics(m, m.q0, np.full(m.nv, np.nan), np.zeros(m.nv))
     with pytest.raises(InvalidInput, match="shape"):
         dyn.forward_dynamics(m, m.q0, np.zeros(m.nv), [0.0])
+
+
+@pytest.mark.parametrize("name", ["hybrid_quadruped_leg", "ostrich", "three_link_biped"])
+def test_reduced_dynamics_reproduces_inverse_dynamics(name, rng):
+    """M v̇_ind + h = (Gᵀ τ_tree) for the motion with those independent accelerations, and
+    M is symmetric positive definite."""
+    m = mech(name)
+    q, v, _ = random_state(m, rng)
+    v_ind = v[m.independent_v]
+    rd = dyn.reduced_dynamics(m, q, v_ind)
+    assert np.all(np.linalg.eigvalsh(rd.M) > 0)
+    act, free = dyn._common.independent_columns(m)
+    a_ind = rng.normal(size=len(m.independent_v))
+    q1, v1, a1 = dyn.state_from_actuators(
+        m,
+        q[m.actuated_q],
+        v_ind[act],
+        a_ind[act],
+        q_guess=q,
+        v_free=v_ind[free],
+        a_free=a_ind[free],
+    )
+    ident = dyn.inverse_dynamics(m, q1, v1, a1)
+    lhs = rd.M @ a_ind + rd.h
+    assert np.allclose(lhs[act], ident.tau_act, atol=1e-8)
+    assert np.allclose(lhs[free], ident.unbalanced, atol=1e-8)

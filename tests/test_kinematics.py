@@ -209,3 +209,23 @@ def test_singular_pose_is_reported():
     with pytest.raises(SingularConfiguration) as info:
         kin.velocity_basis(m, q)
     assert info.value.condition_number > 1e9
+
+
+def test_ik_honours_strokes_with_the_limit_qp():
+    """A target that needs cylinder 2 past its stroke: the closest reachable point has the
+    cylinder at its limit (the proxsuite box step), and the error says how far it is."""
+    m = mech("hybrid_quadruped_leg")
+    lo, hi = m.actuator_limits
+    k = m.actuator_index("cyl2")
+    qa = m.q0[m.actuated_q].copy()
+    qa[k] = hi[k]
+    at_limit = kin.foot_position(m, kin.assemble(m, q_act=qa))
+    beyond = at_limit + 3.0 * (at_limit - kin.foot_position(m, m.q0))  # further the same way
+    with pytest.raises(TargetOutOfWorkspace) as info:
+        kin.inverse_kinematics(m, beyond)
+    reached = info.value.reached
+    q_best = kin.inverse_kinematics(m, reached).q  # the reported point is reachable
+    qa_best = q_best[m.actuated_q]
+    assert np.all(qa_best >= lo - 1e-9) and np.all(qa_best <= hi + 1e-9)
+    assert np.isclose(qa_best, lo, atol=1e-6).any() or np.isclose(qa_best, hi, atol=1e-6).any()
+    assert info.value.distance == pytest.approx(np.linalg.norm(beyond - reached))

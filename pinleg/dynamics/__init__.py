@@ -17,8 +17,10 @@ from pinleg.dynamics.impact import Impact, ImpactInfeasible, impact, swap_legs_t
 from pinleg.dynamics.inverse import (
     FootSpaceDynamics,
     InverseDynamics,
+    ReducedDynamics,
     foot_space_dynamics,
     inverse_dynamics,
+    reduced_dynamics,
 )
 from pinleg.dynamics.motion import (
     Motion,
@@ -36,6 +38,7 @@ __all__ = [
     "ImpactInfeasible",
     "InverseDynamics",
     "Motion",
+    "ReducedDynamics",
     "Simulation",
     "TrajectoryInverseDynamics",
     "Work",
@@ -50,6 +53,7 @@ __all__ = [
     "motion_from_actuators",
     "motion_from_feet",
     "potential_energy",
+    "reduced_dynamics",
     "simulate",
     "state_from_actuators",
     "state_from_feet",

@@ -230,3 +230,49 @@ def foot_space_dynamics(
     g = force(zero, zero)
     m = np.column_stack([force(zero, e) - g for e in np.eye(3)])
     return FootSpaceDynamics(M=m, Cv=force(pd, zero) - g, G=g, J_v=jv)
+
+
+@dataclass(frozen=True)
+class ReducedDynamics:
+    """Equations of motion in the independent coordinates: ``M v̇_ind + h = Gᵀ S τ_act + Q``.
+
+    With ``v = G v_ind`` the loops hold identically; ``M = Gᵀ M_tree G`` and ``h`` holds the
+    Coriolis, centrifugal (including ``Ġ v_ind``) and gravity terms.
+
+    Attributes:
+        M: Reduced inertia, shape ``(k, k)``, ``k = len(mech.independent_v)``.
+        h: Reduced bias force, shape ``(k,)`` [N or N·m].
+        G: The velocity basis at ``q``, shape ``(nv, k)``.
+    """
+
+    M: np.ndarray
+    h: np.ndarray
+    G: np.ndarray
+
+
+def reduced_dynamics(mech: Mechanism, q: np.ndarray, v_ind: np.ndarray) -> ReducedDynamics:
+    """The closed chain's Lagrangian terms in its independent coordinates.
+
+    Computed from RNEA along loop-consistent motions (``h`` at ``v̇_ind = 0``, the columns of
+    ``M`` from unit ``v̇_ind``), so every mechanism, floating or not, gets them.
+
+    Args:
+        mech: The mechanism.
+        q: Configuration with closed loops, shape ``(nq,)``.
+        v_ind: Independent velocities, shape ``(len(mech.independent_v),)``.
+    """
+    from pinleg.dynamics.motion import _particular_acceleration
+
+    q = kin.as_vector(q, mech.nq, "q")
+    k = len(mech.independent_v)
+    v_ind = kin.as_vector(v_ind, k, "v_ind")
+    g = kin.velocity_basis(mech, q)
+    v = g @ v_ind
+    a_p = _particular_acceleration(mech, q, v)
+    h = g.T @ pin.rnea(mech.model, mech.data, q, v, a_p)
+    z = np.zeros(mech.nv)
+    g0 = pin.rnea(mech.model, mech.data, q, z, z).copy()
+    m = np.column_stack(
+        [g.T @ (pin.rnea(mech.model, mech.data, q, z, g[:, i]) - g0) for i in range(k)]
+    )
+    return ReducedDynamics(M=0.5 * (m + m.T), h=h, G=g)
