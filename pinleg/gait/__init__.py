@@ -1,0 +1,36 @@
+"""Gaits: swing curves, schedules and stance loads (foot trajectories in the hip frame)."""
+
+from pinleg.gait.curves import (
+    Bezier,
+    lift_cycloidal,
+    lift_sine,
+    step_cycloidal,
+    step_parabolic,
+)
+from pinleg.gait.loads import LoadInfeasible, distribute
+from pinleg.gait.schedule import (
+    FootSamples,
+    Gait,
+    LegGait,
+    crawl,
+    lateral_walk,
+    straight_walk,
+    trot,
+)
+
+__all__ = [
+    "Bezier",
+    "FootSamples",
+    "Gait",
+    "LegGait",
+    "LoadInfeasible",
+    "crawl",
+    "distribute",
+    "lateral_walk",
+    "lift_cycloidal",
+    "lift_sine",
+    "step_cycloidal",
+    "step_parabolic",
+    "straight_walk",
+    "trot",
+]

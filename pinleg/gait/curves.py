@@ -1,0 +1,89 @@
+"""Swing curves: unit steps and lifts with analytic first and second derivatives.
+
+Every function takes the phase ``u`` in ``[0, 1]`` (scalar or array) and returns
+``(f, df/du, d²f/du²)``. Continuity is stated for each, and tested:
+
+* ``step_parabolic``: piecewise constant acceleration (bang-bang), ``f(0) = 0``, ``f(1) = 1``,
+  zero velocity at both ends; C¹ (the acceleration jumps at 0, 1/2 and 1). The seed 000 x/y
+  profile.
+* ``step_cycloidal``: ``u − sin(2πu)/(2π)``; zero velocity and acceleration at both ends: C²
+  joins with a standing or a constant-velocity segment of zero acceleration.
+* ``lift_cycloidal``: ``0 → 1 → 0`` made of two cycloidal steps; zero velocity and acceleration
+  at lift-off, apex and touchdown: C². The seed 000 z profile ("cycloidal-like").
+* ``lift_sine``: ``sin(πu)``; C∞ inside, nonzero velocity at the ends.
+* :class:`Bezier`: ``Σ α_k C(M,k) s^k (1−s)^(M−k)`` with exact derivatives (seed 003).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from math import comb
+
+import numpy as np
+
+Triple = tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
+def step_parabolic(u: np.ndarray | float) -> Triple:
+    """Parabolic (constant-acceleration) unit step; C¹."""
+    u = np.asarray(u, dtype=float)
+    first = u < 0.5
+    f = np.where(first, 2 * u**2, 1 - 2 * (1 - u) ** 2)
+    df = np.where(first, 4 * u, 4 * (1 - u))
+    ddf = np.where(first, 4.0, -4.0)
+    return f, df, ddf
+
+
+def step_cycloidal(u: np.ndarray | float) -> Triple:
+    """Cycloidal unit step ``u − sin(2πu)/(2π)``; C² at both ends."""
+    u = np.asarray(u, dtype=float)
+    w = 2 * np.pi
+    return u - np.sin(w * u) / w, 1 - np.cos(w * u), w * np.sin(w * u)
+
+
+def lift_cycloidal(u: np.ndarray | float) -> Triple:
+    """``0 → 1 → 0`` from two cycloidal steps (up on ``[0, ½]``, down on ``[½, 1]``); C²."""
+    u = np.asarray(u, dtype=float)
+    up = u < 0.5
+    s = np.where(up, 2 * u, 2 - 2 * u)
+    f, df, ddf = step_cycloidal(s)
+    return f, np.where(up, 2 * df, -2 * df), 4 * ddf
+
+
+def lift_sine(u: np.ndarray | float) -> Triple:
+    """``sin(πu)``; C∞ inside, velocity ``±π`` at the ends."""
+    u = np.asarray(u, dtype=float)
+    return np.sin(np.pi * u), np.pi * np.cos(np.pi * u), -(np.pi**2) * np.sin(np.pi * u)
+
+
+STEPS = {"parabolic": step_parabolic, "cycloidal": step_cycloidal}
+LIFTS = {"cycloidal": lift_cycloidal, "sine": lift_sine}
+
+
+@dataclass(frozen=True)
+class Bezier:
+    """A Bezier curve of degree ``M`` in ``s ∈ [0, 1]``.
+
+    Attributes:
+        coefficients: Control values ``α_k``, shape ``(M + 1,)`` or ``(M + 1, dim)``.
+    """
+
+    coefficients: np.ndarray
+
+    def __call__(self, s: np.ndarray | float) -> Triple:
+        """Value, first and second derivative with respect to ``s``."""
+        a = np.asarray(self.coefficients, dtype=float)
+        m = len(a) - 1
+        s = np.asarray(s, dtype=float)
+
+        def basis(deg: int, k: int) -> np.ndarray:
+            return comb(deg, k) * s**k * (1 - s) ** (deg - k)
+
+        def curve(ctrl: np.ndarray, deg: int) -> np.ndarray:
+            if deg < 0:
+                return np.zeros(np.shape(s) + ctrl.shape[1:])
+            return sum(np.multiply.outer(basis(deg, k), ctrl[k]) for k in range(deg + 1))
+
+        d1 = m * np.diff(a, axis=0)
+        d2 = (m - 1) * np.diff(d1, axis=0) if m >= 2 else np.zeros((0,) + a.shape[1:])
+        return curve(a, m), curve(d1, m - 1), curve(d2, m - 2)

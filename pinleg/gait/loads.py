@@ -1,0 +1,91 @@
+"""Stance loads: prescribed foot forces, or the body load distributed over the stance feet.
+
+:func:`distribute` solves the QP (proxsuite)
+
+    min Σ ‖f_i‖²   s.t.   Σ f_i = F_body,   Σ (p_i − c) × f_i = M_body,
+                          |f_x|, |f_y| ≤ μ f_z / √2,   f_z ≥ 0      (each stance foot i)
+
+(inner pyramid of the friction cone), where ``F_body = m (a_c − g)`` and ``M_body`` are the
+force and moment the feet must supply to the body [N, N·m].
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from pinleg.exceptions import InvalidInput, PinlegError
+
+
+class LoadInfeasible(PinlegError):
+    """No foot forces inside the friction cones carry the body load."""
+
+    def __init__(self, feet: Sequence[str], residual: float):
+        self.feet = list(feet)
+        self.residual = float(residual)
+        super().__init__(
+            f"the stance feet {self.feet} cannot carry the body load inside their "
+            f"friction cones (force/moment residual {self.residual:.3g})"
+        )
+
+
+def distribute(
+    points: np.ndarray,
+    force: np.ndarray,
+    moment: np.ndarray | None = None,
+    center: np.ndarray | None = None,
+    mu: float = 0.6,
+    feet: Sequence[str] | None = None,
+) -> np.ndarray:
+    """Foot forces carrying a body load, inside friction cones.
+
+    Args:
+        points: Stance foot positions [m], shape ``(n, 3)``, world frame.
+        force: Total force the feet must apply to the body [N], shape ``(3,)``.
+        moment: Total moment about ``center`` [N·m] (default zero).
+        center: Reference point of the moment [m] (default the origin).
+        mu: Friction coefficient.
+        feet: Names for messages.
+
+    Returns:
+        Ground forces on the feet [N], shape ``(n, 3)``.
+
+    Raises:
+        LoadInfeasible: The load cannot be carried.
+    """
+    import proxsuite
+
+    p = np.atleast_2d(np.asarray(points, dtype=float))
+    n = len(p)
+    if n == 0 or p.shape[1] != 3:
+        raise InvalidInput("points", f"expected shape (n ≥ 1, 3), got {p.shape}")
+    force = np.asarray(force, dtype=float)
+    moment = np.zeros(3) if moment is None else np.asarray(moment, dtype=float)
+    c = np.zeros(3) if center is None else np.asarray(center, dtype=float)
+    a = np.zeros((6, 3 * n))
+    for i, pi in enumerate(p):
+        r = pi - c
+        a[:3, 3 * i : 3 * i + 3] = np.eye(3)
+        a[3:, 3 * i : 3 * i + 3] = np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
+    b = np.concatenate([force, moment])
+    k = mu / np.sqrt(2.0)
+    cone = np.array([[1, 0, -k], [-1, 0, -k], [0, 1, -k], [0, -1, -k], [0, 0, -1.0]])
+    cmat = np.kron(np.eye(n), cone)
+    res = proxsuite.proxqp.dense.solve(
+        np.eye(3 * n),
+        np.zeros(3 * n),
+        a,
+        b,
+        cmat,
+        np.full(len(cmat), -1e20),
+        np.zeros(len(cmat)),
+        eps_abs=1e-10,
+        verbose=False,
+    )
+    f = np.asarray(res.x)
+    residual = float(np.max(np.abs(a @ f - b)))
+    viol = float(np.max(cmat @ f, initial=0.0))
+    if residual > 1e-6 * max(1.0, np.abs(b).max()) or viol > 1e-6 * max(1.0, np.abs(b).max()):
+        raise LoadInfeasible(feet or [f"foot {i}" for i in range(n)], max(residual, viol))
+    return f.reshape(n, 3)

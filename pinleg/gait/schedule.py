@@ -1,0 +1,191 @@
+"""Gait schedules: per-leg foot trajectories in the hip frame.
+
+A :class:`LegGait` is one leg's periodic foot path: a swing (the first ``1 − duty`` of the
+cycle: the foot moves ``step`` forward relative to the hip along a swing curve, lifted by
+``lift``) then a stance (the foot moves back by ``step`` at constant velocity, the body's
+velocity relative to the ground, at the stance height). :class:`Gait` combines legs with
+their phase offsets. The hip frame is the leg's base frame (for ``hybrid_quadruped_leg`` the
+world frame of the model).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from pinleg.exceptions import InvalidInput
+from pinleg.gait.curves import LIFTS, STEPS
+
+
+@dataclass(frozen=True)
+class FootSamples:
+    """Foot trajectory samples in the hip frame.
+
+    Attributes:
+        t: Times [s], shape ``(N,)``.
+        p: Positions [m], shape ``(N, 3)``.
+        pd: Velocities [m/s], shape ``(N, 3)``.
+        pdd: Accelerations [m/s²], shape ``(N, 3)``.
+        stance: Whether the foot is in stance, shape ``(N,)``.
+        phase: Phase in ``[0, 1)``, shape ``(N,)`` (0 = lift-off, ``1 − duty`` = touchdown).
+    """
+
+    t: np.ndarray
+    p: np.ndarray
+    pd: np.ndarray
+    pdd: np.ndarray
+    stance: np.ndarray
+    phase: np.ndarray
+
+
+@dataclass(frozen=True)
+class LegGait:
+    """One leg's periodic foot path in the hip frame.
+
+    Attributes:
+        period: Cycle time ``T`` [s].
+        duty: Stance fraction of the cycle [1], in ``(0, 1)``.
+        step: Foot displacement over the swing relative to the hip ``(dx, dy)`` [m]; the body
+            moves ``step`` per cycle.
+        lift: Swing height [m].
+        center: Centre of the stroke ``(x, y, z)`` in the hip frame [m] (z: stance height).
+        offset: Phase offset [1] of this leg.
+        swing_xy: Step profile of the swing in x and y (``"parabolic"``, ``"cycloidal"``).
+        swing_z: Lift profile (``"cycloidal"``, ``"sine"``).
+    """
+
+    period: float
+    duty: float
+    step: tuple[float, float]
+    lift: float
+    center: tuple[float, float, float]
+    offset: float = 0.0
+    swing_xy: str = "parabolic"
+    swing_z: str = "cycloidal"
+
+    def __post_init__(self) -> None:
+        if not self.period > 0 or not 0 < self.duty < 1 or self.lift < 0:
+            raise InvalidInput(
+                "LegGait",
+                f"period {self.period} s, duty {self.duty}, lift "
+                f"{self.lift} m: need period > 0, 0 < duty < 1, lift ≥ 0",
+            )
+        if self.swing_xy not in STEPS or self.swing_z not in LIFTS:
+            raise InvalidInput(
+                "LegGait", f"swing_xy in {sorted(STEPS)}, swing_z in {sorted(LIFTS)}"
+            )
+
+    @property
+    def body_velocity(self) -> np.ndarray:
+        """Body velocity over the ground [m/s], shape ``(3,)``."""
+        return np.array([self.step[0], self.step[1], 0.0]) / self.period
+
+    def sample(self, t: np.ndarray) -> FootSamples:
+        """Foot position, velocity and acceleration at times ``t`` [s]."""
+        t = np.asarray(t, dtype=float)
+        phase = np.mod(t / self.period + self.offset, 1.0)
+        ts = (1.0 - self.duty) * self.period  # swing time
+        tst = self.duty * self.period  # stance time
+        step = np.array([self.step[0], self.step[1], 0.0])
+        c = np.asarray(self.center, dtype=float)
+        swing = phase < 1.0 - self.duty
+        u_sw = np.clip(phase / (1.0 - self.duty), 0.0, 1.0)
+        u_st = np.clip((phase - (1.0 - self.duty)) / self.duty, 0.0, 1.0)
+        f, df, ddf = STEPS[self.swing_xy](u_sw)
+        h, dh, ddh = LIFTS[self.swing_z](u_sw)
+        ez = np.array([0.0, 0.0, 1.0])
+        p_sw = c + np.outer(f - 0.5, step) + self.lift * np.outer(h, ez)
+        v_sw = np.outer(df / ts, step) + self.lift * np.outer(dh / ts, ez)
+        a_sw = np.outer(ddf / ts**2, step) + self.lift * np.outer(ddh / ts**2, ez)
+        p_st = c + np.outer(0.5 - u_st, step)
+        v_st = np.tile(-step / tst, (len(t), 1))
+        a_st = np.zeros((len(t), 3))
+        sel = swing[:, None]
+        return FootSamples(
+            t=t,
+            p=np.where(sel, p_sw, p_st),
+            pd=np.where(sel, v_sw, v_st),
+            pdd=np.where(sel, a_sw, a_st),
+            stance=~swing,
+            phase=phase,
+        )
+
+
+@dataclass(frozen=True)
+class Gait:
+    """Several legs with their phase offsets (all legs share period, duty and path).
+
+    Attributes:
+        name: Gait name.
+        leg: The path of one leg (its ``offset`` is ignored; see ``offsets``).
+        offsets: Phase offset of each foot [1], by foot name.
+    """
+
+    name: str
+    leg: LegGait
+    offsets: Mapping[str, float] = field(default_factory=dict)
+
+    def legs(self) -> dict[str, LegGait]:
+        """Each foot's :class:`LegGait`."""
+        return {f: replace(self.leg, offset=o) for f, o in self.offsets.items()}
+
+
+QUADRUPED_FEET = ("FL_foot", "FR_foot", "HL_foot", "HR_foot")
+
+
+def straight_walk(
+    step: float,
+    lift: float,
+    period: float = 1.0,
+    duty: float = 0.5,
+    height: float = -0.43,
+    feet=QUADRUPED_FEET,
+) -> Gait:
+    """Walking straight ahead (x) with a four-beat sequence FL, HR, FR, HL."""
+    offsets = dict(zip(feet, (0.0, 0.5, 0.25, 0.75), strict=True)) if len(feet) == 4 else {}
+    return Gait(
+        "straight walk", LegGait(period, duty, (step, 0.0), lift, (0.0, 0.0, height)), offsets
+    )
+
+
+def lateral_walk(
+    step: float,
+    lift: float,
+    period: float = 1.0,
+    duty: float = 0.5,
+    height: float = -0.43,
+    feet=QUADRUPED_FEET,
+) -> Gait:
+    """Side-stepping (y) with the same four-beat sequence."""
+    offsets = dict(zip(feet, (0.0, 0.5, 0.25, 0.75), strict=True)) if len(feet) == 4 else {}
+    return Gait(
+        "lateral walk", LegGait(period, duty, (0.0, step), lift, (0.0, 0.0, height)), offsets
+    )
+
+
+def trot(
+    step: float,
+    lift: float,
+    period: float = 0.6,
+    duty: float = 0.5,
+    height: float = -0.43,
+    feet=QUADRUPED_FEET,
+) -> Gait:
+    """Trot: diagonal pairs (FL, HR) and (FR, HL) half a cycle apart."""
+    offsets = dict(zip(feet, (0.0, 0.5, 0.5, 0.0), strict=True)) if len(feet) == 4 else {}
+    return Gait("trot", LegGait(period, duty, (step, 0.0), lift, (0.0, 0.0, height)), offsets)
+
+
+def crawl(
+    step: float,
+    lift: float,
+    period: float = 2.0,
+    duty: float = 0.75,
+    height: float = -0.43,
+    feet=QUADRUPED_FEET,
+) -> Gait:
+    """Crawl: one leg at a time (duty 0.75), sequence FL, HR, FR, HL."""
+    offsets = dict(zip(feet, (0.0, 0.25, 0.5, 0.75), strict=True)) if len(feet) == 4 else {}
+    return Gait("crawl", LegGait(period, duty, (step, 0.0), lift, (0.0, 0.0, height)), offsets)

@@ -1,0 +1,117 @@
+"""Gait curves, schedules and stance loads."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pinleg import gait
+from pinleg.exceptions import InvalidInput
+
+CURVES = {
+    "step_parabolic": gait.step_parabolic,
+    "step_cycloidal": gait.step_cycloidal,
+    "lift_cycloidal": gait.lift_cycloidal,
+    "lift_sine": gait.lift_sine,
+}
+
+
+@pytest.mark.parametrize("name", list(CURVES))
+def test_curve_derivatives_match_finite_differences(name):
+    f = CURVES[name]
+    u = np.linspace(0.013, 0.987, 97)
+    u = u[np.abs(u - 0.5) > 1e-3]  # the parabolic step's acceleration jumps at 1/2
+    h = 1e-6
+    val, d1, d2 = f(u)
+    assert np.allclose((f(u + h)[0] - f(u - h)[0]) / (2 * h), d1, atol=1e-7)
+    assert np.allclose((f(u + h)[1] - f(u - h)[1]) / (2 * h), d2, atol=1e-5)
+
+
+def _one_sided(f, u0, k):
+    eps = 1e-9
+    return f(np.array([u0 - eps]))[k][0], f(np.array([u0 + eps]))[k][0]
+
+
+def test_stated_continuity():
+    """Parabolic step: C¹ (acceleration jumps); cycloidal step and lift: C² with zero
+    velocity and acceleration at the ends."""
+    lo, hi = _one_sided(gait.step_parabolic, 0.5, 1)
+    assert lo == pytest.approx(hi, abs=1e-7)  # velocity continuous
+    lo, hi = _one_sided(gait.step_parabolic, 0.5, 2)
+    assert abs(lo - hi) == pytest.approx(8.0)  # acceleration jumps: C¹ only
+    for f in (gait.step_cycloidal, gait.lift_cycloidal):
+        val, d1, d2 = f(np.array([0.0, 1.0]))
+        assert np.allclose(d1, 0) and np.allclose(d2, 0, atol=1e-12)
+    for k in (0, 1, 2):
+        lo, hi = _one_sided(gait.lift_cycloidal, 0.5, k)
+        assert lo == pytest.approx(hi, abs=1e-6)
+    assert gait.step_cycloidal(1.0)[0] == pytest.approx(1.0)
+    assert gait.lift_cycloidal(0.5)[0] == pytest.approx(1.0)
+
+
+def test_bezier_derivatives_and_endpoints():
+    b = gait.Bezier(np.array([[0.0, 1.0], [0.3, -0.2], [0.9, 0.4], [1.0, 0.0]]))
+    s = np.linspace(0, 1, 21)
+    p, d1, d2 = b(s)
+    assert np.allclose(p[0], [0.0, 1.0]) and np.allclose(p[-1], [1.0, 0.0])
+    assert np.allclose(d1[0], 3 * np.array([0.3, -1.2]))  # M (α1 − α0)
+    h = 1e-6
+    assert np.allclose((b(s[1:-1] + h)[0] - b(s[1:-1] - h)[0]) / (2 * h), d1[1:-1], atol=1e-7)
+    assert np.allclose((b(s[1:-1] + h)[1] - b(s[1:-1] - h)[1]) / (2 * h), d2[1:-1], atol=1e-5)
+
+
+@pytest.mark.parametrize("xy", ["parabolic", "cycloidal"])
+def test_leg_gait_is_periodic_and_its_derivatives_are_consistent(xy):
+    lg = gait.LegGait(
+        period=0.8, duty=0.6, step=(0.2, 0.05), lift=0.07, center=(0.0, 0.0, -0.43), swing_xy=xy
+    )
+    t = np.linspace(0, 0.8, 2001)
+    s = lg.sample(t)
+    assert np.allclose(s.p[0], s.p[-1])  # periodic
+    assert np.allclose(s.pd[0], s.pd[-1])
+    # positions integrate the velocities, except across lift-off and touchdown, where this
+    # swing profile (zero velocity at its ends) meets the stance's constant velocity: the
+    # hip-frame foot velocity jumps there (position stays continuous)
+    dt = t[1] - t[0]
+    jump = np.abs(np.diff(s.pd, axis=0)).max(axis=1) > 1e-2
+    err = np.abs(np.diff(s.p, axis=0) - 0.5 * (s.pd[1:] + s.pd[:-1]) * dt).max(axis=1)
+    assert err[~jump].max() < 1e-5
+    assert np.abs(np.diff(s.p, axis=0)).max() < 1e-3  # no jump in position
+    td = np.flatnonzero(np.diff(s.stance.astype(int)) == 1)[0]  # touchdown index
+    assert np.allclose(s.pd[td], 0.0, atol=1e-9)  # the swing ends at rest in the hip frame
+    assert np.allclose(s.pd[td + 1], [-0.2 / 0.48, -0.05 / 0.48, 0.0])
+    # stance: constant velocity −step / stance time, at the stance height
+    st = s.stance
+    assert np.allclose(s.pd[st], [-0.2 / 0.48, -0.05 / 0.48, 0.0])
+    assert np.allclose(s.p[st, 2], -0.43)
+    assert s.p[:, 2].max() == pytest.approx(-0.43 + 0.07, abs=1e-6)
+    assert np.allclose(lg.body_velocity, [0.25, 0.0625, 0.0])
+
+
+def test_gait_schedules_have_the_right_phases():
+    tr = gait.trot(0.2, 0.05)
+    legs = tr.legs()
+    assert legs["FL_foot"].offset == legs["HR_foot"].offset != legs["FR_foot"].offset
+    wk = gait.straight_walk(0.2, 0.05)
+    assert sorted(o for o in wk.offsets.values()) == [0.0, 0.25, 0.5, 0.75]
+    assert gait.crawl(0.1, 0.03).leg.duty == 0.75
+    assert gait.lateral_walk(0.1, 0.03).leg.step == (0.0, 0.1)
+    with pytest.raises(InvalidInput):
+        gait.LegGait(period=1.0, duty=1.2, step=(0.1, 0), lift=0.05, center=(0, 0, -0.4))
+
+
+def test_load_distribution_sums_to_the_body_load_and_respects_cones():
+    pts = np.array([[0.45, 0.2, -0.43], [-0.45, -0.2, -0.43], [0.45, -0.2, -0.43]])
+    force = np.array([30.0, -20.0, 2000.0])
+    cop = pts.mean(axis=0)  # centre of pressure at the support triangle's centroid
+    moment = np.cross(cop, force) + [0.0, 0.0, 5.0]  # plus a small yaw moment
+    mu = 0.5
+    f = gait.distribute(pts, force, moment, mu=mu)
+    assert np.allclose(f.sum(axis=0), force, atol=1e-6)
+    assert np.allclose(np.cross(pts, f).sum(axis=0), moment, atol=1e-6)
+    assert np.all(f[:, 2] >= -1e-9)
+    assert np.all(np.abs(f[:, :2]) <= mu / np.sqrt(2) * f[:, 2:3] + 1e-6)
+    with pytest.raises(gait.LoadInfeasible):  # centre of pressure outside the support
+        gait.distribute(pts, force, np.cross([-0.45, 0.2, -0.43], force), mu=mu)
+    with pytest.raises(gait.LoadInfeasible):  # pull the body sideways harder than friction
+        gait.distribute(pts, np.array([5000.0, 0.0, 1000.0]), mu=mu)
