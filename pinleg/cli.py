@@ -6,6 +6,8 @@ Examples::
     pinleg demo ostrich_leg cassie   # only these
     pinleg urdf                      # regenerate urdf/ from robots/
     pinleg urdf --check              # exit 1 if a committed URDF is stale
+    pinleg study seed000 --out out/seed000          # figures, data, findings table
+    pinleg study seed000 --quick --out /tmp/s000    # coarse grids, a few seconds
 
 User errors print one line (``pinleg: error: ...``) and exit with status 2.
 """
@@ -46,6 +48,25 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_study(args: argparse.Namespace) -> int:
+    import importlib
+    from pathlib import Path
+
+    from pinleg.exceptions import UnknownName
+    from pinleg.studies import STUDIES
+    from pinleg.studies.findings import to_markdown
+
+    if args.name not in STUDIES:
+        raise UnknownName("study", args.name, STUDIES)
+    module = importlib.import_module(STUDIES[args.name])
+    settings = module.Settings.quick() if args.quick else module.Settings()
+    results = module.run(settings)
+    files = module.write(results, Path(args.out))
+    print(to_markdown(results.findings))
+    print("wrote " + ", ".join(str(f) for f in files))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``pinleg``."""
     parser = argparse.ArgumentParser(
@@ -60,6 +81,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("robots", nargs="*", help="robots to process (default: all)")
     p.add_argument("--check", action="store_true", help="write nothing; exit 1 if stale")
     p.set_defaults(func=_cmd_urdf)
+
+    p = sub.add_parser("study", help="run a seed paper's study: figures and findings table")
+    p.add_argument("name", help="seed000")
+    p.add_argument("--out", default="out/study", help="output folder (default: out/study)")
+    p.add_argument("--quick", action="store_true", help="coarse grids (seconds, for a check)")
+    p.set_defaults(func=_cmd_study)
 
     p = sub.add_parser("demo", help="load, assemble and tabulate robots")
     p.add_argument("robots", nargs="*", help="robots (default: all bundled robots and cassie)")

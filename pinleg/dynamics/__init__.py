@@ -13,7 +13,14 @@ from pinleg.dynamics.energy import (
     work,
 )
 from pinleg.dynamics.forward import ForwardDynamics, Simulation, forward_dynamics, simulate
-from pinleg.dynamics.impact import Impact, ImpactInfeasible, impact, swap_legs_three_link
+from pinleg.dynamics.impact import (
+    Impact,
+    ImpactInfeasible,
+    PrescribedJump,
+    impact,
+    prescribed_jump,
+    swap_legs_three_link,
+)
 from pinleg.dynamics.inverse import (
     FootSpaceDynamics,
     InverseDynamics,
@@ -38,6 +45,7 @@ __all__ = [
     "ImpactInfeasible",
     "InverseDynamics",
     "Motion",
+    "PrescribedJump",
     "ReducedDynamics",
     "Simulation",
     "TrajectoryInverseDynamics",
@@ -53,6 +61,7 @@ __all__ = [
     "motion_from_actuators",
     "motion_from_feet",
     "potential_energy",
+    "prescribed_jump",
     "reduced_dynamics",
     "simulate",
     "state_from_actuators",

@@ -149,3 +149,48 @@ def swap_legs_three_link(q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.n
     qn, vn = q.copy(), v.copy()
     qn[base:], vn[base:] = r @ q[base:], r @ v[base:]
     return qn, vn
+
+
+@dataclass(frozen=True)
+class PrescribedJump:
+    """Impulses that make a mechanism follow a prescribed velocity jump ``v⁻ → v⁺``.
+
+    Attributes:
+        actuator_impulses: ``(Gᵀ M (v⁺ − v⁻))[actuators]`` [N·s or N·m·s], shape ``(n_act,)``.
+        actuator_work: Work of those impulses, ``Λ · (q̇⁺ + q̇⁻) / 2`` [J], shape ``(n_act,)``.
+        unbalanced: The part on the free coordinates no actuator delivers, ``(n_free,)``.
+    """
+
+    actuator_impulses: np.ndarray
+    actuator_work: np.ndarray
+    unbalanced: np.ndarray
+
+
+def prescribed_jump(
+    mech: Mechanism, q: np.ndarray, v_minus: np.ndarray, v_plus: np.ndarray
+) -> PrescribedJump:
+    """Actuator impulses for a velocity jump imposed by the actuators themselves.
+
+    A gait whose foot velocity jumps at touchdown or lift-off (a swing curve ending at rest
+    meeting a constant-velocity stance) asks the actuators for an impulse: with both
+    velocities loop-consistent, ``M Δv = Jᵀ Λ`` projected on ``G`` gives the generalized impulse
+    ``Gᵀ M Δv`` on the independent coordinates, of which the actuator entries are delivered by
+    the actuators (no other impulsive force acts: the ground's share, if any, is not modelled).
+
+    Args:
+        mech: The mechanism.
+        q: Configuration at the jump.
+        v_minus: Velocity just before, loop-consistent.
+        v_plus: Velocity just after, loop-consistent.
+    """
+    from pinleg import kinematics as kin
+    from pinleg.dynamics._common import independent_columns
+
+    q, v_minus = check_state(mech, q, v_minus)
+    _, v_plus = check_state(mech, q, v_plus)
+    g = kin.velocity_basis(mech, q)
+    imp = g.T @ (mass_matrix(mech, q) @ (v_plus - v_minus))
+    act, free = independent_columns(mech)
+    lam = imp[act]
+    qd_mean = 0.5 * (v_plus + v_minus)[mech.actuated_v]
+    return PrescribedJump(actuator_impulses=lam, actuator_work=lam * qd_mean, unbalanced=imp[free])

@@ -1,0 +1,41 @@
+"""Findings tables: each claim of a paper, what pinleg measured, agree or not, and why."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One row of a findings table.
+
+    Attributes:
+        claim: What the paper says.
+        measured: What pinleg measured (text built from computed numbers).
+        verdict: ``"agree"``, ``"disagree"``, ``"partly"`` or ``"n/a"``.
+        why: The reason, in particular for a disagreement.
+    """
+
+    claim: str
+    measured: str
+    verdict: str
+    why: str
+
+
+def to_markdown(rows: list[Finding]) -> str:
+    """The table as GitHub-flavoured Markdown."""
+
+    def cell(text: str) -> str:
+        return text.replace("|", "\\|").replace("\n", " ")
+
+    out = ["| claim (paper) | pinleg measures | verdict | why |", "|---|---|---|---|"]
+    out += [f"| {cell(r.claim)} | {cell(r.measured)} | {r.verdict} | {cell(r.why)} |" for r in rows]
+    return "\n".join(out) + "\n"
+
+
+def save(rows: list[Finding], path: Path) -> None:
+    """Write ``findings.md`` and ``findings.json`` next to each other."""
+    path.with_suffix(".md").write_text(to_markdown(rows))
+    path.with_suffix(".json").write_text(json.dumps([asdict(r) for r in rows], indent=2))

@@ -1,0 +1,436 @@
+"""Study of seed 000: actuator loads and energy of the hybrid quadruped leg along gaits.
+
+Reproduces the seed's analysis on ``hybrid_quadruped_leg`` (pinleg's own geometry: the seed
+gives no dimensions, see ``robots/hybrid_quadruped_leg/params.xacro``):
+
+1. the three cylinder forces over one cycle of straight and of lateral walking, 1200 N of
+   vertical ground force in stance (the seed's load; swing first half, stance second half,
+   parabolic x/y and cycloidal z swing, as the seed describes);
+2. when each force peaks, and whether the peak depends on the swing height;
+3. peak force against step length: τ2, τ4 straight, τ8 lateral;
+4. the energy index η against step length and lift height (straight) and against lateral step
+   length, in three variants (net, positive and absolute actuator work);
+5. a findings table built from those numbers.
+
+The hip is fixed and the body moves at constant velocity (the hip frame is inertial); the
+robot's mass for η is ``m_body + 4 × m_leg`` from the URDF.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg import analysis, gait
+from pinleg.loading import load
+from pinleg.studies.findings import Finding, save
+
+ROBOT = "hybrid_quadruped_leg"
+STANCE_FORCE = (0.0, 0.0, 1200.0)  # [N] seed 000
+VARIANTS = ("net", "positive", "absolute")
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Study parameters (SI).
+
+    Attributes:
+        height: Stance height of the foot below the hip [m] (negative).
+        period: Gait period [s].
+        duty: Stance fraction [1] (seed: stance is the second half).
+        step: Step length of the single-cycle plots, straight [m].
+        lateral_step: Lateral step length of the single-cycle plots [m].
+        lift: Swing height of the single-cycle plots [m].
+        steps: Straight step lengths of the sweep [m].
+        lateral_steps: Lateral step lengths of the sweep [m].
+        lifts: Lift heights of the sweep [m].
+        samples: Samples per cycle.
+    """
+
+    height: float = -0.43
+    period: float = 1.0
+    duty: float = 0.5
+    step: float = 0.20
+    lateral_step: float = 0.10
+    lift: float = 0.06
+    steps: tuple[float, ...] = tuple(np.round(np.linspace(0.05, 0.30, 10), 4))
+    lateral_steps: tuple[float, ...] = tuple(np.round(np.linspace(0.025, 0.25, 10), 4))
+    lifts: tuple[float, ...] = (0.02, 0.04, 0.06, 0.08, 0.10)
+    samples: int = 200
+
+    @classmethod
+    def quick(cls) -> Settings:
+        """A coarse version for tests (4 × 3 grids, 60 samples)."""
+        return cls(
+            steps=(0.05, 0.13, 0.21, 0.29),
+            lateral_steps=(0.04, 0.1, 0.16, 0.22),
+            lifts=(0.03, 0.06, 0.09),
+            samples=60,
+        )
+
+
+def _leg_gait(s: Settings, step: float, lift: float, lateral: bool) -> gait.LegGait:
+    xy = (0.0, step) if lateral else (step, 0.0)
+    return gait.LegGait(s.period, s.duty, xy, lift, (0.0, 0.0, s.height))
+
+
+def _run(args: tuple[Settings, float, float, bool]) -> analysis.GaitResult:
+    s, step, lift, lateral = args
+    return analysis.run_gait(
+        load(ROBOT), _leg_gait(s, step, lift, lateral), STANCE_FORCE, s.samples
+    )
+
+
+@dataclass(frozen=True)
+class Seed000Results:
+    """Everything the study computed.
+
+    Attributes:
+        settings: The parameters.
+        mass: Robot mass used for η [kg].
+        straight: One cycle of straight walking.
+        lateral: One cycle of lateral walking.
+        peaks_straight: Peak force [N] per (step, lift, actuator), shape ``(S, L, 3)``.
+        peaks_lateral: Same for lateral steps, shape ``(S, L, 3)``.
+        peak_phase_straight: Phase of each peak, shape ``(S, L, 3)``.
+        peak_phase_lateral: Same, lateral.
+        eta_straight: η per (variant, step, lift), shape ``(3, S, L)``.
+        eta_lateral: Same, lateral.
+        touchdown_phase: Phase of touchdown [1].
+        findings: The findings table.
+    """
+
+    settings: Settings
+    mass: float
+    straight: analysis.GaitResult
+    lateral: analysis.GaitResult
+    peaks_straight: np.ndarray
+    peaks_lateral: np.ndarray
+    peak_phase_straight: np.ndarray
+    peak_phase_lateral: np.ndarray
+    eta_straight: np.ndarray
+    eta_lateral: np.ndarray
+    touchdown_phase: float
+    findings: list[Finding] = field(default_factory=list)
+
+
+def robot_mass() -> float:
+    """``m_body + 4 m_leg`` [kg] from the bundled URDFs."""
+    from pinleg.robots import parameters
+
+    leg = load(ROBOT)
+    return float(parameters(ROBOT)["hq_m_body"] + 4 * pin.computeTotalMass(leg.model))
+
+
+def run(settings: Settings | None = None, processes: int | None = None) -> Seed000Results:
+    """Run the study (about 100 gait cycles; parallel over the cores)."""
+    s = settings or Settings()
+    mass = robot_mass()
+    grid = [(st, li) for st in s.steps for li in s.lifts]
+    lat_grid = [(st, li) for st in s.lateral_steps for li in s.lifts]
+    jobs = (
+        [(s, s.step, s.lift, False), (s, s.lateral_step, s.lift, True)]
+        + [(s, st, li, False) for st, li in grid]
+        + [(s, st, li, True) for st, li in lat_grid]
+    )
+    results = analysis.sweep(_run, jobs, processes=processes, label="seed 000")
+    straight, lateral = results[0], results[1]
+    res_s = results[2 : 2 + len(grid)]
+    res_l = results[2 + len(grid) :]
+    shape = (len(s.steps), len(s.lifts))
+    lshape = (len(s.lateral_steps), len(s.lifts))
+
+    def peaks(rs: list, shp: tuple) -> tuple[np.ndarray, np.ndarray]:
+        val = np.array([[pk.value for pk in r.peaks().values()] for r in rs]).reshape(*shp, 3)
+        ph = np.array([[pk.phase for pk in r.peaks().values()] for r in rs]).reshape(*shp, 3)
+        return val, ph
+
+    def etas(rs: list, shp: tuple) -> np.ndarray:
+        return np.array(
+            [[analysis.energy_index(r, mass, variant=v) for r in rs] for v in VARIANTS]
+        ).reshape(len(VARIANTS), *shp)
+
+    ps, phs = peaks(res_s, shape)
+    pl, phl = peaks(res_l, lshape)
+    out = Seed000Results(
+        settings=s,
+        mass=mass,
+        straight=straight,
+        lateral=lateral,
+        peaks_straight=ps,
+        peaks_lateral=pl,
+        peak_phase_straight=phs,
+        peak_phase_lateral=phl,
+        eta_straight=etas(res_s, shape),
+        eta_lateral=etas(res_l, lshape),
+        touchdown_phase=1.0 - s.duty,
+    )
+    return Seed000Results(**{**out.__dict__, "findings": findings(out)})
+
+
+def _monotonic(x: np.ndarray) -> str:
+    d = np.diff(x)
+    if np.all(d > 0):
+        return "increasing"
+    if np.all(d < 0):
+        return "decreasing"
+    return "not monotonic"
+
+
+def _r2(x: np.ndarray, y: np.ndarray) -> float:
+    coef = np.polyfit(x, y, 1)
+    res = y - np.polyval(coef, x)
+    return float(1 - res @ res / np.sum((y - y.mean()) ** 2))
+
+
+def findings(r: Seed000Results) -> list[Finding]:
+    """The findings table, built from the computed arrays (no typed numbers)."""
+    from pinleg.robots import parameters
+
+    s = r.settings
+    names = ("cyl2", "cyl4", "cyl8")
+    li = s.lifts.index(s.lift) if s.lift in s.lifts else len(s.lifts) // 2
+    pk_s, pk_l = r.straight.peaks(), r.lateral.peaks()
+    steps, lsteps = np.array(s.steps), np.array(s.lateral_steps)
+    lever = parameters(ROBOT)["hq_a"]
+    rows = []
+
+    rows.append(
+        Finding(
+            claim="Cylinder forces over a cycle with 1200 N stance load match an ADAMS model "
+            "within about ±2 N",
+            measured=f"straight walk, step {1e3 * s.step:.0f} mm: peaks "
+            + ", ".join(f"{n} {pk_s[n].value:.0f} N" for n in names)
+            + f"; lateral walk, step {1e3 * s.lateral_step:.0f} mm: peaks "
+            + ", ".join(f"{n} {pk_l[n].value:.0f} N" for n in names),
+            verdict="n/a",
+            why="pinleg's leg geometry and masses are its own (the seed gives none), so its forces "
+            "cannot be compared number for number; pinleg's inverse dynamics is checked instead "
+            "against independent references in the test suite (closed forms, virtual work, forward "
+            "dynamics).",
+        )
+    )
+
+    ph = r.peak_phase_straight[:, li, :2]  # planar cylinders, straight walking
+    at_td = np.abs(ph - r.touchdown_phase) < 2.0 / s.samples
+    planar = r.peaks_straight[:, :, :2]
+    spread = float((np.ptp(planar, axis=1) / np.abs(planar).max(axis=1)).max())
+    share = float(at_td.mean())
+    other = float(np.median(ph[~at_td])) if (~at_td).any() else float("nan")
+    rows.append(
+        Finding(
+            claim="Each actuator's maximum force occurs at foot touchdown (start of stance) and its "
+            "size is largely independent of swing height",
+            measured=f"straight walking, planar cylinders: the peak is at touchdown in "
+            f"{100 * share:.0f}% of the cases (the others at phase {other:.2f}, lift-off); the peak "
+            f"changes by at most {100 * spread:.2g}% over lift heights {1e3 * s.lifts[0]:.0f}-"
+            f"{1e3 * s.lifts[-1]:.0f} mm",
+            verdict="agree"
+            if share == 1 and spread < 0.05
+            else "partly"
+            if spread < 0.05
+            else "disagree",
+            why="the peaks fall in stance, where the 1200 N load acts and the swing height plays no "
+            f"part; in the straight cycle cyl2 peaks at phase {pk_s['cyl2'].phase:.2f} and cyl4 at "
+            f"{pk_s['cyl4'].phase:.2f} (touchdown {r.touchdown_phase:.2f}): which end of the stance "
+            "loads a cylinder most is a matter of the lever geometry.",
+        )
+    )
+
+    t2 = np.abs(r.peaks_straight[:, li, 0])
+    t4 = np.abs(r.peaks_straight[:, li, 1])
+    t8s = float(np.abs(r.peaks_straight[:, :, 2]).max())
+    rows.append(
+        Finding(
+            claim="Straight walking: the lateral actuator force is zero; peak τ2 and τ4 increase "
+            "monotonically with step length",
+            measured=f"|τ8| ≤ {t8s:.1e} N ({t8s / t2.max():.0e} of |τ2|); "
+            f"|τ2| {t2[0]:.0f} → {t2[-1]:.0f} N ({_monotonic(t2)}), "
+            f"|τ4| {t4[0]:.0f} → {t4[-1]:.0f} N ({_monotonic(t4)}) over steps "
+            f"{1e3 * steps[0]:.0f}-{1e3 * steps[-1]:.0f} mm",
+            verdict="agree"
+            if _monotonic(t2) == _monotonic(t4) == "increasing" and t8s < 1e-3 * t2.max()
+            else "disagree",
+            why="a longer step puts the stance foot further from the hip, lengthening the lever of "
+            "the load about the pantograph pivots; with no lateral motion cylinder 8 only holds the lateral linkage's weight.",
+        )
+    )
+
+    t8 = np.abs(r.peaks_lateral[:, li, 2])
+    r2 = _r2(lsteps, t8)
+    largest = np.abs(r.peaks_lateral[:, li, :]).argmax(axis=1)
+    rows.append(
+        Finding(
+            claim="Lateral walking: peak τ8 increases about linearly with lateral step length, and "
+            "the lateral cylinder carries the largest force",
+            measured=f"|τ8| {t8[0]:.0f} → {t8[-1]:.0f} N ({_monotonic(t8)}, linear fit R² = "
+            f"{r2:.3f}); largest of the three per step: {', '.join(names[k] for k in largest)}",
+            verdict="agree"
+            if r2 > 0.95 and np.all(largest == 2)
+            else "partly"
+            if r2 > 0.95
+            else "disagree",
+            why="τ8 balances the moment of the load about the swing axis, whose arm grows about "
+            "linearly with the lateral foot offset; in pinleg's geometry the planar cylinders carry "
+            f"the load through {1e3 * lever:.0f} mm levers and stay the most loaded, whereas the "
+            "seed's lateral cylinder acts as a force-amplifying lever.",
+        )
+    )
+
+    mid = len(s.steps) // 2
+    eta_net = float(np.abs(r.eta_straight[0]).max())
+    trends = {
+        v: (_monotonic(r.eta_straight[k, :, li]), _monotonic(r.eta_straight[k, mid, :]))
+        for k, v in enumerate(VARIANTS)
+        if v != "net"
+    }
+    rows.append(
+        Finding(
+            claim="Straight walking: η decreases with step length and increases with lift height",
+            measured=f"|η_net| ≤ {eta_net:.1e}; "
+            + "; ".join(f"η_{v}: vs step {a}, vs lift {b}" for v, (a, b) in trends.items())
+            + f" (η_positive {r.eta_straight[1, 0, li]:.3f} → {r.eta_straight[1, -1, li]:.3f} "
+            "over the steps)",
+            verdict="agree"
+            if all(t == ("decreasing", "increasing") for t in trends.values())
+            else "partly"
+            if any(t == ("decreasing", "increasing") for t in trends.values())
+            else "disagree",
+            why="a rigid, conservative leg does no net work over a periodic cycle (η_net ≈ 0 for "
+            "every gait), so the trends live in the variants that do not recover negative work: "
+            "the antagonistic planar cylinders trade work through the pantograph in stance.",
+        )
+    )
+
+    best = [int(np.argmin(r.eta_lateral[1, :, k])) for k in range(len(s.lifts))]
+    interior = [0 < b < len(lsteps) - 1 for b in best]
+    by_lift = _monotonic(r.eta_lateral[1, len(s.lateral_steps) // 2, :])
+    per_lift = ", ".join(
+        f"lift {1e3 * lift:.0f} mm: {1e3 * lsteps[b]:.0f} mm" + ("" if inner else " (edge)")
+        for lift, b, inner in zip(s.lifts, best, interior, strict=True)
+    )
+    rows.append(
+        Finding(
+            claim="Lateral walking: η has an optimum at a moderate lateral step (about 100 mm) and increases with lift height",
+            measured=f"the lateral step with the smallest η_positive, over {1e3 * lsteps[0]:.0f}-{1e3 * lsteps[-1]:.0f} mm: {per_lift}; η vs lift: {by_lift}",
+            verdict="agree"
+            if all(interior) and by_lift == "increasing"
+            else "partly"
+            if any(interior) or by_lift == "increasing"
+            else "disagree",
+            why="η divides the cycle's work by the distance travelled; whether the work per cycle grows faster than the step length, hence whether an interior optimum exists and where, depends on the leg's geometry, and pinleg's is not the seed's: "
+            + (
+                "here an interior optimum appears for lifts "
+                + ", ".join(
+                    f"{1e3 * lift:.0f}"
+                    for lift, inner in zip(s.lifts, interior, strict=True)
+                    if inner
+                )
+                + " mm"
+                if any(interior)
+                else "here η grows with the lateral step over the whole range"
+            )
+            + ".",
+        )
+    )
+    return rows
+
+
+def write(r: Seed000Results, out: Path) -> list[Path]:
+    """Figures (PNG), data (npz, CSV) and the findings table into ``out``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    files = []
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8), sharey=False)
+    for ax, res, title in (
+        (axes[0], r.straight, "straight walk"),
+        (axes[1], r.lateral, "lateral walk"),
+    ):
+        for k, name in enumerate(res.actuators):
+            ax.plot(res.phase, res.tau_act[:, k] / 1e3, label=name)
+        ax.axvline(r.touchdown_phase, color="k", lw=0.8, ls="--")
+        ax.set_xlabel("phase (swing | stance)")
+        ax.set_ylabel("cylinder force [kN]")
+        ax.set_title(title)
+        ax.legend()
+    fig.tight_layout()
+    files.append(out / "forces_cycle.png")
+    fig.savefig(files[-1], dpi=110)
+    plt.close(fig)
+
+    s = r.settings
+    li = s.lifts.index(s.lift) if s.lift in s.lifts else len(s.lifts) // 2
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+    for k, name in enumerate(("cyl2", "cyl4")):
+        axes[0].plot(
+            1e3 * np.array(s.steps), np.abs(r.peaks_straight[:, li, k]) / 1e3, "o-", label=name
+        )
+    axes[0].set_title("straight walk: peak force vs step length")
+    for k, name in enumerate(("cyl2", "cyl4", "cyl8")):
+        axes[1].plot(
+            1e3 * np.array(s.lateral_steps),
+            np.abs(r.peaks_lateral[:, li, k]) / 1e3,
+            "o-",
+            label=name,
+        )
+    axes[1].set_title("lateral walk: peak force vs lateral step")
+    for ax in axes:
+        ax.set_xlabel("step length [mm]")
+        ax.set_ylabel("|peak force| [kN]")
+        ax.legend()
+    fig.tight_layout()
+    files.append(out / "peaks_vs_step.png")
+    fig.savefig(files[-1], dpi=110)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+    for j, lift in enumerate(s.lifts):
+        axes[0].plot(
+            1e3 * np.array(s.steps),
+            r.eta_straight[1, :, j],
+            "o-",
+            label=f"lift {1e3 * lift:.0f} mm",
+        )
+        axes[1].plot(
+            1e3 * np.array(s.lateral_steps),
+            r.eta_lateral[1, :, j],
+            "o-",
+            label=f"lift {1e3 * lift:.0f} mm",
+        )
+    axes[0].set_title("straight walk: η (positive work)")
+    axes[1].set_title("lateral walk: η (positive work)")
+    for ax in axes:
+        ax.set_xlabel("step length [mm]")
+        ax.set_ylabel("η [1]")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    files.append(out / "eta.png")
+    fig.savefig(files[-1], dpi=110)
+    plt.close(fig)
+
+    np.savez(
+        out / "seed000.npz",
+        steps=s.steps,
+        lateral_steps=s.lateral_steps,
+        lifts=s.lifts,
+        peaks_straight=r.peaks_straight,
+        peaks_lateral=r.peaks_lateral,
+        peak_phase_straight=r.peak_phase_straight,
+        peak_phase_lateral=r.peak_phase_lateral,
+        eta_straight=r.eta_straight,
+        eta_lateral=r.eta_lateral,
+        variants=VARIANTS,
+        mass=r.mass,
+    )
+    r.straight.save_csv(out / "straight_cycle.csv")
+    r.lateral.save_csv(out / "lateral_cycle.csv")
+    save(r.findings, out / "findings")
+    files += [out / "seed000.npz", out / "findings.md"]
+    return files

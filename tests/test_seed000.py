@@ -1,0 +1,84 @@
+"""The seed 000 study: findings generated from results, covering the seed's claims."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+from pinleg import analysis, cli, gait
+from pinleg.studies import seed000
+
+
+@pytest.fixture(scope="module")
+def quick():
+    return seed000.run(seed000.Settings.quick(), processes=1)
+
+
+def test_findings_cover_the_claims(quick):
+    claims = " ".join(f.claim for f in quick.findings)
+    for key in (
+        "1200 N",
+        "touchdown",
+        "τ2 and τ4",
+        "τ8",
+        "η decreases with step length",
+        "optimum",
+    ):
+        assert key in claims
+    assert all(f.verdict in ("agree", "disagree", "partly", "n/a") for f in quick.findings)
+
+
+def test_findings_numbers_come_from_the_results(quick):
+    """Change the results and the table changes: nothing in 'measured' is typed in."""
+    import dataclasses
+
+    row = next(f for f in quick.findings if "τ8 increases" in f.claim)
+    t8 = np.abs(quick.peaks_lateral[:, quick.settings.lifts.index(0.06), 2])
+    assert f"{t8[0]:.0f} → {t8[-1]:.0f} N" in row.measured
+    doubled = dataclasses.replace(quick, peaks_lateral=2 * quick.peaks_lateral)
+    row2 = next(f for f in seed000.findings(doubled) if "τ8 increases" in f.claim)
+    assert f"{2 * t8[0]:.0f} → {2 * t8[-1]:.0f} N" in row2.measured
+
+
+def test_peaks_are_in_stance_and_do_not_depend_on_lift(quick):
+    """The 1200 N stance load sets the peaks: they are in stance, the same for every lift."""
+    planar = quick.peaks_straight[:, :, :2]
+    assert np.allclose(planar, planar[:, :1, :], rtol=1e-6)
+    assert np.all(quick.peak_phase_straight[:, :, :2] >= quick.touchdown_phase - 1e-9)
+
+
+def test_net_work_of_a_periodic_cycle_is_zero():
+    """A rigid leg with a fixed hip is conservative: over a cycle the actuators' net work
+    (smooth parts and join impulses) is zero, so η_net = 0; η_positive is positive."""
+    leg = seed000.load(seed000.ROBOT)
+    res = analysis.run_gait(
+        leg, gait.LegGait(1.0, 0.5, (0.15, 0.05), 0.05, (0, 0, -0.43)), samples=120
+    )
+    w = res.work()
+    assert abs(w.net.sum()) <= 1e-6 * w.absolute.sum()
+    assert analysis.energy_index(res, mass=220.0, variant="positive") > 0
+    assert res.join_impulses.shape == (2, 3) and np.abs(res.join_impulses).max() > 0
+
+
+def test_cli_writes_figures_and_table(tmp_path, capsys):
+    assert cli.main(["study", "seed000", "--quick", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "| claim (paper) |" in out
+    for name in (
+        "forces_cycle.png",
+        "peaks_vs_step.png",
+        "eta.png",
+        "findings.md",
+        "findings.json",
+        "seed000.npz",
+        "straight_cycle.csv",
+    ):
+        assert (tmp_path / name).stat().st_size > 0
+    assert re.search(r"\| (agree|partly|disagree|n/a) \|", (tmp_path / "findings.md").read_text())
+
+
+def test_unknown_study_is_one_line(capsys):
+    assert cli.main(["study", "seed999"]) == 2
+    assert "unknown study 'seed999'" in capsys.readouterr().err
