@@ -3,7 +3,7 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 
-.PHONY: demo test test-slow lint urdf bench clean
+.PHONY: demo test test-slow study urdf bench clean
 
 $(BIN)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -21,11 +21,14 @@ test: $(BIN)/.installed        ## install, then run the test suite (what CI runs
 test-slow: $(BIN)/.installed   ## the long studies
 	$(BIN)/python -m pytest -q -m slow
 
+study: $(BIN)/.installed       ## the seed 000 study (figures, data, findings) into out/seed000
+	$(BIN)/pinleg study seed000 --out out/seed000
+
 urdf: $(BIN)/.installed        ## regenerate urdf/ from robots/
 	$(BIN)/pinleg urdf
 
 bench: $(BIN)/.installed
-	cd benchmarks && ../$(BIN)/python bench_kinematics.py && ../$(BIN)/python bench_dynamics.py
+	cd benchmarks && ../$(BIN)/python bench_kinematics.py && ../$(BIN)/python bench_dynamics.py && ../$(BIN)/python bench_gait.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info

@@ -39,13 +39,24 @@ class SolveResult:
     converged: bool
 
 
+_BOUNDED: dict[int, tuple[pin.Model, tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
+
+
 def bounded_v(model: pin.Model) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Velocity indices of 1-dof joints with finite limits, their q indices, and nothing else.
+    """Velocity indices of 1-dof joints, their q indices, and whether their limits are finite.
+
+    Cached per model object (the limits of a loaded mechanism do not change).
 
     Returns:
-        ``(v_idx, q_idx)`` of every coordinate whose joint has ``nq == nv == 1``, and a boolean
-        mask over those saying whether both limits are finite.
+        ``(v_idx, q_idx, finite)`` for every joint with ``nq == nv == 1``.
     """
+    entry = _BOUNDED.get(id(model))
+    if entry is None or entry[0] is not model:
+        entry = _BOUNDED[id(model)] = (model, _bounded_v(model))
+    return entry[1]
+
+
+def _bounded_v(model: pin.Model) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     v_idx, q_idx, finite = [], [], []
     for j in model.joints[1:]:
         if j.nq == 1 and j.nv == 1:

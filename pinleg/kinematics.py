@@ -88,7 +88,9 @@ def loop_rank(mech: Mechanism, q: np.ndarray) -> int:
     return int(np.linalg.matrix_rank(jac, tol=1e-9 * max(1.0, float(np.abs(jac).max()))))
 
 
-def velocity_basis_from(jac: np.ndarray, independent_v: np.ndarray) -> np.ndarray:
+def velocity_basis_from(
+    jac: np.ndarray, independent_v: np.ndarray, dependent_v: np.ndarray | None = None
+) -> np.ndarray:
     """Velocity basis ``G`` from a loop Jacobian: ``v = G v_ind``, ``J G = 0``, ``G[ind] = I``.
 
     Redundant rows (a planar loop closed by a 3D point constraint) are handled by an SVD of the
@@ -97,6 +99,7 @@ def velocity_basis_from(jac: np.ndarray, independent_v: np.ndarray) -> np.ndarra
     Args:
         jac: Loop Jacobian, shape ``(m, nv)``.
         independent_v: Indices of the independent velocities, shape ``(k,)``.
+        dependent_v: The other indices, if already known (saves a set difference).
 
     Returns:
         ``G``, shape ``(nv, k)``.
@@ -106,7 +109,7 @@ def velocity_basis_from(jac: np.ndarray, independent_v: np.ndarray) -> np.ndarra
     """
     nv = jac.shape[1]
     ind = np.asarray(independent_v, dtype=int)
-    dep = np.setdiff1d(np.arange(nv), ind)
+    dep = np.setdiff1d(np.arange(nv), ind) if dependent_v is None else dependent_v
     g = np.zeros((nv, len(ind)))
     g[ind, np.arange(len(ind))] = 1.0
     if len(dep) == 0:
@@ -138,7 +141,7 @@ def velocity_basis(mech: Mechanism, q: np.ndarray) -> np.ndarray:
     """
     if not mech.closures:
         return np.eye(mech.nv)[:, mech.independent_v]
-    return velocity_basis_from(loop_jacobian(mech, q), mech.independent_v)
+    return velocity_basis_from(loop_jacobian(mech, q), mech.independent_v, mech.dependent_v)
 
 
 def _foot_id(mech: Mechanism, foot: str | None) -> tuple[str, int]:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import pinocchio as pin
@@ -86,9 +87,9 @@ class Mechanism:
         """Number of actuators."""
         return len(self.actuators)
 
-    @property
+    @cached_property
     def dependent_v(self) -> np.ndarray:
-        """Indices into ``v`` of the velocities that the loops determine."""
+        """Indices into ``v`` of the velocities that the loops determine (computed once)."""
         return np.setdiff1d(np.arange(self.nv), self.independent_v)
 
     @property

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import functools
+import os
+
+os.environ.setdefault("MPLBACKEND", "Agg")  # headless: figures render to files
 
 import numpy as np
 import pytest

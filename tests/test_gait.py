@@ -115,3 +115,44 @@ def test_load_distribution_sums_to_the_body_load_and_respects_cones():
         gait.distribute(pts, force, np.cross([-0.45, 0.2, -0.43], force), mu=mu)
     with pytest.raises(gait.LoadInfeasible):  # pull the body sideways harder than friction
         gait.distribute(pts, np.array([5000.0, 0.0, 1000.0]), mu=mu)
+
+
+def test_body_weight_loads_carry_the_robot():
+    """Four feet down: they carry m g with zero moment about the hip centroid; a crawl's
+    three-foot instants put the centre of mass on the support's edge (a static crawl must
+    shift its body), which the QP reports as infeasible."""
+    hips = {
+        "FL_foot": np.array([0.45, 0.2, 0.0]),
+        "FR_foot": np.array([0.45, -0.2, 0.0]),
+        "HL_foot": np.array([-0.45, 0.2, 0.0]),
+        "HR_foot": np.array([-0.45, -0.2, 0.0]),
+    }
+    walk = gait.Gait(
+        "four-beat",
+        gait.LegGait(2.0, 0.9, (0.1, 0.0), 0.04, (0, 0, -0.43)),
+        {"FL_foot": 0.0, "HR_foot": 0.25, "FR_foot": 0.5, "HL_foot": 0.75},
+    )
+    t = np.linspace(0, 2.0, 81)
+    down = sum(lg.sample(t).stance.astype(int) for lg in walk.legs().values())
+    t4 = t[down == 4]
+    loads = gait.body_weight_loads(walk, hips, mass=220.0, times=t4, mu=0.6)
+    total = sum(loads.values())
+    assert np.allclose(total, [0.0, 0.0, 220.0 * 9.81], atol=1e-5)
+    moment = sum(np.cross(hips[f] + walk.legs()[f].sample(t4).p, loads[f]) for f in loads)
+    assert np.allclose(moment, 0.0, atol=1e-5)
+    with pytest.raises(gait.LoadInfeasible):
+        gait.body_weight_loads(walk, hips, 220.0, t[down == 3])
+
+
+def test_run_gait_with_a_force_history():
+    import pinleg
+    from pinleg import analysis
+
+    leg = pinleg.load("hybrid_quadruped_leg")
+    lg = gait.LegGait(1.0, 0.5, (0.15, 0.0), 0.05, (0.0, 0.0, -0.43))
+    res = analysis.run_gait(
+        leg, lg, stance_force=lambda t: np.tile([0.0, 0.0, 600.0], (len(t), 1)), samples=60
+    )
+    ref = analysis.run_gait(leg, lg, stance_force=(0.0, 0.0, 600.0), samples=60)
+    assert np.allclose(res.tau_act, ref.tau_act)
+    assert res.plot() is not None

@@ -12,6 +12,7 @@ work).
 from __future__ import annotations
 
 import csv
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -91,6 +92,21 @@ class GaitResult:
         neg = parts[0].negative + parts[1].negative + np.minimum(self.join_work, 0).sum(axis=0)
         return dyn.Work(net=net, positive=pos, negative=neg, absolute=pos - neg)
 
+    def plot(self, ax: object | None = None) -> object:
+        """Plot the actuator forces over the cycle (matplotlib); returns the axes."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(6, 3.5))
+        for k, name in enumerate(self.actuators):
+            ax.plot(self.phase, self.tau_act[:, k], label=name)
+        touchdown = self.phase[np.flatnonzero(self.stance)[0]]
+        ax.axvline(touchdown, color="k", lw=0.8, ls="--")
+        ax.set_xlabel("phase (swing | stance)")
+        ax.set_ylabel("actuator force [N or N·m]")
+        ax.legend()
+        return ax
+
     def save_csv(self, path: str | Path) -> Path:
         """Write the time series as CSV (one row per sample, SI units in the header)."""
         path = Path(path)
@@ -137,7 +153,7 @@ class GaitResult:
 def run_gait(
     leg: Mechanism,
     gait: LegGait,
-    stance_force: np.ndarray = (0.0, 0.0, 1200.0),
+    stance_force: np.ndarray | Callable[[np.ndarray], np.ndarray] = (0.0, 0.0, 1200.0),
     samples: int = 200,
     foot: str | None = None,
 ) -> GaitResult:
@@ -146,7 +162,9 @@ def run_gait(
     Args:
         leg: A leg mechanism (its world frame is the hip frame).
         gait: The foot path.
-        stance_force: Ground force on the foot in stance [N], world axes.
+        stance_force: Ground force on the foot in stance [N], world axes: a constant
+            ``(3,)`` vector, or a function of the sample times (from lift-off) [s] returning
+            ``(N, 3)`` (for example from :func:`pinleg.gait.body_weight_loads`).
         samples: Samples per cycle (split between swing and stance in time proportion).
         foot: The foot (may be omitted for a one-foot leg).
 
@@ -176,7 +194,10 @@ def run_gait(
     phase = t / gait.period
 
     motion = dyn.motion_from_feet(leg, {foot: (p, pd, pdd)})
-    ff = np.where(stance[:, None], np.asarray(stance_force, dtype=float)[None, :], 0.0)
+    if callable(stance_force):
+        ff = np.asarray(stance_force(t), dtype=float) * stance[:, None]
+    else:
+        ff = np.where(stance[:, None], np.asarray(stance_force, dtype=float)[None, :], 0.0)
     ident = dyn.inverse_dynamics_trajectory(leg, motion, {foot: ff})
     qd_act = motion.v[:, leg.actuated_v]
 

@@ -227,7 +227,7 @@ def _project(mech: Mechanism, q: np.ndarray, v: np.ndarray) -> tuple:
     qp = kin.assemble(mech, q_guess=q)
     jac = kin.loop_jacobian(mech, qp)
     vel = float(np.max(np.abs(jac @ v)))
-    vp = kin.velocity_basis_from(jac, mech.independent_v) @ v[mech.independent_v]
+    vp = kin.velocity_basis_from(jac, mech.independent_v, mech.dependent_v) @ v[mech.independent_v]
     return qp, vp, pos, vel
 
 

@@ -7,7 +7,7 @@ from pinleg.gait.curves import (
     step_cycloidal,
     step_parabolic,
 )
-from pinleg.gait.loads import LoadInfeasible, distribute
+from pinleg.gait.loads import LoadInfeasible, body_weight_loads, distribute
 from pinleg.gait.schedule import (
     FootSamples,
     Gait,
@@ -24,6 +24,7 @@ __all__ = [
     "Gait",
     "LegGait",
     "LoadInfeasible",
+    "body_weight_loads",
     "crawl",
     "distribute",
     "lateral_walk",

@@ -89,3 +89,48 @@ def distribute(
     if residual > 1e-6 * max(1.0, np.abs(b).max()) or viol > 1e-6 * max(1.0, np.abs(b).max()):
         raise LoadInfeasible(feet or [f"foot {i}" for i in range(n)], max(residual, viol))
     return f.reshape(n, 3)
+
+
+def body_weight_loads(
+    gait: object,
+    hips: dict[str, np.ndarray],
+    mass: float,
+    times: np.ndarray,
+    mu: float = 0.6,
+    g: float = 9.81,
+) -> dict[str, np.ndarray]:
+    """Ground forces on each foot along a gait: the robot's weight over the stance feet.
+
+    At each time the feet in stance (world position = hip + foot in the hip frame) share the
+    weight ``m g`` by :func:`distribute` with zero moment about the centre of mass (at the hip
+    centroid; constant body velocity, so no inertial load). Feet in swing carry nothing.
+
+    Args:
+        gait: A :class:`~pinleg.gait.Gait` (its ``legs()`` give each foot's path).
+        hips: Hip position of each foot in the body frame [m].
+        mass: Robot mass with payload [kg].
+        times: Sample times [s], shape ``(N,)``.
+        mu: Friction coefficient.
+        g: Gravity [m/s²].
+
+    Returns:
+        ``{foot: (N, 3)}`` ground forces [N], world axes.
+
+    Raises:
+        LoadInfeasible: At some time the stance feet cannot carry the weight (for example a
+            single foot in stance, or the centre of mass outside the support).
+    """
+    legs = gait.legs()  # type: ignore[attr-defined]
+    samples = {f: legs[f].sample(times) for f in legs}
+    com = np.mean([hips[f] for f in legs], axis=0)
+    out = {f: np.zeros((len(times), 3)) for f in legs}
+    weight = np.array([0.0, 0.0, mass * g])
+    for k in range(len(times)):
+        feet = [f for f in legs if samples[f].stance[k]]
+        if not feet:
+            raise LoadInfeasible([], float("inf"))
+        pts = np.array([hips[f] + samples[f].p[k] for f in feet])
+        forces = distribute(pts, weight, np.cross(com, weight), mu=mu, feet=feet)
+        for f, force in zip(feet, forces, strict=True):
+            out[f][k] = force
+    return out
