@@ -156,3 +156,57 @@ def test_run_gait_with_a_force_history():
     ref = analysis.run_gait(leg, lg, stance_force=(0.0, 0.0, 600.0), samples=60)
     assert np.allclose(res.tau_act, ref.tau_act)
     assert res.plot() is not None
+
+
+def test_actuator_limits_shape_the_load_distribution():
+    """Two feet share 2000 N; foot 0's actuator (here its vertical force, A = e_z) capped at
+    600 N: feasible when the load sits towards foot 1, infeasible when it sits on foot 0."""
+    pts = np.array([[0.3, 0.0, -0.43], [-0.3, 0.0, -0.43]])
+    force = np.array([0.0, 0.0, 2000.0])
+    moment = np.cross([0.1, 0.0, -0.43], force)  # centre of pressure towards foot 0
+    free = gait.distribute(pts, force, moment)
+    assert free[0, 2] > 1000
+    a = np.array([[0.0, 0.0, 1.0]])
+    capped = gait.distribute(
+        pts, force, None, actuator_limits=[(0, a, np.zeros(1), [0.0], [600.0])]
+    )
+    assert capped[0, 2] <= 600 + 1e-6 and np.allclose(capped.sum(axis=0), force, atol=1e-6)
+    with pytest.raises(gait.LoadInfeasible):
+        gait.distribute(pts, force, moment, actuator_limits=[(0, a, np.zeros(1), [0.0], [600.0])])
+
+
+def test_energy_index_on_a_hand_checkable_case():
+    """Constant power P on one actuator for a period T: η = legs · P T / (m g L)."""
+    from pinleg.analysis import GaitResult, energy_index
+
+    # run_gait's convention: swing then stance samples, each phase with both of its ends
+    t = np.concatenate([np.linspace(0.0, 0.5, 6), np.linspace(0.5, 1.0, 6)])
+    stance = np.arange(len(t)) >= 6
+    n = len(t)
+    zeros = np.zeros((n, 3))
+    power = np.zeros((n, 3))
+    power[:, 0] = 50.0  # W
+    res = GaitResult(
+        actuators=("a", "b", "c"),
+        t=t,
+        phase=t,
+        stance=stance,
+        foot=zeros,
+        q_act=zeros,
+        qd_act=zeros,
+        tau_act=zeros,
+        power=power,
+        foot_force=zeros,
+        join_impulses=np.zeros((2, 3)),
+        join_work=np.zeros((2, 3)),
+        period=1.0,
+        distance=0.25,
+        q=np.zeros((n, 1)),
+    )
+    # swing [0, 0.5] and stance [0.5, 1.0] each integrate 25 J: 50 J per cycle
+    assert energy_index(res, mass=100.0, legs=4, g=10.0) == pytest.approx(
+        4 * 50.0 / (100 * 10 * 0.25)
+    )
+    power[:, 0] = -50.0
+    assert energy_index(res, mass=100.0, variant="positive") == 0.0
+    assert energy_index(res, mass=100.0, variant="absolute", g=10.0) == pytest.approx(0.8)

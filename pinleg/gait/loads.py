@@ -37,8 +37,9 @@ def distribute(
     center: np.ndarray | None = None,
     mu: float = 0.6,
     feet: Sequence[str] | None = None,
+    actuator_limits: Sequence[tuple[int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = (),
 ) -> np.ndarray:
-    """Foot forces carrying a body load, inside friction cones.
+    """Foot forces carrying a body load, inside friction cones and actuator limits.
 
     Args:
         points: Stance foot positions [m], shape ``(n, 3)``, world frame.
@@ -47,6 +48,9 @@ def distribute(
         center: Reference point of the moment [m] (default the origin).
         mu: Friction coefficient.
         feet: Names for messages.
+        actuator_limits: For a foot ``i``, ``(i, A, b, lo, hi)``: its leg's actuator forces
+            are ``A f_i + b`` (for a static leg ``A = −J_pᵀ`` and ``b`` the gravity torques) and
+            must stay within ``[lo, hi]`` [N or N·m].
 
     Returns:
         Ground forces on the feet [N], shape ``(n, 3)``.
@@ -72,20 +76,21 @@ def distribute(
     k = mu / np.sqrt(2.0)
     cone = np.array([[1, 0, -k], [-1, 0, -k], [0, 1, -k], [0, -1, -k], [0, 0, -1.0]])
     cmat = np.kron(np.eye(n), cone)
+    lower = np.full(len(cmat), -1e20)
+    upper = np.zeros(len(cmat))
+    for i, am, bm, lo, hi in actuator_limits:
+        rows = np.zeros((len(bm), 3 * n))
+        rows[:, 3 * i : 3 * i + 3] = am
+        cmat = np.vstack([cmat, rows])
+        lower = np.concatenate([lower, np.asarray(lo, dtype=float) - bm])
+        upper = np.concatenate([upper, np.asarray(hi, dtype=float) - bm])
     res = proxsuite.proxqp.dense.solve(
-        np.eye(3 * n),
-        np.zeros(3 * n),
-        a,
-        b,
-        cmat,
-        np.full(len(cmat), -1e20),
-        np.zeros(len(cmat)),
-        eps_abs=1e-10,
-        verbose=False,
+        np.eye(3 * n), np.zeros(3 * n), a, b, cmat, lower, upper, eps_abs=1e-10, verbose=False
     )
     f = np.asarray(res.x)
     residual = float(np.max(np.abs(a @ f - b)))
-    viol = float(np.max(cmat @ f, initial=0.0))
+    cf = cmat @ f
+    viol = float(max(np.max(cf - upper, initial=0.0), np.max(lower - cf, initial=0.0)))
     if residual > 1e-6 * max(1.0, np.abs(b).max()) or viol > 1e-6 * max(1.0, np.abs(b).max()):
         raise LoadInfeasible(feet or [f"foot {i}" for i in range(n)], max(residual, viol))
     return f.reshape(n, 3)
