@@ -167,8 +167,9 @@ def test_actuator_limits_shape_the_load_distribution():
     free = gait.distribute(pts, force, moment)
     assert free[0, 2] > 1000
     a = np.array([[0.0, 0.0, 1.0]])
+    shifted = np.cross([-0.2, 0.0, -0.43], force)  # centre of pressure towards foot 1: 333 N on 0
     capped = gait.distribute(
-        pts, force, None, actuator_limits=[(0, a, np.zeros(1), [0.0], [600.0])]
+        pts, force, shifted, actuator_limits=[(0, a, np.zeros(1), [0.0], [600.0])]
     )
     assert capped[0, 2] <= 600 + 1e-6 and np.allclose(capped.sum(axis=0), force, atol=1e-6)
     with pytest.raises(gait.LoadInfeasible):
