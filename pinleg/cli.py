@@ -5,6 +5,8 @@ Examples::
     pinleg demo                      # load, assemble and tabulate every bundled robot
     pinleg demo ostrich_leg cassie   # only these
     pinleg urdf                      # regenerate urdf/ from robots/
+    pinleg show ostrich_leg          # live 3D view in the browser (prints the URL)
+    pinleg show cassie --html cassie.html           # a self-contained page
     pinleg urdf --check              # exit 1 if a committed URDF is stale
     pinleg study seed000 --out out/seed000          # figures, data, findings table
     pinleg study seed000 --quick --out /tmp/s000    # coarse grids, a few seconds
@@ -67,6 +69,25 @@ def _cmd_study(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_show(args: argparse.Namespace) -> int:
+    import time
+
+    from pinleg.loading import load
+    from pinleg.viz import Viewer
+
+    view = Viewer(load(args.robot))
+    if args.html:
+        path = view.save_html(args.html)
+        print(f"wrote {path} (open it in a browser; no server needed)")
+        return 0
+    print(f"viewer at {view.url}  (Ctrl-C to stop)")
+    try:
+        while True:
+            time.sleep(1.0)
+    except KeyboardInterrupt:
+        return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``pinleg``."""
     parser = argparse.ArgumentParser(
@@ -87,6 +108,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="out/study", help="output folder (default: out/study)")
     p.add_argument("--quick", action="store_true", help="coarse grids (seconds, for a check)")
     p.set_defaults(func=_cmd_study)
+
+    p = sub.add_parser("show", help="view a robot in the browser (meshcat), or export a page")
+    p.add_argument("robot", help="bundled robot name, cassie, or a file")
+    p.add_argument("--html", help="write a self-contained HTML page instead of serving")
+    p.set_defaults(func=_cmd_show)
 
     p = sub.add_parser("demo", help="load, assemble and tabulate robots")
     p.add_argument("robots", nargs="*", help="robots (default: all bundled robots and cassie)")

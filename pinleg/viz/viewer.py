@@ -1,0 +1,254 @@
+"""A meshcat viewer for closed-chain mechanisms, with animations and static HTML export.
+
+The robot's URDF visuals are drawn by Pinocchio's ``MeshcatVisualizer`` (hydraulic cylinders
+appear as their barrel and rod bodies); a model without URDF visuals (SDF, MJCF) is drawn as a
+skeleton of its joints. pinleg adds: a red sphere at every cut joint (where each loop is
+closed), a sphere at every foot, foot-path lines, and ground-force arrows. Animations are
+recorded into meshcat's animation format, so :meth:`Viewer.static_html` gives a self-contained
+page that plays them with no server.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg.exceptions import InvalidInput, MissingDependency
+from pinleg.mechanism import Mechanism
+
+_LOOP_COLOR = 0xD62728
+_FOOT_COLOR = 0x1F77B4
+_FORCE_COLOR = 0x2CA02C
+_PATH_COLOR = 0xFF7F0E
+
+
+def _meshcat():
+    try:
+        import meshcat
+        import meshcat.geometry as g
+        import meshcat.transformations as tf
+    except ImportError as err:  # pragma: no cover - a declared dependency
+        raise MissingDependency("meshcat", "the viewer", "viz") from err
+    return meshcat, g, tf
+
+
+def _urdf_text(mech: Mechanism) -> str | None:
+    src = Path(mech.source)
+    if src.suffix == ".urdf" and src.is_file():
+        return src.read_text()
+    if src.suffix == ".xacro" and src.is_file():
+        from pinleg.formats.urdf import xacro_to_urdf
+
+        return xacro_to_urdf(src)
+    return None
+
+
+def _align_y(direction: np.ndarray) -> np.ndarray:
+    """Rotation taking +y (meshcat cylinders' axis) to ``direction``."""
+    d = direction / np.linalg.norm(direction)
+    y = np.array([0.0, 1.0, 0.0])
+    axis = np.cross(y, d)
+    s, c = np.linalg.norm(axis), float(y @ d)
+    if s < 1e-12:
+        return np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
+    return pin.AngleAxis(np.arctan2(s, c), axis / s).matrix()
+
+
+class Viewer:
+    """Meshcat view of a mechanism.
+
+    Args:
+        mech: The mechanism.
+        visualizer: An existing ``meshcat.Visualizer`` (default: start one; its URL is
+            :attr:`url`).
+        prefix: Name of the scene node holding this robot.
+    """
+
+    def __init__(self, mech: Mechanism, visualizer: object | None = None, prefix: str = "robot"):
+        meshcat, g, _ = _meshcat()
+        self.mech = mech
+        self.vis = visualizer if visualizer is not None else meshcat.Visualizer()
+        self.prefix = prefix
+        self._g = g
+        self._pin_viz = None
+        text = _urdf_text(mech)
+        if text is not None:
+            from pinocchio.visualize import MeshcatVisualizer
+
+            vm = pin.buildGeomFromUrdfString(mech.model, text, pin.GeometryType.VISUAL)
+            self._pin_viz = MeshcatVisualizer(mech.model, vm, vm)
+            self._pin_viz.initViewer(viewer=self.vis)
+            self._pin_viz.loadViewerModel(rootNodeName=prefix)
+        else:
+            self._skeleton()
+        root = self.vis[f"{prefix}_pinleg"]
+        for loop in mech.closures:
+            root[f"loops/{loop.name}"].set_object(
+                g.Sphere(0.012), g.MeshLambertMaterial(color=_LOOP_COLOR)
+            )
+        for foot in mech.feet:
+            root[f"feet/{foot}"].set_object(
+                g.Sphere(0.018), g.MeshLambertMaterial(color=_FOOT_COLOR)
+            )
+            root[f"forces/{foot}"].set_object(
+                g.Cylinder(1.0, 0.006), g.MeshLambertMaterial(color=_FORCE_COLOR)
+            )
+        self._data = mech.model.createData()
+        self._frame_scene(mech.q0)
+        self.display(mech.q0)
+
+    def _frame_scene(self, q: np.ndarray) -> None:
+        """Stand the robot on the grid (lowest foot or joint at z = 0) and aim the camera."""
+        model, data = self.mech.model, self._data
+        pin.framesForwardKinematics(model, data, q)
+        points = [data.oMi[j].translation for j in range(1, model.njoints)]
+        points += [data.oMf[model.getFrameId(f)].translation for f in self.mech.feet]
+        pts = np.array(points) if points else np.zeros((1, 3))
+        lift = pin.SE3(np.eye(3), np.array([0.0, 0.0, -pts[:, 2].min()])).homogeneous
+        for node in (self.prefix, f"{self.prefix}_pinleg"):
+            self.vis[node].set_transform(lift)
+        size = max(0.3, float(np.ptp(pts, axis=0).max()))
+        centre = pts.mean(axis=0) + lift[:3, 3]
+        self.vis["/Cameras/default"].set_transform(pin.SE3(np.eye(3), centre).homogeneous)
+        # the camera node is y-up (three.js): this looks from the front-left, slightly above
+        self.vis["/Cameras/default/rotated/<object>"].set_property(
+            "position", [1.6 * size, 0.8 * size, 1.6 * size]
+        )
+
+    @property
+    def url(self) -> str:
+        """URL of the live viewer."""
+        return str(self.vis.url())
+
+    def _skeleton(self) -> None:
+        g = self._g
+        for j in range(1, self.mech.model.njoints):
+            self.vis[f"{self.prefix}/joint_{j}"].set_object(
+                g.Sphere(0.015), g.MeshLambertMaterial(color=0x888888)
+            )
+
+    def _set(
+        self,
+        target: object,
+        q: np.ndarray,
+        forces: Mapping[str, np.ndarray] | None,
+        stance: Mapping[str, bool] | None,
+        force_scale: float,
+    ) -> None:
+        """Set every node's transform on ``target`` (the visualizer or an animation frame)."""
+        model, data = self.mech.model, self._data
+        pin.framesForwardKinematics(model, data, q)
+        if self._pin_viz is not None:
+            viewer = self._pin_viz.viewer
+            self._pin_viz.viewer = target
+            try:
+                self._pin_viz.display(q)
+            finally:
+                self._pin_viz.viewer = viewer
+        else:
+            for j in range(1, model.njoints):
+                target[f"{self.prefix}/joint_{j}"].set_transform(data.oMi[j].homogeneous)
+        root = target[f"{self.prefix}_pinleg"]
+        for loop in self.mech.closures:
+            p = (data.oMi[loop.joint1] * loop.placement1).translation
+            root[f"loops/{loop.name}"].set_transform(pin.SE3(np.eye(3), p).homogeneous)
+        for foot in self.mech.feet:
+            p = data.oMf[model.getFrameId(foot)].translation
+            marker = pin.SE3(np.eye(3), p).homogeneous
+            if stance is not None and not stance.get(foot, True):
+                marker[:3, :3] *= 1e-6  # hidden in swing
+            root[f"feet/{foot}"].set_transform(marker)
+            f = None if forces is None else forces.get(foot)
+            t = np.eye(4)
+            if f is not None and np.linalg.norm(f) > 1e-9:
+                length = force_scale * float(np.linalg.norm(f))
+                rot = _align_y(np.asarray(f, dtype=float))
+                t[:3, :3] = rot @ np.diag([1.0, length, 1.0])
+                t[:3, 3] = p + rot @ np.array([0.0, length / 2, 0.0])
+            else:
+                t[:3, :3] = np.diag([1e-6, 1e-6, 1e-6])
+                t[:3, 3] = p
+            root[f"forces/{foot}"].set_transform(t)
+
+    def display(
+        self,
+        q: np.ndarray,
+        forces: Mapping[str, np.ndarray] | None = None,
+        force_scale: float = 1e-4,
+    ) -> None:
+        """Show a configuration (and optional ground forces on feet [N], world axes)."""
+        q = np.asarray(q, dtype=float)
+        if q.shape != (self.mech.nq,) or not np.all(np.isfinite(q)):
+            raise InvalidInput("q", f"expected a finite vector of shape ({self.mech.nq},)")
+        self._set(self.vis, q, forces, None, force_scale)
+
+    def foot_paths(self, q_sequence: np.ndarray) -> None:
+        """Draw the path of every foot along a sequence of configurations."""
+        g = self._g
+        paths = {f: [] for f in self.mech.feet}
+        for q in q_sequence:
+            pin.framesForwardKinematics(self.mech.model, self._data, q)
+            for f in paths:
+                paths[f].append(self._data.oMf[self.mech.model.getFrameId(f)].translation.copy())
+        for f, pts in paths.items():
+            self.vis[f"{self.prefix}_pinleg/paths/{f}"].set_object(
+                g.Line(
+                    g.PointsGeometry(np.array(pts).T),
+                    g.LineBasicMaterial(color=_PATH_COLOR, linewidth=2),
+                )
+            )
+
+    def animate(
+        self,
+        q_sequence: np.ndarray,
+        dt: float,
+        forces: Mapping[str, np.ndarray] | None = None,
+        stance: Mapping[str, np.ndarray] | None = None,
+        force_scale: float = 1e-4,
+        paths: bool = True,
+    ) -> None:
+        """Record an animation (plays in the live viewer and in :meth:`static_html`).
+
+        Args:
+            q_sequence: Configurations, shape ``(N, nq)``.
+            dt: Time between configurations [s] (played at real time).
+            forces: Ground forces ``{foot: (N, 3)}`` [N] drawn as arrows.
+            stance: ``{foot: (N,)}`` stance flags; a foot's marker shows in stance only.
+            force_scale: Arrow length per newton [m/N].
+            paths: Also draw the feet's paths.
+        """
+        meshcat, _, _ = _meshcat()
+        from meshcat.animation import Animation
+
+        qs = np.asarray(q_sequence, dtype=float)
+        if qs.ndim != 2 or qs.shape[1] != self.mech.nq or not np.all(np.isfinite(qs)):
+            raise InvalidInput("q_sequence", f"expected finite (N, {self.mech.nq}), got {qs.shape}")
+        if not dt > 0:
+            raise InvalidInput("dt", f"must be positive, got {dt}")
+        fps = 1.0 / dt
+        anim = Animation(default_framerate=fps)
+        for k, q in enumerate(qs):
+            with anim.at_frame(self.vis, k) as frame:
+                self._set(
+                    frame,
+                    q,
+                    None if forces is None else {f: v[k] for f, v in forces.items()},
+                    None if stance is None else {f: bool(v[k]) for f, v in stance.items()},
+                    force_scale,
+                )
+        if paths:
+            self.foot_paths(qs)
+        self.vis.set_animation(anim, play=True, repetitions=1000)
+
+    def static_html(self) -> str:
+        """A self-contained HTML page of the current scene and animation (no server)."""
+        return str(self.vis.static_html())
+
+    def save_html(self, path: str | Path) -> Path:
+        """Write :meth:`static_html` to a file."""
+        path = Path(path)
+        path.write_text(self.static_html())
+        return path

@@ -1,0 +1,70 @@
+"""The meshcat viewer: scenes, animations, static HTML in a real (headless) browser."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from browser import chromium, page_errors, render
+from conftest import mech
+
+from pinleg import analysis, cli, gait, viz
+from pinleg.exceptions import InvalidInput
+
+
+@pytest.fixture(scope="module")
+def walking_leg_page(tmp_path_factory):
+    leg = mech("hybrid_quadruped_leg")
+    view = viz.Viewer(leg)
+    res = analysis.run_gait(leg, gait.straight_walk(0.2, 0.06).leg, samples=40)
+    view.animate(
+        res.q,
+        dt=res.period / len(res.q),
+        forces={"foot": res.foot_force},
+        stance={"foot": res.stance},
+    )
+    path = tmp_path_factory.mktemp("viz") / "leg.html"
+    view.save_html(path)
+    return path
+
+
+def test_static_page_is_self_contained(walking_leg_page):
+    html = walking_leg_page.read_text()
+    assert "<script" in html and "http://" not in html.split("<script", 1)[0]
+    assert len(html) > 100_000  # the scene, the three.js bundle and the animation are inline
+    assert "animation" in html.lower()
+
+
+@pytest.mark.parametrize("name", ["ostrich", "demirel_leg", "cassie"])
+def test_viewer_builds_for_robots(name):
+    m = mech(name)
+    view = viz.Viewer(m)
+    view.display(m.q0)
+    assert "<script" in view.static_html()
+    with pytest.raises(InvalidInput):
+        view.display(np.full(m.nq, np.nan))
+    with pytest.raises(InvalidInput):
+        view.animate(np.zeros((3, m.nq + 1)), dt=0.01)
+
+
+@pytest.mark.skipif(chromium() is None, reason="Chromium not installed (.ci/run installs it)")
+def test_exported_page_renders_the_robot_in_chromium(walking_leg_page):
+    image, console = render(walking_leg_page)
+    assert page_errors(console) == []
+    h, w, _ = image.shape
+    centre = image[h // 4 : 3 * h // 4, w // 4 : 3 * w // 4]
+    assert centre.std() > 0.05  # not blank
+    # the orange links of the pantograph (URDF material "orange": 0.95, 0.55, 0.1)
+    orange = (
+        (centre[..., 0] > 0.75)
+        & (centre[..., 1] > 0.35)
+        & (centre[..., 1] < 0.7)
+        & (centre[..., 2] < 0.35)
+    )
+    assert orange.sum() > 30
+
+
+def test_show_writes_a_page(tmp_path, capsys):
+    out = tmp_path / "ostrich.html"
+    assert cli.main(["show", "ostrich_leg", "--html", str(out)]) == 0
+    assert out.stat().st_size > 100_000
+    assert str(out) in capsys.readouterr().out
