@@ -8,15 +8,16 @@ BIN    := $(VENV)/bin
 $(BIN)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e ".[test]"
+	$(BIN)/python -m pip install -q -e ".[test,notebooks]"
 	touch $@
 
-demo: $(BIN)/.installed        ## install, then run the main job
+demo: $(BIN)/.installed        ## install, then run the main job: the report in report/index.html
+	$(BIN)/pinleg report --out report
 	$(BIN)/pinleg demo
 
 test: $(BIN)/.installed        ## install, then run the test suite (what CI runs)
 	$(BIN)/ruff check pinleg tests benchmarks
-	$(BIN)/python -m pytest -q -m "not slow"
+	$(BIN)/python -m pytest -q -m "not slow" tests notebooks --nbmake
 
 test-slow: $(BIN)/.installed   ## the long studies
 	$(BIN)/python -m pytest -q -m slow

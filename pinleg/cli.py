@@ -2,6 +2,7 @@
 
 Examples::
 
+    pinleg report --out report       # every study: figures, findings, 3D animation, data
     pinleg demo                      # load, assemble and tabulate every bundled robot
     pinleg demo ostrich_leg cassie   # only these
     pinleg urdf                      # regenerate urdf/ from robots/
@@ -88,6 +89,14 @@ def _cmd_show(args: argparse.Namespace) -> int:
         return 0
 
 
+def _cmd_report(args: argparse.Namespace) -> int:
+    from pinleg.report import write_report
+
+    index = write_report(args.out, quick=args.quick)
+    print(f"wrote {index}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``pinleg``."""
     parser = argparse.ArgumentParser(
@@ -108,6 +117,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="out/study", help="output folder (default: out/study)")
     p.add_argument("--quick", action="store_true", help="coarse grids (seconds, for a check)")
     p.set_defaults(func=_cmd_study)
+
+    p = sub.add_parser("report", help="run every study; write DIR/index.html (the main job)")
+    p.add_argument("--out", default="report", help="output folder (default: report)")
+    p.add_argument("--quick", action="store_true", help="coarse study grids")
+    p.set_defaults(func=_cmd_report)
 
     p = sub.add_parser("show", help="view a robot in the browser (meshcat), or export a page")
     p.add_argument("robot", help="bundled robot name, cassie, or a file")

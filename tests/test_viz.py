@@ -68,3 +68,26 @@ def test_show_writes_a_page(tmp_path, capsys):
     assert cli.main(["show", "ostrich_leg", "--html", str(out)]) == 0
     assert out.stat().st_size > 100_000
     assert str(out) in capsys.readouterr().out
+
+
+def test_report_writes_an_index_that_opens_in_chromium(tmp_path, capsys):
+    out = tmp_path / "report"
+    assert cli.main(["report", "--quick", "--out", str(out)]) == 0
+    index = out / "index.html"
+    text = index.read_text()
+    for piece in (
+        "seed000",
+        "<table>",
+        "verdict",
+        "<img src='seed000/forces_cycle.png'",
+        "<iframe src='seed000/walk.html'",
+        "findings.md",
+        "hybrid_quadruped_leg",
+    ):
+        assert piece in text
+    assert (out / "seed000" / "walk.html").stat().st_size > 100_000
+    if chromium() is None:
+        pytest.skip("Chromium not installed (.ci/run installs it)")
+    image, console = render(index)
+    assert page_errors(console) == []
+    assert image.std() > 0.05  # figures and tables, not a blank page
