@@ -3,6 +3,8 @@
 Examples::
 
     pinleg report --out report       # every study: figures, findings, 3D animation, data
+    pinleg gait --gait lateral --step 0.1 --csv cycle.csv   # one cycle: peaks, work
+    pinleg sweep --param lift --values 0.02,0.06,0.1        # peaks and eta per value
     pinleg demo                      # load, assemble and tabulate every bundled robot
     pinleg demo ostrich_leg cassie   # only these
     pinleg urdf                      # regenerate urdf/ from robots/
@@ -97,6 +99,113 @@ def _cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+_GAITS = ("straight", "lateral", "trot", "crawl")
+
+
+def _leg_gait(args: argparse.Namespace, step: float | None = None, lift: float | None = None):
+    from pinleg import gait
+
+    make = {
+        "straight": gait.straight_walk,
+        "lateral": gait.lateral_walk,
+        "trot": gait.trot,
+        "crawl": gait.crawl,
+    }[args.gait]
+    kwargs = {"height": args.height}
+    if args.period is not None:
+        kwargs["period"] = args.period
+    return make(
+        args.step if step is None else step, args.lift if lift is None else lift, **kwargs
+    ).leg
+
+
+def _cmd_gait(args: argparse.Namespace) -> int:
+    from pinleg import analysis
+    from pinleg.loading import load
+
+    leg = load(args.robot)
+    res = analysis.run_gait(leg, _leg_gait(args), (0.0, 0.0, args.load), args.samples)
+    print(
+        f"{args.gait} gait on {args.robot}: step {args.step} m, lift {args.lift} m, "
+        f"stance load {args.load} N"
+    )
+    work = res.work()
+    for k, (name, pk) in enumerate(res.peaks().items()):
+        print(
+            f"  {name:>12}: peak {pk.value:10.1f} at phase {pk.phase:.3f}; work net "
+            f"{work.net[k]:9.3f} J, positive {work.positive[k]:9.3f} J"
+        )
+    if args.csv:
+        print(f"wrote {res.save_csv(args.csv)}")
+    return 0
+
+
+def _sweep_point(point: tuple) -> tuple:
+    from pinleg import analysis
+    from pinleg.loading import load
+
+    robot, leg_gait, load_n, samples, mass = point
+    res = analysis.run_gait(load(robot), leg_gait, (0.0, 0.0, load_n), samples)
+    peaks = [abs(pk.value) for pk in res.peaks().values()]
+    return peaks, analysis.energy_index(res, mass=mass, variant="positive")
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from pinleg import analysis
+    from pinleg.exceptions import InvalidInput
+    from pinleg.loading import load
+
+    try:
+        values = [float(v) for v in args.values.split(",")]
+    except ValueError as err:
+        raise InvalidInput("--values", f"comma-separated numbers, got {args.values!r}") from err
+    leg = load(args.robot)
+    points = [
+        (
+            args.robot,
+            _leg_gait(
+                args,
+                step=v if args.param == "step" else None,
+                lift=v if args.param == "lift" else None,
+            ),
+            args.load,
+            args.samples,
+            args.mass,
+        )
+        for v in values
+    ]
+    out = analysis.sweep(_sweep_point, points, label=f"sweep {args.param}")
+    head = f"{args.param:>8} " + " ".join(f"{'|peak ' + n + '|':>14}" for n in leg.actuators)
+    print(head + f" {'eta_positive':>13}")
+    rows = []
+    for v, (peaks, eta) in zip(values, out, strict=True):
+        rows.append([v, *peaks, eta])
+        print(f"{v:8.4f} " + " ".join(f"{p:14.2f}" for p in peaks) + f" {eta:13.5f}")
+    if args.csv:
+        np.savetxt(
+            args.csv,
+            np.array(rows),
+            delimiter=",",
+            header=",".join([args.param, *[f"peak {n}" for n in leg.actuators], "eta_positive"]),
+        )
+        print(f"wrote {args.csv}")
+    return 0
+
+
+def _gait_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--robot", default="hybrid_quadruped_leg", help="a fixed-hip leg")
+    p.add_argument("--gait", choices=_GAITS, default="straight")
+    p.add_argument("--step", type=float, default=0.2, help="step length [m]")
+    p.add_argument("--lift", type=float, default=0.06, help="swing height [m]")
+    p.add_argument("--height", type=float, default=-0.43, help="stance height [m]")
+    p.add_argument("--period", type=float, default=None, help="period [s]")
+    p.add_argument("--load", type=float, default=1200.0, help="vertical stance load [N]")
+    p.add_argument("--samples", type=int, default=200, help="samples per cycle")
+    p.add_argument("--csv", help="write the results as CSV")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``pinleg``."""
     parser = argparse.ArgumentParser(
@@ -122,6 +231,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="report", help="output folder (default: report)")
     p.add_argument("--quick", action="store_true", help="coarse study grids")
     p.set_defaults(func=_cmd_report)
+
+    p = sub.add_parser("gait", help="one gait cycle on a leg: peaks and work per actuator")
+    _gait_arguments(p)
+    p.set_defaults(func=_cmd_gait)
+
+    p = sub.add_parser("sweep", help="a gait parameter sweep: peaks and eta per value")
+    _gait_arguments(p)
+    p.add_argument("--param", choices=("step", "lift"), default="step")
+    p.add_argument("--values", default="0.1,0.15,0.2,0.25", help="comma-separated values [m]")
+    p.add_argument("--mass", type=float, default=220.0, help="robot mass for eta [kg]")
+    p.set_defaults(func=_cmd_sweep)
 
     p = sub.add_parser("show", help="view a robot in the browser (meshcat), or export a page")
     p.add_argument("robot", help="bundled robot name, cassie, or a file")

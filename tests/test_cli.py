@@ -38,3 +38,49 @@ def test_help_has_examples(capsys):
     except SystemExit as exc:
         assert exc.code == 0
     assert "pinleg urdf --check" in capsys.readouterr().out
+
+
+def test_gait_command(tmp_path, capsys):
+    csv = tmp_path / "cycle.csv"
+    assert (
+        cli.main(
+            ["gait", "--gait", "lateral", "--step", "0.1", "--samples", "40", "--csv", str(csv)]
+        )
+        == 0
+    )
+    out = capsys.readouterr().out
+    assert "cyl8" in out and "peak" in out
+    assert csv.read_text().startswith("t [s],phase,stance")
+
+
+def test_sweep_command(tmp_path, capsys):
+    csv = tmp_path / "sweep.csv"
+    assert (
+        cli.main(
+            [
+                "sweep",
+                "--param",
+                "lift",
+                "--values",
+                "0.03,0.06",
+                "--samples",
+                "30",
+                "--csv",
+                str(csv),
+            ]
+        )
+        == 0
+    )
+    out = capsys.readouterr().out
+    assert "eta_positive" in out and "0.0300" in out
+    assert len(csv.read_text().strip().splitlines()) == 3  # header and two rows
+
+
+def test_bad_arguments_are_one_line(capsys):
+    assert cli.main(["sweep", "--values", "a,b"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("pinleg: error: --values") and err.count("\n") == 1
+    assert cli.main(["gait", "--robot", "nowhere_leg"]) == 2
+    assert "unknown robot 'nowhere_leg'" in capsys.readouterr().err
+    assert cli.main(["gait", "--step", "5.0", "--samples", "20"]) == 2  # far out of reach
+    assert "outside the workspace" in capsys.readouterr().err

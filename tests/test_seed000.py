@@ -82,3 +82,9 @@ def test_cli_writes_figures_and_table(tmp_path, capsys):
 def test_unknown_study_is_one_line(capsys):
     assert cli.main(["study", "seed999"]) == 2
     assert "unknown study 'seed999'" in capsys.readouterr().err
+
+
+def test_rerunning_gives_the_same_numbers(quick):
+    again = seed000.run(seed000.Settings.quick(), processes=1)
+    assert again.findings == quick.findings
+    assert np.array_equal(again.eta_straight, quick.eta_straight)

@@ -91,3 +91,10 @@ def test_report_writes_an_index_that_opens_in_chromium(tmp_path, capsys):
     image, console = render(index)
     assert page_errors(console) == []
     assert image.std() > 0.05  # figures and tables, not a blank page
+
+
+def test_example_robot_data_meshes_are_shown():
+    m = mech("solo12")
+    view = viz.Viewer(m)
+    assert view._pin_viz is not None  # the loader's visual model, with its meshes
+    assert view._pin_viz.visual_model.ngeoms > 10

@@ -46,6 +46,20 @@ def _urdf_text(mech: Mechanism) -> str | None:
     return None
 
 
+def _visual_model(mech: Mechanism) -> pin.GeometryModel | None:
+    """The robot's visual geometry: from its URDF, or example-robot-data's meshes."""
+    text = _urdf_text(mech)
+    if text is not None:
+        return pin.buildGeomFromUrdfString(mech.model, text, pin.GeometryType.VISUAL)
+    if mech.source.startswith("example-robot-data:"):
+        import example_robot_data
+
+        wrapper = example_robot_data.load(mech.source.split(":", 1)[1])
+        if wrapper.model == mech.model:
+            return wrapper.visual_model
+    return None
+
+
 def _align_y(direction: np.ndarray) -> np.ndarray:
     """Rotation taking +y (meshcat cylinders' axis) to ``direction``."""
     d = direction / np.linalg.norm(direction)
@@ -74,11 +88,10 @@ class Viewer:
         self.prefix = prefix
         self._g = g
         self._pin_viz = None
-        text = _urdf_text(mech)
-        if text is not None:
+        vm = _visual_model(mech)
+        if vm is not None:
             from pinocchio.visualize import MeshcatVisualizer
 
-            vm = pin.buildGeomFromUrdfString(mech.model, text, pin.GeometryType.VISUAL)
             self._pin_viz = MeshcatVisualizer(mech.model, vm, vm)
             self._pin_viz.initViewer(viewer=self.vis)
             self._pin_viz.loadViewerModel(rootNodeName=prefix)
