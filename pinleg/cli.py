@@ -102,7 +102,12 @@ def _cmd_report(args: argparse.Namespace) -> int:
 _GAITS = ("straight", "lateral", "trot", "crawl")
 
 
-def _leg_gait(args: argparse.Namespace, step: float | None = None, lift: float | None = None):
+def _leg_gait(
+    args: argparse.Namespace,
+    step: float | None = None,
+    lift: float | None = None,
+    period: float | None = None,
+):
     from pinleg import gait
 
     make = {
@@ -112,8 +117,8 @@ def _leg_gait(args: argparse.Namespace, step: float | None = None, lift: float |
         "crawl": gait.crawl,
     }[args.gait]
     kwargs = {"height": args.height}
-    if args.period is not None:
-        kwargs["period"] = args.period
+    if (period or args.period) is not None:
+        kwargs["period"] = period or args.period
     return make(
         args.step if step is None else step, args.lift if lift is None else lift, **kwargs
     ).leg
@@ -238,8 +243,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("sweep", help="a gait parameter sweep: peaks and eta per value")
     _gait_arguments(p)
-    p.add_argument("--param", choices=("step", "lift"), default="step")
-    p.add_argument("--values", default="0.1,0.15,0.2,0.25", help="comma-separated values [m]")
+    p.add_argument("--param", choices=("step", "lift", "period"), default="step")
+    p.add_argument(
+        "--values",
+        default="0.1,0.15,0.2,0.25",
+        help="comma-separated values [m, or s for the period]",
+    )
     p.add_argument("--mass", type=float, default=220.0, help="robot mass for eta [kg]")
     p.set_defaults(func=_cmd_sweep)
 

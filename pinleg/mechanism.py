@@ -54,6 +54,9 @@ class Mechanism:
         data: Scratch ``pin.Data`` for convenience functions (not part of equality).
         assembly_tol: Loop-residual tolerance [m] of this mechanism's assembly (default
             :data:`ASSEMBLY_TOL`; looser only for a description with a near-singular loop).
+        visual_model: Visual geometry for the viewer when the format carries it outside a
+            URDF (SDF meshes, example-robot-data); None for URDF robots, whose visuals the
+            viewer reads from the file.
     """
 
     name: str
@@ -71,6 +74,7 @@ class Mechanism:
     q0: np.ndarray
     data: pin.Data = field(repr=False)
     assembly_tol: float = ASSEMBLY_TOL
+    visual_model: pin.GeometryModel | None = field(default=None, repr=False)
 
     @property
     def nq(self) -> int:

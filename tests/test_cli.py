@@ -74,6 +74,10 @@ def test_sweep_command(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "eta_positive" in out and "0.0300" in out
     assert len(csv.read_text().strip().splitlines()) == 3  # header and two rows
+    assert cli.main(["sweep", "--param", "period", "--values", "0.8,1.2", "--samples", "30"]) == 0
+    out = capsys.readouterr().out
+    rows = [line.split() for line in out.splitlines()[1:3]]
+    assert rows[0][0] == "0.8000" and rows[0][1:3] != rows[1][1:3]  # faster: larger peaks
 
 
 def test_bad_arguments_are_one_line(capsys):

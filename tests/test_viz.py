@@ -93,8 +93,14 @@ def test_report_writes_an_index_that_opens_in_chromium(tmp_path, capsys):
     assert image.std() > 0.05  # figures and tables, not a blank page
 
 
-def test_example_robot_data_meshes_are_shown():
-    m = mech("solo12")
+@pytest.mark.parametrize("name", ["solo12", "cassie"])
+def test_example_robot_data_meshes_are_shown(name):
+    """Meshes of example-robot-data: the loader's for solo12, the SDF's model:// URIs for
+    Cassie."""
+    m = mech(name)
     view = viz.Viewer(m)
-    assert view._pin_viz is not None  # the loader's visual model, with its meshes
-    assert view._pin_viz.visual_model.ngeoms > 10
+    assert view._pin_viz is not None
+    geoms = view._pin_viz.visual_model.geometryObjects
+    assert len(geoms) > 10 and any(
+        g.meshPath.endswith((".stl", ".STL", ".dae", ".obj")) for g in geoms
+    )

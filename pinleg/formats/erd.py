@@ -43,7 +43,9 @@ def load_erd(name: str) -> Mechanism:
         if f.name.lower().endswith("foot") and f.type != pin.FrameType.JOINT
     ]
     q0 = wrapper.q0 if getattr(wrapper, "q0", None) is not None else pin.neutral(model)
-    return build_mechanism(
+    import dataclasses
+
+    mech = build_mechanism(
         name=name,
         source=f"example-robot-data:{name}",
         model=model,
@@ -53,3 +55,4 @@ def load_erd(name: str) -> Mechanism:
         feet=feet,
         q_guess=q0,
     )
+    return dataclasses.replace(mech, visual_model=wrapper.visual_model)

@@ -37,10 +37,19 @@ _TREE_PRIORITY = {"fixed": 0, "prismatic": 1, "revolute": 2, "continuous": 2, "b
 
 
 @dataclass
+class _Visual:
+    pose: pin.SE3  # in the link frame
+    kind: str  # mesh, box, cylinder, sphere
+    size: np.ndarray  # mesh scale, box size, (radius, length), (radius,)
+    uri: str = ""
+
+
+@dataclass
 class _Link:
     name: str
     pose: pin.SE3  # in the model frame
     inertia: pin.Inertia  # in the link frame
+    visuals: list[_Visual]
 
 
 @dataclass
@@ -74,6 +83,77 @@ def _pose(el: ET.Element | None, source: str) -> pin.SE3:
     if len(v) != 6:
         raise DescriptionError(source, f"pose needs 6 numbers, got {el.text!r}")
     return pin.SE3(pin.rpy.rpyToMatrix(*v[3:]), np.array(v[:3]))
+
+
+def _visuals(link: ET.Element, source: str) -> list[_Visual]:
+    out = []
+    for vis in link.findall("visual"):
+        pose = _pose(vis.find("pose"), source)
+        geom = vis.find("geometry")
+        if geom is None:
+            continue
+        mesh, box = geom.find("mesh"), geom.find("box")
+        cyl, sph = geom.find("cylinder"), geom.find("sphere")
+        if mesh is not None and mesh.findtext("uri"):
+            scale = mesh.findtext("scale")
+            size = np.array([float(t) for t in scale.split()]) if scale else np.ones(3)
+            out.append(_Visual(pose, "mesh", size, (mesh.findtext("uri") or "").strip()))
+        elif box is not None and box.findtext("size"):
+            out.append(
+                _Visual(pose, "box", np.array([float(t) for t in box.findtext("size", "").split()]))
+            )
+        elif cyl is not None:
+            out.append(
+                _Visual(
+                    pose,
+                    "cylinder",
+                    np.array([_num(cyl, "radius", 0.01), _num(cyl, "length", 0.01)]),
+                )
+            )
+        elif sph is not None:
+            out.append(_Visual(pose, "sphere", np.array([_num(sph, "radius", 0.01)])))
+    return out
+
+
+def _visual_model(model: pin.Model, links: list[_Link], path: Path) -> pin.GeometryModel:
+    """Visual geometry of the SDF links; ``model://X`` URIs resolve next to the SDF's tree."""
+    import coal
+
+    geom_model = pin.GeometryModel()
+    loader = coal.MeshLoader()
+    roots = list(path.resolve().parents)
+    for link in links:
+        if not model.existBodyName(link.name):
+            continue
+        fid = model.getFrameId(link.name, pin.FrameType.BODY)
+        frame = model.frames[fid]
+        for k, vis in enumerate(link.visuals):
+            placement = frame.placement * vis.pose
+            mesh_path = ""
+            if vis.kind == "mesh":
+                rel = vis.uri.split("://", 1)[-1]
+                found = next((r / rel for r in roots if (r / rel).is_file()), None)
+                if found is None:
+                    continue
+                mesh_path = str(found)
+                shape = loader.load(mesh_path, vis.size)
+            elif vis.kind == "box":
+                shape = coal.Box(*vis.size)
+            elif vis.kind == "cylinder":
+                shape = coal.Cylinder(vis.size[0], vis.size[1])
+            else:
+                shape = coal.Sphere(vis.size[0])
+            obj = pin.GeometryObject(
+                f"{link.name}_{k}",
+                frame.parentJoint,
+                fid,
+                placement,
+                shape,
+                mesh_path,
+                vis.size if vis.kind == "mesh" else np.ones(3),
+            )
+            geom_model.addGeometryObject(obj)
+    return geom_model
 
 
 def _num(el: ET.Element, path: str, default: float) -> float:
@@ -112,7 +192,7 @@ def _parse(path: Path) -> tuple[str, list[_Link], list[_Joint]]:
                 ]
             )
             inertia = pin.Inertia(mass, ip.translation, ip.rotation @ i_com @ ip.rotation.T)
-        links.append(_Link(el.get("name", ""), pose, inertia))
+        links.append(_Link(el.get("name", ""), pose, inertia, _visuals(el, source)))
     link_pose = {ln.name: ln.pose for ln in links}
     joints = []
     for el in model.findall("joint"):
@@ -332,7 +412,7 @@ def load_sdf(
     _drop_inconsistent_limits(model, set(actuators), source)
     if feet is None:
         feet = [ln.name for ln in links if ln.name.lower().endswith("foot")]
-    return build_mechanism(
+    mech = build_mechanism(
         name=name or model_name,
         source=source,
         model=model,
@@ -341,6 +421,9 @@ def load_sdf(
         actuator_joints=actuators,
         feet=feet,
     )
+    import dataclasses
+
+    return dataclasses.replace(mech, visual_model=_visual_model(model, links, path))
 
 
 def _drop_inconsistent_limits(model: pin.Model, actuated: set[str], source: str) -> None:

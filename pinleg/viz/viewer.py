@@ -47,16 +47,12 @@ def _urdf_text(mech: Mechanism) -> str | None:
 
 
 def _visual_model(mech: Mechanism) -> pin.GeometryModel | None:
-    """The robot's visual geometry: from its URDF, or example-robot-data's meshes."""
+    """The robot's visual geometry: the mechanism's own (SDF, example-robot-data), or its URDF's."""
+    if mech.visual_model is not None and mech.visual_model.ngeoms:
+        return mech.visual_model
     text = _urdf_text(mech)
     if text is not None:
         return pin.buildGeomFromUrdfString(mech.model, text, pin.GeometryType.VISUAL)
-    if mech.source.startswith("example-robot-data:"):
-        import example_robot_data
-
-        wrapper = example_robot_data.load(mech.source.split(":", 1)[1])
-        if wrapper.model == mech.model:
-            return wrapper.visual_model
     return None
 
 
