@@ -135,6 +135,21 @@ class Gait:
 QUADRUPED_FEET = ("FL_foot", "FR_foot", "HL_foot", "HR_foot")
 
 
+def _quadruped_gait(
+    name: str,
+    step: tuple[float, float],
+    lift: float,
+    period: float,
+    duty: float,
+    height: float,
+    feet: tuple[str, ...],
+    offsets: tuple[float, float, float, float],
+) -> Gait:
+    """A gait whose four feet (FL, FR, HL, HR order) share one path with these offsets."""
+    legs = dict(zip(feet, offsets, strict=True)) if len(feet) == 4 else {}
+    return Gait(name, LegGait(period, duty, step, lift, (0.0, 0.0, height)), legs)
+
+
 def straight_walk(
     step: float,
     lift: float,
@@ -144,9 +159,8 @@ def straight_walk(
     feet=QUADRUPED_FEET,
 ) -> Gait:
     """Walking straight ahead (x) with a four-beat sequence FL, HR, FR, HL."""
-    offsets = dict(zip(feet, (0.0, 0.5, 0.25, 0.75), strict=True)) if len(feet) == 4 else {}
-    return Gait(
-        "straight walk", LegGait(period, duty, (step, 0.0), lift, (0.0, 0.0, height)), offsets
+    return _quadruped_gait(
+        "straight walk", (step, 0.0), lift, period, duty, height, feet, (0.0, 0.5, 0.25, 0.75)
     )
 
 
@@ -159,9 +173,8 @@ def lateral_walk(
     feet=QUADRUPED_FEET,
 ) -> Gait:
     """Side-stepping (y) with the same four-beat sequence."""
-    offsets = dict(zip(feet, (0.0, 0.5, 0.25, 0.75), strict=True)) if len(feet) == 4 else {}
-    return Gait(
-        "lateral walk", LegGait(period, duty, (0.0, step), lift, (0.0, 0.0, height)), offsets
+    return _quadruped_gait(
+        "lateral walk", (0.0, step), lift, period, duty, height, feet, (0.0, 0.5, 0.25, 0.75)
     )
 
 
@@ -174,8 +187,9 @@ def trot(
     feet=QUADRUPED_FEET,
 ) -> Gait:
     """Trot: diagonal pairs (FL, HR) and (FR, HL) half a cycle apart."""
-    offsets = dict(zip(feet, (0.0, 0.5, 0.5, 0.0), strict=True)) if len(feet) == 4 else {}
-    return Gait("trot", LegGait(period, duty, (step, 0.0), lift, (0.0, 0.0, height)), offsets)
+    return _quadruped_gait(
+        "trot", (step, 0.0), lift, period, duty, height, feet, (0.0, 0.5, 0.5, 0.0)
+    )
 
 
 def crawl(
@@ -187,5 +201,6 @@ def crawl(
     feet=QUADRUPED_FEET,
 ) -> Gait:
     """Crawl: one leg at a time (duty 0.75), sequence FL, HR, FR, HL."""
-    offsets = dict(zip(feet, (0.0, 0.25, 0.5, 0.75), strict=True)) if len(feet) == 4 else {}
-    return Gait("crawl", LegGait(period, duty, (step, 0.0), lift, (0.0, 0.0, height)), offsets)
+    return _quadruped_gait(
+        "crawl", (step, 0.0), lift, period, duty, height, feet, (0.0, 0.5, 0.25, 0.75)
+    )
