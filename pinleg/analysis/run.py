@@ -54,6 +54,8 @@ class GaitResult:
         period: Gait period [s].
         distance: Distance the body travels per cycle [m].
         q: Configurations, shape ``(N, nq)`` (for the viewer).
+        v: Velocities, shape ``(N, nv)``.
+        a: Accelerations, shape ``(N, nv)``.
     """
 
     actuators: tuple[str, ...]
@@ -71,6 +73,8 @@ class GaitResult:
     period: float
     distance: float
     q: np.ndarray = field(repr=False)
+    v: np.ndarray | None = field(default=None, repr=False)
+    a: np.ndarray | None = field(default=None, repr=False)
 
     def peaks(self) -> dict[str, Peak]:
         """Peak force of each actuator, with when it happens."""
@@ -221,6 +225,8 @@ def run_gait(
         period=gait.period,
         distance=float(np.linalg.norm(gait.step)),
         q=motion.q,
+        v=motion.v,
+        a=motion.a,
     )
 
 

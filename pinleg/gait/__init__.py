@@ -5,6 +5,7 @@ from pinleg.gait.curves import (
     lift_cycloidal,
     lift_sine,
     step_cycloidal,
+    step_linear,
     step_parabolic,
 )
 from pinleg.gait.loads import LoadInfeasible, body_weight_loads, distribute
@@ -31,6 +32,7 @@ __all__ = [
     "lift_cycloidal",
     "lift_sine",
     "step_cycloidal",
+    "step_linear",
     "step_parabolic",
     "straight_walk",
     "trot",

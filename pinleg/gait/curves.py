@@ -8,6 +8,8 @@ Every function takes the phase ``u`` in ``[0, 1]`` (scalar or array) and returns
   profile.
 * ``step_cycloidal``: ``u − sin(2πu)/(2π)``; zero velocity and acceleration at both ends: C²
   joins with a standing or a constant-velocity segment of zero acceleration.
+* ``step_linear``: ``u``, constant velocity; C⁰ (velocity jumps at the ends): the seed 001
+  ovoid's constant-speed swing.
 * ``lift_cycloidal``: ``0 → 1 → 0`` made of two cycloidal steps; zero velocity and acceleration
   at lift-off, apex and touchdown: C². The seed 000 z profile ("cycloidal-like").
 * ``lift_sine``: ``sin(πu)``; C∞ inside, nonzero velocity at the ends.
@@ -41,6 +43,12 @@ def step_cycloidal(u: np.ndarray | float) -> Triple:
     return u - np.sin(w * u) / w, 1 - np.cos(w * u), w * np.sin(w * u)
 
 
+def step_linear(u: np.ndarray | float) -> Triple:
+    """Constant-velocity unit step ``u``; C⁰ at the ends."""
+    u = np.asarray(u, dtype=float)
+    return u.copy(), np.ones_like(u), np.zeros_like(u)
+
+
 def lift_cycloidal(u: np.ndarray | float) -> Triple:
     """``0 → 1 → 0`` from two cycloidal steps (up on ``[0, ½]``, down on ``[½, 1]``); C²."""
     u = np.asarray(u, dtype=float)
@@ -56,7 +64,7 @@ def lift_sine(u: np.ndarray | float) -> Triple:
     return np.sin(np.pi * u), np.pi * np.cos(np.pi * u), -(np.pi**2) * np.sin(np.pi * u)
 
 
-STEPS = {"parabolic": step_parabolic, "cycloidal": step_cycloidal}
+STEPS = {"parabolic": step_parabolic, "cycloidal": step_cycloidal, "linear": step_linear}
 LIFTS = {"cycloidal": lift_cycloidal, "sine": lift_sine}
 
 

@@ -1,0 +1,383 @@
+"""Study of seed 001: the Demirel hybrid leg along its ovoid walking cycle.
+
+Reproduces the paper's simulation on ``demirel_leg`` (Table 2 dimensions, Table 3 masses):
+
+1. the ovoid cycle of its Fig. 3: ``S_L = 200 mm``, ``S_H = 50 mm``, 1 s per step, points
+   A (t = 0) - B (0.33 s) - C (0.5 s) - D (0.66 s) - A (1 s); the straight support segment
+   D-A-B at constant speed, the curved swing B-C-D (constant speed forward, half-sine lift);
+   three steps;
+2. inverse kinematics through pinleg (and the paper's Eq. 2-3 as a check): ``θ1(t)``,
+   ``θ2(t) = 0``, ``s(t)``;
+3. inverse dynamics with the leg in the air, as the paper's "static walking" (its reactions of
+   about 6 N against a 7.5 N leg mean no ground contact): ``τ1``, ``F_L``, the reactions of hip
+   joints A and B and knee joint U1, the velocities and accelerations of the knee and foot
+   platform centres;
+4. a findings table against the numbers the paper prints.
+
+The velocity jumps at B and D (constant-speed support meeting constant-speed swing) are
+impulsive in this model; the paper's finite accelerations there come from its CAD tool's
+smoothing, which it does not describe.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg import analysis, dynamics, gait
+from pinleg.loading import load
+from pinleg.studies.findings import Finding, save
+
+ROBOT = "demirel_leg"
+
+#: The paper's printed results (Section 3), in its units: the values the table compares with.
+PAPER = {
+    "dtheta1_deg": 42.0,
+    "ds_mm": 0.72,
+    "tau1_max": 0.271,
+    "FL_max_N": 2.6,
+    "reaction_N": 6.0,
+    "V_KX": 611.0,
+    "V_KZ": 305.0,
+    "a_KX": 6669.0,
+    "V_FZ": 204.0,
+    "a_FZ": 2044.0,
+}
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Study parameters (SI).
+
+    Attributes:
+        step_length: ``S_L`` [m].
+        step_height: ``S_H`` [m].
+        period: One step [s].
+        t_B: Time of point B (end of support) [s].
+        t_D: Time of point D (end of swing) [s].
+        samples: Samples per step.
+    """
+
+    step_length: float = 0.200
+    step_height: float = 0.050
+    period: float = 1.0
+    t_B: float = 1.0 / 3.0
+    t_D: float = 2.0 / 3.0
+    samples: int = 300
+
+    @classmethod
+    def quick(cls) -> Settings:
+        """Fewer samples, for tests."""
+        return cls(samples=90)
+
+
+def ovoid(s: Settings) -> gait.LegGait:
+    """The ovoid cycle as a leg gait; its phase 0 is B (lift-off)."""
+    from pinleg.robots import parameters
+
+    p = parameters(ROBOT)
+    duty = 1.0 - (s.t_D - s.t_B) / s.period
+    return gait.LegGait(
+        s.period,
+        duty,
+        (s.step_length, 0.0),
+        s.step_height,
+        (0.0, 0.0, -(p["dml_l1"] + p["dml_l2"])),
+        offset=-s.t_B / s.period % 1.0,
+        swing_xy="linear",
+        swing_z="sine",
+    )
+
+
+@dataclass(frozen=True)
+class Seed001Results:
+    """Everything the study computed (times on the paper's clock, t = 0 at A).
+
+    Attributes:
+        settings: The parameters.
+        t: Times [s], shape ``(N,)``.
+        theta1, theta2, s: Actuator coordinates [rad, rad, m], shape ``(N,)``.
+        tau1, tau2, F_L: Actuator torques [N·m] and force [N], shape ``(N,)``.
+        reactions: ``{joint: (N, 3)}`` reaction forces of hip joints A, B and knee U1 [N],
+            world axes (what the parent exerts on the child).
+        knee_v, knee_a, foot_v, foot_a: Velocity [m/s] and acceleration [m/s²] of the knee and
+            foot platform centres, world axes, shape ``(N, 3)``.
+        jumps: Actuator impulses at B and D [N·m·s or N·s], shape ``(2, 3)``.
+        support: Support-phase flag of each sample, shape ``(N,)``.
+        eq23_error: Largest difference between pinleg's θ1, s and the paper's Eq. 2-3 [rad, m].
+        findings: The findings table.
+    """
+
+    settings: Settings
+    t: np.ndarray
+    theta1: np.ndarray
+    theta2: np.ndarray
+    s: np.ndarray
+    tau1: np.ndarray
+    tau2: np.ndarray
+    F_L: np.ndarray
+    reactions: dict[str, np.ndarray]
+    knee_v: np.ndarray
+    knee_a: np.ndarray
+    foot_v: np.ndarray
+    foot_a: np.ndarray
+    jumps: np.ndarray
+    support: np.ndarray
+    eq23_error: float
+    findings: list[Finding] = field(default_factory=list)
+
+
+JOINTS = {"hip A": "theta1", "hip B": "theta2", "knee U1": "knee_u1"}
+
+
+def run(settings: Settings | None = None, processes: int | None = None) -> Seed001Results:
+    """Run the study (one step; the cycle is periodic, the paper shows three)."""
+    from pinleg.references import demirel
+    from pinleg.robots import parameters
+
+    del processes
+    s = settings or Settings()
+    leg = load(ROBOT)
+    p = parameters(ROBOT)
+    res = analysis.run_gait(leg, ovoid(s), stance_force=(0.0, 0.0, 0.0), samples=s.samples)
+    q_act = res.q_act
+    k1, k2, ks = (leg.actuator_index(n) for n in ("theta1", "theta2", "s"))
+    # the paper's Eq. 2-3 from the foot point (its z points down)
+    err = 0.0
+    for i in range(len(res.t)):
+        x, _, z = res.foot[i]
+        t1 = demirel.eq2_theta1(p["dml_l1"], x)
+        err = max(
+            err,
+            abs(t1 - q_act[i, k1]),
+            abs(demirel.eq3_stroke(p["dml_l1"], p["dml_l2"], -z, t1) - q_act[i, ks]),
+        )
+    # reactions and platform kinematics, sample by sample
+    model, data = leg.model, leg.model.createData()
+    reactions = {name: np.empty((len(res.t), 3)) for name in JOINTS}
+    kv, ka, fv, fa = (np.empty((len(res.t), 3)) for _ in range(4))
+    fid_k, fid_f = model.getFrameId("knee"), model.getFrameId("foot_H")
+    for i in range(len(res.t)):
+        q, v, a = res.q[i], res.v[i], res.a[i]
+        ident = dynamics.inverse_dynamics(leg, q, v, a, joint_forces=True)
+        pin.forwardKinematics(model, data, q, v, a)
+        pin.updateFramePlacements(model, data)
+        for name, joint in JOINTS.items():
+            jid = model.getJointId(joint)
+            reactions[name][i] = data.oMi[jid].rotation @ ident.joint_forces[jid - 1][:3]
+        for fid, vel, acc in ((fid_k, kv, ka), (fid_f, fv, fa)):
+            vel[i] = pin.getFrameVelocity(model, data, fid, pin.LOCAL_WORLD_ALIGNED).linear
+            acc[i] = pin.getFrameClassicalAcceleration(
+                model, data, fid, pin.LOCAL_WORLD_ALIGNED
+            ).linear
+    t = (res.t + s.t_B) % s.period  # the paper's clock: A at t = 0
+    out = Seed001Results(
+        settings=s,
+        t=t,
+        theta1=q_act[:, k1],
+        theta2=q_act[:, k2],
+        s=q_act[:, ks],
+        tau1=res.tau_act[:, k1],
+        tau2=res.tau_act[:, k2],
+        F_L=res.tau_act[:, ks],
+        reactions=reactions,
+        knee_v=kv,
+        knee_a=ka,
+        foot_v=fv,
+        foot_a=fa,
+        jumps=res.join_impulses,
+        support=res.stance,
+        eq23_error=err,
+    )
+    return Seed001Results(**{**out.__dict__, "findings": findings(out)})
+
+
+def _row(
+    claim: str, paper: float, ours: float, unit: str, why_agree: str, why_not: str, tol: float = 0.1
+) -> Finding:
+    ok = abs(ours - paper) <= tol * abs(paper)
+    return Finding(
+        claim=claim,
+        measured=f"{ours:.4g} {unit} (paper: {paper:g})",
+        verdict="agree" if ok else "disagree",
+        why=why_agree if ok else why_not,
+    )
+
+
+def findings(r: Seed001Results) -> list[Finding]:
+    """The findings table from the computed arrays and the paper's printed numbers."""
+    from pinleg.robots import parameters
+
+    p = parameters(ROBOT)
+    s = r.settings
+    dth = float(np.degrees(np.abs(r.theta1).max()))
+    x_max = s.step_length / 2
+    ds_mm = 1e3 * float(np.ptp(r.s))
+    tau1 = float(np.abs(r.tau1).max())
+    fl = float(np.abs(r.F_L).max())
+    react = max(float(np.linalg.norm(v, axis=1).max()) for v in r.reactions.values())
+    moving = 9.81 * pin.computeTotalMass(load(ROBOT).model)
+    whole = moving + 9.81 * (p["dml_mH"] + 2 * p["dml_mA"])
+    support = r.support
+    rows = [
+        _row(
+            "Δθ1 = ±42° over the cycle (Eq. 2)",
+            PAPER["dtheta1_deg"],
+            dth,
+            "° (±)",
+            "the thigh swings as Eq. 2 says.",
+            f"Eq. 2 at the stroke ends x = ±S_L/2 = ±{1e3 * x_max:.0f} mm gives "
+            f"arcsin({1e3 * x_max:.0f}/{1e3 * p['dml_l1']:.0f}) = "
+            f"{np.degrees(np.arcsin(x_max / p['dml_l1'])):.2f}°; the paper's 42° corresponds "
+            f"to x = {1e3 * p['dml_l1'] * np.sin(np.radians(42)):.1f} mm, a shorter stroke or a "
+            "foot point off the shank axis.",
+            tol=0.01,
+        ),
+        _row(
+            "Δs = 0.72 mm (linear actuator stroke, Eq. 3)",
+            PAPER["ds_mm"],
+            ds_mm,
+            "mm",
+            "the stroke matches.",
+            f"Eq. 3 alone makes s vary by l1 (1 − cos θ1,max) = "
+            f"{1e3 * p['dml_l1'] * (1 - np.cos(np.abs(r.theta1).max())):.1f} mm in support, plus "
+            f"the {1e3 * s.step_height:.0f} mm lift in swing: 0.72 cannot be millimetres "
+            "(a units or printing error in the paper).",
+        ),
+        _row(
+            "τ1,max = 0.271 'N·mm' (actuator A torque)",
+            PAPER["tau1_max"],
+            tau1,
+            "N·m",
+            "the value matches once read as N·m.",
+            "the value here is in N·m: the leg's weight on a thigh lever of 140 mm needs tenths "
+            "of a newton-metre, so the paper's unit must be N·m, not N·mm; the remaining "
+            "difference comes from the trajectory timing (constant-speed support and swing "
+            "here, an unspecified CAD curve there).",
+        ),
+        _row(
+            "F_L,max = 2.6 N (linear actuator)",
+            PAPER["FL_max_N"],
+            fl,
+            "N",
+            "the actuator carries the foot platform's weight and inertia.",
+            "the actuator carries the foot platform's weight and its swing acceleration; the "
+            "swing's vertical profile (half-sine here) sets the inertial part.",
+        ),
+        _row(
+            "joint reactions about 6 N (hips A, B, knee U1)",
+            PAPER["reaction_N"],
+            react,
+            "N",
+            f"of the order of the leg's weight ({moving:.2f} N moving, {whole:.2f} N in all).",
+            f"the moving parts weigh {moving:.2f} N (the whole leg {whole:.2f} N); the largest "
+            "reaction depends on how the U-joint "
+            "forces are split between its two axes and on the cable loads (the four cables are "
+            "redundant: their share is statically indeterminate, pinleg reports the "
+            "minimum-norm one).",
+        ),
+    ]
+    for key, arr, axis, label in (
+        ("V_KX", r.knee_v, 0, "knee x-velocity"),
+        ("V_KZ", r.knee_v, 2, "knee z-velocity"),
+        ("V_FZ", r.foot_v, 2, "foot z-velocity"),
+    ):
+        ours = 1e3 * float(np.abs(arr[:, axis]).max())
+        in_support = 1e3 * float(np.abs(arr[support, axis]).max())
+        rows.append(
+            _row(
+                f"{key} = {PAPER[key]:g} mm/s ({label})",
+                PAPER[key],
+                ours,
+                "mm/s",
+                "the timing matches.",
+                "the speed follows from the trajectory timing: here support and swing "
+                "run at constant x speed (S_L over each phase) and the lift is a half "
+                f"sine; in support alone it peaks at {in_support:.4g} mm/s; the paper's exact "
+                "curve is not given.",
+            )
+        )
+    for key, arr, axis, label in (
+        ("a_KX", r.knee_a, 0, "knee x-acceleration"),
+        ("a_FZ", r.foot_a, 2, "foot z-acceleration"),
+    ):
+        ours = 1e3 * float(np.abs(arr[:, axis]).max())
+        rows.append(
+            Finding(
+                claim=f"{key} = {PAPER[key]:g} mm/s² ({label}), largest at the phase changes B and D",
+                measured=f"{ours:.4g} mm/s² between the phase changes; at B and D the velocity "
+                f"jumps (actuator impulses up to {float(np.abs(r.jumps).max()):.3g} N·s or "
+                "N·m·s)",
+                verdict="partly",
+                why="the largest accelerations are at B and D in both: here they are impulsive "
+                "(the support and swing speeds meet without a blend), in the paper finite "
+                "(its CAD tool blends the corner in a way the paper does not give).",
+            )
+        )
+    return rows
+
+
+def write(r: Seed001Results, out: Path) -> list[Path]:
+    """Figures, data and the findings table into ``out``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    order = np.argsort(r.t, kind="stable")
+    t = r.t[order]
+    files = []
+    fig, ax = plt.subplots(1, 3, figsize=(13, 3.5))
+    ax[0].plot(t, np.degrees(r.theta1[order]), label="θ1")
+    ax[0].plot(t, np.degrees(r.theta2[order]), label="θ2")
+    ax[0].set_ylabel("[deg]")
+    ax[0].legend()
+    ax[1].plot(t, 1e3 * r.s[order])
+    ax[1].set_ylabel("s [mm]")
+    ax[2].plot(t, r.tau1[order], label="τ1 [N·m]")
+    ax[2].plot(t, r.F_L[order], label="F_L [N]")
+    ax[2].legend()
+    for a in ax:
+        a.set_xlabel("t [s] (A at 0, B 0.33, C 0.5, D 0.66)")
+    fig.tight_layout()
+    files.append(out / "actuators.png")
+    fig.savefig(files[-1], dpi=110)
+    plt.close(fig)
+    fig, ax = plt.subplots(1, 2, figsize=(11, 3.5))
+    for name, v in r.reactions.items():
+        ax[0].plot(t, np.linalg.norm(v[order], axis=1), label=name)
+    ax[0].set_ylabel("|reaction| [N]")
+    ax[0].legend()
+    ax[1].plot(t, 1e3 * r.knee_v[order, 0], label="V_KX")
+    ax[1].plot(t, 1e3 * r.knee_v[order, 2], label="V_KZ")
+    ax[1].plot(t, 1e3 * r.foot_v[order, 2], label="V_FZ")
+    ax[1].set_ylabel("[mm/s]")
+    ax[1].legend()
+    for a in ax:
+        a.set_xlabel("t [s]")
+    fig.tight_layout()
+    files.append(out / "reactions_velocities.png")
+    fig.savefig(files[-1], dpi=110)
+    plt.close(fig)
+    np.savez(
+        out / "seed001.npz",
+        t=r.t,
+        theta1=r.theta1,
+        theta2=r.theta2,
+        s=r.s,
+        tau1=r.tau1,
+        tau2=r.tau2,
+        F_L=r.F_L,
+        knee_v=r.knee_v,
+        knee_a=r.knee_a,
+        foot_v=r.foot_v,
+        foot_a=r.foot_a,
+        **{f"reaction {k}": v for k, v in r.reactions.items()},
+    )
+    save(r.findings, out / "findings")
+    files += [out / "seed001.npz", out / "findings.md"]
+    return files

@@ -1,0 +1,61 @@
+"""The seed 001 study (Demirel leg, ovoid cycle)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pinleg import cli
+from pinleg.robots import parameters
+from pinleg.studies import seed001
+
+
+@pytest.fixture(scope="module")
+def quick():
+    return seed001.run(seed001.Settings.quick())
+
+
+def test_theta1_swing_is_arcsin_of_the_stroke(quick):
+    """Δθ1 equals arcsin(x_max / l1) to 1e-9 (Eq. 2 at the ends of the stroke)."""
+    l1 = parameters("demirel_leg")["dml_l1"]
+    x_max = quick.settings.step_length / 2
+    assert np.abs(quick.theta1).max() == pytest.approx(np.arcsin(x_max / l1), abs=1e-9)
+    assert np.abs(quick.theta2).max() <= 1e-12  # actuator B does not move
+    assert quick.eq23_error <= 1e-9  # pinleg's θ1 and s are the paper's Eq. 2-3
+
+
+def test_motion_and_loads_are_physical(quick):
+    support = quick.support
+    assert np.abs(quick.foot_v[support, 2]).max() < 1e-9  # the support segment is straight
+    assert np.allclose(quick.foot_v[support, 0], -0.3, atol=1e-9)  # S_L over 2/3 s, backwards
+    # the knee platform translates with the foot in x (pure translation, seed 001)
+    assert np.allclose(quick.knee_v[:, 0], quick.foot_v[:, 0], atol=1e-9)
+    # hanging in the air, the linear actuator holds the foot platform's weight at rest
+    m_f = parameters("demirel_leg")["dml_mF"]
+    assert np.abs(quick.F_L[support]).min() == pytest.approx(m_f * 9.81, rel=0.01)
+
+
+def test_findings_cover_the_papers_numbers(quick):
+    claims = " ".join(f.claim for f in quick.findings)
+    for key in (
+        "Δθ1",
+        "Δs",
+        "τ1,max",
+        "F_L,max",
+        "reactions",
+        "V_KX",
+        "V_KZ",
+        "a_KX",
+        "V_FZ",
+        "a_FZ",
+    ):
+        assert key in claims
+    row = next(f for f in quick.findings if f.claim.startswith("Δθ1"))
+    assert f"{np.degrees(np.abs(quick.theta1).max()):.4g}" in row.measured
+
+
+def test_cli_study_seed001(tmp_path, capsys):
+    assert cli.main(["study", "seed001", "--quick", "--out", str(tmp_path)]) == 0
+    for name in ("actuators.png", "reactions_velocities.png", "findings.md", "seed001.npz"):
+        assert (tmp_path / name).stat().st_size > 0
+    assert "V_KX" in capsys.readouterr().out
