@@ -172,3 +172,40 @@ def test_sea_hopper_table1(name):
     q[m.actuated_q[m.actuator_index("leg")]] = -0.1 * p["sea_l0"]
     assert kin.foot_position(m, q)[2] == pytest.approx(foot[2] + 0.1 * p["sea_l0"])
     assert m.model.gravity.linear[2] == pytest.approx(-p["sea_g"])
+
+
+def test_dead_point_pose_needs_no_crank_d_torque():
+    """Seed 002: with DC and CB in line the foot force passes through D: τ_D = 0 (to 1e-9,
+    no gravity), while the seed's moment formula M_D = (x_E − L5) F is not zero there."""
+    import dataclasses
+
+    import pinocchio as pin
+
+    from pinleg import dynamics as dyn
+
+    m = mech("ostrich_leg")
+    model = m.model.copy()
+    model.gravity.setZero()
+    m0 = dataclasses.replace(m, model=model, data=model.createData())
+    p = parameters("ostrich_leg")
+    fb = fivebar.from_params(p)
+    for dalpha in (-0.2, 0.0, 0.15):
+        alpha = p["ost_alpha0"] + dalpha
+        beta = fivebar.dead_point_beta(fb, alpha)
+        q = kin.assemble(m0, q_act=[dalpha, beta - p["ost_beta0"], 0.0])
+        pin.framesForwardKinematics(m0.model, m0.data, q)
+        d = np.array([p["ost_L5"], 0.0, 0.0])
+        c = m0.data.oMi[m0.model.getJointId("knee_C")].translation
+        b = (m0.data.oMi[m0.closures[0].joint2] * m0.closures[0].placement2).translation
+        assert np.linalg.norm(np.cross(c - d, b - c)) < 1e-12  # D, C, B in line
+        force = np.array([0.0, 0.0, 30.0])  # the ground pushes the wheel up [N]
+        z = np.zeros(m0.nv)
+        tau = dyn.inverse_dynamics(m0, q, z, z, {"foot_E": force}).tau_act
+        assert abs(tau[m0.actuator_index("crank_D")]) <= 1e-9
+        assert abs(tau[m0.actuator_index("crank_O")]) > 1e-3  # crank O does hold it
+        x_e = kin.foot_position(m0, q)[0]
+        theta = np.arctan2(
+            *(kin.foot_position(m0, q)[[2, 0]] - [fb.L1 * np.sin(alpha), fb.L1 * np.cos(alpha)])
+        )
+        m_o, m_d = fivebar.seed_crank_moments(fb, alpha, theta, force[2])
+        assert m_o == pytest.approx(x_e * force[2]) and abs(m_d) > 1e-3

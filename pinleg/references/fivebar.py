@@ -78,3 +78,36 @@ def inverse(fb: FiveBar, x: float, y: float, branch_alpha: int, branch_beta: int
 def from_params(p: dict[str, float], prefix: str = "ost_") -> FiveBar:
     """Lengths from :func:`pinleg.robots.parameters` of ``ostrich_leg``."""
     return FiveBar(*(p[f"{prefix}L{i}"] for i in range(1, 7)))
+
+
+def seed_crank_moments(fb: FiveBar, alpha: float, theta: float, force: float) -> tuple:
+    """The seed's static crank torques for a vertical foot force ``F`` [N] (seed 002).
+
+    ``M_O = ((L3 + L6) cos θ + L1 cos α) F`` and ``M_D = ((L3 + L6) cos θ + L1 cos α − L5) F``:
+    the moments of ``F`` about O and D (``x_E F`` and ``(x_E − L5) F``). They are not the
+    five-bar's virtual-work torques ``J_pᵀ F`` in general; pinleg's study compares them.
+
+    Returns:
+        ``(M_O, M_D)`` [N·m].
+    """
+    x_e = (fb.L3 + fb.L6) * np.cos(theta) + fb.L1 * np.cos(alpha)
+    return x_e * force, (x_e - fb.L5) * force
+
+
+def dead_point_beta(fb: FiveBar, alpha: float) -> float:
+    """Crank angle β with D, C, B collinear (DC and CB in line, C between): the dead point.
+
+    Raises:
+        ValueError: No such pose for this α (B out of reach).
+    """
+    xa, ya = fb.L1 * np.cos(alpha), fb.L1 * np.sin(alpha)
+    # B lies on the circle of radius L3 about A and of radius L2 + L4 about D
+    d = np.hypot(fb.L5 - xa, -ya)
+    r1, r2 = fb.L3, fb.L2 + fb.L4
+    a = (r1**2 - r2**2 + d**2) / (2 * d)
+    if r1**2 - a**2 < 0:
+        raise ValueError("no dead-point pose for this crank angle")
+    h = np.sqrt(r1**2 - a**2)
+    ux, uy = (fb.L5 - xa) / d, (0.0 - ya) / d
+    xb, yb = xa + a * ux + h * uy, ya + a * uy - h * ux  # the lower intersection
+    return float(np.arctan2(yb, xb - fb.L5))
