@@ -39,3 +39,13 @@ def save(rows: list[Finding], path: Path) -> None:
     """Write ``findings.md`` and ``findings.json`` next to each other."""
     path.with_suffix(".md").write_text(to_markdown(rows))
     path.with_suffix(".json").write_text(json.dumps([asdict(r) for r in rows], indent=2))
+
+
+def save_figure(fig: object, path: Path, files: list[Path]) -> None:
+    """Lay out, save (PNG, 110 dpi) and close a matplotlib figure; append its path."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()  # type: ignore[attr-defined]
+    fig.savefig(path, dpi=110)  # type: ignore[attr-defined]
+    plt.close(fig)  # type: ignore[arg-type]
+    files.append(path)

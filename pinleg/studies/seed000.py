@@ -26,7 +26,7 @@ import pinocchio as pin
 
 from pinleg import analysis, gait
 from pinleg.loading import load
-from pinleg.studies.findings import Finding, save
+from pinleg.studies.findings import Finding, save, save_figure
 
 ROBOT = "hybrid_quadruped_leg"
 STANCE_FORCE = (0.0, 0.0, 1200.0)  # [N] seed 000
@@ -360,10 +360,7 @@ def write(r: Seed000Results, out: Path) -> list[Path]:
         ax.set_ylabel("cylinder force [kN]")
         ax.set_title(title)
         ax.legend()
-    fig.tight_layout()
-    files.append(out / "forces_cycle.png")
-    fig.savefig(files[-1], dpi=110)
-    plt.close(fig)
+    save_figure(fig, out / "forces_cycle.png", files)
 
     s = r.settings
     li = s.lifts.index(s.lift) if s.lift in s.lifts else len(s.lifts) // 2
@@ -385,10 +382,7 @@ def write(r: Seed000Results, out: Path) -> list[Path]:
         ax.set_xlabel("step length [mm]")
         ax.set_ylabel("|peak force| [kN]")
         ax.legend()
-    fig.tight_layout()
-    files.append(out / "peaks_vs_step.png")
-    fig.savefig(files[-1], dpi=110)
-    plt.close(fig)
+    save_figure(fig, out / "peaks_vs_step.png", files)
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
     for j, lift in enumerate(s.lifts):
@@ -410,10 +404,7 @@ def write(r: Seed000Results, out: Path) -> list[Path]:
         ax.set_xlabel("step length [mm]")
         ax.set_ylabel("η [1]")
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    files.append(out / "eta.png")
-    fig.savefig(files[-1], dpi=110)
-    plt.close(fig)
+    save_figure(fig, out / "eta.png", files)
 
     np.savez(
         out / "seed000.npz",

@@ -29,7 +29,7 @@ import pinocchio as pin
 
 from pinleg import analysis, dynamics, gait
 from pinleg.loading import load
-from pinleg.studies.findings import Finding, save
+from pinleg.studies.findings import Finding, save, save_figure
 
 ROBOT = "demirel_leg"
 
@@ -343,10 +343,7 @@ def write(r: Seed001Results, out: Path) -> list[Path]:
     ax[2].legend()
     for a in ax:
         a.set_xlabel("t [s] (A at 0, B 0.33, C 0.5, D 0.66)")
-    fig.tight_layout()
-    files.append(out / "actuators.png")
-    fig.savefig(files[-1], dpi=110)
-    plt.close(fig)
+    save_figure(fig, out / "actuators.png", files)
     fig, ax = plt.subplots(1, 2, figsize=(11, 3.5))
     for name, v in r.reactions.items():
         ax[0].plot(t, np.linalg.norm(v[order], axis=1), label=name)
@@ -359,10 +356,7 @@ def write(r: Seed001Results, out: Path) -> list[Path]:
     ax[1].legend()
     for a in ax:
         a.set_xlabel("t [s]")
-    fig.tight_layout()
-    files.append(out / "reactions_velocities.png")
-    fig.savefig(files[-1], dpi=110)
-    plt.close(fig)
+    save_figure(fig, out / "reactions_velocities.png", files)
     np.savez(
         out / "seed001.npz",
         t=r.t,
