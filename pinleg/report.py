@@ -68,6 +68,7 @@ def _animation(study: str, results: object, out: Path) -> Path | None:
         dt=straight.period / len(straight.q),
         forces={foot: straight.foot_force},
         stance={foot: straight.stance},
+        tau_act=straight.tau_act,
     )
     return view.save_html(out / "walk.html")
 

@@ -357,3 +357,22 @@ def test_reduced_dynamics_reproduces_inverse_dynamics(name, rng):
     lhs = rd.M @ a_ind + rd.h
     assert np.allclose(lhs[act], ident.tau_act, atol=1e-8)
     assert np.allclose(lhs[free], ident.unbalanced, atol=1e-8)
+
+
+def test_caches_survive_object_id_reuse():
+    """Pinocchio pools and constraint data are cached per mechanism; a new mechanism that gets
+    a garbage-collected one's id must not inherit them (it once got a pool of the wrong nq)."""
+    import gc
+
+    import pinleg
+
+    for name in ["hybrid_quadruped_leg", "demirel_leg"] * 3:
+        m = pinleg.load(name)
+        q, v, a = dyn.state_from_actuators(
+            m, m.q0[m.actuated_q], np.zeros(m.n_act), np.zeros(m.n_act)
+        )
+        traj = dyn.inverse_dynamics_trajectory(m, dyn.Motion(q[None], v[None], a[None]))
+        fwd = dyn.forward_dynamics(m, q, v, traj.tau_act[0])
+        assert np.allclose(fwd.a, a, atol=1e-8)
+        del m, traj, fwd
+        gc.collect()

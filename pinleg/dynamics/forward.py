@@ -82,15 +82,17 @@ class _ConstraintCache:
         self.prox = pin.ProximalSettings(PROX_ACCURACY, PROX_ACCURACY, PROX_MU, PROX_MAX_ITER)
 
 
-_CACHES: dict[tuple[int, tuple[str, ...]], _ConstraintCache] = {}
+_CACHES: dict[tuple[int, tuple[str, ...]], tuple[Mechanism, _ConstraintCache]] = {}
 
 
 def _cache(mech: Mechanism, contacts: tuple[str, ...]) -> _ConstraintCache:
+    """Constraint data of a mechanism and contact set (the cache holds the mechanism: an id
+    can be reused once an object is gone)."""
     key = (id(mech), contacts)
-    cache = _CACHES.get(key)
-    if cache is None:
-        cache = _CACHES[key] = _ConstraintCache(mech, contacts)
-    return cache
+    entry = _CACHES.get(key)
+    if entry is None or entry[0] is not mech:
+        entry = _CACHES[key] = (mech, _ConstraintCache(mech, contacts))
+    return entry[1]
 
 
 def forward_dynamics(

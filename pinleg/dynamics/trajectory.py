@@ -30,7 +30,7 @@ from pinleg.dynamics.motion import Motion
 from pinleg.exceptions import InvalidInput, SingularConfiguration
 from pinleg.mechanism import Mechanism
 
-_POOLS: dict[int, tuple[pin.ModelPool, int]] = {}
+_POOLS: dict[int, tuple[Mechanism, pin.ModelPool, int]] = {}
 
 
 @dataclass(frozen=True)
@@ -52,10 +52,11 @@ class TrajectoryInverseDynamics:
 
 
 def _pool(mech: Mechanism, threads: int) -> pin.ModelPool:
+    """The mechanism's ModelPool (the cache holds the mechanism: an id can be reused)."""
     entry = _POOLS.get(id(mech))
-    if entry is None or entry[1] != threads:
-        entry = _POOLS[id(mech)] = (pin.ModelPool(mech.model, threads), threads)
-    return entry[0]
+    if entry is None or entry[0] is not mech or entry[2] != threads:
+        entry = _POOLS[id(mech)] = (mech, pin.ModelPool(mech.model, threads), threads)
+    return entry[1]
 
 
 def independent_rows(jac_dep: np.ndarray) -> np.ndarray:

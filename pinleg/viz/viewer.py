@@ -23,6 +23,8 @@ _LOOP_COLOR = 0xD62728
 _FOOT_COLOR = 0x1F77B4
 _FORCE_COLOR = 0x2CA02C
 _PATH_COLOR = 0xFF7F0E
+_PUSH_COLOR = 0xD62728  # actuator pushing (positive force)
+_PULL_COLOR = 0x1F77B4  # actuator pulling
 
 
 def _meshcat():
@@ -54,6 +56,15 @@ def _visual_model(mech: Mechanism) -> pin.GeometryModel | None:
     if text is not None:
         return pin.buildGeomFromUrdfString(mech.model, text, pin.GeometryType.VISUAL)
     return None
+
+
+def _prismatic_axis(model: pin.Model, jid: int) -> np.ndarray:
+    """Axis of a prismatic joint in its own frame."""
+    name = model.joints[jid].shortname()
+    for key, axis in (("PX", (1.0, 0, 0)), ("PY", (0, 1.0, 0)), ("PZ", (0, 0, 1.0))):
+        if name.endswith(key):
+            return np.array(axis)
+    return np.asarray(model.joints[jid].extract().axis, dtype=float)
 
 
 def _align_y(direction: np.ndarray) -> np.ndarray:
@@ -105,6 +116,19 @@ class Viewer:
             root[f"forces/{foot}"].set_object(
                 g.Cylinder(1.0, 0.006), g.MeshLambertMaterial(color=_FORCE_COLOR)
             )
+        self._prismatic = []
+        for k, joint in enumerate(mech.actuator_joints):
+            jm = mech.model.joints[mech.model.getJointId(joint)]
+            if "Prismatic" in jm.shortname() or jm.shortname() in (
+                "JointModelPX",
+                "JointModelPY",
+                "JointModelPZ",
+            ):
+                self._prismatic.append((k, mech.model.getJointId(joint)))
+                for sign, color in (("push", _PUSH_COLOR), ("pull", _PULL_COLOR)):
+                    root[f"actuators/{mech.actuators[k]}_{sign}"].set_object(
+                        g.Cylinder(1.0, 0.012), g.MeshLambertMaterial(color=color, opacity=0.8)
+                    )
         self._data = mech.model.createData()
         self._frame_scene(mech.q0)
         self.display(mech.q0)
@@ -146,6 +170,7 @@ class Viewer:
         forces: Mapping[str, np.ndarray] | None,
         stance: Mapping[str, bool] | None,
         force_scale: float,
+        tau_act: np.ndarray | None = None,
     ) -> None:
         """Set every node's transform on ``target`` (the visualizer or an animation frame)."""
         model, data = self.mech.model, self._data
@@ -181,6 +206,29 @@ class Viewer:
                 t[:3, :3] = np.diag([1e-6, 1e-6, 1e-6])
                 t[:3, 3] = p
             root[f"forces/{foot}"].set_transform(t)
+        self._set_actuators(root, q, tau_act, force_scale)
+
+    def _set_actuators(
+        self, root: object, q: np.ndarray, tau_act: np.ndarray | None, force_scale: float
+    ) -> None:
+        """Cylinder forces as bars along each prismatic actuator: red pushing, blue pulling."""
+        model, data = self.mech.model, self._data
+        for k, jid in self._prismatic:
+            f = 0.0 if tau_act is None else float(tau_act[k])
+            frame = data.oMi[jid]
+            axis = frame.rotation @ _prismatic_axis(model, jid)
+            for sign in ("push", "pull"):
+                t = np.eye(4)
+                on = (f > 0) if sign == "push" else (f < 0)
+                length = force_scale * abs(f) if on else 0.0
+                if length > 0:
+                    rot = _align_y(axis)
+                    t[:3, :3] = rot @ np.diag([1.0, length, 1.0])
+                    t[:3, 3] = frame.translation + rot @ np.array([0.0, length / 2, 0.0])
+                else:
+                    t[:3, :3] = np.diag([1e-6, 1e-6, 1e-6])
+                    t[:3, 3] = frame.translation
+                root[f"actuators/{self.mech.actuators[k]}_{sign}"].set_transform(t)
 
     def display(
         self,
@@ -218,6 +266,7 @@ class Viewer:
         stance: Mapping[str, np.ndarray] | None = None,
         force_scale: float = 1e-4,
         paths: bool = True,
+        tau_act: np.ndarray | None = None,
     ) -> None:
         """Record an animation (plays in the live viewer and in :meth:`static_html`).
 
@@ -228,6 +277,8 @@ class Viewer:
             stance: ``{foot: (N,)}`` stance flags; a foot's marker shows in stance only.
             force_scale: Arrow length per newton [m/N].
             paths: Also draw the feet's paths.
+            tau_act: Actuator forces ``(N, n_act)`` [N]: each prismatic actuator's force is
+                drawn as a bar along it, red when pushing, blue when pulling.
         """
         meshcat, _, _ = _meshcat()
         from meshcat.animation import Animation
@@ -247,6 +298,7 @@ class Viewer:
                     None if forces is None else {f: v[k] for f, v in forces.items()},
                     None if stance is None else {f: bool(v[k]) for f, v in stance.items()},
                     force_scale,
+                    None if tau_act is None else np.asarray(tau_act)[k],
                 )
         if paths:
             self.foot_paths(qs)
