@@ -86,8 +86,10 @@ _CACHES: dict[tuple[int, tuple[str, ...]], tuple[Mechanism, _ConstraintCache]] =
 
 
 def _cache(mech: Mechanism, contacts: tuple[str, ...]) -> _ConstraintCache:
-    """Constraint data of a mechanism and contact set (the cache holds the mechanism: an id
-    can be reused once an object is gone)."""
+    """Constraint data of a mechanism and contact set.
+
+    The cache holds the mechanism: an id can be reused once an object is gone.
+    """
     key = (id(mech), contacts)
     entry = _CACHES.get(key)
     if entry is None or entry[0] is not mech:
