@@ -104,3 +104,27 @@ def test_example_robot_data_meshes_are_shown(name):
     assert len(geoms) > 10 and any(
         g.meshPath.endswith((".stl", ".STL", ".dae", ".obj")) for g in geoms
     )
+
+
+def test_links_without_visuals_get_simple_geometry(tmp_path):
+    """A URDF without <visual>: every joint gets a ball and a rod to its body's centre."""
+    import pinleg
+
+    urdf = tmp_path / "bare.urdf"
+    urdf.write_text(
+        '<robot name="bare"><link name="a"/>'
+        '<link name="b"><inertial><origin xyz="0 0 -0.2"/><mass value="1"/>'
+        '<inertia ixx="1e-3" iyy="1e-3" izz="1e-3" ixy="0" ixz="0" iyz="0"/></inertial></link>'
+        '<joint name="j" type="revolute"><parent link="a"/><child link="b"/>'
+        '<axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+        '<transmission name="t"><joint name="j"/><actuator name="j"/></transmission></robot>'
+    )
+    m = pinleg.load(urdf)
+    view = viz.Viewer(m)
+    assert view._skeleton_joints == [1]
+    view.animate(np.array([[0.0], [0.5], [1.0]]), dt=0.1)
+    assert "<script" in view.static_html()
+    full = viz.Viewer(mech("hybrid_quadruped_leg"))  # every body has a visual there
+    assert all(
+        mech("hybrid_quadruped_leg").model.inertias[j].mass == 0 for j in full._skeleton_joints
+    )

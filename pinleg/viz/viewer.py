@@ -96,14 +96,18 @@ class Viewer:
         self._g = g
         self._pin_viz = None
         vm = _visual_model(mech)
-        if vm is not None:
+        drawn: set[int] = set()
+        if vm is not None and vm.ngeoms:
             from pinocchio.visualize import MeshcatVisualizer
 
             self._pin_viz = MeshcatVisualizer(mech.model, vm, vm)
             self._pin_viz.initViewer(viewer=self.vis)
             self._pin_viz.loadViewerModel(rootNodeName=prefix)
-        else:
-            self._skeleton()
+            drawn = {int(go.parentJoint) for go in vm.geometryObjects}
+        # simple geometry for the bodies without a visual: a ball at the joint, a rod to the
+        # body's centre of mass
+        self._skeleton_joints = [j for j in range(1, mech.model.njoints) if j not in drawn]
+        self._skeleton()
         root = self.vis[f"{prefix}_pinleg"]
         for loop in mech.closures:
             root[f"loops/{loop.name}"].set_object(
@@ -158,10 +162,20 @@ class Viewer:
 
     def _skeleton(self) -> None:
         g = self._g
-        for j in range(1, self.mech.model.njoints):
-            self.vis[f"{self.prefix}/joint_{j}"].set_object(
-                g.Sphere(0.015), g.MeshLambertMaterial(color=0x888888)
-            )
+        for j in self._skeleton_joints:
+            node = self.vis[f"{self.prefix}_pinleg/skeleton/joint_{j}"]
+            node["ball"].set_object(g.Sphere(0.012), g.MeshLambertMaterial(color=0x888888))
+            com = self.mech.model.inertias[j].lever
+            length = float(np.linalg.norm(com))
+            if length > 1e-3:
+                rot = _align_y(com)
+                t = np.eye(4)
+                t[:3, :3] = rot
+                t[:3, 3] = com / 2
+                node["rod"].set_object(
+                    g.Cylinder(length, 0.006), g.MeshLambertMaterial(color=0xAAAAAA)
+                )
+                node["rod"].set_transform(t)
 
     def _set(
         self,
@@ -182,10 +196,9 @@ class Viewer:
                 self._pin_viz.display(q)
             finally:
                 self._pin_viz.viewer = viewer
-        else:
-            for j in range(1, model.njoints):
-                target[f"{self.prefix}/joint_{j}"].set_transform(data.oMi[j].homogeneous)
         root = target[f"{self.prefix}_pinleg"]
+        for j in self._skeleton_joints:
+            root[f"skeleton/joint_{j}"].set_transform(data.oMi[j].homogeneous)
         for loop in self.mech.closures:
             p = (data.oMi[loop.joint1] * loop.placement1).translation
             root[f"loops/{loop.name}"].set_transform(pin.SE3(np.eye(3), p).homogeneous)
