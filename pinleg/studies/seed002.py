@@ -1,0 +1,460 @@
+"""Study of seed 002: the bionic ostrich wheel-legged robot (five-bar legs, LQR balance).
+
+On ``ostrich_leg`` and ``ostrich`` (pinleg's own lengths and masses: the seed gives none):
+
+1. the five-bar's workspace over the crank ranges, with its singular poses: serial (the
+   foot Jacobian loses rank, cond(J_p) → ∞) and parallel (the passive joints lose their
+   determination: A-B-C or A = C aligned), reached by continuation on the working branch;
+2. statics: the crank torques for a vertical foot force, from pinleg's virtual work
+   (``τ = −J_pᵀ F``) and from the seed's formulas ``M_O = x_E F`` and ``M_D = (x_E − L5) F``
+   (the moments of F about O and D, i.e. what a serial hip would carry), and the dead point
+   where crank D needs no torque;
+3. balance: the robot on its wheels as an inverted pendulum on a cart, with the pendulum's
+   mass, centre of mass and inertia computed from the full Pinocchio model at each leg height
+   (legs locked), linearised at upright, and the seed's reduced model (a point mass at the
+   same height) beside it; an LQR controller per leg height
+   (``scipy.linalg.solve_continuous_are``); a push, a speed change and an emergency stop
+   simulated on the nonlinear cart-pole with those parameters;
+4. a findings table.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import scipy.integrate
+import scipy.linalg
+
+from pinleg import kinematics as kin
+from pinleg.exceptions import PinlegError
+from pinleg.loading import load
+from pinleg.studies.findings import Finding, save, save_figure
+
+ROBOT = "ostrich_leg"
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Study parameters (SI).
+
+    Attributes:
+        grid: Samples per crank axis of the workspace map.
+        spread: Fraction of each crank's range that the map covers.
+        foot_force: Vertical ground force on the foot for the statics [N].
+        heights: Leg heights (wheel axle below the hips) of the balance study [m].
+        q_weights: LQR state weights on (x, θ, ẋ, θ̇).
+        r_weight: LQR input weight.
+        push: Initial pitch rate of the push recovery [rad/s].
+        speed: Reference speed of the speed change [m/s].
+        duration: Simulated time of each scenario [s].
+    """
+
+    grid: int = 41
+    spread: float = 0.9
+    foot_force: float = 30.0
+    heights: tuple[float, ...] = (0.30, 0.34, 0.38)
+    q_weights: tuple[float, float, float, float] = (10.0, 100.0, 1.0, 10.0)
+    r_weight: float = 1.0
+    push: float = 1.0
+    speed: float = 0.5
+    duration: float = 4.0
+
+    @classmethod
+    def quick(cls) -> Settings:
+        """A coarse version for tests."""
+        return cls(grid=15)
+
+
+@dataclass(frozen=True)
+class CartPole:
+    """Linear cart-pole parameters: cart mass, pendulum mass, CoM distance, inertia about CoM.
+
+    Attributes:
+        m_cart: Wheels (and their rolling inertia ``I_w / r²``) [kg].
+        m_pend: Everything the wheels carry [kg].
+        l: Distance from the wheel axle to the pendulum's centre of mass [m].
+        inertia: Pendulum's pitch inertia about its centre of mass [kg·m²].
+    """
+
+    m_cart: float
+    m_pend: float
+    l: float  # noqa: E741
+    inertia: float
+
+    def matrices(self, g: float = 9.81) -> tuple[np.ndarray, np.ndarray]:
+        """``(A, B)`` of ``ẋ = A x + B u``, state ``(x, θ, ẋ, θ̇)``, input the wheel force [N]."""
+        m = np.array(
+            [
+                [self.m_cart + self.m_pend, self.m_pend * self.l],
+                [self.m_pend * self.l, self.inertia + self.m_pend * self.l**2],
+            ]
+        )
+        k = np.array([[0.0, 0.0], [0.0, -self.m_pend * g * self.l]])  # θ < 0 stiffness (falls)
+        minv = np.linalg.inv(m)
+        a = np.zeros((4, 4))
+        a[:2, 2:] = np.eye(2)
+        a[2:, :2] = -minv @ k
+        b = np.zeros((4, 1))
+        b[2:, 0] = minv @ np.array([1.0, 0.0])
+        return a, b
+
+    def accelerations(self, th: float, thd: float, u: float, g: float = 9.81) -> np.ndarray:
+        """Nonlinear ``(ẍ, θ̈)`` (θ from upright, forward positive)."""
+        mp, mc, lc, i = self.m_pend, self.m_cart, self.l, self.inertia
+        m = np.array([[mc + mp, mp * lc * np.cos(th)], [mp * lc * np.cos(th), i + mp * lc**2]])
+        rhs = np.array([u + mp * lc * np.sin(th) * thd**2, mp * g * lc * np.sin(th)])
+        return np.linalg.solve(m, rhs)
+
+
+def cart_pole_from_model(height: float) -> tuple[CartPole, CartPole, np.ndarray]:
+    """The ostrich at a leg height as a cart-pole: full-model composite and the seed's point mass.
+
+    The legs' cranks are set so that the wheel axle (foot E) is ``height`` below the hips,
+    the body upright; the pendulum is everything but the wheels, its centre of mass and pitch
+    inertia computed by Pinocchio (CRBA of the locked robot about the axle).
+
+    Returns:
+        ``(full, point_mass, q)``: the composite model, the seed's reduced model (the same
+        mass at the same height, no inertia about its centre of mass), and the posture.
+    """
+    from pinleg.robots import parameters
+
+    rob = load("ostrich")
+    p = parameters("ostrich_leg")
+    targets = {}
+    q = rob.q0.copy()
+    pin.framesForwardKinematics(rob.model, rob.data, q)
+    for side in ("left_", "right_"):
+        e = rob.data.oMf[rob.model.getFrameId(f"{side}foot_E")].translation
+        targets[f"{side}foot_E"] = np.array([p["ost_L5"] / 2, e[1], -height])
+    q = kin.inverse_kinematics(rob, targets).q
+    model, data = rob.model, rob.data
+    pin.framesForwardKinematics(model, data, q)
+    wheels = [model.getJointId(f"{s}wheel") for s in ("left_", "right_")]
+    axle = np.mean([data.oMi[j].translation for j in wheels], axis=0)
+    m_w, i_w = 0.0, 0.0
+    m_p, c_p, inertia = 0.0, np.zeros(3), pin.Inertia.Zero()
+    for j in range(1, model.njoints):
+        body = data.oMi[j].act(model.inertias[j])  # in world axes
+        if j in wheels:
+            m_w += body.mass
+            i_w += model.inertias[j].inertia[1, 1]
+        else:
+            inertia += body
+    m_p = inertia.mass
+    c_p = inertia.lever - axle
+    i_com = inertia.inertia[1, 1]  # about the pendulum's CoM, pitch axis (y)
+    r = p["ost_r_wheel"]
+    l_c = float(np.hypot(c_p[0], c_p[2]))
+    full = CartPole(m_cart=m_w + i_w / r**2, m_pend=m_p, l=l_c, inertia=float(i_com))
+    return full, dataclasses.replace(full, m_cart=m_w, inertia=0.0), q
+
+
+def lqr(plant: CartPole, s: Settings) -> tuple[np.ndarray, np.ndarray]:
+    """LQR gain ``K`` (u = −K x) and the closed-loop eigenvalues."""
+    a, b = plant.matrices()
+    qm = np.diag(s.q_weights)
+    rm = np.array([[s.r_weight]])
+    p = scipy.linalg.solve_continuous_are(a, b, qm, rm)
+    k = np.linalg.solve(rm, b.T @ p)
+    return k, np.linalg.eigvals(a - b @ k)
+
+
+def simulate(
+    plant: CartPole, k: np.ndarray, x0: np.ndarray, v_ref: callable, duration: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Nonlinear cart-pole under ``u = −K (x − x_ref)`` with a speed reference ``v_ref(t)``."""
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        x_ref = np.array([y[0], 0.0, v_ref(t), 0.0])  # track speed, not position
+        u = float(-(k @ (y - x_ref))[0])
+        acc = plant.accelerations(y[1], y[3], u)
+        return np.array([y[2], y[3], acc[0], acc[1]])
+
+    t = np.linspace(0.0, duration, int(200 * duration) + 1)
+    sol = scipy.integrate.solve_ivp(rhs, (0.0, duration), x0, t_eval=t, rtol=1e-9, atol=1e-11)
+    return sol.t, sol.y.T
+
+
+@dataclass(frozen=True)
+class Seed002Results:
+    """Everything the study computed.
+
+    Attributes:
+        settings: The parameters.
+        alpha, beta: Crank angles of the map [rad], shape ``(G,)`` each.
+        foot: Foot E over the map [m], shape ``(G, G, 2)`` (x, z; NaN where not assembled).
+        cond: cond(J_p) over the map, shape ``(G, G)`` (inf at a singular pose).
+        cond_dependent: Largest entry of the velocity basis G, the passive joints' rate per
+            crank rate [1] (large near a parallel singularity, where a condition number of
+            the passive block alone can stay moderate), shape ``(G, G)``.
+        parallel_singular: Where the passive joints lose their determination, ``(G, G)``.
+        tau: pinleg's crank torques for the foot force [N·m], shape ``(G, G, 2)``.
+        seed_moments: The seed's ``M_O, M_D`` [N·m], shape ``(G, G, 2)``.
+        dead_point_tau_d: Crank D's torque at the dead point [N·m].
+        dead_point_tau_o: Crank O's torque there [N·m].
+        plants: ``{height: (full, point_mass)}`` cart-poles.
+        eigs: ``{height: closed-loop eigenvalues}`` with the full-model LQR.
+        eigs_point: The same with the point-mass model's own LQR.
+        runs: ``{scenario: (t, states)}`` at the middle height.
+        findings: The findings table.
+    """
+
+    settings: Settings
+    alpha: np.ndarray
+    beta: np.ndarray
+    foot: np.ndarray
+    cond: np.ndarray
+    cond_dependent: np.ndarray
+    parallel_singular: np.ndarray
+    tau: np.ndarray
+    seed_moments: np.ndarray
+    dead_point_tau_d: float
+    dead_point_tau_o: float
+    plants: dict
+    eigs: dict
+    eigs_point: dict
+    runs: dict
+    findings: list[Finding] = field(default_factory=list)
+
+
+def run(settings: Settings | None = None, processes: int | None = None) -> Seed002Results:
+    """Run the study."""
+    from pinleg import dynamics as dyn
+    from pinleg.references import fivebar
+    from pinleg.robots import parameters
+
+    del processes
+    s = settings or Settings()
+    leg = load(ROBOT)
+    p = parameters(ROBOT)
+    fb = fivebar.from_params(p)
+    model = leg.model.copy()
+    model.gravity.setZero()  # the statics of the foot force alone, as the seed's formulas
+    m0 = dataclasses.replace(leg, model=model, data=model.createData())
+    lo, hi = leg.actuator_limits
+    ka, kd = leg.actuator_index("crank_O"), leg.actuator_index("crank_D")
+    da = np.linspace(s.spread * lo[ka], s.spread * hi[ka], s.grid)
+    db = np.linspace(s.spread * lo[kd], s.spread * hi[kd], s.grid)
+    g = s.grid
+    foot = np.full((g, g, 2), np.nan)
+    cond = np.full((g, g), np.inf)
+    cond_dep = np.full((g, g), np.inf)
+    par = np.zeros((g, g), bool)
+    tau = np.full((g, g, 2), np.nan)
+    seed = np.full((g, g, 2), np.nan)
+    force = np.array([0.0, 0.0, s.foot_force])
+    z = np.zeros(leg.nv)
+    row_start = leg.q0
+    for i, a in enumerate(da):
+        q_prev = None
+        for j, b in enumerate(db):
+            guess = row_start if j == 0 else q_prev
+            try:
+                q = kin.assemble(m0, q_act=[a, b, 0.0], q_guess=guess)
+                kin.velocity_basis(m0, q)
+            except PinlegError:
+                par[i, j] = True
+                continue
+            q_prev = q
+            if j == 0:
+                row_start = q
+            e = kin.foot_position(m0, q)
+            foot[i, j] = e[[0, 2]]
+            cond[i, j] = kin.singularity(m0, q).condition_number
+            cond_dep[i, j] = np.abs(kin.velocity_basis(m0, q)).max()
+            tau[i, j] = dyn.inverse_dynamics(m0, q, z, z, {"foot_E": force}).tau_act[[ka, kd]]
+            alpha = p["ost_alpha0"] + a
+            theta = np.arctan2(e[2] - fb.L1 * np.sin(alpha), e[0] - fb.L1 * np.cos(alpha))
+            seed[i, j] = fivebar.seed_crank_moments(fb, alpha, theta, s.foot_force)
+    # the dead point at the reference crank O angle
+    beta_dp = fivebar.dead_point_beta(fb, p["ost_alpha0"])
+    q_dp = kin.assemble(m0, q_act=[0.0, beta_dp - p["ost_beta0"], 0.0])
+    tau_dp = dyn.inverse_dynamics(m0, q_dp, z, z, {"foot_E": force}).tau_act
+    # balance
+    plants, eigs, eigs_pt = {}, {}, {}
+    for h in s.heights:
+        full, point, _ = cart_pole_from_model(h)
+        plants[h] = (full, point)
+        eigs[h] = lqr(full, s)[1]
+        eigs_pt[h] = lqr(point, s)[1]
+    mid = s.heights[len(s.heights) // 2]
+    plant = plants[mid][0]
+    k, _ = lqr(plant, s)
+    dur = s.duration
+    runs = {
+        "push recovery": simulate(plant, k, np.array([0.0, 0.0, 0.0, s.push]), lambda t: 0.0, dur),
+        "speed change": simulate(plant, k, np.zeros(4), lambda t: s.speed if t > 0.2 else 0.0, dur),
+        "emergency stop": simulate(
+            plant, k, np.array([0.0, 0.0, s.speed, 0.0]), lambda t: 0.0, dur
+        ),
+    }
+    out = Seed002Results(
+        settings=s,
+        alpha=p["ost_alpha0"] + da,
+        beta=p["ost_beta0"] + db,
+        foot=foot,
+        cond=cond,
+        cond_dependent=cond_dep,
+        parallel_singular=par,
+        tau=tau,
+        seed_moments=seed,
+        dead_point_tau_d=float(tau_dp[kd]),
+        dead_point_tau_o=float(tau_dp[ka]),
+        plants=plants,
+        eigs=eigs,
+        eigs_point=eigs_pt,
+        runs=runs,
+    )
+    return Seed002Results(**{**out.__dict__, "findings": findings(out)})
+
+
+def findings(r: Seed002Results) -> list[Finding]:
+    """The findings table from the computed arrays."""
+    s = r.settings
+    ok = np.isfinite(r.tau).all(axis=2)
+    regular = ok & (r.cond < 100) & (r.cond_dependent < 10)
+    ratio = np.abs(r.tau[regular]).max(axis=1) / np.abs(r.seed_moments[regular]).max(axis=1)
+    diff = np.abs(r.tau[regular] - (-r.seed_moments[regular]))
+    share = float(np.mean(ratio < 1))
+    rows = [
+        Finding(
+            claim="The parallel five-bar leg needs only small crank torques",
+            measured=f"for a {s.foot_force:g} N vertical foot force over the map's regular poses "
+            "(cond(J_p) < 100, passive joint rates below 10 times the crank rates): the larger "
+            f"crank torque is below the larger of the seed's moments M_O, M_D (which a serial "
+            f"hip would carry) at {100 * share:.0f}% of the poses; ratio median "
+            f"{np.median(ratio):.2f}, range {ratio.min():.2f}-{ratio.max():.2f}; max |τ| = {np.abs(r.tau[regular]).max():.2f} N·m",
+            verdict="agree" if share > 0.9 else "partly" if share > 0.5 else "disagree",
+            why="the two cranks share the foot force through the closed chain, so each carries "
+            "less than the moment of the force about its pivot; the seed's M_O and M_D are those "
+            "moments, not the chain's virtual-work torques (they differ by up to "
+            f"{diff.max():.2f} N·m here).",
+        ),
+        Finding(
+            claim="At the dead point (BC in line with the crank DC) the leg stands with no "
+            "motor torque",
+            measured=f"at the dead point crank D needs {r.dead_point_tau_d:.1e} N·m and crank O "
+            f"{r.dead_point_tau_o:.3f} N·m for the {s.foot_force:g} N foot force",
+            verdict="partly"
+            if abs(r.dead_point_tau_d) < 1e-9 and abs(r.dead_point_tau_o) > 1e-6
+            else "agree"
+            if abs(r.dead_point_tau_d) < 1e-9
+            else "disagree",
+            why="the foot force reaches crank D along the rod CB, through D's pivot: no torque "
+            "there; crank O still balances the moment of the force about O (it is zero only "
+            "when the foot is also under O).",
+        ),
+    ]
+    stable = all(np.all(e.real < 0) for e in r.eigs.values())
+    slowest = max(float(e.real.max()) for e in r.eigs.values())
+    gap = max(
+        float(np.abs(np.sort(r.eigs[h].real) - np.sort(r.eigs_point[h].real)).max()) for h in r.eigs
+    )
+    pr = r.runs["push recovery"][1]
+    sc_t, sc = r.runs["speed change"]
+    es = r.runs["emergency stop"][1]
+    rows.append(
+        Finding(
+            claim="LQR balances the wheel-legged robot (inverted pendulum on a cart with the leg "
+            "height as pendulum length) at every leg height",
+            measured=f"closed-loop eigenvalues in the left half-plane at every height "
+            f"{', '.join(f'{1e3 * h:.0f}' for h in s.heights)} mm: {stable} (slowest real part "
+            f"{slowest:.2f} 1/s); full-model and point-mass designs differ by up to {gap:.2f} 1/s; "
+            f"push of {s.push:g} rad/s: peak pitch {np.degrees(np.abs(pr[:, 1]).max()):.1f}°, final "
+            f"{np.degrees(abs(pr[-1, 1])):.2g}°; speed change to {s.speed:g} m/s: final speed "
+            f"{sc[-1, 2]:.3f} m/s; emergency stop from {s.speed:g} m/s: final speed "
+            f"{abs(es[-1, 2]):.2g} m/s",
+            verdict="agree"
+            if stable
+            and abs(pr[-1, 1]) < 1e-2
+            and abs(sc[-1, 2] - s.speed) < 0.02 * s.speed
+            and abs(es[-1, 2]) < 0.02 * s.speed
+            else "disagree",
+            why="the pendulum's parameters come from the full model (legs locked at each height); "
+            "the point-mass model of the seed ignores the body's own pitch inertia, which slows "
+            "the pendulum, and its wheels' rolling inertia.",
+        )
+    )
+    return rows
+
+
+def write(r: Seed002Results, out: Path) -> list[Path]:
+    """Figures, data and the findings table into ``out``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    files: list[Path] = []
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    ok = np.isfinite(r.foot[..., 0])
+    sc = ax[0].scatter(
+        r.foot[ok][:, 0], r.foot[ok][:, 1], c=np.log10(r.cond[ok]), s=8, cmap="viridis"
+    )
+    fig.colorbar(sc, ax=ax[0], label="log10 cond(J_p)")
+    ax[0].set_title("foot E workspace (working branch)")
+    ax[0].set_xlabel("x [m]")
+    ax[0].set_ylabel("z [m]")
+    ax[0].axis("equal")
+    im = ax[1].imshow(
+        np.log10(np.where(ok, r.cond, np.nan)).T,
+        origin="lower",
+        aspect="auto",
+        extent=[
+            np.degrees(r.alpha[0]),
+            np.degrees(r.alpha[-1]),
+            np.degrees(r.beta[0]),
+            np.degrees(r.beta[-1]),
+        ],
+    )
+    par = np.argwhere(r.parallel_singular)
+    if len(par):
+        ax[1].plot(
+            np.degrees(r.alpha[par[:, 0]]),
+            np.degrees(r.beta[par[:, 1]]),
+            "rx",
+            ms=3,
+            label="parallel singular / not assembled",
+        )
+        ax[1].legend(fontsize=7)
+    fig.colorbar(im, ax=ax[1], label="log10 cond(J_p)")
+    ax[1].set_xlabel("α [deg]")
+    ax[1].set_ylabel("β [deg]")
+    ax[1].set_title("crank space")
+    save_figure(fig, out / "workspace.png", files)
+
+    fig, ax = plt.subplots(1, 3, figsize=(13, 3.5))
+    for name, (t, y) in r.runs.items():
+        ax[0].plot(t, np.degrees(y[:, 1]), label=name)
+        ax[1].plot(t, y[:, 2], label=name)
+    ax[0].set_ylabel("pitch [deg]")
+    ax[1].set_ylabel("speed [m/s]")
+    for e_full, e_pt, h in ((r.eigs[h], r.eigs_point[h], h) for h in r.eigs):
+        ax[2].plot(e_full.real, e_full.imag, "o", label=f"full, {1e3 * h:.0f} mm")
+        ax[2].plot(e_pt.real, e_pt.imag, "x", label=f"point mass, {1e3 * h:.0f} mm")
+    ax[2].axvline(0, color="k", lw=0.8)
+    ax[2].set_xlabel("Re [1/s]")
+    ax[2].set_ylabel("Im [1/s]")
+    ax[2].legend(fontsize=6)
+    for a in ax[:2]:
+        a.set_xlabel("t [s]")
+        a.legend(fontsize=7)
+    save_figure(fig, out / "balance.png", files)
+    np.savez(
+        out / "seed002.npz",
+        alpha=r.alpha,
+        beta=r.beta,
+        foot=r.foot,
+        cond=r.cond,
+        tau=r.tau,
+        seed_moments=r.seed_moments,
+    )
+    save(r.findings, out / "findings")
+    files += [out / "seed002.npz", out / "findings.md"]
+    return files

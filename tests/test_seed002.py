@@ -1,0 +1,60 @@
+"""The seed 002 study (ostrich five-bar statics, wheel-legged LQR balance)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pinleg import cli
+from pinleg.studies import seed002
+
+
+@pytest.fixture(scope="module")
+def quick():
+    return seed002.run(seed002.Settings.quick())
+
+
+def test_lqr_is_stable_at_every_leg_height(quick):
+    for h, eig in quick.eigs.items():
+        assert np.all(eig.real < 0), h
+        assert np.all(quick.eigs_point[h].real < 0), h
+
+
+def test_cart_pole_comes_from_the_full_model():
+    """The pendulum carries every body but the wheels; its CoM rises with the leg height."""
+    import pinocchio as pin
+
+    import pinleg
+
+    total = pin.computeTotalMass(pinleg.load("ostrich").model)
+    low, _, _ = seed002.cart_pole_from_model(0.30)
+    high, point, _ = seed002.cart_pole_from_model(0.38)
+    assert low.m_pend + point.m_cart == pytest.approx(total)  # pendulum + wheels = robot
+    assert high.l > low.l and high.inertia > 0 and point.inertia == 0
+    a, b = high.matrices()
+    assert np.max(np.linalg.eigvals(a).real) > 0  # upright is unstable without control
+
+
+def test_scenarios_settle(quick):
+    s = quick.settings
+    t, push = quick.runs["push recovery"]
+    assert abs(push[-1, 1]) < 1e-2 and abs(push[-1, 3]) < 1e-2
+    _, speed = quick.runs["speed change"]
+    assert speed[-1, 2] == pytest.approx(s.speed, rel=0.02)
+    _, stop = quick.runs["emergency stop"]
+    assert abs(stop[-1, 2]) < 0.02 * s.speed
+
+
+def test_statics_map_and_findings(quick):
+    ok = np.isfinite(quick.tau).all(axis=2)
+    assert ok.mean() > 0.5  # most of the crank box assembles on the working branch
+    assert abs(quick.dead_point_tau_d) < 1e-9
+    claims = " ".join(f.claim for f in quick.findings)
+    for key in ("small crank torques", "dead point", "LQR"):
+        assert key in claims
+
+
+def test_cli_study_seed002(tmp_path):
+    assert cli.main(["study", "seed002", "--quick", "--out", str(tmp_path)]) == 0
+    for name in ("workspace.png", "balance.png", "findings.md", "seed002.npz"):
+        assert (tmp_path / name).stat().st_size > 0
