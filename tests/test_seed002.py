@@ -50,11 +50,19 @@ def test_statics_map_and_findings(quick):
     assert ok.mean() > 0.5  # most of the crank box assembles on the working branch
     assert abs(quick.dead_point_tau_d) < 1e-9
     claims = " ".join(f.claim for f in quick.findings)
-    for key in ("small crank torques", "dead point", "LQR"):
+    for key in ("small crank torques", "dead point", "LQR", "Kinetostatics", "inverted pendulum"):
         assert key in claims
+    assert set(quick.hinge_reactions) == {"O", "D", "A", "C", "B"}
+    assert np.abs(quick.lipm.zmp - quick.lipm.feet[quick.lipm.step]).max() < 1e-9
 
 
 def test_cli_study_seed002(tmp_path):
     assert cli.main(["study", "seed002", "--quick", "--out", str(tmp_path)]) == 0
-    for name in ("workspace.png", "balance.png", "findings.md", "seed002.npz"):
+    for name in (
+        "workspace.png",
+        "balance.png",
+        "kinetostatics_lipm.png",
+        "findings.md",
+        "seed002.npz",
+    ):
         assert (tmp_path / name).stat().st_size > 0

@@ -51,6 +51,9 @@ class Settings:
         push: Initial pitch rate of the push recovery [rad/s].
         speed: Reference speed of the speed change [m/s].
         duration: Simulated time of each scenario [s].
+        run_step, run_lift, run_period, run_samples: The running gait of the kinetostatics
+            (step [m], lift [m], period [s], samples per cycle).
+        lipm_step, lipm_time: Step length [m] and step time [s] of the LIPM walk.
     """
 
     grid: int = 41
@@ -62,11 +65,17 @@ class Settings:
     push: float = 1.0
     speed: float = 0.5
     duration: float = 4.0
+    run_step: float = 0.10
+    run_lift: float = 0.03
+    run_period: float = 0.5
+    run_samples: int = 120
+    lipm_step: float = 0.15
+    lipm_time: float = 0.5
 
     @classmethod
     def quick(cls) -> Settings:
         """A coarse version for tests."""
-        return cls(grid=15)
+        return cls(grid=15, run_samples=40)
 
 
 @dataclass(frozen=True)
@@ -201,6 +210,12 @@ class Seed002Results:
         eigs: ``{height: closed-loop eigenvalues}`` with the full-model LQR.
         eigs_point: The same with the point-mass model's own LQR.
         runs: ``{scenario: (t, states)}`` at the middle height.
+        hinge_reactions: ``{hinge: (N,)}`` reaction magnitudes [N] along the running gait
+            (O, D, A, C: tree joints; B: the cut joint).
+        run_phase: Phase of those samples [1], shape ``(N,)``.
+        run_tau: Crank torques along the run [N·m], shape ``(N, 2)``.
+        lipm: The planned LIPM walk.
+        lipm_com_height: Its CoM height (the robot's, at the reference posture) [m].
         findings: The findings table.
     """
 
@@ -219,6 +234,11 @@ class Seed002Results:
     eigs: dict
     eigs_point: dict
     runs: dict
+    hinge_reactions: dict
+    run_phase: np.ndarray
+    run_tau: np.ndarray
+    lipm: object
+    lipm_com_height: float
     findings: list[Finding] = field(default_factory=list)
 
 
@@ -293,6 +313,14 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
             plant, k, np.array([0.0, 0.0, s.speed, 0.0]), lambda t: 0.0, dur
         ),
     }
+    hinges, phase, run_tau = _kinetostatics(s)
+    from pinleg.analysis import lipm_walk
+
+    rob = load("ostrich")
+    pin.framesForwardKinematics(rob.model, rob.data, rob.q0)
+    feet_z = min(rob.data.oMf[rob.model.getFrameId(f)].translation[2] for f in rob.feet)
+    z_c = float(pin.centerOfMass(rob.model, rob.data, rob.q0)[2] - feet_z + p["ost_r_wheel"])
+    walk = lipm_walk(s.lipm_step, s.lipm_time, z_c, steps=4)
     out = Seed002Results(
         settings=s,
         alpha=p["ost_alpha0"] + da,
@@ -309,8 +337,43 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         eigs=eigs,
         eigs_point=eigs_pt,
         runs=runs,
+        hinge_reactions=hinges,
+        run_phase=phase,
+        run_tau=run_tau,
+        lipm=walk,
+        lipm_com_height=z_c,
     )
     return Seed002Results(**{**out.__dict__, "findings": findings(out)})
+
+
+def _kinetostatics(s: Settings) -> tuple[dict, np.ndarray, np.ndarray]:
+    """Hinge reactions along a running gait: half the robot's weight on the wheel in stance."""
+    from pinleg import analysis, dynamics, gait
+
+    leg = load(ROBOT)
+    weight = 9.81 * pin.computeTotalMass(load("ostrich").model) / 2
+    centre = tuple(kin.foot_position(leg, leg.q0))
+    lg = gait.LegGait(
+        s.run_period,
+        0.5,
+        (s.run_step, 0.0),
+        s.run_lift,
+        centre,
+        swing_xy="cycloidal",
+        swing_z="cycloidal",
+    )
+    res = analysis.run_gait(leg, lg, stance_force=(0.0, 0.0, weight), samples=s.run_samples)
+    names = {"O": "crank_O", "D": "crank_D", "A": "knee_A", "C": "knee_C"}
+    out = {h: np.empty(len(res.t)) for h in (*names, "B")}
+    for i in range(len(res.t)):
+        ident = dynamics.inverse_dynamics(
+            leg, res.q[i], res.v[i], res.a[i], {"foot_E": res.foot_force[i]}, joint_forces=True
+        )
+        for hinge, joint in names.items():
+            out[hinge][i] = np.linalg.norm(ident.joint_forces[leg.model.getJointId(joint) - 1][:3])
+        out["B"][i] = np.linalg.norm(ident.loop_forces)
+    cranks = [leg.actuator_index("crank_O"), leg.actuator_index("crank_D")]
+    return out, res.phase, res.tau_act[:, cranks]
 
 
 def findings(r: Seed002Results) -> list[Finding]:
@@ -380,6 +443,39 @@ def findings(r: Seed002Results) -> list[Finding]:
             "the pendulum, and its wheels' rolling inertia.",
         )
     )
+    peak = {h: float(v.max()) for h, v in r.hinge_reactions.items()}
+    leg = load(ROBOT)
+    limit = float(leg.actuator_effort_limits[leg.actuator_index("crank_O")])
+    over = bool(np.abs(r.run_tau).max() > limit)
+    rows.append(
+        Finding(
+            claim="Kinetostatics by D'Alembert's principle gives every hinge's constraint reaction "
+            "and the crank torques along the motion (verified with ADAMS in the seed)",
+            measured=f"running gait ({1e3 * s.run_step:.0f} mm steps, {s.run_period:g} s, half the "
+            "robot's weight on the wheel in stance): peak reactions "
+            + ", ".join(f"{h} {v:.1f} N" for h, v in peak.items())
+            + f"; peak crank torques O {np.abs(r.run_tau[:, 0]).max():.2f} N·m, D "
+            f"{np.abs(r.run_tau[:, 1]).max():.2f} N·m against the servos' {limit:.2f} N·m limit"
+            + (" (exceeded: this gait asks too much of the servos)" if over else ""),
+            verdict="n/a",
+            why="the seed prints no numbers for them; pinleg's reactions balance every body (a test "
+            "re-runs RNEA with them applied and recovers the actuator torques), and the lengths and "
+            "masses are pinleg's own.",
+        )
+    )
+    w = r.lipm
+    err = float(np.abs(w.zmp - w.feet[w.step]).max())
+    rows.append(
+        Finding(
+            claim="A walk planned with the linear inverted pendulum keeps its ZMP inside the support",
+            measured=f"4 steps of {1e3 * s.lipm_step:.0f} mm in {s.lipm_time:g} s at the robot's CoM "
+            f"height {1e3 * r.lipm_com_height:.0f} mm: the ZMP from the pendulum's dynamics is "
+            f"within {err:.1e} m of the support wheel throughout",
+            verdict="agree" if err < 1e-9 else "disagree",
+            why="each step starts at the symmetric orbit's speed S/(2T_c) coth(T/(2T_c)), so the "
+            "CoM passes over the support point and hands over to the next with the same speed.",
+        )
+    )
     return rows
 
 
@@ -446,6 +542,21 @@ def write(r: Seed002Results, out: Path) -> list[Path]:
         a.set_xlabel("t [s]")
         a.legend(fontsize=7)
     save_figure(fig, out / "balance.png", files)
+    fig, ax = plt.subplots(1, 2, figsize=(11, 3.5))
+    order = np.argsort(r.run_phase, kind="stable")
+    for hinge, val in r.hinge_reactions.items():
+        ax[0].plot(r.run_phase[order], val[order], label=hinge)
+    ax[0].set_xlabel("phase (swing | stance)")
+    ax[0].set_ylabel("|hinge reaction| [N]")
+    ax[0].legend()
+    ax[0].set_title("kinetostatics along a running gait")
+    ax[1].plot(r.lipm.t, r.lipm.com, label="CoM x")
+    ax[1].step(r.lipm.t, r.lipm.feet[r.lipm.step], where="post", label="support / ZMP")
+    ax[1].set_xlabel("t [s]")
+    ax[1].set_ylabel("x [m]")
+    ax[1].legend()
+    ax[1].set_title("LIPM walk")
+    save_figure(fig, out / "kinetostatics_lipm.png", files)
     np.savez(
         out / "seed002.npz",
         alpha=r.alpha,
