@@ -66,3 +66,11 @@ def test_cli_study_seed002(tmp_path):
         "seed002.npz",
     ):
         assert (tmp_path / name).stat().st_size > 0
+
+
+def test_full_multibody_model_is_the_composite_cart_pole(quick):
+    """With the legs held, the rolling robot's identified state matrix equals the composite
+    cart-pole's (both from the full model, by different routes)."""
+    for h, gap in quick.a_gap.items():
+        assert gap < 1e-5, h
+    assert quick.wheel_drift < 1e-3

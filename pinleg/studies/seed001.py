@@ -317,6 +317,28 @@ def findings(r: Seed001Results) -> list[Finding]:
                 "(its CAD tool blends the corner in a way the paper does not give).",
             )
         )
+    dt = s.period / s.samples
+    near = {"B": s.t_B, "D": s.t_D}
+
+    def at_change(values: np.ndarray) -> str | None:
+        t_peak = float(r.t[int(np.argmax(np.abs(values)))])
+        return next((k for k, tk in near.items() if abs(t_peak - tk) <= 2 * dt), None)
+
+    where = {
+        name: at_change(v) for name, v in (("τ1", r.tau1), ("F_L", r.F_L), ("a_FZ", r.foot_a[:, 2]))
+    }
+    rows.append(
+        Finding(
+            claim="The actuator torque and force are largest at the phase changes B and D",
+            measured="; ".join(
+                f"{k}: largest at {'point ' + v if v else 'another time'}" for k, v in where.items()
+            ),
+            verdict="agree" if where["τ1"] else "disagree",
+            why="at B and D the foot's speed jumps between the support and swing values, which the "
+            "actuators must produce; τ1 peaks there, while F_L, which mostly carries the foot "
+            "platform's weight, varies less.",
+        )
+    )
     return rows
 
 
@@ -328,8 +350,11 @@ def write(r: Seed001Results, out: Path) -> list[Path]:
     import matplotlib.pyplot as plt
 
     out.mkdir(parents=True, exist_ok=True)
-    order = np.argsort(r.t, kind="stable")
-    t = r.t[order]
+    # three steps, as the paper shows (the cycle is periodic: the computed step, repeated)
+    steps = 3
+    one = np.argsort(r.t, kind="stable")
+    order = np.tile(one, steps)
+    t = np.concatenate([r.t[one] + k * r.settings.period for k in range(steps)])
     files = []
     fig, ax = plt.subplots(1, 3, figsize=(13, 3.5))
     ax[0].plot(t, np.degrees(r.theta1[order]), label="θ1")
@@ -342,7 +367,7 @@ def write(r: Seed001Results, out: Path) -> list[Path]:
     ax[2].plot(t, r.F_L[order], label="F_L [N]")
     ax[2].legend()
     for a in ax:
-        a.set_xlabel("t [s] (A at 0, B 0.33, C 0.5, D 0.66)")
+        a.set_xlabel("t [s] (A at 0, B 0.33, C 0.5, D 0.66 in each step)")
     save_figure(fig, out / "actuators.png", files)
     fig, ax = plt.subplots(1, 2, figsize=(11, 3.5))
     for name, v in r.reactions.items():

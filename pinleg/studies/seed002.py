@@ -26,7 +26,6 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-import scipy.integrate
 import scipy.linalg
 
 from pinleg import kinematics as kin
@@ -164,29 +163,17 @@ def cart_pole_from_model(height: float) -> tuple[CartPole, CartPole, np.ndarray]
 
 
 def lqr(plant: CartPole, s: Settings) -> tuple[np.ndarray, np.ndarray]:
-    """LQR gain ``K`` (u = −K x) and the closed-loop eigenvalues."""
-    a, b = plant.matrices()
+    """LQR gain ``K`` (u = −K x) and the closed-loop eigenvalues of a cart-pole."""
+    return lqr_ab(*plant.matrices(), s)
+
+
+def lqr_ab(a: np.ndarray, b: np.ndarray, s: Settings) -> tuple[np.ndarray, np.ndarray]:
+    """LQR gain ``K`` (u = −K x) and the closed-loop eigenvalues of ``ẋ = A x + B u``."""
     qm = np.diag(s.q_weights)
     rm = np.array([[s.r_weight]])
     p = scipy.linalg.solve_continuous_are(a, b, qm, rm)
     k = np.linalg.solve(rm, b.T @ p)
     return k, np.linalg.eigvals(a - b @ k)
-
-
-def simulate(
-    plant: CartPole, k: np.ndarray, x0: np.ndarray, v_ref: callable, duration: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """Nonlinear cart-pole under ``u = −K (x − x_ref)`` with a speed reference ``v_ref(t)``."""
-
-    def rhs(t: float, y: np.ndarray) -> np.ndarray:
-        x_ref = np.array([y[0], 0.0, v_ref(t), 0.0])  # track speed, not position
-        u = float(-(k @ (y - x_ref))[0])
-        acc = plant.accelerations(y[1], y[3], u)
-        return np.array([y[2], y[3], acc[0], acc[1]])
-
-    t = np.linspace(0.0, duration, int(200 * duration) + 1)
-    sol = scipy.integrate.solve_ivp(rhs, (0.0, duration), x0, t_eval=t, rtol=1e-9, atol=1e-11)
-    return sol.t, sol.y.T
 
 
 @dataclass(frozen=True)
@@ -208,8 +195,13 @@ class Seed002Results:
         dead_point_tau_o: Crank O's torque there [N·m].
         plants: ``{height: (full, point_mass)}`` cart-poles.
         eigs: ``{height: closed-loop eigenvalues}`` with the full-model LQR.
-        eigs_point: The same with the point-mass model's own LQR.
-        runs: ``{scenario: (t, states)}`` at the middle height.
+        eigs_point: The seed's point-mass cart-pole's own LQR (force input).
+        eigs_cartpole: The composite cart-pole's own LQR (force input), to compare with it.
+        runs: ``{scenario: (t, states)}`` on the full multibody model at the middle height,
+            states ``(x, θ, ẋ, θ̇)``.
+        a_gap: ``{height: max |A_full − A_cart-pole|}``: the full model's identified state
+            matrix against the composite cart-pole's.
+        wheel_drift: Largest wheel-height error of those runs [m].
         hinge_reactions: ``{hinge: (N,)}`` reaction magnitudes [N] along the running gait
             (O, D, A, C: tree joints; B: the cut joint).
         run_phase: Phase of those samples [1], shape ``(N,)``.
@@ -234,6 +226,9 @@ class Seed002Results:
     eigs: dict
     eigs_point: dict
     runs: dict
+    eigs_cartpole: dict
+    a_gap: dict
+    wheel_drift: float
     hinge_reactions: dict
     run_phase: np.ndarray
     run_tau: np.ndarray
@@ -296,23 +291,31 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
     q_dp = kin.assemble(m0, q_act=[0.0, beta_dp - p["ost_beta0"], 0.0])
     tau_dp = dyn.inverse_dynamics(m0, q_dp, z, z, {"foot_E": force}).tau_act
     # balance
-    plants, eigs, eigs_pt = {}, {}, {}
+    from pinleg.studies import wheeled
+
+    plants, eigs, eigs_pt, eigs_cp, a_gap = {}, {}, {}, {}, {}
     for h in s.heights:
         full, point, _ = cart_pole_from_model(h)
         plants[h] = (full, point)
-        eigs[h] = lqr(full, s)[1]
+        robot = wheeled.standing(h)
+        a_full, b_full = wheeled.linearise(robot)
+        eigs[h] = lqr_ab(a_full, b_full, s)[1]  # the full multibody model's own design
         eigs_pt[h] = lqr(point, s)[1]
+        eigs_cp[h] = lqr(full, s)[1]
+        a_gap[h] = float(np.abs(a_full - full.matrices()[0]).max())
     mid = s.heights[len(s.heights) // 2]
-    plant = plants[mid][0]
-    k, _ = lqr(plant, s)
+    robot = wheeled.standing(mid)
+    k, _ = lqr_ab(*wheeled.linearise(robot), s)
     dur = s.duration
-    runs = {
-        "push recovery": simulate(plant, k, np.array([0.0, 0.0, 0.0, s.push]), lambda t: 0.0, dur),
-        "speed change": simulate(plant, k, np.zeros(4), lambda t: s.speed if t > 0.2 else 0.0, dur),
-        "emergency stop": simulate(
-            plant, k, np.array([0.0, 0.0, s.speed, 0.0]), lambda t: 0.0, dur
-        ),
-    }
+    runs, drift = {}, 0.0
+    for name, xdot0, rate0, ref in (
+        ("push recovery", 0.0, s.push, lambda t: 0.0),
+        ("speed change", 0.0, 0.0, lambda t: s.speed if t > 0.2 else 0.0),
+        ("emergency stop", s.speed, 0.0, lambda t: 0.0),
+    ):
+        t, z, d = wheeled.simulate(robot, k, xdot0, rate0, ref, dur)
+        runs[name] = (t, z)
+        drift = max(drift, d)
     hinges, phase, run_tau = _kinetostatics(s)
     from pinleg.analysis import lipm_walk
 
@@ -337,6 +340,9 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         eigs=eigs,
         eigs_point=eigs_pt,
         runs=runs,
+        eigs_cartpole=eigs_cp,
+        a_gap=a_gap,
+        wheel_drift=drift,
         hinge_reactions=hinges,
         run_phase=phase,
         run_tau=run_tau,
@@ -416,31 +422,23 @@ def findings(r: Seed002Results) -> list[Finding]:
     stable = all(np.all(e.real < 0) for e in r.eigs.values())
     slowest = max(float(e.real.max()) for e in r.eigs.values())
     gap = max(
-        float(np.abs(np.sort(r.eigs[h].real) - np.sort(r.eigs_point[h].real)).max()) for h in r.eigs
+        float(np.abs(np.sort(r.eigs_cartpole[h].real) - np.sort(r.eigs_point[h].real)).max())
+        for h in r.eigs
     )
     pr = r.runs["push recovery"][1]
     sc_t, sc = r.runs["speed change"]
     es = r.runs["emergency stop"][1]
     rows.append(
         Finding(
-            claim="LQR balances the wheel-legged robot (inverted pendulum on a cart with the leg "
-            "height as pendulum length) at every leg height",
-            measured=f"closed-loop eigenvalues in the left half-plane at every height "
-            f"{', '.join(f'{1e3 * h:.0f}' for h in s.heights)} mm: {stable} (slowest real part "
-            f"{slowest:.2f} 1/s); full-model and point-mass designs differ by up to {gap:.2f} 1/s; "
-            f"push of {s.push:g} rad/s: peak pitch {np.degrees(np.abs(pr[:, 1]).max()):.1f}°, final "
-            f"{np.degrees(abs(pr[-1, 1])):.2g}°; speed change to {s.speed:g} m/s: final speed "
-            f"{sc[-1, 2]:.3f} m/s; emergency stop from {s.speed:g} m/s: final speed "
-            f"{abs(es[-1, 2]):.2g} m/s",
+            claim="LQR balances the wheel-legged robot (inverted pendulum on a cart with the leg height as pendulum length) at every leg height",
+            measured=f"designed on the full multibody model (legs held, wheels rolling, wheel torque input; linearised by finite differences): closed-loop eigenvalues in the left half-plane at every height {', '.join(f'{1e3 * h:.0f}' for h in s.heights)} mm: {stable} (slowest real part {slowest:.2f} 1/s); the full model's state matrix equals the composite cart-pole's to {max(r.a_gap.values()):.1e}; with the seed's force input, its point-mass model's closed-loop poles differ from the composite model's by up to {gap:.2f} 1/s; on the full nonlinear model: push of {s.push:g} rad/s, peak pitch {np.degrees(np.abs(pr[:, 1]).max()):.1f}°, final {np.degrees(abs(pr[-1, 1])):.2g}°; speed change to {s.speed:g} m/s, final speed {sc[-1, 2]:.3f} m/s; emergency stop from {s.speed:g} m/s, final speed {abs(es[-1, 2]):.2g} m/s; wheel-height drift {r.wheel_drift:.1e} m",
             verdict="agree"
             if stable
             and abs(pr[-1, 1]) < 1e-2
             and abs(sc[-1, 2] - s.speed) < 0.02 * s.speed
             and abs(es[-1, 2]) < 0.02 * s.speed
             else "disagree",
-            why="the pendulum's parameters come from the full model (legs locked at each height); "
-            "the point-mass model of the seed ignores the body's own pitch inertia, which slows "
-            "the pendulum, and its wheels' rolling inertia.",
+            why="with the legs held the robot is one rigid body on rolling wheels, which is exactly a cart-pole with the body's pitch inertia (hence the equal state matrices); the input matrices differ, since a wheel torque reacts on the body; the seed's point mass ignores the body's own inertia and the wheels' rolling inertia.",
         )
     )
     peak = {h: float(v.max()) for h, v in r.hinge_reactions.items()}

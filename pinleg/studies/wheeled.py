@@ -1,0 +1,248 @@
+"""The ostrich rolling on its wheels: the full multibody model with rolling constraints.
+
+State ``(q, v)`` of ``ostrich`` (free-flyer base, both five-bar legs, both wheels). The legs
+are held by their servos (crank velocities constrained to zero), the loops stay closed, and
+each wheel rolls without slipping on the ground ``z = 0``: the wheel's material point at the
+contact has zero velocity, ``v_centre + r ẑ × ω = 0`` (3 rows per wheel; the wheel planes
+stay vertical by symmetry). The input is the wheel torque (the same on both wheels), whose
+reaction acts on the legs, hence the body.
+
+``linearise`` identifies ``(A, B)`` for the state ``(x, θ, ẋ, θ̇)`` (axle position, body pitch
+from its equilibrium) by finite differences of this model; ``simulate`` integrates it with
+RK4 under a state-feedback law.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg import loops as _loops
+from pinleg.loading import load
+from pinleg.mechanism import Mechanism
+
+
+@dataclass
+class WheeledRobot:
+    """The ostrich at one leg height, standing at its balance pitch."""
+
+    mech: Mechanism
+    q_eq: np.ndarray
+    wheels: list[int]  # joint ids of the wheels
+    radius: float
+    cranks_v: np.ndarray
+    wheels_v: np.ndarray
+    pitch_eq: float
+
+
+def _axle(m: Mechanism, data: pin.Data, q: np.ndarray, wheels: list[int]) -> np.ndarray:
+    pin.forwardKinematics(m.model, data, q)
+    return np.mean([data.oMi[j].translation for j in wheels], axis=0)
+
+
+def _pitch(q: np.ndarray) -> float:
+    rot = pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix()
+    return float(np.arctan2(rot[0, 2], rot[2, 2]))
+
+
+def _rotate_about_axle(m: Mechanism, q: np.ndarray, axle: np.ndarray, angle: float) -> np.ndarray:
+    """The configuration with the whole robot pitched by ``angle`` about the axle line."""
+    out = q.copy()
+    base = pin.XYZQUATToSE3(q[:7])
+    rot = pin.SE3(pin.rpy.rpyToMatrix(0.0, angle, 0.0), np.zeros(3))
+    about = pin.SE3(np.eye(3), axle)
+    out[:7] = pin.SE3ToXYZQUAT(about * rot * about.inverse() * base)
+    return out
+
+
+def standing(height: float) -> WheeledRobot:
+    """The ostrich standing on its wheels at a leg height, at its balance pitch.
+
+    The wheel axle is ``height`` below the hips, the wheels on the ground, and the robot
+    pitched so that its centre of mass is above the axle (the upright equilibrium).
+    """
+    from pinleg.robots import parameters
+    from pinleg.studies.seed002 import cart_pole_from_model
+
+    m = load("ostrich")
+    r = parameters("ostrich_leg")["ost_r_wheel"]
+    _, _, q = cart_pole_from_model(height)
+    wheels = [m.model.getJointId(f"{s}wheel") for s in ("left_", "right_")]
+    data = m.model.createData()
+    axle = _axle(m, data, q, wheels)
+    q[2] += r - axle[2]  # wheels on the ground
+    axle = _axle(m, data, q, wheels)
+    angle = 0.0
+    for _ in range(50):  # pitch until the CoM is above the axle
+        qa = _rotate_about_axle(m, q, axle, angle)
+        off = pin.centerOfMass(m.model, data, qa)[0] - axle[0]
+        h = pin.centerOfMass(m.model, data, qa)[2] - axle[2]
+        if abs(off) < 1e-14:
+            break
+        angle -= np.arctan2(off, h)
+    q_eq = _rotate_about_axle(m, q, axle, angle)
+    cranks = [
+        m.actuated_v[m.actuator_index(f"{s}crank_{c}")]
+        for s in ("left_", "right_")
+        for c in ("O", "D")
+    ]
+    wheels_v = [m.actuated_v[m.actuator_index(f"{s}wheel")] for s in ("left_", "right_")]
+    return WheeledRobot(m, q_eq, wheels, r, np.array(cranks), np.array(wheels_v), _pitch(q_eq))
+
+
+def _constraints(w: WheeledRobot, data: pin.Data, q: np.ndarray, v: np.ndarray):
+    """Stacked ``J`` and drift ``γ``: loops, held cranks, rolling wheels."""
+    m = w.mech
+    model = m.model
+    jl = _loops.jacobian(model, data, m.closures, q)
+    gl = _loops.drift(model, data, m.closures, q, v)
+    pin.computeJointJacobians(model, data, q)
+    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+    ez = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])  # [ẑ]×
+    rows, drift = [jl, np.eye(model.nv)[w.cranks_v]], [gl, np.zeros(len(w.cranks_v))]
+    lwa = pin.LOCAL_WORLD_ALIGNED
+    for j in w.wheels:
+        jac = pin.getJointJacobian(model, data, j, lwa)
+        acc = pin.getClassicalAcceleration(model, data, j, lwa)
+        rows.append(jac[:3] + w.radius * ez @ jac[3:])
+        drift.append(acc.linear + w.radius * ez @ acc.angular)
+    return np.vstack(rows), np.concatenate(drift)
+
+
+def accelerations(
+    w: WheeledRobot, data: pin.Data, q: np.ndarray, v: np.ndarray, wheel_torque: float
+) -> np.ndarray:
+    """Joint accelerations of the full model under a wheel torque [N·m] on each wheel."""
+    model = w.mech.model
+    jac, gamma = _constraints(w, data, q, v)
+    tau = np.zeros(model.nv)
+    tau[w.wheels_v] = wheel_torque
+    m = pin.crba(model, data, q)
+    m = np.triu(m) + np.triu(m, 1).T
+    h = pin.rnea(model, data, q, v, np.zeros(model.nv))
+    nc = len(jac)
+    kkt = np.block([[m, -jac.T], [jac, np.zeros((nc, nc))]])
+    sol = np.linalg.lstsq(kkt, np.concatenate([tau - h, -gamma]), rcond=1e-12)[0]
+    return sol[: model.nv]
+
+
+def state(w: WheeledRobot, data: pin.Data, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``(x, θ, ẋ, θ̇)``: axle position [m], pitch from equilibrium [rad], their rates."""
+    model = w.mech.model
+    pin.forwardKinematics(model, data, q, v)
+    axle = np.mean([data.oMi[j].translation for j in w.wheels], axis=0)
+    axle_v = np.mean(
+        [pin.getVelocity(model, data, j, pin.LOCAL_WORLD_ALIGNED).linear for j in w.wheels], axis=0
+    )
+    rot = pin.XYZQUATToSE3(q[:7]).rotation
+    return np.array([axle[0], _pitch(q) - w.pitch_eq, axle_v[0], (rot @ v[3:6])[1]])
+
+
+def velocity(
+    w: WheeledRobot, data: pin.Data, q: np.ndarray, xdot: float, pitch_rate: float
+) -> np.ndarray:
+    """A constraint-consistent velocity with the given axle speed and pitch rate (no yaw)."""
+    model = w.mech.model
+    jac, _ = _constraints(w, data, q, np.zeros(model.nv))
+    rot = pin.XYZQUATToSE3(q[:7]).rotation
+    sel_pitch = np.zeros(model.nv)
+    sel_pitch[3:6] = rot[1]  # world pitch rate
+    sel_yaw = np.zeros(model.nv)
+    sel_yaw[3:6] = rot[2]
+    pin.computeJointJacobians(model, data, q)
+    j_axle = np.mean(
+        [pin.getJointJacobian(model, data, j, pin.LOCAL_WORLD_ALIGNED)[0] for j in w.wheels], axis=0
+    )
+    lhs = np.vstack([jac, j_axle, sel_pitch, sel_yaw])
+    rhs = np.concatenate([np.zeros(len(jac)), [xdot, pitch_rate, 0.0]])
+    return np.linalg.lstsq(lhs, rhs, rcond=1e-12)[0]
+
+
+def linearise(w: WheeledRobot, eps: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
+    """``(A, B)`` of the full model at upright rest, by central finite differences.
+
+    State ``(x, θ, ẋ, θ̇)``, input the wheel torque on each wheel [N·m].
+    """
+    data = w.mech.model.createData()
+    model = w.mech.model
+
+    def acc_of(q: np.ndarray, v: np.ndarray, u: float) -> np.ndarray:
+        a = accelerations(w, data, q, v, u)
+        pin.forwardKinematics(model, data, q, v, a)
+        ax = np.mean(
+            [
+                pin.getClassicalAcceleration(model, data, j, pin.LOCAL_WORLD_ALIGNED).linear[0]
+                for j in w.wheels
+            ]
+        )
+        rot = pin.XYZQUATToSE3(q[:7]).rotation
+        return np.array([ax, (rot @ a[3:6])[1]])
+
+    axle = _axle(w.mech, data, w.q_eq, w.wheels)
+    zero = np.zeros(model.nv)
+    cols = {}
+    qp = _rotate_about_axle(w.mech, w.q_eq, axle, eps)
+    qm = _rotate_about_axle(w.mech, w.q_eq, axle, -eps)
+    cols["theta"] = (acc_of(qp, zero, 0.0) - acc_of(qm, zero, 0.0)) / (2 * eps)
+    vp = velocity(w, data, w.q_eq, eps, 0.0)
+    cols["xdot"] = (acc_of(w.q_eq, vp, 0.0) - acc_of(w.q_eq, -vp, 0.0)) / (2 * eps)
+    vt = velocity(w, data, w.q_eq, 0.0, eps)
+    cols["thetadot"] = (acc_of(w.q_eq, vt, 0.0) - acc_of(w.q_eq, -vt, 0.0)) / (2 * eps)
+    bu = (acc_of(w.q_eq, zero, eps) - acc_of(w.q_eq, zero, -eps)) / (2 * eps)
+    a = np.zeros((4, 4))
+    a[0, 2] = a[1, 3] = 1.0
+    a[2:, 1], a[2:, 2], a[2:, 3] = cols["theta"], cols["xdot"], cols["thetadot"]
+    b = np.zeros((4, 1))
+    b[2:, 0] = bu
+    return a, b
+
+
+def simulate(
+    w: WheeledRobot,
+    gain: np.ndarray,
+    xdot0: float,
+    pitch_rate0: float,
+    speed_ref: Callable[[float], float],
+    duration: float,
+    dt: float = 2e-3,
+):
+    """RK4 on the full model under ``τ_w = −K (z − z_ref)``, ``z_ref = (x, 0, v_ref(t), 0)``.
+
+    Returns:
+        ``(t, z, drift)``: times, states ``(x, θ, ẋ, θ̇)`` and the largest wheel-height error
+        [m] over the run (the rolling rows hold heights at velocity level only).
+    """
+    model = w.mech.model
+    data = model.createData()
+    q = w.q_eq.copy()
+    v = velocity(w, data, q, xdot0, pitch_rate0)
+
+    def torque(t: float, qq: np.ndarray, vv: np.ndarray) -> float:
+        z = state(w, data, qq, vv)
+        ref = np.array([z[0], 0.0, speed_ref(t), 0.0])
+        return float(-(gain @ (z - ref))[0])
+
+    def f(t: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
+        return accelerations(w, data, qq, vv, torque(t, qq, vv))
+
+    n = int(round(duration / dt))
+    ts, zs, drift = [0.0], [state(w, data, q, v)], 0.0
+    for k in range(n):
+        t = k * dt
+        a1 = f(t, q, v)
+        q2, v2 = pin.integrate(model, q, v * dt / 2), v + a1 * dt / 2
+        a2 = f(t + dt / 2, q2, v2)
+        q3, v3 = pin.integrate(model, q, v2 * dt / 2), v + a2 * dt / 2
+        a3 = f(t + dt / 2, q3, v3)
+        q4, v4 = pin.integrate(model, q, v3 * dt), v + a3 * dt
+        a4 = f(t + dt, q4, v4)
+        q = pin.integrate(model, q, (v + 2 * v2 + 2 * v3 + v4) * dt / 6)
+        v = v + (a1 + 2 * a2 + 2 * a3 + a4) * dt / 6
+        pin.forwardKinematics(model, data, q)
+        drift = max(drift, max(abs(data.oMi[j].translation[2] - w.radius) for j in w.wheels))
+        ts.append(t + dt)
+        zs.append(state(w, data, q, v))
+    return np.array(ts), np.array(zs), drift
