@@ -12,7 +12,13 @@ from pinleg.dynamics.energy import (
     potential_energy,
     work,
 )
-from pinleg.dynamics.forward import ForwardDynamics, Simulation, forward_dynamics, simulate
+from pinleg.dynamics.forward import (
+    ForwardDynamics,
+    Simulation,
+    forward_dynamics,
+    rk4_step,
+    simulate,
+)
 from pinleg.dynamics.impact import (
     Impact,
     ImpactInfeasible,
@@ -63,6 +69,7 @@ __all__ = [
     "potential_energy",
     "prescribed_jump",
     "reduced_dynamics",
+    "rk4_step",
     "simulate",
     "state_from_actuators",
     "state_from_feet",

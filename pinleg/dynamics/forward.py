@@ -222,6 +222,34 @@ class Simulation:
 
 
 TorqueFn = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
+AccelFn = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
+
+
+def rk4_step(
+    model: pin.Model, accel: AccelFn, t: float, q: np.ndarray, v: np.ndarray, dt: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """One classical Runge-Kutta step of ``q̇ = v, v̇ = accel(t, q, v)`` on the manifold.
+
+    Args:
+        model: The Pinocchio model (its ``integrate`` moves ``q``).
+        accel: ``(t, q, v) -> a`` [m/s², rad/s²].
+        t: Time [s].
+        q: Configuration, shape ``(nq,)``.
+        v: Velocity, shape ``(nv,)``.
+        dt: Step [s].
+
+    Returns:
+        ``(q, v)`` at ``t + dt``.
+    """
+    a1 = accel(t, q, v)
+    q2, v2 = pin.integrate(model, q, v * dt / 2), v + a1 * dt / 2
+    a2 = accel(t + dt / 2, q2, v2)
+    q3, v3 = pin.integrate(model, q, v2 * dt / 2), v + a2 * dt / 2
+    a3 = accel(t + dt / 2, q3, v3)
+    q4, v4 = pin.integrate(model, q, v3 * dt), v + a3 * dt
+    a4 = accel(t + dt, q4, v4)
+    q_next = pin.integrate(model, q, (v + 2 * v2 + 2 * v3 + v4) * dt / 6)
+    return q_next, v + (a1 + 2 * a2 + 2 * a3 + a4) * dt / 6
 
 
 def _project(mech: Mechanism, q: np.ndarray, v: np.ndarray) -> tuple:
@@ -272,15 +300,7 @@ def simulate(
     ts, qs, vs, taus, pd, vd = [0.0], [q], [v], [torque(0.0, q, v)], [0.0], [0.0]
     for k in range(n):
         t = k * dt
-        a1 = accel(t, q, v)
-        q2, v2 = pin.integrate(model, q, v * dt / 2), v + a1 * dt / 2
-        a2 = accel(t + dt / 2, q2, v2)
-        q3, v3 = pin.integrate(model, q, v2 * dt / 2), v + a2 * dt / 2
-        a3 = accel(t + dt / 2, q3, v3)
-        q4, v4 = pin.integrate(model, q, v3 * dt), v + a3 * dt
-        a4 = accel(t + dt, q4, v4)
-        q = pin.integrate(model, q, (v + 2 * v2 + 2 * v3 + v4) * dt / 6)
-        v = v + (a1 + 2 * a2 + 2 * a3 + a4) * dt / 6
+        q, v = rk4_step(model, accel, t, q, v, dt)
         q, v, dp, dv = _project(mech, q, v)
         ts.append(t + dt)
         qs.append(q)

@@ -134,7 +134,10 @@ JOINTS = {"hip A": "theta1", "hip B": "theta2", "knee U1": "knee_u1"}
 
 
 def run(settings: Settings | None = None, processes: int | None = None) -> Seed001Results:
-    """Run the study (one step; the cycle is periodic, the paper shows three)."""
+    """Run the study (one step; the cycle is periodic, the paper shows three).
+
+    ``processes`` is accepted for the common study interface; this study runs in one process.
+    """
     from pinleg.references import demirel
     from pinleg.robots import parameters
 

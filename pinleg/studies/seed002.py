@@ -238,7 +238,7 @@ class Seed002Results:
 
 
 def run(settings: Settings | None = None, processes: int | None = None) -> Seed002Results:
-    """Run the study."""
+    """Run the study (``processes``: the common interface; this study runs in one process)."""
     from pinleg import dynamics as dyn
     from pinleg.references import fivebar
     from pinleg.robots import parameters

@@ -21,6 +21,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg import loops as _loops
+from pinleg.dynamics.forward import rk4_step
 from pinleg.loading import load
 from pinleg.mechanism import Mechanism
 
@@ -232,15 +233,7 @@ def simulate(
     ts, zs, drift = [0.0], [state(w, data, q, v)], 0.0
     for k in range(n):
         t = k * dt
-        a1 = f(t, q, v)
-        q2, v2 = pin.integrate(model, q, v * dt / 2), v + a1 * dt / 2
-        a2 = f(t + dt / 2, q2, v2)
-        q3, v3 = pin.integrate(model, q, v2 * dt / 2), v + a2 * dt / 2
-        a3 = f(t + dt / 2, q3, v3)
-        q4, v4 = pin.integrate(model, q, v3 * dt), v + a3 * dt
-        a4 = f(t + dt, q4, v4)
-        q = pin.integrate(model, q, (v + 2 * v2 + 2 * v3 + v4) * dt / 6)
-        v = v + (a1 + 2 * a2 + 2 * a3 + a4) * dt / 6
+        q, v = rk4_step(model, f, t, q, v, dt)
         pin.forwardKinematics(model, data, q)
         drift = max(drift, max(abs(data.oMi[j].translation[2] - w.radius) for j in w.wheels))
         ts.append(t + dt)
