@@ -104,7 +104,7 @@ def write_report(out: str | Path, quick: bool = False, studies: list[str] | None
         folder = out / name
         files = module.write(results, folder)
         anim = _animation(name, results, folder)
-        doc = (module.__doc__ or "").strip().split("\n\n")
+        doc = (module.__doc__ or "").replace("``", "").strip().split("\n\n")
         parts.append(f"<h2>{html.escape(name)}: {html.escape(doc[0])}</h2>")
         parts.append("".join(f"<p>{html.escape(p)}</p>" for p in doc[1:]))
         parts.append("<h3>Findings</h3>" + _findings_html(results.findings))
