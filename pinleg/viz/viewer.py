@@ -148,11 +148,10 @@ class Viewer:
         for node in (self.prefix, f"{self.prefix}_pinleg"):
             self.vis[node].set_transform(lift)
         size = max(0.3, float(np.ptp(pts, axis=0).max()))
-        centre = pts.mean(axis=0) + lift[:3, 3]
-        self.vis["/Cameras/default"].set_transform(pin.SE3(np.eye(3), centre).homogeneous)
-        # the camera node is y-up (three.js): this looks from the front-left, slightly above
+        # the orbit target is the world origin (the lowest foot, after the lift): the camera
+        # looks at it from the front-left, above the robot's middle (y is up in this node)
         self.vis["/Cameras/default/rotated/<object>"].set_property(
-            "position", [1.6 * size, 0.8 * size, 1.6 * size]
+            "position", [1.5 * size, 1.0 * size, 1.5 * size]
         )
 
     @property
