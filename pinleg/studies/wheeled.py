@@ -25,6 +25,9 @@ from pinleg.dynamics.forward import rk4_step
 from pinleg.loading import load
 from pinleg.mechanism import Mechanism
 
+#: Natural frequency [1/s] of the Baumgarte term that holds the wheels on the ground.
+BAUMGARTE = 20.0
+
 
 @dataclass
 class WheeledRobot:
@@ -109,7 +112,11 @@ def _constraints(w: WheeledRobot, data: pin.Data, q: np.ndarray, v: np.ndarray):
         jac = pin.getJointJacobian(model, data, j, lwa)
         acc = pin.getClassicalAcceleration(model, data, j, lwa)
         rows.append(jac[:3] + w.radius * ez @ jac[3:])
-        drift.append(acc.linear + w.radius * ez @ acc.angular)
+        gamma = acc.linear + w.radius * ez @ acc.angular
+        # Baumgarte on the wheel height (the one holonomic row): z'' = -2 w z' - w^2 (z - r)
+        height_error = data.oMi[j].translation[2] - w.radius
+        gamma[2] += 2 * BAUMGARTE * (jac[2] @ v) + BAUMGARTE**2 * height_error
+        drift.append(gamma)
     return np.vstack(rows), np.concatenate(drift)
 
 
@@ -214,7 +221,7 @@ def simulate(
 
     Returns:
         ``(t, z, drift)``: times, states ``(x, θ, ẋ, θ̇)`` and the largest wheel-height error
-        [m] over the run (the rolling rows hold heights at velocity level only).
+        [m] over the run (held by a Baumgarte term, :data:`BAUMGARTE`).
     """
     model = w.mech.model
     data = model.createData()
