@@ -49,3 +49,18 @@ def save_figure(fig: object, path: Path, files: list[Path]) -> None:
     fig.savefig(path, dpi=110)  # type: ignore[attr-defined]
     plt.close(fig)  # type: ignore[arg-type]
     files.append(path)
+
+
+def save_results(
+    out: Path, stem: str, arrays: dict, rows: list[Finding], files: list[Path]
+) -> list[Path]:
+    """Write a study's data (``stem.npz``) and findings (``findings.md``, ``.json``).
+
+    Appends both paths to ``files`` and returns it.
+    """
+    import numpy as np
+
+    np.savez(out / f"{stem}.npz", **arrays)
+    save(rows, out / "findings")
+    files += [out / f"{stem}.npz", out / "findings.md"]
+    return files

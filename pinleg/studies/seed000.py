@@ -26,7 +26,7 @@ import pinocchio as pin
 
 from pinleg import analysis, gait
 from pinleg.loading import load
-from pinleg.studies.findings import Finding, save, save_figure
+from pinleg.studies.findings import Finding, save_figure, save_results
 
 ROBOT = "hybrid_quadruped_leg"
 STANCE_FORCE = (0.0, 0.0, 1200.0)  # [N] seed 000
@@ -406,8 +406,9 @@ def write(r: Seed000Results, out: Path) -> list[Path]:
         ax.legend(fontsize=7)
     save_figure(fig, out / "eta.png", files)
 
-    np.savez(
-        out / "seed000.npz",
+    r.straight.save_csv(out / "straight_cycle.csv")
+    r.lateral.save_csv(out / "lateral_cycle.csv")
+    arrays = dict(
         steps=s.steps,
         lateral_steps=s.lateral_steps,
         lifts=s.lifts,
@@ -420,8 +421,4 @@ def write(r: Seed000Results, out: Path) -> list[Path]:
         variants=VARIANTS,
         mass=r.mass,
     )
-    r.straight.save_csv(out / "straight_cycle.csv")
-    r.lateral.save_csv(out / "lateral_cycle.csv")
-    save(r.findings, out / "findings")
-    files += [out / "seed000.npz", out / "findings.md"]
-    return files
+    return save_results(out, "seed000", arrays, r.findings, files)

@@ -29,7 +29,7 @@ import pinocchio as pin
 
 from pinleg import analysis, dynamics, gait
 from pinleg.loading import load
-from pinleg.studies.findings import Finding, save, save_figure
+from pinleg.studies.findings import Finding, save_figure, save_results
 
 ROBOT = "demirel_leg"
 
@@ -385,8 +385,7 @@ def write(r: Seed001Results, out: Path) -> list[Path]:
     for a in ax:
         a.set_xlabel("t [s]")
     save_figure(fig, out / "reactions_velocities.png", files)
-    np.savez(
-        out / "seed001.npz",
+    arrays = dict(
         t=r.t,
         theta1=r.theta1,
         theta2=r.theta2,
@@ -400,6 +399,4 @@ def write(r: Seed001Results, out: Path) -> list[Path]:
         foot_a=r.foot_a,
         **{f"reaction {k}": v for k, v in r.reactions.items()},
     )
-    save(r.findings, out / "findings")
-    files += [out / "seed001.npz", out / "findings.md"]
-    return files
+    return save_results(out, "seed001", arrays, r.findings, files)

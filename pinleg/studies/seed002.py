@@ -31,7 +31,7 @@ import scipy.linalg
 from pinleg import kinematics as kin
 from pinleg.exceptions import PinlegError
 from pinleg.loading import load
-from pinleg.studies.findings import Finding, save, save_figure
+from pinleg.studies.findings import Finding, save_figure, save_results
 
 ROBOT = "ostrich_leg"
 
@@ -555,8 +555,7 @@ def write(r: Seed002Results, out: Path) -> list[Path]:
     ax[1].legend()
     ax[1].set_title("LIPM walk")
     save_figure(fig, out / "kinetostatics_lipm.png", files)
-    np.savez(
-        out / "seed002.npz",
+    arrays = dict(
         alpha=r.alpha,
         beta=r.beta,
         foot=r.foot,
@@ -564,6 +563,4 @@ def write(r: Seed002Results, out: Path) -> list[Path]:
         tau=r.tau,
         seed_moments=r.seed_moments,
     )
-    save(r.findings, out / "findings")
-    files += [out / "seed002.npz", out / "findings.md"]
-    return files
+    return save_results(out, "seed002", arrays, r.findings, files)
