@@ -82,6 +82,11 @@ def bench(name: str, n_traj: int = 10_000) -> None:
     for _ in range(reps):
         dyn.inverse_dynamics_trajectory(m, motion)
     t_traj = (time.perf_counter() - t0) / reps / n_traj
+    feet = {m.feet[0]: np.tile([10.0, 0.0, 200.0], (n_traj, 1))}
+    t0 = time.perf_counter()
+    for _ in range(reps):
+        dyn.inverse_dynamics_trajectory(m, motion, feet)
+    t_traj_f = (time.perf_counter() - t0) / reps / n_traj
     t_rnea_loop = (
         per_call(
             lambda: [
@@ -92,12 +97,13 @@ def bench(name: str, n_traj: int = 10_000) -> None:
     )
 
     # forward step
-    c = dyn.forward._cache(m, ())
+    c = dyn.forward_solver(m)
     tau = np.zeros(m.nv)
     tau[m.actuated_v] = ref
     t_cd = per_call(
         lambda: pin.constraintDynamics(m.model, c.data, q, v, tau, c.models, c.datas, c.prox)
     )
+    t_step = per_call(lambda: c.accelerations(q, v, ref))
     t_fwd = per_call(lambda: dyn.forward_dynamics(m, q, v, ref, forces=False))
     t_fwd_f = per_call(lambda: dyn.forward_dynamics(m, q, v, ref))
 
@@ -108,8 +114,10 @@ def bench(name: str, n_traj: int = 10_000) -> None:
         ("pinleg inverse_dynamics (one sample)", t_pl, t_rnea),
         (f"pinleg inverse_dynamics_trajectory, per sample of {n_traj}", t_traj, t_rnea),
         ("  same, against pin.rnea in a Python loop", t_traj, t_rnea_loop),
+        ("  same, with a ground force on the foot", t_traj_f, t_rnea),
         ("pinleg motion_from_actuators, per sample", t_motion, t_rnea),
         ("pin.constraintDynamics (floor)", t_cd, t_cd),
+        ("pinleg ForwardSolver.accelerations (a simulation step)", t_step, t_cd),
         ("pinleg forward_dynamics, no reactions", t_fwd, t_cd),
         ("pinleg forward_dynamics with reactions", t_fwd_f, t_cd),
     ]

@@ -131,6 +131,15 @@ class SingularConfiguration(PinlegError):
         )
 
 
+class NonFiniteResult(PinlegError):
+    """Finite inputs gave NaN or inf: a singular system, or a state far outside the model."""
+
+    def __init__(self, what: str, detail: str):
+        self.what = what
+        self.detail = detail
+        super().__init__(f"{what} is not finite: {detail}")
+
+
 class UnsupportedLoop(PinlegError):
     """A loop closure pinleg cannot turn into an exact constraint."""
 

@@ -8,6 +8,7 @@ actuator coordinates ``q_act`` are ordered as ``mech.actuators``. The mathematic
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -55,6 +56,11 @@ def as_vector(x: object, n: int, what: str) -> np.ndarray:
     Raises:
         InvalidInput: Wrong shape, NaN or inf.
     """
+    if type(x) is np.ndarray and x.dtype == np.float64 and x.shape == (n,):
+        # the common case, cheaply (forward dynamics calls this per step): a NaN or inf
+        # entry makes x·x non-finite; an overflowing x·x falls through to the full check
+        if math.isfinite(x @ x):
+            return x
     try:
         arr = np.asarray(x, dtype=float).reshape(-1)
     except (TypeError, ValueError) as err:

@@ -76,17 +76,17 @@ class Mechanism:
     assembly_tol: float = ASSEMBLY_TOL
     visual_model: pin.GeometryModel | None = field(default=None, repr=False)
 
-    @property
+    @cached_property
     def nq(self) -> int:
         """Dimension of ``q``."""
         return int(self.model.nq)
 
-    @property
+    @cached_property
     def nv(self) -> int:
         """Dimension of ``v``."""
         return int(self.model.nv)
 
-    @property
+    @cached_property
     def n_act(self) -> int:
         """Number of actuators."""
         return len(self.actuators)

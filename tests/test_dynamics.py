@@ -13,7 +13,7 @@ from helpers import sample_actuators
 from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
 from pinleg import loops
-from pinleg.exceptions import InvalidInput
+from pinleg.exceptions import InvalidInput, NonFiniteResult, UnknownName
 from pinleg.references import three_link as tl
 from pinleg.robots import parameters
 
@@ -331,6 +331,41 @@ def test_dynamics_input_errors():
         dyn.inverse_dynamics(m, m.q0, np.full(m.nv, np.nan), np.zeros(m.nv))
     with pytest.raises(InvalidInput, match="shape"):
         dyn.forward_dynamics(m, m.q0, np.zeros(m.nv), [0.0])
+
+
+@pytest.mark.parametrize("bad", ["q", "v", "tau_act"])
+@pytest.mark.parametrize("value", [np.nan, np.inf])
+def test_forward_fast_path_names_non_finite_input(bad, value, rng):
+    """The step checks finiteness on its result; the error still names the bad input."""
+    m = mech("ostrich_leg")
+    q, v, _ = random_state(m, rng)
+    args = {"q": q.copy(), "v": v.copy(), "tau_act": np.zeros(m.n_act)}
+    args[bad][1] = value
+    solver = dyn.forward_solver(m)
+    with pytest.raises(InvalidInput, match=f"{bad}.*NaN or inf"):
+        solver.accelerations(args["q"], args["v"], args["tau_act"])
+    with pytest.raises(InvalidInput, match=bad):
+        dyn.forward_dynamics(m, args["q"], args["v"], args["tau_act"])
+
+
+def test_forward_solver_converts_and_checks_other_inputs(rng, monkeypatch):
+    m = mech("hybrid_quadruped_leg")
+    q, v, _ = random_state(m, rng)
+    tau = rng.normal(size=m.n_act)
+    solver = dyn.forward_solver(m, m.feet)
+    assert solver is dyn.forward_solver(m, list(m.feet))  # cached per contact set
+    a = solver.accelerations(q, v, tau)
+    assert np.array_equal(solver.accelerations(list(q), list(v), list(tau)), a)
+    assert np.array_equal(dyn.forward_dynamics(m, q, v, tau, m.feet).a, a)
+    with pytest.raises(InvalidInput, match="shape"):
+        solver.accelerations(q, v, 1.0)  # a scalar would broadcast over every actuator
+    with pytest.raises(InvalidInput, match="shape"):
+        solver.accelerations(q[:-1], v, tau)
+    with pytest.raises(UnknownName, match="foot"):
+        dyn.forward_solver(m, ["hand"])
+    monkeypatch.setattr(solver, "_solve", lambda q, v, tau: np.full(m.nv, np.nan))
+    with pytest.raises(NonFiniteResult, match="forward dynamics"):
+        solver.accelerations(q, v, tau)
 
 
 @pytest.mark.parametrize("name", ["hybrid_quadruped_leg", "ostrich", "three_link_biped"])

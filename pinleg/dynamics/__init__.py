@@ -14,8 +14,10 @@ from pinleg.dynamics.energy import (
 )
 from pinleg.dynamics.forward import (
     ForwardDynamics,
+    ForwardSolver,
     Simulation,
     forward_dynamics,
+    forward_solver,
     rk4_step,
     simulate,
 )
@@ -47,6 +49,7 @@ from pinleg.dynamics.trajectory import TrajectoryInverseDynamics, inverse_dynami
 __all__ = [
     "FootSpaceDynamics",
     "ForwardDynamics",
+    "ForwardSolver",
     "Impact",
     "ImpactInfeasible",
     "InverseDynamics",
@@ -59,6 +62,7 @@ __all__ = [
     "actuator_power",
     "foot_space_dynamics",
     "forward_dynamics",
+    "forward_solver",
     "impact",
     "inverse_dynamics",
     "inverse_dynamics_trajectory",

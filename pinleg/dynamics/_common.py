@@ -47,13 +47,21 @@ def independent_columns(mech: Mechanism) -> tuple[np.ndarray, np.ndarray]:
     """Columns of ``G`` (positions in ``independent_v``) of the actuators and free coordinates.
 
     The free coordinates are the passive independent ones (a floating base, a stance angle).
+    Computed once per mechanism (the cache holds the mechanism; the arrays are read-only).
     """
-    ind = list(mech.independent_v)
-    act = np.array([ind.index(int(v)) for v in mech.actuated_v], dtype=int)
-    free = np.array(
-        [k for k, v in enumerate(ind) if v not in set(mech.actuated_v.tolist())], dtype=int
-    )
-    return act, free
+    entry = _COLUMNS.get(id(mech))
+    if entry is None or entry[0] is not mech:
+        ind = list(mech.independent_v)
+        act = np.array([ind.index(int(v)) for v in mech.actuated_v], dtype=int)
+        free = np.array(
+            [k for k, v in enumerate(ind) if v not in set(mech.actuated_v.tolist())], dtype=int
+        )
+        act.flags.writeable = free.flags.writeable = False
+        entry = _COLUMNS[id(mech)] = (mech, act, free)
+    return entry[1], entry[2]
+
+
+_COLUMNS: dict[int, tuple[Mechanism, np.ndarray, np.ndarray]] = {}
 
 
 def wrench_in_joint(

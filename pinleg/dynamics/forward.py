@@ -10,6 +10,7 @@ drift it removed.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -25,6 +26,7 @@ from pinleg.dynamics._common import (
     mass_matrix,
     min_norm_reactions,
 )
+from pinleg.exceptions import NonFiniteResult
 from pinleg.mechanism import Mechanism
 
 #: Proximal settings of constraintDynamics: absolute/relative accuracy, mu, max iterations.
@@ -54,14 +56,24 @@ class ForwardDynamics:
     contact_forces: np.ndarray
 
 
-class _ConstraintCache:
-    """Pinocchio constraint models and datas for one set of active contacts."""
+class ForwardSolver:
+    """Forward dynamics of one mechanism with one set of feet on the ground, prepared once.
 
-    def __init__(self, mech: Mechanism, contacts: tuple[str, ...]):
+    Holds Pinocchio's constraint models and datas (loops, then one 3D point contact per foot
+    in ``contacts``) and the proximal settings, so a step costs one ``constraintDynamics``
+    call and a few checks. :func:`forward_solver` returns the cached solver of a mechanism
+    and contact set; :func:`forward_dynamics` and :func:`simulate` use it.
+    """
+
+    def __init__(self, mech: Mechanism, contacts: Sequence[str] = ()):
+        self.mech = mech
+        self.contacts = tuple(contacts)
+        self.contact_ids = foot_ids(mech, self.contacts)
+        self.mimic = has_mimic(mech.model)
+        self.constrained = bool(mech.closures or self.contacts)
         self.models = pin.StdVec_RigidConstraintModel()
         for cm in mech.loops:
             self.models.append(cm)
-        self.contact_ids = foot_ids(mech, contacts)
         for fid in self.contact_ids:
             frame = mech.model.frames[fid]
             cm = pin.RigidConstraintModel(
@@ -78,22 +90,68 @@ class _ConstraintCache:
         self.datas = pin.StdVec_RigidConstraintData()
         for cm in self.models:
             self.datas.append(cm.createData())
-        pin.initConstraintDynamics(mech.model, self.data, self.models, self.datas)
+        if self.constrained and not self.mimic:  # Pinocchio 4.1 refuses mimic joints here
+            pin.initConstraintDynamics(mech.model, self.data, self.models, self.datas)
         self.prox = pin.ProximalSettings(PROX_ACCURACY, PROX_ACCURACY, PROX_MU, PROX_MAX_ITER)
+        self._tau = np.zeros(mech.nv)
+
+    def accelerations(self, q: np.ndarray, v: np.ndarray, tau_act: np.ndarray) -> np.ndarray:
+        """Joint accelerations ``(nv,)`` under actuator forces ``tau_act (n_act,)``.
+
+        Float64 vectors of the right lengths go straight to Pinocchio; their finiteness is
+        checked on the result, which any NaN or inf in ``q``, ``v`` or ``tau_act`` reaches.
+        Anything else is converted and checked first.
+
+        Raises:
+            InvalidInput: A wrong shape, NaN or inf in the inputs.
+            NonFiniteResult: Finite inputs gave non-finite accelerations.
+        """
+        m = self.mech
+        if not (_plain(q, m.nq) and _plain(v, m.nv) and _plain(tau_act, m.n_act)):
+            q, v = check_state(m, q, v)
+            tau_act = kin.as_vector(tau_act, m.n_act, "tau_act")
+        self._tau[m.actuated_v] = tau_act
+        a = self._solve(q, v, self._tau)
+        if not math.isfinite(a.dot(a)):
+            check_state(m, q, v)
+            kin.as_vector(tau_act, m.n_act, "tau_act")
+            raise NonFiniteResult(
+                f"the forward dynamics of {m.name}",
+                f"accelerations {a}; the loop and contact Jacobians may have lost rank",
+            )
+        return a
+
+    def _solve(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        model = self.mech.model
+        if self.mimic:
+            return _kkt_forward(self.mech, q, v, tau, self.contacts)
+        if not self.constrained:
+            return pin.aba(model, self.data, q, v, tau).copy()
+        if self.contact_ids:
+            pin.framesForwardKinematics(model, self.data, q)
+            first = len(self.mech.loops)
+            for k, fid in enumerate(self.contact_ids):
+                self.models[first + k].joint2_placement = self.data.oMf[fid]
+        return pin.constraintDynamics(
+            model, self.data, q, v, tau, self.models, self.datas, self.prox
+        ).copy()
 
 
-_CACHES: dict[tuple[int, tuple[str, ...]], tuple[Mechanism, _ConstraintCache]] = {}
+_SOLVERS: dict[tuple[int, tuple[str, ...]], tuple[Mechanism, ForwardSolver]] = {}
 
 
-def _cache(mech: Mechanism, contacts: tuple[str, ...]) -> _ConstraintCache:
-    """Constraint data of a mechanism and contact set.
+def forward_solver(mech: Mechanism, contacts: Sequence[str] = ()) -> ForwardSolver:
+    """The cached :class:`ForwardSolver` of a mechanism and contact set.
 
     The cache holds the mechanism: an id can be reused once an object is gone.
+
+    Raises:
+        UnknownName: A contact is not one of the mechanism's feet.
     """
-    key = (id(mech), contacts)
-    entry = _CACHES.get(key)
+    key = (id(mech), tuple(contacts) if contacts else ())
+    entry = _SOLVERS.get(key)
     if entry is None or entry[0] is not mech:
-        entry = _CACHES[key] = (mech, _ConstraintCache(mech, contacts))
+        entry = _SOLVERS[key] = (mech, ForwardSolver(mech, key[1]))
     return entry[1]
 
 
@@ -123,26 +181,27 @@ def forward_dynamics(
     Returns:
         The :class:`ForwardDynamics` (empty force arrays when ``forces`` is False).
     """
+    solver = forward_solver(mech, contacts)
+    a = solver.accelerations(q, v, tau_act)
+    if not forces or not solver.constrained:
+        return ForwardDynamics(a=a, loop_forces=_NO_ROWS, contact_forces=_NO_CONTACTS)
     q, v = check_state(mech, q, v)
     tau = np.zeros(mech.nv)
     tau[mech.actuated_v] = kin.as_vector(tau_act, mech.n_act, "tau_act")
-    contacts = tuple(contacts)
-    if has_mimic(mech.model):
-        a = _kkt_forward(mech, q, v, tau, contacts)
-    elif not mech.closures and not contacts:
-        a = pin.aba(mech.model, mech.data, q, v, tau).copy()
-    else:
-        c = _cache(mech, contacts)
-        if contacts:
-            pin.framesForwardKinematics(mech.model, c.data, q)
-            for k, fid in enumerate(c.contact_ids):
-                c.models[len(mech.loops) + k].joint2_placement = c.data.oMf[fid]
-        a = pin.constraintDynamics(mech.model, c.data, q, v, tau, c.models, c.datas, c.prox).copy()
-    if not forces or not (mech.closures or contacts):
-        n = 0 if not forces else _loops.n_rows(mech.closures)
-        return ForwardDynamics(a=a, loop_forces=np.zeros(n), contact_forces=np.zeros((0, 3)))
-    loop_forces, contact_forces = _reactions(mech, q, v, a, tau, contacts)
+    loop_forces, contact_forces = _reactions(mech, q, v, a, tau, solver.contacts)
     return ForwardDynamics(a=a, loop_forces=loop_forces, contact_forces=contact_forces)
+
+
+def _plain(x: object, n: int) -> bool:
+    """Whether ``x`` is already a float64 vector of length ``n`` (nothing to convert)."""
+    return type(x) is np.ndarray and x.dtype.char == "d" and x.shape == (n,)
+
+
+#: Shared read-only empty force arrays of results without constraint forces.
+_NO_ROWS = np.zeros(0)
+_NO_CONTACTS = np.zeros((0, 3))
+_NO_ROWS.flags.writeable = False
+_NO_CONTACTS.flags.writeable = False
 
 
 def _constraint_rows(
@@ -293,8 +352,10 @@ def simulate(
     def torque(t: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
         return zero if tau_act is None else np.asarray(tau_act(t, qq, vv), dtype=float)
 
+    solver = forward_solver(mech, contacts)
+
     def accel(t: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
-        return forward_dynamics(mech, qq, vv, torque(t, qq, vv), contacts, forces=False).a
+        return solver.accelerations(qq, vv, torque(t, qq, vv))
 
     model = mech.model
     ts, qs, vs, taus, pd, vd = [0.0], [q], [v], [torque(0.0, q, v)], [0.0], [0.0]

@@ -118,14 +118,17 @@ def inverse_dynamics(
     q, v, a = check_state(mech, q, v, a)
     forces = foot_forces(mech, foot_forces_world)
     tau_tree = _tree_forces(mech, q, v, a, forces)
-    g = kin.velocity_basis(mech, q)
+    if mech.closures:
+        jac = _loops.jacobian(mech.model, mech.data, mech.closures, q)
+        g = kin.velocity_basis_from(jac, mech.independent_v, mech.dependent_v)
+    else:
+        g = np.eye(mech.nv)[:, mech.independent_v]
     t_ind = g.T @ tau_tree
     act, free = independent_columns(mech)
     tau_act = t_ind[act]
     rhs = tau_tree.copy()
     rhs[mech.actuated_v] -= tau_act
     if mech.closures:
-        jac = _loops.jacobian(mech.model, mech.data, mech.closures, q)
         lam = min_norm_reactions(jac, rhs)
         residual = float(np.max(np.abs(jac.T @ lam - rhs), initial=0.0))
     else:

@@ -4,9 +4,12 @@ The same mathematics as :func:`pinleg.dynamics.inverse_dynamics`, organised for 
 
 * the tree forces ``RNEA(q_k, v_k, a_k)`` for all samples in one call (``rneaInParallel`` on a
   ``ModelPool``, both cores);
+* the loop and foot Jacobians of blocks of samples from :mod:`pinleg.batch` (numpy over the
+  samples, no Python loop per sample; Pinocchio per sample for models with joints the batch
+  does not cover, such as Cassie's mimic gearboxes);
 * one fixed partition of the loop rows: the independent rows ``R`` of the dependent block
   ``J_dep`` are picked once (pivoted QR at the first sample), so each sample needs only the
-  square solve ``J_R,depᵀ μ = τ_dep`` instead of an SVD; all solves are one batched
+  square solve ``J_R,depᵀ μ = τ_dep`` instead of an SVD; the solves of a block are one batched
   ``numpy.linalg.solve``;
 * ``τ_ind = τ_tree,ind − J_R,indᵀ μ``, of which the actuator entries are ``τ_act``.
 
@@ -25,6 +28,7 @@ import pinocchio as pin
 import scipy.linalg
 
 from pinleg import loops as _loops
+from pinleg.batch import BatchKinematics
 from pinleg.dynamics._common import foot_ids, independent_columns
 from pinleg.dynamics.motion import Motion
 from pinleg.exceptions import InvalidInput, SingularConfiguration
@@ -75,48 +79,6 @@ def independent_rows(jac_dep: np.ndarray) -> np.ndarray:
     return np.sort(piv[:n])
 
 
-def _support_signs(mech: Mechanism) -> np.ndarray:
-    """Per loop, +1 on the dofs supporting only link1, −1 only link2, 0 elsewhere (L, nv)."""
-    model = mech.model
-
-    def dofs(joint: int) -> np.ndarray:
-        mask = np.zeros(model.nv)
-        for j in model.supports[joint]:
-            if j:
-                jm = model.joints[j]
-                mask[jm.idx_v : jm.idx_v + jm.nv] = 1.0
-        return mask
-
-    return np.array([dofs(c.joint1) - dofs(c.joint2) for c in mech.closures])
-
-
-def _batched_loop_jacobian(
-    mech: Mechanism, joint_jac: np.ndarray, points: np.ndarray
-) -> np.ndarray:
-    """Loop Jacobians of many samples at once, shape ``(N, n_rows, nv)``.
-
-    At a closed loop both closure points are the same point ``p``, so with the joints' world
-    Jacobian ``J = (J_v; J_ω)`` (``data.J``), ``J_loop = s ⊙ (J_v − [p]× J_ω)`` where ``s`` is
-    +1 on the joints that support only link1, −1 on those supporting only link2 (common
-    ancestors cancel). Only point closures are batched; welds take the per-sample path.
-    """
-    if any(c.rows != 3 for c in mech.closures):
-        raise NotImplementedError("batched loop Jacobian of weld closures")
-    signs = _support_signs(mech)  # (L, nv)
-    jv, jw = joint_jac[:, None, :3, :], joint_jac[:, None, 3:, :]  # (N, 1, 3, nv)
-    p = points[:, :, :, None]  # (N, L, 3, 1)
-    cross = np.stack(  # ω × p for every column
-        [
-            jw[:, :, 1] * p[:, :, 2] - jw[:, :, 2] * p[:, :, 1],
-            jw[:, :, 2] * p[:, :, 0] - jw[:, :, 0] * p[:, :, 2],
-            jw[:, :, 0] * p[:, :, 1] - jw[:, :, 1] * p[:, :, 0],
-        ],
-        axis=2,
-    )
-    jac = (jv + cross) * signs[None, :, None, :]
-    return jac.reshape(len(joint_jac), -1, mech.nv)
-
-
 def inverse_dynamics_trajectory(
     mech: Mechanism,
     motion: Motion,
@@ -140,10 +102,8 @@ def inverse_dynamics_trajectory(
         raise InvalidInput("motion", f"shapes {q.shape}, {v.shape}, {a.shape}")
     if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v)) and np.all(np.isfinite(a))):
         raise InvalidInput("motion", "contains NaN or inf")
-    model = mech.model
     tau_batch = pin.rneaInParallel(threads, _pool(mech, threads), q.T, v.T, a.T)
     tau = np.array(tau_batch).reshape(mech.nv, n).T.copy()
-
     forces = []
     for name, f in (foot_forces_world or {}).items():
         (fid,) = foot_ids(mech, [name])
@@ -153,35 +113,105 @@ def inverse_dynamics_trajectory(
         forces.append((fid, f))
 
     dep, ind = mech.dependent_v, mech.independent_v
-    rows_total = _loops.n_rows(mech.closures)
-    data = model.createData()
-    n_loop = len(mech.closures)
-    joint_jac = np.empty((n, 6, model.nv))
-    points = np.empty((n, n_loop, 3))
-    ends = [(c.joint1, c.placement1.translation.copy()) for c in mech.closures]
-    for k in range(n if (forces or mech.closures) else 0):
-        pin.computeJointJacobians(model, data, q[k])
-        joint_jac[k] = data.J
-        for i, (joint, local) in enumerate(ends):
-            points[k, i] = data.oMi[joint].act(local)
-        if forces:
-            pin.updateFramePlacements(model, data)
-            for fid, f in forces:
-                jf = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
-                tau[k] -= jf.T @ f[k]
-    if mech.closures:
-        jac = _batched_loop_jacobian(mech, joint_jac, points)  # (n, rows, nv)
-        rows = independent_rows(jac[0][:, dep])
-        sel = jac[:, rows]
-        jd, ji = sel[:, :, dep], sel[:, :, ind]
-
+    lam = np.zeros((n, _loops.n_rows(mech.closures)))
     t_ind = tau[:, ind].copy()
-    lam = np.zeros((n, rows_total))
-    if mech.closures and len(dep):
-        mu = np.linalg.solve(np.transpose(jd, (0, 2, 1)), tau[:, dep, None])[..., 0]
-        t_ind -= np.einsum("kri,kr->ki", ji, mu)
-        lam[:, rows] = mu
+    if mech.closures or forces:
+        rows = None
+        chunks = _Chunks.of(mech)
+        step = chunks.size if chunks.batch is not None else n
+        for lo in range(0, n, step):
+            sl = slice(lo, min(n, lo + step))
+            block_forces = [(fid, f[sl]) for fid, f in forces]
+            jac = chunks.jacobians(q[sl], block_forces, tau[sl])  # (rows, nv, k); tau −= J_fᵀF
+            if rows is None and mech.closures:
+                rows = independent_rows(jac[:, dep, 0])
+            t_ind[sl] = tau[sl][:, ind]
+            if mech.closures and len(dep):
+                sel = jac[rows]
+                jdt = np.ascontiguousarray(np.transpose(sel[:, dep], (2, 1, 0)))
+                try:
+                    mu = np.linalg.solve(jdt, tau[sl][:, dep, None])[..., 0]
+                except np.linalg.LinAlgError:
+                    raise SingularConfiguration(
+                        "the loop Jacobian block of the dependent joints", float("inf"), 1e9
+                    ) from None
+                t_ind[sl] -= np.einsum("rcn,nr->nc", sel[:, ind], mu)
+                lam[sl, rows] = mu
     act, free = independent_columns(mech)
     return TrajectoryInverseDynamics(
         tau_act=t_ind[:, act], loop_forces=lam, unbalanced=t_ind[:, free], tau_tree=tau
     )
+
+
+class _Chunks:
+    """Loop and foot Jacobians of blocks of samples (batched, or Pinocchio per sample)."""
+
+    #: Samples per block of the batched path: arrays of a block stay in the CPU caches
+    #: (blocks of 1000-2000 run about twice as fast per sample as one block of 10 000).
+    SIZE = 1024
+
+    def __init__(self, mech: Mechanism):
+        self.mech = mech
+        self.batch = BatchKinematics.of(mech.model)
+        self.data = mech.model.createData()
+        self.size = self.SIZE
+        if self.batch is None:
+            return
+        # per closure: the dofs on its path and their signs (+1 moves only link1, −1 only link2)
+        self.paths = []
+        for c in mech.closures:
+            s = self.batch.support_mask(c.joint1) - self.batch.support_mask(c.joint2)
+            cols = np.flatnonzero(s)
+            self.paths.append((cols, s[cols][:, None, None]))
+
+    _CACHE: dict[int, tuple[Mechanism, _Chunks]] = {}
+
+    @classmethod
+    def of(cls, mech: Mechanism) -> _Chunks:
+        """The mechanism's cached instance (the cache holds the mechanism)."""
+        entry = cls._CACHE.get(id(mech))
+        if entry is None or entry[0] is not mech:
+            entry = cls._CACHE[id(mech)] = (mech, cls(mech))
+        return entry[1]
+
+    def jacobians(self, q: np.ndarray, forces: list, tau: np.ndarray) -> np.ndarray:
+        """Loop Jacobians ``(n_rows, nv, k)`` of ``k`` closed samples; ``tau −= J_footᵀ F``.
+
+        At a closed loop both closure points are one point ``p``, so the loop Jacobian is
+        ``s ⊙ (u + w × p)`` over the loop's path (and ``s ⊙ w`` for a weld's rotation rows).
+        """
+        mech, bk = self.mech, self.batch
+        if bk is None:
+            return self._per_sample(q, forces, tau)
+        k = len(q)
+        st = bk.forward(q)
+        out = np.zeros((_loops.n_rows(mech.closures), mech.nv, k))
+        row = 0
+        for c, (cols, sign) in zip(mech.closures, self.paths, strict=True):
+            p = bk.points(st, c.joint1, c.placement1.translation)
+            out[row : row + 3, cols] = np.transpose(
+                bk.dof_velocities(st, p, cols) * sign, (1, 0, 2)
+            )
+            if c.rows == 6:
+                out[row + 3 : row + 6, cols] = np.transpose(st.w[cols] * sign, (1, 0, 2))
+            row += c.rows
+        for fid, f in forces:
+            frame = mech.model.frames[fid]
+            cols = np.flatnonzero(bk.support_mask(frame.parentJoint))
+            p = bk.points(st, frame.parentJoint, frame.placement.translation)
+            jf = bk.point_jacobian(st, frame.parentJoint, p, cols)  # (cols, 3, k)
+            tau[:, cols] -= np.einsum("cin,in->nc", jf, f.T)
+        return out
+
+    def _per_sample(self, q: np.ndarray, forces: list, tau: np.ndarray) -> np.ndarray:
+        """Pinocchio, one sample at a time (models with joints the batch does not cover)."""
+        model, data, mech = self.mech.model, self.data, self.mech
+        out = np.zeros((_loops.n_rows(mech.closures), mech.nv, len(q)))
+        for i, qk in enumerate(q):
+            out[:, :, i] = _loops.jacobian(model, data, mech.closures, qk)
+            if forces:
+                pin.updateFramePlacements(model, data)
+                for fid, f in forces:
+                    jf = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+                    tau[i] -= jf.T @ f[i]
+        return out

@@ -1,0 +1,265 @@
+"""Tree kinematics of many configurations at once, vectorised over the samples with numpy.
+
+Pinocchio evaluates one configuration per call; along a trajectory of 10 000 samples the Python
+loop around ``computeJointJacobians`` and the per-loop placement look-ups cost more than the
+algorithms themselves. :class:`BatchKinematics` computes the same quantities for all samples
+in a few numpy operations per joint:
+
+* the joint placements ``oMi``;
+* the world motion subspace of every dof (Pinocchio's ``data.J`` after
+  ``computeJointJacobians``): angular part ``w`` and the linear velocity ``u`` of the body
+  point at the world origin;
+* world points on a joint and their Jacobians in ``LOCAL_WORLD_ALIGNED``:
+  ``J_p = mask ⊙ (u + w × p)``, with ``mask`` the dofs that support the joint.
+
+Internally every quantity is stored component-major, samples last (a rotation as its three
+columns, each ``(3, N)``), so each step is an operation on contiguous length-``N`` vectors and
+every product with a constant matrix (a joint placement, an axis) is one BLAS call for all
+samples. The public accessors return the usual sample-major shapes.
+
+Supported joints: revolute (``RX``, ``RY``, ``RZ``, unaligned; unbounded ``RUBX/Y/Z``),
+prismatic (``PX``, ``PY``, ``PZ``, unaligned), spherical, translation and free flyer. Other
+joints (mimic, planar, composite, unbounded unaligned, whose axis Pinocchio's Python
+bindings do not expose) make :meth:`BatchKinematics.of` return ``None``; callers
+then take Pinocchio one sample at a time. ``tests/test_batch.py`` holds every quantity against
+Pinocchio on every bundled robot.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+_AXES = dict(zip("XYZ", np.eye(3), strict=True))
+
+
+@dataclass(frozen=True)
+class _Joint:
+    """What the batched kinematics needs of one Pinocchio joint."""
+
+    kind: str  # "revolute", "revolute_unbounded", "prismatic", "spherical", "translation", "free"
+    parent: int
+    axis: np.ndarray | None
+    idx_q: int
+    idx_v: int
+    block: np.ndarray  # constant right factors, transposed, see BatchKinematics.forward
+    block_t: int  # column of the placement translation in block (the axis follows)
+
+
+def _classify(jm: pin.JointModel) -> tuple[str, np.ndarray | None] | None:
+    """Kind and axis of a joint model, or None when the batched kinematics does not cover it."""
+    name = jm.shortname().removeprefix("JointModel")
+    if name in ("RX", "RY", "RZ"):
+        return "revolute", _AXES[name[1]]
+    if name in ("RUBX", "RUBY", "RUBZ"):
+        return "revolute_unbounded", _AXES[name[3]]
+    if name == "RevoluteUnaligned":
+        return "revolute", np.array(jm.extract().axis, dtype=float)
+    if name in ("PX", "PY", "PZ"):
+        return "prismatic", _AXES[name[1]]
+    if name == "PrismaticUnaligned":
+        return "prismatic", np.array(jm.extract().axis, dtype=float)
+    if name == "Spherical":
+        return "spherical", None
+    if name == "Translation":
+        return "translation", None
+    if name == "FreeFlyer":
+        return "free", None
+    return None
+
+
+def _right_factors(
+    kind: str, placement: pin.SE3, axis: np.ndarray | None
+) -> tuple[np.ndarray, int]:
+    """Constant matrices a joint's parent rotation multiplies, side by side, ``(3, k)``.
+
+    Revolute: ``[P − P a aᵀ, P [a]×, P a aᵀ, t, P a]``; prismatic: ``[P, t, P a]``; others
+    ``[P, t]`` (``P``, ``t``: the joint placement). Returns the block and the column of ``t``.
+    """
+    rot, t = placement.rotation, placement.translation
+    if kind in ("revolute", "revolute_unbounded"):
+        a = axis / np.linalg.norm(axis)
+        skew = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+        outer = rot @ np.outer(a, a)
+        return np.column_stack([rot - outer, rot @ skew, outer, t, rot @ a]), 9
+    if kind == "prismatic":
+        return np.column_stack([rot, t, rot @ (axis / np.linalg.norm(axis))]), 3
+    return np.column_stack([rot, t]), 3
+
+
+def _quat_rotation(quat: np.ndarray) -> np.ndarray:
+    """Rotations of quaternions ``(4, N)`` stored ``(x, y, z, w)`` as Pinocchio does.
+
+    Returns ``r[i, j]`` (shape ``(3, 3, N)``), the rotation's entry ``(i, j)`` per sample.
+    """
+    x, y, z, w = quat
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cross products of component-major vectors ``(..., 3, N)`` (broadcasting)."""
+    a0, a1, a2 = a[..., 0, :], a[..., 1, :], a[..., 2, :]
+    b0, b1, b2 = b[..., 0, :], b[..., 1, :], b[..., 2, :]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-2)
+
+
+@dataclass(frozen=True)
+class BatchState:
+    """Kinematics of ``N`` configurations, component-major (samples last).
+
+    Attributes:
+        columns: ``columns[j][k]`` is column ``k`` of joint ``j``'s world rotation, ``(3, N)``;
+            ``columns[j]`` has shape ``(3, 3, N)`` (``j = 0`` is the universe).
+        origin: ``origin[j]`` is the world origin of joint ``j``, ``(3, N)`` [m].
+        w: ``w[c]`` is the world angular velocity per unit velocity of dof ``c``, ``(nv, 3, N)``.
+        u: ``u[c]`` is the velocity of the body point at the world origin per unit velocity of
+            dof ``c``, ``(nv, 3, N)`` (with ``w``, Pinocchio's ``data.J``).
+    """
+
+    columns: list[np.ndarray]
+    origin: list[np.ndarray]
+    w: np.ndarray
+    u: np.ndarray
+
+    def rotation(self, joint: int) -> np.ndarray:
+        """World rotations of a joint, ``(N, 3, 3)``."""
+        return np.transpose(self.columns[joint], (2, 1, 0))
+
+    def translation(self, joint: int) -> np.ndarray:
+        """World origins of a joint, ``(N, 3)`` [m]."""
+        return self.origin[joint].T
+
+    def joint_jacobians(self) -> np.ndarray:
+        """Pinocchio's ``data.J`` (linear rows, then angular) per sample, ``(N, 6, nv)``."""
+        return np.transpose(np.concatenate([self.u, self.w], axis=1), (2, 1, 0))
+
+
+class BatchKinematics:
+    """Batched forward kinematics and point Jacobians of one Pinocchio model."""
+
+    def __init__(self, model: pin.Model, joints: list[_Joint]):
+        self.model = model
+        self.nq, self.nv = model.nq, model.nv
+        self._joints = joints
+        self._masks = np.zeros((model.njoints, model.nv))
+        for j in range(1, model.njoints):
+            for s in model.supports[j]:
+                if s:
+                    jm = model.joints[s]
+                    self._masks[j, jm.idx_v : jm.idx_v + jm.nv] = 1.0
+
+    @classmethod
+    def of(cls, model: pin.Model) -> BatchKinematics | None:
+        """Batched kinematics of a model, or ``None`` if a joint type is not covered."""
+        joints = []
+        for j in range(1, model.njoints):
+            jm = model.joints[j]
+            found = _classify(jm)
+            if found is None:
+                return None
+            placement = model.jointPlacements[j]
+            block, block_t = _right_factors(found[0], placement, found[1])
+            joints.append(
+                _Joint(
+                    kind=found[0],
+                    parent=int(model.parents[j]),
+                    axis=found[1],
+                    idx_q=jm.idx_q,
+                    idx_v=jm.idx_v,
+                    block=np.ascontiguousarray(block.T),
+                    block_t=block_t,
+                )
+            )
+        return cls(model, joints)
+
+    def support_mask(self, joint: int) -> np.ndarray:
+        """1 on the dofs that move ``joint``, 0 elsewhere, ``(nv,)``."""
+        return self._masks[joint]
+
+    def forward(self, q: np.ndarray) -> BatchState:
+        """Placements and world motion subspaces at configurations ``q (N, nq)``.
+
+        A rotation is kept as its columns, so the parent rotation times a constant block
+        ``B`` is ``Bᵀ`` times the parent's ``(3, 3N)`` columns: one product for all samples. A
+        revolute joint uses Rodrigues' form ``R_p P R(θ) = X₃ + cos θ (X₁ − X₃) + sin θ X₂``
+        with ``X = R_p (P, P [a]×, P a aᵀ)``.
+        """
+        qt = np.ascontiguousarray(np.asarray(q, dtype=float).T)
+        n = qt.shape[1]
+        cols = [np.broadcast_to(np.eye(3)[:, :, None], (3, 3, n))]
+        org = [np.zeros((3, n))]
+        w = np.zeros((self.nv, 3, n))
+        u = np.zeros((self.nv, 3, n))
+        for jt in self._joints:
+            parent = np.ascontiguousarray(cols[jt.parent]).reshape(3, 3 * n)
+            prod = (jt.block @ parent).reshape(-1, 3, n)  # prod[m] = R_parent @ block[:, m]
+            p = org[jt.parent] + prod[jt.block_t]
+            iq, iv = jt.idx_q, jt.idx_v
+            if jt.kind in ("revolute", "revolute_unbounded"):
+                if jt.kind == "revolute":
+                    c, s = np.cos(qt[iq]), np.sin(qt[iq])
+                else:
+                    c, s = qt[iq], qt[iq + 1]
+                r = prod[6:9] + c * prod[0:3] + s * prod[3:6]
+                axis = prod[jt.block_t + 1]
+                w[iv] = axis
+                u[iv] = _cross(p, axis)
+            else:
+                r0 = prod[0:3]
+                if jt.kind == "prismatic":
+                    r = r0
+                    axis = prod[jt.block_t + 1]
+                    p = p + axis * qt[iq]
+                    u[iv] = axis
+                elif jt.kind == "translation":
+                    r = r0
+                    p = p + np.einsum("kin,kn->in", r0, qt[iq : iq + 3])
+                    u[iv : iv + 3] = r
+                elif jt.kind == "spherical":
+                    r = np.einsum("kin,kmn->min", r0, _quat_rotation(qt[iq : iq + 4]))
+                    w[iv : iv + 3] = r
+                    u[iv : iv + 3] = _cross(p, r)
+                else:  # free flyer: local linear, then local angular velocity
+                    r = np.einsum("kin,kmn->min", r0, _quat_rotation(qt[iq + 3 : iq + 7]))
+                    p = p + np.einsum("kin,kn->in", r0, qt[iq : iq + 3])
+                    u[iv : iv + 3] = r
+                    w[iv + 3 : iv + 6] = r
+                    u[iv + 3 : iv + 6] = _cross(p, r)
+            cols.append(r)
+            org.append(p)
+        return BatchState(columns=cols, origin=org, w=w, u=u)
+
+    def points(self, state: BatchState, joint: int, local: np.ndarray) -> np.ndarray:
+        """World positions ``(3, N)`` of a point fixed in ``joint``'s frame [m]."""
+        local = np.asarray(local, dtype=float)
+        c = state.columns[joint]
+        return state.origin[joint] + local[0] * c[0] + local[1] * c[1] + local[2] * c[2]
+
+    def point_jacobian(
+        self, state: BatchState, joint: int, points: np.ndarray, dofs: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Jacobian columns ``(k, 3, N)`` of world points ``(3, N)`` moving with ``joint``.
+
+        Frame ``LOCAL_WORLD_ALIGNED`` (``J_p v`` is the point's velocity in world axes), for the
+        dofs ``dofs`` (all ``nv`` by default; dofs that do not move the joint give 0).
+        """
+        dofs = np.arange(self.nv) if dofs is None else np.asarray(dofs)
+        mask = self._masks[joint][dofs][:, None, None]
+        return self.dof_velocities(state, points, dofs) * mask
+
+    @staticmethod
+    def dof_velocities(state: BatchState, points: np.ndarray, dofs: np.ndarray) -> np.ndarray:
+        """``u + w × p`` for the dofs ``dofs``: each dof's velocity of the world points ``p``.
+
+        Shape ``(len(dofs), 3, N)``; the velocity of a point attached to the body the dof
+        moves (no support mask: see :meth:`point_jacobian`).
+        """
+        return state.u[dofs] + _cross(state.w[dofs], points)
