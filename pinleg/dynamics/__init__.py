@@ -1,4 +1,4 @@
-"""Closed-chain dynamics: inverse and forward dynamics, impacts, consistent motions, energy.
+"""Closed-chain dynamics: inverse and forward dynamics, impacts, hybrid simulation, energy.
 
 Layouts: ``q (nq,)``, ``v, a (nv,)`` as Pinocchio's; actuator vectors ordered as
 ``mech.actuators``; forces in world axes unless a docstring says otherwise.
@@ -20,6 +20,17 @@ from pinleg.dynamics.forward import (
     forward_solver,
     rk4_step,
     simulate,
+)
+from pinleg.dynamics.hybrid import (
+    Event,
+    HybridSimulation,
+    Mode,
+    TooManyEvents,
+    Transition,
+    foot_height,
+    impact_reset,
+    normal_force,
+    simulate_hybrid,
 )
 from pinleg.dynamics.impact import (
     Impact,
@@ -47,6 +58,15 @@ from pinleg.dynamics.motion import (
 from pinleg.dynamics.trajectory import TrajectoryInverseDynamics, inverse_dynamics_trajectory
 
 __all__ = [
+    "Event",
+    "HybridSimulation",
+    "Mode",
+    "TooManyEvents",
+    "Transition",
+    "foot_height",
+    "impact_reset",
+    "normal_force",
+    "simulate_hybrid",
     "FootSpaceDynamics",
     "ForwardDynamics",
     "ForwardSolver",

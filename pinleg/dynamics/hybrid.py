@@ -1,0 +1,356 @@
+"""Hybrid simulation: phases with their own feet on the ground, guards and reset maps.
+
+A legged robot's motion is a sequence of continuous phases (flight, single support, stance)
+joined by discrete events (touchdown, lift-off). Here a phase is a :class:`Mode`: the feet it
+holds on the ground (bilateral point contacts, no slip) and the :class:`Transition` s that
+leave it. A transition fires when its guard ``g(t, q, v)`` crosses zero from above; its reset
+map turns the state just before the event into the state just after (an impact, a
+relabelling of the legs, or nothing), and the motion continues in the target mode.
+
+:func:`simulate_hybrid` integrates each phase with RK4 (loops projected after every step, as
+:func:`pinleg.dynamics.simulate`), locates each guard crossing inside its step by Brent's
+method on the step length, and records every event with the states on both sides. Guards and
+resets for the usual cases: :func:`foot_height`, :func:`normal_force`,
+:func:`impact_reset`. Seed 003's walking biped is ``single support → (swing foot reaches the
+ground: impact, legs swapped) → single support``; seed 004's hopper is
+``flight → (touchdown: impact) → stance → (normal force reaches zero) → flight``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+
+from pinleg import kinematics as kin
+from pinleg.dynamics._common import check_state, foot_ids
+from pinleg.dynamics.forward import (
+    TorqueFn,
+    _project,
+    forward_dynamics,
+    forward_solver,
+    rk4_step,
+)
+from pinleg.dynamics.impact import impact
+from pinleg.exceptions import InvalidInput, NonFiniteResult, PinlegError, UnknownName
+from pinleg.mechanism import Mechanism
+
+GuardFn = Callable[[float, np.ndarray, np.ndarray], float]
+ResetFn = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
+
+#: Events are located to this tolerance on the time of the crossing [s].
+EVENT_TIME_TOL = 1e-13
+
+
+class TooManyEvents(PinlegError):
+    """More events than allowed: guards that keep firing (chattering, Zeno behaviour)."""
+
+    def __init__(self, count: int, t: float, last: str):
+        self.count, self.t, self.last = count, float(t), last
+        super().__init__(
+            f"{count} events by t = {t:.6g} s (the last: {last!r}); a guard keeps firing. "
+            "Check that each reset leaves its guard positive, or raise max_events"
+        )
+
+
+@dataclass(frozen=True)
+class Transition:
+    """A way out of a mode.
+
+    Attributes:
+        name: Name of the event (``"touchdown"``).
+        guard: ``g(t, q, v)``; the transition fires when it crosses zero from above.
+        target: Name of the mode entered.
+        reset: ``(q⁻, v⁻) -> (q⁺, v⁺)``; ``None`` keeps the state.
+    """
+
+    name: str
+    guard: GuardFn
+    target: str
+    reset: ResetFn | None = None
+
+
+@dataclass(frozen=True)
+class Mode:
+    """A continuous phase.
+
+    Attributes:
+        contacts: Feet held on the ground during the phase.
+        transitions: The events that end it.
+    """
+
+    contacts: tuple[str, ...] = ()
+    transitions: tuple[Transition, ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "contacts", tuple(self.contacts))
+        object.__setattr__(self, "transitions", tuple(self.transitions))
+
+
+@dataclass(frozen=True)
+class Event:
+    """One discrete event of a hybrid simulation.
+
+    Attributes:
+        t: Time of the guard crossing [s].
+        name: The transition's name.
+        source: Mode left.
+        target: Mode entered.
+        q_minus, v_minus: State at the crossing, before the reset.
+        q_plus, v_plus: State after the reset.
+        guard: The guard's value at the located crossing (≈ 0).
+    """
+
+    t: float
+    name: str
+    source: str
+    target: str
+    q_minus: np.ndarray
+    v_minus: np.ndarray
+    q_plus: np.ndarray
+    v_plus: np.ndarray
+    guard: float
+
+
+@dataclass(frozen=True)
+class HybridSimulation:
+    """A simulated hybrid trajectory.
+
+    At each event two samples share its time: the state before the reset (in the mode left)
+    and after it (in the mode entered).
+
+    Attributes:
+        t: Times [s], shape ``(N,)``.
+        q: Configurations, shape ``(N, nq)``.
+        v: Velocities, shape ``(N, nv)``.
+        tau_act: Actuator forces applied [N or N·m], shape ``(N, n_act)``.
+        mode: Mode of each sample, shape ``(N,)``.
+        events: The events, in time order.
+        position_drift: Loop residual removed by the projection after each step [m].
+        contact_drift: Largest displacement of a held foot from where its phase began [m].
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    tau_act: np.ndarray
+    mode: np.ndarray
+    events: tuple[Event, ...]
+    position_drift: np.ndarray
+    contact_drift: np.ndarray
+
+    def phases(self) -> list[tuple[str, float, float]]:
+        """``(mode, start, end)`` of each continuous phase [s] (events split phases)."""
+        out, start = [], 0
+        for k in range(1, len(self.t) + 1):
+            if k == len(self.t) or self.t[k] == self.t[k - 1]:
+                out.append((str(self.mode[start]), float(self.t[start]), float(self.t[k - 1])))
+                start = k
+        return out
+
+
+def foot_height(mech: Mechanism, foot: str, ground: float = 0.0) -> GuardFn:
+    """Guard: height of ``foot`` above a horizontal ground at ``z = ground`` [m].
+
+    Crossing from above is touchdown. A walking biped's swing foot passes the ground at
+    mid-stride; a guard that only lands a foot ahead of the stance foot, and stays continuous
+    (a jump in a guard reads as a crossing), is
+    ``max(height(t, q, v), x_stance(q) − x_swing(q))``.
+    """
+    foot_ids(mech, [foot])  # raises UnknownName early
+
+    def guard(t: float, q: np.ndarray, v: np.ndarray) -> float:
+        return float(kin.foot_position(mech, q, foot)[2] - ground)
+
+    return guard
+
+
+def normal_force(
+    mech: Mechanism,
+    foot: str,
+    contacts: Sequence[str],
+    tau_act: TorqueFn | None = None,
+    axis: int = 2,
+) -> GuardFn:
+    """Guard: the ground's force on ``foot`` along world ``axis`` in a phase holding ``contacts``.
+
+    Crossing from above is lift-off (a unilateral contact stops pushing). ``tau_act`` must be
+    the torque law the simulation uses (default zero).
+    """
+    contacts = tuple(contacts)
+    if foot not in contacts:
+        raise InvalidInput("foot", f"{foot!r} is not among the contacts {contacts}")
+    index = contacts.index(foot)
+    zero = np.zeros(mech.n_act)
+
+    def guard(t: float, q: np.ndarray, v: np.ndarray) -> float:
+        tau = zero if tau_act is None else np.asarray(tau_act(t, q, v), dtype=float)
+        return float(forward_dynamics(mech, q, v, tau, contacts).contact_forces[index, axis])
+
+    return guard
+
+
+def impact_reset(
+    mech: Mechanism,
+    contacts: Sequence[str],
+    restitution: float = 0.0,
+    actuators: str = "free",
+    relabel: ResetFn | None = None,
+) -> ResetFn:
+    """Reset map: a rigid impact of ``contacts``, then an optional relabelling.
+
+    The impact is :func:`pinleg.dynamics.impact` (perfectly inelastic by default, actuators
+    free); the relabelling, for instance seed 003's
+    :func:`~pinleg.dynamics.swap_legs_three_link`.
+    """
+    contacts = tuple(contacts)
+    foot_ids(mech, contacts)
+
+    def reset(q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        v_plus = impact(mech, q, v, contacts, restitution, actuators).v_plus
+        return (q, v_plus) if relabel is None else relabel(q, v_plus)
+
+    return reset
+
+
+def _check_modes(mech: Mechanism, modes: Mapping[str, Mode], start: str) -> None:
+    names = list(modes)
+    if start not in modes:
+        raise UnknownName("mode", start, names, mech.name)
+    for name, mode in modes.items():
+        foot_ids(mech, mode.contacts)
+        for tr in mode.transitions:
+            if tr.target not in modes:
+                raise UnknownName(f"target mode of {name}/{tr.name}", tr.target, names, mech.name)
+
+
+def _guard_value(tr: Transition, t: float, q: np.ndarray, v: np.ndarray) -> float:
+    g = float(tr.guard(t, q, v))
+    if not np.isfinite(g):
+        raise NonFiniteResult(f"guard {tr.name!r}", f"g = {g} at t = {t:.6g} s")
+    return g
+
+
+def simulate_hybrid(
+    mech: Mechanism,
+    modes: Mapping[str, Mode],
+    start: str,
+    q0: np.ndarray,
+    v0: np.ndarray,
+    duration: float,
+    dt: float,
+    tau_act: TorqueFn | None = None,
+    max_events: int = 1000,
+) -> HybridSimulation:
+    """Integrate a hybrid system of modes, guards and resets.
+
+    Args:
+        mech: The mechanism.
+        modes: ``{name: Mode}``.
+        start: The mode at ``t = 0``.
+        q0: Initial configuration (closed loops), shape ``(nq,)``.
+        v0: Initial velocity, consistent with the loops and the start mode's contacts.
+        duration: Simulated time [s].
+        dt: RK4 step [s]; a step that crosses a guard is cut at the crossing.
+        tau_act: ``(t, q, v) -> τ_act`` [N or N·m] (default zero).
+        max_events: Raise :class:`TooManyEvents` beyond this many events.
+
+    Returns:
+        The :class:`HybridSimulation`.
+
+    Raises:
+        UnknownName: A mode, target mode or foot that does not exist.
+        TooManyEvents: Guards kept firing.
+        NonFiniteResult: A guard or the dynamics gave NaN or inf.
+    """
+    _check_modes(mech, modes, start)
+    q, v = check_state(mech, q0, v0)
+    if not (dt > 0 and duration >= 0):
+        raise InvalidInput("dt, duration", f"need dt > 0 and duration ≥ 0, got {dt}, {duration}")
+    zero = np.zeros(mech.n_act)
+
+    def torque(t: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
+        return zero if tau_act is None else np.asarray(tau_act(t, qq, vv), dtype=float)
+
+    model = mech.model
+    name, t = start, 0.0
+    ts, qs, vs, taus, names, pdrift, cdrift = [], [], [], [], [], [], []
+    events: list[Event] = []
+
+    def record(tt: float, qq: np.ndarray, vv: np.ndarray, mode: str, dp: float, anchors) -> None:
+        ts.append(tt)
+        qs.append(qq)
+        vs.append(vv)
+        taus.append(torque(tt, qq, vv))
+        names.append(mode)
+        pdrift.append(dp)
+        cdrift.append(
+            max(
+                (float(np.linalg.norm(kin.foot_position(mech, qq, f) - p0)) for f, p0 in anchors),
+                default=0.0,
+            )
+        )
+
+    while True:
+        mode = modes[name]
+        solver = forward_solver(mech, mode.contacts)
+        anchors = [(f, kin.foot_position(mech, q, f)) for f in mode.contacts]
+
+        def accel(tt: float, qq: np.ndarray, vv: np.ndarray, solver=solver) -> np.ndarray:
+            return solver.accelerations(qq, vv, torque(tt, qq, vv))
+
+        record(t, q, v, name, 0.0, anchors)
+        g_now = [_guard_value(tr, t, q, v) for tr in mode.transitions]
+        fired = None
+        while t < duration - 1e-15 and fired is None:
+            h = min(dt, duration - t)
+            q1, v1 = rk4_step(model, accel, t, q, v, h)
+            g_next = [_guard_value(tr, t + h, q1, v1) for tr in mode.transitions]
+            crossing = [i for i, (a, b) in enumerate(zip(g_now, g_next, strict=True)) if a > 0 >= b]
+            if crossing:
+                fired, s = _locate(mode, crossing, accel, model, t, q, v, h, g_now)
+                q1, v1 = rk4_step(model, accel, t, q, v, s) if s < h else (q1, v1)
+                h = s
+            q1, v1, dp, _ = _project(mech, q1, v1)
+            t, q, v = t + h, q1, v1
+            record(t, q, v, name, dp, anchors)
+            g_now = g_next
+        if fired is None:
+            break
+        tr = mode.transitions[fired]
+        g_at = _guard_value(tr, t, q, v)
+        q_plus, v_plus = (q, v) if tr.reset is None else tr.reset(q, v)
+        q_plus, v_plus = check_state(mech, q_plus, v_plus)
+        events.append(Event(t, tr.name, name, tr.target, q, v, q_plus, v_plus, g_at))
+        if len(events) > max_events:
+            raise TooManyEvents(len(events), t, tr.name)
+        name, q, v = tr.target, q_plus, v_plus  # recorded at the top of the next phase
+    return HybridSimulation(
+        t=np.array(ts),
+        q=np.array(qs),
+        v=np.array(vs),
+        tau_act=np.array(taus),
+        mode=np.array(names),
+        events=tuple(events),
+        position_drift=np.array(pdrift),
+        contact_drift=np.array(cdrift),
+    )
+
+
+def _locate(mode, crossing, accel, model, t, q, v, h, g_now) -> tuple[int, float]:
+    """The earliest guard crossing in the step: (transition index, step length to it)."""
+    best = None
+    for i in crossing:
+        tr = mode.transitions[i]
+
+        def g_of(s: float, tr: Transition = tr) -> float:
+            qs, vs = rk4_step(model, accel, t, q, v, s)
+            return _guard_value(tr, t + s, qs, vs)
+
+        # g(0) > 0 ≥ g(h): a root lies in (0, h]
+        s = h if g_of(h) == 0.0 else scipy.optimize.brentq(g_of, 0.0, h, xtol=EVENT_TIME_TOL)
+        if best is None or s < best[1]:
+            best = (i, s)
+    return best

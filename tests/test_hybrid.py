@@ -1,0 +1,153 @@
+"""Hybrid simulation: guards located exactly, resets applied, contact phases held."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import mech
+
+from pinleg import dynamics as dyn
+from pinleg import kinematics as kin
+from pinleg.dynamics import hybrid as hy
+from pinleg.exceptions import InvalidInput, NonFiniteResult, UnknownName
+from pinleg.references import three_link as tl
+from pinleg.robots import parameters
+
+# pinleg's (stance, swing_hip, torso_hip) = T φ with φ the seed's absolute angles
+T = np.array([[1.0, 0, 0], [-1, 1, 0], [-1, 0, 1]])
+
+
+def hopper_modes(m, tau):
+    return {
+        "flight": hy.Mode(
+            (),
+            (
+                hy.Transition(
+                    "touchdown", hy.foot_height(m, "foot"), "stance", hy.impact_reset(m, ["foot"])
+                ),
+            ),
+        ),
+        "stance": hy.Mode(
+            ("foot",),
+            (hy.Transition("liftoff", hy.normal_force(m, "foot", ["foot"], tau), "flight"),),
+        ),
+    }
+
+
+def hopper_tau(t, q, v):
+    """A virtual leg spring and a hip held at zero (normalised units)."""
+    return np.array([-5.0 * q[3] - 1.0 * v[3], -30.0 * q[4] - 0.5 * v[4]])
+
+
+def test_hopper_hops():
+    """Drop, touchdown, stance, lift-off, flight, and again, with every event exact."""
+    m = mech("sea_hopper")
+    drop = 0.2
+    q = m.q0.copy()
+    q[1] = drop
+    v = np.zeros(m.nv)
+    v[0] = 0.3
+    foot0 = kin.foot_position(m, q, "foot")[2]
+    sim = hy.simulate_hybrid(m, hopper_modes(m, hopper_tau), "flight", q, v, 6.0, 2e-3, hopper_tau)
+    names = [e.name for e in sim.events]
+    assert names[:4] == ["touchdown", "liftoff", "touchdown", "liftoff"]
+    g = -m.model.gravity.linear[2]
+    # the first flight is a free fall of the whole robot: touchdown at sqrt(2 h / g)
+    assert abs(sim.events[0].t - np.sqrt(2 * foot0 / g)) <= 1e-9
+    data = m.model.createData()
+    for e in sim.events:
+        assert abs(e.guard) <= 1e-9
+        if e.name == "touchdown":
+            assert abs(kin.foot_position(m, e.q_minus, "foot")[2]) <= 1e-9
+            assert np.abs(kin.foot_jacobian(m, e.q_plus, "foot") @ e.v_plus).max() <= 1e-10
+            assert dyn.kinetic_energy(m, e.q_plus, e.v_plus) <= dyn.kinetic_energy(
+                m, e.q_minus, e.v_minus
+            )
+        else:  # the ground stops pushing, and the foot leaves it
+            after = np.flatnonzero(sim.t > e.t + 0.05)[0]
+            assert kin.foot_position(m, sim.q[after], "foot")[2] > 0
+    assert sim.contact_drift.max() <= 1e-8
+    # in flight no horizontal force acts: the centre of mass keeps its horizontal velocity
+    for mode, t0, t1 in sim.phases():
+        if mode != "flight":
+            continue
+        ks = np.flatnonzero((sim.t > t0) & (sim.t < t1))
+        vx = []
+        for k in ks:
+            pin.centerOfMass(m.model, data, sim.q[k], sim.v[k])
+            vx.append(data.vcom[0][0])
+        assert len(vx) > 10 and np.ptp(vx) <= 1e-9
+
+
+def test_biped_step_matches_the_seed_impact_map():
+    """Seed 003's step: single support until the swing foot lands, then its impact map and
+    the relabelling, against the independent reference."""
+    m = mech("three_link_biped_floating")
+    b = tl.from_params(parameters("three_link_biped"))
+    q = np.array([0.0, 0.0, -0.05, 0.3, 0.05])
+    q[1] -= kin.foot_position(m, q, "stance_foot")[2]
+    jf = kin.foot_jacobian(m, q, "stance_foot")[[0, 2]]
+    v = np.zeros(5)
+    v[2:] = [-0.8, 0.8, 0.8]
+    v[:2] = -np.linalg.solve(jf[:, :2], jf[:, 2:] @ v[2:])  # the stance foot at rest
+
+    def pd(t, q, v):  # swing leg held 0.25 rad ahead, torso upright
+        err = np.array([0.25 - q[2] - q[3], -q[2] - q[4]])
+        return 400 * err - 40 * np.array([v[2] + v[3], v[2] + v[4]])
+
+    height = hy.foot_height(m, "swing_foot")
+
+    def touchdown(t, q, v):  # continuous: only a swing foot ahead of the stance foot lands
+        p = kin.foot_positions(m, q)
+        return max(height(t, q, v), p["stance_foot"][0] - p["swing_foot"][0])
+
+    reset = hy.impact_reset(m, ["swing_foot"], relabel=dyn.swap_legs_three_link)
+    modes = {
+        "single": hy.Mode(
+            ("stance_foot",), (hy.Transition("touchdown", touchdown, "single", reset),)
+        )
+    }
+    sim = hy.simulate_hybrid(m, modes, "single", q, v, 0.5, 1e-3, pd)
+    assert len(sim.events) == 1
+    (e,) = sim.events
+    assert abs(kin.foot_position(m, e.q_minus, "swing_foot")[2]) <= 1e-12
+    phi = np.linalg.solve(T, e.q_minus[2:])
+    dqe = np.concatenate([np.linalg.solve(T, e.v_minus[2:]), e.v_minus[:2]])
+    ref_v, _ = tl.impact(b, phi, dqe)
+    assert np.allclose(np.linalg.solve(T, e.q_plus[2:]), tl.relabel(phi), atol=1e-12)
+    # after the relabelling the old swing leg is the stance leg: its absolute rate is φ̇2
+    qn, vn = dyn.swap_legs_three_link(e.q_minus, np.concatenate([ref_v[3:], T @ ref_v[:3]]))
+    assert np.allclose(e.v_plus, vn, atol=1e-9)
+    assert np.abs(kin.foot_jacobian(m, e.q_plus, "stance_foot") @ e.v_plus).max() <= 1e-10
+    assert sim.contact_drift.max() <= 1e-8
+    assert [p[0] for p in sim.phases()] == ["single", "single"]
+
+
+def test_hybrid_input_errors():
+    m = mech("sea_hopper")
+    modes = hopper_modes(m, hopper_tau)
+    q, v = m.q0, np.zeros(m.nv)
+    with pytest.raises(UnknownName, match="walking"):
+        hy.simulate_hybrid(m, modes, "walking", q, v, 1.0, 1e-3)
+    bad = {"flight": hy.Mode((), (hy.Transition("x", lambda t, q, v: 1.0, "nowhere"),))}
+    with pytest.raises(UnknownName, match="nowhere"):
+        hy.simulate_hybrid(m, bad, "flight", q, v, 1.0, 1e-3)
+    with pytest.raises(UnknownName, match="hand"):
+        hy.simulate_hybrid(m, {"a": hy.Mode(("hand",))}, "a", q, v, 1.0, 1e-3)
+    with pytest.raises(InvalidInput, match="not among the contacts"):
+        hy.normal_force(m, "foot", [])
+    with pytest.raises(InvalidInput, match="dt"):
+        hy.simulate_hybrid(m, modes, "flight", q, v, 1.0, 0.0)
+    nan = {"a": hy.Mode((), (hy.Transition("x", lambda t, q, v: np.nan, "a"),))}
+    with pytest.raises(NonFiniteResult, match="guard 'x'"):
+        hy.simulate_hybrid(m, nan, "a", q, v, 1.0, 1e-3)
+
+
+def test_chattering_guard_is_stopped():
+    m = mech("sea_hopper")
+    q = m.q0.copy()
+    q[1] = 1.0
+    tick = {"a": hy.Mode((), (hy.Transition("tick", lambda t, q, v: np.cos(300 * t), "a"),))}
+    with pytest.raises(hy.TooManyEvents, match="tick"):
+        hy.simulate_hybrid(m, tick, "a", q, np.zeros(m.nv), 1.0, 1e-3, max_events=3)
