@@ -7,8 +7,10 @@ For the planar five-bar (``ostrich_leg``) and ``hybrid_quadruped_leg``:
   against a bare ``pin.rnea`` call (the floor);
 * trajectory inverse dynamics of 10 000 samples (samples per second, and time per sample
   against the same bare ``pin.rnea`` floor; target ≤ 3×);
-* a forward step (``forward_dynamics`` without reactions) against a bare
-  ``pin.constraintDynamics`` call (target ≤ 2×).
+* loop-consistent motions from actuator trajectories (``motion_from_actuators``), batched and
+  one sample at a time;
+* a forward step (``ForwardSolver.accelerations``, and the one-off ``forward_dynamics``
+  without reactions) against a bare ``pin.constraintDynamics`` call (target ≤ 2×).
 
 Run ``python benchmarks/bench_dynamics.py`` (or ``make bench``). Figures, not tests.
 """
@@ -77,6 +79,16 @@ def bench(name: str, n_traj: int = 10_000) -> None:
         m, qa, amp * w * np.cos(w * t)[:, None], -amp * w**2 * np.sin(w * t)[:, None]
     )
     t_motion = (time.perf_counter() - t0) / n_traj
+    from pinleg.dynamics import _batch_motion
+
+    few = slice(0, 500)
+    batch_min, _batch_motion.BATCH_MIN = _batch_motion.BATCH_MIN, 10**9
+    t0 = time.perf_counter()
+    dyn.motion_from_actuators(
+        m, qa[few], amp * w * np.cos(w * t[few])[:, None], -amp * w**2 * np.sin(w * t[few])[:, None]
+    )
+    t_motion_one = (time.perf_counter() - t0) / 500
+    _batch_motion.BATCH_MIN = batch_min
     t0 = time.perf_counter()
     reps = 3
     for _ in range(reps):
@@ -115,7 +127,8 @@ def bench(name: str, n_traj: int = 10_000) -> None:
         (f"pinleg inverse_dynamics_trajectory, per sample of {n_traj}", t_traj, t_rnea),
         ("  same, against pin.rnea in a Python loop", t_traj, t_rnea_loop),
         ("  same, with a ground force on the foot", t_traj_f, t_rnea),
-        ("pinleg motion_from_actuators, per sample", t_motion, t_rnea),
+        (f"pinleg motion_from_actuators, per sample of {n_traj}", t_motion, t_rnea),
+        ("  same, one sample at a time (the batch's baseline)", t_motion_one, t_rnea),
         ("pin.constraintDynamics (floor)", t_cd, t_cd),
         ("pinleg ForwardSolver.accelerations (a simulation step)", t_step, t_cd),
         ("pinleg forward_dynamics, no reactions", t_fwd, t_cd),

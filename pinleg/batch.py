@@ -44,6 +44,7 @@ class _Joint:
     axis: np.ndarray | None
     idx_q: int
     idx_v: int
+    nv: int
     block: np.ndarray  # constant right factors, transposed, see BatchKinematics.forward
     block_t: int  # column of the placement translation in block (the axis follows)
 
@@ -142,6 +143,24 @@ class BatchState:
         return np.transpose(np.concatenate([self.u, self.w], axis=1), (2, 1, 0))
 
 
+@dataclass(frozen=True)
+class BatchMotion:
+    """Spatial velocities and accelerations of every joint, world axes at the world origin.
+
+    Attributes:
+        omega: ``omega[j]``, angular velocity of joint ``j``'s body, ``(3, N)`` [rad/s].
+        nu: ``nu[j]``, velocity of the body point at the world origin, ``(3, N)`` [m/s].
+        alpha: ``alpha[j]``, angular acceleration, ``(3, N)`` [rad/s²].
+        beta: ``beta[j]``, spatial linear acceleration at the world origin (the rate of
+            ``nu``), ``(3, N)`` [m/s²].
+    """
+
+    omega: list[np.ndarray]
+    nu: list[np.ndarray]
+    alpha: list[np.ndarray]
+    beta: list[np.ndarray]
+
+
 class BatchKinematics:
     """Batched forward kinematics and point Jacobians of one Pinocchio model."""
 
@@ -174,6 +193,7 @@ class BatchKinematics:
                     axis=found[1],
                     idx_q=jm.idx_q,
                     idx_v=jm.idx_v,
+                    nv=jm.nv,
                     block=np.ascontiguousarray(block.T),
                     block_t=block_t,
                 )
@@ -236,6 +256,54 @@ class BatchKinematics:
             cols.append(r)
             org.append(p)
         return BatchState(columns=cols, origin=org, w=w, u=u)
+
+    def motion(self, state: BatchState, v: np.ndarray, a: np.ndarray | None = None) -> BatchMotion:
+        """Joint velocities and accelerations for velocities ``v (N, nv)`` (and ``a``).
+
+        With the world motion subspace ``S_c = (w_c, u_c)``: ``V_j = V_parent + Σ S_c v_c``
+        and ``A_j = A_parent + Σ (S_c a_c + v_c V_j ×ₘ S_c)`` over the dofs ``c`` of joint
+        ``j`` (``S_c`` moves with the body: ``Ṡ_c = V_j ×ₘ S_c``), where
+        ``(ω, ν) ×ₘ (w, u) = (ω × w, ω × u + ν × w)``. ``a = None`` gives the bias part
+        (zero joint accelerations), the ``J̇ v`` of every point.
+        """
+        vt = np.ascontiguousarray(np.asarray(v, dtype=float).T)
+        at = None if a is None else np.ascontiguousarray(np.asarray(a, dtype=float).T)
+        n = vt.shape[1]
+        zero = np.zeros((3, n))
+        om, nu, al, be = [zero], [zero], [zero], [zero]
+        for jt in self._joints:
+            dofs = slice(jt.idx_v, jt.idx_v + jt.nv)
+            w, u, vj = state.w[dofs], state.u[dofs], vt[dofs]
+            o = om[jt.parent] + np.einsum("cin,cn->in", w, vj)
+            m = nu[jt.parent] + np.einsum("cin,cn->in", u, vj)
+            da = _cross(o, w)  # (nv_j, 3, N): ω × w_c
+            db = _cross(o, u) + _cross(m, w)
+            alpha = al[jt.parent] + np.einsum("cin,cn->in", da, vj)
+            beta = be[jt.parent] + np.einsum("cin,cn->in", db, vj)
+            if at is not None:
+                alpha = alpha + np.einsum("cin,cn->in", w, at[dofs])
+                beta = beta + np.einsum("cin,cn->in", u, at[dofs])
+            om.append(o)
+            nu.append(m)
+            al.append(alpha)
+            be.append(beta)
+        return BatchMotion(omega=om, nu=nu, alpha=al, beta=be)
+
+    @staticmethod
+    def point_velocity(motion: BatchMotion, joint: int, points: np.ndarray) -> np.ndarray:
+        """Velocities ``(3, N)`` of world points ``(3, N)`` fixed to ``joint``'s body [m/s]."""
+        return motion.nu[joint] + _cross(motion.omega[joint], points)
+
+    @staticmethod
+    def classical_acceleration(motion: BatchMotion, joint: int, points: np.ndarray) -> np.ndarray:
+        """Classical accelerations ``(3, N)`` of world points fixed to ``joint``'s body.
+
+        ``p̈ = β + α × p + ω × ṗ`` (the spatial acceleration at the point plus ``ω × ṗ``),
+        Pinocchio's ``getFrameClassicalAcceleration`` in ``LOCAL_WORLD_ALIGNED``.
+        """
+        om = motion.omega[joint]
+        vel = motion.nu[joint] + _cross(om, points)
+        return motion.beta[joint] + _cross(motion.alpha[joint], points) + _cross(om, vel)
 
     def points(self, state: BatchState, joint: int, local: np.ndarray) -> np.ndarray:
         """World positions ``(3, N)`` of a point fixed in ``joint``'s frame [m]."""

@@ -10,6 +10,7 @@ import pytest
 from conftest import mech
 
 from pinleg import dynamics as dyn
+from pinleg import kinematics as kin
 from pinleg import loops
 from pinleg.batch import BatchKinematics
 from pinleg.dynamics import trajectory
@@ -133,3 +134,105 @@ def test_weld_closure_rows(rng):
     for k, q in enumerate(motion.q):
         ref = loops.jacobian(m.model, m.model.createData(), welded, q)
         assert np.abs(jac[:, :, k] - ref).max() <= 1e-12
+
+
+def count_one_sample_calls(monkeypatch, name):
+    """Count the batch's fallbacks to the one-sample solution (``name`` in motion.py)."""
+    from pinleg.dynamics import motion
+
+    calls = []
+    original = getattr(motion, name)
+
+    def counted(*args, **kwargs):
+        calls.append(1)
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(motion, name, counted)
+    return calls
+
+
+def one_at_a_time(monkeypatch):
+    from pinleg.dynamics import _batch_motion
+
+    monkeypatch.setattr(_batch_motion, "BATCH_MIN", 10**9)
+
+
+def actuator_motion(m, n=150, scale=0.1, cycles=1.0):
+    t = np.linspace(0.0, 1.0, n)
+    w = 2 * np.pi * cycles
+    amp = scale * np.minimum(*(np.abs(b) for b in m.actuator_limits))
+    qa = m.q0[m.actuated_q] + amp * np.sin(w * t)[:, None]
+    return qa, amp * w * np.cos(w * t)[:, None], -amp * w**2 * np.sin(w * t)[:, None]
+
+
+@pytest.mark.parametrize("name", ["ostrich_leg", "hybrid_quadruped_leg", "demirel_leg", "ostrich"])
+def test_batched_motion_equals_one_sample_motion(name, monkeypatch):
+    m = mech(name)
+    args = actuator_motion(m)
+    calls = count_one_sample_calls(monkeypatch, "state_from_actuators")
+    batched = dyn.motion_from_actuators(m, *args)
+    assert not calls  # every sample came from the batch
+    one_at_a_time(monkeypatch)
+    ref = dyn.motion_from_actuators(m, *args)
+    assert np.abs(batched.q - ref.q).max() <= 1e-9
+    for field in ("v", "a"):
+        got, want = getattr(batched, field), getattr(ref, field)
+        assert np.abs(got - want).max() <= 1e-8 * max(1.0, np.abs(want).max()), field
+
+
+@pytest.mark.parametrize("name", ["hybrid_quadruped_leg", "ostrich_leg"])
+def test_batched_foot_motion_equals_one_sample_motion(name, monkeypatch):
+    m = mech(name)
+    foot = m.feet[0]
+    p0 = kin.foot_position(m, m.q0, foot)
+    t = np.linspace(0.0, 1.0, 120)
+    w = 2 * np.pi
+    amp = np.array([0.02, 0.0, 0.015]) if name == "ostrich_leg" else np.array([0.03, 0.01, 0.02])
+    path = (
+        p0 + amp * np.sin(w * t)[:, None],
+        amp * w * np.cos(w * t)[:, None],
+        -amp * w**2 * np.sin(w * t)[:, None],
+    )
+    calls = count_one_sample_calls(monkeypatch, "state_from_feet")
+    batched = dyn.motion_from_feet(m, {foot: path})
+    assert not calls
+    one_at_a_time(monkeypatch)
+    ref = dyn.motion_from_feet(m, {foot: path})
+    # both paths stop at the foot tolerance (1e-10 m), so q agrees to about 1e-9 rad
+    assert np.abs(batched.q - ref.q).max() <= 1e-8
+    for field in ("v", "a"):
+        got, want = getattr(batched, field), getattr(ref, field)
+        assert np.abs(got - want).max() <= 1e-7 * max(1.0, np.abs(want).max()), field
+    # the feet follow their paths
+    for k in range(0, len(t), 7):
+        assert np.abs(kin.foot_position(m, batched.q[k], foot) - path[0][k]).max() <= 1e-9
+
+
+def test_batched_motion_raises_the_one_sample_errors():
+    """A stroke exceeded, or a foot target out of reach, between two anchor samples."""
+    from pinleg.exceptions import StrokeExceeded, TargetOutOfWorkspace
+
+    m = mech("ostrich_leg")
+    qa, qda, qdda = actuator_motion(m, n=100)
+    lo, hi = m.actuator_limits
+    qa = qa.copy()
+    qa[5, 0] = hi[0] + 0.01  # sample 5 is not an anchor (every 32nd)
+    with pytest.raises(StrokeExceeded):
+        dyn.motion_from_actuators(m, qa, qda, qdda)
+    foot = m.feet[0]
+    p = np.tile(kin.foot_position(m, m.q0, foot), (100, 1))
+    p[37] += [0.0, 0.0, -5.0]  # 5 m below: out of reach
+    zero = np.zeros_like(p)
+    with pytest.raises(TargetOutOfWorkspace):
+        dyn.motion_from_feet(m, {foot: (p, zero, zero)})
+
+
+def test_conditioning_check_names_the_singular_sample():
+    from pinleg.dynamics._batch_motion import _check_conditioning
+    from pinleg.exceptions import SingularConfiguration
+
+    blocks = np.repeat(np.eye(3)[:, :, None], 5, axis=2)
+    blocks[2, 2, 3] = 1e-12
+    _check_conditioning(blocks[:, :, [0, 1, 2, 4]], np.array([0, 1, 2, 4]), 1e9)
+    with pytest.raises(SingularConfiguration, match="sample 3"):
+        _check_conditioning(blocks, np.arange(5), 1e9)

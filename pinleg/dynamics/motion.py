@@ -18,9 +18,12 @@ import pinocchio as pin
 
 from pinleg import kinematics as kin
 from pinleg import loops as _loops
+from pinleg.dynamics import _batch_motion
 from pinleg.dynamics._common import independent_columns
 from pinleg.exceptions import InvalidInput
 from pinleg.mechanism import Mechanism
+
+_NO_FEET = _batch_motion.Targets(frames=(), p=(), pd=(), pdd=())
 
 
 @dataclass(frozen=True)
@@ -157,10 +160,26 @@ def motion_from_actuators(
             "actuator trajectories",
             f"shapes {qa.shape}, {qda.shape}, {qdda.shape}; expected (N, {mech.n_act}) each",
         )
+    start = mech.q0 if q_guess is None else kin.as_vector(q_guess, mech.nq, "q_guess")
+
+    def one(k: int, prev: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return state_from_actuators(mech, qa[k], qda[k], qdda[k], q_guess=prev)
+
+    n = len(qa)
+    q, v, a = np.tile(start, (n, 1)), np.zeros((n, mech.nv)), np.zeros((n, mech.nv))
+    q[:, mech.actuated_q], v[:, mech.actuated_v], a[:, mech.actuated_v] = qa, qda, qdda
+    if mech.closures and np.all(np.isfinite(qa)) and np.all(np.isfinite(qda)):
+
+        def place(k: int, prev: np.ndarray) -> np.ndarray:
+            return kin.assemble(mech, q_act=qa[k], q_guess=prev)
+
+        done = _batch_motion.solve(mech, q, v, a, mech.dependent_v, _NO_FEET, place, one)
+        if done is not None and np.all(np.isfinite(qdda)):
+            return Motion(*done)
     out_q, out_v, out_a = [], [], []
-    prev = mech.q0 if q_guess is None else q_guess
+    prev = start
     for k in range(len(qa)):
-        q, v, a = state_from_actuators(mech, qa[k], qda[k], qdda[k], q_guess=prev)
+        q, v, a = one(k, prev)
         out_q.append(q)
         out_v.append(v)
         out_a.append(a)
@@ -188,12 +207,35 @@ def motion_from_feet(
     if len(n) != 1 or next(iter(n))[1] != 3:
         raise InvalidInput("foot trajectories", f"shapes {sorted(n)}; expected (N, 3) each")
     count = next(iter(n))[0]
-    out_q, out_v, out_a = [], [], []
-    prev = mech.q0 if q_guess is None else q_guess
-    for k in range(count):
-        q, v, a = state_from_feet(
+    start = mech.q0 if q_guess is None else kin.as_vector(q_guess, mech.nq, "q_guess")
+
+    def one(k: int, prev: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return state_from_feet(
             mech, {f: (p[k], pd[k], pdd[k]) for f, (p, pd, pdd) in arrays.items()}, prev
         )
+
+    finite = all(np.all(np.isfinite(x)) for t in arrays.values() for x in t)
+    if finite and all(f in mech.feet for f in arrays):
+        moved = sorted({i for f in arrays for i in mech.foot_actuators[f]})
+        unknown = np.union1d(mech.dependent_v, mech.actuated_v[moved]).astype(int)
+        targets = _batch_motion.Targets(
+            frames=[int(mech.model.getFrameId(f)) for f in arrays],
+            p=[t[0] for t in arrays.values()],
+            pd=[t[1] for t in arrays.values()],
+            pdd=[t[2] for t in arrays.values()],
+        )
+        q, v, a = np.tile(start, (count, 1)), np.zeros((count, mech.nv)), np.zeros((count, mech.nv))
+
+        def place(k: int, prev: np.ndarray) -> np.ndarray:
+            return kin.assemble(mech, foot={f: t[0][k] for f, t in arrays.items()}, q_guess=prev)
+
+        done = _batch_motion.solve(mech, q, v, a, unknown, targets, place, one)
+        if done is not None:
+            return Motion(*done)
+    out_q, out_v, out_a = [], [], []
+    prev = start
+    for k in range(count):
+        q, v, a = one(k, prev)
         out_q.append(q)
         out_v.append(v)
         out_a.append(a)
