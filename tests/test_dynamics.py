@@ -411,3 +411,33 @@ def test_caches_survive_object_id_reuse():
         assert np.allclose(fwd.a, a, atol=1e-8)
         del m, traj, fwd
         gc.collect()
+
+
+def test_pinocchio_constraints_jacobian_is_stale_until_constraint_dynamics(rng):
+    """Pinocchio 4.1 fact (README): getConstraintsJacobian reads placements that only
+    constraintDynamics updates; pinleg's loop Jacobian in the constraints' LOCAL frame is the
+    reference (R1ᵀ(J1 − J2), the frame of closure 1)."""
+    m = mech("hybrid_quadruped_leg")
+    q, v, _ = random_state(m, rng)
+    solver = dyn.forward_solver(m)
+    data = m.model.createData()
+    datas = pin.StdVec_RigidConstraintData()
+    for cm in solver.models:
+        datas.append(cm.createData())
+    pin.initConstraintDynamics(m.model, data, solver.models, datas)
+    ref_data = m.model.createData()
+    pin.computeJointJacobians(m.model, ref_data, q)
+    ref = []
+    for c in m.closures:
+        j1 = pin.getFrameJacobian(m.model, ref_data, c.joint1, c.placement1, pin.LOCAL)[:3]
+        j2 = pin.getFrameJacobian(
+            m.model, ref_data, c.joint2, c.placement2, pin.LOCAL_WORLD_ALIGNED
+        )[:3]
+        ref.append(j1 - (ref_data.oMi[c.joint1] * c.placement1).rotation.T @ j2)
+    ref = np.vstack(ref)
+    pin.computeJointJacobians(m.model, data, q)
+    stale = pin.getConstraintsJacobian(m.model, data, solver.models, datas)
+    pin.constraintDynamics(m.model, data, q, v, np.zeros(m.nv), solver.models, datas, solver.prox)
+    fresh = pin.getConstraintsJacobian(m.model, data, solver.models, datas)
+    assert np.abs(fresh - ref).max() <= 1e-12
+    assert np.abs(stale - ref).max() > 1e-3

@@ -151,3 +151,14 @@ def test_chattering_guard_is_stopped():
     tick = {"a": hy.Mode((), (hy.Transition("tick", lambda t, q, v: np.cos(300 * t), "a"),))}
     with pytest.raises(hy.TooManyEvents, match="tick"):
         hy.simulate_hybrid(m, tick, "a", q, np.zeros(m.nv), 1.0, 1e-3, max_events=3)
+
+
+def test_samples_at_uniform_times():
+    m = mech("sea_hopper")
+    q = m.q0.copy()
+    q[1] = 0.2
+    sim = hy.simulate_hybrid(m, hopper_modes(m, hopper_tau), "flight", q, np.zeros(m.nv), 1.0, 1e-2)
+    times = np.array([0.0, 0.005, 0.5, sim.events[0].t, 2.0])
+    idx = sim.at(times)
+    assert np.all(sim.t[idx] <= times) and idx[-1] == len(sim.t) - 1
+    assert sim.mode[sim.at([sim.events[0].t])[0]] == "stance"  # after the reset at the event

@@ -141,6 +141,14 @@ class HybridSimulation:
     position_drift: np.ndarray
     contact_drift: np.ndarray
 
+    def at(self, times: np.ndarray) -> np.ndarray:
+        """Indices of the samples that hold at ``times`` (the last sample at or before each).
+
+        For plots and animations at a uniform rate: ``sim.q[sim.at(np.arange(0, T, 1/60))]``.
+        """
+        idx = np.searchsorted(self.t, np.asarray(times, dtype=float), side="right") - 1
+        return np.clip(idx, 0, len(self.t) - 1)
+
     def phases(self) -> list[tuple[str, float, float]]:
         """``(mode, start, end)`` of each continuous phase [s] (events split phases)."""
         out, start = [], 0
