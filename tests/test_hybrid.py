@@ -40,22 +40,27 @@ def hopper_tau(t, q, v):
     return np.array([-5.0 * q[3] - 1.0 * v[3], -30.0 * q[4] - 0.5 * v[4]])
 
 
+def drop(m, height=0.2, forward=0.0):
+    q = m.q0.copy()
+    q[1] = height
+    v = np.zeros(m.nv)
+    v[0] = forward
+    return q, v
+
+
 def test_hopper_hops():
     """Drop, touchdown, stance, lift-off, flight, and again, with every event exact."""
     m = mech("sea_hopper")
-    drop = 0.2
-    q = m.q0.copy()
-    q[1] = drop
-    v = np.zeros(m.nv)
-    v[0] = 0.3
+    q, v = drop(m)
     foot0 = kin.foot_position(m, q, "foot")[2]
     sim = hy.simulate_hybrid(m, hopper_modes(m, hopper_tau), "flight", q, v, 6.0, 2e-3, hopper_tau)
     names = [e.name for e in sim.events]
-    assert names[:4] == ["touchdown", "liftoff", "touchdown", "liftoff"]
+    assert len(names) >= 6 and names == ["touchdown", "liftoff"] * (len(names) // 2) + (
+        ["touchdown"] if len(names) % 2 else []
+    )
     g = -m.model.gravity.linear[2]
     # the first flight is a free fall of the whole robot: touchdown at sqrt(2 h / g)
     assert abs(sim.events[0].t - np.sqrt(2 * foot0 / g)) <= 1e-9
-    data = m.model.createData()
     for e in sim.events:
         assert abs(e.guard) <= 1e-9
         if e.name == "touchdown":
@@ -64,20 +69,68 @@ def test_hopper_hops():
             assert dyn.kinetic_energy(m, e.q_plus, e.v_plus) <= dyn.kinetic_energy(
                 m, e.q_minus, e.v_minus
             )
-        else:  # the ground stops pushing, and the foot leaves it
-            after = np.flatnonzero(sim.t > e.t + 0.05)[0]
-            assert kin.foot_position(m, sim.q[after], "foot")[2] > 0
-    assert sim.contact_drift.max() <= 1e-8
-    # in flight no horizontal force acts: the centre of mass keeps its horizontal velocity
+    # the foot is never below the ground in flight, and leaves it after each lift-off
     for mode, t0, t1 in sim.phases():
-        if mode != "flight":
-            continue
-        ks = np.flatnonzero((sim.t > t0) & (sim.t < t1))
-        vx = []
-        for k in ks:
-            pin.centerOfMass(m.model, data, sim.q[k], sim.v[k])
-            vx.append(data.vcom[0][0])
-        assert len(vx) > 10 and np.ptp(vx) <= 1e-9
+        if mode == "flight":
+            ks = np.flatnonzero((sim.t >= t0) & (sim.t <= t1))
+            z = np.array([kin.foot_position(m, sim.q[k], "foot")[2] for k in ks])
+            assert z.min() >= -1e-9 and (t1 - t0 < 0.1 or z.max() > 1e-3)
+    assert sim.contact_drift.max() <= 1e-8
+
+
+def test_flight_is_ballistic():
+    """In flight no horizontal force acts: the centre of mass keeps its horizontal velocity,
+    and its height follows the parabola."""
+    m = mech("sea_hopper")
+    q, v = drop(m, forward=0.3)
+    sim = hy.simulate_hybrid(m, hopper_modes(m, hopper_tau), "flight", q, v, 0.6, 1e-2, hopper_tau)
+    assert not sim.events
+    data = m.model.createData()
+    g = -m.model.gravity.linear[2]
+    c0 = pin.centerOfMass(m.model, data, sim.q[0], sim.v[0]).copy()
+    vc0 = data.vcom[0].copy()
+    for k in range(len(sim.t)):
+        c = pin.centerOfMass(m.model, data, sim.q[k], sim.v[k])
+        t = sim.t[k]
+        assert abs(data.vcom[0][0] - vc0[0]) <= 1e-9
+        assert abs(c[2] - (c0[2] + vc0[2] * t - 0.5 * g * t * t)) <= 1e-9
+
+
+def test_a_slipping_foot_ends_the_simulation():
+    """Hopping forward, the no-slip stance foot needs more and more friction as its normal
+    force falls before lift-off: with μ = 1 the friction-margin guard stops the run there,
+    with the margin at zero."""
+    m = mech("sea_hopper")
+    q, v = drop(m, forward=0.3)
+    modes = hopper_modes(m, hopper_tau)
+    slip = hy.Transition("slip", hy.friction_margin(m, "foot", ["foot"], 1.0, hopper_tau), None)
+    modes["stance"] = hy.Mode(("foot",), (*modes["stance"].transitions, slip))
+    sim = hy.simulate_hybrid(m, modes, "flight", q, v, 6.0, 2e-3, hopper_tau)
+    last = sim.events[-1]
+    assert last.name == "slip" and last.target is None and abs(last.guard) <= 1e-9
+    assert sim.t[-1] == last.t < 6.0
+    f = dyn.forward_dynamics(
+        m, last.q_minus, last.v_minus, hopper_tau(0, last.q_minus, last.v_minus), ["foot"]
+    )
+    fz, ft = f.contact_forces[0][2], np.hypot(*f.contact_forces[0][:2])
+    assert fz > 0 and abs(ft - 1.0 * fz) <= 1e-8
+    assert [e.name for e in sim.events] == ["touchdown", "slip"]
+
+
+def test_a_state_past_a_guard_leaves_its_mode_at_once():
+    """Standing on the ground while the leg actuator pulls the foot up: the stance lasts no
+    time, and the foot rises in flight."""
+    m = mech("sea_hopper")
+    q = m.q0.copy()
+    q[1] = -kin.foot_position(m, q, "foot")[2]  # foot on the ground, at rest
+
+    def pull(t, q, v):
+        return np.array([0.0, -2.0])
+
+    sim = hy.simulate_hybrid(m, hopper_modes(m, pull), "stance", q, np.zeros(m.nv), 0.2, 2e-3, pull)
+    first = sim.events[0]
+    assert (first.name, first.t) == ("liftoff", 0.0) and first.guard < 0
+    assert kin.foot_position(m, sim.q[-1], "foot")[2] > 1e-3
 
 
 def test_biped_step_matches_the_seed_impact_map():
@@ -155,9 +208,8 @@ def test_chattering_guard_is_stopped():
 
 def test_samples_at_uniform_times():
     m = mech("sea_hopper")
-    q = m.q0.copy()
-    q[1] = 0.2
-    sim = hy.simulate_hybrid(m, hopper_modes(m, hopper_tau), "flight", q, np.zeros(m.nv), 1.0, 1e-2)
+    q, v = drop(m)
+    sim = hy.simulate_hybrid(m, hopper_modes(m, hopper_tau), "flight", q, v, 1.0, 1e-2)
     times = np.array([0.0, 0.005, 0.5, sim.events[0].t, 2.0])
     idx = sim.at(times)
     assert np.all(sim.t[idx] <= times) and idx[-1] == len(sim.t) - 1

@@ -11,7 +11,7 @@ relabelling of the legs, or nothing), and the motion continues in the target mod
 :func:`pinleg.dynamics.simulate`), locates each guard crossing inside its step by Brent's
 method on the step length, and records every event with the states on both sides. Guards and
 resets for the usual cases: :func:`foot_height`, :func:`normal_force`,
-:func:`impact_reset`. Seed 003's walking biped is ``single support → (swing foot reaches the
+:func:`friction_margin`, :func:`impact_reset`. Seed 003's walking biped is ``single support → (swing foot reaches the
 ground: impact, legs swapped) → single support``; seed 004's hopper is
 ``flight → (touchdown: impact) → stance → (normal force reaches zero) → flight``.
 """
@@ -42,6 +42,11 @@ ResetFn = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 
 #: Events are located to this tolerance on the time of the crossing [s].
 EVENT_TIME_TOL = 1e-13
+#: A guard below ``-ENTRY_TOL`` (in its own units) when its mode is entered, or that starts
+#: within ``ENTRY_TOL`` of zero and is below ``-ENTRY_TOL`` after the first step, fires at
+#: the entry: the phase lasts no time (a foot that touches down while its actuators pull it
+#: up lifts off at once).
+ENTRY_TOL = 1e-9
 
 
 class TooManyEvents(PinlegError):
@@ -50,8 +55,10 @@ class TooManyEvents(PinlegError):
     def __init__(self, count: int, t: float, last: str):
         self.count, self.t, self.last = count, float(t), last
         super().__init__(
-            f"{count} events by t = {t:.6g} s (the last: {last!r}); a guard keeps firing. "
-            "Check that each reset leaves its guard positive, or raise max_events"
+            f"{count} events by t = {t:.6g} s (the last: {last!r}); guards keep firing. "
+            "Either the motion really has ever more events (raise max_events), or each mode "
+            "is entered past another's guard: for example a no-slip foot that lifts off while "
+            "the ground still pushes it sideways falls back at once (watch friction_margin)"
         )
 
 
@@ -62,13 +69,14 @@ class Transition:
     Attributes:
         name: Name of the event (``"touchdown"``).
         guard: ``g(t, q, v)``; the transition fires when it crosses zero from above.
-        target: Name of the mode entered.
+        target: Name of the mode entered; ``None`` ends the simulation at the event (a fall,
+            a foot that starts to slip).
         reset: ``(q⁻, v⁻) -> (q⁺, v⁺)``; ``None`` keeps the state.
     """
 
     name: str
     guard: GuardFn
-    target: str
+    target: str | None
     reset: ResetFn | None = None
 
 
@@ -97,7 +105,7 @@ class Event:
         t: Time of the guard crossing [s].
         name: The transition's name.
         source: Mode left.
-        target: Mode entered.
+        target: Mode entered (``None``: the simulation ended there).
         q_minus, v_minus: State at the crossing, before the reset.
         q_plus, v_plus: State after the reset.
         guard: The guard's value at the located crossing (≈ 0).
@@ -106,7 +114,7 @@ class Event:
     t: float
     name: str
     source: str
-    target: str
+    target: str | None
     q_minus: np.ndarray
     v_minus: np.ndarray
     q_plus: np.ndarray
@@ -184,7 +192,8 @@ def normal_force(
 ) -> GuardFn:
     """Guard: the ground's force on ``foot`` along world ``axis`` in a phase holding ``contacts``.
 
-    Crossing from above is lift-off (a unilateral contact stops pushing). ``tau_act`` must be
+    Crossing from above is lift-off (a unilateral contact stops pushing). The tangential
+    force is not watched: where it matters add :func:`friction_margin`. ``tau_act`` must be
     the torque law the simulation uses (default zero).
     """
     contacts = tuple(contacts)
@@ -196,6 +205,36 @@ def normal_force(
     def guard(t: float, q: np.ndarray, v: np.ndarray) -> float:
         tau = zero if tau_act is None else np.asarray(tau_act(t, q, v), dtype=float)
         return float(forward_dynamics(mech, q, v, tau, contacts).contact_forces[index, axis])
+
+    return guard
+
+
+def friction_margin(
+    mech: Mechanism,
+    foot: str,
+    contacts: Sequence[str],
+    mu: float,
+    tau_act: TorqueFn | None = None,
+) -> GuardFn:
+    """Guard: ``μ F_z − ‖F_t‖`` of the ground's force on ``foot`` (horizontal ground).
+
+    The held feet are no-slip contacts that take any tangential force; crossing zero from
+    above is where a foot with friction coefficient ``mu`` would start to slip. Pair it with
+    ``target=None`` to stop there, or with a mode of your own. ``tau_act`` must be the torque
+    law the simulation uses.
+    """
+    contacts = tuple(contacts)
+    if foot not in contacts:
+        raise InvalidInput("foot", f"{foot!r} is not among the contacts {contacts}")
+    if not mu > 0:
+        raise InvalidInput("mu", f"friction coefficient must be positive, got {mu}")
+    index = contacts.index(foot)
+    zero = np.zeros(mech.n_act)
+
+    def guard(t: float, q: np.ndarray, v: np.ndarray) -> float:
+        tau = zero if tau_act is None else np.asarray(tau_act(t, q, v), dtype=float)
+        f = forward_dynamics(mech, q, v, tau, contacts).contact_forces[index]
+        return float(mu * f[2] - np.hypot(f[0], f[1]))
 
     return guard
 
@@ -230,7 +269,7 @@ def _check_modes(mech: Mechanism, modes: Mapping[str, Mode], start: str) -> None
     for name, mode in modes.items():
         foot_ids(mech, mode.contacts)
         for tr in mode.transitions:
-            if tr.target not in modes:
+            if tr.target is not None and tr.target not in modes:
                 raise UnknownName(f"target mode of {name}/{tr.name}", tr.target, names, mech.name)
 
 
@@ -253,6 +292,10 @@ def simulate_hybrid(
     max_events: int = 1000,
 ) -> HybridSimulation:
     """Integrate a hybrid system of modes, guards and resets.
+
+    A transition fires when its guard crosses zero from above inside a step, or at the entry
+    of its mode when the state comes in already past the guard (see :data:`ENTRY_TOL`):
+    that phase then lasts no time.
 
     Args:
         mech: The mechanism.
@@ -311,12 +354,22 @@ def simulate_hybrid(
 
         record(t, q, v, name, 0.0, anchors)
         g_now = [_guard_value(tr, t, q, v) for tr in mode.transitions]
-        fired = None
+        # a state that enters a mode already past one of its guards leaves it at once
+        fired = next((i for i, g in enumerate(g_now) if g < -ENTRY_TOL), None)
+        first = True
         while t < duration - 1e-15 and fired is None:
             h = min(dt, duration - t)
             q1, v1 = rk4_step(model, accel, t, q, v, h)
             g_next = [_guard_value(tr, t + h, q1, v1) for tr in mode.transitions]
-            crossing = [i for i, (a, b) in enumerate(zip(g_now, g_next, strict=True)) if a > 0 >= b]
+            pairs = list(zip(g_now, g_next, strict=True))
+            crossing = [i for i, (a, b) in enumerate(pairs) if a > 0 >= b]
+            if first and not crossing:  # entered on a guard (≈ 0) and moving past it
+                fired = next(
+                    (i for i, (a, b) in enumerate(pairs) if a <= 0 and b < -ENTRY_TOL), None
+                )
+                if fired is not None:
+                    break
+            first = False
             if crossing:
                 fired, s = _locate(mode, crossing, accel, model, t, q, v, h, g_now)
                 q1, v1 = rk4_step(model, accel, t, q, v, s) if s < h else (q1, v1)
@@ -334,6 +387,8 @@ def simulate_hybrid(
         events.append(Event(t, tr.name, name, tr.target, q, v, q_plus, v_plus, g_at))
         if len(events) > max_events:
             raise TooManyEvents(len(events), t, tr.name)
+        if tr.target is None:
+            break
         name, q, v = tr.target, q_plus, v_plus  # recorded at the top of the next phase
     return HybridSimulation(
         t=np.array(ts),
