@@ -227,12 +227,13 @@ def test_batched_motion_raises_the_one_sample_errors():
         dyn.motion_from_feet(m, {foot: (p, zero, zero)})
 
 
-def test_conditioning_check_names_the_singular_sample():
-    from pinleg.dynamics._batch_motion import _check_conditioning
-    from pinleg.exceptions import SingularConfiguration
+def test_ill_conditioned_samples_are_left_to_the_one_sample_path():
+    from pinleg.dynamics._batch_motion import well_conditioned
 
-    blocks = np.repeat(np.eye(3)[:, :, None], 5, axis=2)
-    blocks[2, 2, 3] = 1e-12
-    _check_conditioning(blocks[:, :, [0, 1, 2, 4]], np.array([0, 1, 2, 4]), 1e9)
-    with pytest.raises(SingularConfiguration, match="sample 3"):
-        _check_conditioning(blocks, np.arange(5), 1e9)
+    blocks = np.repeat(np.eye(3)[:, :, None], 6, axis=2)
+    blocks[2, 2, 3] = 1e-12  # singular
+    blocks[0, 1, 4] = 1e3  # κ₁ ≈ 1e6 > 1e9 / 3? no: passes the cheap test
+    blocks[:, :, 5] = np.diag([1.0, 1.0, 2e-9])  # κ₂ = 5e8: only the SVD clears it
+    assert well_conditioned(blocks, 1e9).tolist() == [True, True, True, False, True, True]
+    blocks[0, 0, 1] = np.nan
+    assert not well_conditioned(blocks, 1e9)[1]

@@ -14,8 +14,9 @@ continuation, about 200-400 µs a sample). Here:
 
 A sample whose Newton iterations do not converge, that leaves the branch of its neighbours,
 a joint limit or a stroke, or whose rows are not all satisfied, is done again one at a time
-from its predecessor, so it gets exactly the one-sample result or error. Singular poses
-raise :class:`~pinleg.exceptions.SingularConfiguration` as the one-sample path does.
+from its predecessor, so it gets exactly the one-sample result or error; so is a sample
+whose square block ``J_R,U`` is ill-conditioned (the one-sample checks then decide, and
+raise :class:`~pinleg.exceptions.SingularConfiguration` at a singular pose).
 """
 
 from __future__ import annotations
@@ -27,7 +28,6 @@ import numpy as np
 
 from pinleg import loops as _loops
 from pinleg.batch import BatchKinematics
-from pinleg.exceptions import SingularConfiguration
 from pinleg.kinematics import FOOT_COND_MAX, LOOP_COND_MAX
 from pinleg.mechanism import FOOT_TOL, Mechanism
 
@@ -114,7 +114,7 @@ def solve(
     for lo in range(0, n, BLOCK):
         sl = slice(lo, min(n, lo + BLOCK))
         ok[sl], block = _block(mech, bk, rows, q, v, a, unknown, known, uq, r_sel, sl, guess, span)
-        _check_conditioning(block[:, :, ok[sl]], np.flatnonzero(ok[sl]) + lo, threshold)
+        ok[sl] &= well_conditioned(block, threshold)
     prev = q[0]
     for k in range(n):
         if not ok[k]:
@@ -175,34 +175,33 @@ def _rates(jac, r_sel, unknown, known, rhs, x) -> np.ndarray:
     return out
 
 
-def _check_conditioning(jac: np.ndarray, samples: np.ndarray, threshold: float) -> None:
-    """Raise at the worst sample whose square block ``J_R,U`` (``(n, n, k)``) is singular.
+def well_conditioned(jac: np.ndarray, threshold: float) -> np.ndarray:
+    """Which samples' square blocks ``J_R,U`` (``(n, n, k)``) have ``κ₂ ≤ threshold``.
 
-    The 2-norm condition number (the one-sample test) is at most ``n`` times the cheap
-    1-norm one, so only samples with ``κ₁ > threshold / n`` need a singular-value check.
+    The 2-norm condition number is at most ``n`` times the cheap 1-norm one, so only samples
+    with ``κ₁ > threshold / n`` need their singular values. A sample that fails is redone on
+    its own, where the one-sample checks decide (and raise ``SingularConfiguration`` at a
+    singular pose).
     """
-    if not len(samples):
-        return
     js = np.ascontiguousarray(np.transpose(jac, (2, 0, 1)))  # (k, n, n)
     size = js.shape[1]
+    ok = np.zeros(len(js), dtype=bool)
+    finite = np.all(np.isfinite(js), axis=(1, 2))
+    if not finite.any():
+        return ok
     try:
-        inv = np.linalg.inv(js)
-        k1 = np.abs(js).sum(axis=1).max(axis=1) * np.abs(inv).sum(axis=1).max(axis=1)
+        inv = np.linalg.inv(js[finite])
+        k1 = np.abs(js[finite]).sum(axis=1).max(axis=1) * np.abs(inv).sum(axis=1).max(axis=1)
     except np.linalg.LinAlgError:
-        k1 = np.full(len(js), np.inf)
-    doubt = np.flatnonzero(~(k1 <= threshold / size))
-    if not len(doubt):
-        return
-    sv = np.linalg.svd(js[doubt], compute_uv=False)
-    cond = sv[:, 0] / np.maximum(sv[:, -1], 1e-300)
-    worst = int(np.argmax(cond))
-    if not cond[worst] <= threshold:
-        raise SingularConfiguration(
-            "the loop and foot Jacobian of the unknown coordinates at sample "
-            f"{int(samples[doubt[worst]])}",
-            float(cond[worst]),
-            threshold,
-        )
+        k1 = np.full(int(finite.sum()), np.inf)
+    sure = k1 <= threshold / size
+    idx = np.flatnonzero(finite)
+    ok[idx[sure]] = True
+    doubt = idx[~sure]
+    if len(doubt):
+        sv = np.linalg.svd(js[doubt], compute_uv=False)
+        ok[doubt] = sv[:, 0] <= threshold * sv[:, -1]
+    return ok
 
 
 class _Rows:
