@@ -237,3 +237,38 @@ def test_ill_conditioned_samples_are_left_to_the_one_sample_path():
     assert well_conditioned(blocks, 1e9).tolist() == [True, True, True, False, True, True]
     blocks[0, 0, 1] = np.nan
     assert not well_conditioned(blocks, 1e9)[1]
+
+
+def test_amplifying_solves_are_flagged():
+    from pinleg.dynamics.trajectory import amplified
+
+    jdt = np.repeat(np.eye(3)[None], 3, axis=0)
+    jdt[1, 2, 2] = 1e-8  # nearly singular
+    tau = np.ones((3, 3))
+    mu = np.linalg.solve(jdt, tau[:, :, None])[..., 0]
+    assert amplified(jdt, mu, tau).tolist() == [False, True, False]
+    assert not amplified(jdt, np.zeros((3, 3)), np.zeros((3, 3))).any()  # nothing to carry
+
+
+def test_doubtful_samples_are_redone_by_the_one_sample_form(rng, monkeypatch):
+    m = mech("hybrid_quadruped_leg")
+    motion = states(m, rng, 6)
+    forces = {m.feet[0]: rng.normal(size=(6, 3)) * 100}
+    monkeypatch.setattr(
+        trajectory, "amplified", lambda jdt, mu, tau: np.arange(len(mu)) == 2
+    )  # flag sample 2
+    calls = []
+    original = trajectory.inverse_dynamics
+
+    def counted(*args, **kwargs):
+        calls.append(1)
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(trajectory, "inverse_dynamics", counted)
+    traj = dyn.inverse_dynamics_trajectory(m, motion, forces)
+    assert len(calls) == 1
+    one = dyn.inverse_dynamics(
+        m, motion.q[2], motion.v[2], motion.a[2], {m.feet[0]: forces[m.feet[0]][2]}
+    )
+    assert np.array_equal(traj.tau_act[2], one.tau_act)
+    assert np.array_equal(traj.loop_forces[2], one.loop_forces)

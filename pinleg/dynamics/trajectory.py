@@ -11,7 +11,11 @@ The same mathematics as :func:`pinleg.dynamics.inverse_dynamics`, organised for 
   ``J_dep`` are picked once (pivoted QR at the first sample), so each sample needs only the
   square solve ``J_R,depᵀ μ = τ_dep`` instead of an SVD; the solves of a block are one batched
   ``numpy.linalg.solve``;
-* ``τ_ind = τ_tree,ind − J_R,indᵀ μ``, of which the actuator entries are ``τ_act``.
+* ``τ_ind = τ_tree,ind − J_R,indᵀ μ``, of which the actuator entries are ``τ_act``;
+* a sample whose solve amplifies its right-hand side by more than
+  :data:`AMPLIFICATION_CHECK` (near a singular pose, or where the rows ``R`` of the first
+  sample are a poor choice) is redone by the one-sample form, which returns its
+  minimum-norm reactions or raises :class:`~pinleg.exceptions.SingularConfiguration`.
 
 With redundant constraints (four cables where two suffice) the loop reactions are statically
 indeterminate: this form reports the reactions carried by the rows ``R`` (the single-sample
@@ -30,6 +34,7 @@ import scipy.linalg
 from pinleg import loops as _loops
 from pinleg.batch import BatchKinematics
 from pinleg.dynamics._common import foot_ids, independent_columns
+from pinleg.dynamics.inverse import inverse_dynamics
 from pinleg.dynamics.motion import Motion
 from pinleg.exceptions import InvalidInput, SingularConfiguration
 from pinleg.mechanism import Mechanism
@@ -79,6 +84,25 @@ def independent_rows(jac_dep: np.ndarray) -> np.ndarray:
     return np.sort(piv[:n])
 
 
+#: A sample whose loop reactions are this much larger than its dependent joints' forces
+#: allow, ``‖μ‖ max|J_R,dep| / ‖τ_dep‖``, is near a singular pose (the amplification is at
+#: most the block's condition number): the one-sample form redoes it.
+AMPLIFICATION_CHECK = 1e6
+
+
+def amplified(jdt: np.ndarray, mu: np.ndarray, tau_dep: np.ndarray) -> np.ndarray:
+    """Which samples' solves ``J_R,depᵀ μ = τ_dep`` amplify beyond :data:`AMPLIFICATION_CHECK`.
+
+    A cheap stand-in for a condition number per sample (which would cost more than the
+    rest of the trajectory): ``‖μ‖ ≤ κ ‖τ_dep‖ / ‖J‖``, so a large ratio means a large ``κ``.
+    ``jdt (k, n, n)``, ``mu`` and ``tau_dep`` ``(k, n)``.
+    """
+    scale = np.abs(jdt).max(axis=(1, 2))
+    num = np.abs(mu).max(axis=1) * scale
+    den = np.abs(tau_dep).max(axis=1)
+    return ~(num <= AMPLIFICATION_CHECK * den) & (num > 0)
+
+
 def inverse_dynamics_trajectory(
     mech: Mechanism,
     motion: Motion,
@@ -115,6 +139,7 @@ def inverse_dynamics_trajectory(
     dep, ind = mech.dependent_v, mech.independent_v
     lam = np.zeros((n, _loops.n_rows(mech.closures)))
     t_ind = tau[:, ind].copy()
+    doubtful: list[int] = []
     if mech.closures or forces:
         rows = None
         chunks = _Chunks.of(mech)
@@ -137,7 +162,13 @@ def inverse_dynamics_trajectory(
                     ) from None
                 t_ind[sl] -= np.einsum("rcn,nr->nc", sel[:, ind], mu)
                 lam[sl, rows] = mu
+                doubtful.extend(lo + np.flatnonzero(amplified(jdt, mu, tau[sl][:, dep])))
     act, free = independent_columns(mech)
+    for k in doubtful:  # near a singular pose: the one-sample form decides (and raises)
+        one = inverse_dynamics(
+            mech, q[k], v[k], a[k], {mech.model.frames[fid].name: f[k] for fid, f in forces}
+        )
+        t_ind[k, act], t_ind[k, free], lam[k] = one.tau_act, one.unbalanced, one.loop_forces
     return TrajectoryInverseDynamics(
         tau_act=t_ind[:, act], loop_forces=lam, unbalanced=t_ind[:, free], tau_tree=tau
     )
