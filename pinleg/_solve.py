@@ -11,6 +11,7 @@ solved with proxsuite.
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -39,21 +40,24 @@ class SolveResult:
     converged: bool
 
 
-_BOUNDED: dict[int, tuple[pin.Model, tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
+#: Per live model (entries go with their model).
+_BOUNDED: weakref.WeakKeyDictionary[pin.Model, tuple[np.ndarray, np.ndarray, np.ndarray]] = (
+    weakref.WeakKeyDictionary()
+)
 
 
 def bounded_v(model: pin.Model) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Velocity indices of 1-dof joints, their q indices, and whether their limits are finite.
 
-    Cached per model object (the limits of a loaded mechanism do not change).
+    Cached per live model object (the limits of a loaded mechanism do not change).
 
     Returns:
         ``(v_idx, q_idx, finite)`` for every joint with ``nq == nv == 1``.
     """
-    entry = _BOUNDED.get(id(model))
-    if entry is None or entry[0] is not model:
-        entry = _BOUNDED[id(model)] = (model, _bounded_v(model))
-    return entry[1]
+    found = _BOUNDED.get(model)
+    if found is None:
+        found = _BOUNDED[model] = _bounded_v(model)
+    return found
 
 
 def _bounded_v(model: pin.Model) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

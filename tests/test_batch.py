@@ -109,9 +109,8 @@ def test_blocks_and_per_sample_path_agree(name, rng, monkeypatch):
     motion = states(m, rng, 23)
     forces = {f: rng.normal(size=(23, 3)) * 100 for f in m.feet}
     monkeypatch.setattr(trajectory._Chunks, "SIZE", 5)
-    monkeypatch.setattr(trajectory._Chunks, "_CACHE", {})
     batched = dyn.inverse_dynamics_trajectory(m, motion, forces)
-    monkeypatch.setattr(trajectory._Chunks, "_CACHE", {})
+    monkeypatch.delitem(vars(m), "_derived", raising=False)  # a fresh, unbatched instance
     monkeypatch.setattr(trajectory.BatchKinematics, "of", classmethod(lambda cls, model: None))
     per_sample = dyn.inverse_dynamics_trajectory(m, motion, forces)
     fields = ["tau_act", "unbalanced", "tau_tree"]

@@ -413,6 +413,28 @@ def test_caches_survive_object_id_reuse():
         gc.collect()
 
 
+def test_a_dropped_mechanism_is_freed_with_everything_derived_from_it():
+    """A design sweep loads many mechanisms: nothing pinleg derives from one (solvers, pools,
+    batched kinematics) may keep it, or its Pinocchio model, alive."""
+    import gc
+    import weakref
+
+    import pinleg
+
+    m = pinleg.load("hybrid_quadruped_leg")
+    motion = dyn.motion_from_actuators(
+        m,
+        *(np.tile(x, (60, 1)) for x in (m.q0[m.actuated_q], np.zeros(m.n_act), np.zeros(m.n_act))),
+    )
+    traj = dyn.inverse_dynamics_trajectory(m, motion, {m.feet[0]: np.zeros((60, 3))})
+    dyn.forward_dynamics(m, motion.q[0], motion.v[0], traj.tau_act[0], m.feet)
+    kin.assemble(m, q_act=m.q0[m.actuated_q])
+    alive, model = weakref.ref(m), weakref.ref(m.model)
+    del m, motion, traj
+    gc.collect()
+    assert alive() is None and model() is None
+
+
 def test_pinocchio_constraints_jacobian_is_stale_until_constraint_dynamics(rng):
     """Pinocchio 4.1 fact (README): getConstraintsJacobian reads placements that only
     constraintDynamics updates; pinleg's loop Jacobian in the constraints' LOCAL frame is the

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -9,7 +10,7 @@ import pinocchio as pin
 
 from pinleg.exceptions import UnknownName
 from pinleg.kinematics import as_vector
-from pinleg.mechanism import Mechanism
+from pinleg.mechanism import Mechanism, derived
 
 
 def check_state(mech: Mechanism, q: object, v: object, a: object | None = None) -> tuple:
@@ -47,21 +48,19 @@ def independent_columns(mech: Mechanism) -> tuple[np.ndarray, np.ndarray]:
     """Columns of ``G`` (positions in ``independent_v``) of the actuators and free coordinates.
 
     The free coordinates are the passive independent ones (a floating base, a stance angle).
-    Computed once per mechanism (the cache holds the mechanism; the arrays are read-only).
+    Computed once per mechanism and kept with it (the arrays are read-only).
     """
-    entry = _COLUMNS.get(id(mech))
-    if entry is None or entry[0] is not mech:
-        ind = list(mech.independent_v)
-        act = np.array([ind.index(int(v)) for v in mech.actuated_v], dtype=int)
-        free = np.array(
-            [k for k, v in enumerate(ind) if v not in set(mech.actuated_v.tolist())], dtype=int
-        )
-        act.flags.writeable = free.flags.writeable = False
-        entry = _COLUMNS[id(mech)] = (mech, act, free)
-    return entry[1], entry[2]
+    return derived(mech, "independent columns", lambda: _independent_columns(mech))
 
 
-_COLUMNS: dict[int, tuple[Mechanism, np.ndarray, np.ndarray]] = {}
+def _independent_columns(mech: Mechanism) -> tuple[np.ndarray, np.ndarray]:
+    ind = list(mech.independent_v)
+    act = np.array([ind.index(int(v)) for v in mech.actuated_v], dtype=int)
+    free = np.array(
+        [k for k, v in enumerate(ind) if v not in set(mech.actuated_v.tolist())], dtype=int
+    )
+    act.flags.writeable = free.flags.writeable = False
+    return act, free
 
 
 def wrench_in_joint(
@@ -76,15 +75,15 @@ def wrench_in_joint(
     return data.oMi[joint].actInv(pin.Force(force, tau))
 
 
-_MIMIC: dict[int, tuple[pin.Model, bool]] = {}
+_MIMIC: weakref.WeakKeyDictionary[pin.Model, bool] = weakref.WeakKeyDictionary()
 
 
 def has_mimic(model: pin.Model) -> bool:
-    """Whether the model has mimic joints (Cassie's geared rotors); cached per model."""
-    entry = _MIMIC.get(id(model))
-    if entry is None or entry[0] is not model:
-        entry = _MIMIC[id(model)] = (model, any("Mimic" in j.shortname() for j in model.joints))
-    return entry[1]
+    """Whether the model has mimic joints (Cassie's geared rotors); cached per live model."""
+    found = _MIMIC.get(model)
+    if found is None:
+        found = _MIMIC[model] = any("Mimic" in j.shortname() for j in model.joints)
+    return found
 
 
 def mass_matrix(mech: Mechanism, q: np.ndarray) -> np.ndarray:

@@ -27,7 +27,7 @@ from pinleg.dynamics._common import (
     min_norm_reactions,
 )
 from pinleg.exceptions import NonFiniteResult
-from pinleg.mechanism import Mechanism
+from pinleg.mechanism import Mechanism, derived
 
 #: Proximal settings of constraintDynamics: absolute/relative accuracy, mu, max iterations.
 #: With redundant rows (a planar loop closed by a 3D point) the multiplier's component along
@@ -137,22 +137,14 @@ class ForwardSolver:
         ).copy()
 
 
-_SOLVERS: dict[tuple[int, tuple[str, ...]], tuple[Mechanism, ForwardSolver]] = {}
-
-
 def forward_solver(mech: Mechanism, contacts: Sequence[str] = ()) -> ForwardSolver:
-    """The cached :class:`ForwardSolver` of a mechanism and contact set.
-
-    The cache holds the mechanism: an id can be reused once an object is gone.
+    """The :class:`ForwardSolver` of a mechanism and contact set (kept with the mechanism).
 
     Raises:
         UnknownName: A contact is not one of the mechanism's feet.
     """
-    key = (id(mech), tuple(contacts) if contacts else ())
-    entry = _SOLVERS.get(key)
-    if entry is None or entry[0] is not mech:
-        entry = _SOLVERS[key] = (mech, ForwardSolver(mech, key[1]))
-    return entry[1]
+    key = tuple(contacts) if contacts else ()
+    return derived(mech, ("forward solver", key), lambda: ForwardSolver(mech, key))
 
 
 def forward_dynamics(

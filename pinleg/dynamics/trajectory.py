@@ -37,9 +37,7 @@ from pinleg.dynamics._common import foot_ids, independent_columns
 from pinleg.dynamics.inverse import inverse_dynamics
 from pinleg.dynamics.motion import Motion
 from pinleg.exceptions import InvalidInput, SingularConfiguration
-from pinleg.mechanism import Mechanism
-
-_POOLS: dict[int, tuple[Mechanism, pin.ModelPool, int]] = {}
+from pinleg.mechanism import Mechanism, derived
 
 
 @dataclass(frozen=True)
@@ -61,11 +59,8 @@ class TrajectoryInverseDynamics:
 
 
 def _pool(mech: Mechanism, threads: int) -> pin.ModelPool:
-    """The mechanism's ModelPool (the cache holds the mechanism: an id can be reused)."""
-    entry = _POOLS.get(id(mech))
-    if entry is None or entry[0] is not mech or entry[2] != threads:
-        entry = _POOLS[id(mech)] = (mech, pin.ModelPool(mech.model, threads), threads)
-    return entry[1]
+    """The mechanism's ModelPool for ``threads`` threads (kept with the mechanism)."""
+    return derived(mech, ("rnea pool", threads), lambda: pin.ModelPool(mech.model, threads))
 
 
 def independent_rows(jac_dep: np.ndarray) -> np.ndarray:
@@ -143,7 +138,7 @@ def inverse_dynamics_trajectory(
     if mech.closures or forces:
         rows = None
         chunks = _Chunks.of(mech)
-        step = chunks.size if chunks.batch is not None else n
+        step = _Chunks.SIZE if chunks.batch is not None else n
         for lo in range(0, n, step):
             sl = slice(lo, min(n, lo + step))
             block_forces = [(fid, f[sl]) for fid, f in forces]
@@ -185,7 +180,6 @@ class _Chunks:
         self.mech = mech
         self.batch = BatchKinematics.of(mech.model)
         self.data = mech.model.createData()
-        self.size = self.SIZE
         if self.batch is None:
             return
         # per closure: the dofs on its path and their signs (+1 moves only link1, −1 only link2)
@@ -195,15 +189,10 @@ class _Chunks:
             cols = np.flatnonzero(s)
             self.paths.append((cols, s[cols][:, None, None]))
 
-    _CACHE: dict[int, tuple[Mechanism, _Chunks]] = {}
-
     @classmethod
     def of(cls, mech: Mechanism) -> _Chunks:
-        """The mechanism's cached instance (the cache holds the mechanism)."""
-        entry = cls._CACHE.get(id(mech))
-        if entry is None or entry[0] is not mech:
-            entry = cls._CACHE[id(mech)] = (mech, cls(mech))
-        return entry[1]
+        """The mechanism's instance (kept with the mechanism)."""
+        return derived(mech, "trajectory jacobians", lambda: cls(mech))
 
     def jacobians(self, q: np.ndarray, forces: list, tau: np.ndarray) -> np.ndarray:
         """Loop Jacobians ``(n_rows, nv, k)`` of ``k`` closed samples; ``tau −= J_footᵀ F``.
