@@ -88,10 +88,13 @@ class Mode:
     Attributes:
         contacts: Feet held on the ground during the phase.
         transitions: The events that end it.
+        tau_act: The phase's own torque law ``(t, q, v) -> τ_act`` (a stance controller, a
+            flight controller); ``None`` uses the simulation's.
     """
 
     contacts: tuple[str, ...] = ()
     transitions: tuple[Transition, ...] = ()
+    tau_act: TorqueFn | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "contacts", tuple(self.contacts))
@@ -306,7 +309,8 @@ def simulate_hybrid(
         v0: Initial velocity, consistent with the loops and the start mode's contacts.
         duration: Simulated time [s].
         dt: RK4 step [s]; a step that crosses a guard is cut at the crossing.
-        tau_act: ``(t, q, v) -> τ_act`` [N or N·m] (default zero).
+        tau_act: ``(t, q, v) -> τ_act`` [N or N·m] for the modes without their own
+            (default zero).
         max_events: Raise :class:`TooManyEvents` beyond this many events.
 
     Returns:
@@ -322,9 +326,11 @@ def simulate_hybrid(
     if not (dt > 0 and duration >= 0):
         raise InvalidInput("dt, duration", f"need dt > 0 and duration ≥ 0, got {dt}, {duration}")
     zero = np.zeros(mech.n_act)
+    law = [tau_act]  # the torque law of the current mode
 
     def torque(t: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
-        return zero if tau_act is None else np.asarray(tau_act(t, qq, vv), dtype=float)
+        fn = law[0]
+        return zero if fn is None else np.asarray(fn(t, qq, vv), dtype=float)
 
     model = mech.model
     name, t = start, 0.0
@@ -347,6 +353,7 @@ def simulate_hybrid(
 
     while True:
         mode = modes[name]
+        law[0] = mode.tau_act if mode.tau_act is not None else tau_act
         solver = forward_solver(mech, mode.contacts)
         anchors = [(f, kin.foot_position(mech, q, f)) for f in mode.contacts]
 

@@ -1,0 +1,184 @@
+"""Output feedback for underactuated legged robots: virtual constraints and their controller.
+
+A walking or running robot has fewer actuators than degrees of freedom; its gait is shaped by
+driving as many outputs ``y = h(q)`` as it has actuators to zero. Seed 003's virtual
+constraints are ``y = q_act − h_d(s)``: each actuated coordinate follows a Bezier curve of a
+phase ``s`` that grows monotonically along the step (hybrid zero dynamics).
+
+:class:`OutputController` computes the actuator forces that make ``ÿ = −K_p y − K_d ẏ``
+exactly, for the mechanism with its loops and the feet a phase holds on the ground. The
+accelerations are affine in the actuator forces, ``v̇ = a₀ + A τ`` (``a₀`` at ``τ = 0``, the
+columns of ``A`` from unit forces: ``n_act + 1`` calls of the prepared forward dynamics), and
+``ÿ = H v̇ + Ḣ v`` with ``H = ∂h/∂q``, so
+
+    (H A) τ = −K_p y − K_d ẏ − H a₀ − Ḣ v.
+
+``H A`` is the decoupling matrix (``L_g L_f h``); the controller raises
+:class:`~pinleg.exceptions.SingularConfiguration` where it loses rank.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from pinleg.dynamics.forward import forward_solver
+from pinleg.exceptions import InvalidInput, SingularConfiguration, UnknownName
+from pinleg.gait.curves import Bezier
+from pinleg.kinematics import as_vector
+from pinleg.mechanism import Mechanism
+
+#: Condition number of the decoupling matrix ``H A`` above which the controller refuses.
+DECOUPLING_COND_MAX = 1e10
+
+
+@dataclass(frozen=True)
+class Outputs:
+    """Outputs ``y = h(q)`` of a mechanism with their first two time derivatives.
+
+    Attributes:
+        value: ``q -> y``, shape ``(m,)``.
+        jacobian: ``q -> H`` with ``ẏ = H v``, shape ``(m, nv)``.
+        drift: ``(q, v) -> Ḣ v``, so that ``ÿ = H v̇ + Ḣ v``, shape ``(m,)``.
+    """
+
+    value: Callable[[np.ndarray], np.ndarray]
+    jacobian: Callable[[np.ndarray], np.ndarray]
+    drift: Callable[[np.ndarray, np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True)
+class Phase:
+    """A phase variable ``θ = Σ w_j q_j`` over one-dof joints, normalised between two values.
+
+    ``s = (θ − θ_start) / (θ_end − θ_start)`` runs from 0 at the start of a step to 1 at
+    its end (seed 003: the stance leg's absolute angle, from just after an impact to just
+    before the next).
+
+    Attributes:
+        q_weights: ``w`` on ``q``, shape ``(nq,)``.
+        v_weights: ``w`` on ``v``, shape ``(nv,)`` (``θ̇ = w · v``).
+        start: ``θ`` at ``s = 0``.
+        end: ``θ`` at ``s = 1``.
+    """
+
+    q_weights: np.ndarray
+    v_weights: np.ndarray
+    start: float
+    end: float
+
+    def s(self, q: np.ndarray) -> float:
+        """The normalised phase ``s(q)``."""
+        return float((self.q_weights @ q - self.start) / (self.end - self.start))
+
+    def rate(self, v: np.ndarray) -> float:
+        """``ds/dt = (w · v) / (θ_end − θ_start)``."""
+        return float(self.v_weights @ v / (self.end - self.start))
+
+
+def phase(mech: Mechanism, weights: Mapping[str, float], start: float, end: float) -> Phase:
+    """A :class:`Phase` from joint names and weights, ``θ = Σ w_j q_j``.
+
+    Raises:
+        UnknownName: A joint the model does not have.
+        InvalidInput: A joint with more than one coordinate, or ``start == end``.
+    """
+    model = mech.model
+    qw, vw = np.zeros(mech.nq), np.zeros(mech.nv)
+    for name, w in weights.items():
+        if not model.existJointName(name):
+            raise UnknownName("joint", name, list(model.names)[1:], mech.name)
+        jm = model.joints[model.getJointId(name)]
+        if jm.nq != 1 or jm.nv != 1:
+            raise InvalidInput("phase", f"joint {name!r} has {jm.nq} coordinates; need one")
+        qw[jm.idx_q], vw[jm.idx_v] = w, w
+    if not np.isfinite(start) or not np.isfinite(end) or start == end:
+        raise InvalidInput("phase", f"need finite start ≠ end, got {start}, {end}")
+    return Phase(qw, vw, float(start), float(end))
+
+
+def virtual_constraints(mech: Mechanism, phase: Phase, curves: np.ndarray) -> Outputs:
+    """Seed 003's outputs ``y = q_act − h_d(s)``, ``h_d`` a Bezier curve per actuator.
+
+    Args:
+        mech: The mechanism.
+        phase: The phase variable.
+        curves: Bezier coefficients, shape ``(M + 1, n_act)``, columns ordered as
+            ``mech.actuators`` (values of the actuated coordinates [rad or m]).
+
+    Returns:
+        The :class:`Outputs`: ``H = S − h_d'(s) ⊗ ∂s/∂q``, ``Ḣ v = −h_d''(s) ṡ²``.
+    """
+    coeffs = np.asarray(curves, dtype=float)
+    if coeffs.ndim != 2 or coeffs.shape[1] != mech.n_act or len(coeffs) < 2:
+        raise InvalidInput("curves", f"expected (M + 1 ≥ 2, {mech.n_act}), got {coeffs.shape}")
+    if not np.all(np.isfinite(coeffs)):
+        raise InvalidInput("curves", "contains NaN or inf")
+    bezier = Bezier(coeffs)
+    select = np.zeros((mech.n_act, mech.nv))
+    select[np.arange(mech.n_act), mech.actuated_v] = 1.0
+    ds_dv = phase.v_weights / (phase.end - phase.start)
+
+    def value(q: np.ndarray) -> np.ndarray:
+        return q[mech.actuated_q] - bezier(phase.s(q))[0]
+
+    def jacobian(q: np.ndarray) -> np.ndarray:
+        return select - np.outer(bezier(phase.s(q))[1], ds_dv)
+
+    def drift(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return -bezier(phase.s(q))[2] * phase.rate(v) ** 2
+
+    return Outputs(value, jacobian, drift)
+
+
+class OutputController:
+    """Actuator forces that give ``ÿ = −K_p y − K_d ẏ`` (input-output linearisation).
+
+    Call it as a torque law: ``controller(t, q, v) -> τ_act``, for :func:`~pinleg.dynamics.
+    simulate` or :func:`~pinleg.dynamics.simulate_hybrid` (in a phase holding ``contacts``).
+    """
+
+    def __init__(
+        self,
+        mech: Mechanism,
+        outputs: Outputs,
+        kp: float | Sequence[float],
+        kd: float | Sequence[float],
+        contacts: Sequence[str] = (),
+    ):
+        self.mech, self.outputs = mech, outputs
+        self.kp = np.broadcast_to(np.asarray(kp, dtype=float), (mech.n_act,)).copy()
+        self.kd = np.broadcast_to(np.asarray(kd, dtype=float), (mech.n_act,)).copy()
+        if not (np.all(np.isfinite(self.kp)) and np.all(np.isfinite(self.kd))):
+            raise InvalidInput("gains", "contain NaN or inf")
+        self.solver = forward_solver(mech, contacts)
+        self._unit = np.eye(mech.n_act)
+        self._zero = np.zeros(mech.n_act)
+
+    def affine(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(a₀, A)`` with ``v̇ = a₀ + A τ_act``, shapes ``(nv,)`` and ``(nv, n_act)``."""
+        acc = self.solver.accelerations
+        a0 = acc(q, v, self._zero)
+        cols = [acc(q, v, e) - a0 for e in self._unit]
+        return a0, np.column_stack(cols)
+
+    def __call__(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """The actuator forces at a state [N or N·m], shape ``(n_act,)``.
+
+        Raises:
+            SingularConfiguration: The decoupling matrix ``H A`` is singular there.
+        """
+        q = as_vector(q, self.mech.nq, "q")
+        v = as_vector(v, self.mech.nv, "v")
+        h = self.outputs
+        y, jac = h.value(q), h.jacobian(q)
+        a0, a_tau = self.affine(q, v)
+        decoupling = jac @ a_tau
+        sv = np.linalg.svd(decoupling, compute_uv=False)
+        if sv[-1] <= sv[0] / DECOUPLING_COND_MAX:
+            cond = np.inf if sv[-1] == 0 else sv[0] / sv[-1]
+            raise SingularConfiguration("the decoupling matrix H A", cond, DECOUPLING_COND_MAX)
+        rhs = -self.kp * y - self.kd * (jac @ v) - jac @ a0 - h.drift(q, v)
+        return np.linalg.solve(decoupling, rhs)
