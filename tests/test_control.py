@@ -92,35 +92,66 @@ def test_control_input_errors():
         control.OutputController(m, blind, KP, KD)(0.0, m.q0, np.zeros(3))
 
 
+class Walker:
+    """Seed 003's biped in single support on virtual constraints, with touchdown, impact and
+    relabelling; ``lean`` is the torso's absolute angle on the curves (negative: forward)."""
+
+    def __init__(self, lean: float, gains=(2500.0, 100.0)):
+        from pinleg.gait.curves import Bezier
+
+        m = self.m = mech("three_link_biped_floating")
+        self.phase = control.phase(m, {"stance": 1.0}, 0.2, -0.2)
+        # swing leg: the mirror of the stance leg plus a bump ahead; torso at ``lean``
+        self.curves = np.array(
+            [
+                [-0.4, lean - 0.2],
+                [-0.15, lean - 0.1],
+                [0.1, lean],
+                [0.25, lean + 0.1],
+                [0.4, lean + 0.2],
+            ]
+        )
+        self.bezier = Bezier(self.curves)
+        self.outputs = control.virtual_constraints(m, self.phase, self.curves)
+        ctl = control.OutputController(m, self.outputs, *gains, contacts=["stance_foot"])
+        height = dyn.foot_height(m, "swing_foot")
+
+        def touchdown(t, q, v):  # continuous: only a swing foot ahead of the stance foot lands
+            p = kin.foot_positions(m, q)
+            return max(height(t, q, v), p["stance_foot"][0] - p["swing_foot"][0])
+
+        reset = dyn.impact_reset(m, ["swing_foot"], relabel=dyn.swap_legs_three_link)
+        step = dyn.Transition("touchdown", touchdown, "single", reset)
+        self.modes = {"single": dyn.Mode(("stance_foot",), [step], tau_act=ctl)}
+
+    def state(self, angles, rates):
+        """Stance foot on the ground at rest: the base follows from the joint state."""
+        m = self.m
+        q = np.concatenate([[0.0, 0.0], angles])
+        q[1] -= kin.foot_position(m, q, "stance_foot")[2]
+        v = np.concatenate([[0.0, 0.0], rates])
+        jf = kin.foot_jacobian(m, q, "stance_foot")[[0, 2]]
+        v[:2] = -np.linalg.solve(jf[:, :2], jf[:, 2:] @ v[2:])
+        return q, v
+
+    def on_surface(self, theta, dtheta):
+        hd, dhd, _ = self.bezier(self.phase.s(np.array([0, 0, theta, 0, 0])))
+        return self.state(
+            np.concatenate([[theta], hd]),
+            np.concatenate([[dtheta], dhd * dtheta / (self.phase.end - self.phase.start)]),
+        )
+
+    def walk(self, q, v, duration, dt=2e-3):
+        return dyn.simulate_hybrid(self.m, self.modes, "single", q, v, duration, dt)
+
+
 def test_the_biped_walks_on_its_virtual_constraints():
     """Seed 003's loop: single support under the virtual-constraint controller, touchdown,
     impact and relabelling, again. Every impact leaves the position outputs on the surface
     (the curves are impact-consistent) and the controller brings the velocities back."""
-    m = mech("three_link_biped_floating")
-    ph = control.phase(m, {"stance": 1.0}, 0.2, -0.2)
-    # swing leg: the mirror of the stance leg plus a bump ahead; torso leaning 0.05 rad
-    curves = np.array([[-0.4, -0.15], [-0.15, -0.05], [0.1, 0.05], [0.25, 0.15], [0.4, 0.25]])
-    out = control.virtual_constraints(m, ph, curves)
-    ctl = control.OutputController(m, out, 2500.0, 100.0, contacts=["stance_foot"])  # ω = 50
-    from pinleg.gait.curves import Bezier
-
-    theta, dtheta = 0.0, -1.3  # mid-step, on the constraint surface
-    hd, dhd, _ = Bezier(curves)(ph.s(np.array([0, 0, theta, 0, 0])))
-    q = np.array([0.0, 0.0, theta, *hd])
-    q[1] -= kin.foot_position(m, q, "stance_foot")[2]
-    v = np.concatenate([[0.0, 0.0, dtheta], dhd * dtheta / (ph.end - ph.start)])
-    jf = kin.foot_jacobian(m, q, "stance_foot")[[0, 2]]
-    v[:2] = -np.linalg.solve(jf[:, :2], jf[:, 2:] @ v[2:])
-    height = dyn.foot_height(m, "swing_foot")
-
-    def touchdown(t, q, v):
-        p = kin.foot_positions(m, q)
-        return max(height(t, q, v), p["stance_foot"][0] - p["swing_foot"][0])
-
-    reset = dyn.impact_reset(m, ["swing_foot"], relabel=dyn.swap_legs_three_link)
-    step = dyn.Transition("touchdown", touchdown, "single", reset)
-    modes = {"single": dyn.Mode(("stance_foot",), [step], tau_act=ctl)}
-    sim = dyn.simulate_hybrid(m, modes, "single", q, v, 2.0, 2e-3)
+    w = Walker(lean=0.05)
+    m, out = w.m, w.outputs
+    sim = w.walk(*w.on_surface(0.0, -1.3), 2.0)
     assert len(sim.events) >= 4
     for e in sim.events:
         assert abs(kin.foot_position(m, e.q_minus, "swing_foot")[2]) <= 1e-9
@@ -129,3 +160,73 @@ def test_the_biped_walks_on_its_virtual_constraints():
         assert e.q_plus[2] > 0.19  # the new stance leg starts ahead of the hip
     assert np.all(np.diff([e.q_minus[0] for e in sim.events]) > 0.2)  # it walks forward
     assert sim.contact_drift.max() <= 1e-8
+
+
+def test_a_forward_leaning_walker_has_a_stable_periodic_gait():
+    """Leaning forward, the walker settles into a periodic gait: the return map on the
+    post-impact rates (joints on the surface at the start of a step) has a fixed point; a
+    walk started there repeats itself, and a perturbation shrinks by the largest |λ| of
+    the map's Jacobian at every step."""
+    w = Walker(lean=-0.2)
+    angles = np.concatenate([[0.2], w.bezier(0.0)[0]])
+    dt = 5e-3
+
+    def build(z):
+        return w.state(angles, z)
+
+    step = dyn.return_map(w.m, w.modes, "single", "touchdown", build, lambda q, v: v[2:], dt, 2.0)
+    orbit = dyn.periodic_orbit(step, np.array([-1.2, 0.3, 0.75]))
+    assert orbit.residual <= 1e-9 and orbit.stable
+    lam = np.max(np.abs(orbit.eigenvalues))
+    assert 0.5 < lam < 1.0 and 0.25 < orbit.period < 0.5
+    # independently of return_map: walk two steps from the fixed point, and from a perturbation
+    sim = dyn.simulate_hybrid(w.m, w.modes, "single", *build(orbit.z), 2.5 * orbit.period, dt)
+    assert len(sim.events) == 2
+    first, second = (np.abs(e.v_plus[2:] - orbit.z).max() for e in sim.events)
+    assert first <= 1e-9
+    # the map starts each step exactly on the surface; a real impact leaves the joints off
+    # it by the outputs' error just before, about 1e-7 here
+    assert second <= 1e-5
+    delta = np.array([0.02, 0.0, 0.0])
+    sim = dyn.simulate_hybrid(
+        w.m, w.modes, "single", *build(orbit.z + delta), 4.5 * orbit.period, dt
+    )
+    d = [np.abs(e.v_plus[2:] - orbit.z).max() for e in sim.events]
+    assert len(d) >= 4 and all(abs(b / a - lam) <= 0.02 for a, b in zip(d[1:], d[2:], strict=False))
+
+
+def test_return_map_errors():
+    w = Walker(lean=-0.2)
+    build = lambda z: w.on_surface(0.2, z[0])  # noqa: E731
+    with pytest.raises(UnknownName, match="landing"):
+        dyn.return_map(w.m, w.modes, "single", "landing", build, lambda q, v: v[2:3], 5e-3, 2.0)
+    short = dyn.return_map(
+        w.m, w.modes, "single", "touchdown", build, lambda q, v: v[2:3], 5e-3, 0.05
+    )
+    with pytest.raises(dyn.NoEvent, match="touchdown"):
+        short(np.array([-1.2]))
+    with pytest.raises(dyn.NoPeriodicOrbit):
+        dyn.periodic_orbit(lambda z: (z + 1.0, None), np.zeros(2))
+
+
+@pytest.mark.slow
+def test_full_state_return_map_matches_the_walk():
+    """The return map on all six post-impact joint coordinates: its largest eigenvalue is the
+    rate at which a long walk approaches the orbit."""
+    w = Walker(lean=-0.2)
+    sim = w.walk(*w.on_surface(0.0, -1.3), 4.0)
+    zs = [np.concatenate([e.q_plus[2:], e.v_plus[2:]]) for e in sim.events]
+    step = dyn.return_map(
+        w.m,
+        w.modes,
+        "single",
+        "touchdown",
+        lambda z: w.state(z[:3], z[3:]),
+        lambda q, v: np.concatenate([q[2:], v[2:]]),
+        2e-3,
+        2.0,
+    )
+    orbit = dyn.periodic_orbit(step, zs[-1])
+    assert orbit.residual <= 1e-9 and orbit.stable
+    d = np.array([np.abs(z - orbit.z).max() for z in zs])
+    assert abs(d[-1] / d[-2] - np.max(np.abs(orbit.eigenvalues))) <= 5e-3
