@@ -64,6 +64,20 @@
     <origin rpy="0 0 0" xyz="0 0 0"/>
   </joint>
   <pinleg:foot link="stance_foot"/>
+  <link name="stance_leg_rod">
+    <visual>
+      <origin rpy="0 0.0 0.0" xyz="0.0 0.0 0.5"/>
+      <geometry>
+        <cylinder length="1.0" radius="0.02"/>
+      </geometry>
+      <material name="blue"/>
+    </visual>
+  </link>
+  <joint name="stance_leg_rod_fixed" type="fixed">
+    <parent link="stance_leg"/>
+    <child link="stance_leg_rod"/>
+    <origin rpy="0 0 0" xyz="0 0 0"/>
+  </joint>
   <link name="hip">
     <inertial>
       <origin rpy="0 0 0" xyz="0 0 0"/>
@@ -120,6 +134,20 @@
     <origin rpy="0 0 0" xyz="0 0 -1.0"/>
   </joint>
   <pinleg:foot link="swing_foot"/>
+  <link name="swing_leg_rod">
+    <visual>
+      <origin rpy="0 3.141592653589793 0.0" xyz="0.0 0.0 -0.5"/>
+      <geometry>
+        <cylinder length="1.0" radius="0.02"/>
+      </geometry>
+      <material name="orange"/>
+    </visual>
+  </link>
+  <joint name="swing_leg_rod_fixed" type="fixed">
+    <parent link="swing_leg"/>
+    <child link="swing_leg_rod"/>
+    <origin rpy="0 0 0" xyz="0 0 0"/>
+  </joint>
   <link name="torso">
     <inertial>
       <origin rpy="0 0 0" xyz="0 0 0.5"/>
@@ -150,4 +178,18 @@
       <mechanicalReduction>1</mechanicalReduction>
     </actuator>
   </transmission>
+  <link name="torso_rod">
+    <visual>
+      <origin rpy="0 0.0 0.0" xyz="0.0 0.0 0.25"/>
+      <geometry>
+        <cylinder length="0.5" radius="0.02"/>
+      </geometry>
+      <material name="red"/>
+    </visual>
+  </link>
+  <joint name="torso_rod_fixed" type="fixed">
+    <parent link="torso"/>
+    <child link="torso_rod"/>
+    <origin rpy="0 0 0" xyz="0 0 0"/>
+  </joint>
 </robot>

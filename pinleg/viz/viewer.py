@@ -48,6 +48,10 @@ def _urdf_text(mech: Mechanism) -> str | None:
     return None
 
 
+#: Grid width per robot size (meshcat's grid is 20 m wide at scale 1).
+_GRID_SCALE = 2.4 / 20
+
+
 def _visual_model(mech: Mechanism) -> pin.GeometryModel | None:
     """The robot's visual geometry: the mechanism's own (SDF, example-robot-data), or its URDF's."""
     if mech.visual_model is not None and mech.visual_model.ngeoms:
@@ -134,25 +138,40 @@ class Viewer:
                         g.Cylinder(1.0, 0.012), g.MeshLambertMaterial(color=color, opacity=0.8)
                     )
         self._data = mech.model.createData()
-        self._frame_scene(mech.q0)
+        self._frame_scene(mech.q0[None])
         self.display(mech.q0)
 
-    def _frame_scene(self, q: np.ndarray) -> None:
-        """Stand the robot on the grid (lowest foot or joint at z = 0) and aim the camera."""
+    def _frame_scene(self, qs: np.ndarray) -> None:
+        """Stand the robot on the grid and aim the camera, for configurations ``qs (N, nq)``.
+
+        The scene is shifted so that the lowest point (joint, foot or centre of mass) over all
+        configurations is at z = 0 and the middle of their horizontal extent at the origin,
+        the camera's orbit target: a walker's whole path stays in view.
+        """
         model, data = self.mech.model, self._data
-        pin.framesForwardKinematics(model, data, q)
-        points = [data.oMi[j].translation for j in range(1, model.njoints)]
-        points += [data.oMf[model.getFrameId(f)].translation for f in self.mech.feet]
+        points = []
+        for q in qs[:: max(1, len(qs) // 200)]:
+            pin.framesForwardKinematics(model, data, q)
+            points += [data.oMi[j].translation.copy() for j in range(1, model.njoints)]
+            points += [data.oMf[model.getFrameId(f)].translation.copy() for f in self.mech.feet]
+            # the bodies' centres of mass too: a point-mass torso sits above every joint
+            points += [data.oMi[j].act(model.inertias[j].lever) for j in range(1, model.njoints)]
         pts = np.array(points) if points else np.zeros((1, 3))
-        lift = pin.SE3(np.eye(3), np.array([0.0, 0.0, -pts[:, 2].min()])).homogeneous
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        shift = np.array([-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, -lo[2]])
+        lift = pin.SE3(np.eye(3), shift).homogeneous
         for node in (self.prefix, f"{self.prefix}_pinleg"):
             self.vis[node].set_transform(lift)
-        size = max(0.3, float(np.ptp(pts, axis=0).max()))
-        # the orbit target is the world origin (the lowest foot, after the lift): the camera
-        # looks at it from the front-left, above the robot's middle (y is up in this node)
+        size = max(0.3, float((hi - lo).max()))
+        # the camera looks at the origin from the front-left, above the robot's middle (y is
+        # up in this node)
         self.vis["/Cameras/default/rotated/<object>"].set_property(
             "position", [1.5 * size, 1.0 * size, 1.5 * size]
         )
+        # meshcat's grid is 20 m wide; lines that pass behind the camera are dropped by
+        # software renderers (headless Chromium's SwiftShader), which left only a far band of
+        # it in screenshots. A grid 2.4 scene sizes wide lies in front of the camera.
+        self.vis["/Grid"].set_transform(np.diag([_GRID_SCALE * size] * 3 + [1.0]))
 
     @property
     def url(self) -> str:
@@ -300,6 +319,7 @@ class Viewer:
             raise InvalidInput("q_sequence", f"expected finite (N, {self.mech.nq}), got {qs.shape}")
         if not dt > 0:
             raise InvalidInput("dt", f"must be positive, got {dt}")
+        self._frame_scene(qs)
         fps = 1.0 / dt
         anim = Animation(default_framerate=fps)
         for k, q in enumerate(qs):

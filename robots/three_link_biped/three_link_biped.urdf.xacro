@@ -10,6 +10,13 @@
 <robot name="three_link_biped" xmlns:xacro="http://www.ros.org/wiki/xacro" xmlns:pinleg="urn:pinleg">
   <xacro:include filename="../common/macros.xacro"/>
   <xacro:include filename="params.xacro"/>
+  <!-- a massless rod drawn along a point-mass link, from (0, 0, za) to (0, 0, zb) -->
+  <xacro:macro name="drawn_rod" params="link za zb color">
+    <link name="${link}_rod">
+      <xacro:rod_visual ax="0" ay="0" az="${za}" bx="0" by="0" bz="${zb}" r="0.02" color="${color}"/>
+    </link>
+    <xacro:fixed_joint name="${link}_rod_fixed" parent="${link}" child="${link}_rod" x="0" y="0" z="0"/>
+  </xacro:macro>
   <xacro:arg name="base" default="pinned"/>
   <xacro:materials/>
   <pinleg:gravity xyz="0 0 ${-tlb_g}"/>
@@ -28,6 +35,7 @@
                  axis="0 -1 0" lower="${-pi}" upper="${pi}" effort="0" velocity="100"/>
     <xacro:property name="hip_z" value="${tlb_r}"/>
     <xacro:foot name="stance_foot" parent="stance_leg" x="0" y="0" z="0"/>
+    <xacro:drawn_rod link="stance_leg" za="0" zb="${tlb_r}" color="blue"/>
   </xacro:if>
   <xacro:if value="${'$(arg base)' == 'floating'}">
     <xacro:massless_link name="base_x_link"/>
@@ -42,6 +50,7 @@
                  axis="0 -1 0" lower="${-pi}" upper="${pi}" effort="0" velocity="100"/>
     <xacro:property name="hip_z" value="0"/>
     <xacro:foot name="stance_foot" parent="stance_leg" x="0" y="0" z="${-tlb_r}"/>
+    <xacro:drawn_rod link="stance_leg" za="0" zb="${-tlb_r}" color="blue"/>
   </xacro:if>
 
   <xacro:point_link name="hip" m="${tlb_Mh}" x="0" y="0" z="0" r="0.06" color="dark"/>
@@ -52,9 +61,11 @@
                axis="0 -1 0" lower="${-pi}" upper="${pi}" effort="${tlb_effort}" velocity="100"/>
   <xacro:actuated joint="swing_hip"/>
   <xacro:foot name="swing_foot" parent="swing_leg" x="0" y="0" z="${-tlb_r}"/>
+  <xacro:drawn_rod link="swing_leg" za="0" zb="${-tlb_r}" color="orange"/>
 
   <xacro:point_link name="torso" m="${tlb_Mt}" x="0" y="0" z="${tlb_l}" color="red"/>
   <xacro:joint name="torso_hip" type="revolute" parent="stance_leg" child="torso" x="0" y="0" z="${hip_z}"
                axis="0 -1 0" lower="${-pi}" upper="${pi}" effort="${tlb_effort}" velocity="100"/>
   <xacro:actuated joint="torso_hip"/>
+  <xacro:drawn_rod link="torso" za="0" zb="${tlb_l}" color="red"/>
 </robot>
