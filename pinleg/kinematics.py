@@ -120,15 +120,24 @@ def velocity_basis_from(
     g[ind, np.arange(len(ind))] = 1.0
     if len(dep) == 0:
         return g
-    jd = jac[:, dep]
-    u, s, vt = np.linalg.svd(jd, full_matrices=False)
+    u, s, vt = dependent_svd(jac, dep)
+    g[dep] = -(vt.T / s) @ (u.T @ jac[:, ind])
+    return g
+
+
+def dependent_svd(jac: np.ndarray, dep: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Thin SVD ``(U, σ, Vᵀ)`` of the dependent block ``J[:, dep]``, checked for rank.
+
+    Raises:
+        SingularConfiguration: Its condition number exceeds :data:`LOOP_COND_MAX`.
+    """
+    u, s, vt = np.linalg.svd(jac[:, dep], full_matrices=False)
     if len(s) < len(dep) or s[-1] <= s[0] / LOOP_COND_MAX:
         cond = np.inf if len(s) < len(dep) or s[-1] == 0 else s[0] / s[-1]
         raise SingularConfiguration(
             "the loop Jacobian block of the dependent joints", cond, LOOP_COND_MAX
         )
-    g[dep] = -(vt.T / s) @ (u.T @ jac[:, ind])
-    return g
+    return u, s, vt
 
 
 def velocity_basis(mech: Mechanism, q: np.ndarray) -> np.ndarray:

@@ -25,6 +25,7 @@ import pinocchio as pin
 from pinleg import kinematics as kin
 from pinleg import loops as _loops
 from pinleg.dynamics._common import (
+    REACTION_RCOND,
     check_state,
     foot_forces,
     independent_columns,
@@ -89,6 +90,24 @@ def _tree_forces(
     return tau
 
 
+def _reactions(
+    jac: np.ndarray, rhs: np.ndarray, dep: np.ndarray, svd: tuple, consistent: bool
+) -> np.ndarray:
+    """The minimum-norm ``λ`` of ``Jᵀ λ = rhs`` (:func:`min_norm_reactions`), cheaply.
+
+    With every independent coordinate actuated the system is consistent and
+    ``λ = U σ⁻¹ Vᵀ rhs_dep`` from the SVD of ``J_dep`` already at hand is its exact
+    minimum-norm solution (``range J_dep = range J``). It is also what the least-squares
+    rule returns when no singular value of ``J`` falls under its cutoff, which holds if
+    ``σ_min(J_dep) > REACTION_RCOND ‖J‖_F`` (the nonzero singular values of ``J`` are at
+    least those of ``J_dep``, and ``σ_max(J) ≤ ‖J‖_F``). Otherwise the rule itself decides.
+    """
+    u, s, vt = svd
+    if consistent and s[-1] > REACTION_RCOND * np.linalg.norm(jac):
+        return u @ ((vt @ rhs[dep]) / s)
+    return min_norm_reactions(jac, rhs)
+
+
 def inverse_dynamics(
     mech: Mechanism,
     q: np.ndarray,
@@ -118,18 +137,20 @@ def inverse_dynamics(
     q, v, a = check_state(mech, q, v, a)
     forces = foot_forces(mech, foot_forces_world)
     tau_tree = _tree_forces(mech, q, v, a, forces)
+    dep, ind = mech.dependent_v, mech.independent_v
+    g = np.zeros((mech.nv, len(ind)))
+    g[ind, np.arange(len(ind))] = 1.0
     if mech.closures:
         jac = _loops.jacobian(mech.model, mech.data, mech.closures, q)
-        g = kin.velocity_basis_from(jac, mech.independent_v, mech.dependent_v)
-    else:
-        g = np.eye(mech.nv)[:, mech.independent_v]
+        u, s, vt = kin.dependent_svd(jac, dep)
+        g[dep] = -(vt.T / s) @ (u.T @ jac[:, ind])
     t_ind = g.T @ tau_tree
     act, free = independent_columns(mech)
     tau_act = t_ind[act]
     rhs = tau_tree.copy()
     rhs[mech.actuated_v] -= tau_act
     if mech.closures:
-        lam = min_norm_reactions(jac, rhs)
+        lam = _reactions(jac, rhs, dep, (u, s, vt), consistent=not len(free))
         residual = float(np.max(np.abs(jac.T @ lam - rhs), initial=0.0))
     else:
         lam = np.zeros(0)
