@@ -463,3 +463,21 @@ def test_pinocchio_constraints_jacobian_is_stale_until_constraint_dynamics(rng):
     fresh = pin.getConstraintsJacobian(m.model, data, solver.models, datas)
     assert np.abs(fresh - ref).max() <= 1e-12
     assert np.abs(stale - ref).max() > 1e-3
+
+
+@pytest.mark.parametrize("name", FULLY_ACTUATED_LOOPED)
+def test_reactions_from_the_dependent_svd_are_the_minimum_norm_ones(name, rng):
+    """inverse_dynamics takes λ from the SVD of J_dep when the least-squares rule would give
+    the same: it does, to rounding, on every fully actuated looped robot."""
+    from pinleg.dynamics._common import min_norm_reactions
+
+    m = mech(name)
+    for _ in range(10):
+        q, v, a = random_state(m, rng)
+        ident = dyn.inverse_dynamics(m, q, v, a, {m.feet[0]: rng.normal(size=3) * 50})
+        jac = kin.loop_jacobian(m, q)
+        rhs = ident.tau_tree.copy()
+        rhs[m.actuated_v] -= ident.tau_act
+        ref = min_norm_reactions(jac, rhs)
+        assert np.abs(ident.loop_forces - ref).max() <= 1e-9 * max(1.0, np.abs(ref).max())
+        assert ident.residual <= 1e-9 * max(1.0, np.abs(rhs).max())
