@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import pinocchio as pin
@@ -58,6 +59,16 @@ class LoopClosure:
     def rows(self) -> int:
         """Number of constraint rows: 3 for a point closure, 6 for a weld."""
         return LOOP_KINDS[self.kind]
+
+    @cached_property
+    def point1(self) -> np.ndarray:
+        """Closure point 1 in the frame of ``joint1`` (``placement1``'s translation)."""
+        return self.placement1.translation.copy()
+
+    @cached_property
+    def point2(self) -> np.ndarray:
+        """Closure point 2 in the frame of ``joint2``."""
+        return self.placement2.translation.copy()
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, LoopClosure):
@@ -118,13 +129,18 @@ def residual(
         pin.forwardKinematics(model, data, q)
     out = np.empty(n_rows(loops))
     row = 0
+    placements = data.oMi
     for loop in loops:
-        m1 = data.oMi[loop.joint1] * loop.placement1
-        m2 = data.oMi[loop.joint2] * loop.placement2
-        out[row : row + 3] = m1.translation - m2.translation
-        if loop.rows == 6:
+        if loop.kind == "fixed":
+            m1 = placements[loop.joint1] * loop.placement1
+            m2 = placements[loop.joint2] * loop.placement2
+            out[row : row + 3] = m1.translation - m2.translation
             out[row + 3 : row + 6] = m2.rotation @ pin.log3(m2.rotation.T @ m1.rotation)
-        row += loop.rows
+            row += 6
+        else:  # a point closure: SE3.act on the cached local points is the cheap product
+            p1 = placements[loop.joint1].act(loop.point1)
+            out[row : row + 3] = p1 - placements[loop.joint2].act(loop.point2)
+            row += 3
     return out
 
 
