@@ -40,6 +40,7 @@ __all__ = [
     "foot_jacobian",
     "foot_position",
     "foot_positions",
+    "foot_velocity",
     "inverse_kinematics",
     "loop_jacobian",
     "loop_rank",
@@ -412,6 +413,18 @@ def foot_jacobian(mech: Mechanism, q: np.ndarray, foot: str | None = None) -> np
     pin.updateFramePlacements(mech.model, mech.data)
     jf = pin.getFrameJacobian(mech.model, mech.data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
     return jf @ g
+
+
+def foot_velocity(
+    mech: Mechanism, q: np.ndarray, v: np.ndarray, foot: str | None = None
+) -> np.ndarray:
+    """Velocity of a foot in world axes [m/s], ``J_foot(q) v`` for a full velocity ``v``."""
+    _, fid = _foot_id(mech, foot)
+    q = _q(mech, q)
+    v = as_vector(v, mech.nv, "v")
+    pin.computeJointJacobians(mech.model, mech.data, q)
+    pin.updateFramePlacements(mech.model, mech.data)
+    return pin.getFrameJacobian(mech.model, mech.data, fid, pin.LOCAL_WORLD_ALIGNED)[:3] @ v
 
 
 @dataclass(frozen=True)

@@ -65,7 +65,7 @@ def test_hopper_hops():
         assert abs(e.guard) <= 1e-9
         if e.name == "touchdown":
             assert abs(kin.foot_position(m, e.q_minus, "foot")[2]) <= 1e-9
-            assert np.abs(kin.foot_jacobian(m, e.q_plus, "foot") @ e.v_plus).max() <= 1e-10
+            assert np.abs(kin.foot_velocity(m, e.q_plus, e.v_plus, "foot")).max() <= 1e-10
             assert dyn.kinetic_energy(m, e.q_plus, e.v_plus) <= dyn.kinetic_energy(
                 m, e.q_minus, e.v_minus
             )
@@ -172,7 +172,7 @@ def test_biped_step_matches_the_seed_impact_map():
     # after the relabelling the old swing leg is the stance leg: its absolute rate is φ̇2
     qn, vn = dyn.swap_legs_three_link(e.q_minus, np.concatenate([ref_v[3:], T @ ref_v[:3]]))
     assert np.allclose(e.v_plus, vn, atol=1e-9)
-    assert np.abs(kin.foot_jacobian(m, e.q_plus, "stance_foot") @ e.v_plus).max() <= 1e-10
+    assert np.abs(kin.foot_velocity(m, e.q_plus, e.v_plus, "stance_foot")).max() <= 1e-10
     assert sim.contact_drift.max() <= 1e-8
     assert [p[0] for p in sim.phases()] == ["single", "single"]
 
@@ -214,3 +214,87 @@ def test_samples_at_uniform_times():
     idx = sim.at(times)
     assert np.all(sim.t[idx] <= times) and idx[-1] == len(sim.t) - 1
     assert sim.mode[sim.at([sim.events[0].t])[0]] == "stance"  # after the reset at the event
+
+
+def dropped(m, height, pitch=0.0):
+    """The robot at its reference posture, lowest foot ``height`` above the ground."""
+    import pinocchio as pin
+
+    q = m.q0.copy()
+    if pitch:
+        q[3:7] = pin.Quaternion(pin.utils.rotate("y", pitch)).coeffs()
+    q[2] += height - min(kin.foot_position(m, q, f)[2] for f in m.feet)
+    return q
+
+
+def test_contact_modes_cover_every_set_of_feet():
+    m = mech("hybrid_quadruped")
+    modes = hy.contact_modes(m, mu=0.8)
+    assert len(modes) == 16 and "flight" in modes
+    assert hy.mode_name(["HR_foot", "FL_foot"]) in modes
+    for name, mode in modes.items():
+        held = set(mode.contacts)
+        assert name == hy.mode_name(mode.contacts)
+        kinds = sorted(tr.name.split()[0] for tr in mode.transitions)
+        assert kinds.count("touchdown") == 4 - len(held)
+        assert kinds.count("liftoff") == kinds.count("slip") == len(held)
+
+
+def test_a_level_drop_lands_on_all_four_feet_at_once():
+    m = mech("hybrid_quadruped")
+    h = 0.05
+    sim = hy.simulate_hybrid(
+        m, hy.contact_modes(m), "flight", dropped(m, h), np.zeros(m.nv), 0.2, 2e-3
+    )
+    (e,) = sim.events
+    g = -m.model.gravity.linear[2]
+    assert abs(e.t - np.sqrt(2 * h / g)) <= 1e-9  # a rigid free fall
+    assert e.target == hy.mode_name(m.feet)
+    for f in m.feet:
+        assert np.abs(kin.foot_velocity(m, e.q_plus, e.v_plus, f)).max() <= 1e-9
+    feet, hit = hy.unilateral_impact(m, e.q_minus, e.v_minus, m.feet)
+    assert set(feet) == set(m.feet) and np.all(hit.contact_impulses[:, 2] > 0)
+
+
+def test_a_pitched_drop_lands_front_feet_first():
+    m = mech("hybrid_quadruped")
+    sim = hy.simulate_hybrid(
+        m, hy.contact_modes(m), "flight", dropped(m, 0.03, pitch=0.05), np.zeros(m.nv), 0.15, 2e-3
+    )
+    assert [e.target for e in sim.events] == [
+        hy.mode_name(["FL_foot", "FR_foot"]),
+        hy.mode_name(m.feet),
+    ]
+    lowest = min(min(kin.foot_position(m, q, f)[2] for f in m.feet) for q in sim.q)
+    assert lowest >= -1e-9 and sim.contact_drift.max() <= 1e-8
+
+
+def test_unilateral_impact_lets_rising_feet_go():
+    """Falling while rolling: the right feet strike, the left ones rise and take no impulse,
+    where an impact holding all four feet would have to pull on the left ones."""
+    m = mech("hybrid_quadruped")
+    q = dropped(m, 0.0)
+    v = np.zeros(m.nv)
+    v[2], v[3] = -0.2, 2.0  # down, and rolling (local x)
+    assert [kin.foot_velocity(m, q, v, f)[2] > 0 for f in m.feet] == [True, False, True, False]
+    feet, hit = hy.unilateral_impact(m, q, v, m.feet)
+    assert feet == ("FR_foot", "HR_foot")
+    assert np.all(hit.contact_impulses[:, 2] > 0)
+    for f in ("FL_foot", "HL_foot"):
+        assert kin.foot_velocity(m, q, hit.v_plus, f)[2] > 0
+    held_all = dyn.impact(m, q, v, list(m.feet), actuators="free")
+    assert held_all.contact_impulses[:, 2].min() < 0
+
+
+def test_the_biped_lands_in_double_support():
+    m = mech("three_link_biped_floating")
+    sim = hy.simulate_hybrid(
+        m, hy.contact_modes(m), "flight", dropped_planar(m, 0.02), np.zeros(m.nv), 0.2, 1e-3
+    )
+    assert [e.target for e in sim.events] == [hy.mode_name(["stance_foot", "swing_foot"])]
+
+
+def dropped_planar(m, height):
+    q = m.q0.copy()
+    q[1] += height - min(kin.foot_position(m, q, f)[2] for f in m.feet)
+    return q

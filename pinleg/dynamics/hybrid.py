@@ -34,7 +34,7 @@ from pinleg.dynamics.forward import (
     forward_solver,
     rk4_step,
 )
-from pinleg.dynamics.impact import impact
+from pinleg.dynamics.impact import Impact, impact
 from pinleg.exceptions import InvalidInput, NonFiniteResult, PinlegError, UnknownName
 from pinleg.mechanism import Mechanism
 
@@ -71,13 +71,14 @@ class Transition:
         name: Name of the event (``"touchdown"``).
         guard: ``g(t, q, v)``; the transition fires when it crosses zero from above.
         target: Name of the mode entered; ``None`` ends the simulation at the event (a fall,
-            a foot that starts to slip).
+            a foot that starts to slip); or ``(q⁺, v⁺) -> name`` to choose it from the state
+            after the reset (which feet an impact left on the ground).
         reset: ``(q⁻, v⁻) -> (q⁺, v⁺)``; ``None`` keeps the state.
     """
 
     name: str
     guard: GuardFn
-    target: str | None
+    target: str | None | Callable[[np.ndarray, np.ndarray], str]
     reset: ResetFn | None = None
 
 
@@ -273,7 +274,7 @@ def _check_modes(mech: Mechanism, modes: Mapping[str, Mode], start: str) -> None
     for name, mode in modes.items():
         foot_ids(mech, mode.contacts)
         for tr in mode.transitions:
-            if tr.target is not None and tr.target not in modes:
+            if isinstance(tr.target, str) and tr.target not in modes:
                 raise UnknownName(f"target mode of {name}/{tr.name}", tr.target, names, mech.name)
 
 
@@ -392,12 +393,15 @@ def simulate_hybrid(
         g_at = _guard_value(tr, t, q, v)
         q_plus, v_plus = (q, v) if tr.reset is None else tr.reset(q, v)
         q_plus, v_plus = check_state(mech, q_plus, v_plus)
-        events.append(Event(t, tr.name, name, tr.target, q, v, q_plus, v_plus, g_at))
+        target = tr.target(q_plus, v_plus) if callable(tr.target) else tr.target
+        if target is not None and target not in modes:
+            raise UnknownName(f"target mode of {name}/{tr.name}", target, list(modes), mech.name)
+        events.append(Event(t, tr.name, name, target, q, v, q_plus, v_plus, g_at))
         if len(events) > max_events:
             raise TooManyEvents(len(events), t, tr.name)
-        if tr.target is None:
+        if target is None:
             break
-        name, q, v = tr.target, q_plus, v_plus  # recorded at the top of the next phase
+        name, q, v = target, q_plus, v_plus  # recorded at the top of the next phase
     return HybridSimulation(
         t=np.array(ts),
         q=np.array(qs),
@@ -571,3 +575,140 @@ def periodic_orbit(
         period=float(cycle.t[-1]),
         cycle=cycle,
     )
+
+
+def mode_name(feet: Sequence[str]) -> str:
+    """Name of the contact mode holding ``feet``: ``"flight"``, or the feet joined by ``+``."""
+    return "+".join(sorted(feet)) if feet else "flight"
+
+
+def unilateral_impact(
+    mech: Mechanism,
+    q: np.ndarray,
+    v: np.ndarray,
+    candidates: Sequence[str],
+    restitution: float = 0.0,
+    actuators: str = "free",
+    tol: float = 1e-9,
+) -> tuple[tuple[str, ...], Impact]:
+    """A rigid impact where each candidate foot either takes a pushing impulse or leaves.
+
+    Moreau's inelastic impact with unilateral contacts: the feet ``A`` that strike take
+    impulses whose vertical component is ``≥ 0`` and come to rest (no slip), every other
+    candidate leaves with a vertical velocity ``≥ 0``. The subsets of ``candidates`` are tried
+    from the largest down; the first that satisfies both is the answer.
+
+    Returns:
+        The striking feet and their :class:`~pinleg.dynamics.Impact`.
+
+    Raises:
+        ImpactInfeasible: No subset satisfies the conditions.
+    """
+    from itertools import combinations
+
+    candidates = tuple(candidates)
+    for size in range(len(candidates), -1, -1):
+        for feet in combinations(candidates, size):
+            hit = impact(mech, q, v, list(feet), restitution, actuators)
+            if feet and np.min(hit.contact_impulses[:, 2]) < -tol:
+                continue
+            rest = [f for f in candidates if f not in feet]
+            if any(
+                kin.foot_velocity(mech, q, hit.v_plus, f)[2] < -tol * max(1.0, _speed(v))
+                for f in rest
+            ):
+                continue
+            return feet, hit
+    raise NoConsistentImpact(candidates)
+
+
+class NoConsistentImpact(PinlegError):
+    """No set of striking feet gives pushing impulses while the other feet leave."""
+
+    def __init__(self, candidates: Sequence[str]):
+        self.candidates = tuple(candidates)
+        super().__init__(
+            f"no consistent impact of the feet {self.candidates}: every set of striking feet "
+            "needs a pulling impulse or sends another foot into the ground"
+        )
+
+
+def _speed(v: np.ndarray) -> float:
+    return float(np.max(np.abs(v), initial=0.0))
+
+
+def contact_modes(
+    mech: Mechanism,
+    feet: Sequence[str] | None = None,
+    restitution: float = 0.0,
+    ground: float = 0.0,
+    mu: float | None = None,
+    tau_act: TorqueFn | None = None,
+    touch_tol: float = 1e-9,
+) -> dict[str, Mode]:
+    """A mode for every set of feet on a horizontal ground, with the events between them.
+
+    From the mode holding the feet ``S`` (named by :func:`mode_name`):
+
+    * a foot ``f ∉ S`` reaching the ground fires ``"touchdown <f>"``: a
+      :func:`unilateral_impact` among ``S``, ``f`` and every other foot at the ground
+      (within ``touch_tol``) decides which feet strike together, and the motion continues in
+      the mode of the feet left at rest on the ground;
+    * a foot ``f ∈ S`` whose vertical ground force reaches zero fires ``"liftoff <f>"``;
+    * with ``mu``, a foot whose friction margin ``μ F_z − |F_t|`` reaches zero fires
+      ``"slip <f>"``, which ends the simulation (sliding is not modelled).
+
+    ``tau_act`` must be the torque law of the simulation (the lift-off and slip guards
+    evaluate the ground forces with it).
+    """
+    feet = tuple(mech.feet if feet is None else feet)
+    foot_ids(mech, feet)
+
+    def resting(q: np.ndarray, v: np.ndarray) -> str:
+        on = [
+            f
+            for f in feet
+            if abs(kin.foot_position(mech, q, f)[2] - ground) <= touch_tol
+            and np.max(np.abs(kin.foot_velocity(mech, q, v, f))) <= 1e-9 * max(1.0, _speed(v))
+        ]
+        return mode_name(on)
+
+    def landing(held: tuple[str, ...], foot: str) -> ResetFn:
+        def reset(q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            near = [
+                f
+                for f in feet
+                if f not in held
+                and f != foot
+                and abs(kin.foot_position(mech, q, f)[2] - ground) <= touch_tol
+            ]
+            _, hit = unilateral_impact(mech, q, v, (*held, foot, *near), restitution)
+            return q, hit.v_plus
+
+        return reset
+
+    from itertools import combinations
+
+    modes: dict[str, Mode] = {}
+    for size in range(len(feet) + 1):
+        for held in combinations(feet, size):
+            out = [
+                Transition(
+                    f"touchdown {f}", foot_height(mech, f, ground), resting, landing(held, f)
+                )
+                for f in feet
+                if f not in held
+            ]
+            for f in held:
+                rest = tuple(g for g in held if g != f)
+                out.append(
+                    Transition(
+                        f"liftoff {f}", normal_force(mech, f, held, tau_act), mode_name(rest)
+                    )
+                )
+                if mu is not None:
+                    out.append(
+                        Transition(f"slip {f}", friction_margin(mech, f, held, mu, tau_act), None)
+                    )
+            modes[mode_name(held)] = Mode(held, tuple(out))
+    return modes
