@@ -252,7 +252,7 @@ def test_a_level_drop_lands_on_all_four_feet_at_once():
     assert e.target == hy.mode_name(m.feet)
     for f in m.feet:
         assert np.abs(kin.foot_velocity(m, e.q_plus, e.v_plus, f)).max() <= 1e-9
-    feet, hit = hy.unilateral_impact(m, e.q_minus, e.v_minus, m.feet)
+    feet, hit = dyn.unilateral_impact(m, e.q_minus, e.v_minus, m.feet)
     assert set(feet) == set(m.feet) and np.all(hit.contact_impulses[:, 2] > 0)
 
 
@@ -277,7 +277,7 @@ def test_unilateral_impact_lets_rising_feet_go():
     v = np.zeros(m.nv)
     v[2], v[3] = -0.2, 2.0  # down, and rolling (local x)
     assert [kin.foot_velocity(m, q, v, f)[2] > 0 for f in m.feet] == [True, False, True, False]
-    feet, hit = hy.unilateral_impact(m, q, v, m.feet)
+    feet, hit = dyn.unilateral_impact(m, q, v, m.feet)
     assert feet == ("FR_foot", "HR_foot")
     assert np.all(hit.contact_impulses[:, 2] > 0)
     for f in ("FL_foot", "HL_foot"):

@@ -25,7 +25,6 @@ from pinleg.dynamics.hybrid import (
     Event,
     HybridSimulation,
     Mode,
-    NoConsistentImpact,
     NoEvent,
     NoPeriodicOrbit,
     PeriodicOrbit,
@@ -40,15 +39,16 @@ from pinleg.dynamics.hybrid import (
     periodic_orbit,
     return_map,
     simulate_hybrid,
-    unilateral_impact,
 )
 from pinleg.dynamics.impact import (
     Impact,
     ImpactInfeasible,
+    NoConsistentImpact,
     PrescribedJump,
     impact,
     prescribed_jump,
     swap_legs_three_link,
+    unilateral_impact,
 )
 from pinleg.dynamics.inverse import (
     FootSpaceDynamics,

@@ -117,3 +117,8 @@ def min_norm_reactions(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     report the same reactions.
     """
     return np.linalg.lstsq(jac.T, rhs, rcond=REACTION_RCOND)[0]
+
+
+def max_abs(x: np.ndarray) -> float:
+    """``max |x_i|`` (0 for an empty array): the scale of a velocity in tolerances."""
+    return float(np.max(np.abs(x), initial=0.0))

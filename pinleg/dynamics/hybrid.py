@@ -26,7 +26,7 @@ import numpy as np
 import scipy.optimize
 
 from pinleg import kinematics as kin
-from pinleg.dynamics._common import check_state, foot_ids
+from pinleg.dynamics._common import check_state, foot_ids, max_abs
 from pinleg.dynamics.forward import (
     TorqueFn,
     _project,
@@ -34,7 +34,7 @@ from pinleg.dynamics.forward import (
     forward_solver,
     rk4_step,
 )
-from pinleg.dynamics.impact import Impact, impact
+from pinleg.dynamics.impact import impact, unilateral_impact
 from pinleg.exceptions import InvalidInput, NonFiniteResult, PinlegError, UnknownName
 from pinleg.mechanism import Mechanism
 
@@ -582,61 +582,6 @@ def mode_name(feet: Sequence[str]) -> str:
     return "+".join(sorted(feet)) if feet else "flight"
 
 
-def unilateral_impact(
-    mech: Mechanism,
-    q: np.ndarray,
-    v: np.ndarray,
-    candidates: Sequence[str],
-    restitution: float = 0.0,
-    actuators: str = "free",
-    tol: float = 1e-9,
-) -> tuple[tuple[str, ...], Impact]:
-    """A rigid impact where each candidate foot either takes a pushing impulse or leaves.
-
-    Moreau's inelastic impact with unilateral contacts: the feet ``A`` that strike take
-    impulses whose vertical component is ``≥ 0`` and come to rest (no slip), every other
-    candidate leaves with a vertical velocity ``≥ 0``. The subsets of ``candidates`` are tried
-    from the largest down; the first that satisfies both is the answer.
-
-    Returns:
-        The striking feet and their :class:`~pinleg.dynamics.Impact`.
-
-    Raises:
-        ImpactInfeasible: No subset satisfies the conditions.
-    """
-    from itertools import combinations
-
-    candidates = tuple(candidates)
-    for size in range(len(candidates), -1, -1):
-        for feet in combinations(candidates, size):
-            hit = impact(mech, q, v, list(feet), restitution, actuators)
-            if feet and np.min(hit.contact_impulses[:, 2]) < -tol:
-                continue
-            rest = [f for f in candidates if f not in feet]
-            if any(
-                kin.foot_velocity(mech, q, hit.v_plus, f)[2] < -tol * max(1.0, _speed(v))
-                for f in rest
-            ):
-                continue
-            return feet, hit
-    raise NoConsistentImpact(candidates)
-
-
-class NoConsistentImpact(PinlegError):
-    """No set of striking feet gives pushing impulses while the other feet leave."""
-
-    def __init__(self, candidates: Sequence[str]):
-        self.candidates = tuple(candidates)
-        super().__init__(
-            f"no consistent impact of the feet {self.candidates}: every set of striking feet "
-            "needs a pulling impulse or sends another foot into the ground"
-        )
-
-
-def _speed(v: np.ndarray) -> float:
-    return float(np.max(np.abs(v), initial=0.0))
-
-
 def contact_modes(
     mech: Mechanism,
     feet: Sequence[str] | None = None,
@@ -669,7 +614,7 @@ def contact_modes(
             f
             for f in feet
             if abs(kin.foot_position(mech, q, f)[2] - ground) <= touch_tol
-            and np.max(np.abs(kin.foot_velocity(mech, q, v, f))) <= 1e-9 * max(1.0, _speed(v))
+            and np.max(np.abs(kin.foot_velocity(mech, q, v, f))) <= 1e-9 * max(1.0, max_abs(v))
         ]
         return mode_name(on)
 

@@ -20,8 +20,9 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from pinleg import kinematics as kin
 from pinleg import loops as _loops
-from pinleg.dynamics._common import check_state, foot_ids, mass_matrix
+from pinleg.dynamics._common import check_state, foot_ids, mass_matrix, max_abs
 from pinleg.exceptions import InvalidInput, PinlegError
 from pinleg.mechanism import Mechanism
 
@@ -183,7 +184,6 @@ def prescribed_jump(
         v_minus: Velocity just before, loop-consistent.
         v_plus: Velocity just after, loop-consistent.
     """
-    from pinleg import kinematics as kin
     from pinleg.dynamics._common import independent_columns
 
     q, v_minus = check_state(mech, q, v_minus)
@@ -194,3 +194,54 @@ def prescribed_jump(
     lam = imp[act]
     qd_mean = 0.5 * (v_plus + v_minus)[mech.actuated_v]
     return PrescribedJump(actuator_impulses=lam, actuator_work=lam * qd_mean, unbalanced=imp[free])
+
+
+def unilateral_impact(
+    mech: Mechanism,
+    q: np.ndarray,
+    v: np.ndarray,
+    candidates: Sequence[str],
+    restitution: float = 0.0,
+    actuators: str = "free",
+    tol: float = 1e-9,
+) -> tuple[tuple[str, ...], Impact]:
+    """A rigid impact where each candidate foot either takes a pushing impulse or leaves.
+
+    Moreau's inelastic impact with unilateral contacts: the feet ``A`` that strike take
+    impulses whose vertical component is ``≥ 0`` and come to rest (no slip), every other
+    candidate leaves with a vertical velocity ``≥ 0``. The subsets of ``candidates`` are tried
+    from the largest down; the first that satisfies both is the answer.
+
+    Returns:
+        The striking feet and their :class:`~pinleg.dynamics.Impact`.
+
+    Raises:
+        ImpactInfeasible: No subset satisfies the conditions.
+    """
+    from itertools import combinations
+
+    candidates = tuple(candidates)
+    for size in range(len(candidates), -1, -1):
+        for feet in combinations(candidates, size):
+            hit = impact(mech, q, v, list(feet), restitution, actuators)
+            if feet and np.min(hit.contact_impulses[:, 2]) < -tol:
+                continue
+            rest = [f for f in candidates if f not in feet]
+            if any(
+                kin.foot_velocity(mech, q, hit.v_plus, f)[2] < -tol * max(1.0, max_abs(v))
+                for f in rest
+            ):
+                continue
+            return feet, hit
+    raise NoConsistentImpact(candidates)
+
+
+class NoConsistentImpact(PinlegError):
+    """No set of striking feet gives pushing impulses while the other feet leave."""
+
+    def __init__(self, candidates: Sequence[str]):
+        self.candidates = tuple(candidates)
+        super().__init__(
+            f"no consistent impact of the feet {self.candidates}: every set of striking feet "
+            "needs a pulling impulse or sends another foot into the ground"
+        )
