@@ -15,6 +15,9 @@ resets for the usual cases: :func:`foot_height`, :func:`normal_force`,
 ``single support → (swing foot reaches the ground: impact, legs swapped) → single support``;
 seed 004's hopper is
 ``flight → (touchdown: impact) → stance → (normal force reaches zero) → flight``.
+:func:`contact_modes` builds the modes of a robot with several feet (every set of feet on
+the ground, touchdowns resolved by unilateral impacts). :func:`return_map` and
+:func:`periodic_orbit` give a gait's step-to-step map, its fixed point and its stability.
 """
 
 from __future__ import annotations
