@@ -11,12 +11,13 @@ solved with proxsuite.
 
 from __future__ import annotations
 
-import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+
+from pinleg._cache import per_model
 
 ResidualFn = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 
@@ -40,12 +41,6 @@ class SolveResult:
     converged: bool
 
 
-#: Per live model (entries go with their model).
-_BOUNDED: weakref.WeakKeyDictionary[pin.Model, tuple[np.ndarray, np.ndarray, np.ndarray]] = (
-    weakref.WeakKeyDictionary()
-)
-
-
 def bounded_v(model: pin.Model) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Velocity indices of 1-dof joints, their q indices, and whether their limits are finite.
 
@@ -54,10 +49,7 @@ def bounded_v(model: pin.Model) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     Returns:
         ``(v_idx, q_idx, finite)`` for every joint with ``nq == nv == 1``.
     """
-    found = _BOUNDED.get(model)
-    if found is None:
-        found = _BOUNDED[model] = _bounded_v(model)
-    return found
+    return per_model(model, "bounded v", lambda: _bounded_v(model))
 
 
 def _bounded_v(model: pin.Model) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

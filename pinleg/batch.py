@@ -27,10 +27,13 @@ Pinocchio on every bundled robot.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+
+from pinleg._cache import per_model
 
 _AXES = dict(zip("XYZ", np.eye(3), strict=True))
 
@@ -165,8 +168,8 @@ class BatchKinematics:
     """Batched forward kinematics and point Jacobians of one Pinocchio model."""
 
     def __init__(self, model: pin.Model, joints: list[_Joint]):
-        self.model = model
         self.nq, self.nv = model.nq, model.nv
+        self._paths: dict[tuple[int, int], tuple[np.ndarray, np.ndarray]] = {}
         self._joints = joints
         self._masks = np.zeros((model.njoints, model.nv))
         for j in range(1, model.njoints):
@@ -177,7 +180,14 @@ class BatchKinematics:
 
     @classmethod
     def of(cls, model: pin.Model) -> BatchKinematics | None:
-        """Batched kinematics of a model, or ``None`` if a joint type is not covered."""
+        """Batched kinematics of a model, or ``None`` if a joint type is not covered.
+
+        Built once per live model (the cache does not keep the model alive).
+        """
+        return per_model(model, "batch kinematics", lambda: cls._build(model))
+
+    @classmethod
+    def _build(cls, model: pin.Model) -> BatchKinematics | None:
         joints = []
         for j in range(1, model.njoints):
             jm = model.joints[j]
@@ -322,6 +332,38 @@ class BatchKinematics:
         dofs = np.arange(self.nv) if dofs is None else np.asarray(dofs)
         mask = self._masks[joint][dofs][:, None, None]
         return self.dof_velocities(state, points, dofs) * mask
+
+    def closed_loop_jacobian(self, state: BatchState, loops: Sequence) -> np.ndarray:
+        """Jacobians ``(n_rows, nv, N)`` of loop closures at closed configurations.
+
+        At a closed loop both closure points are one point ``p``, so a point closure's rows
+        are ``s ⊙ (u + w × p)`` and a weld's rotation rows ``s ⊙ w``, with ``s`` +1 on the dofs
+        that move only ``joint1``, −1 on those that move only ``joint2`` (common ancestors
+        cancel). ``loops`` are :class:`pinleg.loops.LoopClosure` s (``joint1``, ``joint2``,
+        ``point1``, ``rows``), stacked as :func:`pinleg.loops.jacobian` stacks them.
+        """
+        n = state.w.shape[2]
+        out = np.zeros((sum(loop.rows for loop in loops), self.nv, n))
+        row = 0
+        for loop in loops:
+            cols, sign = self._path(loop.joint1, loop.joint2)
+            p = self.points(state, loop.joint1, loop.point1)
+            out[row : row + 3, cols] = np.transpose(
+                self.dof_velocities(state, p, cols) * sign, (1, 0, 2)
+            )
+            if loop.rows == 6:
+                out[row + 3 : row + 6, cols] = np.transpose(state.w[cols] * sign, (1, 0, 2))
+            row += loop.rows
+        return out
+
+    def _path(self, joint1: int, joint2: int) -> tuple[np.ndarray, np.ndarray]:
+        """The dofs between two joints and their signs ``(k,)``, ``(k, 1, 1)`` (cached)."""
+        key = (joint1, joint2)
+        if key not in self._paths:
+            s = self._masks[joint1] - self._masks[joint2]
+            cols = np.flatnonzero(s)
+            self._paths[key] = (cols, s[cols][:, None, None])
+        return self._paths[key]
 
     @staticmethod
     def dof_velocities(state: BatchState, points: np.ndarray, dofs: np.ndarray) -> np.ndarray:

@@ -12,10 +12,9 @@ Layouts:
 
 from __future__ import annotations
 
-from collections.abc import Callable, Hashable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import TypeVar
 
 import numpy as np
 import pinocchio as pin
@@ -144,25 +143,6 @@ class Mechanism:
         )
 
     __hash__ = None  # type: ignore[assignment]
-
-
-_DERIVED = "_derived"
-T = TypeVar("T")
-
-
-def derived(mech: Mechanism, key: Hashable, make: Callable[[], T]) -> T:
-    """An object computed from ``mech`` once and kept with it (freed with it).
-
-    Forward solvers, RNEA thread pools and index tables live here rather than in
-    module-level dictionaries, so a design sweep that loads thousands of mechanisms does not
-    keep them all alive, and a new mechanism never inherits a dead one's objects.
-    """
-    store = vars(mech).setdefault(_DERIVED, {})
-    try:
-        return store[key]
-    except KeyError:
-        value = store[key] = make()
-        return value
 
 
 def _actuator_indices(model: pin.Model, joints: Sequence[str], source: str) -> tuple[list, list]:

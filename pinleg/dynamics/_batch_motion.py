@@ -7,7 +7,7 @@ continuation, about 200-400 µs a sample). Here:
    one, which follows the branch and raises the usual errors;
 2. the samples between are started from the straight line between those solutions and
    solved together by Newton's method on the unknown coordinates ``U``, with the loop (and
-   foot) rows ``R`` picked once (:func:`~pinleg.dynamics.trajectory.independent_rows`) and
+   foot) rows ``R`` picked once (:func:`~pinleg.dynamics._common.independent_rows`) and
    the kinematics of :mod:`pinleg.batch`;
 3. velocities and accelerations of all samples follow from ``J_R,U v_U = ṗ_R − J_R,K v_K``
    and ``J_R,U a_U = p̈_R − J_R,K a_K − γ_R`` (``γ = J̇ v``, the rows' bias accelerations).
@@ -27,7 +27,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from pinleg import loops as _loops
+from pinleg._solve import bounded_v
 from pinleg.batch import BatchKinematics
+from pinleg.dynamics._common import independent_rows
 from pinleg.kinematics import FOOT_COND_MAX, LOOP_COND_MAX
 from pinleg.mechanism import FOOT_TOL, Mechanism
 
@@ -56,19 +58,11 @@ class Targets:
 
 def scalar_q_index(mech: Mechanism, cols: np.ndarray) -> np.ndarray | None:
     """``idx_q`` of velocity columns that belong to one-dof joints with ``nq = nv = 1``."""
-    out = []
-    model = mech.model
-    owner = {}
-    for j in range(1, model.njoints):
-        jm = model.joints[j]
-        for c in range(jm.idx_v, jm.idx_v + jm.nv):
-            owner[c] = jm
-    for c in cols:
-        jm = owner[int(c)]
-        if jm.nq != 1 or jm.nv != 1:
-            return None
-        out.append(jm.idx_q)
-    return np.array(out, dtype=int)
+    v_idx, q_idx, _ = bounded_v(mech.model)
+    q_of = dict(zip(v_idx.tolist(), q_idx.tolist(), strict=True))
+    if any(int(c) not in q_of for c in cols):
+        return None
+    return np.array([q_of[int(c)] for c in cols], dtype=int)
 
 
 def solve(
@@ -108,7 +102,7 @@ def solve(
     span = max(float(np.max(np.abs(np.diff(q[anchors][:, uq], axis=0)), initial=0.0)), 1e-3)
     q[:] = guess
     st = bk.forward(q[:1])
-    r_sel = _independent(rows.residual_jacobian(st, unknown, slice(0, 1))[1][:, :, 0])
+    r_sel = independent_rows(rows.residual_jacobian(st, unknown, slice(0, 1))[1][:, :, 0])
     threshold = FOOT_COND_MAX if len(feet.frames) else LOOP_COND_MAX
     ok = np.zeros(n, dtype=bool)
     for lo in range(0, n, BLOCK):
@@ -154,12 +148,6 @@ def _block(
     ok &= rows.consistent(jac, v[sl], rows.rates(sl, 1))
     ok &= rows.consistent(jac, a[sl], rows.rates(sl, 2), gamma)
     return ok, jac[r_sel][:, unknown]
-
-
-def _independent(jac_u: np.ndarray) -> np.ndarray:
-    from pinleg.dynamics.trajectory import independent_rows
-
-    return independent_rows(jac_u)
 
 
 def _rates(jac, r_sel, unknown, known, rhs, x) -> np.ndarray:
@@ -219,8 +207,8 @@ class _Rows:
 
     def _loop_points(self, st):
         for c in self.mech.closures:
-            p1 = self.bk.points(st, c.joint1, c.placement1.translation)
-            p2 = self.bk.points(st, c.joint2, c.placement2.translation)
+            p1 = self.bk.points(st, c.joint1, c.point1)
+            p2 = self.bk.points(st, c.joint2, c.point2)
             yield c, p1, p2
 
     def _foot_points(self, st):
@@ -245,15 +233,9 @@ class _Rows:
 
     def jacobian(self, st) -> np.ndarray:
         """All rows' Jacobian ``(m, nv, N)`` (closed loops: both points are one)."""
-        bk, out = self.bk, []
-        for c, p1, _ in self._loop_points(st):
-            sign = bk.support_mask(c.joint1) - bk.support_mask(c.joint2)
-            cols = np.arange(self.mech.nv)
-            out.append(
-                np.transpose(bk.dof_velocities(st, p1, cols) * sign[:, None, None], (1, 0, 2))
-            )
+        out = [self.bk.closed_loop_jacobian(st, self.mech.closures)]
         for j, p in self._foot_points(st):
-            out.append(np.transpose(bk.point_jacobian(st, j, p), (1, 0, 2)))
+            out.append(np.transpose(self.bk.point_jacobian(st, j, p), (1, 0, 2)))
         return np.concatenate(out)
 
     def rates(self, sl: slice, order: int) -> np.ndarray:

@@ -2,15 +2,16 @@
 
 from __future__ import annotations
 
-import weakref
 from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pinocchio as pin
+import scipy.linalg
 
-from pinleg.exceptions import UnknownName
+from pinleg._cache import derived, per_model
+from pinleg.exceptions import SingularConfiguration, UnknownName
 from pinleg.kinematics import as_vector
-from pinleg.mechanism import Mechanism, derived
+from pinleg.mechanism import Mechanism
 
 
 def check_state(mech: Mechanism, q: object, v: object, a: object | None = None) -> tuple:
@@ -75,15 +76,11 @@ def wrench_in_joint(
     return data.oMi[joint].actInv(pin.Force(force, tau))
 
 
-_MIMIC: weakref.WeakKeyDictionary[pin.Model, bool] = weakref.WeakKeyDictionary()
-
-
 def has_mimic(model: pin.Model) -> bool:
     """Whether the model has mimic joints (Cassie's geared rotors); cached per live model."""
-    found = _MIMIC.get(model)
-    if found is None:
-        found = _MIMIC[model] = any("Mimic" in j.shortname() for j in model.joints)
-    return found
+    return per_model(
+        model, "has mimic", lambda: any("Mimic" in j.shortname() for j in model.joints)
+    )
 
 
 def mass_matrix(mech: Mechanism, q: np.ndarray) -> np.ndarray:
@@ -122,3 +119,19 @@ def min_norm_reactions(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
 def max_abs(x: np.ndarray) -> float:
     """``max |x_i|`` (0 for an empty array): the scale of a velocity in tolerances."""
     return float(np.max(np.abs(x), initial=0.0))
+
+
+def independent_rows(jac_dep: np.ndarray) -> np.ndarray:
+    """Rows of ``J_dep`` that form a well-conditioned square block (pivoted QR of ``J_depᵀ``).
+
+    Raises:
+        SingularConfiguration: ``J_dep`` has fewer independent rows than columns.
+    """
+    n = jac_dep.shape[1]
+    _, r, piv = scipy.linalg.qr(jac_dep.T, pivoting=True, mode="economic")
+    diag = np.abs(np.diag(r))
+    if len(diag) < n or diag[n - 1] <= 1e-9 * max(diag[0], 1e-300):
+        raise SingularConfiguration(
+            "the loop Jacobian block of the dependent joints", float("inf"), 1e9
+        )
+    return np.sort(piv[:n])

@@ -19,6 +19,7 @@ import pinocchio as pin
 
 from pinleg import kinematics as kin
 from pinleg import loops as _loops
+from pinleg._cache import derived
 from pinleg.dynamics._common import (
     check_state,
     foot_ids,
@@ -27,7 +28,7 @@ from pinleg.dynamics._common import (
     min_norm_reactions,
 )
 from pinleg.exceptions import NonFiniteResult
-from pinleg.mechanism import Mechanism, derived
+from pinleg.mechanism import Mechanism
 
 #: Proximal settings of constraintDynamics: absolute/relative accuracy, mu, max iterations.
 #: With redundant rows (a planar loop closed by a 3D point) the multiplier's component along
@@ -273,6 +274,16 @@ class Simulation:
 
 
 TorqueFn = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
+
+
+def torque_law(mech: Mechanism, tau_act: TorqueFn | None) -> TorqueFn:
+    """``tau_act`` returning float arrays [N or N·m], or zero forces when it is ``None``."""
+    if tau_act is None:
+        zero = np.zeros(mech.n_act)
+        return lambda t, q, v: zero
+    return lambda t, q, v: np.asarray(tau_act(t, q, v), dtype=float)
+
+
 AccelFn = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
 
 
@@ -339,11 +350,7 @@ def simulate(
     """
     q, v = check_state(mech, q0, v0)
     n = int(round(duration / dt))
-    zero = np.zeros(mech.n_act)
-
-    def torque(t: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
-        return zero if tau_act is None else np.asarray(tau_act(t, qq, vv), dtype=float)
-
+    torque = torque_law(mech, tau_act)
     solver = forward_solver(mech, contacts)
 
     def accel(t: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:

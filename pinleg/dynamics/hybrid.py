@@ -36,6 +36,7 @@ from pinleg.dynamics.forward import (
     forward_dynamics,
     forward_solver,
     rk4_step,
+    torque_law,
 )
 from pinleg.dynamics.impact import impact, unilateral_impact
 from pinleg.exceptions import InvalidInput, NonFiniteResult, PinlegError, UnknownName
@@ -191,6 +192,22 @@ def foot_height(mech: Mechanism, foot: str, ground: float = 0.0) -> GuardFn:
     return guard
 
 
+def _ground_force(
+    mech: Mechanism, foot: str, contacts: Sequence[str], tau_act: TorqueFn | None
+) -> Callable[[float, np.ndarray, np.ndarray], np.ndarray]:
+    """``(t, q, v) ->`` the ground's force on ``foot`` [N] in a phase holding ``contacts``."""
+    contacts = tuple(contacts)
+    if foot not in contacts:
+        raise InvalidInput("foot", f"{foot!r} is not among the contacts {contacts}")
+    index = contacts.index(foot)
+    torque = torque_law(mech, tau_act)
+
+    def force(t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return forward_dynamics(mech, q, v, torque(t, q, v), contacts).contact_forces[index]
+
+    return force
+
+
 def normal_force(
     mech: Mechanism,
     foot: str,
@@ -204,15 +221,10 @@ def normal_force(
     force is not watched: where it matters add :func:`friction_margin`. ``tau_act`` must be
     the torque law the simulation uses (default zero).
     """
-    contacts = tuple(contacts)
-    if foot not in contacts:
-        raise InvalidInput("foot", f"{foot!r} is not among the contacts {contacts}")
-    index = contacts.index(foot)
-    zero = np.zeros(mech.n_act)
+    force = _ground_force(mech, foot, contacts, tau_act)
 
     def guard(t: float, q: np.ndarray, v: np.ndarray) -> float:
-        tau = zero if tau_act is None else np.asarray(tau_act(t, q, v), dtype=float)
-        return float(forward_dynamics(mech, q, v, tau, contacts).contact_forces[index, axis])
+        return float(force(t, q, v)[axis])
 
     return guard
 
@@ -231,17 +243,12 @@ def friction_margin(
     ``target=None`` to stop there, or with a mode of your own. ``tau_act`` must be the torque
     law the simulation uses.
     """
-    contacts = tuple(contacts)
-    if foot not in contacts:
-        raise InvalidInput("foot", f"{foot!r} is not among the contacts {contacts}")
     if not mu > 0:
         raise InvalidInput("mu", f"friction coefficient must be positive, got {mu}")
-    index = contacts.index(foot)
-    zero = np.zeros(mech.n_act)
+    force = _ground_force(mech, foot, contacts, tau_act)
 
     def guard(t: float, q: np.ndarray, v: np.ndarray) -> float:
-        tau = zero if tau_act is None else np.asarray(tau_act(t, q, v), dtype=float)
-        f = forward_dynamics(mech, q, v, tau, contacts).contact_forces[index]
+        f = force(t, q, v)
         return float(mu * f[2] - np.hypot(f[0], f[1]))
 
     return guard
@@ -329,12 +336,10 @@ def simulate_hybrid(
     q, v = check_state(mech, q0, v0)
     if not (dt > 0 and duration >= 0):
         raise InvalidInput("dt, duration", f"need dt > 0 and duration ≥ 0, got {dt}, {duration}")
-    zero = np.zeros(mech.n_act)
-    law = [tau_act]  # the torque law of the current mode
+    law = [torque_law(mech, tau_act)]  # the torque law of the current mode
 
     def torque(t: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
-        fn = law[0]
-        return zero if fn is None else np.asarray(fn(t, qq, vv), dtype=float)
+        return law[0](t, qq, vv)
 
     model = mech.model
     name, t = start, 0.0
@@ -357,7 +362,7 @@ def simulate_hybrid(
 
     while True:
         mode = modes[name]
-        law[0] = mode.tau_act if mode.tau_act is not None else tau_act
+        law[0] = torque_law(mech, mode.tau_act if mode.tau_act is not None else tau_act)
         solver = forward_solver(mech, mode.contacts)
         anchors = [(f, kin.foot_position(mech, q, f)) for f in mode.contacts]
 

@@ -166,19 +166,29 @@ def motion_from_actuators(
         return state_from_actuators(mech, qa[k], qda[k], qdda[k], q_guess=prev)
 
     n = len(qa)
-    q, v, a = np.tile(start, (n, 1)), np.zeros((n, mech.nv)), np.zeros((n, mech.nv))
-    q[:, mech.actuated_q], v[:, mech.actuated_v], a[:, mech.actuated_v] = qa, qda, qdda
-    if mech.closures and np.all(np.isfinite(qa)) and np.all(np.isfinite(qda)):
+    if mech.closures and all(np.all(np.isfinite(x)) for x in (qa, qda, qdda)):
+        q, v, a = _blank(mech, start, n)
+        q[:, mech.actuated_q], v[:, mech.actuated_v], a[:, mech.actuated_v] = qa, qda, qdda
 
         def place(k: int, prev: np.ndarray) -> np.ndarray:
             return kin.assemble(mech, q_act=qa[k], q_guess=prev)
 
         done = _batch_motion.solve(mech, q, v, a, mech.dependent_v, _NO_FEET, place, one)
-        if done is not None and np.all(np.isfinite(qdda)):
+        if done is not None:
             return Motion(*done)
+    return _one_at_a_time(n, start, one)
+
+
+def _blank(mech: Mechanism, start: np.ndarray, n: int) -> tuple[np.ndarray, ...]:
+    """``n`` copies of ``start`` and zero rates: the arrays a batched motion fills."""
+    return np.tile(start, (n, 1)), np.zeros((n, mech.nv)), np.zeros((n, mech.nv))
+
+
+def _one_at_a_time(n: int, start: np.ndarray, one: _batch_motion.OneSample) -> Motion:
+    """Samples ``0 … n−1`` solved in turn, each started from the previous one."""
     out_q, out_v, out_a = [], [], []
     prev = start
-    for k in range(len(qa)):
+    for k in range(n):
         q, v, a = one(k, prev)
         out_q.append(q)
         out_v.append(v)
@@ -224,7 +234,7 @@ def motion_from_feet(
             pd=[t[1] for t in arrays.values()],
             pdd=[t[2] for t in arrays.values()],
         )
-        q, v, a = np.tile(start, (count, 1)), np.zeros((count, mech.nv)), np.zeros((count, mech.nv))
+        q, v, a = _blank(mech, start, count)
 
         def place(k: int, prev: np.ndarray) -> np.ndarray:
             return kin.assemble(mech, foot={f: t[0][k] for f, t in arrays.items()}, q_guess=prev)
@@ -232,12 +242,4 @@ def motion_from_feet(
         done = _batch_motion.solve(mech, q, v, a, unknown, targets, place, one)
         if done is not None:
             return Motion(*done)
-    out_q, out_v, out_a = [], [], []
-    prev = start
-    for k in range(count):
-        q, v, a = one(k, prev)
-        out_q.append(q)
-        out_v.append(v)
-        out_a.append(a)
-        prev = q
-    return Motion(np.array(out_q), np.array(out_v), np.array(out_a))
+    return _one_at_a_time(count, start, one)

@@ -29,15 +29,15 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
-import scipy.linalg
 
 from pinleg import loops as _loops
+from pinleg._cache import derived
 from pinleg.batch import BatchKinematics
-from pinleg.dynamics._common import foot_ids, independent_columns
+from pinleg.dynamics._common import foot_ids, independent_columns, independent_rows
 from pinleg.dynamics.inverse import inverse_dynamics
 from pinleg.dynamics.motion import Motion
 from pinleg.exceptions import InvalidInput, SingularConfiguration
-from pinleg.mechanism import Mechanism, derived
+from pinleg.mechanism import Mechanism
 
 
 @dataclass(frozen=True)
@@ -61,22 +61,6 @@ class TrajectoryInverseDynamics:
 def _pool(mech: Mechanism, threads: int) -> pin.ModelPool:
     """The mechanism's ModelPool for ``threads`` threads (kept with the mechanism)."""
     return derived(mech, ("rnea pool", threads), lambda: pin.ModelPool(mech.model, threads))
-
-
-def independent_rows(jac_dep: np.ndarray) -> np.ndarray:
-    """Rows of ``J_dep`` that form a well-conditioned square block (pivoted QR of ``J_depᵀ``).
-
-    Raises:
-        SingularConfiguration: ``J_dep`` has fewer independent rows than columns.
-    """
-    n = jac_dep.shape[1]
-    _, r, piv = scipy.linalg.qr(jac_dep.T, pivoting=True, mode="economic")
-    diag = np.abs(np.diag(r))
-    if len(diag) < n or diag[n - 1] <= 1e-9 * max(diag[0], 1e-300):
-        raise SingularConfiguration(
-            "the loop Jacobian block of the dependent joints", float("inf"), 1e9
-        )
-    return np.sort(piv[:n])
 
 
 #: A sample whose loop reactions are this much larger than its dependent joints' forces
@@ -180,14 +164,6 @@ class _Chunks:
         self.mech = mech
         self.batch = BatchKinematics.of(mech.model)
         self.data = mech.model.createData()
-        if self.batch is None:
-            return
-        # per closure: the dofs on its path and their signs (+1 moves only link1, −1 only link2)
-        self.paths = []
-        for c in mech.closures:
-            s = self.batch.support_mask(c.joint1) - self.batch.support_mask(c.joint2)
-            cols = np.flatnonzero(s)
-            self.paths.append((cols, s[cols][:, None, None]))
 
     @classmethod
     def of(cls, mech: Mechanism) -> _Chunks:
@@ -197,24 +173,13 @@ class _Chunks:
     def jacobians(self, q: np.ndarray, forces: list, tau: np.ndarray) -> np.ndarray:
         """Loop Jacobians ``(n_rows, nv, k)`` of ``k`` closed samples; ``tau −= J_footᵀ F``.
 
-        At a closed loop both closure points are one point ``p``, so the loop Jacobian is
-        ``s ⊙ (u + w × p)`` over the loop's path (and ``s ⊙ w`` for a weld's rotation rows).
+        The batched path is :meth:`pinleg.batch.BatchKinematics.closed_loop_jacobian`.
         """
         mech, bk = self.mech, self.batch
         if bk is None:
             return self._per_sample(q, forces, tau)
-        k = len(q)
         st = bk.forward(q)
-        out = np.zeros((_loops.n_rows(mech.closures), mech.nv, k))
-        row = 0
-        for c, (cols, sign) in zip(mech.closures, self.paths, strict=True):
-            p = bk.points(st, c.joint1, c.placement1.translation)
-            out[row : row + 3, cols] = np.transpose(
-                bk.dof_velocities(st, p, cols) * sign, (1, 0, 2)
-            )
-            if c.rows == 6:
-                out[row + 3 : row + 6, cols] = np.transpose(st.w[cols] * sign, (1, 0, 2))
-            row += c.rows
+        out = bk.closed_loop_jacobian(st, mech.closures)
         for fid, f in forces:
             frame = mech.model.frames[fid]
             cols = np.flatnonzero(bk.support_mask(frame.parentJoint))
