@@ -60,8 +60,8 @@ class Phase:
     Attributes:
         q_weights: ``w`` on ``q``, shape ``(nq,)``.
         v_weights: ``w`` on ``v``, shape ``(nv,)`` (``θ̇ = w · v``).
-        start: ``θ`` at ``s = 0``.
-        end: ``θ`` at ``s = 1``.
+        start: ``θ`` at ``s = 0`` [rad or m].
+        end: ``θ`` at ``s = 1`` [rad or m].
     """
 
     q_weights: np.ndarray
@@ -80,6 +80,9 @@ class Phase:
 
 def phase(mech: Mechanism, weights: Mapping[str, float], start: float, end: float) -> Phase:
     """A :class:`Phase` from joint names and weights, ``θ = Σ w_j q_j``.
+
+    ``start`` and ``end`` are values of ``θ`` (in the joints' units, rad or m, times the
+    weights).
 
     Raises:
         UnknownName: A joint the model does not have.
@@ -136,8 +139,16 @@ def virtual_constraints(mech: Mechanism, phase: Phase, curves: np.ndarray) -> Ou
 class OutputController:
     """Actuator forces that give ``ÿ = −K_p y − K_d ẏ`` (input-output linearisation).
 
-    Call it as a torque law: ``controller(t, q, v) -> τ_act``, for :func:`~pinleg.dynamics.
-    simulate` or :func:`~pinleg.dynamics.simulate_hybrid` (in a phase holding ``contacts``).
+    Call it as a torque law: ``controller(t, q, v) -> τ_act`` [N or N·m], for
+    :func:`~pinleg.dynamics.simulate` or :func:`~pinleg.dynamics.simulate_hybrid` (in a phase
+    holding ``contacts``).
+
+    Args:
+        mech: The mechanism.
+        outputs: The outputs ``y``, one per actuator.
+        kp: Stiffness of the output error dynamics [1/s²], one or per output.
+        kd: Damping of the output error dynamics [1/s], one or per output.
+        contacts: The feet the phase holds on the ground.
     """
 
     def __init__(

@@ -466,6 +466,17 @@ def return_map(
     post-impact joint angles and rates, leaving out the position along the ground, which
     advances every step).
 
+    Args:
+        mech: The mechanism.
+        modes: ``{name: Mode}``.
+        start: The mode each cycle starts in.
+        event: Name of the transition whose post-reset state is the section.
+        build: ``z -> (q, v)``, a consistent state on the section.
+        measure: ``(q⁺, v⁺) -> z``.
+        dt: RK4 step [s].
+        max_time: Longest cycle to simulate [s].
+        tau_act: The torque law of modes without their own [N or N·m].
+
     Returns:
         ``P``: ``z -> (P(z), the simulation of that cycle)``.
 
@@ -548,8 +559,8 @@ def periodic_orbit(
     Args:
         step: A return map (:func:`return_map`).
         z0: A starting point (a state a few steps into a simulation that settles is good).
-        tol: Required ``max |P(z) − z|``.
-        fd_step: Step of the central differences of ``∂P/∂z``.
+        tol: Required ``max |P(z) − z|`` (in the units of ``z``).
+        fd_step: Step of the central differences of ``∂P/∂z`` (in the units of ``z``).
 
     Raises:
         NoPeriodicOrbit: The search did not reach ``tol``.
@@ -613,6 +624,15 @@ def contact_modes(
 
     ``tau_act`` must be the torque law of the simulation (the lift-off and slip guards
     evaluate the ground forces with it).
+
+    Args:
+        mech: The mechanism.
+        feet: The feet that may touch the ground (default: all).
+        restitution: Of the touchdown impacts, in ``[0, 1]``.
+        ground: Height of the ground [m].
+        mu: Friction coefficient of the slip guards [1]; ``None``: no slip guards.
+        tau_act: ``(t, q, v) -> τ_act`` [N or N·m].
+        touch_tol: Height within which a foot counts as at the ground [m].
     """
     feet = tuple(mech.feet if feet is None else feet)
     foot_ids(mech, feet)

@@ -212,6 +212,16 @@ def unilateral_impact(
     candidate leaves with a vertical velocity ``≥ 0``. The subsets of ``candidates`` are tried
     from the largest down; the first that satisfies both is the answer.
 
+    Args:
+        mech: The mechanism.
+        q: Configuration at impact, shape ``(nq,)``.
+        v: Pre-impact velocity, shape ``(nv,)`` [m/s, rad/s].
+        candidates: Feet at the ground that may strike.
+        restitution: Coefficient ``e`` in ``[0, 1]``.
+        actuators: ``"free"`` or ``"locked"`` (see :func:`impact`).
+        tol: Slack on the sign tests: impulses [N·s], and velocities [m/s] relative to
+            ``max(1, max |v|)``.
+
     Returns:
         The striking feet and their :class:`~pinleg.dynamics.Impact`.
 
