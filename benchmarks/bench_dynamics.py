@@ -61,7 +61,7 @@ def bench(name: str, n_traj: int = 10_000) -> None:
     from pinleg.dynamics.trajectory import independent_rows
 
     rows = independent_rows(jac[:, m.dependent_v])
-    act_cols, _ = dyn._common.independent_columns(m)
+    act_cols, _ = (m.actuator_columns, m.free_columns)
     ref = dyn.inverse_dynamics(m, q, v, a).tau_act
     assert np.allclose(hand_written_id(m, data, q, v, a, rows, act_cols), ref, atol=1e-8)
 

@@ -19,11 +19,13 @@ from pinleg.studies import seed000
 
 def main() -> None:
     leg = pinleg.load("hybrid_quadruped_leg")
-    walk = gait.straight_walk(0.2, 0.06)
-    analysis.run_gait(leg, walk.leg)  # warm up
+    defaults = pinleg.model.registry.bundled("hybrid_quadruped_leg").gait
+    walk = gait.straight_walk(0.2, 0.06, height=defaults["stance_height"])
+    force = defaults["stance_force"]
+    analysis.run_gait(leg, walk.leg, force)  # warm up
     t0 = time.perf_counter()
     for lg in walk.legs().values():
-        analysis.run_gait(leg, lg, samples=200)
+        analysis.run_gait(leg, lg, force, samples=200)
     t_cycle = time.perf_counter() - t0
     print(f"one quadruped cycle (4 legs x 3 cylinders, 200 samples per leg): {t_cycle:.2f} s")
 

@@ -76,7 +76,7 @@ def bench(name: str) -> list[tuple[str, float]]:
 
 
 def main(names: list[str]) -> None:
-    names = names or [n for n in pinleg.robots.BUNDLED if pinleg.load(n).closures]
+    names = names or [n for n in pinleg.model.registry.BUNDLED if pinleg.load(n).closures]
     for name in names:
         rows = bench(name)
         floor = rows[0][1]

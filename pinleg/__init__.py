@@ -11,10 +11,9 @@ Quick start::
     J_v = kin.actuator_jacobian(leg, q)       # q̇_act = J_v ṗ
 """
 
-from pinleg import exceptions, kinematics, loops, robots
+from pinleg import exceptions, kinematics, model
 from pinleg.exceptions import PinlegError
-from pinleg.loading import load
-from pinleg.mechanism import Mechanism
+from pinleg.model import Mechanism, load
 
 __version__ = "0.1.0"
 
@@ -25,6 +24,5 @@ __all__ = [
     "exceptions",
     "kinematics",
     "load",
-    "loops",
-    "robots",
+    "model",
 ]

@@ -46,6 +46,21 @@ class UnknownRobot(PinlegError):
         )
 
 
+class MissingData(PinlegError):
+    """A data file pinleg ships (a bundled robot's source, parameters or URDF) is missing.
+
+    The installation is incomplete: a wheel built without ``robots/`` and ``urdf/``, or a
+    source tree with files deleted.
+    """
+
+    def __init__(self, what: str, path: object):
+        self.what, self.path = what, str(path)
+        super().__init__(
+            f"missing data for {what}: {self.path} does not exist; the installation is "
+            "incomplete (reinstall pinleg, or restore the file from the repository)"
+        )
+
+
 class UnknownName(PinlegError):
     """A link, joint, frame or foot name that the model does not have."""
 
@@ -155,3 +170,74 @@ class MissingDependency(PinlegError):
     def __init__(self, package: str, feature: str, extra: str):
         self.package = package
         super().__init__(f"{feature} needs the package {package!r}: pip install 'pinleg[{extra}]'")
+
+
+class NoPeriodicOrbit(PinlegError):
+    """The search for a fixed point of a return map did not converge."""
+
+    def __init__(self, residual: float, detail: str):
+        self.residual = float(residual)
+        super().__init__(
+            f"no periodic orbit found: |P(z) - z| = {self.residual:.3e} ({detail}); try "
+            "another starting point"
+        )
+
+
+class NoEvent(PinlegError):
+    """A return map's event did not happen (the time ran out, or another event ended it)."""
+
+    def __init__(self, event: str, why: str):
+        self.event, self.why = event, why
+        super().__init__(f"no {event!r} event: {why}")
+
+
+class TooManyEvents(PinlegError):
+    """More events than allowed: guards that keep firing (chattering, Zeno behaviour)."""
+
+    def __init__(self, count: int, t: float, last: str):
+        self.count, self.t, self.last = count, float(t), last
+        super().__init__(
+            f"{count} events by t = {t:.6g} s (the last: {last!r}); guards keep firing. "
+            "Either the motion really has ever more events (raise max_events), or each mode "
+            "is entered past another's guard: for example a no-slip foot that lifts off while "
+            "the ground still pushes it sideways falls back at once (watch friction_margin)"
+        )
+
+
+class NoConsistentImpact(PinlegError):
+    """No set of striking feet gives pushing impulses while the other feet leave."""
+
+    def __init__(self, candidates: Sequence[str]):
+        self.candidates = tuple(candidates)
+        super().__init__(
+            f"no consistent impact of the feet {self.candidates}: every set of striking feet "
+            "needs a pulling impulse or sends another foot into the ground"
+        )
+
+
+class ImpactInfeasible(PinlegError):
+    """The impact constraints contradict each other.
+
+    For example locked actuators on a fixed-base leg: its foot cannot stop without the
+    actuators moving.
+    """
+
+    def __init__(self, residual: float):
+        self.residual = float(residual)
+        super().__init__(
+            f"impact constraints cannot all hold (residual {self.residual:.3e} m/s): "
+            "a fixed-base leg with locked actuators cannot stop its foot; use "
+            "actuators='free' or a floating base"
+        )
+
+
+class LoadInfeasible(PinlegError):
+    """No foot forces inside the friction cones carry the body load."""
+
+    def __init__(self, feet: Sequence[str], residual: float):
+        self.feet = list(feet)
+        self.residual = float(residual)
+        super().__init__(
+            f"the stance feet {self.feet} cannot carry the body load inside their "
+            f"friction cones (force/moment residual {self.residual:.3g})"
+        )

@@ -34,3 +34,12 @@ def random_independent(m: pinleg.Mechanism, q: np.ndarray, rng: np.random.Genera
 
 def integrate(m: pinleg.Mechanism, q: np.ndarray, v: np.ndarray, dt: float) -> np.ndarray:
     return pin.integrate(m.model, q, v * dt)
+
+
+def swap_legs(m):
+    """The three-link biped's stance/swing relabelling, as its robot.toml states it."""
+    from pinleg import dynamics as dyn
+    from pinleg.model import registry
+
+    spec = registry.bundled("three_link_biped").relabel
+    return dyn.linear_relabel(m, spec["joints"], spec["matrix"])

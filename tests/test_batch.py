@@ -11,10 +11,10 @@ from conftest import mech
 
 from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
-from pinleg import loops
-from pinleg.batch import BatchKinematics
 from pinleg.dynamics import trajectory
-from pinleg.robots import BUNDLED
+from pinleg.kinematics.batch import BatchKinematics
+from pinleg.model import closures as loops
+from pinleg.model.registry import BUNDLED
 
 TOL = 1e-12
 

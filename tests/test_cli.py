@@ -5,7 +5,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
-from pinleg import cli
+from pinleg.app import cli
 
 
 def test_demo_prints_a_table(capsys):
@@ -21,7 +21,7 @@ def test_urdf_check_passes(capsys):
 
 def test_user_error_is_one_line_and_exit_2():
     proc = subprocess.run(
-        [sys.executable, "-m", "pinleg.cli", "demo", "no_such_robot"],
+        [sys.executable, "-m", "pinleg.app.cli", "demo", "no_such_robot"],
         capture_output=True,
         text=True,
         check=False,

@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from conftest import mech
+from helpers import swap_legs
 
-from pinleg import control
+from pinleg import control, exceptions
 from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
 from pinleg.exceptions import InvalidInput, SingularConfiguration, UnknownName
@@ -120,7 +121,7 @@ class Walker:
             p = kin.foot_positions(m, q)
             return max(height(t, q, v), p["stance_foot"][0] - p["swing_foot"][0])
 
-        reset = dyn.impact_reset(m, ["swing_foot"], relabel=dyn.swap_legs_three_link)
+        reset = dyn.impact_reset(m, ["swing_foot"], relabel=swap_legs(m))
         step = dyn.Transition("touchdown", touchdown, "single", reset)
         self.modes = {"single": dyn.Mode(("stance_foot",), [step], tau_act=ctl)}
 
@@ -203,9 +204,9 @@ def test_return_map_errors():
     short = dyn.return_map(
         w.m, w.modes, "single", "touchdown", build, lambda q, v: v[2:3], 5e-3, 0.05
     )
-    with pytest.raises(dyn.NoEvent, match="touchdown"):
+    with pytest.raises(exceptions.NoEvent, match="touchdown"):
         short(np.array([-1.2]))
-    with pytest.raises(dyn.NoPeriodicOrbit):
+    with pytest.raises(exceptions.NoPeriodicOrbit):
         dyn.periodic_orbit(lambda z: (z + 1.0, None), np.zeros(2))
 
 

@@ -8,14 +8,15 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from conftest import mech
-from helpers import sample_actuators
+from helpers import sample_actuators, swap_legs
 
 from pinleg import dynamics as dyn
+from pinleg import exceptions
 from pinleg import kinematics as kin
-from pinleg import loops
 from pinleg.exceptions import InvalidInput, NonFiniteResult, UnknownName
+from pinleg.model import closures as loops
+from pinleg.model.registry import parameters
 from pinleg.references import three_link as tl
-from pinleg.robots import parameters
 
 FULLY_ACTUATED_LOOPED = ["ostrich_leg", "demirel_leg", "hybrid_quadruped_leg"]
 UNDERACTUATED = [
@@ -35,7 +36,7 @@ def random_state(m, rng, spread=0.3):
     qa = m.q0[m.actuated_q] + 0.05 * rng.uniform(-1, 1, m.n_act)
     lo, hi = m.actuator_limits
     qa = np.clip(qa, lo, hi)
-    _, free = dyn._common.independent_columns(m)
+    _, free = (m.actuator_columns, m.free_columns)
     return dyn.state_from_actuators(
         m,
         qa,
@@ -80,7 +81,7 @@ def test_three_link_impact_matches_seed003(rng):
         assert np.allclose(out.v_plus[:2], ref_v[3:], atol=1e-9)
         assert np.allclose(out.contact_impulses[0][[0, 2]], ref_f, atol=1e-9)
         # relabelling: swing leg becomes the stance leg
-        qn, _ = dyn.swap_legs_three_link(q, out.v_plus)
+        qn, _ = swap_legs(m)(q, out.v_plus)
         assert np.allclose(np.linalg.solve(T, qn[2:]), tl.relabel(phi))
 
 
@@ -280,7 +281,7 @@ def test_impact_matches_pinocchio_raw_jacobian_overload(rng):
 def test_impact_locked_actuators_on_fixed_leg_is_infeasible():
     m = mech("hybrid_quadruped_leg")
     v = kin.velocity_basis(m, m.q0) @ np.array([0.1, -0.1, 0.05])
-    with pytest.raises(dyn.ImpactInfeasible):
+    with pytest.raises(exceptions.ImpactInfeasible):
         dyn.impact(m, m.q0, v, ["foot"], actuators="locked")
     free = dyn.impact(m, m.q0, v, ["foot"], actuators="free")
     assert np.abs(free.v_plus).max() <= 1e-9  # a fully actuated leg with its foot stopped
@@ -377,7 +378,7 @@ def test_reduced_dynamics_reproduces_inverse_dynamics(name, rng):
     v_ind = v[m.independent_v]
     rd = dyn.reduced_dynamics(m, q, v_ind)
     assert np.all(np.linalg.eigvalsh(rd.M) > 0)
-    act, free = dyn._common.independent_columns(m)
+    act, free = (m.actuator_columns, m.free_columns)
     a_ind = rng.normal(size=len(m.independent_v))
     q1, v1, a1 = dyn.state_from_actuators(
         m,
@@ -469,7 +470,7 @@ def test_pinocchio_constraints_jacobian_is_stale_until_constraint_dynamics(rng):
 def test_reactions_from_the_dependent_svd_are_the_minimum_norm_ones(name, rng):
     """inverse_dynamics takes λ from the SVD of J_dep when the least-squares rule would give
     the same: it does, to rounding, on every fully actuated looped robot."""
-    from pinleg.dynamics._common import min_norm_reactions
+    from pinleg.numerics.linalg import min_norm_reactions
 
     m = mech(name)
     for _ in range(10):

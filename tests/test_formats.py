@@ -35,7 +35,7 @@ def test_cassie_rotors_are_mimic_joints():
     assert len(mimic) == 10 and all(n.endswith("-ip") for n in mimic)
     import xml.etree.ElementTree as ET
 
-    from pinleg.formats.sdf import cassie_path
+    from pinleg.model.formats.sdf import cassie_path
 
     masses = [float(e.text) for e in ET.parse(cassie_path()).getroot().iter("mass")]
     assert pin.computeTotalMass(m.model) == pytest.approx(sum(masses), rel=1e-12)
@@ -52,7 +52,7 @@ def test_cassie_reference_posture_within_limits():
 
 def test_cassie_contradictory_limits_are_reported():
     """cassie.sdf gives the passive crank joints limits that exclude its own zero pose."""
-    from pinleg.formats import sdf
+    from pinleg.model.formats import sdf
 
     with pytest.warns(UserWarning, match="left-tarsus-crank-joint"):
         sdf.load_sdf(sdf.cassie_path())

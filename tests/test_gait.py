@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pinleg import gait
+from pinleg import exceptions, gait
 from pinleg.exceptions import InvalidInput
+from pinleg.model import registry as robots
 
 CURVES = {
     "step_parabolic": gait.step_parabolic,
@@ -89,13 +90,16 @@ def test_leg_gait_is_periodic_and_its_derivatives_are_consistent(xy):
 
 
 def test_gait_schedules_have_the_right_phases():
-    tr = gait.trot(0.2, 0.05)
+    quad = robots.bundled("hybrid_quadruped").gait
+    tr = gait.trot(0.2, 0.05, height=quad["stance_height"], feet=quad["feet"])
     legs = tr.legs()
     assert legs["FL_foot"].offset == legs["HR_foot"].offset != legs["FR_foot"].offset
-    wk = gait.straight_walk(0.2, 0.05)
+    wk = gait.straight_walk(0.2, 0.05, height=-0.43, feet=quad["feet"])
     assert sorted(o for o in wk.offsets.values()) == [0.0, 0.25, 0.5, 0.75]
-    assert gait.crawl(0.1, 0.03).leg.duty == 0.75
-    assert gait.lateral_walk(0.1, 0.03).leg.step == (0.0, 0.1)
+    assert gait.crawl(0.1, 0.03, height=-0.43).leg.duty == 0.75
+    assert gait.lateral_walk(0.1, 0.03, height=-0.43).leg.step == (0.0, 0.1)
+    with pytest.raises(InvalidInput, match="four feet"):
+        gait.trot(0.2, 0.05, height=-0.43, feet=("a", "b"))
     with pytest.raises(InvalidInput):
         gait.LegGait(period=1.0, duty=1.2, step=(0.1, 0), lift=0.05, center=(0, 0, -0.4))
 
@@ -111,9 +115,9 @@ def test_load_distribution_sums_to_the_body_load_and_respects_cones():
     assert np.allclose(np.cross(pts, f).sum(axis=0), moment, atol=1e-6)
     assert np.all(f[:, 2] >= -1e-9)
     assert np.all(np.abs(f[:, :2]) <= mu / np.sqrt(2) * f[:, 2:3] + 1e-6)
-    with pytest.raises(gait.LoadInfeasible):  # centre of pressure outside the support
+    with pytest.raises(exceptions.LoadInfeasible):  # centre of pressure outside the support
         gait.distribute(pts, force, np.cross([-0.45, 0.2, -0.43], force), mu=mu)
-    with pytest.raises(gait.LoadInfeasible):  # pull the body sideways harder than friction
+    with pytest.raises(exceptions.LoadInfeasible):  # pull the body sideways harder than friction
         gait.distribute(pts, np.array([5000.0, 0.0, 1000.0]), mu=mu)
 
 
@@ -140,7 +144,7 @@ def test_body_weight_loads_carry_the_robot():
     assert np.allclose(total, [0.0, 0.0, 220.0 * 9.81], atol=1e-5)
     moment = sum(np.cross(hips[f] + walk.legs()[f].sample(t4).p, loads[f]) for f in loads)
     assert np.allclose(moment, 0.0, atol=1e-5)
-    with pytest.raises(gait.LoadInfeasible):
+    with pytest.raises(exceptions.LoadInfeasible):
         gait.body_weight_loads(walk, hips, 220.0, t[down == 3])
 
 
@@ -172,7 +176,7 @@ def test_actuator_limits_shape_the_load_distribution():
         pts, force, shifted, actuator_limits=[(0, a, np.zeros(1), [0.0], [600.0])]
     )
     assert capped[0, 2] <= 600 + 1e-6 and np.allclose(capped.sum(axis=0), force, atol=1e-6)
-    with pytest.raises(gait.LoadInfeasible):
+    with pytest.raises(exceptions.LoadInfeasible):
         gait.distribute(pts, force, moment, actuator_limits=[(0, a, np.zeros(1), [0.0], [600.0])])
 
 

@@ -6,13 +6,15 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from conftest import mech
+from helpers import swap_legs
 
 from pinleg import dynamics as dyn
+from pinleg import exceptions
 from pinleg import kinematics as kin
 from pinleg.dynamics import hybrid as hy
 from pinleg.exceptions import InvalidInput, NonFiniteResult, UnknownName
+from pinleg.model.registry import parameters
 from pinleg.references import three_link as tl
-from pinleg.robots import parameters
 
 # pinleg's (stance, swing_hip, torso_hip) = T φ with φ the seed's absolute angles
 T = np.array([[1.0, 0, 0], [-1, 1, 0], [-1, 0, 1]])
@@ -155,7 +157,7 @@ def test_biped_step_matches_the_seed_impact_map():
         p = kin.foot_positions(m, q)
         return max(height(t, q, v), p["stance_foot"][0] - p["swing_foot"][0])
 
-    reset = hy.impact_reset(m, ["swing_foot"], relabel=dyn.swap_legs_three_link)
+    reset = hy.impact_reset(m, ["swing_foot"], relabel=swap_legs(m))
     modes = {
         "single": hy.Mode(
             ("stance_foot",), (hy.Transition("touchdown", touchdown, "single", reset),)
@@ -170,7 +172,7 @@ def test_biped_step_matches_the_seed_impact_map():
     ref_v, _ = tl.impact(b, phi, dqe)
     assert np.allclose(np.linalg.solve(T, e.q_plus[2:]), tl.relabel(phi), atol=1e-12)
     # after the relabelling the old swing leg is the stance leg: its absolute rate is φ̇2
-    qn, vn = dyn.swap_legs_three_link(e.q_minus, np.concatenate([ref_v[3:], T @ ref_v[:3]]))
+    qn, vn = swap_legs(m)(e.q_minus, np.concatenate([ref_v[3:], T @ ref_v[:3]]))
     assert np.allclose(e.v_plus, vn, atol=1e-9)
     assert np.abs(kin.foot_velocity(m, e.q_plus, e.v_plus, "stance_foot")).max() <= 1e-10
     assert sim.contact_drift.max() <= 1e-8
@@ -202,7 +204,7 @@ def test_chattering_guard_is_stopped():
     q = m.q0.copy()
     q[1] = 1.0
     tick = {"a": hy.Mode((), (hy.Transition("tick", lambda t, q, v: np.cos(300 * t), "a"),))}
-    with pytest.raises(hy.TooManyEvents, match="tick"):
+    with pytest.raises(exceptions.TooManyEvents, match="tick"):
         hy.simulate_hybrid(m, tick, "a", q, np.zeros(m.nv), 1.0, 1e-3, max_events=3)
 
 

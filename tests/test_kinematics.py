@@ -20,7 +20,7 @@ from pinleg.exceptions import (
     TargetOutOfWorkspace,
     UnknownName,
 )
-from pinleg.robots import BUNDLED
+from pinleg.model.registry import BUNDLED
 
 ROBOTS = list(BUNDLED)
 LOOPED = [n for n in ROBOTS if mech(n).closures]
@@ -179,7 +179,7 @@ def test_loop_that_cannot_close():
 
 def test_singular_pose_is_reported():
     """Five-bar with A = C (L1 = L2, L3 = L4): AB and CB are parallel, G is undefined."""
-    from pinleg.robots import parameters
+    from pinleg.model.registry import parameters
 
     p = parameters("ostrich_leg")
     m = mech("ostrich_leg")

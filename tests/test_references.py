@@ -8,8 +8,8 @@ from conftest import mech
 from helpers import sample_actuators
 
 from pinleg import kinematics as kin
+from pinleg.model.registry import parameters
 from pinleg.references import fivebar
-from pinleg.robots import parameters
 
 
 @pytest.mark.parametrize("name", ["ostrich_leg", "ostrich"])

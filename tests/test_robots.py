@@ -9,9 +9,10 @@ import pytest
 import yourdfpy
 from conftest import mech
 
-from pinleg import cli, robots
+from pinleg.app import cli
 from pinleg.exceptions import DescriptionError, UnknownLink, UnknownRobot
-from pinleg.formats.urdf import load_urdf_text
+from pinleg.model import registry as robots
+from pinleg.model.formats.urdf import load_urdf_text
 
 NAMES = list(robots.BUNDLED)
 

@@ -7,7 +7,8 @@ import re
 import numpy as np
 import pytest
 
-from pinleg import analysis, cli, gait
+from pinleg import analysis, gait
+from pinleg.app import cli
 from pinleg.studies import seed000
 
 
@@ -54,7 +55,10 @@ def test_net_work_of_a_periodic_cycle_is_zero():
     (smooth parts and join impulses) is zero, so η_net = 0; η_positive is positive."""
     leg = seed000.load(seed000.ROBOT)
     res = analysis.run_gait(
-        leg, gait.LegGait(1.0, 0.5, (0.15, 0.05), 0.05, (0, 0, -0.43)), samples=120
+        leg,
+        gait.LegGait(1.0, 0.5, (0.15, 0.05), 0.05, (0, 0, -0.43)),
+        (0.0, 0.0, 1200.0),
+        samples=120,
     )
     w = res.work()
     assert abs(w.net.sum()) <= 1e-6 * w.absolute.sum()

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pinleg import cli
-from pinleg.robots import parameters
+from pinleg.app import cli
+from pinleg.model.registry import parameters
 from pinleg.studies import seed001
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pinleg import cli
+from pinleg.app import cli
 from pinleg.studies import seed002
 
 

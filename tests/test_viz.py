@@ -7,7 +7,8 @@ import pytest
 from browser import chromium, page_errors, render
 from conftest import mech
 
-from pinleg import analysis, cli, gait, viz
+from pinleg import analysis, gait, viz
+from pinleg.app import cli
 from pinleg.exceptions import InvalidInput
 
 
@@ -15,7 +16,8 @@ from pinleg.exceptions import InvalidInput
 def walking_leg_page(tmp_path_factory):
     leg = mech("hybrid_quadruped_leg")
     view = viz.Viewer(leg)
-    res = analysis.run_gait(leg, gait.straight_walk(0.2, 0.06).leg, samples=40)
+    walk = gait.straight_walk(0.2, 0.06, height=-0.43)
+    res = analysis.run_gait(leg, walk.leg, (0.0, 0.0, 1200.0), samples=40)
     view.animate(
         res.q,
         dt=res.period / len(res.q),

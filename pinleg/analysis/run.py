@@ -17,10 +17,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from pinleg import dynamics as dyn
 from pinleg.gait.schedule import LegGait
-from pinleg.mechanism import Mechanism
+from pinleg.model.mechanism import Mechanism
 
 
 @dataclass(frozen=True)
@@ -157,7 +158,7 @@ class GaitResult:
 def run_gait(
     leg: Mechanism,
     gait: LegGait,
-    stance_force: np.ndarray | Callable[[np.ndarray], np.ndarray] = (0.0, 0.0, 1200.0),
+    stance_force: ArrayLike | Callable[[np.ndarray], np.ndarray],
     samples: int = 200,
     foot: str | None = None,
 ) -> GaitResult:

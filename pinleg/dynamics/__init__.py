@@ -18,17 +18,13 @@ from pinleg.dynamics.forward import (
     Simulation,
     forward_dynamics,
     forward_solver,
-    rk4_step,
     simulate,
 )
 from pinleg.dynamics.hybrid import (
     Event,
     HybridSimulation,
     Mode,
-    NoEvent,
-    NoPeriodicOrbit,
     PeriodicOrbit,
-    TooManyEvents,
     Transition,
     contact_modes,
     foot_height,
@@ -42,20 +38,19 @@ from pinleg.dynamics.hybrid import (
 )
 from pinleg.dynamics.impact import (
     Impact,
-    ImpactInfeasible,
-    NoConsistentImpact,
-    PrescribedJump,
     impact,
-    prescribed_jump,
-    swap_legs_three_link,
+    linear_relabel,
     unilateral_impact,
 )
+from pinleg.dynamics.integrate import project_onto_loops, rk4_step, torque_law
 from pinleg.dynamics.inverse import (
     FootSpaceDynamics,
     InverseDynamics,
+    PrescribedJump,
     ReducedDynamics,
     foot_space_dynamics,
     inverse_dynamics,
+    prescribed_jump,
     reduced_dynamics,
 )
 from pinleg.dynamics.motion import (
@@ -71,11 +66,7 @@ __all__ = [
     "Event",
     "HybridSimulation",
     "Mode",
-    "NoConsistentImpact",
-    "NoEvent",
-    "NoPeriodicOrbit",
     "PeriodicOrbit",
-    "TooManyEvents",
     "Transition",
     "contact_modes",
     "foot_height",
@@ -91,7 +82,6 @@ __all__ = [
     "ForwardDynamics",
     "ForwardSolver",
     "Impact",
-    "ImpactInfeasible",
     "InverseDynamics",
     "Motion",
     "PrescribedJump",
@@ -112,11 +102,13 @@ __all__ = [
     "motion_from_feet",
     "potential_energy",
     "prescribed_jump",
+    "project_onto_loops",
     "reduced_dynamics",
     "rk4_step",
     "simulate",
     "state_from_actuators",
     "state_from_feet",
-    "swap_legs_three_link",
+    "linear_relabel",
+    "torque_law",
     "work",
 ]

@@ -8,7 +8,7 @@ continuation, about 200-400 µs a sample). Here:
 2. the samples between are started from the straight line between those solutions and
    solved together by Newton's method on the unknown coordinates ``U``, with the loop (and
    foot) rows ``R`` picked once (:func:`~pinleg.dynamics._common.independent_rows`) and
-   the kinematics of :mod:`pinleg.batch`;
+   the kinematics of :mod:`pinleg.kinematics.batch`;
 3. velocities and accelerations of all samples follow from ``J_R,U v_U = ṗ_R − J_R,K v_K``
    and ``J_R,U a_U = p̈_R − J_R,K a_K − γ_R`` (``γ = J̇ v``, the rows' bias accelerations).
 
@@ -26,12 +26,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pinleg import loops as _loops
-from pinleg._solve import bounded_v
-from pinleg.batch import BatchKinematics
-from pinleg.dynamics._common import independent_rows
-from pinleg.kinematics import FOOT_COND_MAX, LOOP_COND_MAX
-from pinleg.mechanism import FOOT_TOL, Mechanism
+from pinleg.kinematics.batch import BatchKinematics
+from pinleg.model import closures as _closures
+from pinleg.model.mechanism import FOOT_TOL, Mechanism
+from pinleg.numerics.linalg import FOOT_COND_MAX, LOOP_COND_MAX, independent_rows
+from pinleg.numerics.lsq import bounded_v
 
 #: Fewer samples than this are done one at a time.
 BATCH_MIN = 48
@@ -200,7 +199,7 @@ class _Rows:
         model = mech.model
         self.foot_joints = [model.frames[f].parentJoint for f in feet.frames]
         self.foot_local = [model.frames[f].placement.translation.copy() for f in feet.frames]
-        nl = _loops.n_rows(mech.closures)
+        nl = _closures.n_rows(mech.closures)
         self.tol = np.concatenate(
             [np.full(nl, mech.assembly_tol), np.full(3 * len(feet.frames), FOOT_TOL)]
         )
@@ -241,7 +240,7 @@ class _Rows:
     def rates(self, sl: slice, order: int) -> np.ndarray:
         """The rows' prescribed rates ``(m, k)``: 0 on the loops, the feet's ``ṗ`` or ``p̈``."""
         n = sl.stop - sl.start
-        parts = [np.zeros((_loops.n_rows(self.mech.closures), n))]
+        parts = [np.zeros((_closures.n_rows(self.mech.closures), n))]
         parts += [t[sl].T for t in (self.feet.pd if order == 1 else self.feet.pdd)]
         return np.concatenate(parts)
 

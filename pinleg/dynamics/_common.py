@@ -6,12 +6,11 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pinocchio as pin
-import scipy.linalg
 
-from pinleg._cache import derived, per_model
-from pinleg.exceptions import SingularConfiguration, UnknownName
-from pinleg.kinematics import as_vector
-from pinleg.mechanism import Mechanism
+from pinleg._cache import per_model
+from pinleg.exceptions import UnknownName
+from pinleg.model.mechanism import Mechanism
+from pinleg.numerics.checks import as_vector
 
 
 def check_state(mech: Mechanism, q: object, v: object, a: object | None = None) -> tuple:
@@ -43,25 +42,6 @@ def foot_forces(
         (fid,) = foot_ids(mech, [name])
         out.append((fid, as_vector(f, 3, f"force on foot {name!r}")))
     return out
-
-
-def independent_columns(mech: Mechanism) -> tuple[np.ndarray, np.ndarray]:
-    """Columns of ``G`` (positions in ``independent_v``) of the actuators and free coordinates.
-
-    The free coordinates are the passive independent ones (a floating base, a stance angle).
-    Computed once per mechanism and kept with it (the arrays are read-only).
-    """
-    return derived(mech, "independent columns", lambda: _independent_columns(mech))
-
-
-def _independent_columns(mech: Mechanism) -> tuple[np.ndarray, np.ndarray]:
-    ind = list(mech.independent_v)
-    act = np.array([ind.index(int(v)) for v in mech.actuated_v], dtype=int)
-    free = np.array(
-        [k for k, v in enumerate(ind) if v not in set(mech.actuated_v.tolist())], dtype=int
-    )
-    act.flags.writeable = free.flags.writeable = False
-    return act, free
 
 
 def wrench_in_joint(
@@ -99,39 +79,3 @@ def mass_matrix(mech: Mechanism, q: np.ndarray) -> np.ndarray:
         return 0.5 * (m + m.T)
     m = pin.crba(model, data, q)
     return np.triu(m) + np.triu(m, 1).T
-
-
-#: Relative singular-value cutoff of the minimum-norm constraint reactions.
-REACTION_RCOND = 1e-10
-
-
-def min_norm_reactions(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """Minimum-norm ``λ`` with ``Jᵀ λ = rhs`` (least squares if inconsistent).
-
-    Directions of ``J`` with singular values below ``REACTION_RCOND · σ_max`` carry no
-    reaction: they are redundant rows (exactly zero) or a nearly degenerate loop whose reaction
-    is statically ill-determined. Inverse and forward dynamics use this one rule, so they
-    report the same reactions.
-    """
-    return np.linalg.lstsq(jac.T, rhs, rcond=REACTION_RCOND)[0]
-
-
-def max_abs(x: np.ndarray) -> float:
-    """``max |x_i|`` (0 for an empty array): the scale of a velocity in tolerances."""
-    return float(np.max(np.abs(x), initial=0.0))
-
-
-def independent_rows(jac_dep: np.ndarray) -> np.ndarray:
-    """Rows of ``J_dep`` that form a well-conditioned square block (pivoted QR of ``J_depᵀ``).
-
-    Raises:
-        SingularConfiguration: ``J_dep`` has fewer independent rows than columns.
-    """
-    n = jac_dep.shape[1]
-    _, r, piv = scipy.linalg.qr(jac_dep.T, pivoting=True, mode="economic")
-    diag = np.abs(np.diag(r))
-    if len(diag) < n or diag[n - 1] <= 1e-9 * max(diag[0], 1e-300):
-        raise SingularConfiguration(
-            "the loop Jacobian block of the dependent joints", float("inf"), 1e9
-        )
-    return np.sort(piv[:n])

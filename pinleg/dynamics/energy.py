@@ -9,7 +9,7 @@ import pinocchio as pin
 
 from pinleg.dynamics._common import check_state, has_mimic, mass_matrix
 from pinleg.exceptions import InvalidInput
-from pinleg.mechanism import Mechanism
+from pinleg.model.mechanism import Mechanism
 
 
 def kinetic_energy(mech: Mechanism, q: np.ndarray, v: np.ndarray) -> float:

@@ -11,24 +11,25 @@ drift it removed.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
-from pinleg import kinematics as kin
-from pinleg import loops as _loops
 from pinleg._cache import derived
 from pinleg.dynamics._common import (
     check_state,
     foot_ids,
     has_mimic,
     mass_matrix,
-    min_norm_reactions,
 )
+from pinleg.dynamics.integrate import TorqueFn, project_onto_loops, rk4_step, torque_law
 from pinleg.exceptions import NonFiniteResult
-from pinleg.mechanism import Mechanism
+from pinleg.model import closures as _closures
+from pinleg.model.mechanism import Mechanism
+from pinleg.numerics.checks import as_vector
+from pinleg.numerics.linalg import min_norm_reactions
 
 #: Proximal settings of constraintDynamics: absolute/relative accuracy, mu, max iterations.
 #: With redundant rows (a planar loop closed by a 3D point) the multiplier's component along
@@ -110,12 +111,12 @@ class ForwardSolver:
         m = self.mech
         if not (_plain(q, m.nq) and _plain(v, m.nv) and _plain(tau_act, m.n_act)):
             q, v = check_state(m, q, v)
-            tau_act = kin.as_vector(tau_act, m.n_act, "tau_act")
+            tau_act = as_vector(tau_act, m.n_act, "tau_act")
         self._tau[m.actuated_v] = tau_act
         a = self._solve(q, v, self._tau)
         if not math.isfinite(a.dot(a)):
             check_state(m, q, v)
-            kin.as_vector(tau_act, m.n_act, "tau_act")
+            as_vector(tau_act, m.n_act, "tau_act")
             raise NonFiniteResult(
                 f"the forward dynamics of {m.name}",
                 f"accelerations {a}; the loop and contact Jacobians may have lost rank",
@@ -180,7 +181,7 @@ def forward_dynamics(
         return ForwardDynamics(a=a, loop_forces=_NO_ROWS, contact_forces=_NO_CONTACTS)
     q, v = check_state(mech, q, v)
     tau = np.zeros(mech.nv)
-    tau[mech.actuated_v] = kin.as_vector(tau_act, mech.n_act, "tau_act")
+    tau[mech.actuated_v] = as_vector(tau_act, mech.n_act, "tau_act")
     loop_forces, contact_forces = _reactions(mech, q, v, a, tau, solver.contacts)
     return ForwardDynamics(a=a, loop_forces=loop_forces, contact_forces=contact_forces)
 
@@ -202,8 +203,8 @@ def _constraint_rows(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Stacked ``J`` (loops, then contacts; LOCAL_WORLD_ALIGNED) and drift ``γ = J̇ v``."""
     model, data = mech.model, mech.data
-    jl = _loops.jacobian(model, data, mech.closures, q)
-    gl = _loops.drift(model, data, mech.closures, q, v)
+    jl = _closures.jacobian(model, data, mech.closures, q)
+    gl = _closures.drift(model, data, mech.closures, q, v)
     fids = foot_ids(mech, contacts)
     if not fids:
         return jl, gl
@@ -247,7 +248,7 @@ def _reactions(
     jac, _ = _constraint_rows(mech, q, v, contacts)
     rhs = pin.rnea(mech.model, mech.data, q, v, a) - tau
     lam = min_norm_reactions(jac, rhs)
-    nl = _loops.n_rows(mech.closures)
+    nl = _closures.n_rows(mech.closures)
     return lam[:nl], lam[nl:].reshape(-1, 3)
 
 
@@ -273,56 +274,14 @@ class Simulation:
     velocity_drift: np.ndarray
 
 
-TorqueFn = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
 
 
-def torque_law(mech: Mechanism, tau_act: TorqueFn | None) -> TorqueFn:
-    """``tau_act`` returning float arrays [N or N·m], or zero forces when it is ``None``."""
-    if tau_act is None:
-        zero = np.zeros(mech.n_act)
-        return lambda t, q, v: zero
-    return lambda t, q, v: np.asarray(tau_act(t, q, v), dtype=float)
 
 
-AccelFn = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
 
 
-def rk4_step(
-    model: pin.Model, accel: AccelFn, t: float, q: np.ndarray, v: np.ndarray, dt: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """One classical Runge-Kutta step of ``q̇ = v, v̇ = accel(t, q, v)`` on the manifold.
-
-    Args:
-        model: The Pinocchio model (its ``integrate`` moves ``q``).
-        accel: ``(t, q, v) -> a`` [m/s², rad/s²].
-        t: Time [s].
-        q: Configuration, shape ``(nq,)``.
-        v: Velocity, shape ``(nv,)``.
-        dt: Step [s].
-
-    Returns:
-        ``(q, v)`` at ``t + dt``.
-    """
-    a1 = accel(t, q, v)
-    q2, v2 = pin.integrate(model, q, v * dt / 2), v + a1 * dt / 2
-    a2 = accel(t + dt / 2, q2, v2)
-    q3, v3 = pin.integrate(model, q, v2 * dt / 2), v + a2 * dt / 2
-    a3 = accel(t + dt / 2, q3, v3)
-    q4, v4 = pin.integrate(model, q, v3 * dt), v + a3 * dt
-    a4 = accel(t + dt, q4, v4)
-    q_next = pin.integrate(model, q, (v + 2 * v2 + 2 * v3 + v4) * dt / 6)
-    return q_next, v + (a1 + 2 * a2 + 2 * a3 + a4) * dt / 6
 
 
-def _project(mech: Mechanism, q: np.ndarray, v: np.ndarray) -> tuple:
-    if not mech.closures:
-        return q, v, 0.0, 0.0
-    pos = float(np.max(np.abs(kin.loop_residual(mech, q))))
-    qp = kin.assemble(mech, q_guess=q)
-    jac = kin.loop_jacobian(mech, qp)
-    vel = float(np.max(np.abs(jac @ v)))
-    vp = kin.velocity_basis_from(jac, mech.independent_v, mech.dependent_v) @ v[mech.independent_v]
-    return qp, vp, pos, vel
 
 
 def simulate(
@@ -361,7 +320,7 @@ def simulate(
     for k in range(n):
         t = k * dt
         q, v = rk4_step(model, accel, t, q, v, dt)
-        q, v, dp, dv = _project(mech, q, v)
+        q, v, dp, dv = project_onto_loops(mech, q, v)
         ts.append(t + dt)
         qs.append(q)
         vs.append(v)

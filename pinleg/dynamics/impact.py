@@ -14,33 +14,19 @@ map is checked against its raw-Jacobian overload where that is full rank.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
 from pinleg import kinematics as kin
-from pinleg import loops as _loops
-from pinleg.dynamics._common import check_state, foot_ids, mass_matrix, max_abs
-from pinleg.exceptions import InvalidInput, PinlegError
-from pinleg.mechanism import Mechanism
-
-
-class ImpactInfeasible(PinlegError):
-    """The impact constraints contradict each other.
-
-    For example locked actuators on a fixed-base leg: its foot cannot stop without the
-    actuators moving.
-    """
-
-    def __init__(self, residual: float):
-        self.residual = float(residual)
-        super().__init__(
-            f"impact constraints cannot all hold (residual {self.residual:.3e} m/s): "
-            "a fixed-base leg with locked actuators cannot stop its foot; use "
-            "actuators='free' or a floating base"
-        )
+from pinleg.dynamics._common import check_state, foot_ids, mass_matrix
+from pinleg.exceptions import ImpactInfeasible, InvalidInput, NoConsistentImpact, UnknownName
+from pinleg.model import closures as _closures
+from pinleg.model.mechanism import Mechanism
+from pinleg.numerics.linalg import max_abs
 
 
 @dataclass(frozen=True)
@@ -105,7 +91,7 @@ def impact(
         if fids
         else np.zeros((0, mech.nv))
     )
-    jl = _loops.jacobian(model, data, mech.closures) if mech.closures else np.zeros((0, mech.nv))
+    jl = _closures.jacobian(model, data, mech.closures) if mech.closures else np.zeros((0, mech.nv))
     ja = np.eye(mech.nv)[mech.actuated_v] if actuators == "locked" else np.zeros((0, mech.nv))
     jac = np.vstack([jc, jl, ja])
     b = np.concatenate([-(1.0 + restitution) * (jc @ v), -(jl @ v), np.zeros(len(ja))])
@@ -129,71 +115,10 @@ def impact(
     )
 
 
-def swap_legs_three_link(q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Relabel the three-link biped after touchdown: the swing leg becomes the stance leg.
-
-    In ``three_link_biped`` coordinates ``(stance, swing_hip, torso_hip)`` (stance absolute,
-    the others relative to the stance leg), the new stance angle is the old swing leg's
-    absolute angle, and the relative angles are re-measured from it:
-    ``(θ1 + θ2, −θ2, θ3 − θ2)``; velocities map the same way (the map is linear). For the
-    floating variant the base coordinates are kept.
-
-    Args:
-        q: Configuration, shape ``(3,)`` (pinned) or ``(5,)`` (floating, base first).
-        v: Velocity of the same shape.
-    """
-    r = np.array([[1.0, 1.0, 0.0], [0.0, -1.0, 0.0], [0.0, -1.0, 1.0]])
-    q, v = np.asarray(q, dtype=float), np.asarray(v, dtype=float)
-    if q.shape != v.shape or q.shape not in ((3,), (5,)):
-        raise InvalidInput("q, v", f"shapes {q.shape}, {v.shape}: expected (3,) or (5,)")
-    base = len(q) - 3
-    qn, vn = q.copy(), v.copy()
-    qn[base:], vn[base:] = r @ q[base:], r @ v[base:]
-    return qn, vn
 
 
-@dataclass(frozen=True)
-class PrescribedJump:
-    """Impulses that make a mechanism follow a prescribed velocity jump ``v⁻ → v⁺``.
-
-    Attributes:
-        actuator_impulses: ``(Gᵀ M (v⁺ − v⁻))[actuators]`` [N·s or N·m·s], shape ``(n_act,)``.
-        actuator_work: Work of those impulses, ``Λ · (q̇⁺ + q̇⁻) / 2`` [J], shape ``(n_act,)``.
-        unbalanced: The part on the free coordinates no actuator delivers, ``(n_free,)``.
-    """
-
-    actuator_impulses: np.ndarray
-    actuator_work: np.ndarray
-    unbalanced: np.ndarray
 
 
-def prescribed_jump(
-    mech: Mechanism, q: np.ndarray, v_minus: np.ndarray, v_plus: np.ndarray
-) -> PrescribedJump:
-    """Actuator impulses for a velocity jump imposed by the actuators themselves.
-
-    A gait whose foot velocity jumps at touchdown or lift-off (a swing curve ending at rest
-    meeting a constant-velocity stance) asks the actuators for an impulse: with both
-    velocities loop-consistent, ``M Δv = Jᵀ Λ`` projected on ``G`` gives the generalized impulse
-    ``Gᵀ M Δv`` on the independent coordinates, of which the actuator entries are delivered by
-    the actuators (no other impulsive force acts: the ground's share, if any, is not modelled).
-
-    Args:
-        mech: The mechanism.
-        q: Configuration at the jump.
-        v_minus: Velocity just before, loop-consistent.
-        v_plus: Velocity just after, loop-consistent.
-    """
-    from pinleg.dynamics._common import independent_columns
-
-    q, v_minus = check_state(mech, q, v_minus)
-    _, v_plus = check_state(mech, q, v_plus)
-    g = kin.velocity_basis(mech, q)
-    imp = g.T @ (mass_matrix(mech, q) @ (v_plus - v_minus))
-    act, free = independent_columns(mech)
-    lam = imp[act]
-    qd_mean = 0.5 * (v_plus + v_minus)[mech.actuated_v]
-    return PrescribedJump(actuator_impulses=lam, actuator_work=lam * qd_mean, unbalanced=imp[free])
 
 
 def unilateral_impact(
@@ -246,12 +171,46 @@ def unilateral_impact(
     raise NoConsistentImpact(candidates)
 
 
-class NoConsistentImpact(PinlegError):
-    """No set of striking feet gives pushing impulses while the other feet leave."""
+def linear_relabel(
+    mech: Mechanism, joints: Sequence[str], matrix: ArrayLike
+) -> Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
+    """A reset map that relabels the legs linearly: ``q⁺[j] = R q⁻[j]``, ``v⁺[j] = R v⁻[j]``.
 
-    def __init__(self, candidates: Sequence[str]):
-        self.candidates = tuple(candidates)
-        super().__init__(
-            f"no consistent impact of the feet {self.candidates}: every set of striking feet "
-            "needs a pulling impulse or sends another foot into the ground"
-        )
+    After a walker's impact the swing leg becomes the stance leg; for a planar biped in
+    relative coordinates the new coordinates are a linear map of the old ones. The map of a
+    bundled robot is stated in its ``robot.toml`` (``[robot.relabel]``, for example
+    ``three_link_biped``'s stance/swing swap).
+
+    Args:
+        mech: The mechanism.
+        joints: Names of the one-dof joints the map acts on (their coordinates, in order).
+        matrix: ``R``, shape ``(len(joints), len(joints))``.
+
+    Returns:
+        ``(q, v) -> (q⁺, v⁺)``; every other coordinate is kept.
+
+    Raises:
+        UnknownName: A joint the model does not have.
+        InvalidInput: A joint that is not one-dof, or ``R`` of the wrong shape.
+    """
+    names = list(mech.model.names)
+    iq, iv = [], []
+    for jn in joints:
+        if jn not in names:
+            raise UnknownName("joint", jn, names[1:], mech.name)
+        j = mech.model.joints[names.index(jn)]
+        if j.nq != 1 or j.nv != 1:
+            raise InvalidInput("joints", f"{jn!r} is not a one-dof joint")
+        iq.append(j.idx_q)
+        iv.append(j.idx_v)
+    r = np.asarray(matrix, dtype=float)
+    if r.shape != (len(joints), len(joints)):
+        raise InvalidInput("matrix", f"shape {r.shape}, expected ({len(joints)}, {len(joints)})")
+
+    def relabel(q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        qn, vn = check_state(mech, q, v)
+        qn, vn = qn.copy(), vn.copy()
+        qn[iq], vn[iv] = r @ qn[iq], r @ vn[iv]
+        return qn, vn
+
+    return relabel

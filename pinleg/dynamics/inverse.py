@@ -23,16 +23,12 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg import kinematics as kin
-from pinleg import loops as _loops
-from pinleg.dynamics._common import (
-    REACTION_RCOND,
-    check_state,
-    foot_forces,
-    independent_columns,
-    min_norm_reactions,
-    wrench_in_joint,
-)
-from pinleg.mechanism import Mechanism
+from pinleg.dynamics._common import check_state, foot_forces, mass_matrix, wrench_in_joint
+from pinleg.exceptions import UnknownName
+from pinleg.model import closures as _closures
+from pinleg.model.mechanism import Mechanism
+from pinleg.numerics.checks import as_vector
+from pinleg.numerics.linalg import REACTION_RCOND, SVD, min_norm_reactions, velocity_basis_svd
 
 
 @dataclass(frozen=True)
@@ -71,8 +67,6 @@ class InverseDynamics:
             if loop.name == name:
                 return self.loop_forces[row : row + loop.rows]
             row += loop.rows
-        from pinleg.exceptions import UnknownName
-
         raise UnknownName("loop", name, [c.name for c in mech.closures], mech.name)
 
 
@@ -91,7 +85,7 @@ def _tree_forces(
 
 
 def _reactions(
-    jac: np.ndarray, rhs: np.ndarray, dep: np.ndarray, svd: tuple, consistent: bool
+    jac: np.ndarray, rhs: np.ndarray, dep: np.ndarray, svd: SVD | None, consistent: bool
 ) -> np.ndarray:
     """The minimum-norm ``λ`` of ``Jᵀ λ = rhs`` (:func:`min_norm_reactions`), cheaply.
 
@@ -102,6 +96,8 @@ def _reactions(
     ``σ_min(J_dep) > REACTION_RCOND ‖J‖_F`` (the nonzero singular values of ``J`` are at
     least those of ``J_dep``, and ``σ_max(J) ≤ ‖J‖_F``). Otherwise the rule itself decides.
     """
+    if svd is None:  # no dependent velocity: nothing but redundant rows to solve
+        return min_norm_reactions(jac, rhs)
     u, s, vt = svd
     if consistent and s[-1] > REACTION_RCOND * np.linalg.norm(jac):
         return u @ ((vt @ rhs[dep]) / s)
@@ -138,19 +134,18 @@ def inverse_dynamics(
     forces = foot_forces(mech, foot_forces_world)
     tau_tree = _tree_forces(mech, q, v, a, forces)
     dep, ind = mech.dependent_v, mech.independent_v
-    g = np.zeros((mech.nv, len(ind)))
-    g[ind, np.arange(len(ind))] = 1.0
     if mech.closures:
-        jac = _loops.jacobian(mech.model, mech.data, mech.closures, q)
-        u, s, vt = kin.dependent_svd(jac, dep)
-        g[dep] = -(vt.T / s) @ (u.T @ jac[:, ind])
+        jac = _closures.jacobian(mech.model, mech.data, mech.closures, q)
+        g, svd = velocity_basis_svd(jac, ind, dep)
+    else:
+        g, svd = np.eye(mech.nv)[:, ind], None
     t_ind = g.T @ tau_tree
-    act, free = independent_columns(mech)
+    act, free = mech.actuator_columns, mech.free_columns
     tau_act = t_ind[act]
     rhs = tau_tree.copy()
     rhs[mech.actuated_v] -= tau_act
     if mech.closures:
-        lam = _reactions(jac, rhs, dep, (u, s, vt), consistent=not len(free))
+        lam = _reactions(jac, rhs, dep, svd, consistent=not len(free))
         residual = float(np.max(np.abs(jac.T @ lam - rhs), initial=0.0))
     else:
         lam = np.zeros(0)
@@ -241,7 +236,7 @@ def foot_space_dynamics(
         raise InvalidInput(
             "foot_space_dynamics", "needs a fixed-base leg whose 3 actuators set one foot"
         )
-    pd = kin.as_vector(foot_velocity, 3, "foot_velocity")
+    pd = as_vector(foot_velocity, 3, "foot_velocity")
     p = kin.foot_position(mech, q, foot_name)
 
     def force(pdot: np.ndarray, pddot: np.ndarray) -> np.ndarray:
@@ -287,9 +282,9 @@ def reduced_dynamics(mech: Mechanism, q: np.ndarray, v_ind: np.ndarray) -> Reduc
     """
     from pinleg.dynamics.motion import _particular_acceleration
 
-    q = kin.as_vector(q, mech.nq, "q")
+    q = as_vector(q, mech.nq, "q")
     k = len(mech.independent_v)
-    v_ind = kin.as_vector(v_ind, k, "v_ind")
+    v_ind = as_vector(v_ind, k, "v_ind")
     g = kin.velocity_basis(mech, q)
     v = g @ v_ind
     a_p = _particular_acceleration(mech, q, v)
@@ -300,3 +295,45 @@ def reduced_dynamics(mech: Mechanism, q: np.ndarray, v_ind: np.ndarray) -> Reduc
         [g.T @ (pin.rnea(mech.model, mech.data, q, z, g[:, i]) - g0) for i in range(k)]
     )
     return ReducedDynamics(M=0.5 * (m + m.T), h=h, G=g)
+
+
+@dataclass(frozen=True)
+class PrescribedJump:
+    """Impulses that make a mechanism follow a prescribed velocity jump ``v⁻ → v⁺``.
+
+    Attributes:
+        actuator_impulses: ``(Gᵀ M (v⁺ − v⁻))[actuators]`` [N·s or N·m·s], shape ``(n_act,)``.
+        actuator_work: Work of those impulses, ``Λ · (q̇⁺ + q̇⁻) / 2`` [J], shape ``(n_act,)``.
+        unbalanced: The part on the free coordinates no actuator delivers, ``(n_free,)``.
+    """
+
+    actuator_impulses: np.ndarray
+    actuator_work: np.ndarray
+    unbalanced: np.ndarray
+
+
+def prescribed_jump(
+    mech: Mechanism, q: np.ndarray, v_minus: np.ndarray, v_plus: np.ndarray
+) -> PrescribedJump:
+    """Actuator impulses for a velocity jump imposed by the actuators themselves.
+
+    A gait whose foot velocity jumps at touchdown or lift-off (a swing curve ending at rest
+    meeting a constant-velocity stance) asks the actuators for an impulse: with both
+    velocities loop-consistent, ``M Δv = Jᵀ Λ`` projected on ``G`` gives the generalized impulse
+    ``Gᵀ M Δv`` on the independent coordinates, of which the actuator entries are delivered by
+    the actuators (no other impulsive force acts: the ground's share, if any, is not modelled).
+
+    Args:
+        mech: The mechanism.
+        q: Configuration at the jump.
+        v_minus: Velocity just before, loop-consistent.
+        v_plus: Velocity just after, loop-consistent.
+    """
+    q, v_minus = check_state(mech, q, v_minus)
+    _, v_plus = check_state(mech, q, v_plus)
+    g = kin.velocity_basis(mech, q)
+    imp = g.T @ (mass_matrix(mech, q) @ (v_plus - v_minus))
+    act, free = mech.actuator_columns, mech.free_columns
+    lam = imp[act]
+    qd_mean = 0.5 * (v_plus + v_minus)[mech.actuated_v]
+    return PrescribedJump(actuator_impulses=lam, actuator_work=lam * qd_mean, unbalanced=imp[free])

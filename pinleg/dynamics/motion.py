@@ -17,11 +17,12 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg import kinematics as kin
-from pinleg import loops as _loops
 from pinleg.dynamics import _batch_motion
-from pinleg.dynamics._common import independent_columns
-from pinleg.exceptions import InvalidInput
-from pinleg.mechanism import Mechanism
+from pinleg.exceptions import InvalidInput, SingularConfiguration
+from pinleg.model import closures as _closures
+from pinleg.model.mechanism import Mechanism
+from pinleg.numerics.checks import as_vector
+from pinleg.numerics.linalg import FOOT_COND_MAX, numerical_rank
 
 _NO_FEET = _batch_motion.Targets(frames=(), p=(), pd=(), pdd=())
 
@@ -49,8 +50,8 @@ def _particular_acceleration(mech: Mechanism, q: np.ndarray, v: np.ndarray) -> n
     a_p = np.zeros(mech.nv)
     if not mech.closures:
         return a_p
-    gamma = _loops.drift(mech.model, mech.data, mech.closures, q, v)
-    jac = _loops.jacobian(mech.model, mech.data, mech.closures, q)
+    gamma = _closures.drift(mech.model, mech.data, mech.closures, q, v)
+    jac = _closures.jacobian(mech.model, mech.data, mech.closures, q)
     dep = mech.dependent_v
     a_p[dep] = -np.linalg.lstsq(jac[:, dep], gamma, rcond=1e-10)[0]
     return a_p
@@ -71,16 +72,16 @@ def state_from_actuators(
     coordinates (a floating base, an unactuated stance angle); default zero.
     """
     q = kin.assemble(mech, q_act=q_act, q_guess=q_guess)
-    act, free = independent_columns(mech)
+    act, free = mech.actuator_columns, mech.free_columns
     n_ind = len(mech.independent_v)
     v_ind, a_ind = np.zeros(n_ind), np.zeros(n_ind)
-    v_ind[act] = kin.as_vector(qd_act, mech.n_act, "qd_act")
-    a_ind[act] = kin.as_vector(qdd_act, mech.n_act, "qdd_act")
+    v_ind[act] = as_vector(qd_act, mech.n_act, "qd_act")
+    a_ind[act] = as_vector(qdd_act, mech.n_act, "qdd_act")
     if len(free):
         if v_free is not None:
-            v_ind[free] = kin.as_vector(v_free, len(free), "v_free")
+            v_ind[free] = as_vector(v_free, len(free), "v_free")
         if a_free is not None:
-            a_ind[free] = kin.as_vector(a_free, len(free), "a_free")
+            a_ind[free] = as_vector(a_free, len(free), "a_free")
     g = kin.velocity_basis(mech, q)
     v = g @ v_ind
     a = g @ a_ind + _particular_acceleration(mech, q, v)
@@ -107,8 +108,7 @@ def state_from_feet(
     targets = {f: p for f, (p, _, _) in feet.items()}
     q = kin.assemble(mech, foot=targets, q_guess=q_guess)
     moved = sorted({a for f in feet for a in mech.foot_actuators[f]})
-    ind = list(mech.independent_v)
-    cols = [ind.index(int(mech.actuated_v[k])) for k in moved]
+    cols = mech.actuator_columns[moved]
     g = kin.velocity_basis(mech, q)
     model, data = mech.model, mech.data
     pin.computeJointJacobians(model, data, q)
@@ -120,15 +120,14 @@ def state_from_feet(
         fids.append((fid, name))
         jf = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
         rows_j.append((jf @ g)[:, cols])
-        rows_v.append(kin.as_vector(pd, 3, f"velocity of {name!r}"))
+        rows_v.append(as_vector(pd, 3, f"velocity of {name!r}"))
     jp = np.vstack(rows_j)
-    rank = np.linalg.matrix_rank(jp, tol=1e-9 * max(1.0, np.abs(jp).max()))
-    if rank < len(cols):
-        from pinleg.exceptions import SingularConfiguration
-
+    if numerical_rank(jp) < len(cols):
         s = np.linalg.svd(jp, compute_uv=False)
-        raise SingularConfiguration("the feet's Jacobian", s[0] / max(s[-1], 1e-300), 1e8)
-    v_ind = np.zeros(len(ind))
+        raise SingularConfiguration(
+            "the feet's Jacobian", s[0] / max(s[-1], 1e-300), FOOT_COND_MAX
+        )
+    v_ind = np.zeros(len(mech.independent_v))
     v_ind[cols] = np.linalg.lstsq(jp, np.concatenate(rows_v), rcond=None)[0]
     v = g @ v_ind
     a_p = _particular_acceleration(mech, q, v)
@@ -137,8 +136,8 @@ def state_from_feet(
     rhs = []
     for (fid, name), (_, _, pdd) in zip(fids, feet.values(), strict=True):
         acc0 = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED).linear
-        rhs.append(kin.as_vector(pdd, 3, f"acceleration of {name!r}") - acc0)
-    a_ind = np.zeros(len(ind))
+        rhs.append(as_vector(pdd, 3, f"acceleration of {name!r}") - acc0)
+    a_ind = np.zeros(len(mech.independent_v))
     a_ind[cols] = np.linalg.lstsq(jp, np.concatenate(rhs), rcond=None)[0]
     return q, v, g @ a_ind + a_p
 
@@ -160,7 +159,7 @@ def motion_from_actuators(
             "actuator trajectories",
             f"shapes {qa.shape}, {qda.shape}, {qdda.shape}; expected (N, {mech.n_act}) each",
         )
-    start = mech.q0 if q_guess is None else kin.as_vector(q_guess, mech.nq, "q_guess")
+    start = mech.q0 if q_guess is None else as_vector(q_guess, mech.nq, "q_guess")
 
     def one(k: int, prev: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return state_from_actuators(mech, qa[k], qda[k], qdda[k], q_guess=prev)
@@ -217,7 +216,7 @@ def motion_from_feet(
     if len(n) != 1 or next(iter(n))[1] != 3:
         raise InvalidInput("foot trajectories", f"shapes {sorted(n)}; expected (N, 3) each")
     count = next(iter(n))[0]
-    start = mech.q0 if q_guess is None else kin.as_vector(q_guess, mech.nq, "q_guess")
+    start = mech.q0 if q_guess is None else as_vector(q_guess, mech.nq, "q_guess")
 
     def one(k: int, prev: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return state_from_feet(

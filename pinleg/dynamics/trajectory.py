@@ -4,9 +4,9 @@ The same mathematics as :func:`pinleg.dynamics.inverse_dynamics`, organised for 
 
 * the tree forces ``RNEA(q_k, v_k, a_k)`` for all samples in one call (``rneaInParallel`` on a
   ``ModelPool``, both cores);
-* the loop and foot Jacobians of blocks of samples from :mod:`pinleg.batch` (numpy over the
-  samples, no Python loop per sample; Pinocchio per sample for models with joints the batch
-  does not cover, such as Cassie's mimic gearboxes);
+* the loop and foot Jacobians of blocks of samples from :mod:`pinleg.kinematics.batch`
+  (numpy over the samples, no Python loop per sample; Pinocchio per sample for models with
+  joints the batch does not cover, such as Cassie's mimic gearboxes);
 * one fixed partition of the loop rows: the independent rows ``R`` of the dependent block
   ``J_dep`` are picked once (pivoted QR at the first sample), so each sample needs only the
   square solve ``J_R,depᵀ μ = τ_dep`` instead of an SVD; the solves of a block are one batched
@@ -30,14 +30,15 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from pinleg import loops as _loops
 from pinleg._cache import derived
-from pinleg.batch import BatchKinematics
-from pinleg.dynamics._common import foot_ids, independent_columns, independent_rows
+from pinleg.dynamics._common import foot_ids
 from pinleg.dynamics.inverse import inverse_dynamics
 from pinleg.dynamics.motion import Motion
 from pinleg.exceptions import InvalidInput, SingularConfiguration
-from pinleg.mechanism import Mechanism
+from pinleg.kinematics.batch import BatchKinematics
+from pinleg.model import closures as _closures
+from pinleg.model.mechanism import Mechanism
+from pinleg.numerics.linalg import LOOP_COND_MAX, independent_rows
 
 
 @dataclass(frozen=True)
@@ -116,7 +117,7 @@ def inverse_dynamics_trajectory(
         forces.append((fid, f))
 
     dep, ind = mech.dependent_v, mech.independent_v
-    lam = np.zeros((n, _loops.n_rows(mech.closures)))
+    lam = np.zeros((n, _closures.n_rows(mech.closures)))
     t_ind = tau[:, ind].copy()
     doubtful: list[int] = []
     if mech.closures or forces:
@@ -137,12 +138,14 @@ def inverse_dynamics_trajectory(
                     mu = np.linalg.solve(jdt, tau[sl][:, dep, None])[..., 0]
                 except np.linalg.LinAlgError:
                     raise SingularConfiguration(
-                        "the loop Jacobian block of the dependent joints", float("inf"), 1e9
+                        "the loop Jacobian block of the dependent joints",
+                        float("inf"),
+                        LOOP_COND_MAX,
                     ) from None
                 t_ind[sl] -= np.einsum("rcn,nr->nc", sel[:, ind], mu)
                 lam[sl, rows] = mu
                 doubtful.extend(lo + np.flatnonzero(amplified(jdt, mu, tau[sl][:, dep])))
-    act, free = independent_columns(mech)
+    act, free = mech.actuator_columns, mech.free_columns
     for k in doubtful:  # near a singular pose: the one-sample form decides (and raises)
         one = inverse_dynamics(
             mech, q[k], v[k], a[k], {mech.model.frames[fid].name: f[k] for fid, f in forces}
@@ -173,7 +176,7 @@ class _Chunks:
     def jacobians(self, q: np.ndarray, forces: list, tau: np.ndarray) -> np.ndarray:
         """Loop Jacobians ``(n_rows, nv, k)`` of ``k`` closed samples; ``tau −= J_footᵀ F``.
 
-        The batched path is :meth:`pinleg.batch.BatchKinematics.closed_loop_jacobian`.
+        The batched path is :meth:`pinleg.kinematics.batch.BatchKinematics.closed_loop_jacobian`.
         """
         mech, bk = self.mech, self.batch
         if bk is None:
@@ -191,9 +194,9 @@ class _Chunks:
     def _per_sample(self, q: np.ndarray, forces: list, tau: np.ndarray) -> np.ndarray:
         """Pinocchio, one sample at a time (models with joints the batch does not cover)."""
         model, data, mech = self.mech.model, self.data, self.mech
-        out = np.zeros((_loops.n_rows(mech.closures), mech.nv, len(q)))
+        out = np.zeros((_closures.n_rows(mech.closures), mech.nv, len(q)))
         for i, qk in enumerate(q):
-            out[:, :, i] = _loops.jacobian(model, data, mech.closures, qk)
+            out[:, :, i] = _closures.jacobian(model, data, mech.closures, qk)
             if forces:
                 pin.updateFramePlacements(model, data)
                 for fid, f in forces:

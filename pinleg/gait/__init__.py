@@ -8,7 +8,7 @@ from pinleg.gait.curves import (
     step_linear,
     step_parabolic,
 )
-from pinleg.gait.loads import LoadInfeasible, body_weight_loads, distribute
+from pinleg.gait.loads import body_weight_loads, distribute
 from pinleg.gait.schedule import (
     FootSamples,
     Gait,
@@ -24,7 +24,6 @@ __all__ = [
     "FootSamples",
     "Gait",
     "LegGait",
-    "LoadInfeasible",
     "body_weight_loads",
     "crawl",
     "distribute",

@@ -15,19 +15,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from pinleg.exceptions import InvalidInput, PinlegError
-
-
-class LoadInfeasible(PinlegError):
-    """No foot forces inside the friction cones carry the body load."""
-
-    def __init__(self, feet: Sequence[str], residual: float):
-        self.feet = list(feet)
-        self.residual = float(residual)
-        super().__init__(
-            f"the stance feet {self.feet} cannot carry the body load inside their "
-            f"friction cones (force/moment residual {self.residual:.3g})"
-        )
+from pinleg.exceptions import InvalidInput, LoadInfeasible
 
 
 def distribute(

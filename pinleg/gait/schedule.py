@@ -10,7 +10,7 @@ world frame of the model).
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -132,7 +132,10 @@ class Gait:
         return {f: replace(self.leg, offset=o) for f, o in self.offsets.items()}
 
 
-QUADRUPED_FEET = ("FL_foot", "FR_foot", "HL_foot", "HR_foot")
+#: Generic foot labels of a quadruped's gait, in the order the offsets are given: front-left,
+#: front-right, hind-left, hind-right. Pass a robot's own foot frames as ``feet`` (the bundled
+#: ``hybrid_quadruped`` states them in its ``robot.toml``: ``bundled(name).gait["feet"]``).
+QUADRUPED_LEGS = ("FL", "FR", "HL", "HR")
 
 
 def _quadruped_gait(
@@ -142,11 +145,20 @@ def _quadruped_gait(
     period: float,
     duty: float,
     height: float,
-    feet: tuple[str, ...],
+    feet: Sequence[str],
     offsets: tuple[float, float, float, float],
 ) -> Gait:
-    """A gait whose four feet (FL, FR, HL, HR order) share one path with these offsets."""
-    legs = dict(zip(feet, offsets, strict=True)) if len(feet) == 4 else {}
+    """A gait whose four feet (FL, FR, HL, HR order) share one path with these offsets.
+
+    ``height`` is the stance height of the feet in the hip frame [m] (negative: below the
+    hip); ``feet`` names the four feet in FL, FR, HL, HR order.
+
+    Raises:
+        InvalidInput: ``feet`` does not name four feet.
+    """
+    if len(feet) != 4:
+        raise InvalidInput("feet", f"a quadruped gait needs four feet (FL, FR, HL, HR), got {feet}")
+    legs = dict(zip(feet, offsets, strict=True))
     return Gait(name, LegGait(period, duty, step, lift, (0.0, 0.0, height)), legs)
 
 
@@ -155,8 +167,9 @@ def straight_walk(
     lift: float,
     period: float = 1.0,
     duty: float = 0.5,
-    height: float = -0.43,
-    feet=QUADRUPED_FEET,
+    *,
+    height: float,
+    feet: Sequence[str] = QUADRUPED_LEGS,
 ) -> Gait:
     """Walking straight ahead (x) with a four-beat sequence FL, HR, FR, HL."""
     return _quadruped_gait(
@@ -169,8 +182,9 @@ def lateral_walk(
     lift: float,
     period: float = 1.0,
     duty: float = 0.5,
-    height: float = -0.43,
-    feet=QUADRUPED_FEET,
+    *,
+    height: float,
+    feet: Sequence[str] = QUADRUPED_LEGS,
 ) -> Gait:
     """Side-stepping (y) with the same four-beat sequence."""
     return _quadruped_gait(
@@ -183,8 +197,9 @@ def trot(
     lift: float,
     period: float = 0.6,
     duty: float = 0.5,
-    height: float = -0.43,
-    feet=QUADRUPED_FEET,
+    *,
+    height: float,
+    feet: Sequence[str] = QUADRUPED_LEGS,
 ) -> Gait:
     """Trot: diagonal pairs (FL, HR) and (FR, HL) half a cycle apart."""
     return _quadruped_gait(
@@ -197,8 +212,9 @@ def crawl(
     lift: float,
     period: float = 2.0,
     duty: float = 0.75,
-    height: float = -0.43,
-    feet=QUADRUPED_FEET,
+    *,
+    height: float,
+    feet: Sequence[str] = QUADRUPED_LEGS,
 ) -> Gait:
     """Crawl: one leg at a time (duty 0.75), sequence FL, HR, FR, HL."""
     return _quadruped_gait(

@@ -76,7 +76,7 @@ def inverse(fb: FiveBar, x: float, y: float, branch_alpha: int, branch_beta: int
 
 
 def from_params(p: dict[str, float], prefix: str = "ost_") -> FiveBar:
-    """Lengths from :func:`pinleg.robots.parameters` of ``ostrich_leg``."""
+    """Lengths from :func:`pinleg.model.registry.parameters` of ``ostrich_leg``."""
     return FiveBar(*(p[f"{prefix}L{i}"] for i in range(1, 7)))
 
 

@@ -31,7 +31,7 @@ class ThreeLink:
 
 
 def from_params(p: dict[str, float]) -> ThreeLink:
-    """Parameters from :func:`pinleg.robots.parameters` of ``three_link_biped``."""
+    """Parameters from :func:`pinleg.model.registry.parameters` of ``three_link_biped``."""
     return ThreeLink(p["tlb_r"], p["tlb_l"], p["tlb_m"], p["tlb_Mh"], p["tlb_Mt"], p["tlb_g"])
 
 

@@ -25,7 +25,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg import analysis, gait
-from pinleg.loading import load
+from pinleg.model.loader import load
 from pinleg.studies.findings import Finding, save_figure, save_results
 
 ROBOT = "hybrid_quadruped_leg"
@@ -119,7 +119,7 @@ class Seed000Results:
 
 def robot_mass() -> float:
     """``m_body + 4 m_leg`` [kg] from the bundled URDFs."""
-    from pinleg.robots import parameters
+    from pinleg.model.registry import parameters
 
     leg = load(ROBOT)
     return float(parameters(ROBOT)["hq_m_body"] + 4 * pin.computeTotalMass(leg.model))
@@ -188,7 +188,7 @@ def _r2(x: np.ndarray, y: np.ndarray) -> float:
 
 def findings(r: Seed000Results) -> list[Finding]:
     """The findings table, built from the computed arrays (no typed numbers)."""
-    from pinleg.robots import parameters
+    from pinleg.model.registry import parameters
 
     s = r.settings
     names = ("cyl2", "cyl4", "cyl8")

@@ -28,7 +28,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg import analysis, dynamics, gait
-from pinleg.loading import load
+from pinleg.model.loader import load
 from pinleg.studies.findings import Finding, save_figure, save_results
 
 ROBOT = "demirel_leg"
@@ -76,7 +76,7 @@ class Settings:
 
 def ovoid(s: Settings) -> gait.LegGait:
     """The ovoid cycle as a leg gait; its phase 0 is B (lift-off)."""
-    from pinleg.robots import parameters
+    from pinleg.model.registry import parameters
 
     p = parameters(ROBOT)
     duty = 1.0 - (s.t_D - s.t_B) / s.period
@@ -138,8 +138,8 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
 
     ``processes`` is accepted for the common study interface; this study runs in one process.
     """
+    from pinleg.model.registry import parameters
     from pinleg.references import demirel
-    from pinleg.robots import parameters
 
     del processes
     s = settings or Settings()
@@ -212,7 +212,7 @@ def _row(
 
 def findings(r: Seed001Results) -> list[Finding]:
     """The findings table from the computed arrays and the paper's printed numbers."""
-    from pinleg.robots import parameters
+    from pinleg.model.registry import parameters
 
     p = parameters(ROBOT)
     s = r.settings

@@ -30,7 +30,7 @@ import scipy.linalg
 
 from pinleg import kinematics as kin
 from pinleg.exceptions import PinlegError
-from pinleg.loading import load
+from pinleg.model.loader import load
 from pinleg.studies.findings import Finding, save_figure, save_results
 
 ROBOT = "ostrich_leg"
@@ -129,7 +129,7 @@ def cart_pole_from_model(height: float) -> tuple[CartPole, CartPole, np.ndarray]
         ``(full, point_mass, q)``: the composite model, the seed's reduced model (the same
         mass at the same height, no inertia about its centre of mass), and the posture.
     """
-    from pinleg.robots import parameters
+    from pinleg.model.registry import parameters
 
     rob = load("ostrich")
     p = parameters("ostrich_leg")
@@ -240,8 +240,8 @@ class Seed002Results:
 def run(settings: Settings | None = None, processes: int | None = None) -> Seed002Results:
     """Run the study (``processes``: the common interface; this study runs in one process)."""
     from pinleg import dynamics as dyn
+    from pinleg.model.registry import parameters
     from pinleg.references import fivebar
-    from pinleg.robots import parameters
 
     del processes
     s = settings or Settings()

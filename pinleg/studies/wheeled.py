@@ -20,10 +20,10 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from pinleg import loops as _loops
 from pinleg.dynamics.forward import rk4_step
-from pinleg.loading import load
-from pinleg.mechanism import Mechanism
+from pinleg.model import closures as _closures
+from pinleg.model.loader import load
+from pinleg.model.mechanism import Mechanism
 
 #: Natural frequency [1/s] of the Baumgarte term that holds the wheels on the ground.
 BAUMGARTE = 20.0
@@ -68,7 +68,7 @@ def standing(height: float) -> WheeledRobot:
     The wheel axle is ``height`` below the hips, the wheels on the ground, and the robot
     pitched so that its centre of mass is above the axle (the upright equilibrium).
     """
-    from pinleg.robots import parameters
+    from pinleg.model.registry import parameters
     from pinleg.studies.seed002 import cart_pole_from_model
 
     m = load("ostrich")
@@ -101,8 +101,8 @@ def _constraints(w: WheeledRobot, data: pin.Data, q: np.ndarray, v: np.ndarray):
     """Stacked ``J`` and drift ``γ``: loops, held cranks, rolling wheels."""
     m = w.mech
     model = m.model
-    jl = _loops.jacobian(model, data, m.closures, q)
-    gl = _loops.drift(model, data, m.closures, q, v)
+    jl = _closures.jacobian(model, data, m.closures, q)
+    gl = _closures.drift(model, data, m.closures, q, v)
     pin.computeJointJacobians(model, data, q)
     pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
     ez = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])  # [ẑ]×

@@ -17,7 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg.exceptions import InvalidInput, MissingDependency
-from pinleg.mechanism import Mechanism
+from pinleg.model.mechanism import Mechanism
 
 _LOOP_COLOR = 0xD62728
 _FOOT_COLOR = 0x1F77B4
@@ -42,7 +42,7 @@ def _urdf_text(mech: Mechanism) -> str | None:
     if src.suffix == ".urdf" and src.is_file():
         return src.read_text()
     if src.suffix == ".xacro" and src.is_file():
-        from pinleg.formats.urdf import xacro_to_urdf
+        from pinleg.model.formats.urdf import xacro_to_urdf
 
         return xacro_to_urdf(src)
     return None

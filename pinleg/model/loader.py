@@ -5,15 +5,15 @@ from __future__ import annotations
 from pathlib import Path
 
 from pinleg.exceptions import UnknownRobot
-from pinleg.mechanism import Mechanism
+from pinleg.model.mechanism import Mechanism
 
 
 def load(name_or_path: str | Path) -> Mechanism:
-    """Load a robot as a :class:`~pinleg.mechanism.Mechanism`.
+    """Load a robot as a :class:`~pinleg.model.mechanism.Mechanism`.
 
-    Accepted: a bundled robot name (``pinleg.robots.BUNDLED``; its committed URDF is read), a
-    path to a ``.urdf``/``.xacro`` with ``<loop_joint>`` elements, an ``.sdf`` file (pinleg's
-    own reader; loops from joints whose child already has a parent), an MJCF ``.xml``
+    Accepted: a bundled robot name (``pinleg.model.registry.BUNDLED``; its committed URDF
+    is read), a path to a ``.urdf``/``.xacro`` with ``<loop_joint>`` elements, an ``.sdf``
+    file (pinleg's own reader; loops from joints whose child already has a parent), an MJCF ``.xml``
     (``<equality><connect>`` loops), ``"cassie"`` (the SDF shipped in example-robot-data), or
     the name of an open-chain example-robot-data robot (``"solo12"``, ``"talos"``, ...).
 
@@ -21,8 +21,8 @@ def load(name_or_path: str | Path) -> Mechanism:
         UnknownRobot: None of the above.
         DescriptionError: The description is malformed.
     """
-    from pinleg import robots
-    from pinleg.formats import erd, mjcf, urdf
+    from pinleg.model import registry as robots
+    from pinleg.model.formats import erd, mjcf, urdf
 
     text = str(name_or_path)
     path = Path(text)
@@ -34,13 +34,13 @@ def load(name_or_path: str | Path) -> Mechanism:
     if path.suffix in (".urdf", ".xacro"):
         return urdf.load_urdf(path)
     if path.suffix == ".sdf":
-        from pinleg.formats import sdf
+        from pinleg.model.formats import sdf
 
         return sdf.load_sdf(path)
     if path.suffix == ".xml":
         return mjcf.load_mjcf(path)
     if text == "cassie":
-        from pinleg.formats import sdf
+        from pinleg.model.formats import sdf
 
         return sdf.load_cassie()
     if erd.has_robot(text):

@@ -1,4 +1,4 @@
-"""URDF (and xacro) with closed loops -> :class:`~pinleg.mechanism.Mechanism`.
+"""URDF (and xacro) with closed loops -> :class:`~pinleg.model.mechanism.Mechanism`.
 
 The format is plain URDF plus elements that URDF parsers ignore (so the files stay valid URDF
 for Pinocchio, yourdfpy and ``check_urdf``):
@@ -22,9 +22,9 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from pinleg import loops as _loops
 from pinleg.exceptions import DescriptionError, UnknownName
-from pinleg.mechanism import Mechanism, build_mechanism
+from pinleg.model import closures as _closures
+from pinleg.model.mechanism import Mechanism, build_mechanism
 
 NS = "urn:pinleg"
 
@@ -114,7 +114,7 @@ def load_urdf_text(text: str, source: str, name: str | None = None) -> Mechanism
         if axis_el is None:
             axis = np.array([1.0, 0.0, 0.0])
         closures.append(
-            _loops.make_closure(
+            _closures.make_closure(
                 model,
                 lname,
                 el.get("type", "revolute"),

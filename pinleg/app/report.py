@@ -53,7 +53,7 @@ def _settings_html(settings: object) -> str:
 
 def _animation(study: str, results: object, out: Path) -> Path | None:
     """A 3D page of the study's main motion, if it has one."""
-    from pinleg.loading import load
+    from pinleg.model.loader import load
     from pinleg.viz import Viewer
 
     straight = getattr(results, "straight", None)
@@ -84,8 +84,8 @@ def write_report(out: str | Path, quick: bool = False, studies: list[str] | None
     Returns:
         The path of ``index.html``.
     """
-    from pinleg.demo import run as demo_table
-    from pinleg.robots import BUNDLED
+    from pinleg.app.demo import run as demo_table
+    from pinleg.model.registry import BUNDLED
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)

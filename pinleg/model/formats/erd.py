@@ -5,7 +5,7 @@ from __future__ import annotations
 import pinocchio as pin
 
 from pinleg.exceptions import DescriptionError
-from pinleg.mechanism import Mechanism, build_mechanism
+from pinleg.model.mechanism import Mechanism, build_mechanism
 
 
 def has_robot(name: str) -> bool:

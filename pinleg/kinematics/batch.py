@@ -339,8 +339,8 @@ class BatchKinematics:
         At a closed loop both closure points are one point ``p``, so a point closure's rows
         are ``s ⊙ (u + w × p)`` and a weld's rotation rows ``s ⊙ w``, with ``s`` +1 on the dofs
         that move only ``joint1``, −1 on those that move only ``joint2`` (common ancestors
-        cancel). ``loops`` are :class:`pinleg.loops.LoopClosure` s (``joint1``, ``joint2``,
-        ``point1``, ``rows``), stacked as :func:`pinleg.loops.jacobian` stacks them.
+        cancel). ``loops`` are :class:`pinleg.model.closures.LoopClosure` s (``joint1``, ``joint2``,
+        ``point1``, ``rows``), stacked as :func:`pinleg.model.closures.jacobian` stacks them.
         """
         n = state.w.shape[2]
         out = np.zeros((sum(loop.rows for loop in loops), self.nv, n))

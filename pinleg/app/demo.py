@@ -9,8 +9,8 @@ import numpy as np
 
 from pinleg import kinematics as kin
 from pinleg.exceptions import PinlegError
-from pinleg.loading import load
-from pinleg.mechanism import Mechanism
+from pinleg.model.loader import load
+from pinleg.model.mechanism import Mechanism
 
 
 @dataclass(frozen=True)
@@ -102,7 +102,7 @@ def format_summary(s: RobotSummary) -> str:
 
 def run(names: Sequence[str] | None = None) -> str:
     """The demo text for the given robots (default: every bundled robot and Cassie)."""
-    from pinleg.robots import BUNDLED
+    from pinleg.model.registry import BUNDLED
 
     names = list(names) if names else [*BUNDLED, "cassie"]
     out = []

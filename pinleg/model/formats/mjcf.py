@@ -1,4 +1,4 @@
-"""MJCF with ``<equality><connect>`` loop closures -> :class:`~pinleg.mechanism.Mechanism`.
+"""MJCF with ``<equality><connect>`` loop closures -> :class:`~pinleg.model.mechanism.Mechanism`.
 
 Pinocchio reads the MJCF and returns each ``connect`` as a ``PointAnchorConstraintModel``; it is
 converted to a rigid 3D point constraint and then to a pinleg loop closure (``spherical``; a
@@ -16,8 +16,8 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg.exceptions import DescriptionError
-from pinleg.loops import LoopClosure
-from pinleg.mechanism import Mechanism, build_mechanism
+from pinleg.model.closures import LoopClosure
+from pinleg.model.mechanism import Mechanism, build_mechanism
 
 
 def load_mjcf(path: str | Path) -> Mechanism:

@@ -19,9 +19,10 @@ from functools import cached_property
 import numpy as np
 import pinocchio as pin
 
-from pinleg import _solve
-from pinleg import loops as _loops
 from pinleg.exceptions import DescriptionError, UnknownName, UnsupportedLoop
+from pinleg.model import closures as _closures
+from pinleg.numerics import lsq
+from pinleg.numerics.linalg import RANK_RTOL, numerical_rank
 
 #: Tolerance [m] on the loop residual of an assembled configuration.
 ASSEMBLY_TOL = 1e-12
@@ -37,7 +38,7 @@ class Mechanism:
         name: Robot name.
         source: File or registry entry the robot came from.
         model: Pinocchio model of the spanning tree.
-        closures: The loop closures (cut joints), as :class:`~pinleg.loops.LoopClosure`.
+        closures: The loop closures (cut joints), as :class:`~pinleg.model.closures.LoopClosure`.
         loops: The same closures as Pinocchio constraint models (``LOCAL``), ready for
             ``initConstraintDynamics``/``constraintDynamics``.
         actuators: Actuator names; actuator vectors are ordered like this.
@@ -62,7 +63,7 @@ class Mechanism:
     name: str
     source: str
     model: pin.Model
-    closures: tuple[_loops.LoopClosure, ...]
+    closures: tuple[_closures.LoopClosure, ...]
     loops: pin.StdVec_RigidConstraintModel
     actuators: tuple[str, ...]
     actuator_joints: tuple[str, ...]
@@ -95,6 +96,26 @@ class Mechanism:
     def dependent_v(self) -> np.ndarray:
         """Indices into ``v`` of the velocities that the loops determine (computed once)."""
         return np.setdiff1d(np.arange(self.nv), self.independent_v)
+
+    @cached_property
+    def actuator_columns(self) -> np.ndarray:
+        """Column of ``G`` (position in ``independent_v``) of each actuator, shape ``(n_act,)``.
+
+        Read-only, computed once.
+        """
+        return _columns(self.independent_v, self.actuated_v)
+
+    @cached_property
+    def free_columns(self) -> np.ndarray:
+        """Columns of ``G`` of the free passive coordinates (a floating base, a stance angle).
+
+        These are the independent velocities that no actuator drives, in ``independent_v``
+        order; read-only, computed once.
+        """
+        act = set(self.actuated_v.tolist())
+        cols = np.array([k for k, v in enumerate(self.independent_v) if v not in act], int)
+        cols.flags.writeable = False
+        return cols
 
     @property
     def actuator_limits(self) -> tuple[np.ndarray, np.ndarray]:
@@ -145,6 +166,14 @@ class Mechanism:
     __hash__ = None  # type: ignore[assignment]
 
 
+def _columns(independent_v: np.ndarray, v_indices: Sequence[int]) -> np.ndarray:
+    """Positions in ``independent_v`` of the velocity indices ``v_indices`` (read-only)."""
+    col_of = {int(v): k for k, v in enumerate(independent_v)}
+    cols = np.array([col_of[int(v)] for v in v_indices], dtype=int)
+    cols.flags.writeable = False
+    return cols
+
+
 def _actuator_indices(model: pin.Model, joints: Sequence[str], source: str) -> tuple[list, list]:
     names = list(model.names)
     aq, av = [], []
@@ -162,7 +191,7 @@ def _actuator_indices(model: pin.Model, joints: Sequence[str], source: str) -> t
 
 
 def _check_revolute_closures(
-    model: pin.Model, data: pin.Data, closures: Sequence[_loops.LoopClosure], g: np.ndarray
+    model: pin.Model, data: pin.Data, closures: Sequence[_closures.LoopClosure], g: np.ndarray
 ) -> None:
     """A revolute closure done by a 3D point constraint is exact only if the loop is planar."""
     for loop in closures:
@@ -187,7 +216,7 @@ def build_mechanism(
     name: str,
     source: str,
     model: pin.Model,
-    closures: Sequence[_loops.LoopClosure],
+    closures: Sequence[_closures.LoopClosure],
     actuators: Sequence[str],
     actuator_joints: Sequence[str],
     feet: Sequence[str],
@@ -214,7 +243,7 @@ def build_mechanism(
         UnknownName: Unknown joint or frame names.
         UnsupportedLoop: A closure pinleg cannot model exactly.
     """
-    from pinleg.kinematics import velocity_basis_from
+    from pinleg.numerics.linalg import velocity_basis_from
 
     closures = tuple(closures)
     data = model.createData()
@@ -222,7 +251,7 @@ def build_mechanism(
     for foot in feet:
         if not model.existFrame(foot):
             raise UnknownName("frame", foot, [f.name for f in model.frames], f"feet of {source}")
-    on_loops = set(_loops.loop_path_dofs(model, closures).tolist())
+    on_loops = set(_closures.loop_path_dofs(model, closures).tolist())
     independent = sorted(set(av) | {d for d in range(model.nv) if d not in on_loops})
 
     q = pin.neutral(model) if q_guess is None else np.array(q_guess, dtype=float)
@@ -230,20 +259,20 @@ def build_mechanism(
 
         def fn(qq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
             return (
-                _loops.residual(model, data, closures, qq),
-                _loops.jacobian(model, data, closures, qq),
+                _closures.residual(model, data, closures, qq),
+                _closures.jacobian(model, data, closures, qq),
             )
 
         free = np.setdiff1d(np.arange(model.nv), independent)
-        res = _solve.least_squares(model, fn, q, free, tol=ASSEMBLY_TOL, limits=False)
+        res = lsq.least_squares(model, fn, q, free, tol=ASSEMBLY_TOL, limits=False)
         if not res.converged:
             raise DescriptionError(
                 source,
                 f"the loops do not close near the reference posture (residual {res.norm:.3e} m)",
             )
         q = res.q
-        jac = _loops.jacobian(model, data, closures, q)
-        rank = int(np.linalg.matrix_rank(jac, tol=1e-9 * max(1.0, np.abs(jac).max())))
+        jac = _closures.jacobian(model, data, closures, q)
+        rank = numerical_rank(jac)
         dof = model.nv - rank
         if dof != len(independent):
             raise DescriptionError(
@@ -261,13 +290,13 @@ def build_mechanism(
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
     foot_act: dict[str, tuple[int, ...]] = {}
-    col_of = {v: k for k, v in enumerate(independent)}
+    act_cols = _columns(np.array(independent), av)
     for foot in feet:
         jf = pin.getFrameJacobian(model, data, model.getFrameId(foot), pin.LOCAL_WORLD_ALIGNED)
         jg = jf[:3] @ g
         scale = max(1e-12, float(np.abs(jg).max(initial=0.0)))
         foot_act[foot] = tuple(
-            k for k, v in enumerate(av) if np.abs(jg[:, col_of[v]]).max() > 1e-9 * scale
+            k for k in range(len(av)) if np.abs(jg[:, act_cols[k]]).max() > RANK_RTOL * scale
         )
 
     return Mechanism(
@@ -275,7 +304,7 @@ def build_mechanism(
         source=source,
         model=model,
         closures=closures,
-        loops=_loops.constraint_models(model, closures),
+        loops=_closures.constraint_models(model, closures),
         actuators=tuple(actuators),
         actuator_joints=tuple(actuator_joints),
         actuated_q=np.array(aq, dtype=int),

@@ -1,4 +1,4 @@
-"""SDF with closed loops -> :class:`~pinleg.mechanism.Mechanism` (pinleg's own reader).
+"""SDF with closed loops -> :class:`~pinleg.model.mechanism.Mechanism` (pinleg's own reader).
 
 The PyPI Pinocchio wheel is built without SDFormat, so pinleg reads SDF itself. An SDF model
 is a graph of links and joints; pinleg
@@ -29,9 +29,9 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from pinleg import loops as _loops
 from pinleg.exceptions import DescriptionError
-from pinleg.mechanism import Mechanism, build_mechanism
+from pinleg.model import closures as _closures
+from pinleg.model.mechanism import Mechanism, build_mechanism
 
 _TREE_PRIORITY = {"fixed": 0, "prismatic": 1, "revolute": 2, "continuous": 2, "ball": 3}
 
@@ -394,7 +394,7 @@ def load_sdf(
         if kind is None:
             raise DescriptionError(source, f"cut joint {j.name!r} of type {j.type!r} not supported")
         closures.append(
-            _loops.make_closure(
+            _closures.make_closure(
                 model,
                 j.name,
                 kind,
@@ -470,7 +470,7 @@ def load_cassie() -> Mechanism:
     loop (knee, knee spring, shin: revolute-prismatic-revolute) is nearly degenerate (its
     Jacobian's singular values are about 1 and 1e-6), which limits the loop residual that
     Gauss-Newton reaches when other loops pull on the shin: Cassie's assembly tolerance is
-    therefore 1e-10 m instead of :data:`~pinleg.mechanism.ASSEMBLY_TOL`.
+    therefore 1e-10 m instead of :data:`~pinleg.model.mechanism.ASSEMBLY_TOL`.
     """
     import dataclasses
 

@@ -9,7 +9,7 @@ Closure kinds and their rows:
 
 * ``revolute`` and ``spherical``: the two closure points coincide (3 rows, ``CONTACT_3D``). A
   revolute closure is exact when its loop is planar (the axis alignment then follows from the
-  other joints of the loop); :func:`pinleg.mechanism.load` checks this and raises
+  other joints of the loop); :func:`pinleg.model.mechanism.load` checks this and raises
   :class:`~pinleg.exceptions.UnsupportedLoop` otherwise. A planar loop closed this way has one
   redundant row; every algorithm computes the rank instead of assuming it.
 * ``fixed``: the two closure frames coincide (6 rows, ``CONTACT_6D``).

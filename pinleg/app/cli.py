@@ -27,7 +27,7 @@ from pinleg.exceptions import PinlegError
 
 
 def _cmd_urdf(args: argparse.Namespace) -> int:
-    from pinleg import robots
+    from pinleg.model import registry as robots
 
     names = args.robots or None
     if args.check:
@@ -47,7 +47,7 @@ def _cmd_urdf(args: argparse.Namespace) -> int:
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
-    from pinleg.demo import run
+    from pinleg.app.demo import run
 
     print(run(args.robots or None))
     return 0
@@ -75,7 +75,7 @@ def _cmd_study(args: argparse.Namespace) -> int:
 def _cmd_show(args: argparse.Namespace) -> int:
     import time
 
-    from pinleg.loading import load
+    from pinleg.model.loader import load
     from pinleg.viz import Viewer
 
     view = Viewer(load(args.robot))
@@ -92,7 +92,7 @@ def _cmd_show(args: argparse.Namespace) -> int:
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
-    from pinleg.report import write_report
+    from pinleg.app.report import write_report
 
     index = write_report(args.out, quick=args.quick)
     print(f"wrote {index}")
@@ -100,6 +100,25 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
 
 _GAITS = ("straight", "lateral", "trot", "crawl")
+
+
+def _robot_default(args: argparse.Namespace, option: str, key: str) -> float:
+    """``--option`` if given, else the bundled robot's gait default ``key`` (vertical part).
+
+    Raises:
+        InvalidInput: Neither the option nor a default for this robot.
+    """
+    from pinleg.exceptions import InvalidInput
+    from pinleg.model import registry
+
+    value = getattr(args, option)
+    if value is not None:
+        return float(value)
+    if args.robot in registry.bundled_robots():
+        default = registry.bundled(args.robot).gait.get(key)
+        if default is not None:
+            return float(default[2] if isinstance(default, list) else default)
+    raise InvalidInput(f"--{option}", f"{args.robot} states no {key}: give --{option}")
 
 
 def _leg_gait(
@@ -116,7 +135,7 @@ def _leg_gait(
         "trot": gait.trot,
         "crawl": gait.crawl,
     }[args.gait]
-    kwargs = {"height": args.height}
+    kwargs = {"height": _robot_default(args, "height", "stance_height")}
     if (period or args.period) is not None:
         kwargs["period"] = period or args.period
     return make(
@@ -126,13 +145,14 @@ def _leg_gait(
 
 def _cmd_gait(args: argparse.Namespace) -> int:
     from pinleg import analysis
-    from pinleg.loading import load
+    from pinleg.model.loader import load
 
     leg = load(args.robot)
-    res = analysis.run_gait(leg, _leg_gait(args), (0.0, 0.0, args.load), args.samples)
+    load_n = _robot_default(args, "load", "stance_force")
+    res = analysis.run_gait(leg, _leg_gait(args), (0.0, 0.0, load_n), args.samples)
     print(
         f"{args.gait} gait on {args.robot}: step {args.step} m, lift {args.lift} m, "
-        f"stance load {args.load} N"
+        f"stance load {load_n} N"
     )
     work = res.work()
     for k, (name, pk) in enumerate(res.peaks().items()):
@@ -147,7 +167,7 @@ def _cmd_gait(args: argparse.Namespace) -> int:
 
 def _sweep_point(point: tuple) -> tuple:
     from pinleg import analysis
-    from pinleg.loading import load
+    from pinleg.model.loader import load
 
     robot, leg_gait, load_n, samples, mass = point
     res = analysis.run_gait(load(robot), leg_gait, (0.0, 0.0, load_n), samples)
@@ -160,7 +180,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
     from pinleg import analysis
     from pinleg.exceptions import InvalidInput
-    from pinleg.loading import load
+    from pinleg.model.loader import load
 
     try:
         values = [float(v) for v in args.values.split(",")]
@@ -175,7 +195,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
                 step=v if args.param == "step" else None,
                 lift=v if args.param == "lift" else None,
             ),
-            args.load,
+            _robot_default(args, "load", "stance_force"),
             args.samples,
             args.mass,
         )
@@ -204,9 +224,13 @@ def _gait_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--gait", choices=_GAITS, default="straight")
     p.add_argument("--step", type=float, default=0.2, help="step length [m]")
     p.add_argument("--lift", type=float, default=0.06, help="swing height [m]")
-    p.add_argument("--height", type=float, default=-0.43, help="stance height [m]")
+    p.add_argument(
+        "--height", type=float, help="stance height [m] (default: the robot's robot.toml)"
+    )
     p.add_argument("--period", type=float, default=None, help="period [s]")
-    p.add_argument("--load", type=float, default=1200.0, help="vertical stance load [N]")
+    p.add_argument(
+        "--load", type=float, help="vertical stance load [N] (default: the robot's robot.toml)"
+    )
     p.add_argument("--samples", type=int, default=200, help="samples per cycle")
     p.add_argument("--csv", help="write the results as CSV")
 

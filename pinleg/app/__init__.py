@@ -1,0 +1,1 @@
+"""The application layer: the ``pinleg`` command, the report and the demo table."""

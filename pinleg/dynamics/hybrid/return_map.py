@@ -1,0 +1,156 @@
+"""Return (Poincaré) maps of hybrid gaits, their fixed points and stability."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+
+from pinleg.dynamics.forward import (
+    TorqueFn,
+)
+from pinleg.dynamics.hybrid.modes import Mode, Transition
+from pinleg.dynamics.hybrid.simulate import HybridSimulation, simulate_hybrid
+from pinleg.exceptions import NoEvent, NoPeriodicOrbit, UnknownName
+from pinleg.model.mechanism import Mechanism
+
+
+def return_map(
+    mech: Mechanism,
+    modes: Mapping[str, Mode],
+    start: str,
+    event: str,
+    build: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+    measure: Callable[[np.ndarray, np.ndarray], np.ndarray],
+    dt: float,
+    max_time: float,
+    tau_act: TorqueFn | None = None,
+) -> Callable[[np.ndarray], tuple[np.ndarray, HybridSimulation]]:
+    """The Poincaré (step-to-step) map of a hybrid gait on the section after ``event``.
+
+    ``P(z) = measure(q⁺, v⁺)``, where ``(q⁺, v⁺)`` is the state just after the first
+    ``event`` transition fired by a simulation started in mode ``start`` at ``build(z)``.
+    ``build`` and ``measure`` choose the coordinates of the section (for a walker: the
+    post-impact joint angles and rates, leaving out the position along the ground, which
+    advances every step).
+
+    Args:
+        mech: The mechanism.
+        modes: ``{name: Mode}``.
+        start: The mode each cycle starts in.
+        event: Name of the transition whose post-reset state is the section.
+        build: ``z -> (q, v)``, a consistent state on the section.
+        measure: ``(q⁺, v⁺) -> z``.
+        dt: RK4 step [s].
+        max_time: Longest cycle to simulate [s].
+        tau_act: The torque law of modes without their own [N or N·m].
+
+    Returns:
+        ``P``: ``z -> (P(z), the simulation of that cycle)``.
+
+    Raises (when ``P`` is called):
+        NoEvent: ``event`` did not fire within ``max_time``, or another terminal event came
+            first.
+    """
+    if not any(tr.name == event for mode in modes.values() for tr in mode.transitions):
+        names = sorted({tr.name for mode in modes.values() for tr in mode.transitions})
+        raise UnknownName("transition", event, names, mech.name)
+    stopped = {
+        name: Mode(
+            mode.contacts,
+            tuple(
+                Transition(tr.name, tr.guard, None, tr.reset) if tr.name == event else tr
+                for tr in mode.transitions
+            ),
+            mode.tau_act,
+        )
+        for name, mode in modes.items()
+    }
+
+    def step(z: np.ndarray) -> tuple[np.ndarray, HybridSimulation]:
+        q, v = build(np.asarray(z, dtype=float))
+        sim = simulate_hybrid(mech, stopped, start, q, v, max_time, dt, tau_act)
+        last = sim.events[-1] if sim.events else None
+        if last is None or last.name != event:
+            why = f"none within {max_time} s" if last is None else f"{last.name!r} came first"
+            raise NoEvent(event, why)
+        return np.asarray(measure(last.q_plus, last.v_plus), dtype=float), sim
+
+    return step
+
+
+@dataclass(frozen=True)
+class PeriodicOrbit:
+    """A fixed point of a return map, and its stability.
+
+    Attributes:
+        z: The fixed point ``P(z) = z``.
+        residual: ``max |P(z) − z|``.
+        jacobian: ``∂P/∂z`` at ``z`` (central differences).
+        eigenvalues: Of ``jacobian``; the orbit is locally stable when all ``|λ| < 1``.
+        stable: Whether all ``|λ| < 1``.
+        period: Duration of one cycle [s].
+        cycle: The simulation of one cycle from ``z``.
+    """
+
+    z: np.ndarray
+    residual: float
+    jacobian: np.ndarray
+    eigenvalues: np.ndarray
+    stable: bool
+    period: float
+    cycle: HybridSimulation
+
+
+def periodic_orbit(
+    step: Callable[[np.ndarray], tuple[np.ndarray, HybridSimulation]],
+    z0: np.ndarray,
+    tol: float = 1e-9,
+    fd_step: float = 1e-6,
+) -> PeriodicOrbit:
+    """A fixed point ``P(z) = z`` of a return map, and its stability.
+
+    Root finding on ``P(z) − z`` (MINPACK's hybrid method with central-difference
+    Jacobians), then the eigenvalues of ``∂P/∂z`` at the fixed point.
+
+    Args:
+        step: A return map (:func:`return_map`).
+        z0: A starting point (a state a few steps into a simulation that settles is good).
+        tol: Required ``max |P(z) − z|`` (in the units of ``z``).
+        fd_step: Step of the central differences of ``∂P/∂z`` (in the units of ``z``).
+
+    Raises:
+        NoPeriodicOrbit: The search did not reach ``tol``.
+    """
+    z0 = np.asarray(z0, dtype=float)
+
+    def jac(z: np.ndarray) -> np.ndarray:
+        cols = []
+        for k in range(len(z)):
+            e = np.zeros(len(z))
+            e[k] = fd_step
+            cols.append((step(z + e)[0] - step(z - e)[0]) / (2 * fd_step))
+        return np.column_stack(cols)
+
+    sol = scipy.optimize.root(
+        lambda z: step(z)[0] - z, z0, jac=lambda z: jac(z) - np.eye(len(z)), tol=1e-14
+    )
+    z = sol.x
+    image, cycle = step(z)
+    residual = float(np.max(np.abs(image - z)))
+    if not residual <= tol:
+        raise NoPeriodicOrbit(residual, sol.message)
+    dp = jac(z)
+    eig = np.linalg.eigvals(dp)
+    return PeriodicOrbit(
+        z=z,
+        residual=residual,
+        jacobian=dp,
+        eigenvalues=eig,
+        stable=bool(np.all(np.abs(eig) < 1)),
+        period=float(cycle.t[-1]),
+        cycle=cycle,
+    )
+

@@ -1,0 +1,270 @@
+"""The event-locating integrator of hybrid motion: :func:`simulate_hybrid`.
+
+Each phase is integrated with RK4 (loops projected after every step, as
+:func:`pinleg.dynamics.simulate`); each guard crossing is located inside its step by Brent's
+method on the step length, and every event is recorded with the states on both sides.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+
+from pinleg import kinematics as kin
+from pinleg.dynamics._common import check_state, foot_ids
+from pinleg.dynamics.forward import (
+    TorqueFn,
+    forward_solver,
+    rk4_step,
+    torque_law,
+)
+from pinleg.dynamics.hybrid.modes import Mode, Transition
+from pinleg.dynamics.integrate import project_onto_loops
+from pinleg.exceptions import InvalidInput, NonFiniteResult, TooManyEvents, UnknownName
+from pinleg.model.mechanism import Mechanism
+
+#: Events are located to this tolerance on the time of the crossing [s].
+EVENT_TIME_TOL = 1e-13
+
+
+#: A guard below ``-ENTRY_TOL`` (in its own units) when its mode is entered, or that starts
+#: within ``ENTRY_TOL`` of zero and is below ``-ENTRY_TOL`` after the first step, fires at
+#: the entry: the phase lasts no time (a foot that touches down while its actuators pull it
+#: up lifts off at once).
+ENTRY_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class Event:
+    """One discrete event of a hybrid simulation.
+
+    Attributes:
+        t: Time of the guard crossing [s].
+        name: The transition's name.
+        source: Mode left.
+        target: Mode entered (``None``: the simulation ended there).
+        q_minus, v_minus: State at the crossing, before the reset.
+        q_plus, v_plus: State after the reset.
+        guard: The guard's value at the located crossing (≈ 0).
+    """
+
+    t: float
+    name: str
+    source: str
+    target: str | None
+    q_minus: np.ndarray
+    v_minus: np.ndarray
+    q_plus: np.ndarray
+    v_plus: np.ndarray
+    guard: float
+
+
+@dataclass(frozen=True)
+class HybridSimulation:
+    """A simulated hybrid trajectory.
+
+    At each event two samples share its time: the state before the reset (in the mode left)
+    and after it (in the mode entered).
+
+    Attributes:
+        t: Times [s], shape ``(N,)``.
+        q: Configurations, shape ``(N, nq)``.
+        v: Velocities, shape ``(N, nv)``.
+        tau_act: Actuator forces applied [N or N·m], shape ``(N, n_act)``.
+        mode: Mode of each sample, shape ``(N,)``.
+        events: The events, in time order.
+        position_drift: Loop residual removed by the projection after each step [m].
+        contact_drift: Largest displacement of a held foot from where its phase began [m].
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    tau_act: np.ndarray
+    mode: np.ndarray
+    events: tuple[Event, ...]
+    position_drift: np.ndarray
+    contact_drift: np.ndarray
+
+    def at(self, times: np.ndarray) -> np.ndarray:
+        """Indices of the samples that hold at ``times`` (the last sample at or before each).
+
+        For plots and animations at a uniform rate: ``sim.q[sim.at(np.arange(0, T, 1/60))]``.
+        """
+        idx = np.searchsorted(self.t, np.asarray(times, dtype=float), side="right") - 1
+        return np.clip(idx, 0, len(self.t) - 1)
+
+    def phases(self) -> list[tuple[str, float, float]]:
+        """``(mode, start, end)`` of each continuous phase [s] (events split phases)."""
+        out, start = [], 0
+        for k in range(1, len(self.t) + 1):
+            if k == len(self.t) or self.t[k] == self.t[k - 1]:
+                out.append((str(self.mode[start]), float(self.t[start]), float(self.t[k - 1])))
+                start = k
+        return out
+
+
+def _check_modes(mech: Mechanism, modes: Mapping[str, Mode], start: str) -> None:
+    names = list(modes)
+    if start not in modes:
+        raise UnknownName("mode", start, names, mech.name)
+    for name, mode in modes.items():
+        foot_ids(mech, mode.contacts)
+        for tr in mode.transitions:
+            if isinstance(tr.target, str) and tr.target not in modes:
+                raise UnknownName(f"target mode of {name}/{tr.name}", tr.target, names, mech.name)
+
+
+def _guard_value(tr: Transition, t: float, q: np.ndarray, v: np.ndarray) -> float:
+    g = float(tr.guard(t, q, v))
+    if not np.isfinite(g):
+        raise NonFiniteResult(f"guard {tr.name!r}", f"g = {g} at t = {t:.6g} s")
+    return g
+
+
+def simulate_hybrid(
+    mech: Mechanism,
+    modes: Mapping[str, Mode],
+    start: str,
+    q0: np.ndarray,
+    v0: np.ndarray,
+    duration: float,
+    dt: float,
+    tau_act: TorqueFn | None = None,
+    max_events: int = 1000,
+) -> HybridSimulation:
+    """Integrate a hybrid system of modes, guards and resets.
+
+    A transition fires when its guard crosses zero from above inside a step, or at the entry
+    of its mode when the state comes in already past the guard (see :data:`ENTRY_TOL`):
+    that phase then lasts no time.
+
+    Args:
+        mech: The mechanism.
+        modes: ``{name: Mode}``.
+        start: The mode at ``t = 0``.
+        q0: Initial configuration (closed loops), shape ``(nq,)``.
+        v0: Initial velocity, consistent with the loops and the start mode's contacts.
+        duration: Simulated time [s].
+        dt: RK4 step [s]; a step that crosses a guard is cut at the crossing.
+        tau_act: ``(t, q, v) -> τ_act`` [N or N·m] for the modes without their own
+            (default zero).
+        max_events: Raise :class:`TooManyEvents` beyond this many events.
+
+    Returns:
+        The :class:`HybridSimulation`.
+
+    Raises:
+        UnknownName: A mode, target mode or foot that does not exist.
+        TooManyEvents: Guards kept firing.
+        NonFiniteResult: A guard or the dynamics gave NaN or inf.
+    """
+    _check_modes(mech, modes, start)
+    q, v = check_state(mech, q0, v0)
+    if not (dt > 0 and duration >= 0):
+        raise InvalidInput("dt, duration", f"need dt > 0 and duration ≥ 0, got {dt}, {duration}")
+    law = [torque_law(mech, tau_act)]  # the torque law of the current mode
+
+    def torque(t: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
+        return law[0](t, qq, vv)
+
+    model = mech.model
+    name, t = start, 0.0
+    ts, qs, vs, taus, names, pdrift, cdrift = [], [], [], [], [], [], []
+    events: list[Event] = []
+
+    def record(tt: float, qq: np.ndarray, vv: np.ndarray, mode: str, dp: float, anchors) -> None:
+        ts.append(tt)
+        qs.append(qq)
+        vs.append(vv)
+        taus.append(torque(tt, qq, vv))
+        names.append(mode)
+        pdrift.append(dp)
+        cdrift.append(
+            max(
+                (float(np.linalg.norm(kin.foot_position(mech, qq, f) - p0)) for f, p0 in anchors),
+                default=0.0,
+            )
+        )
+
+    while True:
+        mode = modes[name]
+        law[0] = torque_law(mech, mode.tau_act if mode.tau_act is not None else tau_act)
+        solver = forward_solver(mech, mode.contacts)
+        anchors = [(f, kin.foot_position(mech, q, f)) for f in mode.contacts]
+
+        def accel(tt: float, qq: np.ndarray, vv: np.ndarray, solver=solver) -> np.ndarray:
+            return solver.accelerations(qq, vv, torque(tt, qq, vv))
+
+        record(t, q, v, name, 0.0, anchors)
+        g_now = [_guard_value(tr, t, q, v) for tr in mode.transitions]
+        # a state that enters a mode already past one of its guards leaves it at once
+        fired = next((i for i, g in enumerate(g_now) if g < -ENTRY_TOL), None)
+        first = True
+        while t < duration - 1e-15 and fired is None:
+            h = min(dt, duration - t)
+            q1, v1 = rk4_step(model, accel, t, q, v, h)
+            g_next = [_guard_value(tr, t + h, q1, v1) for tr in mode.transitions]
+            pairs = list(zip(g_now, g_next, strict=True))
+            crossing = [i for i, (a, b) in enumerate(pairs) if a > 0 >= b]
+            if first and not crossing:  # entered on a guard (≈ 0) and moving past it
+                fired = next(
+                    (i for i, (a, b) in enumerate(pairs) if a <= 0 and b < -ENTRY_TOL), None
+                )
+                if fired is not None:
+                    break
+            first = False
+            if crossing:
+                fired, s = _locate(mode, crossing, accel, model, t, q, v, h, g_now)
+                q1, v1 = rk4_step(model, accel, t, q, v, s) if s < h else (q1, v1)
+                h = s
+            q1, v1, dp, _ = project_onto_loops(mech, q1, v1)
+            t, q, v = t + h, q1, v1
+            record(t, q, v, name, dp, anchors)
+            g_now = g_next
+        if fired is None:
+            break
+        tr = mode.transitions[fired]
+        g_at = _guard_value(tr, t, q, v)
+        q_plus, v_plus = (q, v) if tr.reset is None else tr.reset(q, v)
+        q_plus, v_plus = check_state(mech, q_plus, v_plus)
+        target = tr.target(q_plus, v_plus) if callable(tr.target) else tr.target
+        if target is not None and target not in modes:
+            raise UnknownName(f"target mode of {name}/{tr.name}", target, list(modes), mech.name)
+        events.append(Event(t, tr.name, name, target, q, v, q_plus, v_plus, g_at))
+        if len(events) > max_events:
+            raise TooManyEvents(len(events), t, tr.name)
+        if target is None:
+            break
+        name, q, v = target, q_plus, v_plus  # recorded at the top of the next phase
+    return HybridSimulation(
+        t=np.array(ts),
+        q=np.array(qs),
+        v=np.array(vs),
+        tau_act=np.array(taus),
+        mode=np.array(names),
+        events=tuple(events),
+        position_drift=np.array(pdrift),
+        contact_drift=np.array(cdrift),
+    )
+
+
+def _locate(mode, crossing, accel, model, t, q, v, h, g_now) -> tuple[int, float]:
+    """The earliest guard crossing in the step: (transition index, step length to it)."""
+    best = None
+    for i in crossing:
+        tr = mode.transitions[i]
+
+        def g_of(s: float, tr: Transition = tr) -> float:
+            qs, vs = rk4_step(model, accel, t, q, v, s)
+            return _guard_value(tr, t + s, qs, vs)
+
+        # g(0) > 0 ≥ g(h): a root lies in (0, h]
+        s = h if g_of(h) == 0.0 else scipy.optimize.brentq(g_of, 0.0, h, xtol=EVENT_TIME_TOL)
+        if best is None or s < best[1]:
+            best = (i, s)
+    return best
+

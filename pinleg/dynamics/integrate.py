@@ -1,0 +1,76 @@
+"""Time integration on the configuration manifold: RK4, torque laws, projection onto the loops."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg import kinematics as kin
+from pinleg.model.mechanism import Mechanism
+from pinleg.numerics import linalg
+
+TorqueFn = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
+
+
+def torque_law(mech: Mechanism, tau_act: TorqueFn | None) -> TorqueFn:
+    """``tau_act`` returning float arrays [N or N·m], or zero forces when it is ``None``."""
+    if tau_act is None:
+        zero = np.zeros(mech.n_act)
+        return lambda t, q, v: zero
+    return lambda t, q, v: np.asarray(tau_act(t, q, v), dtype=float)
+
+
+AccelFn = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
+
+
+def rk4_step(
+    model: pin.Model, accel: AccelFn, t: float, q: np.ndarray, v: np.ndarray, dt: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """One classical Runge-Kutta step of ``q̇ = v, v̇ = accel(t, q, v)`` on the manifold.
+
+    Args:
+        model: The Pinocchio model (its ``integrate`` moves ``q``).
+        accel: ``(t, q, v) -> a`` [m/s², rad/s²].
+        t: Time [s].
+        q: Configuration, shape ``(nq,)``.
+        v: Velocity, shape ``(nv,)``.
+        dt: Step [s].
+
+    Returns:
+        ``(q, v)`` at ``t + dt``.
+    """
+    a1 = accel(t, q, v)
+    q2, v2 = pin.integrate(model, q, v * dt / 2), v + a1 * dt / 2
+    a2 = accel(t + dt / 2, q2, v2)
+    q3, v3 = pin.integrate(model, q, v2 * dt / 2), v + a2 * dt / 2
+    a3 = accel(t + dt / 2, q3, v3)
+    q4, v4 = pin.integrate(model, q, v3 * dt), v + a3 * dt
+    a4 = accel(t + dt, q4, v4)
+    q_next = pin.integrate(model, q, (v + 2 * v2 + 2 * v3 + v4) * dt / 6)
+    return q_next, v + (a1 + 2 * a2 + 2 * a3 + a4) * dt / 6
+
+
+def project_onto_loops(
+    mech: Mechanism, q: np.ndarray, v: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """Project a state back onto the loops after an integration step.
+
+    Positions are closed by assembly with the independent coordinates held; velocities are
+    ``v = G v_ind``.
+
+    Returns:
+        ``(q, v, position_drift [m], velocity_drift [m/s])``: the projected state and the
+        largest loop residual and ``|J v|`` it removed.
+    """
+    if not mech.closures:
+        return q, v, 0.0, 0.0
+    pos = float(np.max(np.abs(kin.loop_residual(mech, q))))
+    qp = kin.assemble(mech, q_guess=q)
+    jac = kin.loop_jacobian(mech, qp)
+    vel = float(np.max(np.abs(jac @ v)))
+    g = linalg.velocity_basis_from(jac, mech.independent_v, mech.dependent_v)
+    vp = g @ v[mech.independent_v]
+    return qp, vp, pos, vel
+

@@ -1,1 +1,0 @@
-"""Readers of robot description formats; each returns a :class:`~pinleg.mechanism.Mechanism`."""

@@ -1,0 +1,236 @@
+"""Assembly: closing the loops from actuator coordinates or foot targets (inverse kinematics)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg.exceptions import (
+    InvalidInput,
+    LoopNotClosed,
+    StrokeExceeded,
+    TargetOutOfWorkspace,
+)
+from pinleg.kinematics.feet import foot_frame, foot_positions
+from pinleg.kinematics.loops import as_configuration
+from pinleg.kinematics.velocity import velocity_basis
+from pinleg.model import closures as _closures
+from pinleg.model.mechanism import FOOT_TOL, Mechanism
+from pinleg.numerics import lsq
+from pinleg.numerics.checks import as_vector
+
+
+def _close(
+    mech: Mechanism, q: np.ndarray, free: np.ndarray, tol: float, hint: str = ""
+) -> np.ndarray:
+    model, data, closures = mech.model, mech.data, mech.closures
+
+    def fn(qq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return _closures.residual(model, data, closures, qq), _closures.jacobian(
+            model, data, closures, qq
+        )
+
+    res = lsq.least_squares(model, fn, q, free, tol=tol)
+    if not res.converged:
+        worst = _worst_loops(mech, res.residual)
+        raise LoopNotClosed(res.norm, tol, worst, hint)
+    return res.q
+
+
+def _worst_loops(mech: Mechanism, r: np.ndarray) -> list[str]:
+    row, out = 0, []
+    for loop in mech.closures:
+        if np.max(np.abs(r[row : row + loop.rows])) > mech.assembly_tol:
+            out.append(loop.name)
+        row += loop.rows
+    return out[:5]
+
+
+def _check_strokes(mech: Mechanism, q_act: np.ndarray) -> None:
+    lo, hi = mech.actuator_limits
+    for k, name in enumerate(mech.actuators):
+        if q_act[k] < lo[k] - 1e-12 or q_act[k] > hi[k] + 1e-12:
+            raise StrokeExceeded(name, q_act[k], lo[k], hi[k])
+
+
+def assemble(
+    mech: Mechanism,
+    q_act: np.ndarray | None = None,
+    foot: Mapping[str, np.ndarray] | np.ndarray | None = None,
+    q_guess: np.ndarray | None = None,
+    tol: float | None = None,
+    foot_tol: float = FOOT_TOL,
+) -> np.ndarray:
+    """Close every loop, given the actuator coordinates or foot targets.
+
+    With ``q_act``, the actuators are held and the passive loop joints solved; with ``foot``,
+    the actuators of the targeted feet are solved too; with neither, the loops are closed
+    keeping the independent coordinates of ``q_guess``. Damped Gauss-Newton on the manifold;
+    joint limits and actuator strokes are honoured with a proxsuite box QP when active. The
+    solution is the branch reached from ``q_guess`` (default ``mech.q0``).
+
+    Args:
+        mech: The mechanism.
+        q_act: Actuator coordinates [m or rad], shape ``(n_act,)``, ordered as ``actuators``.
+        foot: Foot targets in the world frame [m]: ``{foot_name: (3,)}``, or a ``(3,)`` array
+            for a one-foot mechanism.
+        q_guess: Start configuration, shape ``(nq,)``.
+        tol: Tolerance on the loop residual [m] (default ``mech.assembly_tol``).
+        foot_tol: Tolerance on the distance of each foot to its target [m].
+
+    Returns:
+        ``q`` with closed loops, shape ``(nq,)``.
+
+    Raises:
+        InvalidInput: Bad shapes, NaN or inf, or both ``q_act`` and ``foot``.
+        StrokeExceeded: ``q_act`` outside the actuator limits.
+        LoopNotClosed: The loops cannot be closed from ``q_guess`` with these actuators.
+        TargetOutOfWorkspace: A foot target is not reachable (message gives the distance).
+    """
+    if q_act is not None and foot is not None:
+        raise InvalidInput("assemble", "give q_act or foot targets, not both")
+    tol = mech.assembly_tol if tol is None else tol
+    q = mech.q0.copy() if q_guess is None else as_configuration(mech, q_guess).copy()
+    if foot is not None:
+        return _assemble_feet(mech, foot, q, tol, foot_tol)
+    if q_act is None:
+        return _close(mech, q, mech.dependent_v, tol) if mech.closures else q
+    qa = as_vector(q_act, mech.n_act, "q_act")
+    _check_strokes(mech, qa)
+    if not mech.closures:
+        q[mech.actuated_q] = qa
+        return q
+    return _assemble_actuators(mech, qa, q, tol)
+
+
+def _assemble_actuators(mech: Mechanism, qa: np.ndarray, q: np.ndarray, tol: float) -> np.ndarray:
+    """Close the loops at ``qa``; if a direct solve fails, follow the actuator path from ``q``.
+
+    Continuation keeps the solution on the branch of ``q`` (it cannot cross a singularity).
+    """
+    hint = "is the actuator input reachable from q_guess?"
+    qa_start = q[mech.actuated_q].copy()
+    target = q.copy()
+    target[mech.actuated_q] = qa
+    try:
+        return _close(mech, target, mech.dependent_v, tol, hint)
+    except LoopNotClosed as err:
+        failure = err
+    for steps in (8, 64):
+        qk = q.copy()
+        try:
+            for s in np.linspace(0.0, 1.0, steps + 1)[1:]:
+                qk[mech.actuated_q] = qa_start + s * (qa - qa_start)
+                qk = _close(mech, qk, mech.dependent_v, tol, hint)
+            return qk
+        except LoopNotClosed as err:
+            failure = err
+    raise failure
+
+
+def _targets(mech: Mechanism, foot: Mapping[str, np.ndarray] | np.ndarray) -> dict:
+    if isinstance(foot, Mapping):
+        out = {}
+        for name, p in foot.items():
+            foot_frame(mech, name)
+            out[name] = as_vector(p, 3, f"foot target {name!r}")
+        return out
+    name, _ = foot_frame(mech, None)
+    return {name: as_vector(foot, 3, f"foot target {name!r}")}
+
+
+def _assemble_feet(
+    mech: Mechanism,
+    foot: Mapping[str, np.ndarray] | np.ndarray,
+    q: np.ndarray,
+    tol: float,
+    foot_tol: float,
+) -> np.ndarray:
+    """Newton in the space of the moved actuators, loops closed exactly after every step.
+
+    The trial configurations are closed 100 times tighter than ``tol`` (when the solver can),
+    so that the loop residual does not limit how close the foot gets to its target.
+    """
+    targets = _targets(mech, foot)
+    model, data = mech.model, mech.data
+    moved = sorted({a for f in targets for a in mech.foot_actuators[f]})
+    free = mech.actuated_v[moved].astype(int)
+    cols = mech.actuator_columns[moved]
+    fids = [(model.getFrameId(name), p) for name, p in targets.items()]
+    lwa = pin.LOCAL_WORLD_ALIGNED
+
+    def close(qq: np.ndarray) -> np.ndarray | None:
+        if not mech.closures:
+            return qq
+        for t in (1e-2 * tol, tol):
+            try:
+                return _close(mech, qq, mech.dependent_v, t)
+            except LoopNotClosed:
+                continue
+        return None
+
+    def fn(qq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        g = velocity_basis(mech, qq)
+        pin.computeJointJacobians(model, data, qq)
+        pin.updateFramePlacements(model, data)
+        r = np.empty(3 * len(fids))
+        jac = np.zeros((len(r), model.nv))
+        for k, (fid, p) in enumerate(fids):
+            r[3 * k : 3 * k + 3] = data.oMf[fid].translation - p
+            jp = pin.getFrameJacobian(model, data, fid, lwa)[:3] @ g
+            jac[3 * k : 3 * k + 3, free] = jp[:, cols]
+        return r, jac
+
+    q = _close(mech, q, mech.dependent_v, tol) if mech.closures else q
+    res = lsq.least_squares(model, fn, q, free, tol=foot_tol, max_iter=100, project=close)
+    if res.converged:
+        return res.q
+    pos = foot_positions(mech, res.q)
+    dist, name, p = max(
+        ((float(np.linalg.norm(pos[name] - p)), name, p) for name, p in targets.items()),
+        key=lambda e: e[0],
+    )
+    raise TargetOutOfWorkspace(name, p, dist, pos[name])
+
+
+@dataclass(frozen=True)
+class IKSolution:
+    """Result of :func:`inverse_kinematics`.
+
+    Attributes:
+        q: Assembled configuration, shape ``(nq,)``.
+        q_act: Actuator coordinates [m or rad], shape ``(n_act,)``, ordered as ``actuators``.
+    """
+
+    q: np.ndarray
+    q_act: np.ndarray
+
+
+def inverse_kinematics(
+    mech: Mechanism,
+    foot: Mapping[str, np.ndarray] | np.ndarray,
+    q_guess: np.ndarray | None = None,
+    tol: float | None = None,
+    foot_tol: float = FOOT_TOL,
+) -> IKSolution:
+    """Actuator coordinates that put the feet on their targets (all legs at once).
+
+    Args:
+        mech: The mechanism.
+        foot: Foot targets in the world frame [m] (see :func:`assemble`).
+        q_guess: Start configuration; picks the assembly branch (default ``mech.q0``).
+        tol: Tolerance on the loop residual [m].
+        foot_tol: Tolerance on the distance of each foot to its target [m].
+
+    Returns:
+        The :class:`IKSolution`.
+
+    Raises:
+        TargetOutOfWorkspace: A target is not reachable within the joint and stroke limits.
+    """
+    q = assemble(mech, foot=foot, q_guess=q_guess, tol=tol, foot_tol=foot_tol)
+    return IKSolution(q=q, q_act=q[mech.actuated_q].copy())
+

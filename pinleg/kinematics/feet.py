@@ -1,0 +1,43 @@
+"""Foot frames: names and positions."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg.exceptions import (
+    InvalidInput,
+    UnknownName,
+)
+from pinleg.kinematics.loops import as_configuration
+from pinleg.model.mechanism import Mechanism
+
+
+def foot_frame(mech: Mechanism, foot: str | None) -> tuple[str, int]:
+    """Name and frame id of a foot (``None`` names the only foot of a one-foot mechanism).
+
+    Raises:
+        InvalidInput: ``None`` for a mechanism with several feet.
+        UnknownName: Not one of ``mech.feet`` (the message lists them).
+    """
+    if foot is None:
+        if len(mech.feet) != 1:
+            raise InvalidInput("foot", f"{mech.name} has feet {mech.feet}: name one")
+        foot = mech.feet[0]
+    if foot not in mech.feet:
+        raise UnknownName("foot", foot, mech.feet, mech.name)
+    return foot, int(mech.model.getFrameId(foot))
+
+
+def foot_position(mech: Mechanism, q: np.ndarray, foot: str | None = None) -> np.ndarray:
+    """Position of a foot frame in the world (base) frame [m], shape ``(3,)``."""
+    foot, fid = foot_frame(mech, foot)
+    pin.framesForwardKinematics(mech.model, mech.data, as_configuration(mech, q))
+    return mech.data.oMf[fid].translation.copy()
+
+
+def foot_positions(mech: Mechanism, q: np.ndarray) -> dict[str, np.ndarray]:
+    """Positions of every foot in the world (base) frame [m], each of shape ``(3,)``."""
+    pin.framesForwardKinematics(mech.model, mech.data, as_configuration(mech, q))
+    return {f: mech.data.oMf[mech.model.getFrameId(f)].translation.copy() for f in mech.feet}
+

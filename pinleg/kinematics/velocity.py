@@ -1,0 +1,129 @@
+"""Velocity basis, foot Jacobians, actuator Jacobian J_v and singularity measures."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg.exceptions import (
+    SingularConfiguration,
+)
+from pinleg.kinematics.feet import foot_frame
+from pinleg.kinematics.loops import as_configuration, loop_jacobian
+from pinleg.model.mechanism import Mechanism
+from pinleg.numerics.checks import as_vector
+from pinleg.numerics.linalg import FOOT_COND_MAX, velocity_basis_from
+
+
+def velocity_basis(mech: Mechanism, q: np.ndarray) -> np.ndarray:
+    """Velocity basis ``G(q)``: ``v = G v_ind`` satisfies every loop, ``G[independent_v] = I``.
+
+    Args:
+        mech: The mechanism.
+        q: Configuration with closed loops, shape ``(nq,)``.
+
+    Returns:
+        ``G``, shape ``(nv, len(mech.independent_v))``; columns ordered as
+        ``mech.independent_v``.
+
+    Raises:
+        SingularConfiguration: At a singular pose of the loops.
+    """
+    if not mech.closures:
+        return np.eye(mech.nv)[:, mech.independent_v]
+    return velocity_basis_from(loop_jacobian(mech, q), mech.independent_v, mech.dependent_v)
+
+
+def foot_jacobian(mech: Mechanism, q: np.ndarray, foot: str | None = None) -> np.ndarray:
+    """Foot Jacobian in independent coordinates: ``ṗ = J_p v_ind``, frame LOCAL_WORLD_ALIGNED.
+
+    Args:
+        mech: The mechanism.
+        q: Configuration with closed loops, shape ``(nq,)``.
+        foot: Foot frame name (may be omitted for a one-foot mechanism).
+
+    Returns:
+        ``J_p``, shape ``(3, len(mech.independent_v))``.
+    """
+    _, fid = foot_frame(mech, foot)
+    q = as_configuration(mech, q)
+    g = velocity_basis(mech, q)
+    pin.computeJointJacobians(mech.model, mech.data, q)
+    pin.updateFramePlacements(mech.model, mech.data)
+    jf = pin.getFrameJacobian(mech.model, mech.data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+    return jf @ g
+
+
+def foot_velocity(
+    mech: Mechanism, q: np.ndarray, v: np.ndarray, foot: str | None = None
+) -> np.ndarray:
+    """Velocity of a foot in world axes [m/s], ``J_foot(q) v`` for a full velocity ``v``."""
+    _, fid = foot_frame(mech, foot)
+    q = as_configuration(mech, q)
+    v = as_vector(v, mech.nv, "v")
+    pin.computeJointJacobians(mech.model, mech.data, q)
+    pin.updateFramePlacements(mech.model, mech.data)
+    return pin.getFrameJacobian(mech.model, mech.data, fid, pin.LOCAL_WORLD_ALIGNED)[:3] @ v
+
+
+@dataclass(frozen=True)
+class Singularity:
+    """Singularity measures of a foot Jacobian in actuator space.
+
+    Attributes:
+        singular_values: Nonzero singular values of ``J_p`` restricted to the leg's actuators
+            [m/s per actuator unit/s], descending.
+        condition_number: ``σ_max / σ_min`` (inf at a singular pose).
+        manipulability: Yoshikawa's ``Π σ_i``.
+    """
+
+    singular_values: np.ndarray
+    condition_number: float
+    manipulability: float
+
+
+def _leg_jp(mech: Mechanism, q: np.ndarray, foot: str | None) -> tuple[str, np.ndarray, tuple]:
+    foot, _ = foot_frame(mech, foot)
+    jp = foot_jacobian(mech, q, foot)
+    acts = mech.foot_actuators[foot]
+    cols = mech.actuator_columns[list(acts)]
+    return foot, jp[:, cols], acts
+
+
+def singularity(mech: Mechanism, q: np.ndarray, foot: str | None = None) -> Singularity:
+    """Condition number and manipulability of a foot's Jacobian in its actuators' space."""
+    _, jp, acts = _leg_jp(mech, q, foot)
+    s = np.linalg.svd(jp, compute_uv=False)[: len(acts)]
+    cond = float(s[0] / s[-1]) if len(s) and s[-1] > 0 else float("inf")
+    return Singularity(singular_values=s, condition_number=cond, manipulability=float(np.prod(s)))
+
+
+def actuator_jacobian(mech: Mechanism, q: np.ndarray, foot: str | None = None) -> np.ndarray:
+    """The seed's ``J_v``: actuator rates from foot velocity, ``q̇_act,leg = J_v ṗ``.
+
+    ``J_v`` is the (pseudo-)inverse of the foot Jacobian restricted to the actuators that move
+    this foot (``mech.foot_actuators[foot]``, in that order), with the other independent
+    velocities held at zero. For a planar leg ``J_p`` is ``(3, 2)`` of rank 2 and ``J_v`` maps
+    in-plane foot velocities.
+
+    Args:
+        mech: The mechanism.
+        q: Configuration with closed loops, shape ``(nq,)``.
+        foot: Foot frame name (may be omitted for a one-foot mechanism).
+
+    Returns:
+        ``J_v``, shape ``(n_leg_act, 3)`` [actuator unit per m].
+
+    Raises:
+        SingularConfiguration: ``cond(J_p)`` above :data:`FOOT_COND_MAX`.
+    """
+    foot, jp, acts = _leg_jp(mech, q, foot)
+    u, s, vt = np.linalg.svd(jp, full_matrices=False)
+    k = len(acts)
+    cond = float(s[0] / s[k - 1]) if s[k - 1] > 0 else float("inf")
+    if cond > FOOT_COND_MAX:
+        raise SingularConfiguration(f"the foot Jacobian of {foot!r}", cond, FOOT_COND_MAX)
+    return (vt[:k].T / s[:k]) @ u[:, :k].T
+

@@ -1,0 +1,1 @@
+"""Readers of robot description formats; each returns a :class:`~pinleg.model.Mechanism`."""

@@ -1,0 +1,230 @@
+"""The bundled robots: xacro sources in ``robots/`` and the URDFs generated from them in ``urdf/``.
+
+Each ``robots/<folder>/robot.toml`` names the robots built from that folder (a folder may
+build variants through xacro arguments), the seed paper each comes from, and the defaults
+pinleg's gait tools use for it (stance height and force, foot order): robot-specific numbers
+live with the robot, not in the general layers.
+
+``generate()`` (the ``pinleg urdf`` command) regenerates ``urdf/<name>.urdf`` from
+``robots/<folder>/<folder>.urdf.xacro``; ``generate(check=True)`` (``pinleg urdf --check``)
+only reports the files that are stale. ``parameters(name)`` evaluates a robot's
+``params.xacro`` so the closed-form references in :mod:`pinleg.references` use the very
+numbers of the URDF.
+
+Where the data is: in a source checkout (or an editable install) ``robots/`` and ``urdf/``
+are the repository's top-level folders; a built wheel carries them as ``pinleg/_data/``.
+A missing folder or file is an error (:class:`~pinleg.exceptions.MissingData`), never a
+robot silently left out.
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+import tomllib
+import xml.etree.ElementTree as ET
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pinleg.exceptions import DescriptionError, MissingData, UnknownRobot
+from pinleg.model.formats.urdf import xacro_to_urdf
+
+_PACKAGE = Path(__file__).resolve().parent.parent
+_SOURCE_TREE = _PACKAGE.parent
+
+
+def _data_root() -> Path:
+    """The folder holding ``robots/`` and ``urdf/``: the source tree, else the wheel's data."""
+    if (_SOURCE_TREE / "robots").is_dir() and (_SOURCE_TREE / "pyproject.toml").is_file():
+        return _SOURCE_TREE
+    return _PACKAGE / "_data"
+
+
+#: Folder that holds ``robots/`` and ``urdf/``.
+ROOT = _data_root()
+ROBOTS_DIR = ROOT / "robots"
+URDF_DIR = ROOT / "urdf"
+XACRO_NS = "http://www.ros.org/wiki/xacro"
+
+
+@dataclass(frozen=True)
+class BundledRobot:
+    """A robot shipped with pinleg.
+
+    Attributes:
+        name: Robot name (``pinleg.load(name)``).
+        xacro: Path of the xacro source.
+        params: Path of its ``params.xacro`` (parameters with units and sources).
+        seed: The seed paper it comes from.
+        summary: One line saying what it is.
+        mappings: xacro arguments that select a variant.
+        gait: Defaults of the gait tools for this robot (``stance_height`` [m],
+            ``stance_force`` [N], ``feet`` in front-left, front-right, hind-left, hind-right
+            order), as its ``robot.toml`` states them; empty when it states none.
+        relabel: The leg relabelling after an impact of a walker (``joints`` and ``matrix``
+            for :func:`pinleg.dynamics.linear_relabel`); empty when it has none.
+    """
+
+    name: str
+    xacro: Path
+    params: Path
+    seed: str
+    summary: str
+    mappings: tuple[tuple[str, str], ...] = ()
+    gait: Mapping[str, Any] = field(default_factory=dict)
+    relabel: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def urdf(self) -> Path:
+        """Path of the generated URDF."""
+        return URDF_DIR / f"{self.name}.urdf"
+
+
+def _read_folder(folder: Path) -> list[BundledRobot]:
+    path = folder / "robot.toml"
+    try:
+        spec = tomllib.loads(path.read_text())
+    except (OSError, tomllib.TOMLDecodeError) as err:
+        raise DescriptionError(str(path), f"cannot read the robot list: {err}") from err
+    out = []
+    for entry in spec.get("robot", []):
+        robot = BundledRobot(
+            name=entry["name"],
+            xacro=folder / f"{folder.name}.urdf.xacro",
+            params=ROBOTS_DIR / entry.get("params", folder.name) / "params.xacro",
+            seed=entry["seed"],
+            summary=entry["summary"],
+            mappings=tuple((k, str(v)) for k, v in entry.get("mappings", {}).items()),
+            gait=dict(entry.get("gait", {})),
+            relabel=dict(entry.get("relabel", {})),
+        )
+        for what in (robot.xacro, robot.params):
+            if not what.is_file():
+                raise MissingData(robot.name, what)
+        out.append(robot)
+    return out
+
+
+def _discover() -> dict[str, BundledRobot]:
+    if not ROBOTS_DIR.is_dir():
+        raise MissingData("the bundled robots", ROBOTS_DIR)
+    robots: dict[str, BundledRobot] = {}
+    for folder in sorted(ROBOTS_DIR.iterdir()):
+        if (folder / "robot.toml").is_file():
+            robots.update((r.name, r) for r in _read_folder(folder))
+    return dict(sorted(robots.items(), key=lambda kv: (kv[1].seed, kv[0])))
+
+
+_BUNDLED: dict[str, BundledRobot] | None = None
+
+
+def bundled_robots() -> dict[str, BundledRobot]:
+    """Every bundled robot by name, in seed order (read once from ``robots/*/robot.toml``).
+
+    Raises:
+        MissingData: ``robots/`` or a file a ``robot.toml`` names is missing.
+    """
+    global _BUNDLED
+    if _BUNDLED is None:
+        _BUNDLED = _discover()
+    return _BUNDLED
+
+
+def __getattr__(name: str) -> Any:
+    """``BUNDLED``: :func:`bundled_robots`, read on first use."""
+    if name == "BUNDLED":
+        return bundled_robots()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def bundled(name: str) -> BundledRobot:
+    """The bundled robot of that name.
+
+    Raises:
+        UnknownRobot: No bundled robot has that name (the message lists them).
+        MissingData: The robot data is not installed.
+    """
+    robots = bundled_robots()
+    if name not in robots:
+        raise UnknownRobot(name, robots)
+    return robots[name]
+
+
+def render(name: str) -> str:
+    """Run xacro on a bundled robot and return its URDF text."""
+    robot = bundled(name)
+    text = xacro_to_urdf(robot.xacro, dict(robot.mappings))
+    # xacro writes the source path in a banner; keep it relative so output is machine-independent.
+    return text.replace(str(ROOT) + "/", "")
+
+
+def generate(names: list[str] | None = None, check: bool = False) -> list[str]:
+    """Regenerate ``urdf/<name>.urdf`` from ``robots/``, or (``check``) list the stale ones.
+
+    Args:
+        names: Robots to process (default: all bundled robots).
+        check: Write nothing; return the names whose committed URDF differs from the source.
+
+    Returns:
+        With ``check``, the stale robots; otherwise the robots written.
+    """
+    names = list(bundled_robots()) if names is None else names
+    out = []
+    URDF_DIR.mkdir(exist_ok=True)
+    for name in names:
+        text = render(name)
+        path = bundled(name).urdf
+        current = path.read_text() if path.exists() else None
+        if current != text:
+            out.append(name)
+            if not check:
+                path.write_text(text)
+        elif not check:
+            out.append(name)
+    return out
+
+
+_MATH = {k: getattr(math, k) for k in dir(math) if not k.startswith("_")}
+_MATH.update(abs=abs, min=min, max=max, float=float, int=int)
+
+
+def _eval(expr: str, env: dict[str, float], source: str) -> float:
+    text = expr.strip()
+    if text.startswith("${") and text.endswith("}"):
+        text = text[2:-1]
+    try:
+        tree = ast.parse(text, mode="eval")
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Attribute | ast.Lambda | ast.Subscript):
+                raise ValueError(f"unsupported expression {expr!r}")
+        value = eval(compile(tree, source, "eval"), {"__builtins__": {}}, {**_MATH, **env})
+        return float(value)
+    except Exception as err:
+        raise DescriptionError(source, f"cannot evaluate property value {expr!r}: {err}") from err
+
+
+def parameters(name: str) -> dict[str, float]:
+    """Numeric properties of a bundled robot's ``params.xacro`` (units as that file states).
+
+    ``$(arg ...)`` takes the robot's variant mappings (for example ``units:=si``).
+
+    Raises:
+        DescriptionError: The file is malformed or a value is not a number.
+    """
+    robot = bundled(name)
+    path = robot.params
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError) as err:
+        raise DescriptionError(str(path), f"cannot read parameters: {err}") from err
+    args = {el.get("name", ""): el.get("default", "") for el in root.iter(f"{{{XACRO_NS}}}arg")}
+    args.update(dict(robot.mappings))
+    env: dict[str, float] = {}
+    for el in root.iter(f"{{{XACRO_NS}}}property"):
+        value = el.get("value", "")
+        for arg, text in args.items():
+            value = value.replace(f"$(arg {arg})", text)
+        env[el.get("name", "")] = _eval(value, env, str(path))
+    return env

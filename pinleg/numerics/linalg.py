@@ -1,0 +1,131 @@
+"""Linear algebra of closed chains: ranks, the velocity basis, constraint reactions.
+
+Every threshold that decides whether a Jacobian is singular or a row redundant is named here
+once; the kinematics and dynamics layers import them rather than typing literals.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+
+from pinleg.exceptions import SingularConfiguration
+
+#: Condition number of the dependent block of the loop Jacobian above which a pose is singular.
+LOOP_COND_MAX = 1e9
+#: Condition number of a foot Jacobian (in actuator space) above which a pose is singular.
+FOOT_COND_MAX = 1e8
+#: Relative tolerance of a numerical rank: singular values below ``RANK_RTOL · max(1, max|A|)``
+#: count as zero (redundant loop rows, structurally zero foot Jacobian columns).
+RANK_RTOL = 1e-9
+#: Relative singular-value cutoff of the minimum-norm constraint reactions.
+REACTION_RCOND = 1e-10
+
+SVD = tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
+def rank_tolerance(a: np.ndarray) -> float:
+    """Absolute tolerance of :func:`numerical_rank` for ``a``: ``RANK_RTOL · max(1, max|a|)``."""
+    return RANK_RTOL * max(1.0, float(np.max(np.abs(a), initial=0.0)))
+
+
+def numerical_rank(a: np.ndarray) -> int:
+    """Numerical rank of a Jacobian (0 for an empty one); redundant rows do not count."""
+    if a.size == 0:
+        return 0
+    return int(np.linalg.matrix_rank(a, tol=rank_tolerance(a)))
+
+
+def dependent_svd(jac: np.ndarray, dep: np.ndarray) -> SVD:
+    """Thin SVD ``(U, σ, Vᵀ)`` of the dependent block ``J[:, dep]``, checked for rank.
+
+    Raises:
+        SingularConfiguration: Its condition number exceeds :data:`LOOP_COND_MAX`.
+    """
+    u, s, vt = np.linalg.svd(jac[:, dep], full_matrices=False)
+    if len(s) < len(dep) or s[-1] <= s[0] / LOOP_COND_MAX:
+        cond = np.inf if len(s) < len(dep) or s[-1] == 0 else s[0] / s[-1]
+        raise SingularConfiguration(
+            "the loop Jacobian block of the dependent joints", cond, LOOP_COND_MAX
+        )
+    return u, s, vt
+
+
+def velocity_basis_svd(
+    jac: np.ndarray, independent_v: np.ndarray, dependent_v: np.ndarray | None = None
+) -> tuple[np.ndarray, SVD | None]:
+    """Velocity basis ``G`` and the SVD of the dependent block it was solved with.
+
+    ``v = G v_ind`` with ``J G = 0`` and ``G[ind] = I``: ``G[dep] = −J_dep⁺ J_ind``, the
+    pseudo-inverse from the SVD of ``J_dep``, which handles redundant rows (a planar loop
+    closed by a 3D point constraint); the rank of ``J_dep`` must equal the number of dependent
+    velocities. The SVD is returned for callers that solve with ``J_dep`` again (the loop
+    reactions of inverse dynamics); None when there is no dependent velocity.
+
+    Args:
+        jac: Loop Jacobian, shape ``(m, nv)``.
+        independent_v: Indices of the independent velocities, shape ``(k,)``.
+        dependent_v: The other indices, if already known (saves a set difference).
+
+    Returns:
+        ``(G, svd)``, ``G`` of shape ``(nv, k)``.
+
+    Raises:
+        SingularConfiguration: The loops do not determine the dependent velocities.
+    """
+    nv = jac.shape[1]
+    ind = np.asarray(independent_v, dtype=int)
+    dep = np.setdiff1d(np.arange(nv), ind) if dependent_v is None else dependent_v
+    g = np.zeros((nv, len(ind)))
+    g[ind, np.arange(len(ind))] = 1.0
+    if len(dep) == 0:
+        return g, None
+    u, s, vt = dependent_svd(jac, dep)
+    g[dep] = -(vt.T / s) @ (u.T @ jac[:, ind])
+    return g, (u, s, vt)
+
+
+def velocity_basis_from(
+    jac: np.ndarray, independent_v: np.ndarray, dependent_v: np.ndarray | None = None
+) -> np.ndarray:
+    """Velocity basis ``G`` from a loop Jacobian (see :func:`velocity_basis_svd`).
+
+    Returns:
+        ``G``, shape ``(nv, len(independent_v))``.
+
+    Raises:
+        SingularConfiguration: The loops do not determine the dependent velocities.
+    """
+    return velocity_basis_svd(jac, independent_v, dependent_v)[0]
+
+
+def independent_rows(jac_dep: np.ndarray) -> np.ndarray:
+    """Rows of ``J_dep`` that form a well-conditioned square block (pivoted QR of ``J_depᵀ``).
+
+    Raises:
+        SingularConfiguration: ``J_dep`` has fewer independent rows than columns.
+    """
+    n = jac_dep.shape[1]
+    _, r, piv = scipy.linalg.qr(jac_dep.T, pivoting=True, mode="economic")
+    diag = np.abs(np.diag(r))
+    if len(diag) < n or diag[n - 1] <= max(diag[0], 1e-300) / LOOP_COND_MAX:
+        raise SingularConfiguration(
+            "the loop Jacobian block of the dependent joints", float("inf"), LOOP_COND_MAX
+        )
+    return np.sort(piv[:n])
+
+
+def min_norm_reactions(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Minimum-norm ``λ`` with ``Jᵀ λ = rhs`` (least squares if inconsistent).
+
+    Directions of ``J`` with singular values below ``REACTION_RCOND · σ_max`` carry no
+    reaction: they are redundant rows (exactly zero) or a nearly degenerate loop whose reaction
+    is statically ill-determined. Inverse and forward dynamics use this one rule, so they
+    report the same reactions.
+    """
+    return np.linalg.lstsq(jac.T, rhs, rcond=REACTION_RCOND)[0]
+
+
+def max_abs(x: np.ndarray) -> float:
+    """``max |x_i|`` (0 for an empty array): the scale of a velocity in tolerances."""
+    return float(np.max(np.abs(x), initial=0.0))
