@@ -12,10 +12,9 @@ Quick start::
 """
 
 from pinleg import exceptions, kinematics, model
+from pinleg._version import __version__
 from pinleg.exceptions import PinlegError
 from pinleg.model import Mechanism, load
-
-__version__ = "0.1.0"
 
 __all__ = [
     "Mechanism",

@@ -170,7 +170,7 @@ def test_foot_space_dynamics_is_the_lagrangian_form(rng):
     p = kin.foot_position(m, q)
     q1, v1, a1 = dyn.state_from_feet(m, {"foot": (p, pd, pdd)}, q)
     tau = dyn.inverse_dynamics(m, q1, v1, a1).tau_act
-    assert np.allclose(fs.M @ pdd + fs.Cv + fs.G, fs.J_v.T @ tau, atol=1e-7)
+    assert np.allclose(fs.M @ pdd + fs.Cv + fs.gravity, fs.J_v.T @ tau, atol=1e-7)
 
 
 @pytest.mark.parametrize("name", FULLY_ACTUATED_LOOPED)

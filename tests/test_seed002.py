@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from pinleg.app import cli
-from pinleg.studies import seed002
+from pinleg.studies import seed002, wheeled
 
 
 @pytest.fixture(scope="module")
@@ -27,8 +27,8 @@ def test_cart_pole_comes_from_the_full_model():
     import pinleg
 
     total = pin.computeTotalMass(pinleg.load("ostrich").model)
-    low, _, _ = seed002.cart_pole_from_model(0.30)
-    high, point, _ = seed002.cart_pole_from_model(0.38)
+    low, _, _ = wheeled.cart_pole(0.30)
+    high, point, _ = wheeled.cart_pole(0.38)
     assert low.m_pend + point.m_cart == pytest.approx(total)  # pendulum + wheels = robot
     assert high.l > low.l and high.inertia > 0 and point.inertia == 0
     a, b = high.matrices()

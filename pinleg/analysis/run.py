@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from pinleg import dynamics as dyn
+from pinleg.exceptions import InvalidInput
 from pinleg.gait.schedule import LegGait
 from pinleg.model.mechanism import Mechanism
 
@@ -251,7 +252,5 @@ def energy_index(
     w = result.work()
     work = {"net": w.net, "positive": w.positive, "absolute": w.absolute}[variant]
     if result.distance <= 0:
-        from pinleg.exceptions import InvalidInput
-
         raise InvalidInput("energy_index", "the gait does not move the body (distance 0)")
     return float(legs * np.sum(work) / (mass * g * result.distance))

@@ -12,7 +12,7 @@ import html
 import importlib
 from pathlib import Path
 
-from pinleg import __version__
+from pinleg._version import __version__
 from pinleg.studies import STUDIES
 from pinleg.studies.findings import Finding
 

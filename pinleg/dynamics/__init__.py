@@ -15,7 +15,10 @@ from pinleg.dynamics.energy import (
 from pinleg.dynamics.forward import (
     ForwardDynamics,
     ForwardSolver,
+    HeldActuators,
+    RollingContact,
     Simulation,
+    constraint_rows,
     forward_dynamics,
     forward_solver,
     simulate,
@@ -44,13 +47,15 @@ from pinleg.dynamics.impact import (
 )
 from pinleg.dynamics.integrate import project_onto_loops, rk4_step, torque_law
 from pinleg.dynamics.inverse import (
-    FootSpaceDynamics,
     InverseDynamics,
     PrescribedJump,
-    ReducedDynamics,
-    foot_space_dynamics,
     inverse_dynamics,
     prescribed_jump,
+)
+from pinleg.dynamics.lagrangian import (
+    FootSpaceDynamics,
+    ReducedDynamics,
+    foot_space_dynamics,
     reduced_dynamics,
 )
 from pinleg.dynamics.motion import (
@@ -81,6 +86,9 @@ __all__ = [
     "FootSpaceDynamics",
     "ForwardDynamics",
     "ForwardSolver",
+    "HeldActuators",
+    "RollingContact",
+    "constraint_rows",
     "Impact",
     "InverseDynamics",
     "Motion",

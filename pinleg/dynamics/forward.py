@@ -1,5 +1,9 @@
 """Forward dynamics with loops and contacts, and a simulator that keeps the loops closed.
 
+Contact kinds a :class:`ForwardSolver` takes: a foot name (a bilateral point contact, no
+slip: 3 rows), a :class:`RollingContact` (a wheel rolling without slipping on level ground:
+3 rows) and :class:`HeldActuators` (actuators held still by their servos: 1 row each).
+
 ``forward_dynamics`` calls Pinocchio's ``constraintDynamics`` with the loop constraint models
 and one 3D point contact per active foot (proximal settings with ``mu > 0``, which makes the
 redundant rows of planar loops harmless), or ABA for an open chain without contacts.
@@ -12,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
@@ -25,7 +29,7 @@ from pinleg.dynamics._common import (
     mass_matrix,
 )
 from pinleg.dynamics.integrate import TorqueFn, project_onto_loops, rk4_step, torque_law
-from pinleg.exceptions import NonFiniteResult
+from pinleg.exceptions import NonFiniteResult, UnknownName
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.checks import as_vector
@@ -41,6 +45,52 @@ PROX_MU = 1e-8
 PROX_MAX_ITER = 10
 
 
+#: Natural frequency [1/s] of the Baumgarte term that holds a rolling wheel on the ground.
+ROLLING_BAUMGARTE = 20.0
+
+_SKEW_Z = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])  # [ẑ]×
+
+
+@dataclass(frozen=True)
+class RollingContact:
+    """A wheel that rolls without slipping on the level ground ``z = ground``.
+
+    The wheel's material point at the contact has zero velocity,
+    ``v_centre + r ẑ × ω = 0`` (3 rows, world axes), for a wheel whose plane stays vertical
+    (the contact point is ``r`` straight below the axle). Rolling is nonholonomic; its one
+    holonomic row, the axle height ``z = ground + r``, is held by a Baumgarte term of
+    natural frequency ``baumgarte`` so that integration does not let the wheel drift.
+
+    Attributes:
+        wheel: Name of the wheel's joint (its origin is the axle centre).
+        radius: Wheel radius [m].
+        ground: Height of the ground [m].
+        baumgarte: Natural frequency of the height stabilisation [1/s] (0: none).
+    """
+
+    wheel: str
+    radius: float
+    ground: float = 0.0
+    baumgarte: float = ROLLING_BAUMGARTE
+
+
+@dataclass(frozen=True)
+class HeldActuators:
+    """Actuators held still by their servos: ``q̇_act = 0`` for each (1 row each).
+
+    Their reaction is the torque or force the servo supplies, reported with the
+    constraint forces; their own entries of ``tau_act`` add to it.
+
+    Attributes:
+        actuators: Actuator names.
+    """
+
+    actuators: tuple[str, ...]
+
+
+Contact = str | RollingContact | HeldActuators
+
+
 @dataclass(frozen=True)
 class ForwardDynamics:
     """Result of :func:`forward_dynamics`.
@@ -49,13 +99,16 @@ class ForwardDynamics:
         a: Joint accelerations, shape ``(nv,)`` [m/s², rad/s²].
         loop_forces: Force [N] (and torque [N·m] for welds) that link2 exerts on link1 at each
             cut joint, world axes, stacked as the loop rows, shape ``(n_rows,)``.
-        contact_forces: Force the ground exerts on each active foot, world axes [N], shape
-            ``(n_contacts, 3)``.
+        contact_forces: Force the ground exerts on each foot and rolling wheel of the
+            contacts, world axes [N], shape ``(n_contacts, 3)``, in the contacts' order.
+        held_forces: Force or torque each held actuator's servo supplies [N or N·m], in the
+            order of the :class:`HeldActuators` contacts.
     """
 
     a: np.ndarray
     loop_forces: np.ndarray
     contact_forces: np.ndarray
+    held_forces: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 class ForwardSolver:
@@ -63,15 +116,21 @@ class ForwardSolver:
 
     Holds Pinocchio's constraint models and datas (loops, then one 3D point contact per foot
     in ``contacts``) and the proximal settings, so a step costs one ``constraintDynamics``
-    call and a few checks. :func:`forward_solver` returns the cached solver of a mechanism
-    and contact set; :func:`forward_dynamics` and :func:`simulate` use it.
+    call and a few checks. Rolling contacts and held actuators, which Pinocchio's
+    constraint models do not express, and mimic joints, which its ``constraintDynamics``
+    refuses, are solved with pinleg's KKT system instead (:func:`constraint_rows`).
+    :func:`forward_solver` returns the cached solver of a mechanism and contact set;
+    :func:`forward_dynamics` and :func:`simulate` use it.
     """
 
-    def __init__(self, mech: Mechanism, contacts: Sequence[str] = ()):
+    def __init__(self, mech: Mechanism, contacts: Sequence[Contact] = ()):
         self.mech = mech
         self.contacts = tuple(contacts)
-        self.contact_ids = foot_ids(mech, self.contacts)
+        _check_contacts(mech, self.contacts)
+        feet = [c for c in self.contacts if isinstance(c, str)]
+        self.contact_ids = foot_ids(mech, feet)
         self.mimic = has_mimic(mech.model)
+        self.kkt = self.mimic or len(feet) < len(self.contacts)
         self.constrained = bool(mech.closures or self.contacts)
         self.models = pin.StdVec_RigidConstraintModel()
         for cm in mech.loops:
@@ -92,7 +151,7 @@ class ForwardSolver:
         self.datas = pin.StdVec_RigidConstraintData()
         for cm in self.models:
             self.datas.append(cm.createData())
-        if self.constrained and not self.mimic:  # Pinocchio 4.1 refuses mimic joints here
+        if self.constrained and not self.kkt:  # Pinocchio 4.1 refuses mimic joints here
             pin.initConstraintDynamics(mech.model, self.data, self.models, self.datas)
         self.prox = pin.ProximalSettings(PROX_ACCURACY, PROX_ACCURACY, PROX_MU, PROX_MAX_ITER)
         self._tau = np.zeros(mech.nv)
@@ -125,7 +184,7 @@ class ForwardSolver:
 
     def _solve(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
         model = self.mech.model
-        if self.mimic:
+        if self.kkt:
             return _kkt_forward(self.mech, q, v, tau, self.contacts)
         if not self.constrained:
             return pin.aba(model, self.data, q, v, tau).copy()
@@ -139,7 +198,7 @@ class ForwardSolver:
         ).copy()
 
 
-def forward_solver(mech: Mechanism, contacts: Sequence[str] = ()) -> ForwardSolver:
+def forward_solver(mech: Mechanism, contacts: Sequence[Contact] = ()) -> ForwardSolver:
     """The :class:`ForwardSolver` of a mechanism and contact set (kept with the mechanism).
 
     Raises:
@@ -154,7 +213,7 @@ def forward_dynamics(
     q: np.ndarray,
     v: np.ndarray,
     tau_act: np.ndarray,
-    contacts: Sequence[str] = (),
+    contacts: Sequence[Contact] = (),
     forces: bool = True,
 ) -> ForwardDynamics:
     """Accelerations and constraint forces under actuator forces, loops and foot contacts.
@@ -169,7 +228,8 @@ def forward_dynamics(
         q: Configuration with closed loops, shape ``(nq,)``.
         v: Loop-consistent velocity, shape ``(nv,)``.
         tau_act: Actuator forces/torques [N or N·m], shape ``(n_act,)``.
-        contacts: Feet in contact with the ground (bilateral point contacts, no slip).
+        contacts: Feet in contact with the ground (bilateral point contacts, no slip),
+            rolling wheels (:class:`RollingContact`), held actuators (:class:`HeldActuators`).
         forces: Also compute the constraint forces (skip for speed in a simulation).
 
     Returns:
@@ -182,8 +242,10 @@ def forward_dynamics(
     q, v = check_state(mech, q, v)
     tau = np.zeros(mech.nv)
     tau[mech.actuated_v] = as_vector(tau_act, mech.n_act, "tau_act")
-    loop_forces, contact_forces = _reactions(mech, q, v, a, tau, solver.contacts)
-    return ForwardDynamics(a=a, loop_forces=loop_forces, contact_forces=contact_forces)
+    loop_forces, contact_forces, held = _reactions(mech, q, v, a, tau, solver.contacts)
+    return ForwardDynamics(
+        a=a, loop_forces=loop_forces, contact_forces=contact_forces, held_forces=held
+    )
 
 
 def _plain(x: object, n: int) -> bool:
@@ -198,38 +260,74 @@ _NO_ROWS.flags.writeable = False
 _NO_CONTACTS.flags.writeable = False
 
 
-def _constraint_rows(
-    mech: Mechanism, q: np.ndarray, v: np.ndarray, contacts: tuple[str, ...]
+def _check_contacts(mech: Mechanism, contacts: tuple[Contact, ...]) -> None:
+    """Names in contacts must exist (raises ``UnknownName`` listing the valid ones)."""
+    names = list(mech.model.names)
+    for c in contacts:
+        if isinstance(c, RollingContact) and c.wheel not in names:
+            raise UnknownName("wheel joint", c.wheel, names[1:], mech.name)
+        if isinstance(c, HeldActuators):
+            for a in c.actuators:
+                mech.actuator_index(a)
+
+
+def constraint_rows(
+    mech: Mechanism, q: np.ndarray, v: np.ndarray, contacts: Sequence[Contact] = ()
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Stacked ``J`` (loops, then contacts; LOCAL_WORLD_ALIGNED) and drift ``γ = J̇ v``."""
+    """Stacked constraint Jacobian ``J`` and drift ``γ`` (``J a + γ = 0``): loops, then contacts.
+
+    Rows: the loops (as :func:`pinleg.model.closures.jacobian`), then per contact in order
+    3 rows for a foot or a rolling wheel, 1 per held actuator; frame LOCAL_WORLD_ALIGNED.
+    A rolling wheel's drift includes its Baumgarte height term.
+
+    Returns:
+        ``(J, γ)`` of shapes ``(rows, nv)`` and ``(rows,)``.
+    """
     model, data = mech.model, mech.data
     jl = _closures.jacobian(model, data, mech.closures, q)
     gl = _closures.drift(model, data, mech.closures, q, v)
-    fids = foot_ids(mech, contacts)
-    if not fids:
+    if not contacts:
         return jl, gl
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
     pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
     lwa = pin.LOCAL_WORLD_ALIGNED
-    jc = [pin.getFrameJacobian(model, data, f, lwa)[:3] for f in fids]
-    gc = [pin.getFrameClassicalAcceleration(model, data, f, lwa).linear for f in fids]
-    return np.vstack([jl, *jc]), np.concatenate([gl, *gc])
+    rows, drift = [jl], [gl]
+    for c in contacts:
+        if isinstance(c, str):
+            (fid,) = foot_ids(mech, [c])
+            rows.append(pin.getFrameJacobian(model, data, fid, lwa)[:3])
+            drift.append(pin.getFrameClassicalAcceleration(model, data, fid, lwa).linear)
+        elif isinstance(c, RollingContact):
+            j = model.getJointId(c.wheel)
+            jac = pin.getJointJacobian(model, data, j, lwa)
+            acc = pin.getClassicalAcceleration(model, data, j, lwa)
+            rows.append(jac[:3] + c.radius * _SKEW_Z @ jac[3:])
+            gamma = acc.linear + c.radius * _SKEW_Z @ acc.angular
+            # z'' = -2 w z' - w^2 (z - z_ref) on the axle height, the one holonomic row
+            height_error = data.oMi[j].translation[2] - c.ground - c.radius
+            gamma[2] += 2 * c.baumgarte * (jac[2] @ v) + c.baumgarte**2 * height_error
+            drift.append(gamma)
+        else:
+            idx = [mech.actuated_v[mech.actuator_index(a)] for a in c.actuators]
+            rows.append(np.eye(model.nv)[idx])
+            drift.append(np.zeros(len(idx)))
+    return np.vstack(rows), np.concatenate(drift)
 
 
 def _kkt_forward(
-    mech: Mechanism, q: np.ndarray, v: np.ndarray, tau: np.ndarray, contacts: tuple[str, ...]
+    mech: Mechanism, q: np.ndarray, v: np.ndarray, tau: np.ndarray, contacts: tuple[Contact, ...]
 ) -> np.ndarray:
     """``[[M, −Jᵀ], [J, 0]] (a, λ) = (τ − h, −γ)`` by least squares (minimum-norm ``λ``).
 
-    Used where Pinocchio's constraintDynamics refuses the model (mimic joints). The augmented
-    system is solved directly: a Schur complement would square the conditioning of a
-    near-singular loop.
+    Used where Pinocchio's constraintDynamics refuses the model (mimic joints) or the
+    contacts (rolling wheels, held actuators). The augmented system is solved directly: a
+    Schur complement would square the conditioning of a near-singular loop.
     """
     model, data = mech.model, mech.data
     m = mass_matrix(mech, q)
     h = pin.rnea(model, data, q, v, np.zeros(model.nv)).copy()
-    jac, gamma = _constraint_rows(mech, q, v, contacts)
+    jac, gamma = constraint_rows(mech, q, v, contacts)
     nc = len(jac)
     kkt = np.block([[m, -jac.T], [jac, np.zeros((nc, nc))]])
     sol = np.linalg.lstsq(kkt, np.concatenate([tau - h, -gamma]), rcond=1e-14)[0]
@@ -242,14 +340,24 @@ def _reactions(
     v: np.ndarray,
     a: np.ndarray,
     tau: np.ndarray,
-    contacts: tuple[str, ...],
-) -> tuple[np.ndarray, np.ndarray]:
-    """Exact minimum-norm constraint forces from ``Jᵀλ = RNEA(q, v, a) − τ`` (world axes)."""
-    jac, _ = _constraint_rows(mech, q, v, contacts)
+    contacts: tuple[Contact, ...],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Exact minimum-norm constraint forces from ``Jᵀλ = RNEA(q, v, a) − τ`` (world axes).
+
+    Returns:
+        ``(loop forces, contact forces (n, 3), held-actuator forces)``.
+    """
+    jac, _ = constraint_rows(mech, q, v, contacts)
     rhs = pin.rnea(mech.model, mech.data, q, v, a) - tau
     lam = min_norm_reactions(jac, rhs)
-    nl = _closures.n_rows(mech.closures)
-    return lam[:nl], lam[nl:].reshape(-1, 3)
+    row = _closures.n_rows(mech.closures)
+    loops, points, held = lam[:row], [], []
+    for c in contacts:
+        n = len(c.actuators) if isinstance(c, HeldActuators) else 3
+        (held if isinstance(c, HeldActuators) else points).append(lam[row : row + n])
+        row += n
+    contact = np.reshape(np.concatenate(points), (-1, 3)) if points else _NO_CONTACTS
+    return loops, contact, np.concatenate(held) if held else _NO_ROWS
 
 
 @dataclass(frozen=True)
@@ -291,7 +399,7 @@ def simulate(
     duration: float,
     dt: float,
     tau_act: TorqueFn | None = None,
-    contacts: Sequence[str] = (),
+    contacts: Sequence[Contact] = (),
 ) -> Simulation:
     """Integrate the closed-chain dynamics with RK4 and loop projection.
 
@@ -302,7 +410,7 @@ def simulate(
         duration: Simulated time [s].
         dt: Step [s].
         tau_act: ``(t, q, v) -> τ_act`` [N or N·m] (default: zero, a passive mechanism).
-        contacts: Feet held on the ground throughout.
+        contacts: Contacts held throughout (feet, rolling wheels, held actuators).
 
     Returns:
         The :class:`Simulation`, ``N = round(duration / dt) + 1`` samples.

@@ -27,7 +27,6 @@ from pinleg.dynamics._common import check_state, foot_forces, mass_matrix, wrenc
 from pinleg.exceptions import UnknownName
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
-from pinleg.numerics.checks import as_vector
 from pinleg.numerics.linalg import REACTION_RCOND, SVD, min_norm_reactions, velocity_basis_svd
 
 
@@ -188,113 +187,12 @@ def _joint_forces(
     return np.array([data.f[j].vector for j in range(1, model.njoints)])
 
 
-@dataclass(frozen=True)
-class FootSpaceDynamics:
-    """Seed 000's Lagrangian form in foot coordinates: ``M(p) p̈ + C(p, v) v + G(p) = F``.
-
-    Attributes:
-        M: Inertia in foot coordinates [kg], shape ``(3, 3)``.
-        Cv: Coriolis and centrifugal force ``C(p, v) v`` [N], shape ``(3,)``.
-        G: Gravity force [N], shape ``(3,)``.
-        J_v: Actuator Jacobian (``q̇_act = J_v ṗ``), shape ``(3, 3)``; ``τ = J_v⁻ᵀ F``.
-    """
-
-    M: np.ndarray
-    Cv: np.ndarray
-    G: np.ndarray
-    J_v: np.ndarray
 
 
-def foot_space_dynamics(
-    mech: Mechanism, q: np.ndarray, foot_velocity: np.ndarray, foot: str | None = None
-) -> FootSpaceDynamics:
-    """The leg's dynamics in foot coordinates, for a leg whose three actuators set its foot.
-
-    Computed from the closed-chain inverse dynamics, which is affine in ``p̈`` and quadratic in
-    ``ṗ``: ``F(ṗ, p̈) = J_vᵀ τ_act``, ``G = F(0, 0)``, ``C v = F(ṗ, 0) − G``,
-    ``M e_i = F(0, e_i) − G``.
-
-    Args:
-        mech: A mechanism with one foot moved by exactly three actuators and no other
-            independent coordinates (a fixed-base leg).
-        q: Configuration with closed loops.
-        foot_velocity: ``ṗ`` [m/s], shape ``(3,)``.
-        foot: The foot (may be omitted for a one-foot mechanism).
-
-    Raises:
-        InvalidInput: The mechanism is not such a leg.
-    """
-    from pinleg.dynamics.motion import state_from_feet
-    from pinleg.exceptions import InvalidInput
-
-    foot_name = foot or (mech.feet[0] if len(mech.feet) == 1 else None)
-    if (
-        foot_name is None
-        or len(mech.foot_actuators.get(foot_name, ())) != 3
-        or (len(mech.independent_v) != 3)
-    ):
-        raise InvalidInput(
-            "foot_space_dynamics", "needs a fixed-base leg whose 3 actuators set one foot"
-        )
-    pd = as_vector(foot_velocity, 3, "foot_velocity")
-    p = kin.foot_position(mech, q, foot_name)
-
-    def force(pdot: np.ndarray, pddot: np.ndarray) -> np.ndarray:
-        q1, v1, a1 = state_from_feet(mech, {foot_name: (p, pdot, pddot)}, q)
-        tau = inverse_dynamics(mech, q1, v1, a1).tau_act
-        return jv.T @ tau
-
-    jv = kin.actuator_jacobian(mech, q, foot_name)
-    zero = np.zeros(3)
-    g = force(zero, zero)
-    m = np.column_stack([force(zero, e) - g for e in np.eye(3)])
-    return FootSpaceDynamics(M=m, Cv=force(pd, zero) - g, G=g, J_v=jv)
 
 
-@dataclass(frozen=True)
-class ReducedDynamics:
-    """Equations of motion in the independent coordinates: ``M v̇_ind + h = Gᵀ S τ_act + Q``.
-
-    With ``v = G v_ind`` the loops hold identically; ``M = Gᵀ M_tree G`` and ``h`` holds the
-    Coriolis, centrifugal (including ``Ġ v_ind``) and gravity terms.
-
-    Attributes:
-        M: Reduced inertia, shape ``(k, k)``, ``k = len(mech.independent_v)``.
-        h: Reduced bias force, shape ``(k,)`` [N or N·m].
-        G: The velocity basis at ``q``, shape ``(nv, k)``.
-    """
-
-    M: np.ndarray
-    h: np.ndarray
-    G: np.ndarray
 
 
-def reduced_dynamics(mech: Mechanism, q: np.ndarray, v_ind: np.ndarray) -> ReducedDynamics:
-    """The closed chain's Lagrangian terms in its independent coordinates.
-
-    Computed from RNEA along loop-consistent motions (``h`` at ``v̇_ind = 0``, the columns of
-    ``M`` from unit ``v̇_ind``), so every mechanism, floating or not, gets them.
-
-    Args:
-        mech: The mechanism.
-        q: Configuration with closed loops, shape ``(nq,)``.
-        v_ind: Independent velocities, shape ``(len(mech.independent_v),)``.
-    """
-    from pinleg.dynamics.motion import _particular_acceleration
-
-    q = as_vector(q, mech.nq, "q")
-    k = len(mech.independent_v)
-    v_ind = as_vector(v_ind, k, "v_ind")
-    g = kin.velocity_basis(mech, q)
-    v = g @ v_ind
-    a_p = _particular_acceleration(mech, q, v)
-    h = g.T @ pin.rnea(mech.model, mech.data, q, v, a_p)
-    z = np.zeros(mech.nv)
-    g0 = pin.rnea(mech.model, mech.data, q, z, z).copy()
-    m = np.column_stack(
-        [g.T @ (pin.rnea(mech.model, mech.data, q, z, g[:, i]) - g0) for i in range(k)]
-    )
-    return ReducedDynamics(M=0.5 * (m + m.T), h=h, G=g)
 
 
 @dataclass(frozen=True)

@@ -45,7 +45,7 @@ class Motion:
         return len(self.q)
 
 
-def _particular_acceleration(mech: Mechanism, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+def particular_acceleration(mech: Mechanism, q: np.ndarray, v: np.ndarray) -> np.ndarray:
     """``a_p`` with ``a_p[ind] = 0`` and ``J a_p = −J̇ v``."""
     a_p = np.zeros(mech.nv)
     if not mech.closures:
@@ -84,7 +84,7 @@ def state_from_actuators(
             a_ind[free] = as_vector(a_free, len(free), "a_free")
     g = kin.velocity_basis(mech, q)
     v = g @ v_ind
-    a = g @ a_ind + _particular_acceleration(mech, q, v)
+    a = g @ a_ind + particular_acceleration(mech, q, v)
     return q, v, a
 
 
@@ -130,7 +130,7 @@ def state_from_feet(
     v_ind = np.zeros(len(mech.independent_v))
     v_ind[cols] = np.linalg.lstsq(jp, np.concatenate(rows_v), rcond=None)[0]
     v = g @ v_ind
-    a_p = _particular_acceleration(mech, q, v)
+    a_p = particular_acceleration(mech, q, v)
     # foot acceleration at a = a_p: classical acceleration with the particular part only
     pin.forwardKinematics(model, data, q, v, a_p)
     rhs = []

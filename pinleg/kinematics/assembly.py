@@ -26,14 +26,7 @@ from pinleg.numerics.checks import as_vector
 def _close(
     mech: Mechanism, q: np.ndarray, free: np.ndarray, tol: float, hint: str = ""
 ) -> np.ndarray:
-    model, data, closures = mech.model, mech.data, mech.closures
-
-    def fn(qq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return _closures.residual(model, data, closures, qq), _closures.jacobian(
-            model, data, closures, qq
-        )
-
-    res = lsq.least_squares(model, fn, q, free, tol=tol)
+    res = _closures.close(mech.model, mech.data, mech.closures, q, free, tol)
     if not res.converged:
         worst = _worst_loops(mech, res.residual)
         raise LoopNotClosed(res.norm, tol, worst, hint)

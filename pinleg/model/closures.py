@@ -24,7 +24,8 @@ from functools import cached_property
 import numpy as np
 import pinocchio as pin
 
-from pinleg.exceptions import DescriptionError
+from pinleg.exceptions import DescriptionError, UnknownLink
+from pinleg.numerics import lsq
 
 LOOP_KINDS = {"revolute": 3, "spherical": 3, "ball": 3, "fixed": 6}
 
@@ -212,8 +213,6 @@ def make_closure(
         DescriptionError: Unknown closure kind.
         UnknownLink: A link that the model does not have (message lists the links).
     """
-    from pinleg.exceptions import UnknownLink
-
     if kind not in LOOP_KINDS:
         raise DescriptionError(
             source, f"loop_joint {name!r} has type {kind!r}; use one of {sorted(LOOP_KINDS)}"
@@ -272,3 +271,36 @@ def drift(
             out[row + 3 : row + 6] = a1.angular - a2.angular
         row += loop.rows
     return out
+
+
+def close(
+    model: pin.Model,
+    data: pin.Data,
+    loops: Sequence[LoopClosure],
+    q: np.ndarray,
+    free_v: np.ndarray,
+    tol: float,
+    limits: bool = True,
+) -> lsq.SolveResult:
+    """Close the loops by moving the velocity coordinates ``free_v`` from ``q``.
+
+    Levenberg-Marquardt on ``½‖φ(q)‖²`` (:func:`pinleg.numerics.lsq.least_squares`), joint
+    limits honoured when ``limits``.
+
+    Args:
+        model: Pinocchio model.
+        data: Its data (overwritten).
+        loops: The closures.
+        q: Start configuration, shape ``(nq,)``.
+        free_v: Velocity indices that may move (the dependent coordinates, usually).
+        tol: Tolerance on ``max |φ|`` [m, rad].
+        limits: Whether to honour the joint limits of the free coordinates.
+
+    Returns:
+        The solver's result; ``converged`` says whether the loops closed to ``tol``.
+    """
+
+    def fn(qq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return residual(model, data, loops, qq), jacobian(model, data, loops, qq)
+
+    return lsq.least_squares(model, fn, q, free_v, tol=tol, limits=limits)

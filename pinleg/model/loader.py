@@ -5,6 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from pinleg.exceptions import UnknownRobot
+from pinleg.model import registry as robots
+from pinleg.model.formats import erd, mjcf, sdf, urdf
 from pinleg.model.mechanism import Mechanism
 
 
@@ -21,9 +23,6 @@ def load(name_or_path: str | Path) -> Mechanism:
         UnknownRobot: None of the above.
         DescriptionError: The description is malformed.
     """
-    from pinleg.model import registry as robots
-    from pinleg.model.formats import erd, mjcf, urdf
-
     text = str(name_or_path)
     path = Path(text)
     if text in robots.BUNDLED:
@@ -34,14 +33,10 @@ def load(name_or_path: str | Path) -> Mechanism:
     if path.suffix in (".urdf", ".xacro"):
         return urdf.load_urdf(path)
     if path.suffix == ".sdf":
-        from pinleg.model.formats import sdf
-
         return sdf.load_sdf(path)
     if path.suffix == ".xml":
         return mjcf.load_mjcf(path)
     if text == "cassie":
-        from pinleg.model.formats import sdf
-
         return sdf.load_cassie()
     if erd.has_robot(text):
         return erd.load_erd(text)

@@ -21,8 +21,7 @@ import pinocchio as pin
 
 from pinleg.exceptions import DescriptionError, UnknownName, UnsupportedLoop
 from pinleg.model import closures as _closures
-from pinleg.numerics import lsq
-from pinleg.numerics.linalg import RANK_RTOL, numerical_rank
+from pinleg.numerics.linalg import RANK_RTOL, numerical_rank, velocity_basis_from
 
 #: Tolerance [m] on the loop residual of an assembled configuration.
 ASSEMBLY_TOL = 1e-12
@@ -243,8 +242,6 @@ def build_mechanism(
         UnknownName: Unknown joint or frame names.
         UnsupportedLoop: A closure pinleg cannot model exactly.
     """
-    from pinleg.numerics.linalg import velocity_basis_from
-
     closures = tuple(closures)
     data = model.createData()
     aq, av = _actuator_indices(model, actuator_joints, source)
@@ -256,15 +253,8 @@ def build_mechanism(
 
     q = pin.neutral(model) if q_guess is None else np.array(q_guess, dtype=float)
     if closures:
-
-        def fn(qq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            return (
-                _closures.residual(model, data, closures, qq),
-                _closures.jacobian(model, data, closures, qq),
-            )
-
         free = np.setdiff1d(np.arange(model.nv), independent)
-        res = lsq.least_squares(model, fn, q, free, tol=ASSEMBLY_TOL, limits=False)
+        res = _closures.close(model, data, closures, q, free, ASSEMBLY_TOL, limits=False)
         if not res.converged:
             raise DescriptionError(
                 source,

@@ -26,6 +26,7 @@ import pinocchio as pin
 
 from pinleg import analysis, gait
 from pinleg.model.loader import load
+from pinleg.model.registry import parameters
 from pinleg.studies.findings import Finding, save_figure, save_results
 
 ROBOT = "hybrid_quadruped_leg"
@@ -119,8 +120,6 @@ class Seed000Results:
 
 def robot_mass() -> float:
     """``m_body + 4 m_leg`` [kg] from the bundled URDFs."""
-    from pinleg.model.registry import parameters
-
     leg = load(ROBOT)
     return float(parameters(ROBOT)["hq_m_body"] + 4 * pin.computeTotalMass(leg.model))
 
@@ -188,8 +187,6 @@ def _r2(x: np.ndarray, y: np.ndarray) -> float:
 
 def findings(r: Seed000Results) -> list[Finding]:
     """The findings table, built from the computed arrays (no typed numbers)."""
-    from pinleg.model.registry import parameters
-
     s = r.settings
     names = ("cyl2", "cyl4", "cyl8")
     li = s.lifts.index(s.lift) if s.lift in s.lifts else len(s.lifts) // 2

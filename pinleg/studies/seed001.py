@@ -29,6 +29,8 @@ import pinocchio as pin
 
 from pinleg import analysis, dynamics, gait
 from pinleg.model.loader import load
+from pinleg.model.registry import parameters
+from pinleg.references import demirel
 from pinleg.studies.findings import Finding, save_figure, save_results
 
 ROBOT = "demirel_leg"
@@ -76,8 +78,6 @@ class Settings:
 
 def ovoid(s: Settings) -> gait.LegGait:
     """The ovoid cycle as a leg gait; its phase 0 is B (lift-off)."""
-    from pinleg.model.registry import parameters
-
     p = parameters(ROBOT)
     duty = 1.0 - (s.t_D - s.t_B) / s.period
     return gait.LegGait(
@@ -138,9 +138,6 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
 
     ``processes`` is accepted for the common study interface; this study runs in one process.
     """
-    from pinleg.model.registry import parameters
-    from pinleg.references import demirel
-
     del processes
     s = settings or Settings()
     leg = load(ROBOT)
@@ -212,8 +209,6 @@ def _row(
 
 def findings(r: Seed001Results) -> list[Finding]:
     """The findings table from the computed arrays and the paper's printed numbers."""
-    from pinleg.model.registry import parameters
-
     p = parameters(ROBOT)
     s = r.settings
     dth = float(np.degrees(np.abs(r.theta1).max()))

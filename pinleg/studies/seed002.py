@@ -26,11 +26,16 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-import scipy.linalg
 
+from pinleg import analysis, control, dynamics, gait
+from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
+from pinleg.analysis import lipm_walk
 from pinleg.exceptions import PinlegError
 from pinleg.model.loader import load
+from pinleg.model.registry import parameters
+from pinleg.references import fivebar
+from pinleg.studies import wheeled
 from pinleg.studies.findings import Finding, save_figure, save_results
 
 ROBOT = "ostrich_leg"
@@ -77,103 +82,17 @@ class Settings:
         return cls(grid=15, run_samples=40)
 
 
-@dataclass(frozen=True)
-class CartPole:
-    """Linear cart-pole parameters: cart mass, pendulum mass, CoM distance, inertia about CoM.
-
-    Attributes:
-        m_cart: Wheels (and their rolling inertia ``I_w / r²``) [kg].
-        m_pend: Everything the wheels carry [kg].
-        l: Distance from the wheel axle to the pendulum's centre of mass [m].
-        inertia: Pendulum's pitch inertia about its centre of mass [kg·m²].
-    """
-
-    m_cart: float
-    m_pend: float
-    l: float  # noqa: E741
-    inertia: float
-
-    def matrices(self, g: float = 9.81) -> tuple[np.ndarray, np.ndarray]:
-        """``(A, B)`` of ``ẋ = A x + B u``, state ``(x, θ, ẋ, θ̇)``, input the wheel force [N]."""
-        m = np.array(
-            [
-                [self.m_cart + self.m_pend, self.m_pend * self.l],
-                [self.m_pend * self.l, self.inertia + self.m_pend * self.l**2],
-            ]
-        )
-        k = np.array([[0.0, 0.0], [0.0, -self.m_pend * g * self.l]])  # θ < 0 stiffness (falls)
-        minv = np.linalg.inv(m)
-        a = np.zeros((4, 4))
-        a[:2, 2:] = np.eye(2)
-        a[2:, :2] = -minv @ k
-        b = np.zeros((4, 1))
-        b[2:, 0] = minv @ np.array([1.0, 0.0])
-        return a, b
-
-    def accelerations(self, th: float, thd: float, u: float, g: float = 9.81) -> np.ndarray:
-        """Nonlinear ``(ẍ, θ̈)`` (θ from upright, forward positive)."""
-        mp, mc, lc, i = self.m_pend, self.m_cart, self.l, self.inertia
-        m = np.array([[mc + mp, mp * lc * np.cos(th)], [mp * lc * np.cos(th), i + mp * lc**2]])
-        rhs = np.array([u + mp * lc * np.sin(th) * thd**2, mp * g * lc * np.sin(th)])
-        return np.linalg.solve(m, rhs)
 
 
-def cart_pole_from_model(height: float) -> tuple[CartPole, CartPole, np.ndarray]:
-    """The ostrich at a leg height as a cart-pole: full-model composite and the seed's point mass.
-
-    The legs' cranks are set so that the wheel axle (foot E) is ``height`` below the hips,
-    the body upright; the pendulum is everything but the wheels, its centre of mass and pitch
-    inertia computed by Pinocchio (CRBA of the locked robot about the axle).
-
-    Returns:
-        ``(full, point_mass, q)``: the composite model, the seed's reduced model (the same
-        mass at the same height, no inertia about its centre of mass), and the posture.
-    """
-    from pinleg.model.registry import parameters
-
-    rob = load("ostrich")
-    p = parameters("ostrich_leg")
-    targets = {}
-    q = rob.q0.copy()
-    pin.framesForwardKinematics(rob.model, rob.data, q)
-    for side in ("left_", "right_"):
-        e = rob.data.oMf[rob.model.getFrameId(f"{side}foot_E")].translation
-        targets[f"{side}foot_E"] = np.array([p["ost_L5"] / 2, e[1], -height])
-    q = kin.inverse_kinematics(rob, targets).q
-    model, data = rob.model, rob.data
-    pin.framesForwardKinematics(model, data, q)
-    wheels = [model.getJointId(f"{s}wheel") for s in ("left_", "right_")]
-    axle = np.mean([data.oMi[j].translation for j in wheels], axis=0)
-    m_w, i_w = 0.0, 0.0
-    m_p, c_p, inertia = 0.0, np.zeros(3), pin.Inertia.Zero()
-    for j in range(1, model.njoints):
-        body = data.oMi[j].act(model.inertias[j])  # in world axes
-        if j in wheels:
-            m_w += body.mass
-            i_w += model.inertias[j].inertia[1, 1]
-        else:
-            inertia += body
-    m_p = inertia.mass
-    c_p = inertia.lever - axle
-    i_com = inertia.inertia[1, 1]  # about the pendulum's CoM, pitch axis (y)
-    r = p["ost_r_wheel"]
-    l_c = float(np.hypot(c_p[0], c_p[2]))
-    full = CartPole(m_cart=m_w + i_w / r**2, m_pend=m_p, l=l_c, inertia=float(i_com))
-    return full, dataclasses.replace(full, m_cart=m_w, inertia=0.0), q
 
 
-def lqr(plant: CartPole, s: Settings) -> tuple[np.ndarray, np.ndarray]:
-    """LQR gain ``K`` (u = −K x) and the closed-loop eigenvalues of a cart-pole."""
-    return lqr_ab(*plant.matrices(), s)
 
 
-def lqr_ab(a: np.ndarray, b: np.ndarray, s: Settings) -> tuple[np.ndarray, np.ndarray]:
-    """LQR gain ``K`` (u = −K x) and the closed-loop eigenvalues of ``ẋ = A x + B u``."""
-    qm = np.diag(s.q_weights)
-    rm = np.array([[s.r_weight]])
-    p = scipy.linalg.solve_continuous_are(a, b, qm, rm)
-    k = np.linalg.solve(rm, b.T @ p)
-    return k, np.linalg.eigvals(a - b @ k)
+
+
+def _lqr(a: np.ndarray, b: np.ndarray, s: Settings) -> tuple[np.ndarray, np.ndarray]:
+    """The study's LQR design: gain and closed-loop eigenvalues with its weights."""
+    return control.lqr(a, b, s.q_weights, s.r_weight)
 
 
 @dataclass(frozen=True)
@@ -239,10 +158,6 @@ class Seed002Results:
 
 def run(settings: Settings | None = None, processes: int | None = None) -> Seed002Results:
     """Run the study (``processes``: the common interface; this study runs in one process)."""
-    from pinleg import dynamics as dyn
-    from pinleg.model.registry import parameters
-    from pinleg.references import fivebar
-
     del processes
     s = settings or Settings()
     leg = load(ROBOT)
@@ -291,21 +206,19 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
     q_dp = kin.assemble(m0, q_act=[0.0, beta_dp - p["ost_beta0"], 0.0])
     tau_dp = dyn.inverse_dynamics(m0, q_dp, z, z, {"foot_E": force}).tau_act
     # balance
-    from pinleg.studies import wheeled
-
     plants, eigs, eigs_pt, eigs_cp, a_gap = {}, {}, {}, {}, {}
     for h in s.heights:
-        full, point, _ = cart_pole_from_model(h)
+        full, point, _ = wheeled.cart_pole(h)
         plants[h] = (full, point)
         robot = wheeled.standing(h)
         a_full, b_full = wheeled.linearise(robot)
-        eigs[h] = lqr_ab(a_full, b_full, s)[1]  # the full multibody model's own design
-        eigs_pt[h] = lqr(point, s)[1]
-        eigs_cp[h] = lqr(full, s)[1]
+        eigs[h] = _lqr(a_full, b_full, s)[1]  # the full multibody model's own design
+        eigs_pt[h] = _lqr(*point.matrices(), s)[1]
+        eigs_cp[h] = _lqr(*full.matrices(), s)[1]
         a_gap[h] = float(np.abs(a_full - full.matrices()[0]).max())
     mid = s.heights[len(s.heights) // 2]
     robot = wheeled.standing(mid)
-    k, _ = lqr_ab(*wheeled.linearise(robot), s)
+    k, _ = _lqr(*wheeled.linearise(robot), s)
     dur = s.duration
     runs, drift = {}, 0.0
     for name, xdot0, rate0, ref in (
@@ -317,7 +230,6 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         runs[name] = (t, z)
         drift = max(drift, d)
     hinges, phase, run_tau = _kinetostatics(s)
-    from pinleg.analysis import lipm_walk
 
     rob = load("ostrich")
     pin.framesForwardKinematics(rob.model, rob.data, rob.q0)
@@ -354,8 +266,6 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
 
 def _kinetostatics(s: Settings) -> tuple[dict, np.ndarray, np.ndarray]:
     """Hinge reactions along a running gait: half the robot's weight on the wheel in stance."""
-    from pinleg import analysis, dynamics, gait
-
     leg = load(ROBOT)
     weight = 9.81 * pin.computeTotalMass(load("ostrich").model) / 2
     centre = tuple(kin.foot_position(leg, leg.q0))

@@ -1,11 +1,11 @@
 """The ostrich rolling on its wheels: the full multibody model with rolling constraints.
 
 State ``(q, v)`` of ``ostrich`` (free-flyer base, both five-bar legs, both wheels). The legs
-are held by their servos (crank velocities constrained to zero), the loops stay closed, and
-each wheel rolls without slipping on the ground ``z = 0``: the wheel's material point at the
-contact has zero velocity, ``v_centre + r ẑ × ω = 0`` (3 rows per wheel; the wheel planes
-stay vertical by symmetry). The input is the wheel torque (the same on both wheels), whose
-reaction acts on the legs, hence the body.
+are held by their servos (:class:`~pinleg.dynamics.HeldActuators` on the cranks), the loops
+stay closed, and each wheel rolls without slipping on the ground ``z = 0``
+(:class:`~pinleg.dynamics.RollingContact`; the wheel planes stay vertical by symmetry): the
+forward dynamics is pinleg's own solver with those contacts. The input is the wheel torque
+(the same on both wheels), whose reaction acts on the legs, hence the body.
 
 ``linearise`` identifies ``(A, B)`` for the state ``(x, θ, ẋ, θ̇)`` (axle position, body pitch
 from its equilibrium) by finite differences of this model; ``simulate`` integrates it with
@@ -14,32 +14,89 @@ RK4 under a state-feedback law.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
-from pinleg.dynamics.forward import rk4_step
-from pinleg.model import closures as _closures
+from pinleg import kinematics as kin
+from pinleg.control import CartPole, composite_cart_pole
+from pinleg.dynamics.forward import (
+    ForwardSolver,
+    HeldActuators,
+    RollingContact,
+    constraint_rows,
+    forward_solver,
+)
+from pinleg.dynamics.integrate import rk4_step
 from pinleg.model.loader import load
 from pinleg.model.mechanism import Mechanism
+from pinleg.model.registry import parameters
 
-#: Natural frequency [1/s] of the Baumgarte term that holds the wheels on the ground.
-BAUMGARTE = 20.0
+SIDES = ("left_", "right_")
 
 
 @dataclass
 class WheeledRobot:
-    """The ostrich at one leg height, standing at its balance pitch."""
+    """The ostrich at one leg height, standing at its balance pitch.
+
+    Attributes:
+        mech: The ``ostrich`` mechanism.
+        q_eq: Upright equilibrium posture, shape ``(nq,)``.
+        wheels: Joint ids of the wheels.
+        radius: Wheel radius [m].
+        contacts: The rolling wheels and the held cranks, as forward-dynamics contacts.
+        wheel_actuators: Positions of the wheel actuators in ``mech.actuators``.
+        pitch_eq: Body pitch at the equilibrium [rad].
+    """
 
     mech: Mechanism
     q_eq: np.ndarray
-    wheels: list[int]  # joint ids of the wheels
+    wheels: list[int]
     radius: float
-    cranks_v: np.ndarray
-    wheels_v: np.ndarray
+    contacts: tuple
+    wheel_actuators: list[int]
     pitch_eq: float
+
+    @property
+    def solver(self) -> ForwardSolver:
+        """The forward dynamics with these contacts (kept with the mechanism)."""
+        return forward_solver(self.mech, self.contacts)
+
+
+def posture(height: float) -> np.ndarray:
+    """The ostrich upright with its wheel axles (feet E) ``height`` below the hips [m]."""
+    rob = load("ostrich")
+    p = parameters("ostrich_leg")
+    q = rob.q0.copy()
+    pin.framesForwardKinematics(rob.model, rob.data, q)
+    targets = {}
+    for side in SIDES:
+        e = rob.data.oMf[rob.model.getFrameId(f"{side}foot_E")].translation
+        targets[f"{side}foot_E"] = np.array([p["ost_L5"] / 2, e[1], -height])
+    return kin.inverse_kinematics(rob, targets).q
+
+
+def cart_pole(height: float) -> tuple[CartPole, CartPole, np.ndarray]:
+    """The ostrich at a leg height as a cart-pole: full-model composite and the seed's point mass.
+
+    The legs' cranks are set so that the wheel axle (foot E) is ``height`` below the hips,
+    the body upright; the pendulum is everything but the wheels
+    (:func:`pinleg.control.composite_cart_pole`).
+
+    Returns:
+        ``(full, point_mass, q)``: the composite model, the seed's reduced model (the same
+        mass at the same height, no inertia about its centre of mass), and the posture.
+    """
+    mech = load("ostrich")
+    q = posture(height)
+    wheels = [f"{s}wheel" for s in SIDES]
+    full = composite_cart_pole(mech, q, wheels, parameters("ostrich_leg")["ost_r_wheel"])
+    # the seed's point-mass model: the wheels' mass without their rolling inertia
+    m_wheels = sum(mech.model.inertias[mech.model.getJointId(w)].mass for w in wheels)
+    return full, dataclasses.replace(full, m_cart=m_wheels, inertia=0.0), q
 
 
 def _axle(m: Mechanism, data: pin.Data, q: np.ndarray, wheels: list[int]) -> np.ndarray:
@@ -68,13 +125,10 @@ def standing(height: float) -> WheeledRobot:
     The wheel axle is ``height`` below the hips, the wheels on the ground, and the robot
     pitched so that its centre of mass is above the axle (the upright equilibrium).
     """
-    from pinleg.model.registry import parameters
-    from pinleg.studies.seed002 import cart_pole_from_model
-
     m = load("ostrich")
     r = parameters("ostrich_leg")["ost_r_wheel"]
-    _, _, q = cart_pole_from_model(height)
-    wheels = [m.model.getJointId(f"{s}wheel") for s in ("left_", "right_")]
+    q = posture(height)
+    wheels = [m.model.getJointId(f"{s}wheel") for s in SIDES]
     data = m.model.createData()
     axle = _axle(m, data, q, wheels)
     q[2] += r - axle[2]  # wheels on the ground
@@ -88,53 +142,17 @@ def standing(height: float) -> WheeledRobot:
             break
         angle -= np.arctan2(off, h)
     q_eq = _rotate_about_axle(m, q, axle, angle)
-    cranks = [
-        m.actuated_v[m.actuator_index(f"{s}crank_{c}")]
-        for s in ("left_", "right_")
-        for c in ("O", "D")
-    ]
-    wheels_v = [m.actuated_v[m.actuator_index(f"{s}wheel")] for s in ("left_", "right_")]
-    return WheeledRobot(m, q_eq, wheels, r, np.array(cranks), np.array(wheels_v), _pitch(q_eq))
+    cranks = HeldActuators(tuple(f"{s}crank_{c}" for s in SIDES for c in ("O", "D")))
+    rolling = tuple(RollingContact(f"{s}wheel", r) for s in SIDES)
+    wheel_act = [m.actuator_index(f"{s}wheel") for s in SIDES]
+    return WheeledRobot(m, q_eq, wheels, r, (*rolling, cranks), wheel_act, _pitch(q_eq))
 
 
-def _constraints(w: WheeledRobot, data: pin.Data, q: np.ndarray, v: np.ndarray):
-    """Stacked ``J`` and drift ``γ``: loops, held cranks, rolling wheels."""
-    m = w.mech
-    model = m.model
-    jl = _closures.jacobian(model, data, m.closures, q)
-    gl = _closures.drift(model, data, m.closures, q, v)
-    pin.computeJointJacobians(model, data, q)
-    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
-    ez = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])  # [ẑ]×
-    rows, drift = [jl, np.eye(model.nv)[w.cranks_v]], [gl, np.zeros(len(w.cranks_v))]
-    lwa = pin.LOCAL_WORLD_ALIGNED
-    for j in w.wheels:
-        jac = pin.getJointJacobian(model, data, j, lwa)
-        acc = pin.getClassicalAcceleration(model, data, j, lwa)
-        rows.append(jac[:3] + w.radius * ez @ jac[3:])
-        gamma = acc.linear + w.radius * ez @ acc.angular
-        # Baumgarte on the wheel height (the one holonomic row): z'' = -2 w z' - w^2 (z - r)
-        height_error = data.oMi[j].translation[2] - w.radius
-        gamma[2] += 2 * BAUMGARTE * (jac[2] @ v) + BAUMGARTE**2 * height_error
-        drift.append(gamma)
-    return np.vstack(rows), np.concatenate(drift)
-
-
-def accelerations(
-    w: WheeledRobot, data: pin.Data, q: np.ndarray, v: np.ndarray, wheel_torque: float
-) -> np.ndarray:
+def accelerations(w: WheeledRobot, q: np.ndarray, v: np.ndarray, wheel_torque: float) -> np.ndarray:
     """Joint accelerations of the full model under a wheel torque [N·m] on each wheel."""
-    model = w.mech.model
-    jac, gamma = _constraints(w, data, q, v)
-    tau = np.zeros(model.nv)
-    tau[w.wheels_v] = wheel_torque
-    m = pin.crba(model, data, q)
-    m = np.triu(m) + np.triu(m, 1).T
-    h = pin.rnea(model, data, q, v, np.zeros(model.nv))
-    nc = len(jac)
-    kkt = np.block([[m, -jac.T], [jac, np.zeros((nc, nc))]])
-    sol = np.linalg.lstsq(kkt, np.concatenate([tau - h, -gamma]), rcond=1e-12)[0]
-    return sol[: model.nv]
+    tau = np.zeros(w.mech.n_act)
+    tau[w.wheel_actuators] = wheel_torque
+    return w.solver.accelerations(q, v, tau)
 
 
 def state(w: WheeledRobot, data: pin.Data, q: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -154,7 +172,7 @@ def velocity(
 ) -> np.ndarray:
     """A constraint-consistent velocity with the given axle speed and pitch rate (no yaw)."""
     model = w.mech.model
-    jac, _ = _constraints(w, data, q, np.zeros(model.nv))
+    jac, _ = constraint_rows(w.mech, q, np.zeros(model.nv), w.contacts)
     rot = pin.XYZQUATToSE3(q[:7]).rotation
     sel_pitch = np.zeros(model.nv)
     sel_pitch[3:6] = rot[1]  # world pitch rate
@@ -178,7 +196,7 @@ def linearise(w: WheeledRobot, eps: float = 1e-6) -> tuple[np.ndarray, np.ndarra
     model = w.mech.model
 
     def acc_of(q: np.ndarray, v: np.ndarray, u: float) -> np.ndarray:
-        a = accelerations(w, data, q, v, u)
+        a = accelerations(w, q, v, u)
         pin.forwardKinematics(model, data, q, v, a)
         ax = np.mean(
             [
@@ -221,7 +239,7 @@ def simulate(
 
     Returns:
         ``(t, z, drift)``: times, states ``(x, θ, ẋ, θ̇)`` and the largest wheel-height error
-        [m] over the run (held by a Baumgarte term, :data:`BAUMGARTE`).
+        [m] over the run (held by the rolling contacts' Baumgarte term).
     """
     model = w.mech.model
     data = model.createData()
@@ -234,7 +252,7 @@ def simulate(
         return float(-(gain @ (z - ref))[0])
 
     def f(t: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
-        return accelerations(w, data, qq, vv, torque(t, qq, vv))
+        return accelerations(w, qq, vv, torque(t, qq, vv))
 
     n = int(round(duration / dt))
     ts, zs, drift = [0.0], [state(w, data, q, v)], 0.0

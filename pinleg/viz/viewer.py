@@ -17,6 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg.exceptions import InvalidInput, MissingDependency
+from pinleg.model.formats.urdf import xacro_to_urdf
 from pinleg.model.mechanism import Mechanism
 
 _LOOP_COLOR = 0xD62728
@@ -42,8 +43,6 @@ def _urdf_text(mech: Mechanism) -> str | None:
     if src.suffix == ".urdf" and src.is_file():
         return src.read_text()
     if src.suffix == ".xacro" and src.is_file():
-        from pinleg.model.formats.urdf import xacro_to_urdf
-
         return xacro_to_urdf(src)
     return None
 

@@ -22,6 +22,7 @@ the child link; axes in the joint frame, or in the model frame with
 
 from __future__ import annotations
 
+import dataclasses
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
@@ -421,8 +422,6 @@ def load_sdf(
         actuator_joints=actuators,
         feet=feet,
     )
-    import dataclasses
-
     return dataclasses.replace(mech, visual_model=_visual_model(model, links, path))
 
 
@@ -472,11 +471,13 @@ def load_cassie() -> Mechanism:
     Gauss-Newton reaches when other loops pull on the shin: Cassie's assembly tolerance is
     therefore 1e-10 m instead of :data:`~pinleg.model.mechanism.ASSEMBLY_TOL`.
     """
-    import dataclasses
-
-    from pinleg.kinematics import assemble
-
     mech = dataclasses.replace(load_sdf(cassie_path(), name="cassie"), assembly_tol=1e-10)
     lo, hi = mech.actuator_limits
-    q_act = np.clip(mech.q0[mech.actuated_q], lo, hi)
-    return dataclasses.replace(mech, q0=assemble(mech, q_act=q_act))
+    q = mech.q0.copy()
+    q[mech.actuated_q] = np.clip(q[mech.actuated_q], lo, hi)
+    res = _closures.close(mech.model, mech.data, mech.closures, q, mech.dependent_v, 1e-10)
+    if not res.converged:
+        raise DescriptionError(
+            mech.source, f"the loops do not close at the clipped cranks ({res.norm:.3e} m)"
+        )
+    return dataclasses.replace(mech, q0=res.q)
