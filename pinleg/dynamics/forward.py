@@ -133,7 +133,7 @@ class ForwardSolver:
         self.kkt = self.mimic or len(feet) < len(self.contacts)
         self.constrained = bool(mech.closures or self.contacts)
         self.models = pin.StdVec_RigidConstraintModel()
-        for cm in mech.loops:
+        for cm in mech.constraint_models:
             self.models.append(cm)
         for fid in self.contact_ids:
             frame = mech.model.frames[fid]
@@ -190,7 +190,7 @@ class ForwardSolver:
             return pin.aba(model, self.data, q, v, tau).copy()
         if self.contact_ids:
             pin.framesForwardKinematics(model, self.data, q)
-            first = len(self.mech.loops)
+            first = len(self.mech.constraint_models)
             for k, fid in enumerate(self.contact_ids):
                 self.models[first + k].joint2_placement = self.data.oMf[fid]
         return pin.constraintDynamics(

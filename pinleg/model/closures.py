@@ -96,22 +96,22 @@ def constraint_model(model: pin.Model, loop: LoopClosure) -> pin.RigidConstraint
 
 
 def constraint_models(
-    model: pin.Model, loops: Sequence[LoopClosure]
+    model: pin.Model, closures: Sequence[LoopClosure]
 ) -> pin.StdVec_RigidConstraintModel:
     """Pinocchio constraint models of all loops, in a ``StdVec`` (fast to pass to Pinocchio)."""
     vec = pin.StdVec_RigidConstraintModel()
-    for loop in loops:
+    for loop in closures:
         vec.append(constraint_model(model, loop))
     return vec
 
 
-def n_rows(loops: Sequence[LoopClosure]) -> int:
+def n_rows(closures: Sequence[LoopClosure]) -> int:
     """Total number of loop-constraint rows."""
-    return sum(loop.rows for loop in loops)
+    return sum(loop.rows for loop in closures)
 
 
 def residual(
-    model: pin.Model, data: pin.Data, loops: Sequence[LoopClosure], q: np.ndarray | None = None
+    model: pin.Model, data: pin.Data, closures: Sequence[LoopClosure], q: np.ndarray | None = None
 ) -> np.ndarray:
     """Position residual ``φ(q)`` of all loops, stacked, in world coordinates [m, rad].
 
@@ -120,18 +120,18 @@ def residual(
     Args:
         model: Pinocchio model.
         data: Its data; if ``q`` is None, ``data.oMi`` must already hold the placements.
-        loops: The closures.
+        closures: The closures.
         q: Configuration, shape ``(nq,)``; if given, forward kinematics is run first.
 
     Returns:
-        Residual, shape ``(n_rows(loops),)``.
+        Residual, shape ``(n_rows(closures),)``.
     """
     if q is not None:
         pin.forwardKinematics(model, data, q)
-    out = np.empty(n_rows(loops))
+    out = np.empty(n_rows(closures))
     row = 0
     placements = data.oMi
-    for loop in loops:
+    for loop in closures:
         if loop.kind == "fixed":
             m1 = placements[loop.joint1] * loop.placement1
             m2 = placements[loop.joint2] * loop.placement2
@@ -146,7 +146,7 @@ def residual(
 
 
 def jacobian(
-    model: pin.Model, data: pin.Data, loops: Sequence[LoopClosure], q: np.ndarray | None = None
+    model: pin.Model, data: pin.Data, closures: Sequence[LoopClosure], q: np.ndarray | None = None
 ) -> np.ndarray:
     """Loop Jacobian ``J = ∂φ/∂q`` (``J v = φ̇``), frame ``LOCAL_WORLD_ALIGNED``.
 
@@ -156,18 +156,18 @@ def jacobian(
     Args:
         model: Pinocchio model.
         data: Its data; if ``q`` is None, ``computeJointJacobians`` must already have been run.
-        loops: The closures.
+        closures: The closures.
         q: Configuration, shape ``(nq,)``; if given, the joint Jacobians are computed first.
 
     Returns:
-        Jacobian, shape ``(n_rows(loops), nv)``.
+        Jacobian, shape ``(n_rows(closures), nv)``.
     """
     if q is not None:
         pin.computeJointJacobians(model, data, q)
-    out = np.zeros((n_rows(loops), model.nv))
+    out = np.zeros((n_rows(closures), model.nv))
     row = 0
     lwa = pin.LOCAL_WORLD_ALIGNED
-    for loop in loops:
+    for loop in closures:
         j1 = pin.getFrameJacobian(model, data, loop.joint1, loop.placement1, lwa)
         j2 = pin.getFrameJacobian(model, data, loop.joint2, loop.placement2, lwa)
         out[row : row + loop.rows] = (j1 - j2)[: loop.rows]
@@ -175,7 +175,7 @@ def jacobian(
     return out
 
 
-def loop_path_dofs(model: pin.Model, loops: Sequence[LoopClosure]) -> np.ndarray:
+def loop_path_dofs(model: pin.Model, closures: Sequence[LoopClosure]) -> np.ndarray:
     """Velocity indices of the joints that lie on some loop (between its two closure links).
 
     A joint supports exactly one of the two closure links when it lies on the loop's path;
@@ -185,7 +185,7 @@ def loop_path_dofs(model: pin.Model, loops: Sequence[LoopClosure]) -> np.ndarray
         Sorted index array into ``v``.
     """
     on_path: set[int] = set()
-    for loop in loops:
+    for loop in closures:
         s1 = set(model.supports[loop.joint1])
         s2 = set(model.supports[loop.joint2])
         on_path |= (s1 ^ s2) - {0}
@@ -249,7 +249,7 @@ def make_closure(
 
 
 def drift(
-    model: pin.Model, data: pin.Data, loops: Sequence[LoopClosure], q: np.ndarray, v: np.ndarray
+    model: pin.Model, data: pin.Data, closures: Sequence[LoopClosure], q: np.ndarray, v: np.ndarray
 ) -> np.ndarray:
     """Acceleration drift ``γ = J̇ v`` of all loops, so that ``φ̈ = J a + γ`` [m/s², rad/s²].
 
@@ -257,13 +257,13 @@ def drift(
     acceleration (frame ``LOCAL_WORLD_ALIGNED``).
 
     Returns:
-        Shape ``(n_rows(loops),)``.
+        Shape ``(n_rows(closures),)``.
     """
     pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
-    out = np.empty(n_rows(loops))
+    out = np.empty(n_rows(closures))
     row = 0
     lwa = pin.LOCAL_WORLD_ALIGNED
-    for loop in loops:
+    for loop in closures:
         a1 = pin.getFrameClassicalAcceleration(model, data, loop.joint1, loop.placement1, lwa)
         a2 = pin.getFrameClassicalAcceleration(model, data, loop.joint2, loop.placement2, lwa)
         out[row : row + 3] = a1.linear - a2.linear
@@ -276,7 +276,7 @@ def drift(
 def close(
     model: pin.Model,
     data: pin.Data,
-    loops: Sequence[LoopClosure],
+    closures: Sequence[LoopClosure],
     q: np.ndarray,
     free_v: np.ndarray,
     tol: float,
@@ -290,7 +290,7 @@ def close(
     Args:
         model: Pinocchio model.
         data: Its data (overwritten).
-        loops: The closures.
+        closures: The closures.
         q: Start configuration, shape ``(nq,)``.
         free_v: Velocity indices that may move (the dependent coordinates, usually).
         tol: Tolerance on ``max |φ|`` [m, rad].
@@ -301,6 +301,6 @@ def close(
     """
 
     def fn(qq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return residual(model, data, loops, qq), jacobian(model, data, loops, qq)
+        return residual(model, data, closures, qq), jacobian(model, data, closures, qq)
 
     return lsq.least_squares(model, fn, q, free_v, tol=tol, limits=limits)

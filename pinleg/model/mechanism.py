@@ -38,8 +38,8 @@ class Mechanism:
         source: File or registry entry the robot came from.
         model: Pinocchio model of the spanning tree.
         closures: The loop closures (cut joints), as :class:`~pinleg.model.closures.LoopClosure`.
-        loops: The same closures as Pinocchio constraint models (``LOCAL``), ready for
-            ``initConstraintDynamics``/``constraintDynamics``.
+        constraint_models: The same closures as Pinocchio constraint models (``LOCAL``),
+            ready for ``initConstraintDynamics``/``constraintDynamics``.
         actuators: Actuator names; actuator vectors are ordered like this.
         actuator_joints: Joint name of each actuator (one-dof revolute or prismatic joints).
         actuated_q: Index of each actuator coordinate in ``q``, shape ``(n_act,)``.
@@ -63,7 +63,7 @@ class Mechanism:
     source: str
     model: pin.Model
     closures: tuple[_closures.LoopClosure, ...]
-    loops: pin.StdVec_RigidConstraintModel
+    constraint_models: pin.StdVec_RigidConstraintModel
     actuators: tuple[str, ...]
     actuator_joints: tuple[str, ...]
     actuated_q: np.ndarray
@@ -294,7 +294,7 @@ def build_mechanism(
         source=source,
         model=model,
         closures=closures,
-        loops=_closures.constraint_models(model, closures),
+        constraint_models=_closures.constraint_models(model, closures),
         actuators=tuple(actuators),
         actuator_joints=tuple(actuator_joints),
         actuated_q=np.array(aq, dtype=int),
