@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import importlib
-
 import pytest
 
 from pinleg.studies import STUDIES
@@ -12,10 +10,9 @@ from pinleg.studies import STUDIES
 @pytest.mark.slow
 @pytest.mark.parametrize("name", list(STUDIES))
 def test_full_study_runs_and_writes(name, tmp_path):
-    module = importlib.import_module(STUDIES[name])
-    results = module.run(module.Settings())
-    files = module.write(results, tmp_path)
+    study = STUDIES[name]
+    results = study.run(study.make_settings())
+    files = study.write(results, tmp_path)
     assert all(f.stat().st_size > 0 for f in files)
-    assert results.findings and all(
-        f.verdict in ("agree", "disagree", "partly", "n/a") for f in results.findings
-    )
+    rows = study.findings(results)
+    assert rows and all(f.verdict in ("agree", "disagree", "partly", "n/a") for f in rows)

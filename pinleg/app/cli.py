@@ -54,7 +54,6 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
 
 def _cmd_study(args: argparse.Namespace) -> int:
-    import importlib
     from pathlib import Path
 
     from pinleg.exceptions import UnknownName
@@ -63,11 +62,10 @@ def _cmd_study(args: argparse.Namespace) -> int:
 
     if args.name not in STUDIES:
         raise UnknownName("study", args.name, STUDIES)
-    module = importlib.import_module(STUDIES[args.name])
-    settings = module.Settings.quick() if args.quick else module.Settings()
-    results = module.run(settings)
-    files = module.write(results, Path(args.out))
-    print(to_markdown(results.findings))
+    study = STUDIES[args.name]
+    results = study.run(study.make_settings(args.quick))
+    files = study.write(results, Path(args.out))
+    print(to_markdown(study.findings(results)))
     print("wrote " + ", ".join(str(f) for f in files))
     return 0
 

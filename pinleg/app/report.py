@@ -9,12 +9,16 @@ from __future__ import annotations
 
 import dataclasses
 import html
-import importlib
 from pathlib import Path
 
 from pinleg._version import __version__
-from pinleg.studies import STUDIES
+from pinleg.app.demo import run as demo_table
+from pinleg.exceptions import UnknownName
+from pinleg.model.loader import load
+from pinleg.model.registry import bundled_robots
+from pinleg.studies import STUDIES, Study
 from pinleg.studies.findings import Finding
+from pinleg.viz import Viewer
 
 _CSS = """
 body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1150px; color: #222; }
@@ -51,24 +55,14 @@ def _settings_html(settings: object) -> str:
     return "<table><tr><th>parameter</th><th>value (SI)</th></tr>" + "".join(rows) + "</table>"
 
 
-def _animation(study: str, results: object, out: Path) -> Path | None:
+def _animation(study: Study, results: object, out: Path) -> Path | None:
     """A 3D page of the study's main motion, if it has one."""
-    from pinleg.model.loader import load
-    from pinleg.viz import Viewer
-
-    straight = getattr(results, "straight", None)
-    if straight is None:
+    anim = study.animation(results)
+    if anim is None:
         return None
-    module = importlib.import_module(STUDIES[study])
-    leg = load(module.ROBOT)
-    view = Viewer(leg)
-    foot = leg.feet[0]
+    view = Viewer(load(anim.robot))
     view.animate(
-        straight.q,
-        dt=straight.period / len(straight.q),
-        forces={foot: straight.foot_force},
-        stance={foot: straight.stance},
-        tau_act=straight.tau_act,
+        anim.q, dt=anim.dt, forces=dict(anim.forces), stance=dict(anim.stance), tau_act=anim.tau_act
     )
     return view.save_html(out / "walk.html")
 
@@ -84,9 +78,6 @@ def write_report(out: str | Path, quick: bool = False, studies: list[str] | None
     Returns:
         The path of ``index.html``.
     """
-    from pinleg.app.demo import run as demo_table
-    from pinleg.model.registry import BUNDLED
-
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     parts = [
@@ -98,16 +89,19 @@ def write_report(out: str | Path, quick: bool = False, studies: list[str] | None
         + "</p>",
     ]
     for name in studies or list(STUDIES):
-        module = importlib.import_module(STUDIES[name])
-        settings = module.Settings.quick() if quick else module.Settings()
-        results = module.run(settings)
+        if name not in STUDIES:
+            raise UnknownName("study", name, STUDIES)
+        study = STUDIES[name]
+        settings = study.make_settings(quick)
+        results = study.run(settings)
         folder = out / name
-        files = module.write(results, folder)
-        anim = _animation(name, results, folder)
-        doc = (module.__doc__ or "").replace("``", "").strip().split("\n\n")
-        parts.append(f"<h2>{html.escape(name)}: {html.escape(doc[0])}</h2>")
-        parts.append("".join(f"<p>{html.escape(p)}</p>" for p in doc[1:]))
-        parts.append("<h3>Findings</h3>" + _findings_html(results.findings))
+        files = study.write(results, folder)
+        anim = _animation(study, results, folder)
+        parts.append(f"<h2>{html.escape(name)}: {html.escape(study.summary)}</h2>")
+        parts.append(
+            "".join(f"<p>{html.escape(p)}</p>" for p in study.description.split("\n\n"))
+        )
+        parts.append("<h3>Findings</h3>" + _findings_html(study.findings(results)))
         parts.append("<h3>Figures</h3>")
         parts += [
             f"<img src='{name}/{f.name}' alt='{f.stem}'>" for f in files if f.suffix == ".png"
@@ -123,7 +117,7 @@ def write_report(out: str | Path, quick: bool = False, studies: list[str] | None
             + "".join(f"<li><a href='{name}/{d}'>{d}</a></li>" for d in data)
             + "</ul>"
         )
-    table = demo_table([n for n in BUNDLED])
+    table = demo_table(list(bundled_robots()))
     parts.append("<h2>Robots</h2><pre>" + html.escape(table) + "</pre>")
     parts.append("</body></html>")
     index = out / "index.html"

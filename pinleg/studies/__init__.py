@@ -1,7 +1,14 @@
-"""One study per seed paper: figures and a findings table computed by code."""
+"""One study per seed paper: figures and a findings table computed by code.
 
-STUDIES = {
-    "seed000": "pinleg.studies.seed000",
-    "seed001": "pinleg.studies.seed001",
-    "seed002": "pinleg.studies.seed002",
-}
+``STUDIES`` maps each study's name to its :class:`~pinleg.studies.base.Study`; the CLI
+(``pinleg study``) and the report run them through that protocol only.
+"""
+
+from pinleg.studies import seed000, seed001, seed002
+from pinleg.studies.base import Animation, Study
+from pinleg.studies.findings import Finding
+
+#: Every study by name, in seed order.
+STUDIES: dict[str, Study] = {s.name: s for s in (seed000.STUDY, seed001.STUDY, seed002.STUDY)}
+
+__all__ = ["STUDIES", "Animation", "Finding", "Study"]

@@ -27,6 +27,7 @@ import pinocchio as pin
 from pinleg import analysis, gait
 from pinleg.model.loader import load
 from pinleg.model.registry import parameters
+from pinleg.studies.base import Animation, Study, describe
 from pinleg.studies.findings import Finding, save_figure, save_results
 
 ROBOT = "hybrid_quadruped_leg"
@@ -419,3 +420,30 @@ def write(r: Seed000Results, out: Path) -> list[Path]:
         mass=r.mass,
     )
     return save_results(out, "seed000", arrays, r.findings, files)
+
+def animation(r: Seed000Results) -> Animation:
+    """One cycle of straight walking, with the stance force and the cylinder forces."""
+    s = r.straight
+    foot = load(ROBOT).feet[0]
+    return Animation(
+        robot=ROBOT,
+        q=s.q,
+        dt=s.period / len(s.q),
+        forces={foot: s.foot_force},
+        stance={foot: s.stance},
+        tau_act=s.tau_act,
+    )
+
+
+
+STUDY = Study(
+    "seed000",
+    "000",
+    ROBOT,
+    *describe(__doc__),
+    settings=Settings,
+    run=run,
+    write=write,
+    findings=lambda r: r.findings,
+    animation=animation,
+)

@@ -31,6 +31,7 @@ from pinleg import analysis, dynamics, gait
 from pinleg.model.loader import load
 from pinleg.model.registry import parameters
 from pinleg.references import demirel
+from pinleg.studies.base import Study, describe
 from pinleg.studies.findings import Finding, save_figure, save_results
 
 ROBOT = "demirel_leg"
@@ -395,3 +396,15 @@ def write(r: Seed001Results, out: Path) -> list[Path]:
         **{f"reaction {k}": v for k, v in r.reactions.items()},
     )
     return save_results(out, "seed001", arrays, r.findings, files)
+
+
+STUDY = Study(
+    "seed001",
+    "001",
+    ROBOT,
+    *describe(__doc__),
+    settings=Settings,
+    run=run,
+    write=write,
+    findings=lambda r: r.findings,
+)

@@ -36,6 +36,7 @@ from pinleg.model.loader import load
 from pinleg.model.registry import parameters
 from pinleg.references import fivebar
 from pinleg.studies import wheeled
+from pinleg.studies.base import Study, describe
 from pinleg.studies.findings import Finding, save_figure, save_results
 
 ROBOT = "ostrich_leg"
@@ -474,3 +475,15 @@ def write(r: Seed002Results, out: Path) -> list[Path]:
         seed_moments=r.seed_moments,
     )
     return save_results(out, "seed002", arrays, r.findings, files)
+
+
+STUDY = Study(
+    "seed002",
+    "002",
+    ROBOT,
+    *describe(__doc__),
+    settings=Settings,
+    run=run,
+    write=write,
+    findings=lambda r: r.findings,
+)
