@@ -17,6 +17,7 @@ demo: $(BIN)/.installed        ## install, then run the main job: the report in 
 
 test: $(BIN)/.installed        ## install, then run the test suite (what CI runs)
 	$(BIN)/ruff check pinleg tests benchmarks
+	$(BIN)/mypy
 	$(BIN)/python -m pytest -q -m "not slow" tests notebooks --nbmake
 
 test-slow: $(BIN)/.installed   ## the long studies

@@ -7,6 +7,7 @@ attributes and builds its own message from it, so a caller can both print and in
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
+from os import PathLike
 
 import numpy as np
 
@@ -53,7 +54,7 @@ class MissingData(PinlegError):
     source tree with files deleted.
     """
 
-    def __init__(self, what: str, path: object):
+    def __init__(self, what: str, path: str | PathLike[str]):
         self.what, self.path = what, str(path)
         super().__init__(
             f"missing data for {what}: {self.path} does not exist; the installation is "

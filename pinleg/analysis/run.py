@@ -15,9 +15,13 @@ import csv
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 from pinleg import dynamics as dyn
 from pinleg.exceptions import InvalidInput
@@ -98,7 +102,7 @@ class GaitResult:
         neg = parts[0].negative + parts[1].negative + np.minimum(self.join_work, 0).sum(axis=0)
         return dyn.Work(net=net, positive=pos, negative=neg, absolute=pos - neg)
 
-    def plot(self, ax: object | None = None) -> object:
+    def plot(self, ax: Axes | None = None) -> Axes:
         """Plot the actuator forces over the cycle (matplotlib); returns the axes."""
         import matplotlib.pyplot as plt
 

@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Sequence
+from typing import Any
 
 from pinleg.exceptions import PinlegError
 
@@ -133,7 +134,7 @@ def _leg_gait(
         "trot": gait.trot,
         "crawl": gait.crawl,
     }[args.gait]
-    kwargs = {"height": _robot_default(args, "height", "stance_height")}
+    kwargs: dict[str, Any] = {"height": _robot_default(args, "height", "stance_height")}
     if (period or args.period) is not None:
         kwargs["period"] = period or args.period
     return make(

@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import html
 from pathlib import Path
+from typing import Any
 
 from pinleg._version import __version__
 from pinleg.app.demo import run as demo_table
@@ -45,9 +46,9 @@ def _findings_html(rows: list[Finding]) -> str:
     return "\n".join(out) + "</table>"
 
 
-def _settings_html(settings: object) -> str:
+def _settings_html(settings: Any) -> str:
     rows = []
-    for f in dataclasses.fields(settings):  # type: ignore[arg-type]
+    for f in dataclasses.fields(settings):
         value = getattr(settings, f.name)
         if isinstance(value, tuple):
             value = ", ".join(f"{float(v):g}" for v in value)
@@ -55,7 +56,7 @@ def _settings_html(settings: object) -> str:
     return "<table><tr><th>parameter</th><th>value (SI)</th></tr>" + "".join(rows) + "</table>"
 
 
-def _animation(study: Study, results: object, out: Path) -> Path | None:
+def _animation(study: Study, results: Any, out: Path) -> Path | None:
     """A 3D page of the study's main motion, if it has one."""
     anim = study.animation(results)
     if anim is None:

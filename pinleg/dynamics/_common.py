@@ -6,6 +6,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
 from pinleg._cache import per_model
 from pinleg.exceptions import UnknownName
@@ -13,8 +14,14 @@ from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.checks import as_vector
 
 
-def check_state(mech: Mechanism, q: object, v: object, a: object | None = None) -> tuple:
-    """Validate ``q (nq,)``, ``v (nv,)`` and optionally ``a (nv,)``."""
+def check_state(
+    mech: Mechanism, q: ArrayLike, v: ArrayLike, a: ArrayLike | None = None
+) -> tuple[np.ndarray, ...]:
+    """Validate ``q (nq,)``, ``v (nv,)`` and optionally ``a (nv,)``; float arrays out.
+
+    Raises:
+        InvalidInput: Wrong shape, NaN or inf.
+    """
     out = [as_vector(q, mech.nq, "q"), as_vector(v, mech.nv, "v")]
     if a is not None:
         out.append(as_vector(a, mech.nv, "a"))

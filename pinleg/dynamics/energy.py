@@ -6,13 +6,14 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
 from pinleg.dynamics._common import check_state, has_mimic, mass_matrix
 from pinleg.exceptions import InvalidInput
 from pinleg.model.mechanism import Mechanism
 
 
-def kinetic_energy(mech: Mechanism, q: np.ndarray, v: np.ndarray) -> float:
+def kinetic_energy(mech: Mechanism, q: ArrayLike, v: ArrayLike) -> float:
     """Kinetic energy ``½ vᵀ M(q) v`` [J]."""
     q, v = check_state(mech, q, v)
     if has_mimic(mech.model):  # computeKineticEnergy refuses mimic joints
@@ -20,13 +21,13 @@ def kinetic_energy(mech: Mechanism, q: np.ndarray, v: np.ndarray) -> float:
     return float(pin.computeKineticEnergy(mech.model, mech.data, q, v))
 
 
-def potential_energy(mech: Mechanism, q: np.ndarray) -> float:
+def potential_energy(mech: Mechanism, q: ArrayLike) -> float:
     """Gravitational potential energy ``−m gᵀ c`` [J] (model gravity, zero at the origin)."""
     q, _ = check_state(mech, q, np.zeros(mech.nv))
     return float(pin.computePotentialEnergy(mech.model, mech.data, q))
 
 
-def mechanical_energy(mech: Mechanism, q: np.ndarray, v: np.ndarray) -> float:
+def mechanical_energy(mech: Mechanism, q: ArrayLike, v: ArrayLike) -> float:
     """Kinetic plus potential energy [J]."""
     return kinetic_energy(mech, q, v) + potential_energy(mech, q)
 

@@ -17,9 +17,11 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import TypeGuard
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
 from pinleg._cache import derived
 from pinleg.dynamics._common import (
@@ -156,7 +158,7 @@ class ForwardSolver:
         self.prox = pin.ProximalSettings(PROX_ACCURACY, PROX_ACCURACY, PROX_MU, PROX_MAX_ITER)
         self._tau = np.zeros(mech.nv)
 
-    def accelerations(self, q: np.ndarray, v: np.ndarray, tau_act: np.ndarray) -> np.ndarray:
+    def accelerations(self, q: ArrayLike, v: ArrayLike, tau_act: ArrayLike) -> np.ndarray:
         """Joint accelerations ``(nv,)`` under actuator forces ``tau_act (n_act,)``.
 
         Float64 vectors of the right lengths go straight to Pinocchio; their finiteness is
@@ -168,11 +170,13 @@ class ForwardSolver:
             NonFiniteResult: Finite inputs gave non-finite accelerations.
         """
         m = self.mech
-        if not (_plain(q, m.nq) and _plain(v, m.nv) and _plain(tau_act, m.n_act)):
-            q, v = check_state(m, q, v)
-            tau_act = as_vector(tau_act, m.n_act, "tau_act")
-        self._tau[m.actuated_v] = tau_act
-        a = self._solve(q, v, self._tau)
+        if _plain(q, m.nq) and _plain(v, m.nv) and _plain(tau_act, m.n_act):
+            qq, vv, tt = q, v, tau_act
+        else:
+            qq, vv = check_state(m, q, v)
+            tt = as_vector(tau_act, m.n_act, "tau_act")
+        self._tau[m.actuated_v] = tt
+        a = self._solve(qq, vv, self._tau)
         if not math.isfinite(a.dot(a)):
             check_state(m, q, v)
             as_vector(tau_act, m.n_act, "tau_act")
@@ -210,9 +214,9 @@ def forward_solver(mech: Mechanism, contacts: Sequence[Contact] = ()) -> Forward
 
 def forward_dynamics(
     mech: Mechanism,
-    q: np.ndarray,
-    v: np.ndarray,
-    tau_act: np.ndarray,
+    q: ArrayLike,
+    v: ArrayLike,
+    tau_act: ArrayLike,
     contacts: Sequence[Contact] = (),
     forces: bool = True,
 ) -> ForwardDynamics:
@@ -248,7 +252,7 @@ def forward_dynamics(
     )
 
 
-def _plain(x: object, n: int) -> bool:
+def _plain(x: ArrayLike, n: int) -> TypeGuard[np.ndarray]:
     """Whether ``x`` is already a float64 vector of length ``n`` (nothing to convert)."""
     return type(x) is np.ndarray and x.dtype.char == "d" and x.shape == (n,)
 
@@ -351,7 +355,9 @@ def _reactions(
     rhs = pin.rnea(mech.model, mech.data, q, v, a) - tau
     lam = min_norm_reactions(jac, rhs)
     row = _closures.n_rows(mech.closures)
-    loops, points, held = lam[:row], [], []
+    loops = lam[:row]
+    points: list[np.ndarray] = []
+    held: list[np.ndarray] = []
     for c in contacts:
         n = len(c.actuators) if isinstance(c, HeldActuators) else 3
         (held if isinstance(c, HeldActuators) else points).append(lam[row : row + n])
@@ -394,8 +400,8 @@ class Simulation:
 
 def simulate(
     mech: Mechanism,
-    q0: np.ndarray,
-    v0: np.ndarray,
+    q0: ArrayLike,
+    v0: ArrayLike,
     duration: float,
     dt: float,
     tau_act: TorqueFn | None = None,

@@ -53,8 +53,8 @@ class Impact:
 
 def impact(
     mech: Mechanism,
-    q: np.ndarray,
-    v_minus: np.ndarray,
+    q: ArrayLike,
+    v_minus: ArrayLike,
     contacts: Sequence[str],
     restitution: float = 0.0,
     actuators: str = "locked",
@@ -123,8 +123,8 @@ def impact(
 
 def unilateral_impact(
     mech: Mechanism,
-    q: np.ndarray,
-    v: np.ndarray,
+    q: ArrayLike,
+    v: ArrayLike,
     candidates: Sequence[str],
     restitution: float = 0.0,
     actuators: str = "free",
@@ -153,6 +153,7 @@ def unilateral_impact(
     Raises:
         ImpactInfeasible: No subset satisfies the conditions.
     """
+    q, v = check_state(mech, q, v)
     from itertools import combinations
 
     candidates = tuple(candidates)

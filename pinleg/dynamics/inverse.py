@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
 from pinleg import kinematics as kin
 from pinleg.dynamics._common import check_state, foot_forces, mass_matrix, wrench_in_joint
@@ -105,9 +106,9 @@ def _reactions(
 
 def inverse_dynamics(
     mech: Mechanism,
-    q: np.ndarray,
-    v: np.ndarray,
-    a: np.ndarray,
+    q: ArrayLike,
+    v: ArrayLike,
+    a: ArrayLike,
     foot_forces_world: Mapping[str, np.ndarray] | None = None,
     joint_forces: bool = False,
 ) -> InverseDynamics:
@@ -211,7 +212,7 @@ class PrescribedJump:
 
 
 def prescribed_jump(
-    mech: Mechanism, q: np.ndarray, v_minus: np.ndarray, v_plus: np.ndarray
+    mech: Mechanism, q: ArrayLike, v_minus: ArrayLike, v_plus: ArrayLike
 ) -> PrescribedJump:
     """Actuator impulses for a velocity jump imposed by the actuators themselves.
 

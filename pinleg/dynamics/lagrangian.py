@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
 from pinleg import kinematics as kin
 from pinleg.dynamics.inverse import inverse_dynamics
@@ -39,7 +40,7 @@ class FootSpaceDynamics:
 
 
 def foot_space_dynamics(
-    mech: Mechanism, q: np.ndarray, foot_velocity: np.ndarray, foot: str | None = None
+    mech: Mechanism, q: ArrayLike, foot_velocity: ArrayLike, foot: str | None = None
 ) -> FootSpaceDynamics:
     """The leg's dynamics in foot coordinates, for a leg whose three actuators set its foot.
 
@@ -99,7 +100,7 @@ class ReducedDynamics:
     G: np.ndarray
 
 
-def reduced_dynamics(mech: Mechanism, q: np.ndarray, v_ind: np.ndarray) -> ReducedDynamics:
+def reduced_dynamics(mech: Mechanism, q: ArrayLike, v_ind: ArrayLike) -> ReducedDynamics:
     """The closed chain's Lagrangian terms in its independent coordinates.
 
     Computed from RNEA along loop-consistent motions (``h`` at ``v̇_ind = 0``, the columns of

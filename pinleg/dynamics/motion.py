@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
 from pinleg import kinematics as kin
 from pinleg.dynamics import _batch_motion
@@ -59,12 +60,12 @@ def particular_acceleration(mech: Mechanism, q: np.ndarray, v: np.ndarray) -> np
 
 def state_from_actuators(
     mech: Mechanism,
-    q_act: np.ndarray,
-    qd_act: np.ndarray,
-    qdd_act: np.ndarray,
-    q_guess: np.ndarray | None = None,
-    v_free: np.ndarray | None = None,
-    a_free: np.ndarray | None = None,
+    q_act: ArrayLike,
+    qd_act: ArrayLike,
+    qdd_act: ArrayLike,
+    q_guess: ArrayLike | None = None,
+    v_free: ArrayLike | None = None,
+    a_free: ArrayLike | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(q, v, a)`` for actuator positions [m, rad], rates and accelerations.
 
@@ -91,7 +92,7 @@ def state_from_actuators(
 def state_from_feet(
     mech: Mechanism,
     feet: Mapping[str, tuple[np.ndarray, np.ndarray, np.ndarray]],
-    q_guess: np.ndarray | None = None,
+    q_guess: ArrayLike | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(q, v, a)`` for foot positions, velocities and accelerations (world frame).
 
@@ -147,7 +148,7 @@ def motion_from_actuators(
     q_act: np.ndarray,
     qd_act: np.ndarray,
     qdd_act: np.ndarray,
-    q_guess: np.ndarray | None = None,
+    q_guess: ArrayLike | None = None,
 ) -> Motion:
     """A consistent motion from sampled actuator trajectories, each of shape ``(N, n_act)``.
 
@@ -199,7 +200,7 @@ def _one_at_a_time(n: int, start: np.ndarray, one: _batch_motion.OneSample) -> M
 def motion_from_feet(
     mech: Mechanism,
     feet: Mapping[str, tuple[np.ndarray, np.ndarray, np.ndarray]],
-    q_guess: np.ndarray | None = None,
+    q_guess: ArrayLike | None = None,
 ) -> Motion:
     """A consistent motion from sampled foot trajectories.
 

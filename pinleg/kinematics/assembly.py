@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
 from pinleg.exceptions import (
     InvalidInput,
@@ -51,9 +52,9 @@ def _check_strokes(mech: Mechanism, q_act: np.ndarray) -> None:
 
 def assemble(
     mech: Mechanism,
-    q_act: np.ndarray | None = None,
+    q_act: ArrayLike | None = None,
     foot: Mapping[str, np.ndarray] | np.ndarray | None = None,
-    q_guess: np.ndarray | None = None,
+    q_guess: ArrayLike | None = None,
     tol: float | None = None,
     foot_tol: float = FOOT_TOL,
 ) -> np.ndarray:
@@ -205,7 +206,7 @@ class IKSolution:
 def inverse_kinematics(
     mech: Mechanism,
     foot: Mapping[str, np.ndarray] | np.ndarray,
-    q_guess: np.ndarray | None = None,
+    q_guess: ArrayLike | None = None,
     tol: float | None = None,
     foot_tol: float = FOOT_TOL,
 ) -> IKSolution:

@@ -83,6 +83,8 @@ def _right_factors(
     ``[P, t]`` (``P``, ``t``: the joint placement). Returns the block and the column of ``t``.
     """
     rot, t = placement.rotation, placement.translation
+    if axis is None:
+        return np.column_stack([rot, t]), 3
     if kind in ("revolute", "revolute_unbounded"):
         a = axis / np.linalg.norm(axis)
         skew = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])

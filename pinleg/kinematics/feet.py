@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
 from pinleg.exceptions import (
     InvalidInput,
@@ -29,14 +30,14 @@ def foot_frame(mech: Mechanism, foot: str | None) -> tuple[str, int]:
     return foot, int(mech.model.getFrameId(foot))
 
 
-def foot_position(mech: Mechanism, q: np.ndarray, foot: str | None = None) -> np.ndarray:
+def foot_position(mech: Mechanism, q: ArrayLike, foot: str | None = None) -> np.ndarray:
     """Position of a foot frame in the world (base) frame [m], shape ``(3,)``."""
     foot, fid = foot_frame(mech, foot)
     pin.framesForwardKinematics(mech.model, mech.data, as_configuration(mech, q))
     return mech.data.oMf[fid].translation.copy()
 
 
-def foot_positions(mech: Mechanism, q: np.ndarray) -> dict[str, np.ndarray]:
+def foot_positions(mech: Mechanism, q: ArrayLike) -> dict[str, np.ndarray]:
     """Positions of every foot in the world (base) frame [m], each of shape ``(3,)``."""
     pin.framesForwardKinematics(mech.model, mech.data, as_configuration(mech, q))
     return {f: mech.data.oMf[mech.model.getFrameId(f)].translation.copy() for f in mech.feet}

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
 from pinleg.exceptions import (
     SingularConfiguration,
@@ -17,7 +18,7 @@ from pinleg.numerics.checks import as_vector
 from pinleg.numerics.linalg import FOOT_COND_MAX, velocity_basis_from
 
 
-def velocity_basis(mech: Mechanism, q: np.ndarray) -> np.ndarray:
+def velocity_basis(mech: Mechanism, q: ArrayLike) -> np.ndarray:
     """Velocity basis ``G(q)``: ``v = G v_ind`` satisfies every loop, ``G[independent_v] = I``.
 
     Args:
@@ -36,7 +37,7 @@ def velocity_basis(mech: Mechanism, q: np.ndarray) -> np.ndarray:
     return velocity_basis_from(loop_jacobian(mech, q), mech.independent_v, mech.dependent_v)
 
 
-def foot_jacobian(mech: Mechanism, q: np.ndarray, foot: str | None = None) -> np.ndarray:
+def foot_jacobian(mech: Mechanism, q: ArrayLike, foot: str | None = None) -> np.ndarray:
     """Foot Jacobian in independent coordinates: ``ṗ = J_p v_ind``, frame LOCAL_WORLD_ALIGNED.
 
     Args:
@@ -57,7 +58,7 @@ def foot_jacobian(mech: Mechanism, q: np.ndarray, foot: str | None = None) -> np
 
 
 def foot_velocity(
-    mech: Mechanism, q: np.ndarray, v: np.ndarray, foot: str | None = None
+    mech: Mechanism, q: ArrayLike, v: ArrayLike, foot: str | None = None
 ) -> np.ndarray:
     """Velocity of a foot in world axes [m/s], ``J_foot(q) v`` for a full velocity ``v``."""
     _, fid = foot_frame(mech, foot)
@@ -84,7 +85,7 @@ class Singularity:
     manipulability: float
 
 
-def _leg_jp(mech: Mechanism, q: np.ndarray, foot: str | None) -> tuple[str, np.ndarray, tuple]:
+def _leg_jp(mech: Mechanism, q: ArrayLike, foot: str | None) -> tuple[str, np.ndarray, tuple]:
     foot, _ = foot_frame(mech, foot)
     jp = foot_jacobian(mech, q, foot)
     acts = mech.foot_actuators[foot]
@@ -92,7 +93,7 @@ def _leg_jp(mech: Mechanism, q: np.ndarray, foot: str | None) -> tuple[str, np.n
     return foot, jp[:, cols], acts
 
 
-def singularity(mech: Mechanism, q: np.ndarray, foot: str | None = None) -> Singularity:
+def singularity(mech: Mechanism, q: ArrayLike, foot: str | None = None) -> Singularity:
     """Condition number and manipulability of a foot's Jacobian in its actuators' space."""
     _, jp, acts = _leg_jp(mech, q, foot)
     s = np.linalg.svd(jp, compute_uv=False)[: len(acts)]
@@ -100,7 +101,7 @@ def singularity(mech: Mechanism, q: np.ndarray, foot: str | None = None) -> Sing
     return Singularity(singular_values=s, condition_number=cond, manipulability=float(np.prod(s)))
 
 
-def actuator_jacobian(mech: Mechanism, q: np.ndarray, foot: str | None = None) -> np.ndarray:
+def actuator_jacobian(mech: Mechanism, q: ArrayLike, foot: str | None = None) -> np.ndarray:
     """The seed's ``J_v``: actuator rates from foot velocity, ``q̇_act,leg = J_v ṗ``.
 
     ``J_v`` is the (pseudo-)inverse of the foot Jacobian restricted to the actuators that move

@@ -165,7 +165,7 @@ class Mechanism:
     __hash__ = None  # type: ignore[assignment]
 
 
-def _columns(independent_v: np.ndarray, v_indices: Sequence[int]) -> np.ndarray:
+def _columns(independent_v: np.ndarray, v_indices: Sequence[int] | np.ndarray) -> np.ndarray:
     """Positions in ``independent_v`` of the velocity indices ``v_indices`` (read-only)."""
     col_of = {int(v): k for k, v in enumerate(independent_v)}
     cols = np.array([col_of[int(v)] for v in v_indices], dtype=int)

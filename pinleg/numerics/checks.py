@@ -5,13 +5,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from pinleg.exceptions import (
     InvalidInput,
 )
 
 
-def as_vector(x: object, n: int, what: str) -> np.ndarray:
+def as_vector(x: ArrayLike, n: int, what: str) -> np.ndarray:
     """Return ``x`` as a finite float vector of length ``n``.
 
     Raises:

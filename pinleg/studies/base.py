@@ -82,7 +82,8 @@ class Study:
 
     def make_settings(self, quick: bool = False) -> Any:
         """The full settings, or the coarse ones with ``quick``."""
-        return self.settings.quick() if quick else self.settings()
+        settings: Any = self.settings
+        return settings.quick() if quick else settings()
 
 
 def describe(doc: str | None) -> tuple[str, str]:

@@ -5,6 +5,10 @@ from __future__ import annotations
 import json
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 
 @dataclass(frozen=True)
@@ -41,13 +45,13 @@ def save(rows: list[Finding], path: Path) -> None:
     path.with_suffix(".json").write_text(json.dumps([asdict(r) for r in rows], indent=2))
 
 
-def save_figure(fig: object, path: Path, files: list[Path]) -> None:
+def save_figure(fig: Figure, path: Path, files: list[Path]) -> None:
     """Lay out, save (PNG, 110 dpi) and close a matplotlib figure; append its path."""
     import matplotlib.pyplot as plt
 
-    fig.tight_layout()  # type: ignore[attr-defined]
-    fig.savefig(path, dpi=110)  # type: ignore[attr-defined]
-    plt.close(fig)  # type: ignore[arg-type]
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
     files.append(path)
 
 

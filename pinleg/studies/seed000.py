@@ -345,7 +345,7 @@ def write(r: Seed000Results, out: Path) -> list[Path]:
     import matplotlib.pyplot as plt
 
     out.mkdir(parents=True, exist_ok=True)
-    files = []
+    files: list[Path] = []
     fig, axes = plt.subplots(1, 2, figsize=(11, 3.8), sharey=False)
     for ax, res, title in (
         (axes[0], r.straight, "straight walk"),

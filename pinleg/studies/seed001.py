@@ -161,14 +161,17 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
     reactions = {name: np.empty((len(res.t), 3)) for name in JOINTS}
     kv, ka, fv, fa = (np.empty((len(res.t), 3)) for _ in range(4))
     fid_k, fid_f = model.getFrameId("knee"), model.getFrameId("foot_H")
+    assert res.v is not None and res.a is not None  # run_gait records the motion
     for i in range(len(res.t)):
         q, v, a = res.q[i], res.v[i], res.a[i]
         ident = dynamics.inverse_dynamics(leg, q, v, a, joint_forces=True)
+        jf = ident.joint_forces
+        assert jf is not None  # requested
         pin.forwardKinematics(model, data, q, v, a)
         pin.updateFramePlacements(model, data)
         for name, joint in JOINTS.items():
             jid = model.getJointId(joint)
-            reactions[name][i] = data.oMi[jid].rotation @ ident.joint_forces[jid - 1][:3]
+            reactions[name][i] = data.oMi[jid].rotation @ jf[jid - 1][:3]
         for fid, vel, acc in ((fid_k, kv, ka), (fid_f, fv, fa)):
             vel[i] = pin.getFrameVelocity(model, data, fid, pin.LOCAL_WORLD_ALIGNED).linear
             acc[i] = pin.getFrameClassicalAcceleration(
@@ -354,7 +357,7 @@ def write(r: Seed001Results, out: Path) -> list[Path]:
     one = np.argsort(r.t, kind="stable")
     order = np.tile(one, steps)
     t = np.concatenate([r.t[one] + k * r.settings.period for k in range(steps)])
-    files = []
+    files: list[Path] = []
     fig, ax = plt.subplots(1, 3, figsize=(13, 3.5))
     ax[0].plot(t, np.degrees(r.theta1[order]), label="θ1")
     ax[0].plot(t, np.degrees(r.theta2[order]), label="θ2")

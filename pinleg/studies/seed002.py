@@ -30,7 +30,7 @@ import pinocchio as pin
 from pinleg import analysis, control, dynamics, gait
 from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
-from pinleg.analysis import lipm_walk
+from pinleg.analysis import LipmWalk, lipm_walk
 from pinleg.exceptions import PinlegError
 from pinleg.model.loader import load
 from pinleg.model.registry import parameters
@@ -152,7 +152,7 @@ class Seed002Results:
     hinge_reactions: dict
     run_phase: np.ndarray
     run_tau: np.ndarray
-    lipm: object
+    lipm: LipmWalk
     lipm_com_height: float
     findings: list[Finding] = field(default_factory=list)
 
@@ -282,12 +282,15 @@ def _kinetostatics(s: Settings) -> tuple[dict, np.ndarray, np.ndarray]:
     res = analysis.run_gait(leg, lg, stance_force=(0.0, 0.0, weight), samples=s.run_samples)
     names = {"O": "crank_O", "D": "crank_D", "A": "knee_A", "C": "knee_C"}
     out = {h: np.empty(len(res.t)) for h in (*names, "B")}
+    assert res.v is not None and res.a is not None  # run_gait records the motion
     for i in range(len(res.t)):
         ident = dynamics.inverse_dynamics(
             leg, res.q[i], res.v[i], res.a[i], {"foot_E": res.foot_force[i]}, joint_forces=True
         )
+        jf = ident.joint_forces
+        assert jf is not None  # requested
         for hinge, joint in names.items():
-            out[hinge][i] = np.linalg.norm(ident.joint_forces[leg.model.getJointId(joint) - 1][:3])
+            out[hinge][i] = np.linalg.norm(jf[leg.model.getJointId(joint) - 1][:3])
         out["B"][i] = np.linalg.norm(ident.loop_forces)
     cranks = [leg.actuator_index("crank_O"), leg.actuator_index("crank_D")]
     return out, res.phase, res.tau_act[:, cranks]

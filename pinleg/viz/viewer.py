@@ -13,10 +13,12 @@ from __future__ import annotations
 from collections.abc import Mapping
 from pathlib import Path
 
+import meshcat
+import meshcat.geometry as g
 import numpy as np
 import pinocchio as pin
 
-from pinleg.exceptions import InvalidInput, MissingDependency
+from pinleg.exceptions import InvalidInput
 from pinleg.model.formats.urdf import xacro_to_urdf
 from pinleg.model.mechanism import Mechanism
 
@@ -26,16 +28,6 @@ _FORCE_COLOR = 0x2CA02C
 _PATH_COLOR = 0xFF7F0E
 _PUSH_COLOR = 0xD62728  # actuator pushing (positive force)
 _PULL_COLOR = 0x1F77B4  # actuator pulling
-
-
-def _meshcat():
-    try:
-        import meshcat
-        import meshcat.geometry as g
-        import meshcat.transformations as tf
-    except ImportError as err:  # pragma: no cover - a declared dependency
-        raise MissingDependency("meshcat", "the viewer", "viz") from err
-    return meshcat, g, tf
 
 
 def _urdf_text(mech: Mechanism) -> str | None:
@@ -91,12 +83,12 @@ class Viewer:
         prefix: Name of the scene node holding this robot.
     """
 
-    def __init__(self, mech: Mechanism, visualizer: object | None = None, prefix: str = "robot"):
-        meshcat, g, _ = _meshcat()
+    def __init__(
+        self, mech: Mechanism, visualizer: meshcat.Visualizer | None = None, prefix: str = "robot"
+    ):
         self.mech = mech
         self.vis = visualizer if visualizer is not None else meshcat.Visualizer()
         self.prefix = prefix
-        self._g = g
         self._pin_viz = None
         vm = _visual_model(mech)
         drawn: set[int] = set()
@@ -178,7 +170,6 @@ class Viewer:
         return str(self.vis.url())
 
     def _skeleton(self) -> None:
-        g = self._g
         for j in self._skeleton_joints:
             node = self.vis[f"{self.prefix}_pinleg/skeleton/joint_{j}"]
             node["ball"].set_object(g.Sphere(0.012), g.MeshLambertMaterial(color=0x888888))
@@ -196,7 +187,7 @@ class Viewer:
 
     def _set(
         self,
-        target: object,
+        target: meshcat.Visualizer,
         q: np.ndarray,
         forces: Mapping[str, np.ndarray] | None,
         stance: Mapping[str, bool] | None,
@@ -239,7 +230,11 @@ class Viewer:
         self._set_actuators(root, q, tau_act, force_scale)
 
     def _set_actuators(
-        self, root: object, q: np.ndarray, tau_act: np.ndarray | None, force_scale: float
+        self,
+        root: meshcat.Visualizer,
+        q: np.ndarray,
+        tau_act: np.ndarray | None,
+        force_scale: float,
     ) -> None:
         """Cylinder forces as bars along each prismatic actuator: red pushing, blue pulling."""
         model, data = self.mech.model, self._data
@@ -274,8 +269,7 @@ class Viewer:
 
     def foot_paths(self, q_sequence: np.ndarray) -> None:
         """Draw the path of every foot along a sequence of configurations."""
-        g = self._g
-        paths = {f: [] for f in self.mech.feet}
+        paths: dict[str, list[np.ndarray]] = {f: [] for f in self.mech.feet}
         for q in q_sequence:
             pin.framesForwardKinematics(self.mech.model, self._data, q)
             for f in paths:
@@ -310,7 +304,6 @@ class Viewer:
             tau_act: Actuator forces ``(N, n_act)`` [N]: each prismatic actuator's force is
                 drawn as a bar along it, red when pushing, blue when pulling.
         """
-        meshcat, _, _ = _meshcat()
         from meshcat.animation import Animation
 
         qs = np.asarray(q_sequence, dtype=float)

@@ -12,12 +12,10 @@ import numpy as np
 
 from pinleg import kinematics as kin
 from pinleg.dynamics._common import foot_ids
-from pinleg.dynamics.forward import (
-    TorqueFn,
-)
 from pinleg.dynamics.hybrid.guards import foot_height, friction_margin, normal_force
 from pinleg.dynamics.hybrid.modes import Mode, ResetFn, Transition, mode_name
 from pinleg.dynamics.impact import unilateral_impact
+from pinleg.dynamics.integrate import TorqueFn
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.linalg import max_abs
 

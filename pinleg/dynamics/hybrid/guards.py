@@ -8,13 +8,10 @@ import numpy as np
 
 from pinleg import kinematics as kin
 from pinleg.dynamics._common import foot_ids
-from pinleg.dynamics.forward import (
-    TorqueFn,
-    forward_dynamics,
-    torque_law,
-)
+from pinleg.dynamics.forward import forward_dynamics
 from pinleg.dynamics.hybrid.modes import GuardFn, ResetFn
 from pinleg.dynamics.impact import impact
+from pinleg.dynamics.integrate import TorqueFn, torque_law
 from pinleg.exceptions import InvalidInput
 from pinleg.model.mechanism import Mechanism
 

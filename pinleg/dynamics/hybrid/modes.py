@@ -15,9 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pinleg.dynamics.forward import (
-    TorqueFn,
-)
+from pinleg.dynamics.integrate import TorqueFn
 
 GuardFn = Callable[[float, np.ndarray, np.ndarray], float]
 

@@ -8,11 +8,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.optimize
 
-from pinleg.dynamics.forward import (
-    TorqueFn,
-)
 from pinleg.dynamics.hybrid.modes import Mode, Transition
 from pinleg.dynamics.hybrid.simulate import HybridSimulation, simulate_hybrid
+from pinleg.dynamics.integrate import TorqueFn
 from pinleg.exceptions import NoEvent, NoPeriodicOrbit, UnknownName
 from pinleg.model.mechanism import Mechanism
 

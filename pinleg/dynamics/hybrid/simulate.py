@@ -7,22 +7,25 @@ method on the step length, and every event is recorded with the states on both s
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 import scipy.optimize
+from numpy.typing import ArrayLike
 
 from pinleg import kinematics as kin
 from pinleg.dynamics._common import check_state, foot_ids
-from pinleg.dynamics.forward import (
+from pinleg.dynamics.forward import forward_solver
+from pinleg.dynamics.hybrid.modes import Mode, Transition
+from pinleg.dynamics.integrate import (
+    AccelFn,
     TorqueFn,
-    forward_solver,
+    project_onto_loops,
     rk4_step,
     torque_law,
 )
-from pinleg.dynamics.hybrid.modes import Mode, Transition
-from pinleg.dynamics.integrate import project_onto_loops
 from pinleg.exceptions import InvalidInput, NonFiniteResult, TooManyEvents, UnknownName
 from pinleg.model.mechanism import Mechanism
 
@@ -129,8 +132,8 @@ def simulate_hybrid(
     mech: Mechanism,
     modes: Mapping[str, Mode],
     start: str,
-    q0: np.ndarray,
-    v0: np.ndarray,
+    q0: ArrayLike,
+    v0: ArrayLike,
     duration: float,
     dt: float,
     tau_act: TorqueFn | None = None,
@@ -252,9 +255,23 @@ def simulate_hybrid(
     )
 
 
-def _locate(mode, crossing, accel, model, t, q, v, h, g_now) -> tuple[int, float]:
-    """The earliest guard crossing in the step: (transition index, step length to it)."""
-    best = None
+def _locate(
+    mode: Mode,
+    crossing: Sequence[int],
+    accel: AccelFn,
+    model: pin.Model,
+    t: float,
+    q: np.ndarray,
+    v: np.ndarray,
+    h: float,
+    g_now: Sequence[float],
+) -> tuple[int, float]:
+    """The earliest guard crossing in the step: (transition index, step length to it).
+
+    ``crossing`` lists the transitions whose guard is positive at ``t`` and not at ``t + h``
+    (at least one).
+    """
+    best: tuple[int, float] | None = None
     for i in crossing:
         tr = mode.transitions[i]
 
@@ -265,6 +282,7 @@ def _locate(mode, crossing, accel, model, t, q, v, h, g_now) -> tuple[int, float
         # g(0) > 0 ≥ g(h): a root lies in (0, h]
         s = h if g_of(h) == 0.0 else scipy.optimize.brentq(g_of, 0.0, h, xtol=EVENT_TIME_TOL)
         if best is None or s < best[1]:
-            best = (i, s)
+            best = (i, float(s))
+    assert best is not None, "called with no crossing"
     return best
 

@@ -57,12 +57,10 @@ def load_mjcf(path: str | Path) -> Mechanism:
                 axis=np.zeros(3),
             )
         )
-    actuators = []
+    actuators: list[str] = []
     act = root.find("actuator")
     if act is not None:
-        for el in act:
-            if el.get("joint"):
-                actuators.append(el.get("joint"))
+        actuators = [joint for el in act if (joint := el.get("joint"))]
     feet = [
         f.name
         for f in model.frames

@@ -101,7 +101,7 @@ def load_urdf_text(text: str, source: str, name: str | None = None) -> Mechanism
     if grav is not None:
         model.gravity.linear = _floats(grav.get("xyz"), 3, 0.0, source, "pinleg:gravity")
 
-    closures = []
+    closures: list[_closures.LoopClosure] = []
     for el in root.findall("loop_joint"):
         lname = el.get("name") or f"loop{len(closures)}"
         l1, l2 = el.find("link1"), el.find("link2")
@@ -127,14 +127,16 @@ def load_urdf_text(text: str, source: str, name: str | None = None) -> Mechanism
             )
         )
 
-    actuators, actuator_joints = [], []
+    actuators: list[str] = []
+    actuator_joints: list[str] = []
     for tr in root.findall("transmission"):
         j = tr.find("joint")
         if j is None or not j.get("name"):
             raise DescriptionError(source, f"transmission {tr.get('name')!r} has no <joint name>")
         act = tr.find("actuator")
-        actuator_joints.append(j.get("name", ""))
-        actuators.append(act.get("name") if act is not None and act.get("name") else j.get("name"))
+        joint = j.get("name", "")
+        actuator_joints.append(joint)
+        actuators.append((act.get("name") if act is not None else None) or joint)
 
     links = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
     feet = []
@@ -152,7 +154,7 @@ def load_urdf_text(text: str, source: str, name: str | None = None) -> Mechanism
         q_guess[model.joints[model.getJointId(jn)].idx_q] = float(el.get("value", "0"))
 
     return build_mechanism(
-        name=name or root.get("name", "robot"),
+        name=name or root.get("name") or "robot",
         source=source,
         model=model,
         closures=closures,
