@@ -5,16 +5,9 @@ driving as many outputs ``y = h(q)`` as it has actuators to zero. Seed 003's vir
 constraints are ``y = q_act − h_d(s)``: each actuated coordinate follows a Bezier curve of a
 phase ``s`` that grows monotonically along the step (hybrid zero dynamics).
 
-:class:`OutputController` computes the actuator forces that make ``ÿ = −K_p y − K_d ẏ``
-exactly, for the mechanism with its loops and the feet a phase holds on the ground. The
-accelerations are affine in the actuator forces, ``v̇ = a₀ + A τ`` (``a₀`` at ``τ = 0``, the
-columns of ``A`` from unit forces: ``n_act + 1`` calls of the prepared forward dynamics), and
-``ÿ = H v̇ + Ḣ v`` with ``H = ∂h/∂q``, so
-
-    (H A) τ = −K_p y − K_d ẏ − H a₀ − Ḣ v.
-
-``H A`` is the decoupling matrix (``L_g L_f h``); the controller raises
-:class:`~pinleg.exceptions.SingularConfiguration` where it loses rank.
+:class:`OutputController` drives such outputs to zero exactly (input-output
+linearisation with the loops and contacts in the dynamics); :func:`lqr` designs linear
+state feedback, for example for a wheeled robot's :class:`CartPole`.
 
 Modules: :mod:`~pinleg.control.virtual_constraints` (outputs and phases),
 :mod:`~pinleg.control.output` (the linearising controller), :mod:`~pinleg.control.lqr`

@@ -27,6 +27,9 @@ from pinleg.numerics.linalg import RANK_RTOL, numerical_rank, velocity_basis_fro
 ASSEMBLY_TOL = 1e-12
 #: Tolerance [m] on the distance of a foot to its target in foot-target assembly.
 FOOT_TOL = 1e-10
+#: Relative tolerance of the planarity check of a revolute closure: the closure frames' relative
+#: angular velocity may leave the closure axis by this fraction of its size.
+PLANAR_TOL = 1e-8
 
 
 @dataclass(frozen=True, eq=False)
@@ -201,7 +204,8 @@ def _check_revolute_closures(
         w = (j1[3:] - j2[3:]) @ g
         axis = (data.oMi[loop.joint1] * loop.placement1).rotation @ loop.axis
         off_axis = w - np.outer(axis, axis @ w)
-        if np.max(np.abs(off_axis), initial=0.0) > 1e-8 * max(1.0, np.max(np.abs(w), initial=0)):
+        scale = max(1.0, np.max(np.abs(w), initial=0))
+        if np.max(np.abs(off_axis), initial=0.0) > PLANAR_TOL * scale:
             raise UnsupportedLoop(
                 loop.name,
                 "revolute closure of a non-planar loop: the two closure frames also rotate "

@@ -461,6 +461,10 @@ def cassie_path() -> Path:
     return path
 
 
+#: Loop-residual tolerance [m] of Cassie's assembly (its knee-spring loop is nearly degenerate).
+CASSIE_ASSEMBLY_TOL = 1e-10
+
+
 def load_cassie() -> Mechanism:
     """Cassie from the SDF in example-robot-data: gearbox motors, achilles and plantar loops.
 
@@ -471,11 +475,12 @@ def load_cassie() -> Mechanism:
     Gauss-Newton reaches when other loops pull on the shin: Cassie's assembly tolerance is
     therefore 1e-10 m instead of :data:`~pinleg.model.mechanism.ASSEMBLY_TOL`.
     """
-    mech = dataclasses.replace(load_sdf(cassie_path(), name="cassie"), assembly_tol=1e-10)
+    tol = CASSIE_ASSEMBLY_TOL
+    mech = dataclasses.replace(load_sdf(cassie_path(), name="cassie"), assembly_tol=tol)
     lo, hi = mech.actuator_limits
     q = mech.q0.copy()
     q[mech.actuated_q] = np.clip(q[mech.actuated_q], lo, hi)
-    res = _closures.close(mech.model, mech.data, mech.closures, q, mech.dependent_v, 1e-10)
+    res = _closures.close(mech.model, mech.data, mech.closures, q, mech.dependent_v, tol)
     if not res.converged:
         raise DescriptionError(
             mech.source, f"the loops do not close at the clipped cranks ({res.norm:.3e} m)"
