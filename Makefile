@@ -3,22 +3,27 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 
-.PHONY: demo test test-slow study urdf bench clean
+.PHONY: demo test test-slow study urdf bench docs clean
 
 $(BIN)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e ".[test,notebooks]"
+	$(BIN)/python -m pip install -q -e ".[test,notebooks,docs]"
 	touch $@
 
 demo: $(BIN)/.installed        ## install, then run the main job: the report in report/index.html
 	$(BIN)/pinleg report --out report
 	$(BIN)/pinleg demo
 
-test: $(BIN)/.installed        ## install, then run the test suite (what CI runs)
-	$(BIN)/ruff check pinleg tests benchmarks
+test: $(BIN)/.installed        ## install, then lint, type-check, test, and build the docs (what CI runs)
+	$(BIN)/ruff check pinleg tests benchmarks docs/conf.py
 	$(BIN)/mypy
+	$(MAKE) docs
 	$(BIN)/python -m pytest -q -m "not slow" tests notebooks --nbmake
+
+docs: $(BIN)/.installed        ## the documentation site in docs/_build/html (warnings are errors)
+	rm -rf docs/_api
+	$(BIN)/sphinx-build -W --keep-going -q -b html docs docs/_build/html
 
 test-slow: $(BIN)/.installed   ## the long studies
 	$(BIN)/python -m pytest -q -m slow
@@ -33,4 +38,4 @@ bench: $(BIN)/.installed
 	cd benchmarks && ../$(BIN)/python bench_kinematics.py && ../$(BIN)/python bench_dynamics.py && ../$(BIN)/python bench_gait.py
 
 clean:
-	rm -rf $(VENV) build *.egg-info
+	rm -rf $(VENV) build *.egg-info docs/_build docs/_api docs/tutorials

@@ -250,7 +250,7 @@ def energy_index(
         mass: Total robot mass with payload [kg].
         legs: Number of legs.
         variant: ``"net"`` (∫ τ v), ``"positive"`` (∫ max(τ v, 0): actuators that cannot
-            recover energy) or ``"absolute"`` (∫ |τ v|).
+            recover energy) or ``"absolute"`` (``∫ |τ v|``).
         g: Gravity [m/s²].
     """
     w = result.work()

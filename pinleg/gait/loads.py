@@ -1,6 +1,6 @@
 """Stance loads: prescribed foot forces, or the body load distributed over the stance feet.
 
-:func:`distribute` solves the QP (proxsuite)
+:func:`distribute` solves the QP (proxsuite)::
 
     min Σ ‖f_i‖²   s.t.   Σ f_i = F_body,   Σ (p_i − c) × f_i = M_body,
                           |f_x|, |f_y| ≤ μ f_z / √2,   f_z ≥ 0      (each stance foot i)

@@ -30,7 +30,7 @@ def inverse(l1: float, l2: float, p: np.ndarray) -> tuple[float, float, float]:
     """``(θ1, θ2, s)`` from the foot point H (pinleg frame, z up) [m].
 
     Raises:
-        ValueError: The point is out of reach of the thigh (|y| > l1 or |x| > l1 cos θ2).
+        ValueError: The point is out of reach of the thigh (``|y| > l1`` or ``|x| > l1 cos θ2``).
     """
     x, y, z = np.asarray(p, dtype=float)
     if abs(y) > l1:
