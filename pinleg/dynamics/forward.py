@@ -242,7 +242,9 @@ def forward_dynamics(
     solver = forward_solver(mech, contacts)
     a = solver.accelerations(q, v, tau_act)
     if not forces or not solver.constrained:
-        return ForwardDynamics(a=a, loop_forces=_NO_ROWS, contact_forces=_NO_CONTACTS)
+        return ForwardDynamics(
+            a=a, loop_forces=_NO_ROWS, contact_forces=_NO_CONTACTS, held_forces=_NO_ROWS
+        )
     q, v = check_state(mech, q, v)
     tau = np.zeros(mech.nv)
     tau[mech.actuated_v] = as_vector(tau_act, mech.n_act, "tau_act")

@@ -1,0 +1,79 @@
+"""pinleg.numerics: input checks, the linear algebra of closed chains, manifold least squares."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import mech
+
+from pinleg import kinematics as kin
+from pinleg.exceptions import InvalidInput, SingularConfiguration
+from pinleg.numerics import linalg, lsq
+from pinleg.numerics.checks import as_vector
+
+
+def test_as_vector_accepts_lists_and_refuses_bad_input():
+    assert np.array_equal(as_vector([1, 2, 3], 3, "x"), [1.0, 2.0, 3.0])
+    with pytest.raises(InvalidInput, match="expected shape"):
+        as_vector([1, 2], 3, "x")
+    with pytest.raises(InvalidInput, match="NaN"):
+        as_vector([1, np.nan, 3], 3, "x")
+    with pytest.raises(InvalidInput, match="not a numeric"):
+        as_vector(["a", "b", "c"], 3, "x")
+
+
+def test_rank_counts_a_planar_loops_redundant_row_out():
+    m = mech("ostrich_leg")  # one planar loop closed by a 3D point: 3 rows, rank 2
+    jac = kin.loop_jacobian(m, m.q0)
+    assert jac.shape[0] == 3 and linalg.numerical_rank(jac) == 2
+    assert linalg.numerical_rank(np.zeros((0, 5))) == 0
+
+
+def test_velocity_basis_spans_the_loop_null_space(rng):
+    m = mech("hybrid_quadruped_leg")
+    jac = kin.loop_jacobian(m, m.q0)
+    g, svd = linalg.velocity_basis_svd(jac, m.independent_v, m.dependent_v)
+    assert np.abs(jac @ g).max() < 1e-12
+    assert np.array_equal(g[m.independent_v], np.eye(len(m.independent_v)))
+    assert svd is not None and len(svd[1]) == len(m.dependent_v)
+    assert np.array_equal(linalg.velocity_basis_from(jac, m.independent_v), g)
+    g_free, none = linalg.velocity_basis_svd(np.zeros((0, 3)), np.arange(3))
+    assert none is None and np.array_equal(g_free, np.eye(3))
+
+
+def test_a_rank_deficient_dependent_block_is_singular():
+    jac = np.array([[1.0, 1.0, 0.0], [2.0, 2.0, 0.0]])  # dependent columns 0, 1 are parallel
+    with pytest.raises(SingularConfiguration):
+        linalg.dependent_svd(jac, np.array([0, 1]))
+    with pytest.raises(SingularConfiguration):
+        linalg.independent_rows(jac[:, :2])
+    rows = linalg.independent_rows(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 3.0]]))
+    assert list(rows) == [1, 2]
+
+
+def test_min_norm_reactions_is_the_pseudo_inverse_solution(rng):
+    jac = rng.normal(size=(4, 6))
+    jac[3] = jac[0] + jac[1]  # a redundant row carries no reaction of its own
+    rhs = jac.T @ rng.normal(size=4)
+    lam = linalg.min_norm_reactions(jac, rhs)
+    assert np.allclose(jac.T @ lam, rhs, atol=1e-10)
+    assert np.allclose(lam, np.linalg.pinv(jac.T) @ rhs, atol=1e-10)
+
+
+def test_least_squares_stops_at_a_joint_limit():
+    """Driving a crank past its limit ends on the limit (the box QP), reported unconverged."""
+    m = mech("ostrich_leg")
+    k = int(m.actuated_v[0])
+    iq = int(m.actuated_q[0])
+    hi = m.model.upperPositionLimit[iq]
+    target = hi + 0.5
+
+    def fn(q):
+        jac = np.zeros((1, m.nv))
+        jac[0, k] = 1.0
+        return np.array([q[iq] - target]), jac
+
+    res = lsq.least_squares(m.model, fn, m.q0, np.array([k]), tol=1e-12)
+    assert not res.converged and res.q[iq] == pytest.approx(hi, abs=1e-9)
+    free = lsq.least_squares(m.model, fn, m.q0, np.array([k]), tol=1e-12, limits=False)
+    assert free.converged and free.q[iq] == pytest.approx(target, abs=1e-12)
