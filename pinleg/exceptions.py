@@ -92,17 +92,32 @@ class InvalidInput(PinlegError):
 
 
 class LoopNotClosed(PinlegError):
-    """Assembly could not close the loops (and meet the foot targets) to the tolerance."""
+    """The loops are not closed to the tolerance.
 
-    def __init__(self, residual: float, tol: float, loops: Sequence[str] = (), hint: str = ""):
+    Raised by assembly when it cannot close them (and meet the foot targets), and by the
+    functions that need a closed state when they are given an open one
+    (``quantity="position"``: ``max |φ(q)|`` [m]) or a velocity that breaks the loops
+    (``quantity="velocity"``: ``max |J v|`` [m/s]).
+    """
+
+    def __init__(
+        self,
+        residual: float,
+        tol: float,
+        loops: Sequence[str] = (),
+        hint: str = "",
+        quantity: str = "position",
+    ):
         self.residual = float(residual)
         self.tol = float(tol)
         self.loops = list(loops)
+        self.quantity = quantity
         which = f" (worst: {', '.join(self.loops)})" if self.loops else ""
         extra = f"; {hint}" if hint else ""
+        what, unit = ("velocity residual", "m/s") if quantity == "velocity" else ("residual", "m")
         super().__init__(
-            f"loop closure residual {self.residual:.3e} m exceeds tolerance {self.tol:.1e}{which}"
-            f"{extra}"
+            f"loop closure {what} {self.residual:.3e} {unit} exceeds tolerance "
+            f"{self.tol:.1e}{which}{extra}"
         )
 
 

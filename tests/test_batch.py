@@ -129,7 +129,7 @@ def test_weld_closure_rows(rng):
     mw = dataclasses.replace(m, closures=welded)
     motion = states(m, rng, 4)
     tau = np.zeros((4, m.nv))
-    jac = trajectory._Chunks(mw).jacobians(motion.q, [], tau)
+    jac, _ = trajectory._Chunks(mw).jacobians(motion.q, [], tau)
     for k, q in enumerate(motion.q):
         ref = loops.jacobian(m.model, m.model.createData(), welded, q)
         assert np.abs(jac[:, :, k] - ref).max() <= 1e-12

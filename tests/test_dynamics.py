@@ -482,3 +482,75 @@ def test_reactions_from_the_dependent_svd_are_the_minimum_norm_ones(name, rng):
         ref = min_norm_reactions(jac, rhs)
         assert np.abs(ident.loop_forces - ref).max() <= 1e-9 * max(1.0, np.abs(ref).max())
         assert ident.residual <= 1e-9 * max(1.0, np.abs(rhs).max())
+
+
+# --- states whose loops are open are refused (issue 11, item 1) ---------------------------
+
+
+def open_state(m, rng):
+    """A closed state, then the same with a passive loop joint moved 0.2 rad (loops open)."""
+    q, v, a = random_state(m, rng)
+    q_open = q.copy()
+    dependent = set(m.dependent_v.tolist())
+    joint = next(j for j in m.model.joints[1:] if j.nq == 1 and j.idx_v in dependent)
+    q_open[joint.idx_q] += 0.2
+    return q, v, a, q_open
+
+
+def test_an_open_configuration_is_refused_naming_the_loop(rng):
+    m = mech("ostrich_leg")
+    q, v, a, q_open = open_state(m, rng)
+    assert np.abs(kin.loop_residual(m, q_open)).max() > 1e-3  # really open
+    for call in (
+        lambda: dyn.inverse_dynamics(m, q_open, v, a),
+        lambda: dyn.forward_dynamics(m, q_open, v, np.zeros(m.n_act)),
+        lambda: kin.velocity_basis(m, q_open),
+        lambda: kin.actuator_jacobian(m, q_open),
+    ):
+        with pytest.raises(exceptions.LoopNotClosed, match="joint_B") as err:
+            call()
+        assert err.value.quantity == "position" and err.value.residual > 1e-3
+    # the explicit opt-out computes anyway, and a closed state passes
+    dyn.inverse_dynamics(m, q_open, v, a, check_loops=False)
+    kin.velocity_basis(m, q_open, check_loops=False)
+    dyn.inverse_dynamics(m, q, v, a)
+
+
+def test_a_velocity_that_breaks_the_loops_is_refused(rng):
+    m = mech("hybrid_quadruped_leg")
+    q, v, a = random_state(m, rng)
+    v_bad = v + rng.normal(size=m.nv)
+    with pytest.raises(exceptions.LoopNotClosed, match="velocity residual") as err:
+        dyn.inverse_dynamics(m, q, v_bad, a)
+    assert err.value.quantity == "velocity"
+    with pytest.raises(exceptions.LoopNotClosed, match="velocity residual"):
+        dyn.forward_dynamics(m, q, v_bad, np.zeros(m.n_act))
+
+
+@pytest.mark.parametrize("name", ["ostrich_leg", "hybrid_quadruped_leg", "cassie"])
+def test_the_trajectory_form_checks_every_sample(name, rng):
+    """One open sample among many is found and named (batched path and Cassie's per-sample)."""
+    m = mech(name)
+    samples = [random_state(m, rng) for _ in range(6)]
+    q, v, a = (np.array(x) for x in zip(*samples, strict=True))
+    dyn.inverse_dynamics_trajectory(m, dyn.Motion(q, v, a))  # closed: accepted
+    q_bad = q.copy()
+    q_bad[4] = open_state(m, rng)[3]
+    with pytest.raises(exceptions.LoopNotClosed, match="at sample 4"):
+        dyn.inverse_dynamics_trajectory(m, dyn.Motion(q_bad, v, a))
+    v_bad = v.copy()
+    v_bad[2] += rng.normal(size=m.nv)
+    with pytest.raises(exceptions.LoopNotClosed, match="at sample 2"):
+        dyn.inverse_dynamics_trajectory(m, (q, v_bad, a))  # a plain tuple is a motion too
+    dyn.inverse_dynamics_trajectory(m, (q_bad, v, a), check_loops=False)
+
+
+def test_the_trajectory_form_says_what_it_takes(rng):
+    m = mech("ostrich_leg")
+    q, v, a = random_state(m, rng)
+    with pytest.raises(InvalidInput, match="a Motion"):
+        dyn.inverse_dynamics_trajectory(m, q[None])
+    with pytest.raises(InvalidInput, match="a Motion .* got ndarray"):  # q, v, a given apart
+        dyn.inverse_dynamics_trajectory(m, q[None], v[None], a[None])
+    with pytest.raises(InvalidInput, match="mapping"):
+        dyn.inverse_dynamics_trajectory(m, (q[None], v[None], a[None]), [0.0, 0.0, 10.0])

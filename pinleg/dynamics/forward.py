@@ -23,6 +23,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
+from pinleg import kinematics as kin
 from pinleg._cache import derived
 from pinleg.dynamics._common import (
     check_state,
@@ -219,6 +220,7 @@ def forward_dynamics(
     tau_act: ArrayLike,
     contacts: Sequence[Contact] = (),
     forces: bool = True,
+    check_loops: bool = True,
 ) -> ForwardDynamics:
     """Accelerations and constraint forces under actuator forces, loops and foot contacts.
 
@@ -235,11 +237,21 @@ def forward_dynamics(
         contacts: Feet in contact with the ground (bilateral point contacts, no slip),
             rolling wheels (:class:`RollingContact`), held actuators (:class:`HeldActuators`).
         forces: Also compute the constraint forces (skip for speed in a simulation).
+        check_loops: Refuse a state whose loops are open or whose velocity breaks them
+            (:func:`pinleg.kinematics.check_closed`). A simulation step
+            (:meth:`ForwardSolver.accelerations`) does not check: its projection keeps the
+            loops closed.
 
     Returns:
         The :class:`ForwardDynamics` (empty force arrays when ``forces`` is False).
+
+    Raises:
+        LoopNotClosed: ``q`` or ``v`` breaks the loops (see ``check_loops``).
     """
     solver = forward_solver(mech, contacts)
+    if check_loops and mech.closures:
+        qc, vc = check_state(mech, q, v)
+        kin.check_closed(mech, qc, vc)
     a = solver.accelerations(q, v, tau_act)
     if not forces or not solver.constrained:
         return ForwardDynamics(

@@ -111,6 +111,7 @@ def inverse_dynamics(
     a: ArrayLike,
     foot_forces_world: Mapping[str, np.ndarray] | None = None,
     joint_forces: bool = False,
+    check_loops: bool = True,
 ) -> InverseDynamics:
     """Actuator forces and reactions for a loop-consistent motion.
 
@@ -122,6 +123,8 @@ def inverse_dynamics(
         foot_forces_world: External forces on feet ``{foot: F (3,)}`` in world axes [N]
             (ground reaction: what the ground exerts on the foot).
         joint_forces: Also compute the joint reaction forces (one more RNEA pass).
+        check_loops: Refuse a state whose loops are open or whose velocity breaks them
+            (:func:`pinleg.kinematics.check_closed`); False for a caller who knows.
 
     Returns:
         The :class:`InverseDynamics`.
@@ -129,6 +132,7 @@ def inverse_dynamics(
     Raises:
         InvalidInput: Bad shapes, NaN or inf.
         SingularConfiguration: At a singular pose of the loops.
+        LoopNotClosed: ``q`` or ``v`` breaks the loops (see ``check_loops``).
     """
     q, v, a = check_state(mech, q, v, a)
     forces = foot_forces(mech, foot_forces_world)
@@ -136,6 +140,8 @@ def inverse_dynamics(
     dep, ind = mech.dependent_v, mech.independent_v
     if mech.closures:
         jac = _closures.jacobian(mech.model, mech.data, mech.closures, q)
+        if check_loops:
+            kin.check_closed(mech, q, v, jac)
         g, svd = velocity_basis_svd(jac, ind, dep)
     else:
         g, svd = np.eye(mech.nv)[:, ind], None

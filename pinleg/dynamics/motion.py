@@ -83,7 +83,7 @@ def state_from_actuators(
             v_ind[free] = as_vector(v_free, len(free), "v_free")
         if a_free is not None:
             a_ind[free] = as_vector(a_free, len(free), "a_free")
-    g = kin.velocity_basis(mech, q)
+    g = kin.velocity_basis(mech, q, check_loops=False)  # just assembled
     v = g @ v_ind
     a = g @ a_ind + particular_acceleration(mech, q, v)
     return q, v, a
@@ -110,7 +110,7 @@ def state_from_feet(
     q = kin.assemble(mech, foot=targets, q_guess=q_guess)
     moved = sorted({a for f in feet for a in mech.foot_actuators[f]})
     cols = mech.actuator_columns[moved]
-    g = kin.velocity_basis(mech, q)
+    g = kin.velocity_basis(mech, q, check_loops=False)  # just assembled
     model, data = mech.model, mech.data
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)

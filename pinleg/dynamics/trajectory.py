@@ -29,13 +29,16 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
+from pinleg import kinematics as kin
 from pinleg._cache import derived
 from pinleg.dynamics._common import foot_ids
 from pinleg.dynamics.inverse import inverse_dynamics
 from pinleg.dynamics.motion import Motion
-from pinleg.exceptions import InvalidInput, SingularConfiguration
+from pinleg.exceptions import InvalidInput, LoopNotClosed, SingularConfiguration
 from pinleg.kinematics.batch import BatchKinematics
+from pinleg.kinematics.loops import worst_loops
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.linalg import LOOP_COND_MAX, independent_rows
@@ -85,22 +88,46 @@ def amplified(jdt: np.ndarray, mu: np.ndarray, tau_dep: np.ndarray) -> np.ndarra
 
 def inverse_dynamics_trajectory(
     mech: Mechanism,
-    motion: Motion,
+    motion: Motion | tuple[ArrayLike, ArrayLike, ArrayLike],
     foot_forces_world: Mapping[str, np.ndarray] | None = None,
     threads: int = 2,
+    check_loops: bool = True,
 ) -> TrajectoryInverseDynamics:
     """Actuator forces along a loop-consistent motion (see the module docstring).
 
     Args:
         mech: The mechanism.
-        motion: The samples (``q (N, nq)``, ``v (N, nv)``, ``a (N, nv)``).
+        motion: The samples: a :class:`~pinleg.dynamics.motion.Motion`, or a tuple
+            ``(q (N, nq), v (N, nv), a (N, nv))``.
         foot_forces_world: ``{foot: F (N, 3)}`` ground forces on the feet, world axes [N].
         threads: Threads for the batched RNEA.
+        check_loops: Refuse samples whose loops are open or whose velocity breaks them (all
+            samples are checked at once, as :func:`pinleg.kinematics.check_closed` checks
+            one); False for a caller who knows.
 
     Returns:
         The :class:`TrajectoryInverseDynamics`.
+
+    Raises:
+        InvalidInput: ``motion`` is not a Motion-like ``(q, v, a)`` of consistent shapes.
+        LoopNotClosed: A sample breaks the loops (the message names the sample).
     """
-    q, v, a = (np.asarray(x, dtype=float) for x in (motion.q, motion.v, motion.a))
+    parts: tuple[ArrayLike, ...]
+    if isinstance(motion, Motion):
+        parts = (motion.q, motion.v, motion.a)
+    elif isinstance(motion, tuple | list) and len(motion) == 3:
+        parts = tuple(motion)
+    else:
+        raise InvalidInput(
+            "motion",
+            "a Motion (dynamics.motion_from_actuators or motion_from_feet) or a tuple "
+            f"(q (N, nq), v (N, nv), a (N, nv)), got {type(motion).__name__}",
+        )
+    if foot_forces_world is not None and not isinstance(foot_forces_world, Mapping):
+        raise InvalidInput(
+            "foot_forces_world", "a mapping {foot: forces (N, 3)}; pass the motion as one tuple"
+        )
+    q, v, a = (np.asarray(x, dtype=float) for x in parts)
     n = len(q)
     if q.shape != (n, mech.nq) or v.shape != (n, mech.nv) or a.shape != (n, mech.nv):
         raise InvalidInput("motion", f"shapes {q.shape}, {v.shape}, {a.shape}")
@@ -127,7 +154,10 @@ def inverse_dynamics_trajectory(
         for lo in range(0, n, step):
             sl = slice(lo, min(n, lo + step))
             block_forces = [(fid, f[sl]) for fid, f in forces]
-            jac = chunks.jacobians(q[sl], block_forces, tau[sl])  # (rows, nv, k); tau −= J_fᵀF
+            # (rows, nv, k); tau −= J_fᵀF; how open each loop is, (n_loops, k)
+            jac, open_by = chunks.jacobians(q[sl], block_forces, tau[sl])
+            if check_loops and mech.closures:
+                _check_samples(mech, open_by, jac, v[sl], lo)
             if rows is None and mech.closures:
                 rows = independent_rows(jac[:, dep, 0])
             t_ind[sl] = tau[sl][:, ind]
@@ -156,6 +186,37 @@ def inverse_dynamics_trajectory(
     )
 
 
+def _check_samples(
+    mech: Mechanism, residuals: np.ndarray, jac: np.ndarray, v: np.ndarray, first: int
+) -> None:
+    """:func:`pinleg.kinematics.check_closed` for a block of samples at once.
+
+    ``residuals`` is ``(n_loops, k)`` (how open each loop is), ``jac`` the loop Jacobians
+    ``(rows, nv, k)``, ``v`` the velocities ``(k, nv)``; ``first`` the index of the block's
+    first sample (for the message).
+    """
+    worst = residuals.max(axis=0)
+    bad = np.flatnonzero(worst > kin.STATE_LOOP_TOL)
+    if len(bad):
+        k = int(bad[0])
+        names = [c.name for c, r in zip(mech.closures, residuals[:, k], strict=True)
+                 if r > kin.STATE_LOOP_TOL][:5]
+        raise LoopNotClosed(
+            float(worst[k]), kin.STATE_LOOP_TOL, names,
+            f"at sample {first + k}: assemble the configurations first (motion_from_actuators)",
+        )
+    jv = np.abs(np.einsum("rvn,nv->nr", jac, v))  # (k, rows)
+    tol = kin.STATE_VELOCITY_TOL * np.maximum(1.0, np.abs(v).max(axis=1))
+    bad = np.flatnonzero(jv.max(axis=1) > tol)
+    if len(bad):
+        k = int(bad[0])
+        raise LoopNotClosed(
+            float(jv[k].max()), float(tol[k]), worst_loops(mech, jv[k], float(tol[k])),
+            f"at sample {first + k}: build velocities as v = G v_ind (motion_from_actuators)",
+            quantity="velocity",
+        )
+
+
 class _Chunks:
     """Loop and foot Jacobians of blocks of samples (batched, or Pinocchio per sample)."""
 
@@ -173,33 +234,46 @@ class _Chunks:
         """The mechanism's instance (kept with the mechanism)."""
         return derived(mech, "trajectory jacobians", lambda: cls(mech))
 
-    def jacobians(self, q: np.ndarray, forces: list, tau: np.ndarray) -> np.ndarray:
+    def jacobians(
+        self, q: np.ndarray, forces: list, tau: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Loop Jacobians ``(n_rows, nv, k)`` of ``k`` closed samples; ``tau −= J_footᵀ F``.
 
-        The batched path is :meth:`pinleg.kinematics.batch.BatchKinematics.closed_loop_jacobian`.
+        Also returns how far each loop is open at each sample, ``(n_loops, k)`` [m or rad]
+        (the Jacobians are exact only where that is zero). The batched path is
+        :meth:`pinleg.kinematics.batch.BatchKinematics.closed_loop_jacobian`.
         """
         mech, bk = self.mech, self.batch
         if bk is None:
             return self._per_sample(q, forces, tau)
         st = bk.forward(q)
         out = bk.closed_loop_jacobian(st, mech.closures)
+        open_by = bk.closure_residuals(st, mech.closures)
         for fid, f in forces:
             frame = mech.model.frames[fid]
             cols = np.flatnonzero(bk.support_mask(frame.parentJoint))
             p = bk.points(st, frame.parentJoint, frame.placement.translation)
             jf = bk.point_jacobian(st, frame.parentJoint, p, cols)  # (cols, 3, k)
             tau[:, cols] -= np.einsum("cin,in->nc", jf, f.T)
-        return out
+        return out, open_by
 
-    def _per_sample(self, q: np.ndarray, forces: list, tau: np.ndarray) -> np.ndarray:
+    def _per_sample(
+        self, q: np.ndarray, forces: list, tau: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Pinocchio, one sample at a time (models with joints the batch does not cover)."""
         model, data, mech = self.mech.model, self.data, self.mech
         out = np.zeros((_closures.n_rows(mech.closures), mech.nv, len(q)))
+        open_by = np.zeros((len(mech.closures), len(q)))
         for i, qk in enumerate(q):
             out[:, :, i] = _closures.jacobian(model, data, mech.closures, qk)
+            r = _closures.residual(model, data, mech.closures)  # the placements just computed
+            row = 0
+            for c, loop in enumerate(mech.closures):
+                open_by[c, i] = np.max(np.abs(r[row : row + loop.rows]))
+                row += loop.rows
             if forces:
                 pin.updateFramePlacements(model, data)
                 for fid, f in forces:
                     jf = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
                     tau[i] -= jf.T @ f[i]
-        return out
+        return out, open_by

@@ -14,7 +14,15 @@ once).
 
 from pinleg.kinematics.assembly import IKSolution, assemble, inverse_kinematics
 from pinleg.kinematics.feet import foot_frame, foot_position, foot_positions
-from pinleg.kinematics.loops import as_configuration, loop_jacobian, loop_rank, loop_residual
+from pinleg.kinematics.loops import (
+    STATE_LOOP_TOL,
+    STATE_VELOCITY_TOL,
+    as_configuration,
+    check_closed,
+    loop_jacobian,
+    loop_rank,
+    loop_residual,
+)
 from pinleg.kinematics.velocity import (
     Singularity,
     actuator_jacobian,
@@ -29,10 +37,13 @@ __all__ = [
     "FOOT_COND_MAX",
     "IKSolution",
     "LOOP_COND_MAX",
+    "STATE_LOOP_TOL",
+    "STATE_VELOCITY_TOL",
     "Singularity",
     "actuator_jacobian",
     "as_configuration",
     "assemble",
+    "check_closed",
     "foot_frame",
     "foot_jacobian",
     "foot_position",

@@ -16,7 +16,7 @@ from pinleg.exceptions import (
     TargetOutOfWorkspace,
 )
 from pinleg.kinematics.feet import foot_frame, foot_positions
-from pinleg.kinematics.loops import as_configuration
+from pinleg.kinematics.loops import as_configuration, worst_loops
 from pinleg.kinematics.velocity import velocity_basis
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import FOOT_TOL, Mechanism
@@ -29,18 +29,9 @@ def _close(
 ) -> np.ndarray:
     res = _closures.close(mech.model, mech.data, mech.closures, q, free, tol)
     if not res.converged:
-        worst = _worst_loops(mech, res.residual)
+        worst = worst_loops(mech, res.residual, mech.assembly_tol)
         raise LoopNotClosed(res.norm, tol, worst, hint)
     return res.q
-
-
-def _worst_loops(mech: Mechanism, r: np.ndarray) -> list[str]:
-    row, out = 0, []
-    for loop in mech.closures:
-        if np.max(np.abs(r[row : row + loop.rows])) > mech.assembly_tol:
-            out.append(loop.name)
-        row += loop.rows
-    return out[:5]
 
 
 def _check_strokes(mech: Mechanism, q_act: np.ndarray) -> None:
@@ -167,7 +158,7 @@ def _assemble_feet(
         return None
 
     def fn(qq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        g = velocity_basis(mech, qq)
+        g = velocity_basis(mech, qq, check_loops=False)  # closed by project()
         pin.computeJointJacobians(model, data, qq)
         pin.updateFramePlacements(model, data)
         r = np.empty(3 * len(fids))

@@ -358,6 +358,27 @@ class BatchKinematics:
             row += loop.rows
         return out
 
+    def closure_residuals(self, state: BatchState, loops: Sequence) -> np.ndarray:
+        """How far each loop closure is open at each sample, ``(n_loops, N)`` [m or rad].
+
+        The largest component of ``p1 − p2`` [m]; for a weld also the angle of
+        ``R2ᵀ R1`` [rad] (the norm of the rotation rows of
+        :func:`pinleg.model.closures.residual`).
+        """
+        out = np.zeros((len(loops), state.w.shape[2]))
+        for k, loop in enumerate(loops):
+            gap = self.points(state, loop.joint1, loop.point1) - self.points(
+                state, loop.joint2, loop.point2
+            )
+            out[k] = np.max(np.abs(gap), axis=0)
+            if loop.rows == 6:
+                r1 = state.rotation(loop.joint1) @ loop.placement1.rotation
+                r2 = state.rotation(loop.joint2) @ loop.placement2.rotation
+                trace = np.einsum("nij,nij->n", r2, r1)  # tr(R2ᵀ R1)
+                angle = np.arccos(np.clip((trace - 1.0) / 2.0, -1.0, 1.0))
+                out[k] = np.maximum(out[k], angle)
+        return out
+
     def _path(self, joint1: int, joint2: int) -> tuple[np.ndarray, np.ndarray]:
         """The dofs between two joints and their signs ``(k,)``, ``(k, 1, 1)`` (cached)."""
         key = (joint1, joint2)

@@ -12,18 +12,23 @@ from pinleg.exceptions import (
     SingularConfiguration,
 )
 from pinleg.kinematics.feet import foot_frame
-from pinleg.kinematics.loops import as_configuration, loop_jacobian
+from pinleg.kinematics.loops import (
+    as_configuration,
+    check_closed,
+    loop_jacobian,
+)
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.checks import as_vector
 from pinleg.numerics.linalg import FOOT_COND_MAX, velocity_basis_from
 
 
-def velocity_basis(mech: Mechanism, q: ArrayLike) -> np.ndarray:
+def velocity_basis(mech: Mechanism, q: ArrayLike, check_loops: bool = True) -> np.ndarray:
     """Velocity basis ``G(q)``: ``v = G v_ind`` satisfies every loop, ``G[independent_v] = I``.
 
     Args:
         mech: The mechanism.
         q: Configuration with closed loops, shape ``(nq,)``.
+        check_loops: Refuse a ``q`` whose loops are open (:func:`check_closed`).
 
     Returns:
         ``G``, shape ``(nv, len(mech.independent_v))``; columns ordered as
@@ -31,26 +36,33 @@ def velocity_basis(mech: Mechanism, q: ArrayLike) -> np.ndarray:
 
     Raises:
         SingularConfiguration: At a singular pose of the loops.
+        LoopNotClosed: ``q`` leaves a loop open by more than :data:`STATE_LOOP_TOL`.
     """
     if not mech.closures:
         return np.eye(mech.nv)[:, mech.independent_v]
+    q = as_configuration(mech, q)
+    if check_loops:
+        check_closed(mech, q)
     return velocity_basis_from(loop_jacobian(mech, q), mech.independent_v, mech.dependent_v)
 
 
-def foot_jacobian(mech: Mechanism, q: ArrayLike, foot: str | None = None) -> np.ndarray:
+def foot_jacobian(
+    mech: Mechanism, q: ArrayLike, foot: str | None = None, check_loops: bool = True
+) -> np.ndarray:
     """Foot Jacobian in independent coordinates: ``ṗ = J_p v_ind``, frame LOCAL_WORLD_ALIGNED.
 
     Args:
         mech: The mechanism.
         q: Configuration with closed loops, shape ``(nq,)``.
         foot: Foot frame name (may be omitted for a one-foot mechanism).
+        check_loops: Refuse a ``q`` whose loops are open (:func:`check_closed`).
 
     Returns:
         ``J_p``, shape ``(3, len(mech.independent_v))``.
     """
     _, fid = foot_frame(mech, foot)
     q = as_configuration(mech, q)
-    g = velocity_basis(mech, q)
+    g = velocity_basis(mech, q, check_loops)
     pin.computeJointJacobians(mech.model, mech.data, q)
     pin.updateFramePlacements(mech.model, mech.data)
     jf = pin.getFrameJacobian(mech.model, mech.data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
@@ -85,23 +97,33 @@ class Singularity:
     manipulability: float
 
 
-def _leg_jp(mech: Mechanism, q: ArrayLike, foot: str | None) -> tuple[str, np.ndarray, tuple]:
+def _leg_jp(
+    mech: Mechanism, q: ArrayLike, foot: str | None, check_loops: bool = True
+) -> tuple[str, np.ndarray, tuple]:
     foot, _ = foot_frame(mech, foot)
-    jp = foot_jacobian(mech, q, foot)
+    jp = foot_jacobian(mech, q, foot, check_loops)
     acts = mech.foot_actuators[foot]
     cols = mech.actuator_columns[list(acts)]
     return foot, jp[:, cols], acts
 
 
-def singularity(mech: Mechanism, q: ArrayLike, foot: str | None = None) -> Singularity:
-    """Condition number and manipulability of a foot's Jacobian in its actuators' space."""
-    _, jp, acts = _leg_jp(mech, q, foot)
+def singularity(
+    mech: Mechanism, q: ArrayLike, foot: str | None = None, check_loops: bool = True
+) -> Singularity:
+    """Condition number and manipulability of a foot's Jacobian in its actuators' space.
+
+    Raises:
+        LoopNotClosed: ``q`` leaves a loop open (unless ``check_loops`` is False).
+    """
+    _, jp, acts = _leg_jp(mech, q, foot, check_loops)
     s = np.linalg.svd(jp, compute_uv=False)[: len(acts)]
     cond = float(s[0] / s[-1]) if len(s) and s[-1] > 0 else float("inf")
     return Singularity(singular_values=s, condition_number=cond, manipulability=float(np.prod(s)))
 
 
-def actuator_jacobian(mech: Mechanism, q: ArrayLike, foot: str | None = None) -> np.ndarray:
+def actuator_jacobian(
+    mech: Mechanism, q: ArrayLike, foot: str | None = None, check_loops: bool = True
+) -> np.ndarray:
     """The seed's ``J_v``: actuator rates from foot velocity, ``q̇_act,leg = J_v ṗ``.
 
     ``J_v`` is the (pseudo-)inverse of the foot Jacobian restricted to the actuators that move
@@ -113,14 +135,16 @@ def actuator_jacobian(mech: Mechanism, q: ArrayLike, foot: str | None = None) ->
         mech: The mechanism.
         q: Configuration with closed loops, shape ``(nq,)``.
         foot: Foot frame name (may be omitted for a one-foot mechanism).
+        check_loops: Refuse a ``q`` whose loops are open (:func:`check_closed`).
 
     Returns:
         ``J_v``, shape ``(n_leg_act, 3)`` [actuator unit per m].
 
     Raises:
+        LoopNotClosed: ``q`` leaves a loop open (unless ``check_loops`` is False).
         SingularConfiguration: ``cond(J_p)`` above :data:`FOOT_COND_MAX`.
     """
-    foot, jp, acts = _leg_jp(mech, q, foot)
+    foot, jp, acts = _leg_jp(mech, q, foot, check_loops)
     u, s, vt = np.linalg.svd(jp, full_matrices=False)
     k = len(acts)
     cond = float(s[0] / s[k - 1]) if s[k - 1] > 0 else float("inf")

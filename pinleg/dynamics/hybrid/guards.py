@@ -43,7 +43,9 @@ def _ground_force(
     torque = torque_law(mech, tau_act)
 
     def force(t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-        return forward_dynamics(mech, q, v, torque(t, q, v), contacts).contact_forces[index]
+        return forward_dynamics(
+            mech, q, v, torque(t, q, v), contacts, check_loops=False  # mid-step states
+        ).contact_forces[index]
 
     return force
 
