@@ -20,6 +20,17 @@ def _fmt(values: Sequence[float] | np.ndarray) -> str:
     return "[" + ", ".join(f"{float(v):.6g}" for v in np.ravel(values)) + "]"
 
 
+def _plural(noun: str) -> str:
+    """``study`` → ``studies``, ``foot`` → ``feet``, ``joint`` → ``joints``."""
+    last = noun.rsplit(" ", 1)[-1]
+    irregular = {"foot": "feet"}
+    if last in irregular:
+        return noun[: len(noun) - len(last)] + irregular[last]
+    if last.endswith("y") and last[-2:-1] not in "aeiou":
+        return noun[:-1] + "ies"
+    return noun + "s"
+
+
 def _names(names: Iterable[str], limit: int = 40) -> str:
     names = list(names)
     shown = ", ".join(names[:limit])
@@ -71,7 +82,8 @@ class UnknownName(PinlegError):
         self.available = list(available)
         place = f" in {where}" if where else ""
         super().__init__(
-            f"unknown {kind} {name!r}{place}; available {kind}s: {_names(self.available)}"
+            f"unknown {kind} {name!r}{place}; available {_plural(kind)}: "
+            f"{_names(self.available)}"
         )
 
 

@@ -24,6 +24,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
+from pinleg._version import __version__
 from pinleg.exceptions import PinlegError
 
 
@@ -134,9 +135,14 @@ def _leg_gait(
         "trot": gait.trot,
         "crawl": gait.crawl,
     }[args.gait]
+    from pinleg.exceptions import InvalidInput
+
     kwargs: dict[str, Any] = {"height": _robot_default(args, "height", "stance_height")}
-    if (period or args.period) is not None:
-        kwargs["period"] = period or args.period
+    period = args.period if period is None else period  # 0 is a value, not "absent"
+    if period is not None:
+        if not period > 0:
+            raise InvalidInput("period", f"must be positive [s], got {period}")
+        kwargs["period"] = period
     return make(
         args.step if step is None else step, args.lift if lift is None else lift, **kwargs
     ).leg
@@ -193,6 +199,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
                 args,
                 step=v if args.param == "step" else None,
                 lift=v if args.param == "lift" else None,
+                period=v if args.param == "period" else None,
             ),
             _robot_default(args, "load", "stance_force"),
             args.samples,
@@ -242,6 +249,7 @@ def build_parser() -> argparse.ArgumentParser:
         epilog=__doc__.split("Examples::", 1)[1] if __doc__ else None,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
+    parser.add_argument("--version", action="version", version=f"pinleg {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("urdf", help="regenerate urdf/ from the xacro sources in robots/")
@@ -250,7 +258,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_urdf)
 
     p = sub.add_parser("study", help="run a seed paper's study: figures and findings table")
-    p.add_argument("name", help="seed000")
+    from pinleg.studies import STUDIES
+
+    listed = "; ".join(f"{n}: {s.summary}" for n, s in STUDIES.items())
+    p.add_argument("name", help=f"the study ({listed})")
     p.add_argument("--out", default="out/study", help="output folder (default: out/study)")
     p.add_argument("--quick", action="store_true", help="coarse grids (seconds, for a check)")
     p.set_defaults(func=_cmd_study)
@@ -286,14 +297,36 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _join_values(argv: Sequence[str]) -> list[str]:
+    """``--values -0.1,0.2`` as ``--values=-0.1,0.2`` (argparse reads ``-0.1,…`` as an option)."""
+    out, args = [], list(argv)
+    k = 0
+    while k < len(args):
+        if args[k] == "--values" and k + 1 < len(args):
+            out.append(f"--values={args[k + 1]}")
+            k += 2
+        else:
+            out.append(args[k])
+            k += 1
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``pinleg`` console script."""
+    """Entry point of the ``pinleg`` console script.
+
+    User errors (a :class:`~pinleg.exceptions.PinlegError`, or a file that cannot be read or
+    written) print one line ``pinleg: error: ...`` and return 2.
+    """
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(_join_values(sys.argv[1:] if argv is None else argv))
     try:
         return int(args.func(args))
     except PinlegError as err:
         print(f"pinleg: error: {err}", file=sys.stderr)
+        return 2
+    except OSError as err:
+        where = f": {err.filename}" if err.filename else ""
+        print(f"pinleg: error: {err.strerror or err}{where}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:  # pragma: no cover
         return 130
