@@ -554,3 +554,26 @@ def test_the_trajectory_form_says_what_it_takes(rng):
         dyn.inverse_dynamics_trajectory(m, q[None], v[None], a[None])
     with pytest.raises(InvalidInput, match="mapping"):
         dyn.inverse_dynamics_trajectory(m, (q[None], v[None], a[None]), [0.0, 0.0, 10.0])
+
+
+def test_cassie_potential_energy_and_reduced_model():
+    """Cassie (mimic joints): the body sum of −m gᵀc equals the same sum done by hand with
+    Pinocchio's CoM; and its model is valid for buildReducedModel (issue 11, items 10, 11)."""
+    m = mech("cassie")
+    q = m.q0
+    pe = dyn.potential_energy(m, q)
+    data = m.model.createData()
+    pin.forwardKinematics(m.model, data, q)
+    mass = sum(m.model.inertias[j].mass for j in range(1, m.model.njoints))
+    com = sum(
+        m.model.inertias[j].mass * data.oMi[j].act(m.model.inertias[j].lever)
+        for j in range(1, m.model.njoints)
+    ) / mass
+    assert pe == pytest.approx(-mass * (m.model.gravity.linear @ com), rel=1e-12)
+    # raising the robot by 1 m adds m g · 1 m
+    q_up = q.copy()
+    q_up[2] += 1.0
+    assert dyn.potential_energy(m, q_up) - pe == pytest.approx(mass * 9.81, rel=1e-6)
+    assert np.all(m.model.lowerVelocityLimit <= m.model.upperVelocityLimit)
+    reduced = pin.buildReducedModel(m.model, [], q)
+    assert reduced.nv == m.nv

@@ -55,7 +55,44 @@ def test_cassie_contradictory_limits_are_reported():
     from pinleg.model.formats import sdf
 
     with pytest.warns(UserWarning, match="left-tarsus-crank-joint"):
+        sdf.load_sdf(sdf.cassie_path(), implausible_inertia="warn")
+
+
+def test_cassie_foot_inertias_are_flagged():
+    """cassie.sdf's foot inertias break the triangle inequality: refused by default, named;
+    the cassie loader keeps them with a warning (issue 11, item 3)."""
+    from pinleg.model.formats import sdf
+
+    with pytest.raises(DescriptionError, match="left-foot-reference.*triangle inequality"):
         sdf.load_sdf(sdf.cassie_path())
+    with pytest.warns(UserWarning, match="triangle inequality"):
+        sdf.load_cassie()
+
+
+BAD_LEG = """<robot name="bad">
+  <link name="base"/>
+  <link name="thigh"><inertial><mass value="{mass}"/><origin xyz="0 0 -0.1"/>
+    <inertia ixx="{ixx}" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="hip" type="revolute"><parent link="base"/><child link="thigh"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="10" velocity="10"/></joint>
+  <transmission name="t"><joint name="hip"/><actuator name="hip"/></transmission>
+</robot>
+"""
+
+
+@pytest.mark.parametrize(
+    ("mass", "ixx", "match"),
+    [("-1.0", "0.01", "mass -1.0 kg"), ("1.0", "-0.01", "not positive semi-definite"),
+     ("1.0", "0.05", "triangle inequality")],
+)
+def test_non_physical_inertias_are_refused_naming_the_link(tmp_path, mass, ixx, match):
+    """A negative mass used to give torques of 1e124 N·m; now the loader names the link."""
+    path = tmp_path / "bad.urdf"
+    path.write_text(BAD_LEG.format(mass=mass, ixx=ixx))
+    with pytest.raises(DescriptionError, match=f"thigh.*{match}|{match}.*thigh|thigh"):
+        pinleg.load(path)
+    with pytest.raises(DescriptionError, match=match):
+        pinleg.load(path)
 
 
 def test_cassie_assembles_over_its_workspace(rng):

@@ -22,9 +22,23 @@ def kinetic_energy(mech: Mechanism, q: ArrayLike, v: ArrayLike) -> float:
 
 
 def potential_energy(mech: Mechanism, q: ArrayLike) -> float:
-    """Gravitational potential energy ``−m gᵀ c`` [J] (model gravity, zero at the origin)."""
+    """Gravitational potential energy ``−m gᵀ c`` [J] (model gravity, zero at the origin).
+
+    For models with mimic joints (which ``computePotentialEnergy`` refuses) it is the sum
+    over the bodies, ``−Σ m_i gᵀ c_i``, from the placements.
+    """
     q, _ = check_state(mech, q, np.zeros(mech.nv))
-    return float(pin.computePotentialEnergy(mech.model, mech.data, q))
+    model, data = mech.model, mech.data
+    if has_mimic(model):
+        pin.forwardKinematics(model, data, q)
+        g = np.asarray(model.gravity.linear)
+        return float(
+            -sum(
+                model.inertias[j].mass * g @ data.oMi[j].act(model.inertias[j].lever)
+                for j in range(1, model.njoints)
+            )
+        )
+    return float(pin.computePotentialEnergy(model, data, q))
 
 
 def mechanical_energy(mech: Mechanism, q: ArrayLike, v: ArrayLike) -> float:

@@ -12,6 +12,7 @@ Layouts:
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -192,6 +193,55 @@ def _actuator_indices(model: pin.Model, joints: Sequence[str], source: str) -> t
     return aq, av
 
 
+#: Relative tolerance of the inertia checks (PSD, triangle inequality) [1].
+INERTIA_RTOL = 1e-9
+
+
+def _links_of(model: pin.Model, joint: int) -> list[str]:
+    return [f.name for f in model.frames if f.type == pin.FrameType.BODY and f.parentJoint == joint]
+
+
+def _check_inertias(model: pin.Model, source: str, implausible: str = "raise") -> None:
+    """Refuse physically impossible bodies, which would give finite but meaningless numbers.
+
+    Each moving body (the inertia a joint carries, its fixed links merged) must have mass
+    ``≥ 0`` and a rotational inertia about its centre of mass that is symmetric positive
+    semi-definite with principal moments that satisfy the triangle inequality
+    (``I1 + I2 ≥ I3``). A massless body is allowed (crosses, cables); whether the whole tree
+    then has a positive definite mass matrix is checked where the dynamics need it.
+
+    Raises:
+        DescriptionError: Names the joint, its links and what is wrong.
+    """
+    for j in range(1, model.njoints):
+        body = model.inertias[j]
+        mass = float(body.mass)
+        links = ", ".join(_links_of(model, j)) or "none"
+        where = f"the body moved by joint {model.names[j]!r} (links: {links})"
+        if not np.isfinite(mass) or mass < 0:
+            raise DescriptionError(source, f"{where} has mass {mass} kg; a mass must be >= 0")
+        inertia = np.asarray(body.inertia, dtype=float)
+        scale = max(float(np.abs(inertia).max(initial=0.0)), 1e-300)
+        asymmetric = np.abs(inertia - inertia.T).max() > INERTIA_RTOL * scale
+        if not np.all(np.isfinite(inertia)) or asymmetric:
+            raise DescriptionError(source, f"{where} has an invalid inertia {inertia.tolist()}")
+        moments = np.linalg.eigvalsh(inertia)
+        if moments[0] < -INERTIA_RTOL * scale:
+            raise DescriptionError(
+                source,
+                f"{where} has an inertia that is not positive semi-definite (principal moments "
+                f"{moments.round(12).tolist()} kg·m²)",
+            )
+        if moments[0] + moments[1] < moments[2] - INERTIA_RTOL * scale:
+            message = (
+                f"{where} has principal moments {moments.round(12).tolist()} kg·m² that break "
+                "the triangle inequality I1 + I2 >= I3 (no rigid body has them)"
+            )
+            if implausible != "warn":
+                raise DescriptionError(source, message)
+            warnings.warn(f"{source}: {message}; kept as the file gives it", stacklevel=3)
+
+
 def _check_revolute_closures(
     model: pin.Model, data: pin.Data, closures: Sequence[_closures.LoopClosure], g: np.ndarray
 ) -> None:
@@ -224,6 +274,7 @@ def build_mechanism(
     actuator_joints: Sequence[str],
     feet: Sequence[str],
     q_guess: np.ndarray | None = None,
+    implausible_inertia: str = "raise",
 ) -> Mechanism:
     """Validate a description and assemble its reference posture.
 
@@ -236,6 +287,9 @@ def build_mechanism(
         actuator_joints: The joint each actuator drives.
         feet: Foot frame names.
         q_guess: Start of the reference-posture assembly (default ``pin.neutral``).
+        implausible_inertia: ``"raise"`` (default) or ``"warn"``: what to do with principal
+            moments that break the triangle inequality (a data error some published files
+            have; a negative mass or a non-PSD inertia always raises).
 
     Returns:
         The mechanism, with ``q0`` closed to :data:`ASSEMBLY_TOL`.
@@ -247,6 +301,7 @@ def build_mechanism(
         UnsupportedLoop: A closure pinleg cannot model exactly.
     """
     closures = tuple(closures)
+    _check_inertias(model, source, implausible_inertia)
     data = model.createData()
     aq, av = _actuator_indices(model, actuator_joints, source)
     for foot in feet:

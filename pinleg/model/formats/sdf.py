@@ -261,6 +261,7 @@ def load_sdf(
     actuators: list[str] | None = None,
     feet: list[str] | None = None,
     free_flyer: bool = True,
+    implausible_inertia: str = "raise",
 ) -> Mechanism:
     """Load an SDF model with its loops.
 
@@ -270,6 +271,8 @@ def load_sdf(
         actuators: Actuated joint names (default: the outputs of ``gearbox`` joints).
         feet: Foot link names (default: links whose name ends in ``foot``).
         free_flyer: Root the model on a free-flyer joint (a legged robot) or fix it.
+        implausible_inertia: ``"raise"`` or ``"warn"`` on inertias that break the triangle
+            inequality (see :func:`~pinleg.model.mechanism.build_mechanism`).
 
     Raises:
         DescriptionError: Malformed or unsupported SDF.
@@ -361,8 +364,10 @@ def load_sdf(
                     iq, iv = model.joints[cid].idx_q, model.joints[cid].idx_v
                     model.lowerPositionLimit[iq] = lo if np.isfinite(lo) else -1e4
                     model.upperPositionLimit[iq] = hi if np.isfinite(hi) else 1e4
-                    model.effortLimit[iv] = j.effort if np.isfinite(j.effort) else 1e4
-                    model.velocityLimit[iv] = j.velocity if np.isfinite(j.velocity) else 1e4
+                    effort = j.effort if np.isfinite(j.effort) else 1e4
+                    speed = j.velocity if np.isfinite(j.velocity) else 1e4
+                    model.upperEffortLimit[iv], model.lowerEffortLimit[iv] = effort, -effort
+                    model.upperVelocityLimit[iv], model.lowerVelocityLimit[iv] = speed, -speed
             placement = joint_world[cid].inverse() * by_name[there].pose
             model.appendBodyToJoint(cid, placement.act(by_name[there].inertia), pin.SE3.Identity())
             link_frame[there] = model.addBodyFrame(there, cid, placement, frame)
@@ -411,6 +416,11 @@ def load_sdf(
     if actuators is None:
         actuators = [next(j.name for j in tree if j.child == gb.child) for gb in gearboxes]
     _drop_inconsistent_limits(model, set(actuators), source)
+    # Model.addJoint leaves lowerVelocityLimit at +max (above the upper limit), which
+    # pin.buildReducedModel refuses: make each lower limit the upper one's negative
+    upper, lower = model.upperVelocityLimit.copy(), model.lowerVelocityLimit.copy()
+    lower[lower > upper] = -upper[lower > upper]
+    model.lowerVelocityLimit = lower
     if feet is None:
         feet = [ln.name for ln in links if ln.name.lower().endswith("foot")]
     mech = build_mechanism(
@@ -421,6 +431,7 @@ def load_sdf(
         actuators=actuators,
         actuator_joints=actuators,
         feet=feet,
+        implausible_inertia=implausible_inertia,
     )
     return dataclasses.replace(mech, visual_model=_visual_model(model, links, path))
 
@@ -476,7 +487,10 @@ def load_cassie() -> Mechanism:
     therefore 1e-10 m instead of :data:`~pinleg.model.mechanism.ASSEMBLY_TOL`.
     """
     tol = CASSIE_ASSEMBLY_TOL
-    mech = dataclasses.replace(load_sdf(cassie_path(), name="cassie"), assembly_tol=tol)
+    # cassie.sdf's foot links have principal moments that no rigid body has (I1 + I2 < I3):
+    # kept with a warning, as the file's data
+    raw = load_sdf(cassie_path(), name="cassie", implausible_inertia="warn")
+    mech = dataclasses.replace(raw, assembly_tol=tol)
     lo, hi = mech.actuator_limits
     q = mech.q0.copy()
     q[mech.actuated_q] = np.clip(q[mech.actuated_q], lo, hi)
