@@ -577,3 +577,34 @@ def test_cassie_potential_energy_and_reduced_model():
     assert np.all(m.model.lowerVelocityLimit <= m.model.upperVelocityLimit)
     reduced = pin.buildReducedModel(m.model, [], q)
     assert reduced.nv == m.nv
+
+
+@pytest.mark.parametrize(
+    "name", ["ostrich_leg", "hybrid_quadruped_leg", "demirel_leg"]
+)
+def test_forward_inverts_inverse_with_foot_forces(name, rng):
+    """FD(ID(a, F), F) = a with external foot forces, also through the prepared solver
+    (issue 11, item 5: the README's example had a 40 N foot force forward dynamics ignored)."""
+    m = mech(name)
+    q, v, a = random_state(m, rng)
+    forces = {f: rng.normal(scale=30.0, size=3) for f in m.feet}
+    ident = dyn.inverse_dynamics(m, q, v, a, forces)
+    assert not len(m.free_columns)  # fixed base, fully actuated: a is the actuators' to set
+    fwd = dyn.forward_dynamics(m, q, v, ident.tau_act, foot_forces_world=forces)
+    assert np.allclose(fwd.a, a, atol=1e-7 * max(1.0, np.abs(a).max()))
+    step = dyn.forward_solver(m).accelerations(q, v, ident.tau_act, forces)
+    assert np.allclose(step, fwd.a, atol=1e-9)
+    without = dyn.forward_dynamics(m, q, v, ident.tau_act)
+    assert np.abs(without.a - a).max() > 1e-3  # the forces matter
+
+
+def test_a_one_foot_mechanism_takes_its_force_alone(rng):
+    m = mech("ostrich_leg")
+    q, v, a = random_state(m, rng)
+    f = [0.0, 0.0, 40.0]
+    assert np.allclose(
+        dyn.inverse_dynamics(m, q, v, a, f).tau_act,
+        dyn.inverse_dynamics(m, q, v, a, {"foot_E": f}).tau_act,
+    )
+    with pytest.raises(InvalidInput, match="mapping"):
+        dyn.inverse_dynamics(mech("ostrich"), *random_state(mech("ostrich"), rng), f)

@@ -5,6 +5,10 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import numpy as np
+
+from pinleg import kinematics as kin
+
 README = Path(__file__).resolve().parents[1] / "README.md"
 
 
@@ -13,8 +17,32 @@ def test_readme_examples_run(tmp_path, monkeypatch):
     assert len(blocks) >= 5
     monkeypatch.chdir(tmp_path)
     namespace: dict = {}
+    after: list[dict] = []  # the namespace after each block
     for i, block in enumerate(blocks):
         try:
             exec(compile(block, f"README.md python block {i}", "exec"), namespace)
         except Exception as err:  # name the block that broke
             raise AssertionError(f"README python block {i} fails:\n{block}") from err
+        after.append(dict(namespace))
+    check_stated_relations(after)
+
+
+def check_stated_relations(after: list[dict]) -> None:
+    """What the README's comments state about its results holds for the results."""
+    ns = after[0]  # kinematics
+    leg, q = ns["leg"], ns["q"]
+    assert np.abs(kin.loop_jacobian(leg, q) @ ns["G"]).max() < 1e-10  # "J_loop G = 0"
+    cols = leg.actuator_columns[list(leg.foot_actuators[leg.feet[0]])]
+    jp = kin.foot_jacobian(leg, q)[:, cols]
+    assert np.allclose(ns["J_v"] @ jp, np.eye(len(cols)), atol=1e-9)  # "q̇_act = J_v ṗ"
+    assert np.allclose(kin.foot_position(leg, ns["sol"].q), ns["p"] + [0.01, 0, 0], atol=1e-9)
+    ns = after[1]  # dynamics
+    assert np.allclose(ns["fwd"].a, ns["a"], atol=1e-8)  # "fwd.a == a" with the foot force
+    jf = kin.loop_jacobian(ns["leg"], ns["q"])
+    assert np.abs(jf @ ns["hit"].v_plus).max() < 1e-10  # the impact keeps the loops closed
+    sim = ns["sim"]  # "loops projected, drift reported"
+    assert len(sim.position_drift) == len(sim.t) and np.all(np.isfinite(sim.position_drift))
+    assert max(np.abs(kin.loop_residual(ns["leg"], qk)).max() for qk in sim.q) < 1e-11
+    ns = after[2]  # hybrid hopping
+    names = {e.name for e in ns["sim"].events}
+    assert {"touchdown", "liftoff"} <= names, names  # "each touchdown and lift-off"

@@ -9,7 +9,7 @@ import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from pinleg._cache import per_model
-from pinleg.exceptions import UnknownName
+from pinleg.exceptions import InvalidInput, UnknownName
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.checks import as_vector
 
@@ -39,15 +39,46 @@ def foot_ids(mech: Mechanism, feet: Sequence[str]) -> list[int]:
 
 
 def foot_forces(
-    mech: Mechanism, forces: Mapping[str, np.ndarray] | None
+    mech: Mechanism, forces: Mapping[str, ArrayLike] | ArrayLike | None
 ) -> list[tuple[int, np.ndarray]]:
-    """``[(frame_id, F (3,))]`` from ``{foot: force in the world frame [N]}``."""
-    if not forces:
+    """``[(frame_id, F (3,))]`` from ``{foot: force in the world frame [N]}``.
+
+    A one-foot mechanism also takes the force alone, a 3-vector.
+
+    Raises:
+        InvalidInput: Not a mapping (or, with one foot, not a 3-vector).
+        UnknownName: A foot the mechanism does not have.
+    """
+    if forces is None:
         return []
+    if not isinstance(forces, Mapping):
+        if len(mech.feet) != 1:
+            raise InvalidInput(
+                "foot forces", f"a mapping {{foot: F (3,)}} over the feet {list(mech.feet)}"
+            )
+        forces = {mech.feet[0]: forces}
     out = []
     for name, f in forces.items():
         (fid,) = foot_ids(mech, [name])
         out.append((fid, as_vector(f, 3, f"force on foot {name!r}")))
+    return out
+
+
+def generalized_foot_forces(
+    mech: Mechanism, data: pin.Data, q: np.ndarray, forces: list[tuple[int, np.ndarray]]
+) -> np.ndarray:
+    """``Σ J_footᵀ F``: the generalized force [N or N·m] of forces on feet, shape ``(nv,)``.
+
+    ``forces`` as :func:`foot_forces` returns them (world axes, at the foot frame origins);
+    ``J_foot`` is the foot frame's linear Jacobian in ``LOCAL_WORLD_ALIGNED``.
+    """
+    out = np.zeros(mech.nv)
+    if not forces:
+        return out
+    pin.computeJointJacobians(mech.model, data, q)
+    pin.updateFramePlacements(mech.model, data)
+    for fid, f in forces:
+        out += pin.getFrameJacobian(mech.model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3].T @ f
     return out
 
 

@@ -15,7 +15,7 @@ drift it removed.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TypeGuard
 
@@ -27,7 +27,9 @@ from pinleg import kinematics as kin
 from pinleg._cache import derived
 from pinleg.dynamics._common import (
     check_state,
+    foot_forces,
     foot_ids,
+    generalized_foot_forces,
     has_mimic,
     mass_matrix,
 )
@@ -159,12 +161,21 @@ class ForwardSolver:
         self.prox = pin.ProximalSettings(PROX_ACCURACY, PROX_ACCURACY, PROX_MU, PROX_MAX_ITER)
         self._tau = np.zeros(mech.nv)
 
-    def accelerations(self, q: ArrayLike, v: ArrayLike, tau_act: ArrayLike) -> np.ndarray:
+    def accelerations(
+        self,
+        q: ArrayLike,
+        v: ArrayLike,
+        tau_act: ArrayLike,
+        foot_forces_world: Mapping[str, ArrayLike] | None = None,
+    ) -> np.ndarray:
         """Joint accelerations ``(nv,)`` under actuator forces ``tau_act (n_act,)``.
 
         Float64 vectors of the right lengths go straight to Pinocchio; their finiteness is
         checked on the result, which any NaN or inf in ``q``, ``v`` or ``tau_act`` reaches.
-        Anything else is converted and checked first.
+        Anything else is converted and checked first. ``foot_forces_world`` are external
+        forces on feet ``{foot: F (3,)}`` [N], world axes, as
+        :func:`~pinleg.dynamics.inverse_dynamics` takes them (the ground's force on the
+        foot), so that forward dynamics inverts inverse dynamics with the same forces.
 
         Raises:
             InvalidInput: A wrong shape, NaN or inf in the inputs.
@@ -177,7 +188,11 @@ class ForwardSolver:
             qq, vv = check_state(m, q, v)
             tt = as_vector(tau_act, m.n_act, "tau_act")
         self._tau[m.actuated_v] = tt
-        a = self._solve(qq, vv, self._tau)
+        tau = self._tau
+        if foot_forces_world:
+            external = foot_forces(m, foot_forces_world)
+            tau = tau + generalized_foot_forces(m, self.data, qq, external)
+        a = self._solve(qq, vv, tau)
         if not math.isfinite(a.dot(a)):
             check_state(m, q, v)
             as_vector(tau_act, m.n_act, "tau_act")
@@ -221,6 +236,7 @@ def forward_dynamics(
     contacts: Sequence[Contact] = (),
     forces: bool = True,
     check_loops: bool = True,
+    foot_forces_world: Mapping[str, ArrayLike] | None = None,
 ) -> ForwardDynamics:
     """Accelerations and constraint forces under actuator forces, loops and foot contacts.
 
@@ -241,6 +257,10 @@ def forward_dynamics(
             (:func:`pinleg.kinematics.check_closed`). A simulation step
             (:meth:`ForwardSolver.accelerations`) does not check: its projection keeps the
             loops closed.
+        foot_forces_world: External forces on feet ``{foot: F (3,)}`` [N], world axes (the
+            ground's force on a foot, as :func:`~pinleg.dynamics.inverse_dynamics` takes it):
+            ``forward_dynamics(q, v, inverse_dynamics(q, v, a, F).tau_act,
+            foot_forces_world=F).a == a``.
 
     Returns:
         The :class:`ForwardDynamics` (empty force arrays when ``forces`` is False).
@@ -252,7 +272,7 @@ def forward_dynamics(
     if check_loops and mech.closures:
         qc, vc = check_state(mech, q, v)
         kin.check_closed(mech, qc, vc)
-    a = solver.accelerations(q, v, tau_act)
+    a = solver.accelerations(q, v, tau_act, foot_forces_world)
     if not forces or not solver.constrained:
         return ForwardDynamics(
             a=a, loop_forces=_NO_ROWS, contact_forces=_NO_CONTACTS, held_forces=_NO_ROWS
@@ -260,6 +280,8 @@ def forward_dynamics(
     q, v = check_state(mech, q, v)
     tau = np.zeros(mech.nv)
     tau[mech.actuated_v] = as_vector(tau_act, mech.n_act, "tau_act")
+    if foot_forces_world:
+        tau += generalized_foot_forces(mech, mech.data, q, foot_forces(mech, foot_forces_world))
     loop_forces, contact_forces, held = _reactions(mech, q, v, a, tau, solver.contacts)
     return ForwardDynamics(
         a=a, loop_forces=loop_forces, contact_forces=contact_forces, held_forces=held

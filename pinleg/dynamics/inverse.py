@@ -24,7 +24,13 @@ import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from pinleg import kinematics as kin
-from pinleg.dynamics._common import check_state, foot_forces, mass_matrix, wrench_in_joint
+from pinleg.dynamics._common import (
+    check_state,
+    foot_forces,
+    generalized_foot_forces,
+    mass_matrix,
+    wrench_in_joint,
+)
 from pinleg.exceptions import UnknownName
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
@@ -73,14 +79,9 @@ class InverseDynamics:
 def _tree_forces(
     mech: Mechanism, q: np.ndarray, v: np.ndarray, a: np.ndarray, forces: list
 ) -> np.ndarray:
-    model, data = mech.model, mech.data
-    tau = pin.rnea(model, data, q, v, a).copy()
+    tau = pin.rnea(mech.model, mech.data, q, v, a).copy()
     if forces:
-        pin.computeJointJacobians(model, data, q)
-        pin.updateFramePlacements(model, data)
-        for fid, f in forces:
-            jf = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
-            tau -= jf.T @ f
+        tau -= generalized_foot_forces(mech, mech.data, q, forces)
     return tau
 
 
@@ -109,7 +110,7 @@ def inverse_dynamics(
     q: ArrayLike,
     v: ArrayLike,
     a: ArrayLike,
-    foot_forces_world: Mapping[str, np.ndarray] | None = None,
+    foot_forces_world: Mapping[str, ArrayLike] | ArrayLike | None = None,
     joint_forces: bool = False,
     check_loops: bool = True,
 ) -> InverseDynamics:
@@ -121,7 +122,9 @@ def inverse_dynamics(
         v: Velocity with ``J_loop v = 0``, shape ``(nv,)`` [m/s, rad/s].
         a: Acceleration with ``J_loop a + J̇_loop v = 0``, shape ``(nv,)``.
         foot_forces_world: External forces on feet ``{foot: F (3,)}`` in world axes [N]
-            (ground reaction: what the ground exerts on the foot).
+            (ground reaction: what the ground exerts on the foot; the actuators then supply
+            ``τ = RNEA − J_footᵀ F`` projected on ``G``); for a one-foot mechanism the
+            3-vector alone.
         joint_forces: Also compute the joint reaction forces (one more RNEA pass).
         check_loops: Refuse a state whose loops are open or whose velocity breaks them
             (:func:`pinleg.kinematics.check_closed`); False for a caller who knows.
