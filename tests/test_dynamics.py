@@ -608,3 +608,17 @@ def test_a_one_foot_mechanism_takes_its_force_alone(rng):
     )
     with pytest.raises(InvalidInput, match="mapping"):
         dyn.inverse_dynamics(mech("ostrich"), *random_state(mech("ostrich"), rng), f)
+
+
+def test_one_sign_convention_for_foot_forces(rng):
+    """The ground's force on the foot F enters as +J_footᵀF in inverse dynamics and in the
+    foot-space form: τ = J_v⁻ᵀ (M p̈ + C ṗ + g − F) (issue 11, item 16)."""
+    m = mech("hybrid_quadruped_leg")
+    q = m.q0
+    pd, pdd = rng.normal(size=3) * 0.1, rng.normal(size=3)
+    force = np.array([10.0, -5.0, 300.0])
+    fs = dyn.foot_space_dynamics(m, q, pd)
+    q1, v1, a1 = dyn.state_from_feet(m, {"foot": (kin.foot_position(m, q), pd, pdd)}, q)
+    tau = dyn.inverse_dynamics(m, q1, v1, a1, {"foot": force}).tau_act
+    expected = np.linalg.solve(fs.J_v.T, fs.M @ pdd + fs.Cv + fs.gravity - force)
+    assert np.allclose(tau, expected, atol=1e-6 * np.abs(expected).max())

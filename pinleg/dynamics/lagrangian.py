@@ -24,13 +24,16 @@ from pinleg.numerics.checks import as_vector
 
 @dataclass(frozen=True)
 class FootSpaceDynamics:
-    """Seed 000's Lagrangian form in foot coordinates: ``M(p) p̈ + C(p, v) v + g(p) = F``.
+    """Seed 000's form in foot coordinates: ``M(p) p̈ + C(p, v) ṗ + g(p) = J_vᵀ τ_act + F``.
+
+    ``F`` is the ground's force on the foot (pinleg's one sign convention for foot forces,
+    ``docs/derivations.md``), so ``τ_act = J_v⁻ᵀ (M p̈ + C ṗ + g − F)``.
 
     Attributes:
         M: Inertia in foot coordinates [kg], shape ``(3, 3)``.
         Cv: Coriolis and centrifugal force ``C(p, v) v`` [N], shape ``(3,)``.
         gravity: Gravity force ``g(p)`` [N], shape ``(3,)``.
-        J_v: Actuator Jacobian (``q̇_act = J_v ṗ``), shape ``(3, 3)``; ``τ = J_v⁻ᵀ F``.
+        J_v: Actuator Jacobian (``q̇_act = J_v ṗ``), shape ``(3, 3)``.
     """
 
     M: np.ndarray
@@ -44,9 +47,9 @@ def foot_space_dynamics(
 ) -> FootSpaceDynamics:
     """The leg's dynamics in foot coordinates, for a leg whose three actuators set its foot.
 
-    Computed from the closed-chain inverse dynamics, which is affine in ``p̈`` and quadratic in
-    ``ṗ``: ``F(ṗ, p̈) = J_vᵀ τ_act``, ``g = F(0, 0)``, ``C v = F(ṗ, 0) − g``,
-    ``M e_i = F(0, e_i) − g``.
+    Computed from the closed-chain inverse dynamics without foot force, which is affine in
+    ``p̈`` and quadratic in ``ṗ``: with ``Φ(ṗ, p̈) = J_vᵀ τ_act``, ``g = Φ(0, 0)``,
+    ``C ṗ = Φ(ṗ, 0) − g``, ``M e_i = Φ(0, e_i) − g``.
 
     Args:
         mech: A mechanism with one foot moved by exactly three actuators and no other
