@@ -229,3 +229,21 @@ def test_ik_honours_strokes_with_the_limit_qp():
     assert np.all(qa_best >= lo - 1e-9) and np.all(qa_best <= hi + 1e-9)
     assert np.isclose(qa_best, lo, atol=1e-6).any() or np.isclose(qa_best, hi, atol=1e-6).any()
     assert info.value.distance == pytest.approx(np.linalg.norm(beyond - reached))
+
+
+def test_a_passive_joint_at_its_limit_is_named():
+    """Assembly that a passive joint's limit blocks says which joint and bound (issue 11, 9)."""
+    import dataclasses
+
+    m = mech("ostrich_leg")
+    model = m.model.copy()
+    dependent = set(m.dependent_v.tolist())
+    joint = next(j for j in model.joints[1:] if j.nq == 1 and j.idx_v in dependent)
+    name = model.names[joint.id]
+    q0 = m.q0[joint.idx_q]
+    model.lowerPositionLimit[joint.idx_q] = q0 - 0.01
+    model.upperPositionLimit[joint.idx_q] = q0 + 0.01
+    tight = dataclasses.replace(m, model=model, data=model.createData())
+    qa = m.q0[m.actuated_q] + [0.3, 0.0, 0.0]
+    with pytest.raises(LoopNotClosed, match=f"passive joint '{name}' at its (lower|upper) limit"):
+        kin.assemble(tight, q_act=qa)

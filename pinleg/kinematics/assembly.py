@@ -30,8 +30,37 @@ def _close(
     res = _closures.close(mech.model, mech.data, mech.closures, q, free, tol)
     if not res.converged:
         worst = worst_loops(mech, res.residual, mech.assembly_tol)
+        blocked = joints_at_limits(mech, res.q, free)
+        if blocked:  # the likelier cause: say it first
+            hint = f"{blocked} (a joint limit stops the solve)" + (f"; {hint}" if hint else "")
         raise LoopNotClosed(res.norm, tol, worst, hint)
     return res.q
+
+
+def joints_at_limits(mech: Mechanism, q: np.ndarray, free_v: np.ndarray) -> str:
+    """The one-dof joints among ``free_v`` that sit on a position limit, as a phrase.
+
+    Returns:
+        For example ``"passive joint 'ankle_roll' at its lower limit -0.5"``, or ``""``.
+    """
+    bv, bq, finite = lsq.bounded_v(mech.model)
+    model, free = mech.model, set(np.asarray(free_v).tolist())
+    out = []
+    for v_idx, q_idx, has in zip(bv, bq, finite, strict=True):
+        if not has or int(v_idx) not in free:
+            continue
+        lo, hi = model.lowerPositionLimit[q_idx], model.upperPositionLimit[q_idx]
+        span = max(hi - lo, 1e-12)
+        at_lo, at_hi = q[q_idx] <= lo + 1e-9 * span, q[q_idx] >= hi - 1e-9 * span
+        side = "lower" if at_lo else "upper" if at_hi else ""
+        if side:
+            name = next(
+                model.names[j] for j in range(1, model.njoints) if model.joints[j].idx_q == q_idx
+            )
+            bound = lo if side == "lower" else hi
+            kind = "actuator" if int(v_idx) in set(mech.actuated_v.tolist()) else "passive joint"
+            out.append(f"{kind} {name!r} at its {side} limit {bound:.6g}")
+    return "; ".join(out[:5])
 
 
 def _check_strokes(mech: Mechanism, q_act: np.ndarray) -> None:
