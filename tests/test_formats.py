@@ -172,3 +172,44 @@ def test_example_robot_data_by_name():
     m = pinleg.load("solo12")
     assert m.n_act == 12 and not m.closures and len(m.feet) == 4
     assert len(m.independent_v) == m.nv  # free flyer + 12 joints, nothing dependent
+
+
+def test_load_takes_a_reference_posture_and_warns_of_another_branch():
+    """A guess far from any closed pose: the loader warns naming the joints that moved; a
+    reference near the intended pose loads silently (issue 11, item 7)."""
+    import warnings
+
+    with pytest.warns(UserWarning, match="knee_A by 1.2.*another branch"):
+        pinleg.load("ostrich_leg", reference={"knee_A": 1.2})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        m = pinleg.load("ostrich_leg", reference={"knee_A": 0.02})
+    assert np.abs(kin.loop_residual(m, m.q0)).max() < 1e-12
+    with pytest.raises(pinleg.exceptions.UnknownName, match="reference"):
+        pinleg.load("ostrich_leg", reference={"no_such_joint": 0.0})
+
+
+def test_a_non_numeric_reference_is_a_description_error(tmp_path):
+    text = (Path(pinleg.model.registry.URDF_DIR) / "ostrich_leg.urdf").read_text()
+    text = text.replace("</robot>", '<pinleg:reference joint="knee_A" value="abc"/></robot>')
+    path = tmp_path / "leg.urdf"
+    path.write_text(text)
+    with pytest.raises(DescriptionError, match="knee_A.*'abc', not a number"):
+        pinleg.load(path)
+
+
+def test_load_takes_xacro_arguments_and_feet():
+    si = pinleg.load("sea_hopper", xacro_args={"units": "si"})
+    ref = mech("sea_hopper_si")
+    assert [i.mass for i in si.model.inertias] == [i.mass for i in ref.model.inertias]
+    with pytest.raises(pinleg.exceptions.InvalidInput, match="only URDF and xacro"):
+        pinleg.load("cassie", reference={"x": 0.0})
+    renamed = pinleg.load("ostrich_leg", feet=["link_AE"])
+    assert renamed.feet == ("link_AE",)
+
+
+def test_example_robot_data_feet():
+    """Feet are contact links, not the fixed joints next to them (issue 11, item 18)."""
+    assert len(pinleg.load("anymal").feet) == 4
+    assert pinleg.load("talos").feet == ("left_sole_link", "right_sole_link")
+    assert pinleg.load("solo12", feet=["FL_FOOT"]).feet == ("FL_FOOT",)

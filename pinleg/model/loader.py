@@ -2,42 +2,71 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-from pinleg.exceptions import UnknownRobot
+from pinleg.exceptions import InvalidInput, UnknownRobot
 from pinleg.model import registry as robots
 from pinleg.model.formats import erd, mjcf, sdf, urdf
 from pinleg.model.mechanism import Mechanism
 
 
-def load(name_or_path: str | Path) -> Mechanism:
+def load(
+    name_or_path: str | Path,
+    *,
+    reference: Mapping[str, float] | None = None,
+    xacro_args: Mapping[str, str] | None = None,
+    feet: Sequence[str] | None = None,
+) -> Mechanism:
     """Load a robot as a :class:`~pinleg.model.mechanism.Mechanism`.
 
     Accepted: a bundled robot name (``pinleg.model.registry.BUNDLED``; its committed URDF
     is read), a path to a ``.urdf``/``.xacro`` with ``<loop_joint>`` elements, an ``.sdf``
-    file (pinleg's own reader; loops from joints whose child already has a parent), an MJCF ``.xml``
-    (``<equality><connect>`` loops), ``"cassie"`` (the SDF shipped in example-robot-data), or
-    the name of an open-chain example-robot-data robot (``"solo12"``, ``"talos"``, ...).
+    file (pinleg's own reader; loops from joints whose child already has a parent), an MJCF
+    ``.xml`` (``<equality><connect>`` loops), ``"cassie"`` (the SDF shipped in
+    example-robot-data), or the name of an open-chain example-robot-data robot
+    (``"solo12"``, ``"talos"``, ...).
+
+    Args:
+        name_or_path: The robot.
+        reference: Start of the reference-posture assembly ``{joint: value}`` [rad or m]
+            (URDF/xacro sources): it picks the assembly branch, over the file's
+            ``<pinleg:reference>`` elements; the loader warns when the assembled posture is
+            far from it.
+        xacro_args: xacro arguments (``.xacro`` files and bundled robots, whose own variant
+            arguments they override); a bundled robot is then rendered from its source.
+        feet: Foot (contact) frames instead of those the source names or the loader guesses.
 
     Raises:
         UnknownRobot: None of the above.
         DescriptionError: The description is malformed.
+        InvalidInput: ``reference`` or ``xacro_args`` for a source that has none.
     """
     text = str(name_or_path)
     path = Path(text)
-    if text in robots.BUNDLED:
-        robot = robots.BUNDLED[text]
-        if robot.urdf.exists():
-            return urdf.load_urdf_text(robot.urdf.read_text(), str(robot.urdf), text)
-        return urdf.load_urdf_text(robots.render(text), str(robot.xacro), text)
+    urdf_only = {"reference": reference, "xacro_args": xacro_args}
+    if text in robots.bundled_robots():
+        robot = robots.bundled(text)
+        if robot.urdf.exists() and not xacro_args:
+            source, urdf_text = str(robot.urdf), robot.urdf.read_text()
+        else:
+            source, urdf_text = str(robot.xacro), robots.render(text, xacro_args)
+        return urdf.load_urdf_text(urdf_text, source, text, reference, feet)
     if path.suffix in (".urdf", ".xacro"):
-        return urdf.load_urdf(path)
+        return urdf.load_urdf(path, None, reference, xacro_args, feet)
+    for option, value in urdf_only.items():
+        if value:
+            raise InvalidInput(option, f"only URDF and xacro sources take it, not {text!r}")
     if path.suffix == ".sdf":
-        return sdf.load_sdf(path)
+        return sdf.load_sdf(path, feet=None if feet is None else list(feet))
     if path.suffix == ".xml":
+        if feet is not None:
+            raise InvalidInput("feet", "MJCF feet come from the file (names ending in 'foot')")
         return mjcf.load_mjcf(path)
     if text == "cassie":
+        if feet is not None:
+            raise InvalidInput("feet", "Cassie's feet are the SDF's foot links")
         return sdf.load_cassie()
     if erd.has_robot(text):
-        return erd.load_erd(text)
-    raise UnknownRobot(text, [*robots.BUNDLED, "cassie", "<example-robot-data name>"])
+        return erd.load_erd(text, feet)
+    raise UnknownRobot(text, [*robots.bundled_robots(), "cassie", "<example-robot-data name>"])

@@ -193,6 +193,32 @@ def _actuator_indices(model: pin.Model, joints: Sequence[str], source: str) -> t
     return aq, av
 
 
+#: Largest joint motion [rad or m] from the assembly guess to the assembled reference posture
+#: that passes silently; beyond it the loader warns that it may have found another branch.
+BRANCH_WARN = 0.1
+
+
+def _warn_if_far(model: pin.Model, guess: np.ndarray, q: np.ndarray, source: str) -> None:
+    """Warn, naming the joints that moved most, when assembly went far from the guess."""
+    moved = np.abs(pin.difference(model, guess, q))
+    if moved.max(initial=0.0) <= BRANCH_WARN:
+        return
+    by_joint = []
+    for j in range(1, model.njoints):
+        jm = model.joints[j]
+        size = float(moved[jm.idx_v : jm.idx_v + jm.nv].max(initial=0.0))
+        if size > BRANCH_WARN:
+            by_joint.append((size, model.names[j]))
+    worst = ", ".join(f"{n} by {s:.3g}" for s, n in sorted(by_joint, reverse=True)[:3])
+    warnings.warn(
+        f"{source}: the loops closed {moved.max():.3g} rad or m away from the assembly guess "
+        f"({worst}): the reference posture may be on another branch than the file means. "
+        "Give the intended posture with <pinleg:reference joint value> in the file or "
+        "pinleg.load(path, reference={joint: value})",
+        stacklevel=3,
+    )
+
+
 #: Relative tolerance of the inertia checks (PSD, triangle inequality) [1].
 INERTIA_RTOL = 1e-9
 
@@ -319,6 +345,7 @@ def build_mechanism(
                 source,
                 f"the loops do not close near the reference posture (residual {res.norm:.3e} m)",
             )
+        _warn_if_far(model, q, res.q, source)
         q = res.q
         jac = _closures.jacobian(model, data, closures, q)
         rank = numerical_rank(jac)

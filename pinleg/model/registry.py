@@ -152,10 +152,13 @@ def bundled(name: str) -> BundledRobot:
     return robots[name]
 
 
-def render(name: str) -> str:
-    """Run xacro on a bundled robot and return its URDF text."""
+def render(name: str, xacro_args: Mapping[str, str] | None = None) -> str:
+    """Run xacro on a bundled robot and return its URDF text.
+
+    ``xacro_args`` are added to (and override) the robot's own variant arguments.
+    """
     robot = bundled(name)
-    text = xacro_to_urdf(robot.xacro, dict(robot.mappings))
+    text = xacro_to_urdf(robot.xacro, {**dict(robot.mappings), **dict(xacro_args or {})})
     # xacro writes the source path in a banner; keep it relative so output is machine-independent.
     return text.replace(str(ROOT) + "/", "")
 

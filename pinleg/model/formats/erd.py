@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Sequence
+
+import example_robot_data
 import pinocchio as pin
 
 from pinleg.exceptions import DescriptionError
@@ -17,16 +21,24 @@ def has_robot(name: str) -> bool:
     return name in ROBOTS and name != "cassie"
 
 
-def load_erd(name: str) -> Mechanism:
+#: Contact frames of robots whose foot links the name rule below does not find.
+KNOWN_FEET: dict[str, tuple[str, ...]] = {
+    "talos": ("left_sole_link", "right_sole_link"),
+    "talos_full": ("left_sole_link", "right_sole_link"),
+    "talos_legs": ("left_sole_link", "right_sole_link"),
+}
+
+
+def load_erd(name: str, feet: Sequence[str] | None = None) -> Mechanism:
     """Load an example-robot-data robot: no loops, every non-root joint actuated.
 
-    Feet are the frames whose name ends in ``foot`` (any case), as in Solo, ANYmal, Go1.
+    Feet, unless ``feet`` names them: :data:`KNOWN_FEET` for robots listed there, else the
+    link (body) frames whose name ends in ``foot`` (any case), as in Solo, ANYmal, Go1.
 
     Raises:
         DescriptionError: The loader failed.
+        UnknownName: A foot in ``feet`` that the model does not have.
     """
-    import example_robot_data
-
     try:
         wrapper = example_robot_data.load(name)
     except Exception as err:  # the loaders raise assorted errors
@@ -37,13 +49,13 @@ def load_erd(name: str) -> Mechanism:
         for n, j in zip(model.names[1:], model.joints[1:], strict=True)
         if j.nq == 1 and j.nv == 1 and not j.shortname().startswith("JointModelFreeFlyer")
     ]
-    feet = [
-        f.name
-        for f in model.frames
-        if f.name.lower().endswith("foot") and f.type != pin.FrameType.JOINT
-    ]
+    if feet is None:
+        feet = KNOWN_FEET.get(name) or [
+            f.name
+            for f in model.frames
+            if f.name.lower().endswith("foot") and f.type == pin.FrameType.BODY
+        ]
     q0 = wrapper.q0 if getattr(wrapper, "q0", None) is not None else pin.neutral(model)
-    import dataclasses
 
     mech = build_mechanism(
         name=name,

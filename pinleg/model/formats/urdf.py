@@ -17,6 +17,7 @@ for Pinocchio, yourdfpy and ``check_urdf``):
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -65,13 +66,23 @@ def xacro_to_urdf(path: str | Path, mappings: dict[str, str] | None = None) -> s
     return doc.toprettyxml(indent="  ")
 
 
-def load_urdf_text(text: str, source: str, name: str | None = None) -> Mechanism:
+def load_urdf_text(
+    text: str,
+    source: str,
+    name: str | None = None,
+    reference: Mapping[str, float] | None = None,
+    feet: Sequence[str] | None = None,
+) -> Mechanism:
     """Build a mechanism from URDF text with pinleg's loop/actuator/foot elements.
 
     Args:
         text: URDF XML.
         source: Where it came from (for messages).
         name: Robot name (default: the ``<robot name>``).
+        reference: Start of the reference-posture assembly ``{joint: value}`` [rad or m],
+            over the file's ``<pinleg:reference>`` elements (which it overrides joint by
+            joint); it picks the assembly branch.
+        feet: Foot links, instead of the file's ``<pinleg:foot>`` elements.
 
     Raises:
         DescriptionError: Malformed XML or inconsistent elements.
@@ -139,19 +150,35 @@ def load_urdf_text(text: str, source: str, name: str | None = None) -> Mechanism
         actuators.append((act.get("name") if act is not None else None) or joint)
 
     links = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
-    feet = []
-    for el in root.findall(f"{{{NS}}}foot"):
-        link = el.get("link", "")
+    given = feet is not None
+    feet = list(feet) if feet is not None else [
+        el.get("link", "") for el in root.findall(f"{{{NS}}}foot")
+    ]
+    for link in feet:
         if link not in links:
-            raise UnknownName("link", link, links, f"pinleg:foot of {source}")
-        feet.append(link)
+            raise UnknownName("link", link, links, "feet" if given else f"pinleg:foot of {source}")
 
     q_guess = pin.neutral(model)
-    for el in root.findall(f"{{{NS}}}reference"):
-        jn = el.get("joint", "")
+    guesses: dict[str, object] = {
+        el.get("joint", ""): el.get("value", "0") for el in root.findall(f"{{{NS}}}reference")
+    }
+    guesses.update(reference or {})
+    for jn, value in guesses.items():
+        where = f"pinleg:reference of {source}" if jn not in (reference or {}) else "reference"
         if not model.existJointName(jn):
-            raise UnknownName("joint", jn, list(model.names)[1:], f"pinleg:reference of {source}")
-        q_guess[model.joints[model.getJointId(jn)].idx_q] = float(el.get("value", "0"))
+            raise UnknownName("joint", jn, list(model.names)[1:], where)
+        joint = model.joints[model.getJointId(jn)]
+        if joint.nq != 1:
+            raise DescriptionError(source, f"{where}: joint {jn!r} is not a one-dof joint")
+        try:
+            number = float(value)  # type: ignore[arg-type]
+        except (TypeError, ValueError) as err:
+            raise DescriptionError(
+                source, f"{where}: joint {jn!r} has value {value!r}, not a number [rad or m]"
+            ) from err
+        if not np.isfinite(number):
+            raise DescriptionError(source, f"{where}: joint {jn!r} has value {value!r}")
+        q_guess[joint.idx_q] = number
 
     return build_mechanism(
         name=name or root.get("name") or "robot",
@@ -165,13 +192,32 @@ def load_urdf_text(text: str, source: str, name: str | None = None) -> Mechanism
     )
 
 
-def load_urdf(path: str | Path, name: str | None = None) -> Mechanism:
-    """Load a ``.urdf`` file, or a ``.xacro`` file (run through xacro first)."""
+def load_urdf(
+    path: str | Path,
+    name: str | None = None,
+    reference: Mapping[str, float] | None = None,
+    xacro_args: Mapping[str, str] | None = None,
+    feet: Sequence[str] | None = None,
+) -> Mechanism:
+    """Load a ``.urdf`` file, or a ``.xacro`` file (run through xacro first).
+
+    Args:
+        path: The file.
+        name: Robot name (default: the ``<robot name>``).
+        reference: Start of the reference-posture assembly (see :func:`load_urdf_text`).
+        xacro_args: ``xacro`` arguments (``name:=value``) for a ``.xacro`` file.
+        feet: Foot links, instead of the file's ``<pinleg:foot>`` elements.
+
+    Raises:
+        DescriptionError: A missing or malformed file; ``xacro_args`` for a plain URDF.
+    """
     path = Path(path)
     if path.suffix == ".xacro":
-        text = xacro_to_urdf(path)
+        text = xacro_to_urdf(path, dict(xacro_args or {}))
     else:
+        if xacro_args:
+            raise DescriptionError(str(path), "xacro_args given for a file that is not .xacro")
         if not path.is_file():
             raise DescriptionError(str(path), "no such file")
         text = path.read_text()
-    return load_urdf_text(text, str(path), name)
+    return load_urdf_text(text, str(path), name, reference, feet)
