@@ -103,6 +103,24 @@ class InvalidInput(PinlegError):
         super().__init__(f"{what}: {problem}")
 
 
+class NearSingular(UserWarning):
+    """A result computed close to a singular pose: finite, but ill-conditioned.
+
+    Warned (not raised) when the loop Jacobian's dependent block has a condition number
+    above :data:`pinleg.numerics.linalg.LOOP_COND_WARN` (but below the refusal threshold
+    :data:`~pinleg.numerics.linalg.LOOP_COND_MAX`): forces there grow like the condition
+    number. For a strict mode, make it an error with Python's warning filters:
+    ``warnings.simplefilter("error", pinleg.exceptions.NearSingular)``.
+    """
+
+    def __init__(self, what: str, cond: float, warn_above: float):
+        self.what, self.cond, self.warn_above = what, float(cond), float(warn_above)
+        super().__init__(
+            f"{what} is near a singular pose: condition number {self.cond:.3g} "
+            f"(warned above {self.warn_above:.0e}); its forces may be large and inaccurate"
+        )
+
+
 class LoopNotClosed(PinlegError):
     """The loops are not closed to the tolerance.
 

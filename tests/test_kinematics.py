@@ -177,8 +177,8 @@ def test_loop_that_cannot_close():
     assert info.value.residual > 1e-3
 
 
-def test_singular_pose_is_reported():
-    """Five-bar with A = C (L1 = L2, L3 = L4): AB and CB are parallel, G is undefined."""
+def singular_five_bar():
+    """The ostrich five-bar at its A = C pose (L1 = L2, L3 = L4), closed: ``(mech, q)``."""
     from pinleg.model.registry import parameters
 
     p = parameters("ostrich_leg")
@@ -206,9 +206,43 @@ def test_singular_pose_is_reported():
     q[idx["knee_A"]] = ang(b - a) - ang(b0 - a0) - q[idx["crank_O"]]
     q[idx["knee_C"]] = ang(b - a) - ang(b0 - c0) - q[idx["crank_D"]]
     assert np.abs(kin.loop_residual(m, q)).max() < 1e-12  # a closed pose with A = C
+    return m, q
+
+
+def test_singular_pose_is_reported():
+    """Five-bar with A = C: AB and CB are parallel, G is undefined."""
+    m, q = singular_five_bar()
     with pytest.raises(SingularConfiguration) as info:
         kin.velocity_basis(m, q)
     assert info.value.condition_number > 1e9
+
+
+def test_near_singular_results_carry_their_condition_and_warn():
+    """1e-6 rad from the five-bar's singular pose the loop block's condition number is 4e6:
+    the inverse dynamics reports it and warns NearSingular, which a strict user turns
+    into an error; 1e-3 rad away (4e3) it is silent (issue 11, item 4)."""
+    import warnings
+
+    from pinleg import dynamics as dyn
+    from pinleg.exceptions import NearSingular
+
+    m, q_sing = singular_five_bar()
+    knee_c = m.model.joints[m.model.getJointId("knee_C")].idx_q
+    guess = q_sing.copy()
+    guess[knee_c] += 0.01  # the branch through the singular pose
+    z = np.zeros(m.nv)
+    for delta, warns in ((1e-3, False), (1e-6, True)):
+        qa = q_sing[m.actuated_q] + [0.0, delta, 0.0]
+        q = kin.assemble(m, q_act=qa, q_guess=guess)
+        with warnings.catch_warnings(record=True) as seen:
+            warnings.simplefilter("always")
+            ident = dyn.inverse_dynamics(m, q, z, z, {"foot_E": [0.0, 0.0, 30.0]})
+        assert (ident.condition_number > 1e6) == warns
+        assert any(issubclass(w.category, NearSingular) for w in seen) == warns
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", NearSingular)
+        with pytest.raises(NearSingular, match="condition number 4"):
+            dyn.inverse_dynamics(m, q, z, z)
 
 
 def test_ik_honours_strokes_with_the_limit_qp():

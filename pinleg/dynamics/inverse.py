@@ -34,7 +34,14 @@ from pinleg.dynamics._common import (
 from pinleg.exceptions import UnknownName
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
-from pinleg.numerics.linalg import REACTION_RCOND, SVD, min_norm_reactions, velocity_basis_svd
+from pinleg.numerics.linalg import (
+    REACTION_RCOND,
+    SVD,
+    condition_number,
+    min_norm_reactions,
+    velocity_basis_svd,
+    warn_if_near_singular,
+)
 
 
 @dataclass(frozen=True)
@@ -57,6 +64,10 @@ class InverseDynamics:
             consistent motion.
         residual: ``max |S τ_act + J_loopᵀ λ − τ_tree|`` [N or N·m]: how well the actuators and
             loop reactions balance the tree (zero up to rounding when ``unbalanced`` is).
+        condition_number: Of the loop Jacobian's dependent block, the system this solve
+            inverted (1 without loops); above
+            :data:`~pinleg.numerics.linalg.LOOP_COND_WARN` the call warns
+            :class:`~pinleg.exceptions.NearSingular`.
     """
 
     tau_act: np.ndarray
@@ -65,6 +76,7 @@ class InverseDynamics:
     tau_tree: np.ndarray
     unbalanced: np.ndarray
     residual: float
+    condition_number: float = 1.0
 
     def loop_force(self, mech: Mechanism, name: str) -> np.ndarray:
         """Reaction at one cut joint (see ``loop_forces``), shape ``(3,)`` or ``(6,)``."""
@@ -146,7 +158,10 @@ def inverse_dynamics(
         if check_loops:
             kin.check_closed(mech, q, v, jac)
         g, svd = velocity_basis_svd(jac, ind, dep)
+        cond = condition_number(svd)
+        warn_if_near_singular(f"the inverse dynamics of {mech.name}", cond, mech.cond_warn)
     else:
+        cond = 1.0
         g, svd = np.eye(mech.nv)[:, ind], None
     t_ind = g.T @ tau_tree
     act, free = mech.actuator_columns, mech.free_columns
@@ -169,6 +184,7 @@ def inverse_dynamics(
         tau_tree=tau_tree,
         unbalanced=t_ind[free],
         residual=residual,
+        condition_number=cond,
     )
 
 

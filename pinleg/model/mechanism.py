@@ -22,7 +22,7 @@ import pinocchio as pin
 
 from pinleg.exceptions import DescriptionError, UnknownName, UnsupportedLoop
 from pinleg.model import closures as _closures
-from pinleg.numerics.linalg import RANK_RTOL, numerical_rank, velocity_basis_from
+from pinleg.numerics.linalg import LOOP_COND_WARN, RANK_RTOL, numerical_rank, velocity_basis_from
 
 #: Tolerance [m] on the loop residual of an assembled configuration.
 ASSEMBLY_TOL = 1e-12
@@ -58,6 +58,10 @@ class Mechanism:
         data: Scratch ``pin.Data`` for convenience functions (not part of equality).
         assembly_tol: Loop-residual tolerance [m] of this mechanism's assembly (default
             :data:`ASSEMBLY_TOL`; looser only for a description with a near-singular loop).
+        cond_warn: Condition number of the loop Jacobian's dependent block above which
+            results warn :class:`~pinleg.exceptions.NearSingular` (default
+            :data:`~pinleg.numerics.linalg.LOOP_COND_WARN`; higher only for a description
+            whose loop is near-degenerate everywhere by design, as Cassie's).
         visual_model: Visual geometry for the viewer when the format carries it outside a
             URDF (SDF meshes, example-robot-data); None for URDF robots, whose visuals the
             viewer reads from the file.
@@ -78,6 +82,7 @@ class Mechanism:
     q0: np.ndarray
     data: pin.Data = field(repr=False)
     assembly_tol: float = ASSEMBLY_TOL
+    cond_warn: float = LOOP_COND_WARN
     visual_model: pin.GeometryModel | None = field(default=None, repr=False)
 
     @cached_property

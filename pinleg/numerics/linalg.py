@@ -6,13 +6,17 @@ once; the kinematics and dynamics layers import them rather than typing literals
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import scipy.linalg
 
-from pinleg.exceptions import SingularConfiguration
+from pinleg.exceptions import NearSingular, SingularConfiguration
 
 #: Condition number of the dependent block of the loop Jacobian above which a pose is singular.
 LOOP_COND_MAX = 1e9
+#: Condition number of the dependent block above which results warn (NearSingular).
+LOOP_COND_WARN = 1e6
 #: Condition number of a foot Jacobian (in actuator space) above which a pose is singular.
 FOOT_COND_MAX = 1e8
 #: Relative tolerance of a numerical rank: singular values below ``RANK_RTOL · max(1, max|A|)``
@@ -49,6 +53,20 @@ def dependent_svd(jac: np.ndarray, dep: np.ndarray) -> SVD:
             "the loop Jacobian block of the dependent joints", cond, LOOP_COND_MAX
         )
     return u, s, vt
+
+
+def condition_number(svd: SVD | None) -> float:
+    """``σ_max / σ_min`` of a thin SVD (1 for None: no dependent velocity to solve for)."""
+    if svd is None:
+        return 1.0
+    s = svd[1]
+    return float(s[0] / s[-1]) if s[-1] > 0 else float("inf")
+
+
+def warn_if_near_singular(what: str, cond: float, warn_above: float = LOOP_COND_WARN) -> None:
+    """Warn :class:`~pinleg.exceptions.NearSingular` if ``cond`` exceeds ``warn_above``."""
+    if cond > warn_above:
+        warnings.warn(NearSingular(what, cond, warn_above), stacklevel=3)
 
 
 def velocity_basis_svd(

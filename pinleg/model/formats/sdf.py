@@ -474,6 +474,8 @@ def cassie_path() -> Path:
 
 #: Loop-residual tolerance [m] of Cassie's assembly (its knee-spring loop is nearly degenerate).
 CASSIE_ASSEMBLY_TOL = 1e-10
+#: Cassie's NearSingular threshold (its knee-spring loop is near-degenerate by design).
+CASSIE_COND_WARN = 1e8
 
 
 def load_cassie() -> Mechanism:
@@ -490,7 +492,9 @@ def load_cassie() -> Mechanism:
     # cassie.sdf's foot links have principal moments that no rigid body has (I1 + I2 < I3):
     # kept with a warning, as the file's data
     raw = load_sdf(cassie_path(), name="cassie", implausible_inertia="warn")
-    mech = dataclasses.replace(raw, assembly_tol=tol)
+    # the same loop's dependent block has a condition number of 1e6-1e7 at every pose: not a
+    # singular pose, the knee spring's geometry; results warn only a decade above it
+    mech = dataclasses.replace(raw, assembly_tol=tol, cond_warn=CASSIE_COND_WARN)
     lo, hi = mech.actuator_limits
     q = mech.q0.copy()
     q[mech.actuated_q] = np.clip(q[mech.actuated_q], lo, hi)
