@@ -622,3 +622,32 @@ def test_one_sign_convention_for_foot_forces(rng):
     tau = dyn.inverse_dynamics(m, q1, v1, a1, {"foot": force}).tau_act
     expected = np.linalg.solve(fs.J_v.T, fs.M @ pdd + fs.Cv + fs.gravity - force)
     assert np.allclose(tau, expected, atol=1e-6 * np.abs(expected).max())
+
+
+@pytest.mark.parametrize(
+    "name",
+    ["ostrich_leg", "ostrich", "demirel_leg", "hybrid_quadruped_leg", "hybrid_quadruped",
+     "three_link_biped", "sea_hopper", "cassie"],
+)
+def test_trajectory_and_one_sample_forms_agree(name, rng):
+    """≤ 1e-9 relative on every bundled robot and Cassie, whose ill-conditioned knee-spring
+    loop the fixed row partition used to get 3e-7 wrong (issue 11, item 6)."""
+    m = mech(name)
+    samples = [random_state(m, rng) for _ in range(30)]
+    q, v, a = (np.array(x) for x in zip(*samples, strict=True))
+    forces = {f: rng.normal(scale=50.0, size=(30, 3)) for f in m.feet}
+    traj = dyn.inverse_dynamics_trajectory(m, dyn.Motion(q, v, a), forces)
+    for k in range(30):
+        one = dyn.inverse_dynamics(m, q[k], v[k], a[k], {f: F[k] for f, F in forces.items()})
+        scale = max(1.0, np.abs(one.tau_act).max(initial=0.0))
+        assert np.abs(traj.tau_act[k] - one.tau_act).max(initial=0.0) <= 1e-9 * scale, k
+        assert np.abs(traj.unbalanced[k] - one.unbalanced).max(initial=0.0) <= 1e-9 * scale
+        if m.closures and not len(m.free_columns):
+            # redundant loop rows make the reactions statically indeterminate (each form
+            # reports its own choice); their generalized force J_loopᵀ λ is unique
+            jac = kin.loop_jacobian(m, q[k])
+            lam_scale = max(1.0, np.abs(one.loop_forces).max())
+            diff = jac.T @ (traj.loop_forces[k] - one.loop_forces)
+            assert np.abs(diff).max() <= 1e-8 * lam_scale * max(1.0, np.abs(jac).max()), k
+            if kin.loop_rank(m, q[k]) == len(jac):
+                assert np.abs(traj.loop_forces[k] - one.loop_forces).max() <= 1e-8 * lam_scale

@@ -17,6 +17,12 @@ The same mathematics as :func:`pinleg.dynamics.inverse_dynamics`, organised for 
   sample are a poor choice) is redone by the one-sample form, which returns its
   minimum-norm reactions or raises :class:`~pinleg.exceptions.SingularConfiguration`.
 
+Where the first sample's dependent block is ill-conditioned (condition number above
+:data:`PARTITION_COND_MAX`, as Cassie's knee-spring loop), a fixed partition would show its
+choice of rows in the result: every sample is then solved as the one-sample form solves it,
+from a (batched) SVD of all loop rows. The two forms agree to 1e-9 relative on every bundled
+robot and Cassie (``tests/test_dynamics.py``).
+
 With redundant constraints (four cables where two suffice) the loop reactions are statically
 indeterminate: this form reports the reactions carried by the rows ``R`` (the single-sample
 form, the minimum-norm ones). The actuator forces are the same either way.
@@ -71,6 +77,29 @@ def _pool(mech: Mechanism, threads: int) -> pin.ModelPool:
 #: allow, ``‖μ‖ max|J_R,dep| / ‖τ_dep‖``, is near a singular pose (the amplification is at
 #: most the block's condition number): the one-sample form redoes it.
 AMPLIFICATION_CHECK = 1e6
+
+
+#: Condition number of the first sample's dependent block above which the trajectory form
+#: solves every sample as the one-sample form does (an SVD of all loop rows) instead of a
+#: square solve on a fixed row partition: on an ill-conditioned block the partition's
+#: choice of rows shows in the result (Cassie's knee-spring loop, cond 1e6-1e7, differed
+#: from the one-sample form by 3e-7 relative).
+PARTITION_COND_MAX = 1e4
+
+
+def _svd_solve(jac_dep: np.ndarray, tau_dep: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``μ = U σ⁻¹ Vᵀ τ_dep`` per sample, from the SVD of ``J_dep (rows, n_dep, k)``.
+
+    The one-sample form's rule (:func:`pinleg.numerics.linalg.velocity_basis_svd`), batched:
+    ``J_depᵀ μ = τ_dep`` with ``μ`` in the range of ``J_dep``. Returns ``μ (k, rows)`` and
+    which samples exceed :data:`LOOP_COND_MAX` (the one-sample form decides those).
+    """
+    jd = np.transpose(jac_dep, (2, 0, 1))  # (k, rows, n_dep)
+    u, s, vt = np.linalg.svd(jd, full_matrices=False)
+    bad = ~(s[:, -1] > s[:, 0] / LOOP_COND_MAX)
+    safe = np.where(s > 0, s, 1.0)
+    mu = np.einsum("kmr,kr->km", u, np.einsum("krn,kn->kr", vt, tau_dep) / safe)
+    return mu, bad
 
 
 def amplified(jdt: np.ndarray, mu: np.ndarray, tau_dep: np.ndarray) -> np.ndarray:
@@ -149,6 +178,7 @@ def inverse_dynamics_trajectory(
     doubtful: list[int] = []
     if mech.closures or forces:
         rows = None
+        by_svd = False  # the dependent block too ill-conditioned for a fixed row partition
         chunks = _Chunks.of(mech)
         step = _Chunks.SIZE if chunks.batch is not None else n
         for lo in range(0, n, step):
@@ -158,10 +188,17 @@ def inverse_dynamics_trajectory(
             jac, open_by = chunks.jacobians(q[sl], block_forces, tau[sl])
             if check_loops and mech.closures:
                 _check_samples(mech, open_by, jac, v[sl], lo)
-            if rows is None and mech.closures:
-                rows = independent_rows(jac[:, dep, 0])
+            if rows is None and mech.closures and len(dep):
+                s = np.linalg.svd(jac[:, dep, 0], compute_uv=False)
+                by_svd = not s[-1] > s[0] / PARTITION_COND_MAX
+                rows = np.arange(len(jac)) if by_svd else independent_rows(jac[:, dep, 0])
             t_ind[sl] = tau[sl][:, ind]
-            if mech.closures and len(dep):
+            if by_svd:
+                mu, bad = _svd_solve(jac[:, dep], tau[sl][:, dep])
+                t_ind[sl] -= np.einsum("rcn,nr->nc", jac[:, ind], mu)
+                lam[sl] = mu
+                doubtful.extend(lo + np.flatnonzero(bad))
+            elif mech.closures and len(dep):
                 sel = jac[rows]
                 jdt = np.ascontiguousarray(np.transpose(sel[:, dep], (2, 1, 0)))
                 try:
