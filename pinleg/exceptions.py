@@ -287,3 +287,20 @@ class LoadInfeasible(PinlegError):
             f"the stance feet {self.feet} cannot carry the body load inside their "
             f"friction cones (force/moment residual {self.residual:.3g})"
         )
+
+
+class SimulationFailed(PinlegError):
+    """A simulation that could not go on; it carries what it computed up to then.
+
+    Attributes:
+        t: Time [s] of the last sample before the failure.
+        cause: What stopped it.
+        partial: The samples up to ``t`` (a :class:`~pinleg.dynamics.simulation.Simulation`).
+    """
+
+    def __init__(self, t: float, cause: str, partial: object):
+        self.t, self.cause, self.partial = float(t), cause, partial
+        super().__init__(
+            f"the simulation failed after t = {self.t:.6g} s: {cause} (the samples up to "
+            "then are in this error's .partial)"
+        )

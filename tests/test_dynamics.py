@@ -651,3 +651,62 @@ def test_trajectory_and_one_sample_forms_agree(name, rng):
             assert np.abs(diff).max() <= 1e-8 * lam_scale * max(1.0, np.abs(jac).max()), k
             if kin.loop_rank(m, q[k]) == len(jac):
                 assert np.abs(traj.loop_forces[k] - one.loop_forces).max() <= 1e-8 * lam_scale
+
+
+# --- simulation: error control, energy, limits, failures (issue 11, item 8) ---------------
+
+
+def test_a_long_passive_simulation_keeps_its_energy():
+    """10 s of the passive five-bar through its near-singular poses, sampled at 5 ms: the
+    fixed-step RK4 it replaces gained 1.6 J at 2 ms and aborted at 5 ms."""
+    m = mech("ostrich_leg")
+    sim = dyn.simulate(m, m.q0, np.zeros(m.nv), duration=10.0, dt=5e-3)
+    assert len(sim.t) == 2001 and sim.t[-1] == pytest.approx(10.0)
+    swing = sim.energy.max() - sim.energy.min()
+    kinetic = max(dyn.kinetic_energy(m, q, v) for q, v in zip(sim.q, sim.v, strict=True))
+    assert kinetic > 0.1 and swing < 1e-6 * kinetic  # it moves, and E stays (passive)
+    assert sim.energy_drift < 1e-6 * kinetic and np.all(sim.work == 0.0)
+    assert max(np.abs(kin.loop_residual(m, q)).max() for q in sim.q) <= 1e-10
+
+
+def test_simulation_reports_actuator_work_in_the_energy_balance():
+    m = mech("ostrich_leg")
+    sim = dyn.simulate(m, m.q0, np.zeros(m.nv), 0.5, 1e-3, tau_act=lambda t, q, v: [0.3, -0.2, 0])
+    assert abs(sim.work[-1]) > 1e-3  # the cranks do work ...
+    assert sim.energy_drift < 1e-8 * abs(sim.work[-1])  # ... and E − E₀ = W
+
+
+def test_joint_limits_are_reported_not_enforced_by_the_projection():
+    """The passive hybrid leg's cylinders run past their strokes at 0.185 s: reported, and
+    the loops stay closed (the projection used to stop at abad's limit and abort)."""
+    m = mech("hybrid_quadruped_leg")
+    sim = dyn.simulate(m, m.q0, np.zeros(m.nv), duration=0.3, dt=1e-3)
+    first = {}
+    for c in sim.limit_contacts:
+        first.setdefault(c.joint, c)
+    assert {"cyl2", "cyl4"} <= set(first) and 0.1 < first["cyl2"].t < 0.3
+    assert first["cyl2"].bound == -0.05 and first["cyl2"].value < -0.05
+    assert max(np.abs(kin.loop_residual(m, q)).max() for q in sim.q) <= 1e-10
+
+
+def test_a_failed_simulation_keeps_what_it_computed():
+    m = mech("ostrich_leg")
+
+    def torque(t, q, v):
+        return [np.nan, 0.0, 0.0] if t > 0.05 else [0.0, 0.0, 0.0]
+
+    with pytest.raises(exceptions.SimulationFailed, match="failed after t = 0.05") as err:
+        dyn.simulate(m, m.q0, np.zeros(m.nv), 1.0, 1e-2, tau_act=torque)
+    partial = err.value.partial
+    assert len(partial.t) == 6 and partial.t[-1] == pytest.approx(0.05)
+
+
+@pytest.mark.parametrize(
+    ("duration", "dt", "match"),
+    [(1.0, 0.0, "dt"), (1.0, -1e-3, "dt"), (-1.0, 1e-3, "duration"), (np.nan, 1e-3, "duration"),
+     (1.0, np.inf, "dt")],
+)
+def test_simulation_times_are_checked(duration, dt, match):
+    m = mech("ostrich_leg")
+    with pytest.raises(InvalidInput, match=match):
+        dyn.simulate(m, m.q0, np.zeros(m.nv), duration, dt)

@@ -17,11 +17,9 @@ from pinleg.dynamics.forward import (
     ForwardSolver,
     HeldActuators,
     RollingContact,
-    Simulation,
     constraint_rows,
     forward_dynamics,
     forward_solver,
-    simulate,
 )
 from pinleg.dynamics.hybrid import (
     Event,
@@ -65,6 +63,7 @@ from pinleg.dynamics.motion import (
     state_from_actuators,
     state_from_feet,
 )
+from pinleg.dynamics.simulation import LimitContact, Simulation, simulate
 from pinleg.dynamics.trajectory import TrajectoryInverseDynamics, inverse_dynamics_trajectory
 
 __all__ = [
@@ -91,6 +90,7 @@ __all__ = [
     "constraint_rows",
     "Impact",
     "InverseDynamics",
+    "LimitContact",
     "Motion",
     "PrescribedJump",
     "ReducedDynamics",

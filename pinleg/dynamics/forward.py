@@ -1,4 +1,4 @@
-"""Forward dynamics with loops and contacts, and a simulator that keeps the loops closed.
+"""Forward dynamics with loops and contacts.
 
 Contact kinds a :class:`ForwardSolver` takes: a foot name (a bilateral point contact, no
 slip: 3 rows), a :class:`RollingContact` (a wheel rolling without slipping on level ground:
@@ -7,9 +7,7 @@ slip: 3 rows), a :class:`RollingContact` (a wheel rolling without slipping on le
 ``forward_dynamics`` calls Pinocchio's ``constraintDynamics`` with the loop constraint models
 and one 3D point contact per active foot (proximal settings with ``mu > 0``, which makes the
 redundant rows of planar loops harmless), or ABA for an open chain without contacts.
-``simulate`` integrates with RK4 and projects every step back onto the loops (positions by
-assembly with the independent coordinates held, velocities by ``v = G v_ind``), reporting the
-drift it removed.
+:func:`pinleg.dynamics.simulate` (``dynamics.simulation``) integrates it.
 """
 
 from __future__ import annotations
@@ -33,7 +31,6 @@ from pinleg.dynamics._common import (
     has_mimic,
     mass_matrix,
 )
-from pinleg.dynamics.integrate import TorqueFn, project_onto_loops, rk4_step, torque_law
 from pinleg.exceptions import NonFiniteResult, UnknownName
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
@@ -125,7 +122,7 @@ class ForwardSolver:
     constraint models do not express, and mimic joints, which its ``constraintDynamics``
     refuses, are solved with pinleg's KKT system instead (:func:`constraint_rows`).
     :func:`forward_solver` returns the cached solver of a mechanism and contact set;
-    :func:`forward_dynamics` and :func:`simulate` use it.
+    :func:`forward_dynamics` and :func:`pinleg.dynamics.simulate` use it.
     """
 
     def __init__(self, mech: Mechanism, contacts: Sequence[Contact] = ()):
@@ -400,83 +397,3 @@ def _reactions(
         row += n
     contact = np.reshape(np.concatenate(points), (-1, 3)) if points else _NO_CONTACTS
     return loops, contact, np.concatenate(held) if held else _NO_ROWS
-
-
-@dataclass(frozen=True)
-class Simulation:
-    """A simulated trajectory.
-
-    Attributes:
-        t: Times [s], shape ``(N,)``.
-        q: Configurations, shape ``(N, nq)``.
-        v: Velocities, shape ``(N, nv)``.
-        tau_act: Actuator forces applied on each step [N or N·m], shape ``(N, n_act)``.
-        position_drift: Max loop residual removed by the projection after each step [m],
-            shape ``(N,)``.
-        velocity_drift: Max ``|J v|`` removed after each step [m/s], shape ``(N,)``.
-    """
-
-    t: np.ndarray
-    q: np.ndarray
-    v: np.ndarray
-    tau_act: np.ndarray
-    position_drift: np.ndarray
-    velocity_drift: np.ndarray
-
-
-
-
-
-
-
-
-
-
-
-
-def simulate(
-    mech: Mechanism,
-    q0: ArrayLike,
-    v0: ArrayLike,
-    duration: float,
-    dt: float,
-    tau_act: TorqueFn | None = None,
-    contacts: Sequence[Contact] = (),
-) -> Simulation:
-    """Integrate the closed-chain dynamics with RK4 and loop projection.
-
-    Args:
-        mech: The mechanism.
-        q0: Initial configuration (closed loops), shape ``(nq,)``.
-        v0: Initial loop-consistent velocity, shape ``(nv,)``.
-        duration: Simulated time [s].
-        dt: Step [s].
-        tau_act: ``(t, q, v) -> τ_act`` [N or N·m] (default: zero, a passive mechanism).
-        contacts: Contacts held throughout (feet, rolling wheels, held actuators).
-
-    Returns:
-        The :class:`Simulation`, ``N = round(duration / dt) + 1`` samples.
-    """
-    q, v = check_state(mech, q0, v0)
-    n = int(round(duration / dt))
-    torque = torque_law(mech, tau_act)
-    solver = forward_solver(mech, contacts)
-
-    def accel(t: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
-        return solver.accelerations(qq, vv, torque(t, qq, vv))
-
-    model = mech.model
-    ts, qs, vs, taus, pd, vd = [0.0], [q], [v], [torque(0.0, q, v)], [0.0], [0.0]
-    for k in range(n):
-        t = k * dt
-        q, v = rk4_step(model, accel, t, q, v, dt)
-        q, v, dp, dv = project_onto_loops(mech, q, v)
-        ts.append(t + dt)
-        qs.append(q)
-        vs.append(v)
-        taus.append(torque(t + dt, q, v))
-        pd.append(dp)
-        vd.append(dv)
-    return Simulation(
-        np.array(ts), np.array(qs), np.array(vs), np.array(taus), np.array(pd), np.array(vd)
-    )

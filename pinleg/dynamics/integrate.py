@@ -8,6 +8,9 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg import kinematics as kin
+from pinleg.exceptions import LoopNotClosed
+from pinleg.kinematics.loops import worst_loops
+from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics import linalg
 
@@ -53,21 +56,37 @@ def rk4_step(
 
 
 def project_onto_loops(
-    mech: Mechanism, q: np.ndarray, v: np.ndarray
+    mech: Mechanism, q: np.ndarray, v: np.ndarray, tol: float | None = None
 ) -> tuple[np.ndarray, np.ndarray, float, float]:
     """Project a state back onto the loops after an integration step.
 
-    Positions are closed by assembly with the independent coordinates held; velocities are
-    ``v = G v_ind``.
+    Positions are closed by Gauss-Newton on the dependent coordinates with the independent
+    ones held, **joint limits not enforced**: the dynamics does not know them, so a
+    projection that stopped at a limit would leave the loops open (simulations report
+    limit contacts instead); velocities are ``v = G v_ind``.
+
+    Args:
+        mech: The mechanism.
+        q: Configuration after the step, shape ``(nq,)``.
+        v: Velocity after the step, shape ``(nv,)``.
+        tol: Loop tolerance [m] of the projection (default ``mech.assembly_tol``).
 
     Returns:
         ``(q, v, position_drift [m], velocity_drift [m/s])``: the projected state and the
         largest loop residual and ``|J v|`` it removed.
+
+    Raises:
+        LoopNotClosed: The loops cannot be closed near ``q`` (a singular pose).
     """
     if not mech.closures:
         return q, v, 0.0, 0.0
+    tol = mech.assembly_tol if tol is None else tol
     pos = float(np.max(np.abs(kin.loop_residual(mech, q))))
-    qp = kin.assemble(mech, q_guess=q)
+    res = _closures.close(mech.model, mech.data, mech.closures, q, mech.dependent_v, tol, False)
+    if not res.converged:
+        worst = worst_loops(mech, res.residual, tol)
+        raise LoopNotClosed(res.norm, tol, worst, "the projection after a step failed")
+    qp = res.q
     jac = kin.loop_jacobian(mech, qp)
     vel = float(np.max(np.abs(jac @ v)))
     g = linalg.velocity_basis_from(jac, mech.independent_v, mech.dependent_v)
