@@ -676,17 +676,41 @@ def test_simulation_reports_actuator_work_in_the_energy_balance():
     assert sim.energy_drift < 1e-8 * abs(sim.work[-1])  # ... and E − E₀ = W
 
 
-def test_joint_limits_are_reported_not_enforced_by_the_projection():
-    """The passive hybrid leg's cylinders run past their strokes at 0.185 s: reported, and
-    the loops stay closed (the projection used to stop at abad's limit and abort)."""
+def test_joint_limits_are_hard_stops_by_default():
+    """The passive hybrid leg's cylinders reach the ends of their strokes at 0.185 s: they
+    stop in an inelastic impact and stay held, the loops closed and the energy balance
+    closing with the impact losses; the projection used to stop at abad's limit and abort."""
     m = mech("hybrid_quadruped_leg")
     sim = dyn.simulate(m, m.q0, np.zeros(m.nv), duration=0.3, dt=1e-3)
-    first = {}
-    for c in sim.limit_contacts:
-        first.setdefault(c.joint, c)
-    assert {"cyl2", "cyl4"} <= set(first) and 0.1 < first["cyl2"].t < 0.3
-    assert first["cyl2"].bound == -0.05 and first["cyl2"].value < -0.05
+    hits = {s.joint: s for s in sim.stops if s.kind == "hit"}
+    assert {"cyl2", "cyl4"} <= set(hits) and 0.1 < hits["cyl2"].t < 0.3
+    assert hits["cyl2"].bound == -0.05 and hits["cyl2"].loss > 0
+    cyl2 = m.model.joints[m.model.getJointId("cyl2")].idx_q
+    assert sim.q[:, cyl2].min() >= -0.05 - 1e-8  # it never passes its stroke
+    assert not sim.limit_contacts
+    assert sim.losses[-1] == pytest.approx(sum(s.loss for s in sim.stops))
+    assert sim.energy_drift < 1e-8 * sim.losses[-1]
     assert max(np.abs(kin.loop_residual(m, q)).max() for q in sim.q) <= 1e-10
+    free = dyn.simulate(m, m.q0, np.zeros(m.nv), 0.3, 1e-3, joint_limits="ignore")
+    assert not free.stops and "cyl2" in {c.joint for c in free.limit_contacts}
+    assert free.q[:, cyl2].min() < -0.05
+
+
+def test_a_stop_releases_a_joint_that_is_pulled_away():
+    """A crank driven into its stop is held there, then released when the torque reverses."""
+    m = mech("ostrich_leg")
+    hi = m.model.upperPositionLimit[m.actuated_q[0]]
+
+    def torque(t, q, v):
+        return [2.0 if t < 0.4 else -2.0, 0.0, 0.0]
+
+    sim = dyn.simulate(m, m.q0, np.zeros(m.nv), 0.8, 2e-3, tau_act=torque)
+    kinds = [(s.joint, s.kind) for s in sim.stops]
+    assert ("crank_O", "hit") in kinds and ("crank_O", "release") in kinds, kinds
+    release = next(s for s in sim.stops if s.kind == "release")
+    assert release.t == pytest.approx(0.4, abs=1e-6) and release.bound == hi
+    assert sim.q[-1, m.actuated_q[0]] < hi - 1e-3  # it left the stop
+    assert sim.energy_drift < 1e-6 * max(1.0, abs(sim.work).max())
 
 
 def test_a_failed_simulation_keeps_what_it_computed():

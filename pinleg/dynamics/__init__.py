@@ -16,6 +16,7 @@ from pinleg.dynamics.forward import (
     ForwardDynamics,
     ForwardSolver,
     HeldActuators,
+    HeldJoints,
     RollingContact,
     constraint_rows,
     forward_dynamics,
@@ -63,7 +64,7 @@ from pinleg.dynamics.motion import (
     state_from_actuators,
     state_from_feet,
 )
-from pinleg.dynamics.simulation import LimitContact, Simulation, simulate
+from pinleg.dynamics.simulation import JointStop, LimitContact, Simulation, simulate
 from pinleg.dynamics.trajectory import TrajectoryInverseDynamics, inverse_dynamics_trajectory
 
 __all__ = [
@@ -86,10 +87,12 @@ __all__ = [
     "ForwardDynamics",
     "ForwardSolver",
     "HeldActuators",
+    "HeldJoints",
     "RollingContact",
     "constraint_rows",
     "Impact",
     "InverseDynamics",
+    "JointStop",
     "LimitContact",
     "Motion",
     "PrescribedJump",

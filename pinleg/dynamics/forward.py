@@ -31,7 +31,7 @@ from pinleg.dynamics._common import (
     has_mimic,
     mass_matrix,
 )
-from pinleg.exceptions import NonFiniteResult, UnknownName
+from pinleg.exceptions import InvalidInput, NonFiniteResult, UnknownName
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.checks import as_vector
@@ -89,8 +89,42 @@ class HeldActuators:
 
     actuators: tuple[str, ...]
 
+    def v_indices(self, mech: Mechanism) -> list[int]:
+        """Their indices into ``v``."""
+        return [int(mech.actuated_v[mech.actuator_index(a)]) for a in self.actuators]
 
-Contact = str | RollingContact | HeldActuators
+
+@dataclass(frozen=True)
+class HeldJoints:
+    """One-dof joints held still: ``q̇_j = 0`` for each (1 row each), as at a hard stop.
+
+    Attributes:
+        joints: Joint names (revolute or prismatic, actuated or passive).
+    """
+
+    joints: tuple[str, ...]
+
+    def v_indices(self, mech: Mechanism) -> list[int]:
+        """Their indices into ``v``.
+
+        Raises:
+            UnknownName: A joint the model does not have.
+            InvalidInput: A joint that is not one-dof.
+        """
+        names = list(mech.model.names)
+        out = []
+        for jn in self.joints:
+            if jn not in names:
+                raise UnknownName("joint", jn, names[1:], mech.name)
+            joint = mech.model.joints[names.index(jn)]
+            if joint.nv != 1:
+                raise InvalidInput("HeldJoints", f"{jn!r} is not a one-dof joint")
+            out.append(int(joint.idx_v))
+        return out
+
+
+Contact = str | RollingContact | HeldActuators | HeldJoints
+_HELD = (HeldActuators, HeldJoints)
 
 
 @dataclass(frozen=True)
@@ -104,7 +138,8 @@ class ForwardDynamics:
         contact_forces: Force the ground exerts on each foot and rolling wheel of the
             contacts, world axes [N], shape ``(n_contacts, 3)``, in the contacts' order.
         held_forces: Force or torque each held actuator's servo supplies [N or N·m], in the
-            order of the :class:`HeldActuators` contacts.
+            order of the :class:`HeldActuators` and :class:`HeldJoints` contacts (the
+            generalized force on each held coordinate).
     """
 
     a: np.ndarray
@@ -303,9 +338,8 @@ def _check_contacts(mech: Mechanism, contacts: tuple[Contact, ...]) -> None:
     for c in contacts:
         if isinstance(c, RollingContact) and c.wheel not in names:
             raise UnknownName("wheel joint", c.wheel, names[1:], mech.name)
-        if isinstance(c, HeldActuators):
-            for a in c.actuators:
-                mech.actuator_index(a)
+        if isinstance(c, _HELD):
+            c.v_indices(mech)
 
 
 def constraint_rows(
@@ -346,7 +380,7 @@ def constraint_rows(
             gamma[2] += 2 * c.baumgarte * (jac[2] @ v) + c.baumgarte**2 * height_error
             drift.append(gamma)
         else:
-            idx = [mech.actuated_v[mech.actuator_index(a)] for a in c.actuators]
+            idx = c.v_indices(mech)
             rows.append(np.eye(model.nv)[idx])
             drift.append(np.zeros(len(idx)))
     return np.vstack(rows), np.concatenate(drift)
@@ -392,8 +426,8 @@ def _reactions(
     points: list[np.ndarray] = []
     held: list[np.ndarray] = []
     for c in contacts:
-        n = len(c.actuators) if isinstance(c, HeldActuators) else 3
-        (held if isinstance(c, HeldActuators) else points).append(lam[row : row + n])
+        n = len(c.v_indices(mech)) if isinstance(c, _HELD) else 3
+        (held if isinstance(c, _HELD) else points).append(lam[row : row + n])
         row += n
     contact = np.reshape(np.concatenate(points), (-1, 3)) if points else _NO_CONTACTS
     return loops, contact, np.concatenate(held) if held else _NO_ROWS

@@ -10,11 +10,18 @@ configuration is a vector). At each sample the state is projected back onto the 
 a tolerance matched to the integrator's, **without** enforcing joint limits (see below),
 and the projection's correction is reported.
 
+Joint limits are hard stops by default (``joint_limits="stop"``): a one-dof joint that
+reaches a limit stops in an inelastic impact (the loops and contacts kept, as
+:func:`~pinleg.dynamics.impact` keeps them) and is held there (:class:`HeldJoints`) until
+the stop's reaction would have to pull, when it is released. Both events are located by
+the integrator's event detection. ``joint_limits="ignore"`` lets joints pass their limits,
+as Pinocchio's dynamics does, and reports where they are.
+
 Reported with the motion (:class:`Simulation`): the loop drift the projection removed,
 the mechanical energy and the actuator work at every sample (so ``E − E₀ − W`` is the
 integration's energy error; zero for an exact solution, since loops and held contacts do no
-work), and every sample where a one-dof joint lies beyond its limits (the dynamics, like
-Pinocchio's, ignores joint limits; they are reported, not enforced).
+work; the stops' impacts dissipate what ``losses`` records), the stop events, and every
+sample where a one-dof joint lies beyond its limits.
 
 A run that fails (a singular pose the projection cannot close, non-finite accelerations)
 raises :class:`~pinleg.exceptions.SimulationFailed` carrying everything computed up to the
@@ -24,8 +31,9 @@ failure and the cause.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -33,9 +41,15 @@ import scipy.integrate
 from numpy.typing import ArrayLike
 
 from pinleg import kinematics as kin
-from pinleg.dynamics._common import check_state
-from pinleg.dynamics.energy import mechanical_energy
-from pinleg.dynamics.forward import Contact, forward_solver
+from pinleg.dynamics._common import check_state, mass_matrix
+from pinleg.dynamics.energy import kinetic_energy, mechanical_energy
+from pinleg.dynamics.forward import (
+    Contact,
+    HeldJoints,
+    constraint_rows,
+    forward_dynamics,
+    forward_solver,
+)
 from pinleg.dynamics.integrate import TorqueFn, project_onto_loops, torque_law
 from pinleg.exceptions import InvalidInput, PinlegError, SimulationFailed
 from pinleg.model.mechanism import Mechanism
@@ -44,6 +58,9 @@ from pinleg.numerics.lsq import bounded_v
 #: Default relative and absolute tolerances of the integrator (per step, on q and v).
 RTOL = 1e-9
 ATOL = 1e-10
+#: A hard stop releases its joint when its reaction pulls by more than this fraction of the
+#: robot's largest gravity load (``max |RNEA(q0, 0, 0)|``) [1].
+RELEASE_RTOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -64,6 +81,26 @@ class LimitContact:
 
 
 @dataclass(frozen=True)
+class JointStop:
+    """A joint meeting one of its limits (a hard stop), or leaving it.
+
+    Attributes:
+        t: Time [s].
+        joint: Joint name.
+        bound: The limit [rad or m].
+        kind: ``"hit"`` (an inelastic impact stops the joint, which is then held) or
+            ``"release"`` (the stop's reaction would pull: the joint leaves the limit).
+        loss: Kinetic energy the impact dissipated [J] (0 for a release).
+    """
+
+    t: float
+    joint: str
+    bound: float
+    kind: str
+    loss: float
+
+
+@dataclass(frozen=True)
 class Simulation:
     """A simulated trajectory.
 
@@ -78,7 +115,10 @@ class Simulation:
         energy: Mechanical energy (kinetic plus gravitational) at each sample [J], ``(N,)``.
         work: Work done by the actuators since the start [J], shape ``(N,)`` (their power
             ``τ · q̇_act`` integrated with the motion, to the integrator's tolerance).
-        limit_contacts: The samples at which a joint lies beyond its limits.
+        limit_contacts: The samples at which a joint lies beyond its limits (with hard
+            stops, only by the event tolerance).
+        stops: The hard-stop events, in time order.
+        losses: Kinetic energy dissipated by hard-stop impacts since the start [J], ``(N,)``.
         evaluations: Accelerations the integrator computed (its right-hand-side calls; DOP853
             takes 12 per step, so about ``evaluations / 12`` steps).
     """
@@ -92,14 +132,20 @@ class Simulation:
     energy: np.ndarray = field(default_factory=lambda: np.zeros(0))
     work: np.ndarray = field(default_factory=lambda: np.zeros(0))
     limit_contacts: tuple[LimitContact, ...] = ()
+    stops: tuple[JointStop, ...] = ()
+    losses: np.ndarray = field(default_factory=lambda: np.zeros(0))
     evaluations: int = 0
 
     @property
     def energy_error(self) -> np.ndarray:
-        """``E − E₀ − W`` at each sample [J]: the energy the integration made or lost."""
+        """``E − E₀ − W + losses`` at each sample [J]: what the integration made or lost.
+
+        The actuators' work and the stops' impact losses are accounted for.
+        """
         if not len(self.energy):
             return np.zeros(0)
-        return self.energy - self.energy[0] - self.work
+        losses = self.losses if len(self.losses) else 0.0
+        return self.energy - self.energy[0] - self.work + losses
 
     @property
     def energy_drift(self) -> float:
@@ -131,6 +177,35 @@ def _limit_contacts(mech: Mechanism, t: float, q: np.ndarray) -> list[LimitConta
     return out
 
 
+def _stop_impact(
+    mech: Mechanism, q: np.ndarray, v: np.ndarray, contacts: tuple[Contact, ...]
+) -> np.ndarray:
+    """Velocity after an inelastic impact that brings the constraint rows to rest.
+
+    ``[[M, −Jᵀ], [J, 0]] (v⁺, Λ) = (M v⁻, 0)``, ``J`` the loops, the contacts and the held
+    joints (minimum-norm ``Λ`` where rows are redundant).
+    """
+    m = mass_matrix(mech, q)
+    jac, _ = constraint_rows(mech, q, v, contacts)
+    nc = len(jac)
+    kkt = np.block([[m, -jac.T], [jac, np.zeros((nc, nc))]])
+    rhs = np.concatenate([m @ v, np.zeros(nc)])
+    return np.linalg.lstsq(kkt, rhs, rcond=1e-14)[0][: mech.nv]
+
+
+def _bounded_joints(mech: Mechanism) -> list[tuple[str, int, int, float, float]]:
+    """``(name, q index, v index, lower, upper)`` of the one-dof joints with finite limits."""
+    model = mech.model
+    out = []
+    for j in range(1, model.njoints):
+        jm = model.joints[j]
+        if jm.nq == 1 and jm.nv == 1:
+            lo, hi = model.lowerPositionLimit[jm.idx_q], model.upperPositionLimit[jm.idx_q]
+            if np.isfinite(lo) and np.isfinite(hi) and hi - lo < 1e9:
+                out.append((model.names[j], jm.idx_q, jm.idx_v, float(lo), float(hi)))
+    return out
+
+
 def simulate(
     mech: Mechanism,
     q0: ArrayLike,
@@ -141,6 +216,8 @@ def simulate(
     contacts: Sequence[Contact] = (),
     rtol: float = RTOL,
     atol: float = ATOL,
+    joint_limits: str = "stop",
+    max_stops: int = 1000,
 ) -> Simulation:
     """Integrate the closed-chain dynamics with error control, keeping the loops closed.
 
@@ -151,37 +228,57 @@ def simulate(
         duration: Simulated time [s], ``>= 0``.
         dt: Sampling interval [s], ``> 0`` (the integrator chooses its own steps).
         tau_act: ``(t, q, v) -> τ_act`` [N or N·m] (default: zero, a passive mechanism).
-        contacts: Contacts held throughout (feet, rolling wheels, held actuators).
+        contacts: Contacts held throughout (feet, rolling wheels, held actuators or joints).
         rtol: Relative tolerance of the integrator.
         atol: Absolute tolerance of the integrator [m, rad, m/s, rad/s]; the loop
             projection closes the loops to ``max(atol, mech.assembly_tol)`` [m].
+        joint_limits: ``"stop"`` (hard stops, the default) or ``"ignore"`` (joints pass
+            their limits; ``limit_contacts`` reports where).
+        max_stops: Most stop events allowed (a joint chattering on its stop fails the run).
 
     Returns:
         The :class:`Simulation`, ``N = round(duration / dt) + 1`` samples.
 
     Raises:
-        InvalidInput: A negative or non-finite ``duration``, ``dt <= 0``, bad states.
+        InvalidInput: A negative or non-finite ``duration``, ``dt <= 0``, bad states, an
+            unknown ``joint_limits``.
         LoopNotClosed: ``q0`` or ``v0`` breaks the loops.
         SimulationFailed: The run failed part-way; it carries the samples computed up to
             the failure (``partial``) and the cause.
     """
     n = _check_times(duration, dt)
+    if joint_limits not in ("stop", "ignore"):
+        raise InvalidInput("joint_limits", f"'stop' or 'ignore', got {joint_limits!r}")
     q, v = check_state(mech, q0, v0)
     kin.check_closed(mech, q, v)
     torque = torque_law(mech, tau_act)
-    solver = forward_solver(mech, contacts)
+    base_contacts = tuple(contacts)
     model = mech.model
     nv = mech.nv
     euclidean = mech.nq == nv
     proj_tol = max(atol, mech.assembly_tol)
-    record: dict[str, list] = {k: [] for k in ("t", "q", "v", "tau", "pd", "vd", "e", "w")}
+    bounded = _bounded_joints(mech) if joint_limits == "stop" else []
+    held: dict[int, tuple[str, float, float]] = {}  # v index -> (joint, bound, side ±1)
+    record: dict[str, list] = {k: [] for k in ("t", "q", "v", "tau", "pd", "vd", "e", "w", "l")}
     limits: list[LimitContact] = []
+    stops: list[JointStop] = []
     evaluations = 0
+    work = loss = 0.0
+    # a stop lets go when it would have to pull by more than this [N or N·m] (rounding of
+    # a joint resting on its stop in equilibrium must not release and re-hit it)
+    release_tol = RELEASE_RTOL * max(
+        1.0, float(np.abs(pin.rnea(model, mech.data, q, np.zeros(nv), np.zeros(nv))).max())
+    )
 
-    def keep(t: float, qq: np.ndarray, vv: np.ndarray, dp: float, dv: float, w: float) -> None:
+    def current() -> tuple[Contact, ...]:
+        if not held:
+            return base_contacts
+        return (*base_contacts, HeldJoints(tuple(held[iv][0] for iv in sorted(held))))
+
+    def keep(t: float, qq: np.ndarray, vv: np.ndarray, dp: float, dv: float) -> None:
         tau = np.asarray(torque(t, qq, vv), dtype=float)
-        values = (t, qq, vv, tau, dp, dv, w)
-        for key, value in zip(("t", "q", "v", "tau", "pd", "vd", "w"), values, strict=True):
+        values = (t, qq, vv, tau, dp, dv, work, loss)
+        for key, value in zip(("t", "q", "v", "tau", "pd", "vd", "w", "l"), values, strict=True):
             record[key].append(value)
         record["e"].append(mechanical_energy(mech, qq, vv))
         limits.extend(_limit_contacts(mech, t, qq))
@@ -197,42 +294,113 @@ def simulate(
             energy=np.array(record["e"]),
             work=np.array(record["w"]),
             limit_contacts=tuple(limits),
+            stops=tuple(stops),
+            losses=np.array(record["l"]),
             evaluations=evaluations,
         )
 
-    work = 0.0
-    keep(0.0, q, v, 0.0, 0.0, work)
+    def held_reactions(t: float, qq: np.ndarray, vv: np.ndarray, cs: tuple) -> np.ndarray:
+        """The stops' generalized forces on the held joints, in sorted v-index order."""
+        fd = forward_dynamics(
+            mech, qq, vv, torque(t, qq, vv), cs, forces=True, check_loops=False
+        )
+        return fd.held_forces[len(fd.held_forces) - len(held) :]
+
+    keep(0.0, q, v, 0.0, 0.0)
     for k in range(n):
-        t0 = k * dt
-        q_start = q
+        t, t_end = k * dt, (k + 1) * dt
+        dp = dv = 0.0
+        while t < t_end:
+            cs = current()
+            solver = forward_solver(mech, cs)
+            q_start = q
+            order = sorted(held)
 
-        def rhs(t: float, y: np.ndarray, q_start: np.ndarray = q_start) -> np.ndarray:
-            """``(δ̇, v̇, Ẇ)``: the last entry is the actuators' power ``τ · q̇_act``."""
-            delta, vel = y[:nv], y[nv : 2 * nv]
-            qq = pin.integrate(model, q_start, delta)
-            tau = np.asarray(torque(t, qq, vel), dtype=float)
-            acc = solver.accelerations(qq, vel, tau)
-            power = [float(tau @ vel[mech.actuated_v])]
-            if euclidean:
-                return np.concatenate([vel, acc, power])
-            jac = pin.dIntegrate(model, q_start, delta, pin.ArgumentPosition.ARG1)
-            return np.concatenate([np.linalg.solve(jac, vel), acc, power])
+            def rhs(
+                tt: float, y: np.ndarray, q_start: np.ndarray = q_start, solver: Any = solver
+            ) -> np.ndarray:
+                """``(δ̇, v̇, Ẇ)``: the last entry is the actuators' power ``τ · q̇_act``."""
+                delta, vel = y[:nv], y[nv : 2 * nv]
+                qq = pin.integrate(model, q_start, delta)
+                tau = np.asarray(torque(tt, qq, vel), dtype=float)
+                acc = solver.accelerations(qq, vel, tau)
+                power = [float(tau @ vel[mech.actuated_v])]
+                if euclidean:
+                    return np.concatenate([vel, acc, power])
+                jac = pin.dIntegrate(model, q_start, delta, pin.ArgumentPosition.ARG1)
+                return np.concatenate([np.linalg.solve(jac, vel), acc, power])
 
-        try:
-            sol = scipy.integrate.solve_ivp(
-                rhs, (t0, t0 + dt), np.concatenate([np.zeros(nv), v, [work]]),
-                method="DOP853", rtol=rtol, atol=atol,
-            )
-            evaluations += int(sol.nfev)
-            if not sol.success:
-                raise SimulationFailed(t0, f"the integrator stopped: {sol.message}", result())
-            y = sol.y[:, -1]
-            q_new = pin.integrate(model, q_start, y[:nv])
-            q, v, dp, dv = project_onto_loops(mech, q_new, y[nv : 2 * nv], proj_tol)
-            work = float(y[-1])
-        except SimulationFailed:
-            raise
-        except PinlegError as err:
-            raise SimulationFailed(t0, str(err), result()) from err
-        keep(t0 + dt, q, v, dp, dv, work)
+            events: list[Callable[..., float]] = []
+            meaning: list[tuple[str, int, str, float, float]] = []
+            for name, iq, iv, lo, hi in bounded:
+                if iv in held:
+                    continue
+                for bound, side in ((lo, 1.0), (hi, -1.0)):
+
+                    def hit(tt: float, y: np.ndarray, iq: int = iq, iv: int = iv,
+                            bound: float = bound, side: float = side,
+                            q_start: np.ndarray = q_start) -> float:
+                        return side * (q_start[iq] + y[iv] - bound)
+
+                    hit.terminal, hit.direction = True, -1  # type: ignore[attr-defined]
+                    events.append(hit)
+                    meaning.append(("hit", iv, name, bound, side))
+            for rank, iv in enumerate(order):
+
+                def release(tt: float, y: np.ndarray, rank: int = rank, iv: int = iv,
+                            q_start: np.ndarray = q_start, cs: tuple = cs) -> float:
+                    qq = pin.integrate(model, q_start, y[:nv])
+                    reaction = held_reactions(tt, qq, y[nv : 2 * nv], cs)[rank]
+                    return held[iv][2] * reaction + release_tol
+
+                release.terminal, release.direction = True, -1  # type: ignore[attr-defined]
+                events.append(release)
+                meaning.append(("release", iv, held[iv][0], held[iv][1], held[iv][2]))
+            try:
+                sol = scipy.integrate.solve_ivp(
+                    rhs, (t, t_end), np.concatenate([np.zeros(nv), v, [work]]),
+                    method="DOP853", rtol=rtol, atol=atol, events=events or None,
+                )
+                evaluations += int(sol.nfev)
+                if sol.status < 0:
+                    raise SimulationFailed(t, f"the integrator stopped: {sol.message}", result())
+                fired = [
+                    (float(te[0]), i) for i, te in enumerate(sol.t_events or []) if len(te)
+                ]
+                if fired:
+                    t_e, i = min(fired)
+                    y = sol.y_events[i][0]
+                else:
+                    t_e, y = t_end, sol.y[:, -1]
+                q_new = pin.integrate(model, q_start, y[:nv])
+                q, v, dp_k, dv_k = project_onto_loops(mech, q_new, y[nv : 2 * nv], proj_tol)
+                dp, dv = max(dp, dp_k), max(dv, dv_k)
+                work = float(y[-1])
+                if fired:
+                    kind, iv, name, bound, side = meaning[i]
+                    if kind == "hit":
+                        held[iv] = (name, bound, side)
+                        v_plus = _stop_impact(mech, q, v, current())
+                        lost = kinetic_energy(mech, q, v) - kinetic_energy(mech, q, v_plus)
+                        v, loss = v_plus, loss + lost
+                        stops.append(JointStop(t_e, name, bound, "hit", lost))
+                        # a stop that would have to pull at once does not hold the joint
+                        reaction = held_reactions(t_e, q, v, current())[sorted(held).index(iv)]
+                        if side * reaction < -release_tol:
+                            del held[iv]
+                            stops.append(JointStop(t_e, name, bound, "release", 0.0))
+                    else:
+                        del held[iv]
+                        stops.append(JointStop(t_e, name, bound, "release", 0.0))
+                    if len(stops) > max_stops:
+                        raise SimulationFailed(
+                            t_e, f"more than {max_stops} stop events (a joint chattering on "
+                            "its stop?); raise max_stops or use joint_limits='ignore'", result()
+                        )
+                t = t_e
+            except SimulationFailed:
+                raise
+            except PinlegError as err:
+                raise SimulationFailed(t, str(err), result()) from err
+        keep(t_end, q, v, dp, dv)
     return result()
