@@ -130,3 +130,41 @@ def test_links_without_visuals_get_simple_geometry(tmp_path):
     assert all(
         mech("hybrid_quadruped_leg").model.inertias[j].mass == 0 for j in full._skeleton_joints
     )
+
+
+def test_a_static_export_prints_nothing(tmp_path, capsys):
+    """No 'You can open the visualizer' line for a page that needs no server (item 14)."""
+    view = viz.Viewer(mech("ostrich_leg"))
+    view.save_html(tmp_path / "leg.html")
+    assert capsys.readouterr().out == ""
+
+
+def test_pinleg_show_frees_its_port_on_sigterm():
+    """SIGTERM to 'pinleg show' ends its meshcat server too (it used to hold the port)."""
+    import re
+    import signal
+    import socket
+    import subprocess
+    import sys
+    import time
+
+    proc = subprocess.Popen(
+        [sys.executable, "-c", "from pinleg.app.cli import main; main(['show', 'ostrich_leg'])"],
+        stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+    )
+    try:
+        line = proc.stdout.readline()
+        port = int(re.search(r":(\d+)/", line).group(1))
+        with socket.create_connection(("127.0.0.1", port), timeout=5):
+            pass  # the server is up
+        proc.send_signal(signal.SIGTERM)
+        assert proc.wait(timeout=20) == 0
+    finally:
+        proc.kill()
+    for _ in range(50):  # the server child exits with it
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=0.2).close()
+        except OSError:
+            return
+        time.sleep(0.1)
+    raise AssertionError(f"port {port} is still served after SIGTERM")

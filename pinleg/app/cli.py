@@ -83,7 +83,12 @@ def _cmd_show(args: argparse.Namespace) -> int:
         path = view.save_html(args.html)
         print(f"wrote {path} (open it in a browser; no server needed)")
         return 0
-    print(f"viewer at {view.url}  (Ctrl-C to stop)")
+    import signal
+
+    # SIGTERM exits through Python, so the meshcat server (a child process, killed at exit)
+    # does not outlive the command holding its port
+    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(0))
+    print(f"viewer at {view.url}  (Ctrl-C to stop)", flush=True)
     try:
         while True:
             time.sleep(1.0)

@@ -10,6 +10,8 @@ page that plays them with no server.
 
 from __future__ import annotations
 
+import contextlib
+import io
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -87,7 +89,12 @@ class Viewer:
         self, mech: Mechanism, visualizer: meshcat.Visualizer | None = None, prefix: str = "robot"
     ):
         self.mech = mech
-        self.vis = visualizer if visualizer is not None else meshcat.Visualizer()
+        if visualizer is None:
+            # meshcat prints its URL on start; a static export needs none, and the live
+            # viewer's URL is :attr:`url` (``pinleg show`` prints it)
+            with contextlib.redirect_stdout(io.StringIO()):
+                visualizer = meshcat.Visualizer()
+        self.vis = visualizer
         self.prefix = prefix
         self._pin_viz = None
         vm = _visual_model(mech)
