@@ -213,3 +213,37 @@ def test_example_robot_data_feet():
     assert len(pinleg.load("anymal").feet) == 4
     assert pinleg.load("talos").feet == ("left_sole_link", "right_sole_link")
     assert pinleg.load("solo12", feet=["FL_FOOT"]).feet == ("FL_FOOT",)
+
+
+SPINNING_ROD = """<mujoco model="slider_crank">
+  <compiler angle="radian"/>
+  <worldbody>
+    <body name="ground">
+      <inertial pos="0 0 0" mass="1" diaginertia="1e-3 1e-3 1e-3"/>
+      <body name="crank" pos="0 0 0">
+        <joint name="crank" type="hinge" axis="0 1 0" range="-3 3"/>
+        <inertial pos="0.025 0 0" mass="0.1" diaginertia="1e-4 1e-4 1e-4"/>
+        <body name="rod" pos="0.05 0 0">
+          <joint name="rod_ball" type="ball"/>
+          <inertial pos="0.1 0 0" mass="0.1" diaginertia="1e-5 1e-4 1e-4"/>
+        </body>
+      </body>
+      <body name="slider" pos="0.25 0 0">
+        <joint name="slide" type="slide" axis="1 0 0" range="-0.2 0.2"/>
+        <inertial pos="0 0 0" mass="0.2" diaginertia="1e-4 1e-4 1e-4"/>
+      </body>
+    </body>
+  </worldbody>
+  <equality><connect body1="rod" body2="slider" anchor="0.2 0 0"/></equality>
+  <actuator><motor joint="crank"/></actuator>
+</mujoco>
+"""
+
+
+def test_a_rod_with_two_ball_ends_is_named_as_the_likely_cause(tmp_path):
+    """A slider-crank whose rod has a ball joint at each end has one degree of freedom too
+    many, the rod's idle spin: the message says so and how to fix it (issue 11, item 17)."""
+    path = tmp_path / "slider_crank.xml"
+    path.write_text(SPINNING_ROD)
+    with pytest.raises(DescriptionError, match="spins freely about its own axis.*universal"):
+        pinleg.load(path)

@@ -273,6 +273,24 @@ def _check_inertias(model: pin.Model, source: str, implausible: str = "raise") -
             warnings.warn(f"{source}: {message}; kept as the file gives it", stacklevel=3)
 
 
+def _spinning_rods(model: pin.Model, closures: Sequence[_closures.LoopClosure]) -> str:
+    """A hint naming the rods with a ball joint at each end, whose idle spin is a dof."""
+    rods = []
+    for loop in closures:
+        if loop.kind != "spherical":
+            continue
+        for joint in (loop.joint1, loop.joint2):
+            if joint and "Spherical" in model.joints[joint].shortname():
+                rods.append(f"{model.names[joint]!r} (closed by {loop.name!r})")
+    if not rods:
+        return ""
+    return (
+        f"the rod moved by {', '.join(rods)} has a ball joint at each end and spins freely "
+        "about its own axis, a degree of freedom no actuator drives; make one end a "
+        "universal joint (two revolutes) or the other end's closure a revolute one; "
+    )
+
+
 def _check_revolute_closures(
     model: pin.Model, data: pin.Data, closures: Sequence[_closures.LoopClosure], g: np.ndarray
 ) -> None:
@@ -360,7 +378,8 @@ def build_mechanism(
                 source,
                 f"the loops leave {dof} degrees of freedom but {len(independent)} coordinates are "
                 f"independent ({len(av)} actuated, {len(independent) - len(av)} free passive): "
-                "check the transmissions and loop joints",
+                + (_spinning_rods(model, closures) if dof > len(independent) else "")
+                + "check the transmissions and loop joints",
             )
         g = velocity_basis_from(jac, np.array(independent, int))
         _check_revolute_closures(model, data, closures, g)
