@@ -734,3 +734,27 @@ def test_simulation_times_are_checked(duration, dt, match):
     m = mech("ostrich_leg")
     with pytest.raises(InvalidInput, match=match):
         dyn.simulate(m, m.q0, np.zeros(m.nv), duration, dt)
+
+
+def test_a_foot_wrench_is_a_force_and_a_torque(rng):
+    """A 6-D wrench (force, torque about the foot origin) = the force at the origin plus
+    a pure torque; forward dynamics inverts it and the trajectory form agrees (item 15)."""
+    m = mech("hybrid_quadruped_leg")
+    q, v, a = random_state(m, rng)
+    wrench = np.array([10.0, -5.0, 300.0, 2.0, -3.0, 1.0])
+    tau_w = dyn.inverse_dynamics(m, q, v, a, {"foot": wrench}).tau_act
+    tau_f = dyn.inverse_dynamics(m, q, v, a, {"foot": wrench[:3]}).tau_act
+    pin.computeJointJacobians(m.model, m.data, q)
+    pin.updateFramePlacements(m.model, m.data)
+    fid = m.model.getFrameId("foot")
+    jw = pin.getFrameJacobian(m.model, m.data, fid, pin.LOCAL_WORLD_ALIGNED)[3:]
+    g = kin.velocity_basis(m, q)
+    expected = tau_f - (jw @ g).T[m.actuator_columns] @ wrench[3:]
+    assert np.allclose(tau_w, expected, atol=1e-8 * np.abs(tau_w).max())
+    fwd = dyn.forward_dynamics(m, q, v, tau_w, foot_forces_world={"foot": wrench})
+    assert np.allclose(fwd.a, a, atol=1e-7 * max(1.0, np.abs(a).max()))
+    motion = dyn.Motion(q[None], v[None], a[None])
+    traj = dyn.inverse_dynamics_trajectory(m, motion, {"foot": wrench[None]})
+    assert np.allclose(traj.tau_act[0], tau_w, atol=1e-8 * np.abs(tau_w).max())
+    with pytest.raises(InvalidInput, match="torque"):
+        dyn.inverse_dynamics(m, q, v, a, {"foot": [1.0, 2.0, 3.0, 4.0]})

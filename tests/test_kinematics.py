@@ -281,3 +281,23 @@ def test_a_passive_joint_at_its_limit_is_named():
     qa = m.q0[m.actuated_q] + [0.3, 0.0, 0.0]
     with pytest.raises(LoopNotClosed, match=f"passive joint '{name}' at its (lower|upper) limit"):
         kin.assemble(tight, q_act=qa)
+
+
+@pytest.mark.parametrize("name", ["hybrid_quadruped_leg", "demirel_leg", "cassie"])
+def test_foot_orientation_and_angular_jacobian_match_finite_differences(name, rng):
+    """(ṗ, ω) = J v_ind with the angular rows; ω from the rotation's finite difference
+    (issue 11, item 15)."""
+    m = mech(name)
+    q = sample_actuators(m, rng, 1, 0.3)[0]
+    foot = m.feet[0]
+    jac = kin.foot_jacobian(m, q, foot, angular=True)
+    assert jac.shape == (6, len(m.independent_v))
+    assert np.allclose(jac[:3], kin.foot_jacobian(m, q, foot))
+    v_ind = rng.normal(size=len(m.independent_v))
+    v = kin.velocity_basis(m, q) @ v_ind
+    eps = 1e-6
+    qp, qm = pin.integrate(m.model, q, eps * v), pin.integrate(m.model, q, -eps * v)
+    rp, rm = kin.foot_rotation(m, qp, foot), kin.foot_rotation(m, qm, foot)
+    omega = pin.log3(rp @ rm.T) / (2 * eps)  # world angular velocity
+    dp = (kin.foot_position(m, qp, foot) - kin.foot_position(m, qm, foot)) / (2 * eps)
+    assert np.allclose(jac @ v_ind, np.concatenate([dp, omega]), atol=1e-6)

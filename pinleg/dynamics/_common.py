@@ -41,9 +41,11 @@ def foot_ids(mech: Mechanism, feet: Sequence[str]) -> list[int]:
 def foot_forces(
     mech: Mechanism, forces: Mapping[str, ArrayLike] | ArrayLike | None
 ) -> list[tuple[int, np.ndarray]]:
-    """``[(frame_id, F (3,))]`` from ``{foot: force in the world frame [N]}``.
+    """``[(frame_id, F (3,) or (6,))]`` from ``{foot: force in the world frame}``.
 
-    A one-foot mechanism also takes the force alone, a 3-vector.
+    A foot force is a 3-vector [N] at the foot frame's origin, or a 6-vector wrench: force
+    [N] then torque [N·m], world axes, about the foot frame's origin (a flat foot, a
+    parallel ankle's sole). A one-foot mechanism also takes it alone.
 
     Raises:
         InvalidInput: Not a mapping (or, with one foot, not a 3-vector).
@@ -60,7 +62,9 @@ def foot_forces(
     out = []
     for name, f in forces.items():
         (fid,) = foot_ids(mech, [name])
-        out.append((fid, as_vector(f, 3, f"force on foot {name!r}")))
+        size = np.size(f)
+        what = f"force on foot {name!r} (3: force [N]; 6: force [N], torque [N·m])"
+        out.append((fid, as_vector(f, 6 if size == 6 else 3, what)))
     return out
 
 
@@ -70,7 +74,8 @@ def generalized_foot_forces(
     """``Σ J_footᵀ F``: the generalized force [N or N·m] of forces on feet, shape ``(nv,)``.
 
     ``forces`` as :func:`foot_forces` returns them (world axes, at the foot frame origins);
-    ``J_foot`` is the foot frame's linear Jacobian in ``LOCAL_WORLD_ALIGNED``.
+    ``J_foot`` is the foot frame's Jacobian in ``LOCAL_WORLD_ALIGNED``, its linear rows for a
+    force and all six for a wrench.
     """
     out = np.zeros(mech.nv)
     if not forces:
@@ -78,7 +83,8 @@ def generalized_foot_forces(
     pin.computeJointJacobians(mech.model, data, q)
     pin.updateFramePlacements(mech.model, data)
     for fid, f in forces:
-        out += pin.getFrameJacobian(mech.model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3].T @ f
+        jac = pin.getFrameJacobian(mech.model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+        out += jac[: len(f)].T @ f
     return out
 
 

@@ -289,7 +289,8 @@ def forward_dynamics(
             (:func:`pinleg.kinematics.check_closed`). A simulation step
             (:meth:`ForwardSolver.accelerations`) does not check: its projection keeps the
             loops closed.
-        foot_forces_world: External forces on feet ``{foot: F (3,)}`` [N], world axes (the
+        foot_forces_world: External forces on feet ``{foot: F (3,)}`` [N] or wrenches
+            ``(6,)`` (force [N], torque [N·m]), world axes (the
             ground's force on a foot, as :func:`~pinleg.dynamics.inverse_dynamics` takes it):
             ``forward_dynamics(q, v, inverse_dynamics(q, v, a, F).tau_act,
             foot_forces_world=F).a == a``.

@@ -135,8 +135,9 @@ def inverse_dynamics(
         a: Acceleration with ``J_loop a + J̇_loop v = 0``, shape ``(nv,)``.
         foot_forces_world: External forces on feet ``{foot: F (3,)}`` in world axes [N]
             (ground reaction: what the ground exerts on the foot; the actuators then supply
-            ``τ = RNEA − J_footᵀ F`` projected on ``G``); for a one-foot mechanism the
-            3-vector alone.
+            ``τ = RNEA − J_footᵀ F`` projected on ``G``), or 6-vector wrenches (force [N],
+            torque [N·m] about the foot frame's origin, world axes); for a one-foot
+            mechanism the vector alone.
         joint_forces: Also compute the joint reaction forces (one more RNEA pass).
         check_loops: Refuse a state whose loops are open or whose velocity breaks them
             (:func:`pinleg.kinematics.check_closed`); False for a caller who knows.
@@ -197,8 +198,9 @@ def _joint_forces(
     fext = [pin.Force.Zero() for _ in range(model.njoints)]
     for fid, f in forces:
         frame = model.frames[fid]
+        torque = f[3:] if len(f) == 6 else None
         fext[frame.parentJoint] += wrench_in_joint(
-            data, frame.parentJoint, data.oMf[fid].translation, f
+            data, frame.parentJoint, data.oMf[fid].translation, f[:3], torque
         )
     row = 0
     for loop in mech.closures:

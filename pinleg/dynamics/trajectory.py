@@ -128,7 +128,8 @@ def inverse_dynamics_trajectory(
         mech: The mechanism.
         motion: The samples: a :class:`~pinleg.dynamics.motion.Motion`, or a tuple
             ``(q (N, nq), v (N, nv), a (N, nv))``.
-        foot_forces_world: ``{foot: F (N, 3)}`` ground forces on the feet, world axes [N].
+        foot_forces_world: ``{foot: F (N, 3)}`` ground forces on the feet, world axes [N],
+            or ``(N, 6)`` wrenches (force [N], torque [N·m] about the foot frame's origin).
         threads: Threads for the batched RNEA.
         check_loops: Refuse samples whose loops are open or whose velocity breaks them (all
             samples are checked at once, as :func:`pinleg.kinematics.check_closed` checks
@@ -168,8 +169,11 @@ def inverse_dynamics_trajectory(
     for name, f in (foot_forces_world or {}).items():
         (fid,) = foot_ids(mech, [name])
         f = np.asarray(f, dtype=float)
-        if f.shape != (n, 3):
-            raise InvalidInput(f"force on {name!r}", f"expected shape ({n}, 3), got {f.shape}")
+        if f.shape not in ((n, 3), (n, 6)):
+            raise InvalidInput(
+                f"force on {name!r}",
+                f"expected shape ({n}, 3) (forces) or ({n}, 6) (wrenches), got {f.shape}",
+            )
         forces.append((fid, f))
 
     dep, ind = mech.dependent_v, mech.independent_v
@@ -291,7 +295,9 @@ class _Chunks:
             cols = np.flatnonzero(bk.support_mask(frame.parentJoint))
             p = bk.points(st, frame.parentJoint, frame.placement.translation)
             jf = bk.point_jacobian(st, frame.parentJoint, p, cols)  # (cols, 3, k)
-            tau[:, cols] -= np.einsum("cin,in->nc", jf, f.T)
+            tau[:, cols] -= np.einsum("cin,in->nc", jf, f[:, :3].T)
+            if f.shape[1] == 6:  # a torque about the foot: the angular rows, w per dof
+                tau[:, cols] -= np.einsum("cin,in->nc", st.w[cols], f[:, 3:].T)
         return out, open_by
 
     def _per_sample(
@@ -311,6 +317,6 @@ class _Chunks:
             if forces:
                 pin.updateFramePlacements(model, data)
                 for fid, f in forces:
-                    jf = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
-                    tau[i] -= jf.T @ f[i]
+                    jf = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
+                    tau[i] -= jf[: f.shape[1]].T @ f[i]
         return out, open_by

@@ -13,7 +13,7 @@ once).
 """
 
 from pinleg.kinematics.assembly import IKSolution, assemble, inverse_kinematics
-from pinleg.kinematics.feet import foot_frame, foot_position, foot_positions
+from pinleg.kinematics.feet import foot_frame, foot_position, foot_positions, foot_rotation
 from pinleg.kinematics.loops import (
     STATE_LOOP_TOL,
     STATE_VELOCITY_TOL,
@@ -48,6 +48,7 @@ __all__ = [
     "foot_jacobian",
     "foot_position",
     "foot_positions",
+    "foot_rotation",
     "foot_velocity",
     "inverse_kinematics",
     "loop_jacobian",

@@ -37,6 +37,16 @@ def foot_position(mech: Mechanism, q: ArrayLike, foot: str | None = None) -> np.
     return mech.data.oMf[fid].translation.copy()
 
 
+def foot_rotation(mech: Mechanism, q: ArrayLike, foot: str | None = None) -> np.ndarray:
+    """Orientation of a foot frame in the world (base) frame, a rotation matrix ``(3, 3)``.
+
+    Its columns are the foot frame's axes in world coordinates.
+    """
+    foot, fid = foot_frame(mech, foot)
+    pin.framesForwardKinematics(mech.model, mech.data, as_configuration(mech, q))
+    return mech.data.oMf[fid].rotation.copy()
+
+
 def foot_positions(mech: Mechanism, q: ArrayLike) -> dict[str, np.ndarray]:
     """Positions of every foot in the world (base) frame [m], each of shape ``(3,)``."""
     pin.framesForwardKinematics(mech.model, mech.data, as_configuration(mech, q))

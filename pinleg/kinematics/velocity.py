@@ -47,7 +47,11 @@ def velocity_basis(mech: Mechanism, q: ArrayLike, check_loops: bool = True) -> n
 
 
 def foot_jacobian(
-    mech: Mechanism, q: ArrayLike, foot: str | None = None, check_loops: bool = True
+    mech: Mechanism,
+    q: ArrayLike,
+    foot: str | None = None,
+    check_loops: bool = True,
+    angular: bool = False,
 ) -> np.ndarray:
     """Foot Jacobian in independent coordinates: ``ṗ = J_p v_ind``, frame LOCAL_WORLD_ALIGNED.
 
@@ -56,17 +60,20 @@ def foot_jacobian(
         q: Configuration with closed loops, shape ``(nq,)``.
         foot: Foot frame name (may be omitted for a one-foot mechanism).
         check_loops: Refuse a ``q`` whose loops are open (:func:`check_closed`).
+        angular: Also the angular rows: ``(ṗ, ω) = J v_ind`` with the foot's angular
+            velocity ``ω`` in world axes [rad/s] (a parallel ankle's pitch and roll).
 
     Returns:
-        ``J_p``, shape ``(3, len(mech.independent_v))``.
+        ``J_p``, shape ``(3, len(mech.independent_v))``, or ``(6, ...)`` with ``angular``
+        (linear rows first).
     """
     _, fid = foot_frame(mech, foot)
     q = as_configuration(mech, q)
     g = velocity_basis(mech, q, check_loops)
     pin.computeJointJacobians(mech.model, mech.data, q)
     pin.updateFramePlacements(mech.model, mech.data)
-    jf = pin.getFrameJacobian(mech.model, mech.data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
-    return jf @ g
+    jf = pin.getFrameJacobian(mech.model, mech.data, fid, pin.LOCAL_WORLD_ALIGNED)
+    return (jf if angular else jf[:3]) @ g
 
 
 def foot_velocity(
