@@ -165,6 +165,22 @@ class TargetOutOfWorkspace(PinlegError):
         )
 
 
+class OrientationOutOfReach(TargetOutOfWorkspace):
+    """A foot orientation target that no admissible configuration reaches."""
+
+    def __init__(self, foot: str, angle: float):
+        self.foot = foot
+        self.target = np.zeros(3)
+        self.distance = float(angle)
+        self.reached = np.zeros(3)
+        PinlegError.__init__(
+            self,
+            f"foot {foot!r} orientation target is out of reach: the closest reachable "
+            f"orientation is {np.degrees(self.distance):.4g} degrees away (the foot's "
+            "actuators may not control every rotation axis)",
+        )
+
+
 class StrokeExceeded(PinlegError):
     """An actuator coordinate (stroke or angle) outside its limits."""
 

@@ -301,3 +301,24 @@ def test_foot_orientation_and_angular_jacobian_match_finite_differences(name, rn
     omega = pin.log3(rp @ rm.T) / (2 * eps)  # world angular velocity
     dp = (kin.foot_position(m, qp, foot) - kin.foot_position(m, qm, foot)) / (2 * eps)
     assert np.allclose(jac @ v_ind, np.concatenate([dp, omega]), atol=1e-6)
+
+
+def test_inverse_kinematics_meets_an_orientation_target(rng):
+    """An orientation the foot takes at another posture is found again; one no posture
+    gives is refused, with the angle (issue 11, item 15)."""
+    from pinleg.exceptions import OrientationOutOfReach
+
+    m = mech("hybrid_quadruped_leg")
+    q_ref = sample_actuators(m, rng, 1, 0.4)[0]
+    target = kin.foot_rotation(m, q_ref)
+    sol = kin.inverse_kinematics(m, orientation={"foot": target})
+    assert np.linalg.norm(pin.log3(target.T @ kin.foot_rotation(m, sol.q))) < 1e-9
+    both = kin.inverse_kinematics(
+        m, {"foot": kin.foot_position(m, q_ref)}, orientation={"foot": target}
+    )
+    assert np.allclose(both.q_act, q_ref[m.actuated_q], atol=1e-7)
+    yaw = pin.rpy.rpyToMatrix(0.0, 0.0, 1.2) @ target
+    with pytest.raises(OrientationOutOfReach, match="degrees away"):
+        kin.inverse_kinematics(m, orientation={"foot": yaw})
+    with pytest.raises(pinleg.exceptions.InvalidInput, match="rotation matrix"):
+        kin.inverse_kinematics(m, orientation={"foot": 2 * np.eye(3)})

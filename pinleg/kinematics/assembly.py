@@ -12,6 +12,7 @@ from numpy.typing import ArrayLike
 from pinleg.exceptions import (
     InvalidInput,
     LoopNotClosed,
+    OrientationOutOfReach,
     StrokeExceeded,
     TargetOutOfWorkspace,
 )
@@ -156,24 +157,40 @@ def _targets(mech: Mechanism, foot: Mapping[str, np.ndarray] | np.ndarray) -> di
     return {name: as_vector(foot, 3, f"foot target {name!r}")}
 
 
+def _orientations(mech: Mechanism, orientation: Mapping[str, ArrayLike] | None) -> dict:
+    out = {}
+    for name, rot in (orientation or {}).items():
+        foot_frame(mech, name)
+        r = np.asarray(rot, dtype=float)
+        if r.shape != (3, 3) or not np.allclose(r.T @ r, np.eye(3), atol=1e-9):
+            raise InvalidInput(f"orientation of {name!r}", "a rotation matrix (3, 3)")
+        out[name] = r
+    return out
+
+
 def _assemble_feet(
     mech: Mechanism,
-    foot: Mapping[str, np.ndarray] | np.ndarray,
+    foot: Mapping[str, np.ndarray] | np.ndarray | None,
     q: np.ndarray,
     tol: float,
     foot_tol: float,
+    orientation: Mapping[str, ArrayLike] | None = None,
 ) -> np.ndarray:
     """Newton in the space of the moved actuators, loops closed exactly after every step.
 
-    The trial configurations are closed 100 times tighter than ``tol`` (when the solver can),
-    so that the loop residual does not limit how close the foot gets to its target.
+    Position rows ``p − p*`` and, for orientation targets, rotation rows
+    ``R* log3(R*ᵀ R)`` (world axes; their Jacobian is the foot's angular one, exact at the
+    target). The trial configurations are closed 100 times tighter than ``tol`` (when the
+    solver can), so that the loop residual does not limit how close the foot gets.
     """
-    targets = _targets(mech, foot)
+    targets = _targets(mech, foot) if foot is not None else {}
+    rotations = _orientations(mech, orientation)
     model, data = mech.model, mech.data
-    moved = sorted({a for f in targets for a in mech.foot_actuators[f]})
+    moved = sorted({a for f in (*targets, *rotations) for a in mech.foot_actuators[f]})
     free = mech.actuated_v[moved].astype(int)
     cols = mech.actuator_columns[moved]
     fids = [(model.getFrameId(name), p) for name, p in targets.items()]
+    rids = [(model.getFrameId(name), r) for name, r in rotations.items()]
     lwa = pin.LOCAL_WORLD_ALIGNED
 
     def close(qq: np.ndarray) -> np.ndarray | None:
@@ -190,18 +207,27 @@ def _assemble_feet(
         g = velocity_basis(mech, qq, check_loops=False)  # closed by project()
         pin.computeJointJacobians(model, data, qq)
         pin.updateFramePlacements(model, data)
-        r = np.empty(3 * len(fids))
+        r = np.empty(3 * (len(fids) + len(rids)))
         jac = np.zeros((len(r), model.nv))
         for k, (fid, p) in enumerate(fids):
             r[3 * k : 3 * k + 3] = data.oMf[fid].translation - p
             jp = pin.getFrameJacobian(model, data, fid, lwa)[:3] @ g
             jac[3 * k : 3 * k + 3, free] = jp[:, cols]
+        for k, (fid, rot) in enumerate(rids, start=len(fids)):
+            r[3 * k : 3 * k + 3] = rot @ pin.log3(rot.T @ data.oMf[fid].rotation)
+            jw = pin.getFrameJacobian(model, data, fid, lwa)[3:] @ g
+            jac[3 * k : 3 * k + 3, free] = jw[:, cols]
         return r, jac
 
     q = _close(mech, q, mech.dependent_v, tol) if mech.closures else q
     res = lsq.least_squares(model, fn, q, free, tol=foot_tol, max_iter=100, project=close)
     if res.converged:
         return res.q
+    pin.framesForwardKinematics(model, data, res.q)
+    for fid, rot in rids:
+        angle = float(np.linalg.norm(pin.log3(rot.T @ data.oMf[fid].rotation)))
+        if angle > foot_tol:
+            raise OrientationOutOfReach(model.frames[fid].name, angle)
     pos = foot_positions(mech, res.q)
     dist, name, p = max(
         ((float(np.linalg.norm(pos[name] - p)), name, p) for name, p in targets.items()),
@@ -225,26 +251,40 @@ class IKSolution:
 
 def inverse_kinematics(
     mech: Mechanism,
-    foot: Mapping[str, np.ndarray] | np.ndarray,
+    foot: Mapping[str, np.ndarray] | np.ndarray | None = None,
     q_guess: ArrayLike | None = None,
     tol: float | None = None,
     foot_tol: float = FOOT_TOL,
+    orientation: Mapping[str, ArrayLike] | None = None,
 ) -> IKSolution:
     """Actuator coordinates that put the feet on their targets (all legs at once).
 
     Args:
         mech: The mechanism.
-        foot: Foot targets in the world frame [m] (see :func:`assemble`).
+        foot: Foot position targets in the world frame [m] (see :func:`assemble`), or None.
         q_guess: Start configuration; picks the assembly branch (default ``mech.q0``).
         tol: Tolerance on the loop residual [m].
-        foot_tol: Tolerance on the distance of each foot to its target [m].
+        foot_tol: Tolerance on the distance of each foot to its target [m] (and on the
+            angle to an orientation target [rad]).
+        orientation: Foot orientation targets ``{foot: R (3, 3)}`` (world axes): a parallel
+            ankle's pitch and roll, a flat foot's attitude.
 
     Returns:
         The :class:`IKSolution`.
 
     Raises:
-        TargetOutOfWorkspace: A target is not reachable within the joint and stroke limits.
+        TargetOutOfWorkspace: A target is not reachable within the joint and stroke limits
+            (:class:`~pinleg.exceptions.OrientationOutOfReach` for an orientation).
+        InvalidInput: Neither targets nor orientations, or an orientation that is not a
+            rotation matrix.
     """
+    if foot is None and not orientation:
+        raise InvalidInput("inverse_kinematics", "give foot positions, orientations or both")
+    if orientation:
+        q0 = mech.q0.copy() if q_guess is None else as_configuration(mech, q_guess).copy()
+        tol_ = mech.assembly_tol if tol is None else tol
+        q = _assemble_feet(mech, foot, q0, tol_, foot_tol, orientation)
+        return IKSolution(q=q, q_act=q[mech.actuated_q].copy())
     q = assemble(mech, foot=foot, q_guess=q_guess, tol=tol, foot_tol=foot_tol)
     return IKSolution(q=q, q_act=q[mech.actuated_q].copy())
 
