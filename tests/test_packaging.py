@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pytest
 
+from pinleg.model.registry import bundled_robots
+
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -65,7 +67,7 @@ def test_every_bundled_robot_loads_from_the_installed_wheel(installed, tmp_path)
         "print(len(names), pinleg.__file__)\n"
     )
     out = run([str(installed / "bin" / "python"), "-c", script], cwd=tmp_path).stdout.split()
-    assert int(out[0]) == 9 and str(ROOT) not in out[1]
+    assert int(out[0]) == len(bundled_robots()) >= 10 and str(ROOT) not in out[1]
 
 
 def test_pinleg_demo_runs_from_the_installed_wheel(installed, tmp_path):

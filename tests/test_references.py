@@ -209,3 +209,26 @@ def test_dead_point_pose_needs_no_crank_d_torque():
         )
         m_o, m_d = fivebar.seed_crank_moments(fb, alpha, theta, force[2])
         assert m_o == pytest.approx(x_e * force[2]) and abs(m_d) > 1e-3
+
+
+def test_parallel_ankle_strokes_match_the_closed_form(rng):
+    """Foot orientation -> actuator strokes through the loops (pinleg's IK with an
+    orientation target) equals the rod-length closed form to 1e-9 m; and back: assembled
+    strokes give ankle angles whose closed-form strokes are those strokes (issue 11, 15)."""
+    import pinocchio as pin
+
+    from pinleg.references import parallel_ankle as pa
+
+    m = mech("parallel_ankle")
+    p = parameters("parallel_ankle")
+    pitch_q = m.model.joints[m.model.getJointId("ankle_pitch")].idx_q
+    roll_q = m.model.joints[m.model.getJointId("ankle_roll")].idx_q
+    for _ in range(8):
+        pitch, roll = rng.uniform(-0.4, 0.4), rng.uniform(-0.25, 0.25)
+        target = pa.foot_rotation(pitch, roll)
+        sol = kin.inverse_kinematics(m, orientation={"sole": target})
+        assert np.allclose(sol.q_act, pa.strokes(p, pitch, roll), atol=1e-9)
+        assert np.linalg.norm(pin.log3(target.T @ kin.foot_rotation(m, sol.q))) < 1e-9
+        q = kin.assemble(m, q_act=sol.q_act + rng.uniform(-0.003, 0.003, 2))
+        got = pa.strokes(p, q[pitch_q], q[roll_q])
+        assert np.allclose(got, q[m.actuated_q], atol=1e-9)
