@@ -86,12 +86,17 @@ def check_closed(
     if not mech.closures:
         return
     r = _closures.residual(mech.model, mech.data, mech.closures, q)
-    worst = float(np.max(np.abs(r)))
-    if worst > STATE_LOOP_TOL:
-        raise LoopNotClosed(worst, STATE_LOOP_TOL, worst_loops(mech, r, STATE_LOOP_TOL), _HINT_Q)
+    # fast accept: |r|₂ ≤ tol implies max |r_i| ≤ tol; the exact test only when it fails
+    if r @ r > STATE_LOOP_TOL**2:
+        worst = float(np.max(np.abs(r)))
+        if worst > STATE_LOOP_TOL:
+            loops = worst_loops(mech, r, STATE_LOOP_TOL)
+            raise LoopNotClosed(worst, STATE_LOOP_TOL, loops, _HINT_Q)
     if v is None:
         return
     jv = (loop_jacobian(mech, q) if jac is None else jac) @ v
+    if jv @ jv <= STATE_VELOCITY_TOL**2:  # within the tolerance at its tightest
+        return
     tol = STATE_VELOCITY_TOL * max(1.0, float(np.max(np.abs(v), initial=0.0)))
     worst = float(np.max(np.abs(jv)))
     if worst > tol:
