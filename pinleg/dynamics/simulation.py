@@ -300,11 +300,19 @@ def simulate(
         )
 
     def held_reactions(t: float, qq: np.ndarray, vv: np.ndarray, cs: tuple) -> np.ndarray:
-        """The stops' generalized forces on the held joints, in sorted v-index order."""
-        fd = forward_dynamics(
-            mech, qq, vv, torque(t, qq, vv), cs, forces=True, check_loops=False
-        )
-        return fd.held_forces[len(fd.held_forces) - len(held) :]
+        """The stops' generalized forces on the held joints, in sorted v-index order.
+
+        The multipliers of the held rows (the last rows) of the KKT solve that gives the
+        accelerations: with rows ``e_j`` they are the generalized forces on the joints.
+        """
+        solver = forward_solver(mech, cs)
+        solver.accelerations(qq, vv, torque(t, qq, vv))
+        if solver.multipliers is None:  # Pinocchio's path (no held joint): the full solve
+            fd = forward_dynamics(
+                mech, qq, vv, torque(t, qq, vv), cs, forces=True, check_loops=False
+            )
+            return fd.held_forces[len(fd.held_forces) - len(held) :]
+        return solver.multipliers[len(solver.multipliers) - len(held) :]
 
     keep(0.0, q, v, 0.0, 0.0)
     for k in range(n):
