@@ -47,13 +47,11 @@ from pinleg.dynamics.forward import (
     Contact,
     HeldJoints,
     constraint_rows,
-    forward_dynamics,
     forward_solver,
 )
 from pinleg.dynamics.integrate import TorqueFn, project_onto_loops, torque_law
 from pinleg.exceptions import InvalidInput, PinlegError, SimulationFailed
 from pinleg.model.mechanism import Mechanism
-from pinleg.numerics.lsq import bounded_v
 
 #: Default relative and absolute tolerances of the integrator (per step, on q and v).
 RTOL = 1e-9
@@ -162,18 +160,11 @@ def _check_times(duration: float, dt: float) -> int:
 
 
 def _limit_contacts(mech: Mechanism, t: float, q: np.ndarray) -> list[LimitContact]:
-    model = mech.model
-    bv, bq, finite = bounded_v(model)
     out = []
-    for q_idx, has in zip(bq, finite, strict=True):
-        if not has:
-            continue
-        lo, hi = model.lowerPositionLimit[q_idx], model.upperPositionLimit[q_idx]
-        value = q[q_idx]
-        if value < lo - 1e-9 or value > hi + 1e-9:
-            jid = next(j for j in range(1, model.njoints) if model.joints[j].idx_q == q_idx)
-            bound = lo if value < lo else hi
-            out.append(LimitContact(t, model.names[jid], float(value), float(bound)))
+    for name, iq, _, lo, hi in mech.limited_joints:
+        if q[iq] < lo - 1e-9 or q[iq] > hi + 1e-9:
+            bound = lo if q[iq] < lo else hi
+            out.append(LimitContact(t, name, float(q[iq]), bound))
     return out
 
 
@@ -191,19 +182,6 @@ def _stop_impact(
     kkt = np.block([[m, -jac.T], [jac, np.zeros((nc, nc))]])
     rhs = np.concatenate([m @ v, np.zeros(nc)])
     return np.linalg.lstsq(kkt, rhs, rcond=1e-14)[0][: mech.nv]
-
-
-def _bounded_joints(mech: Mechanism) -> list[tuple[str, int, int, float, float]]:
-    """``(name, q index, v index, lower, upper)`` of the one-dof joints with finite limits."""
-    model = mech.model
-    out = []
-    for j in range(1, model.njoints):
-        jm = model.joints[j]
-        if jm.nq == 1 and jm.nv == 1:
-            lo, hi = model.lowerPositionLimit[jm.idx_q], model.upperPositionLimit[jm.idx_q]
-            if np.isfinite(lo) and np.isfinite(hi) and hi - lo < 1e9:
-                out.append((model.names[j], jm.idx_q, jm.idx_v, float(lo), float(hi)))
-    return out
 
 
 def simulate(
@@ -257,7 +235,7 @@ def simulate(
     nv = mech.nv
     euclidean = mech.nq == nv
     proj_tol = max(atol, mech.assembly_tol)
-    bounded = _bounded_joints(mech) if joint_limits == "stop" else []
+    bounded = mech.limited_joints if joint_limits == "stop" else ()
     held: dict[int, tuple[str, float, float]] = {}  # v index -> (joint, bound, side ±1)
     record: dict[str, list] = {k: [] for k in ("t", "q", "v", "tau", "pd", "vd", "e", "w", "l")}
     limits: list[LimitContact] = []
@@ -305,13 +283,9 @@ def simulate(
         The multipliers of the held rows (the last rows) of the KKT solve that gives the
         accelerations: with rows ``e_j`` they are the generalized forces on the joints.
         """
-        solver = forward_solver(mech, cs)
+        solver = forward_solver(mech, cs)  # held joints: always pinleg's KKT path
         solver.accelerations(qq, vv, torque(t, qq, vv))
-        if solver.multipliers is None:  # Pinocchio's path (no held joint): the full solve
-            fd = forward_dynamics(
-                mech, qq, vv, torque(t, qq, vv), cs, forces=True, check_loops=False
-            )
-            return fd.held_forces[len(fd.held_forces) - len(held) :]
+        assert solver.multipliers is not None
         return solver.multipliers[len(solver.multipliers) - len(held) :]
 
     keep(0.0, q, v, 0.0, 0.0)

@@ -44,22 +44,17 @@ def joints_at_limits(mech: Mechanism, q: np.ndarray, free_v: np.ndarray) -> str:
     Returns:
         For example ``"passive joint 'ankle_roll' at its lower limit -0.5"``, or ``""``.
     """
-    bv, bq, finite = lsq.bounded_v(mech.model)
-    model, free = mech.model, set(np.asarray(free_v).tolist())
+    free, actuated = set(np.asarray(free_v).tolist()), set(mech.actuated_v.tolist())
     out = []
-    for v_idx, q_idx, has in zip(bv, bq, finite, strict=True):
-        if not has or int(v_idx) not in free:
+    for name, iq, iv, lo, hi in mech.limited_joints:
+        if iv not in free:
             continue
-        lo, hi = model.lowerPositionLimit[q_idx], model.upperPositionLimit[q_idx]
         span = max(hi - lo, 1e-12)
-        at_lo, at_hi = q[q_idx] <= lo + 1e-9 * span, q[q_idx] >= hi - 1e-9 * span
+        at_lo, at_hi = q[iq] <= lo + 1e-9 * span, q[iq] >= hi - 1e-9 * span
         side = "lower" if at_lo else "upper" if at_hi else ""
         if side:
-            name = next(
-                model.names[j] for j in range(1, model.njoints) if model.joints[j].idx_q == q_idx
-            )
             bound = lo if side == "lower" else hi
-            kind = "actuator" if int(v_idx) in set(mech.actuated_v.tolist()) else "passive joint"
+            kind = "actuator" if iv in actuated else "passive joint"
             out.append(f"{kind} {name!r} at its {side} limit {bound:.6g}")
     return "; ".join(out[:5])
 

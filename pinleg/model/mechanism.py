@@ -16,6 +16,7 @@ import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -31,6 +32,24 @@ FOOT_TOL = 1e-10
 #: Relative tolerance of the planarity check of a revolute closure: the closure frames' relative
 #: angular velocity may leave the closure axis by this fraction of its size.
 PLANAR_TOL = 1e-8
+
+
+class LimitedJoint(NamedTuple):
+    """A one-dof joint with finite position limits.
+
+    Attributes:
+        name: Joint name.
+        iq: Its index in ``q``.
+        iv: Its index in ``v``.
+        lower: Lower limit [rad or m].
+        upper: Upper limit [rad or m].
+    """
+
+    name: str
+    iq: int
+    iv: int
+    lower: float
+    upper: float
 
 
 @dataclass(frozen=True, eq=False)
@@ -124,6 +143,20 @@ class Mechanism:
         cols = np.array([k for k, v in enumerate(self.independent_v) if v not in act], int)
         cols.flags.writeable = False
         return cols
+
+    @cached_property
+    def limited_joints(self) -> tuple[LimitedJoint, ...]:
+        """The one-dof joints with finite position limits, in joint order (computed once)."""
+        model = self.model
+        out = []
+        for j in range(1, model.njoints):
+            jm = model.joints[j]
+            if jm.nq == 1 and jm.nv == 1:
+                lo, hi = model.lowerPositionLimit[jm.idx_q], model.upperPositionLimit[jm.idx_q]
+                if np.isfinite(lo) and np.isfinite(hi) and hi - lo < 1e9:
+                    joint = LimitedJoint(model.names[j], jm.idx_q, jm.idx_v, float(lo), float(hi))
+                    out.append(joint)
+        return tuple(out)
 
     @property
     def actuator_limits(self) -> tuple[np.ndarray, np.ndarray]:
