@@ -320,3 +320,29 @@ class SimulationFailed(PinlegError):
             f"the simulation failed after t = {self.t:.6g} s: {cause} (the samples up to "
             "then are in this error's .partial)"
         )
+
+
+class OptimizationFailed(PinlegError):
+    """The optimiser stopped without converging; it carries its last iterate.
+
+    Attributes:
+        status: The solver's status code (IPOPT: 2 infeasible, -1 iteration limit, ...).
+        solution: The last iterate (a :class:`~pinleg.optimize.nlp.Solution`).
+    """
+
+    def __init__(self, status: int, message: str, iterations: int, violation: float,
+                 solution: object):
+        self.status, self.solution = int(status), solution
+        super().__init__(
+            f"the optimisation did not converge after {iterations} iterations (status "
+            f"{status}: {message}); largest constraint violation {violation:.3e}. The last "
+            "iterate is in this error's .solution: start again from it, or from a better guess"
+        )
+
+
+class UnsupportedModel(PinlegError):
+    """A model this algorithm cannot handle (and why)."""
+
+    def __init__(self, robot: str, feature: str, why: str):
+        self.robot, self.feature = robot, feature
+        super().__init__(f"{feature} does not support {robot!r}: {why}")

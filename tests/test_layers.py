@@ -20,6 +20,7 @@ LAYERS = [
     ["pinleg.dynamics"],
     ["pinleg.gait"],
     ["pinleg.control"],
+    ["pinleg.optimize"],
     ["pinleg.analysis"],
     ["pinleg.viz"],
     ["pinleg.studies"],

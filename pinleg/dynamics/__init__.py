@@ -42,6 +42,7 @@ from pinleg.dynamics.impact import (
     Impact,
     impact,
     linear_relabel,
+    relabel_matrix,
     unilateral_impact,
 )
 from pinleg.dynamics.integrate import project_onto_loops, rk4_step, torque_law
@@ -120,6 +121,7 @@ __all__ = [
     "state_from_actuators",
     "state_from_feet",
     "linear_relabel",
+    "relabel_matrix",
     "torque_law",
     "work",
 ]

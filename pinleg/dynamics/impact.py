@@ -172,6 +172,36 @@ def unilateral_impact(
     raise NoConsistentImpact(candidates)
 
 
+def _relabel_indices(
+    mech: Mechanism, joints: Sequence[str], matrix: ArrayLike
+) -> tuple[list[int], list[int], np.ndarray]:
+    names = list(mech.model.names)
+    iq, iv = [], []
+    for jn in joints:
+        if jn not in names:
+            raise UnknownName("joint", jn, names[1:], mech.name)
+        j = mech.model.joints[names.index(jn)]
+        if j.nq != 1 or j.nv != 1:
+            raise InvalidInput("joints", f"{jn!r} is not a one-dof joint")
+        iq.append(j.idx_q)
+        iv.append(j.idx_v)
+    r = np.asarray(matrix, dtype=float)
+    if r.shape != (len(joints), len(joints)):
+        raise InvalidInput("matrix", f"shape {r.shape}, expected ({len(joints)}, {len(joints)})")
+    return iq, iv, r
+
+
+def relabel_matrix(mech: Mechanism, joints: Sequence[str], matrix: ArrayLike) -> np.ndarray:
+    """:func:`linear_relabel` as one matrix on ``v`` (identity off ``joints``), ``(nv, nv)``.
+
+    For models with ``nq == nv`` (every joint one-dof) it maps ``q`` too.
+    """
+    _, iv, r = _relabel_indices(mech, joints, matrix)
+    out = np.eye(mech.nv)
+    out[np.ix_(iv, iv)] = r
+    return out
+
+
 def linear_relabel(
     mech: Mechanism, joints: Sequence[str], matrix: ArrayLike
 ) -> Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
@@ -194,19 +224,7 @@ def linear_relabel(
         UnknownName: A joint the model does not have.
         InvalidInput: A joint that is not one-dof, or ``R`` of the wrong shape.
     """
-    names = list(mech.model.names)
-    iq, iv = [], []
-    for jn in joints:
-        if jn not in names:
-            raise UnknownName("joint", jn, names[1:], mech.name)
-        j = mech.model.joints[names.index(jn)]
-        if j.nq != 1 or j.nv != 1:
-            raise InvalidInput("joints", f"{jn!r} is not a one-dof joint")
-        iq.append(j.idx_q)
-        iv.append(j.idx_v)
-    r = np.asarray(matrix, dtype=float)
-    if r.shape != (len(joints), len(joints)):
-        raise InvalidInput("matrix", f"shape {r.shape}, expected ({len(joints)}, {len(joints)})")
+    iq, iv, r = _relabel_indices(mech, joints, matrix)
 
     def relabel(q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         qn, vn = check_state(mech, q, v)

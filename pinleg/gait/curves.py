@@ -19,7 +19,7 @@ Every function takes the phase ``u`` in ``[0, 1]`` (scalar or array) and returns
 from __future__ import annotations
 
 from dataclasses import dataclass
-from math import comb
+from math import comb, factorial
 
 import numpy as np
 
@@ -68,6 +68,27 @@ STEPS = {"parabolic": step_parabolic, "cycloidal": step_cycloidal, "linear": ste
 LIFTS = {"cycloidal": lift_cycloidal, "sine": lift_sine}
 
 
+def bernstein(degree: int, s: np.ndarray | float, order: int = 2) -> np.ndarray:
+    """Bernstein basis ``C(M,k) s^k (1−s)^(M−k)`` and its ``s``-derivatives up to ``order``.
+
+    Returns:
+        Shape ``(order + 1,) + shape(s) + (M + 1,)``: entry ``[d, ..., k]`` is the ``d``-th
+        derivative of the ``k``-th basis polynomial, so a curve is ``basis @ α``.
+    """
+    s = np.asarray(s, dtype=float)
+    out = np.zeros((order + 1,) + s.shape + (degree + 1,))
+    # the d-th derivative of the degree-M basis is M!/(M-d)! times the degree-(M-d) basis of
+    # the d-th forward differences of the coefficients; applied to unit coefficients
+    for d in range(min(order, degree) + 1):
+        deg = degree - d
+        low = np.stack([comb(deg, k) * s**k * (1 - s) ** (deg - k) for k in range(deg + 1)], -1)
+        diff = np.eye(degree + 1)
+        for _ in range(d):
+            diff = np.diff(diff, axis=0)
+        out[d] = (factorial(degree) / factorial(deg)) * (low @ diff)
+    return out
+
+
 @dataclass(frozen=True)
 class Bezier:
     """A Bezier curve of degree ``M`` in ``s ∈ [0, 1]``.
@@ -81,17 +102,6 @@ class Bezier:
     def __call__(self, s: np.ndarray | float) -> Triple:
         """Value, first and second derivative with respect to ``s``."""
         a = np.asarray(self.coefficients, dtype=float)
-        m = len(a) - 1
-        s = np.asarray(s, dtype=float)
-
-        def basis(deg: int, k: int) -> np.ndarray:
-            return comb(deg, k) * s**k * (1 - s) ** (deg - k)
-
-        def curve(ctrl: np.ndarray, deg: int) -> np.ndarray:
-            if deg < 0:
-                return np.zeros(np.shape(s) + ctrl.shape[1:])
-            return sum(np.multiply.outer(basis(deg, k), ctrl[k]) for k in range(deg + 1))
-
-        d1 = m * np.diff(a, axis=0)
-        d2 = (m - 1) * np.diff(d1, axis=0) if m >= 2 else np.zeros((0,) + a.shape[1:])
-        return curve(a, m), curve(d1, m - 1), curve(d2, m - 2)
+        basis = bernstein(len(a) - 1, s, 2)
+        f, df, ddf = (np.tensordot(b, a, axes=(-1, 0)) for b in basis)
+        return f, df, ddf

@@ -1,0 +1,79 @@
+"""Trajectory optimisation cost: IPOPT on pinleg's collocation, exact vs quasi-Newton Hessian.
+
+* the five-bar's rest-to-rest crank swing (one loop, 20 intervals);
+* the floating three-link biped's periodic step (impact and relabelling, 12 intervals).
+
+Each is solved with pinleg's Hessian (forward differences of the exact first derivatives,
+per term) and, as the baseline in the same process, IPOPT's limited-memory quasi-Newton
+Hessian. Printed: wall time, iterations, the ratio, and the cost of one Jacobian evaluation.
+Run ``python benchmarks/bench_optimize.py``. Figures, not tests.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+
+import pinleg  # noqa: E402
+from pinleg import kinematics as kin  # noqa: E402
+from pinleg import optimize as opt  # noqa: E402
+
+
+def five_bar(nodes: int = 20) -> opt.Transcription:
+    m = pinleg.load("ostrich_leg")
+    qa0 = m.q0[m.actuated_q]
+    start = kin.assemble(m, q_act=qa0, q_guess=m.q0)
+    end = kin.assemble(m, q_act=qa0 + np.array([0.3, -0.2, 0.0]), q_guess=m.q0)
+    t = opt.Transcription(m, [opt.Phase("swing", nodes=nodes, duration=0.4)])
+    pv, p = t.vars["swing"], t.problem
+    for k, x in enumerate(pv.q):
+        p.set_guess(x, start + (end - start) * k / nodes)
+    p.set_bounds(pv.q[0], start, start)
+    p.set_bounds(pv.q[-1], end, end)
+    for v in (pv.v[0], pv.v[-1]):
+        p.set_bounds(v, 0.0, 0.0)
+    opt.terms.effort(t)
+    return t
+
+
+def biped(nodes: int = 12) -> opt.Transcription:
+    from test_optimize import biped_problem  # the tests' gait: one definition
+
+    _, t, _ = biped_problem(nodes)
+    opt.terms.effort(t)
+    return t
+
+
+def run(name: str, build) -> None:
+    t = build()
+    x = t.problem.guess
+    t0 = time.perf_counter()
+    for _ in range(5):
+        t.problem.jacobian_values(x)
+    jac = (time.perf_counter() - t0) / 5
+    print(
+        f"{name}: {t.problem.n} variables, {t.problem.m} constraints, "
+        f"one Jacobian {1e3 * jac:.1f} ms"
+    )
+    rows = {}
+    for label, hessian in (("exact", "exact"), ("quasi-Newton", "limited-memory")):
+        t = build()
+        try:
+            sol = opt.solve(t.problem, options={"hessian_approximation": hessian})
+            rows[label] = (sol.wall_time, sol.iterations, sol.objective)
+        except pinleg.PinlegError as err:
+            s = err.solution  # type: ignore[attr-defined]
+            rows[label] = (s.wall_time, s.iterations, float("nan"))
+        w, it, obj = rows[label]
+        print(f"  {label:13s}: {w:6.1f} s, {it:4d} iterations, objective {obj:.6g}")
+    print(f"  quasi-Newton / exact wall time: {rows['quasi-Newton'][0] / rows['exact'][0]:.1f}x")
+
+
+if __name__ == "__main__":
+    run("five-bar swing", five_bar)
+    run("biped step", biped)

@@ -1,0 +1,34 @@
+"""Trajectory optimisation of closed-chain, hybrid legged robots (IPOPT, exact derivatives).
+
+* :mod:`~pinleg.optimize.nlp`: a nonlinear program of named blocks; :func:`solve` (IPOPT
+  through ``cyipopt``), :func:`check_derivatives`.
+* :mod:`~pinleg.optimize.derivatives`: exact first derivatives of inverse dynamics, loop and
+  foot kinematics from Pinocchio's analytical derivatives.
+* :mod:`~pinleg.optimize.collocation`: direct collocation of phases joined by impacts
+  (:class:`Transcription`, :class:`Phase`, :class:`Impact`).
+* :mod:`~pinleg.optimize.terms`: costs and constraints to combine.
+"""
+
+from pinleg.optimize import terms
+from pinleg.optimize.collocation import Impact, Phase, Transcription
+from pinleg.optimize.nlp import (
+    DerivativeCheck,
+    Problem,
+    Solution,
+    Var,
+    check_derivatives,
+    solve,
+)
+
+__all__ = [
+    "DerivativeCheck",
+    "Impact",
+    "Phase",
+    "Problem",
+    "Solution",
+    "Transcription",
+    "Var",
+    "check_derivatives",
+    "solve",
+    "terms",
+]

@@ -1,0 +1,514 @@
+"""Direct collocation of a gait: phases of constrained dynamics joined by resets.
+
+A gait is a sequence of :class:`Phase` s (the feet each holds) joined by :class:`Impact` s or
+continuity, optionally closed into a cycle (``cycle=``, up to ``free`` coordinates). Each phase has
+``N`` intervals of equal length ``T/N``; ``T`` is a decision variable within the phase's
+bounds.
+
+**Dynamics: the full constrained equations, not a reduced form.** At every node
+
+    rnea(q, v, a) = Sᵀ τ + J_cᵀ μ,    φ_c(q) = 0,    J_c v = 0,    J_c a + J̇_c v = 0,
+
+where ``c`` stacks the loop closures and the held feet (foot position ``p(q) = anchor``,
+an anchor per foot and phase), ``μ`` are the loop and foot forces (world axes). This keeps
+the loops exact at every node (residual at IPOPT's tolerance) and gives the foot forces as
+variables, so friction cones are linear constraints. The reduced form in independent
+coordinates would need the derivative of the dependent-coordinate map, which changes branch
+and conditioning across a leg's workspace; the full form needs only Pinocchio's RNEA and
+kinematics derivatives (:mod:`pinleg.optimize.derivatives`).
+
+**Integration: trapezoidal with Posa's projection.** Between nodes
+
+    q₊ = q + h/2 (v + v₊) + J_c(q₊)ᵀ γ_q,    v₊ = v + h/2 (a + a₊) + J_c(q₊)ᵀ γ_v,
+
+where ``γ`` are extra variables (Posa, Cantu, Tedrake 2016): without them the position,
+velocity and acceleration constraints at every node over-determine the discretised motion;
+with them the count is right and ``γ = O(h³)``.
+
+Redundant constraint rows (a planar loop closed by a point, a planar robot's out-of-plane foot
+row) are dropped once per phase at the mechanism's reference posture by a pivoted QR of
+``J_cᵀ``, so every multiplier is determined.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+import scipy.linalg
+
+from pinleg.exceptions import InvalidInput, UnknownName
+from pinleg.model.mechanism import Mechanism
+from pinleg.numerics.linalg import RANK_RTOL
+from pinleg.optimize.derivatives import (
+    InverseDynamics,
+    Point,
+    Points,
+    check_model,
+    foot_point,
+    loop_points,
+)
+from pinleg.optimize.nlp import Problem, Var
+
+
+@dataclass(frozen=True)
+class Phase:
+    """A phase of a gait.
+
+    Attributes:
+        name: Unique name (``"stance"``).
+        contacts: Feet held on the ground (no slip) during the phase.
+        nodes: Number of intervals ``N``.
+        duration: ``(lower, upper)`` bounds on the phase duration ``T`` [s], or one value.
+        guess: Initial guess of ``T`` [s]; the middle of the bounds by default.
+    """
+
+    name: str
+    contacts: tuple[str, ...] = ()
+    nodes: int = 20
+    duration: float | tuple[float, float] = (0.05, 5.0)
+    guess: float | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "contacts", tuple(self.contacts))
+        if self.nodes < 1:
+            raise InvalidInput("nodes", f"phase {self.name!r} needs at least one interval")
+
+    @property
+    def bounds(self) -> tuple[float, float]:
+        """``(lower, upper)`` duration bounds [s]."""
+        d = self.duration
+        lo, hi = (d, d) if isinstance(d, int | float) else d
+        if not 0 < lo <= hi:
+            raise InvalidInput("duration", f"phase {self.name!r}: need 0 < lower ≤ upper")
+        return float(lo), float(hi)
+
+
+@dataclass(frozen=True)
+class Impact:
+    """A perfectly inelastic impact, then an optional relabelling.
+
+    Attributes:
+        feet: The feet on the ground just after the impact, named as before the relabelling
+            (the striking feet and any that stay down); after the relabelling they must be the
+            feet the next phase holds.
+        relabel: ``R`` (``(nv, nv)``, see :func:`pinleg.dynamics.relabel_matrix`): the next
+            phase starts at ``q = R q⁻``, ``v = R v⁺``; identity by default.
+    """
+
+    feet: tuple[str, ...]
+    relabel: np.ndarray | None = None
+
+
+@dataclass
+class PhaseVars:
+    """The decision variables of one phase (one entry per node)."""
+
+    phase: Phase
+    duration: Var
+    q: list[Var] = field(default_factory=list)
+    v: list[Var] = field(default_factory=list)
+    a: list[Var] = field(default_factory=list)
+    tau: list[Var] = field(default_factory=list)
+    forces: list[Var] = field(default_factory=list)
+    anchors: Var | None = None
+    #: For each held foot, the positions of its kept axes in ``forces`` and the axes.
+    foot_rows: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+
+
+def _independent(jac: np.ndarray) -> np.ndarray:
+    """Rows of ``jac`` that span its row space (pivoted QR of ``jacᵀ``), sorted."""
+    if len(jac) == 0:
+        return np.zeros(0, dtype=int)
+    _, r, piv = scipy.linalg.qr(jac.T, pivoting=True, mode="economic")
+    diag = np.abs(np.diag(r))
+    rank = int(np.sum(diag > RANK_RTOL * max(diag.max(initial=0.0), 1.0)))
+    return np.sort(piv[:rank])
+
+
+class Transcription:
+    """A gait transcribed into a :class:`~pinleg.optimize.nlp.Problem`.
+
+    Build it, add costs and constraints (:mod:`pinleg.optimize.terms`), then
+    :func:`pinleg.optimize.solve` ``(t.problem)``. Bounds from the robot file are applied:
+    actuator efforts on ``τ``, joint limits on ``q``, velocity limits on ``v``.
+
+    Args:
+        mech: The mechanism (flat coordinates: ``nq == nv``, no mimic joints).
+        phases: The phases in order.
+        joins: What joins phase ``i`` to ``i + 1``: an :class:`Impact` or ``None`` (the
+            state is continuous); ``len(phases) − 1`` entries.
+    """
+
+    def __init__(
+        self,
+        mech: Mechanism,
+        phases: Sequence[Phase],
+        joins: Sequence[Impact | None] = (),
+        cycle: Impact | str | None = None,
+        free: Sequence[str] = (),
+    ):
+        check_model(mech)
+        if not phases:
+            raise InvalidInput("phases", "need at least one phase")
+        if len(joins) != len(phases) - 1:
+            raise InvalidInput("joins", f"{len(phases)} phases need {len(phases) - 1} joins")
+        if not (cycle is None or cycle == "continuous" or isinstance(cycle, Impact)):
+            raise InvalidInput("cycle", f"None, 'continuous' or an Impact, got {cycle!r}")
+        names = [p.name for p in phases]
+        if len(set(names)) != len(names):
+            raise InvalidInput("phases", f"names must be unique, got {names}")
+        self.mech, self.phases = mech, list(phases)
+        self.problem = Problem()
+        self.dynamics = InverseDynamics(mech)
+        self.nv, self.n_act = mech.nv, mech.n_act
+        self._select = np.zeros((self.nv, self.n_act))
+        self._select[mech.actuated_v, np.arange(self.n_act)] = 1.0
+        self._loops = loop_points(mech)
+        self.impacts: dict[str, tuple[Var, Var, dict]] = {}
+        self.vars: dict[str, PhaseVars] = {}
+        self._free = self._coordinates(free)
+        # how each phase is entered: None (the gait's start), "continuous" or an Impact
+        entries: list[Impact | str | None] = [
+            cycle,
+            *["continuous" if j is None else j for j in joins],
+        ]
+        previous: list[Phase | None] = [
+            self.phases[-1] if cycle is not None else None,
+            *self.phases[:-1],
+        ]
+        for ph, entry, prev in zip(self.phases, entries, previous, strict=True):
+            self._add_phase(ph, entry, prev)
+        pairs = list(zip(self.phases[:-1], self.phases[1:], strict=True))
+        if cycle is not None:
+            pairs.append((self.phases[-1], self.phases[0]))
+        for (pa, pb), entry in zip(pairs, [*entries[1:], entries[0]], strict=False):
+            a, b = self.vars[pa.name], self.vars[pb.name]
+            free_here = self._free if (pb is self.phases[0] and cycle is not None) else []
+            tag = f"{pa.name}->{pb.name}" if pb is not self.phases[0] else "cycle"
+            if entry == "continuous":
+                self._continuity(tag, a, b, free_here)
+            elif isinstance(entry, Impact):
+                self._impact(tag, a, b, entry, free_here)
+
+    def _coordinates(self, joints: Sequence[str]) -> list[int]:
+        model = self.mech.model
+        idx: list[int] = []
+        for name in joints:
+            if not model.existJointName(name):
+                raise UnknownName("joint", name, list(model.names)[1:], self.mech.name)
+            j = model.joints[model.getJointId(name)]
+            idx.extend(range(j.idx_v, j.idx_v + j.nv))
+        return idx
+
+    # -- constraint sets ------------------------------------------------------------------
+    def points(
+        self, feet: Sequence[str]
+    ) -> tuple[Points, dict[str, tuple[np.ndarray, np.ndarray]]]:
+        """The loop closures and ``feet`` (against a world point at the origin), redundant
+        rows dropped at the reference posture; and for each foot its kept rows' positions and
+        axes.
+        """
+        for f in feet:
+            if f not in self.mech.feet:
+                raise UnknownName("foot", f, self.mech.feet, self.mech.name)
+        world = Point(0, pin.SE3.Identity())
+        pairs = self._loops + [(foot_point(self.mech, f), world) for f in feet]
+        full = Points(self.mech, pairs)
+        rows = _independent(full.jacobian(self.mech.q0))
+        pts = Points(self.mech, pairs, rows)
+        first = 3 * len(self._loops)
+        out: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        for i, f in enumerate(feet):
+            axes = np.arange(first + 3 * i, first + 3 * i + 3)
+            keep = np.flatnonzero(np.isin(rows, axes))
+            out[f] = (keep, rows[keep] - first - 3 * i)
+        return pts, out
+
+    def _add_phase(self, ph: Phase, entry: Impact | str | None, prev: Phase | None) -> None:
+        prob, mech, nv = self.problem, self.mech, self.nv
+        lo, hi = ph.bounds
+        dur = prob.variable(f"{ph.name}.T", 1, lo, hi, ph.guess or 0.5 * (lo + hi))
+        pv = PhaseVars(ph, dur)
+        pts, foot_rows = self.points(ph.contacts)
+        pv.foot_rows = foot_rows
+        n_loop_rows = int(np.sum(pts.rows < 3 * len(self._loops)))
+        n_c = pts.size
+        # Anchors: one per held foot and phase, at ground height. A foot held across a
+        # continuous join keeps the previous phase's anchor (the same contact). The gait's
+        # first phase holding feet fixes its horizontal position (anchors at x = y = 0).
+        kept = set(prev.contacts) if (entry == "continuous" and prev is not None) else set()
+        if ph.contacts:
+            first = not any(p.anchors is not None for p in self.vars.values())
+            axes = np.concatenate([foot_rows[f][1] for f in ph.contacts])
+            fixed = (axes == 2) | first
+            pv.anchors = prob.variable(
+                f"{ph.name}.anchor",
+                len(axes),
+                np.where(fixed, 0.0, -np.inf),
+                np.where(fixed, 0.0, np.inf),
+            )
+            if kept and prev is not None and prev.name in self.vars:
+                self._share_anchors(pv, self.vars[prev.name], kept)
+        q_lo, q_hi = mech.model.lowerPositionLimit, mech.model.upperPositionLimit
+        v_max = mech.model.velocityLimit
+        effort = mech.actuator_effort_limits
+        q0 = mech.q0
+        for k in range(ph.nodes + 1):
+            tag = f"{ph.name}[{k}]"
+            pv.q.append(prob.variable(f"{tag}.q", nv, q_lo, q_hi, q0))
+            pv.v.append(prob.variable(f"{tag}.v", nv, -v_max, v_max))
+            pv.a.append(prob.variable(f"{tag}.a", nv))
+            pv.tau.append(prob.variable(f"{tag}.tau", self.n_act, -effort, effort))
+            pv.forces.append(prob.variable(f"{tag}.mu", n_c))
+            skip = self._skipped_rows(pts, foot_rows, n_loop_rows, entry, kept) if k == 0 else None
+            self._node(tag, pv, k, pts, n_loop_rows, skip)
+        for k in range(ph.nodes):
+            self._interval(f"{ph.name}[{k}:{k + 1}]", pv, k, pts)
+        self.vars[ph.name] = pv
+
+    @staticmethod
+    def _skipped_rows(pts, foot_rows, n_loop, entry, kept) -> tuple[np.ndarray, np.ndarray] | None:
+        """Rows of a phase's first node that its entry already imposes, ``(position rows,
+        velocity rows)``: they would make the constraint Jacobian rank-deficient.
+
+
+        Entered through a join, the loops close at the first node because they closed at the
+        previous phase's last node (a reset maps closed states to closed states); feet held
+        across a continuous join are where and as fast as before; after an impact the held
+        feet's velocities are the impact's (``J v⁺ = 0``). Their positions after an impact
+        stay: they carry the touchdown condition through the relabelling.
+        """
+        if entry is None:
+            return None
+        loops = np.arange(n_loop)
+        feet_kept = [foot_rows[f][0] for f in kept if f in foot_rows]
+        kept_rows = np.concatenate(feet_kept) if feet_kept else np.zeros(0, int)
+        pos = np.union1d(loops, kept_rows)
+        if entry == "continuous":
+            vel = pos
+        else:
+            vel = np.arange(pts.size)
+        return pos.astype(int), vel.astype(int)
+
+    def _share_anchors(self, pv: PhaseVars, prev: PhaseVars, kept: set[str]) -> None:
+        """Tie the anchors of feet held across a continuous join to the previous phase's."""
+
+        def offsets(p: PhaseVars) -> dict[str, np.ndarray]:
+            out, pos = {}, 0
+            for f in p.phase.contacts:
+                n = len(p.foot_rows[f][1])
+                out[f] = np.arange(pos, pos + n)
+                pos += n
+            return out
+
+        assert pv.anchors is not None and prev.anchors is not None
+        mine, theirs = offsets(pv), offsets(prev)
+        here, there = pv.anchors, prev.anchors
+        for f in sorted(kept & set(pv.phase.contacts)):
+            a = np.eye(here.size)[mine[f]]
+            b = np.eye(there.size)[theirs[f]]
+            self.problem.constrain(
+                f"{pv.phase.name}.anchor[{f}]",
+                [here, there],
+                len(mine[f]),
+                lambda x, y, a=a, b=b: (a @ x - b @ y, [a, -b]),
+                linear=(0, 1),
+            )
+
+    def _node(
+        self,
+        tag: str,
+        pv: PhaseVars,
+        k: int,
+        pts: Points,
+        n_loop: int,
+        skip: tuple[np.ndarray, np.ndarray] | None = None,
+    ) -> None:
+        prob, sel, nv = self.problem, self._select, self.nv
+        rnea = self.dynamics
+        n_c = pts.size
+
+        def dynamics(q, v, a, tau, mu):
+            t, dq, dv, da = rnea(q, v, a)
+            if n_c:
+                jac = pts.jacobian(q)
+                return t - sel @ tau - jac.T @ mu, [
+                    dq - pts.d_jac_transpose_times(q, mu),
+                    dv,
+                    da,
+                    -sel,
+                    -jac.T,
+                ]
+            return t - sel @ tau, [dq, dv, da, -sel, np.zeros((nv, 0))]
+
+        q, v, a = pv.q[k], pv.v[k], pv.a[k]
+        prob.constrain(
+            f"{tag}.dynamics", [q, v, a, pv.tau[k], pv.forces[k]], nv, dynamics, linear=(2, 3, 4)
+        )
+        if not n_c:
+            return
+        anchor_map = np.zeros((n_c, n_c - n_loop))
+        anchor_map[n_loop:, :] = np.eye(n_c - n_loop)
+
+        def position(q, *anchor):
+            val = pts.position(q)
+            jac = pts.jacobian(q)
+            if anchor:
+                return val - anchor_map @ anchor[0], [jac, -anchor_map]
+            return val, [jac]
+
+        pos_rows = np.arange(n_c) if skip is None else np.setdiff1d(np.arange(n_c), skip[0])
+        vel_rows = np.arange(n_c) if skip is None else np.setdiff1d(np.arange(n_c), skip[1])
+
+        def rows_of(fn, rows):
+            def sub(*args):
+                val, jacs = fn(*args)
+                return val[rows], [j[rows] for j in jacs]
+
+            return sub
+
+        blocks = [q] + ([pv.anchors] if pv.anchors is not None else [])
+        if len(pos_rows):
+            prob.constrain(
+                f"{tag}.position", blocks, len(pos_rows), rows_of(position, pos_rows), linear=(1,)
+            )
+
+        def velocity(q, v):
+            jac = pts.jacobian(q)
+            return jac @ v, [pts.d_jac_times(q, v), jac]
+
+        if len(vel_rows):
+            prob.constrain(
+                f"{tag}.velocity", [q, v], len(vel_rows), rows_of(velocity, vel_rows), linear=(1,)
+            )
+
+        def acceleration(q, v, a):
+            val, dq, dv, da = pts.acceleration(q, v, a)
+            return val, [dq, dv, da]
+
+        prob.constrain(f"{tag}.acceleration", [q, v, a], n_c, acceleration, linear=(2,))
+
+    def _interval(self, tag: str, pv: PhaseVars, k: int, pts: Points) -> None:
+        prob, nv, n = self.problem, self.nv, pv.phase.nodes
+        n_c = pts.size
+        eye = np.eye(nv)
+        gq = prob.variable(f"{tag}.gamma_q", n_c)
+        gv = prob.variable(f"{tag}.gamma_v", n_c)
+
+        def step(x0, x1, d0, d1, q1, gamma, dur):
+            h = dur[0] / n
+            jac = pts.jacobian(q1) if n_c else np.zeros((0, nv))
+            val = x1 - x0 - 0.5 * h * (d0 + d1) - jac.T @ gamma
+            dcorr = pts.d_jac_transpose_times(q1, gamma) if n_c else np.zeros((nv, nv))
+            dT = (-(d0 + d1) / (2 * n))[:, None]
+            return val, [-eye, eye, -0.5 * h * eye, -0.5 * h * eye, -dcorr, -jac.T, dT]
+
+        def pos_step(q0, q1, v0, v1, gamma, dur):
+            val, j = step(q0, q1, v0, v1, q1, gamma, dur)
+            return val, [j[0], j[1] + j[4], j[2], j[3], j[5], j[6]]
+
+        q0, q1, v0, v1 = pv.q[k], pv.q[k + 1], pv.v[k], pv.v[k + 1]
+        prob.constrain(
+            f"{tag}.q", [q0, q1, v0, v1, gq, pv.duration], nv, pos_step, linear=(0, 2, 3, 4)
+        )
+
+        def vel_step(v0, v1, a0, a1, q1, gamma, dur):
+            return step(v0, v1, a0, a1, q1, gamma, dur)
+
+        blocks = [v0, v1, pv.a[k], pv.a[k + 1], q1, gv, pv.duration]
+        prob.constrain(f"{tag}.v", blocks, nv, vel_step, linear=(0, 1, 2, 3, 5))
+
+    # -- joins ----------------------------------------------------------------------------
+    def _continuity(self, tag: str, a: PhaseVars, b: PhaseVars, free: Sequence[int]) -> None:
+        keep = np.setdiff1d(np.arange(self.nv), np.asarray(free, dtype=int))
+        sel = np.eye(self.nv)[keep]
+        self.problem.constrain(
+            f"{tag}.q",
+            [a.q[-1], b.q[0]],
+            len(keep),
+            lambda e, s: (sel @ (s - e), [-sel, sel]),
+            linear=(0, 1),
+        )
+        eye = np.eye(self.nv)
+        self.problem.constrain(
+            f"{tag}.v", [a.v[-1], b.v[0]], self.nv, lambda e, s: (s - e, [-eye, eye]), linear=(0, 1)
+        )
+
+    def _impact(
+        self, tag: str, a: PhaseVars, b: PhaseVars, imp: Impact, free: Sequence[int]
+    ) -> None:
+        """``M(q⁻)(v⁺ − v⁻) = J_iᵀ Λ``, ``J_i v⁺ = 0`` (the feet ``imp.feet`` and the loops),
+        ``q_next = R q⁻`` (but ``free``), ``v_next = R v⁺``. The touchdown itself (striking
+        feet at ground height) is the next phase's first-node position constraint.
+        """
+        prob, nv, rnea = self.problem, self.nv, self.dynamics
+        r = np.eye(nv) if imp.relabel is None else np.asarray(imp.relabel, dtype=float)
+        if r.shape != (nv, nv):
+            raise InvalidInput("relabel", f"shape {r.shape}, expected ({nv}, {nv})")
+        pts, foot_rows = self.points(imp.feet)
+        vp = prob.variable(f"{tag}.v_plus", nv)
+        impulse = prob.variable(f"{tag}.impulse", pts.size)
+        q_m, v_m = a.q[-1], a.v[-1]
+
+        def momentum(q, vm, vplus, lam):
+            mx, dmx = rnea.mass_times(q, vplus - vm)
+            jac = pts.jacobian(q)
+            m = pin.crba(rnea.model, rnea.data, q)
+            m = np.triu(m) + np.triu(m, 1).T
+            return mx - jac.T @ lam, [dmx - pts.d_jac_transpose_times(q, lam), -m, m, -jac.T]
+
+        prob.constrain(f"{tag}.momentum", [q_m, v_m, vp, impulse], nv, momentum, linear=(1, 2, 3))
+
+        def stopped(q, vplus):
+            jac = pts.jacobian(q)
+            return jac @ vplus, [pts.d_jac_times(q, vplus), jac]
+
+        prob.constrain(f"{tag}.stopped", [q_m, vp], pts.size, stopped, linear=(1,))
+        keep = np.setdiff1d(np.arange(nv), np.asarray(free, dtype=int))
+        rk = r[keep]
+        eye = np.eye(nv)[keep]
+        prob.constrain(
+            f"{tag}.q",
+            [q_m, b.q[0]],
+            len(keep),
+            lambda qm, qs: (eye @ qs - rk @ qm, [-rk, eye]),
+            linear=(0, 1),
+        )
+        prob.constrain(
+            f"{tag}.v",
+            [vp, b.v[0]],
+            nv,
+            lambda vpl, vs: (vs - r @ vpl, [-r, np.eye(nv)]),
+            linear=(0, 1),
+        )
+        self.impacts[tag] = (vp, impulse, foot_rows)
+
+    # -- reading a solution ---------------------------------------------------------------
+    def trajectory(self, values: dict[str, np.ndarray], phase: str) -> dict[str, np.ndarray]:
+        """A phase's nodes from a solution: ``t, q, v, a, tau, forces`` (stacked per node)."""
+        pv = self.vars[phase]
+        n = pv.phase.nodes
+        dur = float(values[pv.duration.name][0])
+        out = {"t": np.linspace(0.0, dur, n + 1)}
+        for key in ("q", "v", "a", "tau", "forces"):
+            out[key] = np.array([values[x.name] for x in getattr(pv, key)])
+        return out
+
+    def set_guess(
+        self, phase: str, t: np.ndarray, q: np.ndarray, v: np.ndarray, duration: float | None = None
+    ) -> None:
+        """Initial guess of a phase's nodes from a sampled motion (linear interpolation)."""
+        pv = self.vars[phase]
+        dur = float(t[-1] - t[0]) if duration is None else duration
+        self.problem.set_guess(pv.duration, dur)
+        tn = np.linspace(t[0], t[0] + dur, pv.phase.nodes + 1)
+        for k, tk in enumerate(tn):
+            self.problem.set_guess(
+                pv.q[k], np.array([np.interp(tk, t, q[:, i]) for i in range(self.nv)])
+            )
+            self.problem.set_guess(
+                pv.v[k], np.array([np.interp(tk, t, v[:, i]) for i in range(self.nv)])
+            )

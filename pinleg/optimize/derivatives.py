@@ -1,0 +1,244 @@
+"""Exact first derivatives of the pieces a transcription needs, from Pinocchio's algorithms.
+
+Everything here is for models whose coordinates are flat (``nq == nv``: revolute, prismatic
+and planar-by-parts joints, no quaternion, no mimic joint), which is what the optimisation
+layer transcribes; :func:`check_model` says so with
+:class:`~pinleg.exceptions.UnsupportedModel` otherwise.
+
+* :class:`Points`: pairs of points (a loop closure's two closure points, or a foot and a
+  fixed world point) with the world position difference ``φ(q) = p₁ − p₂``, its Jacobian
+  ``J = ∂φ/∂q`` (``LOCAL_WORLD_ALIGNED`` linear rows), ``∂(J x)/∂q``, ``∂(Jᵀ f)/∂q`` and the
+  classical acceleration ``J a + J̇ v`` with its derivatives. Built on
+  ``computeForwardKinematicsDerivatives`` and ``getFrame{Velocity,Acceleration}Derivatives``.
+* :class:`InverseDynamics`: ``rnea(q, v, a)`` with ``computeRNEADerivatives``, and the mass
+  matrix product ``M(q) x`` with its ``q``-derivative.
+
+``∂(Jᵀ f)/∂q`` uses that ``J`` is a derivative: ``∂J_{ki}/∂q_j = ∂(J e_i)_k/∂q_j``, so it
+takes one velocity-derivative pass per coordinate. Every function is checked against central
+differences in the tests (Pinocchio 4.1's constraint-dynamics derivatives are not used: their
+``ddq_dq`` is wrong for fixed-base loops).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg.exceptions import UnsupportedModel
+from pinleg.model.mechanism import Mechanism
+
+LWA = pin.LOCAL_WORLD_ALIGNED
+
+
+def check_model(mech: Mechanism, feature: str = "the optimisation layer") -> None:
+    """Raise :class:`UnsupportedModel` for models with ``nq ≠ nv`` or mimic joints."""
+    model = mech.model
+    if model.nq != model.nv:
+        raise UnsupportedModel(
+            mech.name,
+            feature,
+            f"nq = {model.nq} ≠ nv = {model.nv} (a free-flyer, spherical "
+            "or continuous joint); describe the base with prismatic and revolute joints",
+        )
+    if any("Mimic" in j.shortname() for j in model.joints):
+        raise UnsupportedModel(mech.name, feature, "it has mimic joints")
+
+
+def _skew(w: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+
+
+@dataclass(frozen=True)
+class Point:
+    """A point fixed in a joint frame (``joint == 0``: a point fixed in the world)."""
+
+    joint: int
+    placement: pin.SE3
+
+
+class Points:
+    """World position differences of point pairs, ``φ = p₁ − p₂`` (3 rows each), and derivatives.
+
+    Args:
+        mech: The mechanism (flat coordinates, see :func:`check_model`).
+        pairs: ``(point 1, point 2)`` per pair.
+        rows: Rows of the stacked ``3 · len(pairs)`` to keep (drop the redundant rows of a
+            planar loop); all by default.
+    """
+
+    def __init__(
+        self,
+        mech: Mechanism,
+        pairs: Sequence[tuple[Point, Point]],
+        rows: np.ndarray | None = None,
+    ):
+        self.model = mech.model
+        self.data = mech.model.createData()
+        self.pairs = list(pairs)
+        self.rows = np.arange(3 * len(self.pairs)) if rows is None else np.asarray(rows, int)
+        self.nv = mech.model.nv
+
+    @property
+    def size(self) -> int:
+        """Number of rows kept."""
+        return len(self.rows)
+
+    def _points(self) -> list[Point]:
+        return [p for pair in self.pairs for p in pair]
+
+    def position(self, q: np.ndarray) -> np.ndarray:
+        """``φ(q)``, shape ``(size,)`` [m]."""
+        pin.forwardKinematics(self.model, self.data, q)
+        out = np.empty(3 * len(self.pairs))
+        for k, (a, b) in enumerate(self.pairs):
+            out[3 * k : 3 * k + 3] = self._world(a) - self._world(b)
+        return out[self.rows]
+
+    def _world(self, p: Point) -> np.ndarray:
+        if p.joint == 0:
+            return p.placement.translation.copy()
+        return self.data.oMi[p.joint].act(p.placement.translation)
+
+    def _jac(self, p: Point) -> np.ndarray:
+        if p.joint == 0:
+            return np.zeros((3, self.nv))
+        return pin.getFrameJacobian(self.model, self.data, p.joint, p.placement, LWA)[:3]
+
+    def jacobian(self, q: np.ndarray) -> np.ndarray:
+        """``J = ∂φ/∂q``, shape ``(size, nv)``."""
+        pin.computeJointJacobians(self.model, self.data, q)
+        out = np.vstack([self._jac(a) - self._jac(b) for a, b in self.pairs])
+        return out[self.rows]
+
+    def _dvel_dq(self, p: Point) -> np.ndarray:
+        """``∂(J_p x)/∂q`` after ``computeForwardKinematicsDerivatives(q, x, ·)``.
+
+        Pinocchio's ``LOCAL`` velocity derivatives are true partial derivatives; its
+        ``LOCAL_WORLD_ALIGNED`` ones are not (they differ by a rotation term). So
+        ``v_lwa = R v_loc`` is differentiated here: ``R ∂v_loc/∂q − [v_lwa]× J_ω``.
+        """
+        if p.joint == 0:
+            return np.zeros((3, self.nv))
+        model, data = self.model, self.data
+        dq, _ = pin.getFrameVelocityDerivatives(model, data, p.joint, p.placement, pin.LOCAL)
+        rot = (data.oMi[p.joint] * p.placement).rotation
+        lin = rot @ p.placement.actInv(data.v[p.joint]).linear
+        j_ang = pin.getFrameJacobian(model, data, p.joint, p.placement, LWA)[3:]
+        return rot @ dq[:3] - _skew(lin) @ j_ang
+
+    def d_jac_times(self, q: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """``∂(J(q) x)/∂q``, shape ``(size, nv)``."""
+        z = np.zeros(self.nv)
+        pin.computeForwardKinematicsDerivatives(self.model, self.data, q, x, z)
+        pin.computeJointJacobians(self.model, self.data, q)
+        out = np.vstack([self._dvel_dq(a) - self._dvel_dq(b) for a, b in self.pairs])
+        return out[self.rows]
+
+    def d_jac_transpose_times(self, q: np.ndarray, f: np.ndarray) -> np.ndarray:
+        """``∂(J(q)ᵀ f)/∂q`` for row weights ``f (size,)``, shape ``(nv, nv)``."""
+        out = np.empty((self.nv, self.nv))
+        for i, e in enumerate(np.eye(self.nv)):
+            out[i] = f @ self.d_jac_times(q, e)
+        return out
+
+    def acceleration(
+        self, q: np.ndarray, v: np.ndarray, a: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``φ̈ = J a + J̇ v`` and its derivatives ``(value, ∂/∂q, ∂/∂v, ∂/∂a = J)``.
+
+        Per point, the classical acceleration ``R c`` with ``c = a_loc + ω_loc × v_loc`` in
+        the point's local frame, differentiated from Pinocchio's ``LOCAL`` derivatives.
+        """
+        model, data = self.model, self.data
+        pin.computeForwardKinematicsDerivatives(model, data, q, v, a)
+        pin.computeJointJacobians(model, data, q)
+        val = np.zeros((len(self.pairs), 3))
+        dq = np.zeros((len(self.pairs), 3, self.nv))
+        dv = np.zeros_like(dq)
+        da = np.zeros_like(dq)
+        loc = pin.LOCAL
+        for k, pair in enumerate(self.pairs):
+            for sign, p in zip((1.0, -1.0), pair, strict=True):
+                if p.joint == 0:
+                    continue
+                vq, aq, av, aa = pin.getFrameAccelerationDerivatives(
+                    model, data, p.joint, p.placement, loc
+                )
+                rot = (data.oMi[p.joint] * p.placement).rotation
+                vel = p.placement.actInv(data.v[p.joint])
+                acc = p.placement.actInv(data.a[p.joint])
+                lin, ang = vel.linear, vel.angular
+                c = acc.linear + np.cross(ang, lin)
+                # c = a_lin + ω × v_lin: dc = da_lin + ω × dv_lin − v_lin × dω
+                dc_q = aq[:3] + _skew(ang) @ vq[:3] - _skew(lin) @ vq[3:]
+                dc_v = av[:3] + _skew(ang) @ aa[:3] - _skew(lin) @ aa[3:]  # ∂v_loc/∂v = J_loc
+                j_ang = pin.getFrameJacobian(model, data, p.joint, p.placement, LWA)[3:]
+                val[k] += sign * (rot @ c)
+                dq[k] += sign * (rot @ dc_q - _skew(rot @ c) @ j_ang)
+                dv[k] += sign * (rot @ dc_v)
+                da[k] += sign * (rot @ aa[:3])
+        r = self.rows
+        return (
+            val.ravel()[r],
+            dq.reshape(-1, self.nv)[r],
+            dv.reshape(-1, self.nv)[r],
+            da.reshape(-1, self.nv)[r],
+        )
+
+
+def loop_points(mech: Mechanism) -> list[tuple[Point, Point]]:
+    """The point pairs of the mechanism's loop closures.
+
+    Raises:
+        UnsupportedModel: A weld (``fixed``) closure: its rotation rows are not transcribed yet.
+    """
+    pairs = []
+    for loop in mech.closures:
+        if loop.rows != 3:
+            raise UnsupportedModel(
+                mech.name, "the optimisation layer", f"loop {loop.name!r} is a weld (6 rows)"
+            )
+        pairs.append(
+            (
+                Point(loop.joint1, pin.SE3(np.eye(3), loop.point1)),
+                Point(loop.joint2, pin.SE3(np.eye(3), loop.point2)),
+            )
+        )
+    return pairs
+
+
+def foot_point(mech: Mechanism, foot: str) -> Point:
+    """The foot frame's origin as a :class:`Point` of its parent joint."""
+    frame = mech.model.frames[mech.model.getFrameId(foot)]
+    return Point(int(frame.parentJoint), pin.SE3(frame.placement))
+
+
+class InverseDynamics:
+    """``rnea(q, v, a)`` and ``M(q) x`` with their exact derivatives (flat coordinates)."""
+
+    def __init__(self, mech: Mechanism):
+        check_model(mech)
+        self.model = mech.model
+        self.data = mech.model.createData()
+        self.nv = mech.model.nv
+        self._zero = np.zeros(self.nv)
+
+    def __call__(
+        self, q: np.ndarray, v: np.ndarray, a: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(τ, ∂τ/∂q, ∂τ/∂v, ∂τ/∂a = M)`` of ``τ = M(q) a + b(q, v)``."""
+        tau = pin.rnea(self.model, self.data, q, v, a).copy()
+        dq, dv, da = pin.computeRNEADerivatives(self.model, self.data, q, v, a)
+        da = np.triu(da) + np.triu(da, 1).T
+        return tau, dq.copy(), dv.copy(), da
+
+    def mass_times(self, q: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(M(q) x, ∂(M(q) x)/∂q)``."""
+        z = self._zero
+        dq, _, m = pin.computeRNEADerivatives(self.model, self.data, q, z, x)
+        m = np.triu(m) + np.triu(m, 1).T
+        dg = pin.computeGeneralizedGravityDerivatives(self.model, self.data, q)
+        return m @ x, dq - dg

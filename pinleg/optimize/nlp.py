@@ -1,0 +1,533 @@
+"""A nonlinear program built from named blocks, solved by IPOPT with exact sparse Jacobians.
+
+A :class:`Problem` holds variables (named blocks with bounds and a guess), constraints and cost
+terms. Every constraint and cost is a function of a few variable blocks that returns its value
+and its dense Jacobian with respect to each of those blocks; the problem assembles them into
+one sparse Jacobian whose structure is the union of the declared blocks. The functions are
+written against Pinocchio's analytical derivatives (:mod:`pinleg.optimize.derivatives`); a
+finite-difference Jacobian is never taken silently (:func:`check_derivatives` compares the two,
+the tests call it on every transcription).
+
+:func:`solve` runs IPOPT (``cyipopt``) with a limited-memory Hessian and returns a
+:class:`Solution` carrying the solver's status, iterations, wall time and the largest
+constraint violation; a run that does not converge raises
+:class:`~pinleg.exceptions.OptimizationFailed`, which keeps the last iterate.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from pinleg.exceptions import InvalidInput, MissingDependency, OptimizationFailed
+
+#: ``fn(*blocks) -> (value (m,), [∂value/∂block (m, n_block) for each block])``.
+BlockFn = Callable[..., tuple[np.ndarray, Sequence[np.ndarray]]]
+#: ``fn(*blocks) -> (value, [∂value/∂block (n_block,) for each block])``.
+ScalarFn = Callable[..., tuple[float, Sequence[np.ndarray]]]
+
+#: IPOPT statuses that count as converged: solved, solved to the acceptable level.
+CONVERGED = (0, 1)
+
+
+@dataclass(frozen=True)
+class Var:
+    """A block of decision variables.
+
+    Attributes:
+        name: Unique name (``"q[3]"``, ``"T"``).
+        index: Positions of the block in the decision vector.
+        shape: Shape of the block as the functions see it.
+    """
+
+    name: str
+    index: np.ndarray
+    shape: tuple[int, ...]
+
+    @property
+    def size(self) -> int:
+        """Number of scalars in the block."""
+        return len(self.index)
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """``lower ≤ fn(blocks) ≤ upper`` (equality where they are equal)."""
+
+    name: str
+    blocks: tuple[Var, ...]
+    size: int
+    fn: BlockFn
+    lower: np.ndarray
+    upper: np.ndarray
+    #: Positions in ``blocks`` of the blocks the function is nonlinear in: once they are
+    #: fixed it is affine, jointly, in all the others (the Hessian skips those pairs).
+    nonlinear: tuple[int, ...] = ()
+
+
+@dataclass(frozen=True)
+class Cost:
+    """A term ``weight · fn(blocks)`` of the objective."""
+
+    name: str
+    blocks: tuple[Var, ...]
+    fn: ScalarFn
+    weight: float = 1.0
+
+
+@dataclass
+class Problem:
+    """A nonlinear program of named variable blocks, constraints and cost terms."""
+
+    variables: dict[str, Var] = field(default_factory=dict)
+    constraints: list[Constraint] = field(default_factory=list)
+    costs: list[Cost] = field(default_factory=list)
+    _lower: list[np.ndarray] = field(default_factory=list, repr=False)
+    _upper: list[np.ndarray] = field(default_factory=list, repr=False)
+    _guess: list[np.ndarray] = field(default_factory=list, repr=False)
+    _n: int = 0
+
+    # -- building -------------------------------------------------------------------------
+    def variable(
+        self,
+        name: str,
+        shape: int | tuple[int, ...],
+        lower: float | np.ndarray = -np.inf,
+        upper: float | np.ndarray = np.inf,
+        guess: float | np.ndarray = 0.0,
+    ) -> Var:
+        """Add a block of variables with bounds and an initial guess."""
+        if name in self.variables:
+            raise InvalidInput("variable", f"{name!r} is already defined")
+        shape = (shape,) if isinstance(shape, int) else tuple(shape)
+        size = int(np.prod(shape))
+        lo = np.broadcast_to(np.asarray(lower, dtype=float), shape).ravel().copy()
+        hi = np.broadcast_to(np.asarray(upper, dtype=float), shape).ravel().copy()
+        x0 = np.broadcast_to(np.asarray(guess, dtype=float), shape).ravel().copy()
+        if np.any(lo > hi):
+            raise InvalidInput("bounds", f"variable {name!r} has lower > upper")
+        var = Var(name, np.arange(self._n, self._n + size), shape)
+        self._n += size
+        self.variables[name] = var
+        self._lower.append(lo)
+        self._upper.append(hi)
+        self._guess.append(np.clip(x0, lo, hi))
+        return var
+
+    def constrain(
+        self,
+        name: str,
+        blocks: Sequence[Var],
+        size: int,
+        fn: BlockFn,
+        lower: float | np.ndarray = 0.0,
+        upper: float | np.ndarray = 0.0,
+        linear: Sequence[int] = (),
+    ) -> Constraint:
+        """Add ``lower ≤ fn(*blocks) ≤ upper`` (an equality by default).
+
+        ``linear``: positions in ``blocks`` of blocks in which ``fn`` is jointly affine once
+        the others are fixed (``rnea(q, v, a) − Sᵀτ − J(q)ᵀμ`` is affine in ``(a, τ, μ)``);
+        the Hessian skips their pairs. A wrong declaration gives a wrong Hessian, which
+        :func:`check_derivatives` reports.
+        """
+        lo = np.broadcast_to(np.asarray(lower, dtype=float), (size,)).copy()
+        hi = np.broadcast_to(np.asarray(upper, dtype=float), (size,)).copy()
+        nonlinear = tuple(i for i in range(len(blocks)) if i not in set(linear))
+        con = Constraint(name, tuple(blocks), size, fn, lo, hi, nonlinear)
+        self.constraints.append(con)
+        return con
+
+    def minimize(self, name: str, blocks: Sequence[Var], fn: ScalarFn, weight: float = 1.0) -> Cost:
+        """Add ``weight · fn(*blocks)`` to the objective."""
+        cost = Cost(name, tuple(blocks), fn, float(weight))
+        self.costs.append(cost)
+        return cost
+
+    # -- vectors --------------------------------------------------------------------------
+    @property
+    def n(self) -> int:
+        """Number of decision variables."""
+        return self._n
+
+    @property
+    def m(self) -> int:
+        """Number of constraint rows."""
+        return sum(c.size for c in self.constraints)
+
+    @property
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Variable bounds ``(lower, upper)``, shape ``(n,)`` each."""
+        return np.concatenate(self._lower), np.concatenate(self._upper)
+
+    @property
+    def guess(self) -> np.ndarray:
+        """The initial guess, shape ``(n,)``."""
+        return np.concatenate(self._guess)
+
+    def set_guess(self, var: Var | str, value: float | np.ndarray) -> None:
+        """Replace a block's initial guess (clipped to its bounds)."""
+        var = self.variables[var] if isinstance(var, str) else var
+        k = list(self.variables).index(var.name)
+        value = np.broadcast_to(np.asarray(value, dtype=float), var.shape).ravel()
+        self._guess[k] = np.clip(value, self._lower[k], self._upper[k])
+
+    def set_bounds(self, var: Var | str, lower: float | np.ndarray, upper: float | np.ndarray):
+        """Replace a block's bounds (fix a block with ``lower == upper``)."""
+        var = self.variables[var] if isinstance(var, str) else var
+        k = list(self.variables).index(var.name)
+        self._lower[k] = np.broadcast_to(np.asarray(lower, dtype=float), var.shape).ravel().copy()
+        self._upper[k] = np.broadcast_to(np.asarray(upper, dtype=float), var.shape).ravel().copy()
+        self._guess[k] = np.clip(self._guess[k], self._lower[k], self._upper[k])
+
+    def value(self, x: np.ndarray, var: Var | str) -> np.ndarray:
+        """A block's value in the decision vector ``x``, in its shape."""
+        var = self.variables[var] if isinstance(var, str) else var
+        return x[var.index].reshape(var.shape)
+
+    def unpack(self, x: np.ndarray) -> dict[str, np.ndarray]:
+        """Every block's value, by name."""
+        return {name: self.value(x, v) for name, v in self.variables.items()}
+
+    # -- evaluation -----------------------------------------------------------------------
+    def _args(self, x: np.ndarray, blocks: Sequence[Var]) -> list[np.ndarray]:
+        return [x[b.index].reshape(b.shape) for b in blocks]
+
+    def objective(self, x: np.ndarray) -> float:
+        """The objective ``Σ weight · cost``."""
+        return float(sum(c.weight * c.fn(*self._args(x, c.blocks))[0] for c in self.costs))
+
+    def gradient(self, x: np.ndarray) -> np.ndarray:
+        """The objective's gradient, shape ``(n,)``."""
+        g = np.zeros(self.n)
+        for c in self.costs:
+            _, grads = c.fn(*self._args(x, c.blocks))
+            for b, gb in zip(c.blocks, grads, strict=True):
+                g[b.index] += c.weight * np.ravel(gb)
+        return g
+
+    def constraint_values(self, x: np.ndarray) -> np.ndarray:
+        """All constraint rows stacked, shape ``(m,)``."""
+        if not self.constraints:
+            return np.zeros(0)
+        return np.concatenate(
+            [np.ravel(c.fn(*self._args(x, c.blocks))[0]) for c in self.constraints]
+        )
+
+    def structure(self) -> tuple[np.ndarray, np.ndarray]:
+        """Row and column indices of the Jacobian's nonzero blocks (dense per block)."""
+        rows, cols = [], []
+        r0 = 0
+        for c in self.constraints:
+            r = np.arange(r0, r0 + c.size)
+            for b in c.blocks:
+                rr, cc = np.meshgrid(r, b.index, indexing="ij")
+                rows.append(rr.ravel())
+                cols.append(cc.ravel())
+            r0 += c.size
+        if not rows:
+            return np.zeros(0, dtype=int), np.zeros(0, dtype=int)
+        return np.concatenate(rows), np.concatenate(cols)
+
+    def jacobian_values(self, x: np.ndarray) -> np.ndarray:
+        """The Jacobian's entries in the order of :meth:`structure`."""
+        out = []
+        for c in self.constraints:
+            _, jacs = c.fn(*self._args(x, c.blocks))
+            for b, jb in zip(c.blocks, jacs, strict=True):
+                out.append(np.broadcast_to(np.asarray(jb, dtype=float), (c.size, b.size)).ravel())
+        return np.concatenate(out) if out else np.zeros(0)
+
+    def jacobian(self, x: np.ndarray) -> np.ndarray:
+        """The constraint Jacobian as a dense ``(m, n)`` array (for tests and small problems)."""
+        rows, cols = self.structure()
+        jac = np.zeros((self.m, self.n))
+        np.add.at(jac, (rows, cols), self.jacobian_values(x))
+        return jac
+
+    # -- second derivatives -----------------------------------------------------------------
+    def _hessian_layout(self):
+        """Per term: its variable indices, which of them are nonlinear, and where its
+        lower-triangle entries go in the sparse Hessian.
+        """
+        terms = []
+        keys = []
+        for term in [*self.constraints, *self.costs]:
+            idx = (
+                np.concatenate([b.index for b in term.blocks])
+                if term.blocks
+                else np.zeros(0, dtype=int)
+            )
+            if isinstance(term, Constraint):
+                nl = (
+                    np.concatenate(
+                        [
+                            np.ones(b.size, bool) if i in term.nonlinear else np.zeros(b.size, bool)
+                            for i, b in enumerate(term.blocks)
+                        ]
+                    )
+                    if term.blocks
+                    else np.zeros(0, bool)
+                )
+            else:
+                nl = np.ones(len(idx), bool)
+            cols = np.flatnonzero(nl)
+            # pairs (local i, local j in nonlinear columns) with global row >= global col
+            li, lj = np.meshgrid(np.arange(len(idx)), cols, indexing="ij")
+            gi, gj = idx[li], idx[lj]
+            row, col = np.maximum(gi, gj), np.minimum(gi, gj)
+            key = row * self.n + col
+            # a pair of two nonlinear columns appears twice; keep one
+            both = nl[li] & (li < lj)
+            keep = ~both
+            terms.append((term, idx, cols, li[keep], lj[keep], key[keep]))
+            keys.append(key[keep])
+        allkeys = np.unique(np.concatenate(keys)) if keys else np.zeros(0, dtype=int)
+        layout = [
+            (t, idx, cols, li, lj, np.searchsorted(allkeys, k)) for t, idx, cols, li, lj, k in terms
+        ]
+        return allkeys // self.n, allkeys % self.n, layout
+
+    def hessian_structure(self) -> tuple[np.ndarray, np.ndarray]:
+        """Row and column indices of the Lagrangian Hessian's lower triangle."""
+        rows, cols, self._layout = self._hessian_layout()
+        return rows, cols
+
+    def hessian_values(
+        self, x: np.ndarray, multipliers: np.ndarray, obj_factor: float, step: float = 1e-7
+    ) -> np.ndarray:
+        """``obj_factor ∇²f + Σ λ_i ∇²c_i`` at the entries of :meth:`hessian_structure`.
+
+        Second derivatives by forward differences of the exact first derivatives, term by
+        term over its nonlinear variables only (a few per term: cheap, and accurate to about
+        ``step`` relative, which is all a Newton step needs).
+        """
+        if not hasattr(self, "_layout"):
+            self.hessian_structure()
+        out = np.zeros(int(max((ly[5].max(initial=-1) for ly in self._layout), default=-1)) + 1)
+        row0 = {}
+        r0 = 0
+        for c in self.constraints:
+            row0[id(c)] = r0
+            r0 += c.size
+        for term, idx, cols, li, lj, pos in self._layout:
+            if not len(cols):
+                continue
+            xs = x[idx].copy()
+
+            def local_grad(z, term=term, idx=idx):
+                xx = x.copy()
+                xx[idx] = z
+                args = self._args(xx, term.blocks)
+                if isinstance(term, Constraint):
+                    _, jacs = term.fn(*args)
+                    jac = np.hstack(
+                        [
+                            np.broadcast_to(np.asarray(j, float), (term.size, b.size))
+                            for b, j in zip(term.blocks, jacs, strict=True)
+                        ]
+                    )
+                    lam = multipliers[row0[id(term)] : row0[id(term)] + term.size]
+                    return lam @ jac
+                _, grads = term.fn(*args)
+                return obj_factor * term.weight * np.concatenate([np.ravel(g) for g in grads])
+
+            base = local_grad(xs)
+            h_cols = np.empty((len(idx), len(cols)))
+            for k, j in enumerate(cols):
+                hj = step * max(1.0, abs(xs[j]))
+                z = xs.copy()
+                z[j] += hj
+                h_cols[:, k] = (local_grad(z) - base) / hj
+            colpos = {j: k for k, j in enumerate(cols)}
+            vals = h_cols[li, [colpos[j] for j in lj]]
+            np.add.at(out, pos, vals)
+        return out
+
+    def violation(self, x: np.ndarray) -> float:
+        """Largest violation of a constraint row or a variable bound."""
+        g = self.constraint_values(x)
+        lo, hi = (
+            (
+                np.concatenate([c.lower for c in self.constraints]),
+                np.concatenate([c.upper for c in self.constraints]),
+            )
+            if self.constraints
+            else (np.zeros(0), np.zeros(0))
+        )
+        xl, xu = self.bounds
+        parts = [
+            np.maximum(lo - g, 0),
+            np.maximum(g - hi, 0),
+            np.maximum(xl - x, 0),
+            np.maximum(x - xu, 0),
+        ]
+        return float(max((np.max(p) for p in parts if p.size), default=0.0))
+
+
+@dataclass(frozen=True)
+class Solution:
+    """What IPOPT returned.
+
+    Attributes:
+        x: The decision vector.
+        values: Every block's value, by name.
+        objective: The objective at ``x``.
+        status: IPOPT's status (0 solved, 1 solved to the acceptable level, ...).
+        message: IPOPT's message.
+        iterations: IPOPT iterations.
+        wall_time: Wall time of the solve [s].
+        violation: Largest constraint or bound violation at ``x``.
+    """
+
+    x: np.ndarray
+    values: dict[str, np.ndarray]
+    objective: float
+    status: int
+    message: str
+    iterations: int
+    wall_time: float
+    violation: float
+
+    @property
+    def success(self) -> bool:
+        """Whether IPOPT converged (status 0 or 1)."""
+        return self.status in CONVERGED
+
+
+#: IPOPT options pinleg sets unless the caller overrides them.
+DEFAULT_OPTIONS: dict[str, object] = {
+    "hessian_approximation": "exact",
+    "tol": 1e-6,
+    "constr_viol_tol": 1e-9,
+    "max_iter": 3000,
+    "print_level": 0,
+    "sb": "yes",
+    "mu_strategy": "adaptive",
+}
+
+
+def solve(
+    problem: Problem,
+    guess: np.ndarray | None = None,
+    options: Mapping[str, object] | None = None,
+) -> Solution:
+    """Solve the problem with IPOPT.
+
+    Args:
+        problem: The program.
+        guess: Initial decision vector (a previous solution's ``x``: a warm start); default
+            the blocks' guesses.
+        options: IPOPT options over :data:`DEFAULT_OPTIONS`.
+
+    Raises:
+        MissingDependency: ``cyipopt`` is not installed.
+        OptimizationFailed: IPOPT stopped without converging; ``error.solution`` holds the
+            last iterate.
+    """
+    try:
+        import cyipopt  # noqa: PLC0415 (an optional, heavy dependency)
+    except ImportError as exc:  # pragma: no cover - the package depends on it
+        raise MissingDependency("cyipopt-wheels", "trajectory optimisation", "optimize") from exc
+    x0 = problem.guess if guess is None else np.asarray(guess, dtype=float).copy()
+    if x0.shape != (problem.n,):
+        raise InvalidInput("guess", f"expected shape ({problem.n},), got {x0.shape}")
+    rows, cols = problem.structure()
+    h_rows, h_cols = problem.hessian_structure()
+    iterations = [0]
+
+    class _Callbacks:
+        def objective(self, x):
+            return problem.objective(x)
+
+        def gradient(self, x):
+            return problem.gradient(x)
+
+        def constraints(self, x):
+            return problem.constraint_values(x)
+
+        def jacobian(self, x):
+            return problem.jacobian_values(x)
+
+        def jacobianstructure(self):
+            return rows, cols
+
+        def hessianstructure(self):
+            return h_rows, h_cols
+
+        def hessian(self, x, lagrange, obj_factor):
+            return problem.hessian_values(x, lagrange, obj_factor)
+
+        def intermediate(self, alg_mod, iter_count, *args):
+            iterations[0] = int(iter_count)
+
+    xl, xu = problem.bounds
+    empty = np.zeros(0)
+    cl = np.concatenate([c.lower for c in problem.constraints]) if problem.constraints else empty
+    cu = np.concatenate([c.upper for c in problem.constraints]) if problem.constraints else empty
+    nlp = cyipopt.Problem(
+        n=problem.n, m=problem.m, problem_obj=_Callbacks(), lb=xl, ub=xu, cl=cl, cu=cu
+    )
+    for key, val in {**DEFAULT_OPTIONS, **(options or {})}.items():
+        nlp.add_option(key, val)
+    start = time.perf_counter()
+    x, info = nlp.solve(np.clip(x0, xl, xu))
+    wall = time.perf_counter() - start
+    msg = info["status_msg"]
+    sol = Solution(
+        x=x,
+        values=problem.unpack(x),
+        objective=float(info["obj_val"]),
+        status=int(info["status"]),
+        message=msg.decode() if isinstance(msg, bytes) else str(msg),
+        iterations=iterations[0],
+        wall_time=wall,
+        violation=problem.violation(x),
+    )
+    if not sol.success:
+        raise OptimizationFailed(sol.status, sol.message, sol.iterations, sol.violation, sol)
+    return sol
+
+
+@dataclass(frozen=True)
+class DerivativeCheck:
+    """The analytical derivatives against central differences.
+
+    Attributes:
+        jacobian_error: Largest ``|J − J_fd|`` over the constraint Jacobian.
+        gradient_error: Largest ``|∇f − ∇f_fd|``.
+        worst: Name of the constraint (or cost) with the largest error.
+        scale: Largest ``|J|`` entry, for a relative reading.
+    """
+
+    jacobian_error: float
+    gradient_error: float
+    worst: str
+    scale: float
+
+
+def check_derivatives(problem: Problem, x: np.ndarray, step: float = 1e-6) -> DerivativeCheck:
+    """Compare every analytical derivative with central differences at ``x``."""
+    x = np.asarray(x, dtype=float)
+    jac = problem.jacobian(x)
+    grad = problem.gradient(x)
+    jac_fd = np.zeros_like(jac)
+    grad_fd = np.zeros(problem.n)
+    for i in range(problem.n):
+        e = np.zeros(problem.n)
+        e[i] = step
+        jac_fd[:, i] = (problem.constraint_values(x + e) - problem.constraint_values(x - e)) / (
+            2 * step
+        )
+        grad_fd[i] = (problem.objective(x + e) - problem.objective(x - e)) / (2 * step)
+    err = np.abs(jac - jac_fd)
+    names = [c.name for c in problem.constraints for _ in range(c.size)]
+    worst = names[int(np.argmax(err.max(axis=1)))] if err.size else ""
+    gerr = float(np.max(np.abs(grad - grad_fd))) if problem.n else 0.0
+    jerr = float(err.max()) if err.size else 0.0
+    if gerr > jerr and problem.costs:
+        worst = "objective"
+    return DerivativeCheck(jerr, gerr, worst, float(np.abs(jac).max()) if jac.size else 0.0)

@@ -1,0 +1,307 @@
+"""Costs and constraints for a :class:`~pinleg.optimize.collocation.Transcription`.
+
+Each function adds its pieces to ``t.problem`` and returns nothing; combine them freely.
+Integrals are trapezoidal over the phase's nodes (the same rule as the dynamics), with the
+phase duration ``T`` a variable. Every piece carries its exact derivatives.
+
+Costs: :func:`effort` (``∫‖τ‖² dt``, or ``∫‖τ‖ dt`` with ``power=1``, optionally per unit
+distance), :func:`positive_work` (``∫ Σ max(τ_i q̇_i, 0) dt``, exact through slack
+variables), :func:`cost_of_transport` (positive work over ``m g d``).
+Constraints: :func:`friction_cone` (unilateral normal force, pyramid friction at the held
+feet and on impact impulses), :func:`clearance` (swing-foot height), :func:`displacement`
+(step length or average speed).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg.exceptions import InvalidInput, UnknownName
+from pinleg.optimize.collocation import PhaseVars, Transcription
+from pinleg.optimize.derivatives import Point, Points, foot_point
+from pinleg.optimize.nlp import Var
+
+
+def _weights(n: int) -> np.ndarray:
+    w = np.ones(n + 1)
+    w[0] = w[-1] = 0.5
+    return w / n  # times T: the trapezoidal weights of the nodes
+
+
+def _phases(t: Transcription, phases: Sequence[str] | None) -> list[PhaseVars]:
+    names = list(t.vars) if phases is None else list(phases)
+    for name in names:
+        if name not in t.vars:
+            raise UnknownName("phase", name, list(t.vars), t.mech.name)
+    return [t.vars[n] for n in names]
+
+
+def _coordinate(t: Transcription, joint: str) -> int:
+    model = t.mech.model
+    if not model.existJointName(joint):
+        raise UnknownName("joint", joint, list(model.names)[1:], t.mech.name)
+    return int(model.joints[model.getJointId(joint)].idx_v)
+
+
+def _distance(
+    t: Transcription, joint: str
+) -> tuple[list[Var], Callable[..., tuple[float, list[np.ndarray]]]]:
+    """Blocks and ``(value, grads)`` of the distance covered by ``joint`` over the gait."""
+    i = _coordinate(t, joint)
+    first, last = t.vars[t.phases[0].name].q[0], t.vars[t.phases[-1].name].q[-1]
+    e = np.zeros(t.nv)
+    e[i] = 1.0
+
+    def fn(q0, q1):
+        return q1[i] - q0[i], [-e, e]
+
+    return [first, last], fn
+
+
+def _integral(
+    t: Transcription, name: str, per_node, phases, weight: float, per_distance: str | None
+) -> None:
+    """Add ``weight · Σ_phases ∫ per_node dt`` (optionally divided by a distance)."""
+    blocks: list[Var] = []
+    layout = []
+    for pv in _phases(t, phases):
+        node_blocks = per_node.blocks(pv)
+        layout.append((pv, len(blocks), [len(nb) for nb in node_blocks]))
+        blocks.append(pv.duration)
+        for nb in node_blocks:
+            blocks.extend(nb)
+    n_int = len(blocks)
+    if per_distance is not None:
+        dist_blocks, dist = _distance(t, per_distance)
+        blocks.extend(dist_blocks)
+
+    def fn(*args):
+        total = 0.0
+        grads = [np.zeros(b.size) for b in blocks]
+        pos = 0
+        for pv, start, sizes in layout:
+            dur = args[start][0]
+            w = _weights(pv.phase.nodes)
+            pos = start + 1
+            for k, size in enumerate(sizes):
+                val, g = per_node(*args[pos : pos + size])
+                total += dur * w[k] * val
+                grads[start] = grads[start] + w[k] * val
+                for j, gj in enumerate(g):
+                    grads[pos + j] = grads[pos + j] + dur * w[k] * np.ravel(gj)
+                pos += size
+        if per_distance is None:
+            return total, grads
+        d, dg = dist(*args[n_int:])
+        if abs(d) < 1e-12:
+            d = 1e-12
+        grads = [g / d for g in grads[:n_int]] + [-total / d**2 * np.ravel(x) for x in dg]
+        return total / d, grads
+
+    t.problem.minimize(name, blocks, fn, weight)
+
+
+class _Effort:
+    def __init__(self, power: int, smoothing: float):
+        self.power, self.eps = power, smoothing
+
+    def blocks(self, pv: PhaseVars) -> list[list[Var]]:
+        return [[tau] for tau in pv.tau]
+
+    def __call__(self, tau):
+        if self.power == 2:
+            return float(tau @ tau), [2 * tau]
+        norm = np.sqrt(tau @ tau + self.eps**2)
+        return float(norm - self.eps), [tau / norm]
+
+
+def effort(
+    t: Transcription,
+    weight: float = 1.0,
+    power: int = 2,
+    per_distance: str | None = None,
+    phases: Sequence[str] | None = None,
+    smoothing: float = 1e-6,
+) -> None:
+    """Minimise ``∫ ‖τ‖² dt`` (``power=2``) or ``∫ ‖τ‖ dt`` (``power=1``, seed 003's cost).
+
+    Args:
+        t: The transcription.
+        weight: Weight in the objective.
+        power: 2 or 1. The norm is smoothed as ``√(‖τ‖² + ε²) − ε`` so its gradient exists
+            at ``τ = 0``.
+        per_distance: A joint whose coordinate's change over the gait divides the integral
+            (``"base_x"``: per metre walked).
+        phases: The phases integrated over; all by default.
+        smoothing: ``ε`` of ``power=1`` [N·m].
+    """
+    if power not in (1, 2):
+        raise InvalidInput("power", f"1 or 2, got {power}")
+    _integral(t, f"effort{power}", _Effort(power, smoothing), phases, weight, per_distance)
+
+
+def _power_slacks(t: Transcription, phases) -> list[tuple[PhaseVars, list[Var]]]:
+    out = []
+    act = t.mech.actuated_v
+    for pv in _phases(t, phases):
+        slacks = []
+        for k in range(pv.phase.nodes + 1):
+            p = t.problem.variable(f"{pv.phase.name}[{k}].positive_power", t.n_act, 0.0)
+            sel = np.zeros((t.n_act, t.nv))
+            sel[np.arange(t.n_act), act] = 1.0
+
+            def above(p, tau, v, sel=sel):  # p ≥ τ ∘ q̇_act
+                return p - tau * (sel @ v), [
+                    np.eye(t.n_act),
+                    -np.diag(sel @ v),
+                    -tau[:, None] * sel,
+                ]
+
+            t.problem.constrain(
+                f"{pv.phase.name}[{k}].positive_power",
+                [p, pv.tau[k], pv.v[k]],
+                t.n_act,
+                above,
+                0.0,
+                np.inf,
+                linear=(0, 2),
+            )
+            slacks.append(p)
+        out.append((pv, slacks))
+    return out
+
+
+class _Sum:
+    def __init__(self, slacks: dict[str, list[Var]]):
+        self.slacks = slacks
+
+    def blocks(self, pv: PhaseVars) -> list[list[Var]]:
+        return [[p] for p in self.slacks[pv.phase.name]]
+
+    def __call__(self, p):
+        return float(np.sum(p)), [np.ones_like(p)]
+
+
+def positive_work(
+    t: Transcription,
+    weight: float = 1.0,
+    per_distance: str | None = None,
+    phases: Sequence[str] | None = None,
+) -> None:
+    """Minimise the actuators' positive work ``∫ Σ max(τ_i q̇_i, 0) dt`` [J].
+
+    Exact, not smoothed: a slack ``p_i ≥ max(τ_i q̇_i, 0)`` per actuator and node, whose
+    integral is minimised (at the optimum ``p_i`` equals the positive part).
+    """
+    slacks = {pv.phase.name: s for pv, s in _power_slacks(t, phases)}
+    _integral(t, "positive_work", _Sum(slacks), list(slacks), weight, per_distance)
+
+
+def cost_of_transport(t: Transcription, joint: str, weight: float = 1.0) -> None:
+    """Minimise the cost of transport, positive work over ``m g d`` (``d``: the distance
+    ``joint``'s coordinate covers over the gait).
+    """
+    mass = sum(inertia.mass for inertia in t.mech.model.inertias)
+    g = float(np.linalg.norm(t.mech.model.gravity.linear))
+    positive_work(t, weight / (mass * g), per_distance=joint)
+
+
+def friction_cone(t: Transcription, mu: float, phases: Sequence[str] | None = None) -> None:
+    """Unilateral normal force and the friction pyramid ``|F_t| ≤ μ F_z`` at every held foot
+    and node, and on every impact impulse (world axes; ground normal ``+z``).
+    """
+    if not mu >= 0:
+        raise InvalidInput("mu", f"need μ ≥ 0, got {mu}")
+
+    def add(name: str, var: Var, rows: dict[str, tuple[np.ndarray, np.ndarray]]) -> None:
+        for foot, (pos, axes) in rows.items():
+            if 2 not in axes:
+                raise InvalidInput("friction cone", f"foot {foot!r} has no normal (z) row")
+            iz = pos[list(axes).index(2)]
+            mat = [np.eye(var.size)[iz]]
+            for ax in (0, 1):
+                if ax in axes:
+                    it = pos[list(axes).index(ax)]
+                    for sign in (1.0, -1.0):
+                        row = mu * np.eye(var.size)[iz] + sign * np.eye(var.size)[it]
+                        mat.append(row)
+            a = np.array(mat)
+            t.problem.constrain(
+                f"{name}.friction[{foot}]",
+                [var],
+                len(a),
+                lambda f, a=a: (a @ f, [a]),
+                0.0,
+                np.inf,
+                linear=(0,),
+            )
+
+    for pv in _phases(t, phases):
+        for k, var in enumerate(pv.forces):
+            add(f"{pv.phase.name}[{k}]", var, pv.foot_rows)
+    for tag, (_, impulse, rows) in t.impacts.items():
+        add(tag, impulse, rows)
+
+
+def clearance(t: Transcription, phase: str, foot: str, height: float) -> None:
+    """The foot stays above ``height · 4 s (1 − s)`` at the interior nodes (``s = k/N``) [m].
+
+    zero at the ends, ``height`` at mid-phase.
+    """
+    (pv,) = _phases(t, [phase])
+    if foot not in t.mech.feet:
+        raise UnknownName("foot", foot, t.mech.feet, t.mech.name)
+    pts = Points(t.mech, [(foot_point(t.mech, foot), Point(0, pin.SE3.Identity()))], np.array([2]))
+    n = pv.phase.nodes
+    for k in range(1, n):
+        s = k / n
+        t.problem.constrain(
+            f"{phase}[{k}].clearance[{foot}]",
+            [pv.q[k]],
+            1,
+            lambda q: (pts.position(q), [pts.jacobian(q)]),
+            height * 4 * s * (1 - s),
+            np.inf,
+        )
+
+
+def displacement(t: Transcription, joint: str, lower: float, upper: float | None = None) -> None:
+    """The distance ``joint``'s coordinate covers over the gait lies in ``[lower, upper]``
+    (``upper`` default ``lower``: a fixed step length) [m or rad].
+    """
+    blocks, fn = _distance(t, joint)
+
+    def con(*args):
+        d, grads = fn(*args)
+        return np.atleast_1d(d), [np.atleast_2d(g) for g in grads]
+
+    t.problem.constrain(
+        f"displacement[{joint}]",
+        blocks,
+        1,
+        con,
+        lower,
+        lower if upper is None else upper,
+        linear=(0, 1),
+    )
+
+
+def average_speed(t: Transcription, joint: str, speed: float) -> None:
+    """The gait's distance over its total duration equals ``speed`` [m/s]: ``d − v T = 0``."""
+    blocks, fn = _distance(t, joint)
+    durations = [t.vars[p.name].duration for p in t.phases]
+    nb = len(blocks)
+
+    def con(*args):
+        d, g = fn(*args[:nb])
+        total = sum(a[0] for a in args[nb:])
+        return np.array([d - speed * total]), [np.atleast_2d(x) for x in g] + [
+            np.array([[-speed]]) for _ in durations
+        ]
+
+    t.problem.constrain(
+        f"speed[{joint}]", blocks + durations, 1, con, linear=tuple(range(nb + len(durations)))
+    )
