@@ -197,3 +197,96 @@ def test_optimisation_input_errors():
         t.problem.variable("a.T", 1)
     with pytest.raises(InvalidInput, match="guess"):
         opt.solve(t.problem, guess=np.zeros(3))
+
+
+# -- hybrid zero dynamics (seed 003) ------------------------------------------------------
+
+
+def hzd_setup(nodes, min_rate=0.05):
+    from pinleg.control.zero_dynamics import ZeroDynamics
+    from pinleg.optimize import hzd
+
+    pinned, floating = mech("three_link_biped"), mech("three_link_biped_floating")
+    spec = registry.bundled("three_link_biped").relabel
+    relabel = dyn.relabel_matrix(pinned, spec["joints"], spec["matrix"])
+    zd = ZeroDynamics(pinned, floating, relabel, "swing_foot", "stance_foot")
+    gait = hzd.ZeroDynamicsGait(pinned, floating, relabel, "stance_foot", "swing_foot",
+                                degree=5, nodes=nodes, min_rate=min_rate)
+    # the seed's initial guess: z⁻ = (−0.2618, −1.2); α₃..₅ of q2 and of q3 (= torso_hip + π)
+    theta_minus = -0.2618
+    interior = np.array([[0.2, 0.40, 0.5236], [2.3 - np.pi, 2.5 - np.pi, 2.618 - np.pi]]).T
+    end = np.array([-2 * theta_minus, 2.618 - np.pi])
+    alpha, theta_plus = gait.invariant_curves(zd, theta_minus, interior, end)
+    return zd, gait, alpha, theta_plus, theta_minus
+
+
+def test_bezier_derivatives_match_finite_differences(rng):
+    from pinleg.gait.curves import bernstein
+
+    s = rng.uniform(0.05, 0.95, 7)
+    b = bernstein(5, s, 3)
+    for order in range(3):
+        num = (bernstein(5, s + 1e-6, 3)[order] - bernstein(5, s - 1e-6, 3)[order]) / 2e-6
+        assert np.abs(b[order + 1] - num).max() <= 1e-6
+    assert np.allclose(b[0].sum(axis=1), 1.0)  # partition of unity
+
+
+def test_the_zero_dynamics_are_the_full_dynamics_on_the_surface():
+    """Start the pinned biped on the surface of invariant curves and drive it with the
+    linearising controller: the outputs stay at zero (‖y‖ ≤ 1e-8) and its (θ, θ̇) follow the
+    zero dynamics' ζ(θ) = ½θ̇² computed from κ₁, κ₂ alone."""
+    from pinleg import control
+
+    zd, _, alpha, thp, thm = hzd_setup(4)
+    m = zd.pinned
+    step = zd.step(alpha, thp, thm, zeta_plus=0.5 * 1.4**2)
+    assert step.invariance <= 1e-12  # the completed curves are impact invariant
+    phase = control.phase(m, {"stance": 1.0}, thp, thm)
+    out = control.virtual_constraints(m, phase, alpha)
+    ctl = control.OutputController(m, out, 400.0, 40.0)
+    q, d1, _ = zd.surface(alpha, thp, thm, 0.0)
+    sim = dyn.simulate(m, q, -1.4 * d1, 0.12, 1e-3, tau_act=ctl, rtol=1e-11, atol=1e-12)
+    y = np.array([out.value(qk) for qk in sim.q])
+    assert np.abs(y).max() <= 1e-8
+    theta, rate = sim.q[:, 0], sim.v[:, 0]
+    from scipy.interpolate import CubicSpline
+
+    zeta = CubicSpline(step.theta[::-1], step.zeta[::-1])(theta)
+    assert np.abs(0.5 * rate**2 - zeta).max() <= 1e-6 * zeta.max()  # spline of 101 samples
+
+
+def test_hzd_transcription_derivatives_match_finite_differences(rng):
+    _, gait, alpha, thp, thm = hzd_setup(3)
+    gait.friction(0.7)
+    gait.clearance(0.02)
+    gait.minimize_effort(power=1, smoothing=1e-2)
+    gait.minimize_effort(power=2, per_step_length=True)
+    p = gait.problem
+    x = p.guess + 0.01 * rng.normal(size=p.n)
+    check = opt.check_derivatives(p, x)
+    assert check.jacobian_error <= 1e-6 * check.scale, check
+    assert check.gradient_error <= 1e-6 * max(1.0, np.abs(p.gradient(x)).max()), check
+
+
+def test_an_hzd_gait_is_a_periodic_orbit_of_the_zero_dynamics():
+    """Optimise the biped's curves for ∫‖u‖² dt per step length from the seed's initial
+    guess, GRF inside μ = 0.7, |θ̇| ≥ 0.5 rad/s: the result is impact invariant, its
+    restricted Poincaré map has a stable fixed point, and the optimiser's pre-impact rate
+    converges to that fixed point (integrated from κ₁, κ₂ at 1e-12) at the trapezoidal
+    rule's second order."""
+    errors = []
+    for nodes in (10, 20):
+        zd, gait, alpha, thp, thm = hzd_setup(nodes, min_rate=0.5)  # away from a crawl
+        gait.set_guess(zd, alpha, thp, thm)
+        gait.friction(0.7)
+        gait.minimize_effort(power=2, per_step_length=True)
+        sol = opt.solve(gait.problem)
+        assert sol.success and sol.violation <= 1e-8
+        g = gait.gait(sol.values)
+        step = zd.step(g["alpha"], g["theta_plus"], g["theta_minus"])
+        assert step.invariance <= 1e-8
+        assert 0.0 < step.eigenvalue < 1.0
+        assert np.all(np.diff(g["theta"]) < 0)
+        errors.append(abs(g["theta_dot"][-1] + np.sqrt(2 * step.fixed_point)))
+    assert errors[1] <= 0.05 * np.sqrt(2 * step.fixed_point)
+    assert 3.0 <= errors[0] / errors[1] <= 5.5

@@ -11,12 +11,14 @@ state feedback, for example for a wheeled robot's :class:`CartPole`.
 
 Modules: :mod:`~pinleg.control.virtual_constraints` (outputs and phases),
 :mod:`~pinleg.control.output` (the linearising controller), :mod:`~pinleg.control.lqr`
-(LQR, the cart-pole of a wheeled robot, finite-difference linearisation).
+(LQR, the cart-pole of a wheeled robot, finite-difference linearisation),
+:mod:`~pinleg.control.zero_dynamics` (seed 003's zero dynamics and restricted Poincaré map).
 """
 
 from pinleg.control.lqr import CartPole, composite_cart_pole, linearise, lqr
 from pinleg.control.output import DECOUPLING_COND_MAX, OutputController
 from pinleg.control.virtual_constraints import Outputs, Phase, phase, virtual_constraints
+from pinleg.control.zero_dynamics import ZeroDynamics, ZeroDynamicsStep
 
 __all__ = [
     "DECOUPLING_COND_MAX",
@@ -29,4 +31,6 @@ __all__ = [
     "lqr",
     "phase",
     "virtual_constraints",
+    "ZeroDynamics",
+    "ZeroDynamicsStep",
 ]

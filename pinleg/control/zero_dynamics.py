@@ -1,0 +1,180 @@
+"""The hybrid zero dynamics of a walker with one unactuated coordinate (seed 003).
+
+On the surface of the virtual constraints ``q_act = h_d(s)``, ``s = (θ − θ⁺)/(θ⁻ − θ⁺)``,
+the configuration is ``q = Φ(θ)`` and the unactuated row of the equations of motion is
+
+    θ̈ = κ₁(θ) θ̇² + κ₂(θ),   κ₁ = −e_uᵀ(M Φ'' + C(Φ')Φ') / (e_uᵀ M Φ'),
+                             κ₂ = −e_uᵀ G / (e_uᵀ M Φ'),
+
+(computed with Pinocchio: ``rnea(q, Φ', Φ'') − G`` and ``M Φ'``). With ``ζ = ½ θ̇²`` it is
+linear, ``dζ/dθ = 2 κ₁ ζ + κ₂``, so one step maps ``ζ⁺`` to ``ζ⁻ = A ζ⁺ + B``. An impact on
+the surface gives ``θ̇⁺ = δ θ̇⁻``, so the **restricted Poincaré map** is affine,
+
+    ζ⁻ₖ₊₁ = δ² A ζ⁻ₖ + B,    fixed point ζ* = B / (1 − δ² A),    eigenvalue δ² A,
+
+(Westervelt, Grizzle, Koditschek 2003). The orbit exists where ``ζ* > 0`` and ``ζ`` stays
+positive along the step; it is stable where ``0 ≤ δ² A < 1``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from scipy.integrate import solve_ivp
+
+from pinleg.dynamics.impact import impact
+from pinleg.exceptions import InvalidInput, SingularConfiguration
+from pinleg.gait.curves import bernstein
+from pinleg.kinematics.feet import foot_position
+from pinleg.kinematics.velocity import foot_jacobian
+from pinleg.model.mechanism import Mechanism
+
+#: Relative tolerance of the step's integration in ``θ``.
+ZD_RTOL = 1e-12
+
+
+@dataclass(frozen=True)
+class ZeroDynamicsStep:
+    """One step on the zero dynamics.
+
+    Attributes:
+        s: Phase samples, shape ``(n,)``.
+        theta: ``θ`` at them [rad].
+        zeta: ``ζ = ½ θ̇²`` at them, from ``ζ⁺`` [rad²/s²].
+        A: ``∂ζ⁻/∂ζ⁺`` (the homogeneous solution at ``θ⁻``).
+        B: ``ζ⁻`` from ``ζ⁺ = 0``.
+        delta: Impact ratio ``θ̇⁺/θ̇⁻`` on the surface.
+        invariance: Largest impact-invariance defect ``|y⁺|``, ``|ẏ⁺|/|θ̇⁻|`` of the curves.
+    """
+
+    s: np.ndarray
+    theta: np.ndarray
+    zeta: np.ndarray
+    A: float
+    B: float
+    delta: float
+    invariance: float
+
+    @property
+    def eigenvalue(self) -> float:
+        """The restricted Poincaré map's slope ``δ² A``."""
+        return self.delta**2 * self.A
+
+    @property
+    def fixed_point(self) -> float:
+        """``ζ* = B / (1 − δ² A)`` (pre-impact ``½ θ̇²``); ``nan`` if the slope is 1."""
+        den = 1.0 - self.eigenvalue
+        return self.B / den if den != 0 else float("nan")
+
+
+class ZeroDynamics:
+    """The zero dynamics of a pinned walker on Bezier virtual constraints.
+
+    Args:
+        pinned: The walker pinned at its stance foot (one unactuated joint).
+        floating: The same walker on a floating base (for the impact).
+        relabel: ``R`` on ``pinned``'s coordinates.
+        swing_foot: The foot that strikes.
+        stance_foot: The foot that leaves after the impact.
+    """
+
+    def __init__(self, pinned: Mechanism, floating: Mechanism, relabel: np.ndarray,
+                 swing_foot: str, stance_foot: str):
+        self.pinned, self.floating = pinned, floating
+        self.relabel = np.asarray(relabel, dtype=float)
+        self.act = np.asarray(pinned.actuated_v)
+        others = np.setdiff1d(np.arange(pinned.nv), self.act)
+        if len(others) != 1:
+            raise InvalidInput(
+                "zero dynamics", f"need one unactuated coordinate, got {len(others)}"
+            )
+        self.i_theta = int(others[0])
+        self.swing_foot, self.stance_foot = swing_foot, stance_foot
+        names = list(floating.model.names)
+        self.cols = np.array([floating.model.joints[names.index(n)].idx_v
+                              for n in list(pinned.model.names)[1:]])
+        self.base = np.setdiff1d(np.arange(floating.nv), self.cols)
+        self._data = pinned.model.createData()
+
+    def surface(self, alpha: np.ndarray, theta_plus: float, theta_minus: float, s: float):
+        """``(q, Φ', Φ'')`` at phase ``s`` (derivatives with respect to ``θ``)."""
+        b = bernstein(len(alpha) - 1, s, 2)
+        dlt = theta_minus - theta_plus
+        q, d1, d2 = np.zeros(self.pinned.nv), np.zeros(self.pinned.nv), np.zeros(self.pinned.nv)
+        q[self.i_theta] = theta_plus + s * dlt
+        d1[self.i_theta] = 1.0
+        q[self.act], d1[self.act], d2[self.act] = b[0] @ alpha, b[1] @ alpha / dlt, \
+            b[2] @ alpha / dlt**2
+        return q, d1, d2
+
+    def kappa(self, alpha, theta_plus, theta_minus, s) -> tuple[float, float]:
+        """``(κ₁, κ₂)`` at phase ``s``.
+
+        Raises:
+            SingularConfiguration: ``e_uᵀ M Φ' = 0`` (the zero dynamics are not defined).
+        """
+        model, data = self.pinned.model, self._data
+        q, d1, d2 = self.surface(alpha, theta_plus, theta_minus, s)
+        z = np.zeros(model.nv)
+        g = pin.rnea(model, data, q, z, z)[self.i_theta]
+        num = pin.rnea(model, data, q, d1, d2)[self.i_theta] - g
+        mass = pin.crba(model, data, q)
+        den = ((np.triu(mass) + np.triu(mass, 1).T) @ d1)[self.i_theta]
+        if abs(den) < 1e-12:
+            raise SingularConfiguration("the zero dynamics' e_uᵀ M Φ'", np.inf, 1e12)
+        return -num / den, -g / den
+
+    def step(self, alpha, theta_plus: float, theta_minus: float, zeta_plus: float = 0.0,
+             samples: int = 101) -> ZeroDynamicsStep:
+        """Integrate ``ζ`` over a step (in ``θ``) and compute the impact ratio."""
+        alpha = np.asarray(alpha, dtype=float)
+        dlt = theta_minus - theta_plus
+
+        def rhs(s, y):  # d/ds of (ζ_hom, ζ_part), ζ in θ: dζ/dθ = 2κ₁ζ + κ₂, dθ = Δ ds
+            k1, k2 = self.kappa(alpha, theta_plus, theta_minus, s)
+            return [dlt * 2 * k1 * y[0], dlt * (2 * k1 * y[1] + k2)]
+
+        s = np.linspace(0.0, 1.0, samples)
+        sol = solve_ivp(rhs, (0.0, 1.0), [1.0, 0.0], t_eval=s, rtol=ZD_RTOL, atol=1e-14,
+                        method="DOP853")
+        hom, part = sol.y
+        delta, inv = self.impact_ratio(alpha, theta_plus, theta_minus)
+        return ZeroDynamicsStep(s, theta_plus + s * dlt, hom * zeta_plus + part,
+                                float(hom[-1]), float(part[-1]), delta, inv)
+
+    def floating_state(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The floating model's state of a pinned state: stance foot at the origin, at rest."""
+        fl = self.floating
+        qf, vf = np.zeros(fl.nq), np.zeros(fl.nv)
+        qf[self.cols] = q
+        qf[self.base] -= foot_position(fl, qf, self.stance_foot)[[0, 2]]
+        vf[self.cols] = v
+        jac = foot_jacobian(fl, qf, self.stance_foot)[[0, 2]]
+        vf[self.base] = -np.linalg.solve(jac[:, self.base], jac[:, self.cols] @ v)
+        return qf, vf
+
+    def impact_ratio(self, alpha, theta_plus, theta_minus) -> tuple[float, float]:
+        """``δ = θ̇⁺/θ̇⁻`` of the impact at the end of the step, and the invariance defect.
+
+        The defect is ``0`` when the post-impact state lies on the surface.
+        """
+        q, d1, _ = self.surface(alpha, theta_plus, theta_minus, 1.0)
+        qf, vf = self.floating_state(q, d1)  # θ̇⁻ = 1
+        res = impact(self.floating, qf, vf, [self.swing_foot], actuators="free")
+        q_plus = self.relabel @ q
+        v_plus = self.relabel @ res.v_plus[self.cols]
+        delta = float(v_plus[self.i_theta])
+        q0, d10, _ = self.surface(alpha, theta_plus, theta_minus, 0.0)
+        defect = max(np.abs(q_plus - q0).max(), np.abs(v_plus - d10 * delta).max())
+        return delta, float(defect)
+
+    def torques(self, alpha, theta_plus, theta_minus, s: float, theta_dot: float) -> np.ndarray:
+        """The actuator forces that hold the walker on the surface at ``(s, θ̇)`` [N·m]."""
+        q, d1, d2 = self.surface(alpha, theta_plus, theta_minus, s)
+        k1, k2 = self.kappa(alpha, theta_plus, theta_minus, s)
+        thdd = k1 * theta_dot**2 + k2
+        tau = pin.rnea(self.pinned.model, self._data, q, d1 * theta_dot,
+                       d1 * thdd + d2 * theta_dot**2)
+        return tau[self.act]
