@@ -290,3 +290,49 @@ def test_an_hzd_gait_is_a_periodic_orbit_of_the_zero_dynamics():
         errors.append(abs(g["theta_dot"][-1] + np.sqrt(2 * step.fixed_point)))
     assert errors[1] <= 0.05 * np.sqrt(2 * step.fixed_point)
     assert 3.0 <= errors[0] / errors[1] <= 5.5
+
+
+def walk_setup():
+    from pinleg.control.zero_dynamics import walking_modes
+
+    zd, gait, alpha, thp, thm = hzd_setup(20, min_rate=0.5)
+    gait.set_guess(zd, alpha, thp, thm)
+    gait.friction(0.7)
+    gait.clearance(0.02, start=0.5)  # no knees: clearance once the swing foot is ahead
+    gait.minimize_effort(power=2, per_step_length=True)
+    g = gait.gait(opt.solve(gait.problem).values)
+    al, tp, tm = g["alpha"], g["theta_plus"], g["theta_minus"]
+    step = zd.step(al, tp, tm)
+    rate_minus = -np.sqrt(2 * step.fixed_point)
+    modes = walking_modes(zd, al, tp, tm, 400.0, 40.0)
+    q, d1, _ = zd.surface(al, tp, tm, 0.0)
+
+    def walk(rate_factor, steps):
+        qf, vf = zd.floating_state(q, d1 * step.delta * rate_minus * rate_factor)
+        sim = dyn.simulate_hybrid(zd.floating, modes, "single", qf, vf,
+                                  (steps + 0.5) * 1.3 * g["t"][-1], 2e-3)
+        rates = np.array([e.v_minus[zd.cols[zd.i_theta]] for e in sim.events])
+        return sim, np.abs(rates - rate_minus)
+
+    return zd, step, walk
+
+
+def test_feedback_linearisation_walks_onto_the_optimised_orbit():
+    """Seed 003's closed loop on the floating biped (linearising control, impacts,
+    relabelling): a walk started 20 % fast converges to the optimised orbit, the distance
+    shrinking each step by the restricted Poincaré map's eigenvalue."""
+    _, step, walk = walk_setup()
+    _, d = walk(1.2, 6)
+    assert len(d) >= 6
+    ratios = d[2:] / d[1:-1]
+    assert np.all(np.abs(ratios - step.eigenvalue) <= 0.03), (ratios, step.eigenvalue)
+
+
+@pytest.mark.slow
+def test_twenty_steps_from_the_orbit_and_from_a_perturbed_start():
+    _, _, walk = walk_setup()
+    sim, d = walk(1.0, 20)
+    assert len(d) >= 20 and d.max() <= 1e-6
+    assert sim.contact_drift.max() <= 1e-8
+    _, d = walk(1.2, 20)
+    assert len(d) >= 20 and d[-1] <= d[0] / 10

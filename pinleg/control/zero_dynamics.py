@@ -24,6 +24,10 @@ import numpy as np
 import pinocchio as pin
 from scipy.integrate import solve_ivp
 
+from pinleg.control.output import OutputController
+from pinleg.control.virtual_constraints import phase, virtual_constraints
+from pinleg.dynamics.hybrid.guards import foot_height
+from pinleg.dynamics.hybrid.modes import Mode, Transition
 from pinleg.dynamics.impact import impact
 from pinleg.exceptions import InvalidInput, SingularConfiguration
 from pinleg.gait.curves import bernstein
@@ -178,3 +182,47 @@ class ZeroDynamics:
         tau = pin.rnea(self.pinned.model, self._data, q, d1 * theta_dot,
                        d1 * thdd + d2 * theta_dot**2)
         return tau[self.act]
+
+
+def walking_modes(
+    zd: ZeroDynamics,
+    alpha: np.ndarray,
+    theta_plus: float,
+    theta_minus: float,
+    kp: float,
+    kd: float,
+    max_torque: float | None = None,
+) -> dict[str, Mode]:
+    """The floating walker's single-support mode on the curves, for ``simulate_hybrid``.
+
+    Its torque law is the input-output linearising controller of the outputs
+    ``y = q_act − h_d(s)`` (seed 003's feedback linearisation with PD terms), clipped to
+    ``±max_torque`` if given (a torque-saturated variant). Touchdown: the swing foot reaches
+    the ground ahead of the stance foot; the reset is the inelastic impact and the leg
+    relabelling, back into the same mode (named ``"single"``).
+    """
+    fl = zd.floating
+    th = np.zeros(fl.nq)
+    th[zd.cols[zd.i_theta]] = 1.0
+    name = fl.model.names[int(np.flatnonzero([
+        fl.model.joints[j].idx_v == zd.cols[zd.i_theta] for j in range(fl.model.njoints)])[0])]
+    ph = phase(fl, {name: 1.0}, theta_plus, theta_minus)
+    outputs = virtual_constraints(fl, ph, alpha)
+    ctl = OutputController(fl, outputs, kp, kd, contacts=[zd.stance_foot])
+    law = ctl if max_torque is None else (
+        lambda t, q, v: np.clip(ctl(t, q, v), -max_torque, max_torque))
+    height = foot_height(fl, zd.swing_foot)
+
+    def touchdown(t, q, v):  # continuous: only a swing foot ahead of the stance foot lands
+        ahead = foot_position(fl, q, zd.stance_foot)[0] - foot_position(fl, q, zd.swing_foot)[0]
+        return max(height(t, q, v), ahead)
+
+    relabel = np.eye(fl.nv)
+    relabel[np.ix_(zd.cols, zd.cols)] = zd.relabel
+
+    def reset(q, v):
+        res = impact(fl, q, v, [zd.swing_foot], actuators="free")
+        return relabel @ q, relabel @ res.v_plus
+
+    step = Transition("touchdown", touchdown, "single", reset)
+    return {"single": Mode((zd.stance_foot,), (step,), tau_act=law)}

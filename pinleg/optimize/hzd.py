@@ -420,10 +420,18 @@ class ZeroDynamicsGait:
                                [self.v_plus, self.theta_plus, self.theta_minus, self.alpha,
                                 self.rate[-1]], 1, lifts, 0.0, np.inf)
 
-    def clearance(self, height: float) -> None:
-        """The swing foot stays above ``height · 4 s (1 − s)`` inside the step [m]."""
+    def clearance(self, height: float, start: float = 0.0) -> None:
+        """The swing foot stays above the ground inside the step, and above
+        ``height · 4 u (1 − u)``, ``u = (s − start)/(1 − start)``, once ``s > start`` [m].
+
+        A walker without knees cannot lift its swing foot while the swing leg passes the
+        stance leg (at mid-step both are near vertical and the foot is at the ground);
+        ``start = 0.5`` asks for clearance only once the swing foot is ahead.
+        """
+        if not 0.0 <= start < 1.0:
+            raise InvalidInput("start", f"need 0 ≤ start < 1, got {start}")
         for j in range(1, self.n):
-            s = self.s[j]
+            u = max(0.0, (self.s[j] - start) / (1.0 - start))
 
             def fn(thp, thm, alpha, thd, thdd, j=j):
                 (q, _, _), (jq, _, _) = self.node_state(j, thp, thm, alpha, thd, thdd)
@@ -431,7 +439,7 @@ class ZeroDynamicsGait:
                 return z, self._split(self.swing_pinned.jacobian(q)[2:3] @ jq)
 
             self.problem.constrain(f"[{j}].clearance", self.node_blocks(j), 1, fn,
-                                   height * 4 * s * (1 - s), np.inf)
+                                   height * 4 * u * (1 - u), np.inf)
 
     # -- guesses and results --------------------------------------------------------------
     def invariant_curves(self, zd: ZeroDynamics, theta_minus: float,
