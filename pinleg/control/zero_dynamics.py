@@ -37,6 +37,10 @@ from pinleg.model.mechanism import Mechanism
 
 #: Relative tolerance of the step's integration in ``θ``.
 ZD_RTOL = 1e-12
+#: Smallest ``|e_uᵀ M Φ'|`` relative to ``M_θθ`` where the zero dynamics count as defined:
+#: below it ``κ₁, κ₂`` blow up (the curves make the unactuated row lose its acceleration)
+#: and the step's integration would crawl; :meth:`ZeroDynamics.kappa` raises instead.
+KAPPA_DEN_MIN = 1e-3
 
 
 @dataclass(frozen=True)
@@ -126,8 +130,11 @@ class ZeroDynamics:
         num = pin.rnea(model, data, q, d1, d2)[self.i_theta] - g
         mass = pin.crba(model, data, q)
         den = ((np.triu(mass) + np.triu(mass, 1).T) @ d1)[self.i_theta]
-        if abs(den) < 1e-12:
-            raise SingularConfiguration("the zero dynamics' e_uᵀ M Φ'", np.inf, 1e12)
+        scale = mass[self.i_theta, self.i_theta]
+        if abs(den) < KAPPA_DEN_MIN * scale:
+            raise SingularConfiguration(
+                "the zero dynamics' e_uᵀ M Φ' / M_θθ", scale / max(abs(den), 1e-300),
+                1 / KAPPA_DEN_MIN)
         return -num / den, -g / den
 
     def step(self, alpha, theta_plus: float, theta_minus: float, zeta_plus: float = 0.0,

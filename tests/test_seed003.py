@@ -1,0 +1,61 @@
+"""Seed 003: the study's numbers come from the zero dynamics, and its verdicts can disagree."""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+
+import numpy as np
+
+from pinleg.studies import seed003
+
+
+@functools.cache
+def results():
+    return seed003.run(seed003.Settings.quick())
+
+
+def verdicts(r):
+    return [f.verdict for f in seed003.findings(r)]
+
+
+def test_the_seed_f_is_evaluated_on_its_own_terms():
+    """The unstated torso coefficient that makes the seed's q̇1⁻ periodic is found, and the
+    gait it gives is measured (its ground force and torques decide the first row)."""
+    r = results()
+    assert r.seed_periodic is not None
+    assert abs(r.seed_periodic.rate_minus - seed003.SEED_F[1]) <= 1e-6
+    assert abs(r.seed_periodic.theta_minus - seed003.SEED_F[0]) <= 1e-12
+    row = seed003.findings(r)[0]
+    feasible = r.seed_periodic.min_normal > 0 and r.seed_periodic.max_friction <= r.settings.mu
+    assert row.verdict == ("agree" if feasible else "partly")
+
+
+def test_the_optima_are_feasible_orbits_and_each_is_cheapest_under_its_own_cost():
+    r = results()
+    for key, g in r.optima.items():
+        assert np.isfinite(g.rate_minus) and 0 < g.eigenvalue < 1
+        assert g.min_normal > 0 and g.max_friction <= r.settings.mu + 1e-6
+        assert g.costs[key] <= min(o.costs[key] for o in r.optima.values()) * 1.001
+        assert r.solver[key][2] <= 1e-8
+
+
+def test_the_verdict_rules_turn_with_their_data():
+    r = results()
+    base = verdicts(r)
+    assert base[2:] == ["agree", "agree", "agree"]
+    diverging = dataclasses.replace(r, walk_distance=r.walk_distance[0] * 1.1 ** np.arange(8))
+    assert verdicts(diverging)[3] == "disagree"
+    same = dict.fromkeys(r.optima, next(iter(r.optima.values())))
+    assert verdicts(dataclasses.replace(r, optima=same))[4] == "disagree"
+    inside = dataclasses.replace(r)  # the box-edge row reads SEED_F: computed, not typed
+    assert verdicts(inside)[1] == "partly"
+    no_seed = dataclasses.replace(r, seed_periodic=None)
+    assert verdicts(no_seed)[0] == "disagree"
+
+
+def test_the_study_writes_its_figures_and_table(tmp_path):
+    files = seed003.write(results(), tmp_path)
+    names = {f.name for f in files}
+    assert {"phase_portrait.png", "gait.png", "walk_convergence.png", "findings.md"} <= names
+    assert "| claim (paper) |" in (tmp_path / "findings.md").read_text()
