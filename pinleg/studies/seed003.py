@@ -29,6 +29,7 @@ from scipy.optimize import brentq
 from pinleg.control.zero_dynamics import ZeroDynamics, walking_modes
 from pinleg.dynamics import relabel_matrix, simulate_hybrid
 from pinleg.exceptions import PinlegError
+from pinleg.kinematics import foot_position
 from pinleg.model import load
 from pinleg.model.registry import bundled
 from pinleg.optimize.hzd import ZeroDynamicsGait
@@ -144,8 +145,6 @@ def evaluate(zd: ZeroDynamics, name: str, alpha, theta_plus, theta_minus,
     q, u, f = np.array(qs), np.array(us), np.array(forces)
     dtheta = np.diff(orbit.theta)
     t = np.concatenate([[0.0], np.cumsum(0.5 * dtheta * (1 / rates[:-1] + 1 / rates[1:]))])
-    from pinleg.kinematics import foot_position  # noqa: PLC0415 (studies may import freely)
-
     length = abs(foot_position(zd.pinned, q[-1], zd.swing_foot)[0])
     norm = np.linalg.norm(u, axis=1)
     costs = {}
