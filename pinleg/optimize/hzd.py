@@ -495,6 +495,21 @@ class ZeroDynamicsGait:
         p.set_guess(self.v_plus, res.v_plus)
         p.set_guess(self.impulse, np.asarray(res.contact_impulses).reshape(-1, 3)[0][self.plane])
 
+    def set_guess_from(self, other: ZeroDynamicsGait, values: dict[str, np.ndarray]) -> None:
+        """Warm start from another transcription's solution (node values interpolated in
+        ``s``): solve coarse, then refine.
+        """
+        p = self.problem
+        for name in ("theta_plus", "theta_minus", "alpha", "impact.v_base_minus",
+                     "impact.v_plus", "impact.impulse"):
+            p.set_guess(name, values[name])
+        for mine, theirs in ((self.rate, other.rate), (self.accel, other.accel),
+                             (self.u, other.u)):
+            nodes = np.array([values[v.name] for v in theirs])
+            for j, var in enumerate(mine):
+                p.set_guess(var, np.array([np.interp(self.s[j], other.s, nodes[:, i])
+                                           for i in range(nodes.shape[1])]))
+
     def gait(self, values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         """The step of a solution: ``s, θ, θ̇, θ̈, q, v, a, u, t`` per node, and ``α``, ``θ±``."""
         thp, thm = values["theta_plus"], values["theta_minus"]
