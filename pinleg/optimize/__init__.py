@@ -7,6 +7,7 @@
 * :mod:`~pinleg.optimize.collocation`: direct collocation of phases joined by impacts
   (:class:`Transcription`, :class:`Phase`, :class:`Impact`).
 * :mod:`~pinleg.optimize.terms`: costs and constraints to combine.
+* :mod:`~pinleg.optimize.hzd`: gait design on the hybrid zero dynamics (seed 003).
 """
 
 from pinleg.optimize import terms

@@ -8,8 +8,10 @@ written against Pinocchio's analytical derivatives (:mod:`pinleg.optimize.deriva
 finite-difference Jacobian is never taken silently (:func:`check_derivatives` compares the two,
 the tests call it on every transcription).
 
-:func:`solve` runs IPOPT (``cyipopt``) with a limited-memory Hessian and returns a
-:class:`Solution` carrying the solver's status, iterations, wall time and the largest
+:func:`solve` runs IPOPT (``cyipopt``) with the Hessian of :meth:`Problem.hessian_values`
+(forward differences of the exact first derivatives; the option
+``hessian_approximation="limited-memory"`` selects IPOPT's quasi-Newton instead) and returns
+a :class:`Solution` carrying the solver's status, iterations, wall time and the largest
 constraint violation; a run that does not converge raises
 :class:`~pinleg.exceptions.OptimizationFailed`, which keeps the last iterate.
 """
