@@ -15,30 +15,16 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
 import pinleg  # noqa: E402
-from pinleg import kinematics as kin  # noqa: E402
 from pinleg import optimize as opt  # noqa: E402
 
 
 def five_bar(nodes: int = 20) -> opt.Transcription:
-    m = pinleg.load("ostrich_leg")
-    qa0 = m.q0[m.actuated_q]
-    start = kin.assemble(m, q_act=qa0, q_guess=m.q0)
-    end = kin.assemble(m, q_act=qa0 + np.array([0.3, -0.2, 0.0]), q_guess=m.q0)
-    t = opt.Transcription(m, [opt.Phase("swing", nodes=nodes, duration=0.4)])
-    pv, p = t.vars["swing"], t.problem
-    for k, x in enumerate(pv.q):
-        p.set_guess(x, start + (end - start) * k / nodes)
-    p.set_bounds(pv.q[0], start, start)
-    p.set_bounds(pv.q[-1], end, end)
-    for v in (pv.v[0], pv.v[-1]):
-        p.set_bounds(v, 0.0, 0.0)
-    opt.terms.effort(t)
-    return t
+    from test_optimize import five_bar_swing  # the tests' swing: one definition
+
+    return five_bar_swing(nodes)[1]
 
 
 def biped(nodes: int = 12) -> opt.Transcription:

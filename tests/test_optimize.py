@@ -118,16 +118,12 @@ def test_every_transcription_derivative_matches_finite_differences(rng):
     assert np.abs(hess - exact).max() <= 1e-4 * max(1.0, np.abs(exact).max())
 
 
-def test_a_loop_closing_swing_is_the_real_dynamics():
-    """A rest-to-rest crank swing of the five-bar: the loops close at every node, and at
-    every node the optimised actuator forces are what pinleg's own inverse dynamics (a
-    separate implementation, the loops eliminated by the velocity basis) gives for the
-    node's motion."""
+def five_bar_swing(nodes):
+    """The five-bar's rest-to-rest crank swing in 0.4 s, for ∫‖τ‖² dt."""
     m = mech("ostrich_leg")
     qa0 = m.q0[m.actuated_q]
     start = kin.assemble(m, q_act=qa0, q_guess=m.q0)
     end = kin.assemble(m, q_act=qa0 + np.array([0.3, -0.2, 0.0]), q_guess=m.q0)
-    nodes = 10
     t = opt.Transcription(m, [opt.Phase("swing", nodes=nodes, duration=0.4)])
     pv, p = t.vars["swing"], t.problem
     for k, x in enumerate(pv.q):
@@ -137,7 +133,16 @@ def test_a_loop_closing_swing_is_the_real_dynamics():
     for v in (pv.v[0], pv.v[-1]):
         p.set_bounds(v, 0.0, 0.0)
     opt.terms.effort(t)
-    sol = opt.solve(p)
+    return m, t
+
+
+def test_a_loop_closing_swing_is_the_real_dynamics():
+    """A rest-to-rest crank swing of the five-bar: the loops close at every node, and at
+    every node the optimised actuator forces are what pinleg's own inverse dynamics (a
+    separate implementation, the loops eliminated by the velocity basis) gives for the
+    node's motion."""
+    m, t = five_bar_swing(10)
+    sol = opt.solve(t.problem)
     assert sol.success and sol.violation <= 1e-8 and sol.iterations > 0
     tr = t.trajectory(sol.values, "swing")
     assert np.all(np.abs(tr["tau"]) <= m.actuator_effort_limits + 1e-9)

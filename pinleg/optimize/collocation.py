@@ -456,8 +456,7 @@ class Transcription:
         def momentum(q, vm, vplus, lam):
             mx, dmx = rnea.mass_times(q, vplus - vm)
             jac = pts.jacobian(q)
-            m = pin.crba(rnea.model, rnea.data, q)
-            m = np.triu(m) + np.triu(m, 1).T
+            m = rnea.mass(q)
             return mx - jac.T @ lam, [dmx - pts.d_jac_transpose_times(q, lam), -m, m, -jac.T]
 
         prob.constrain(f"{tag}.momentum", [q_m, v_m, vp, impulse], nv, momentum, linear=(1, 2, 3))

@@ -235,6 +235,11 @@ class InverseDynamics:
         da = np.triu(da) + np.triu(da, 1).T
         return tau, dq.copy(), dv.copy(), da
 
+    def mass(self, q: np.ndarray) -> np.ndarray:
+        """``M(q)`` (CRBA, symmetrised), shape ``(nv, nv)`` [kg, kg·m, kg·m²]."""
+        m = pin.crba(self.model, self.data, q)
+        return np.triu(m) + np.triu(m, 1).T
+
     def mass_times(self, q: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(M(q) x, ∂(M(q) x)/∂q)``."""
         z = self._zero

@@ -265,7 +265,7 @@ class ZeroDynamicsGait:
         def momentum(thp, thm, alpha, thd, vb, vp, lam):
             qf, vf, jqf, jvf = floating_minus(thp, thm, alpha, thd, vb)
             mx, dmx = self.fd.mass_times(qf, vp - vf)
-            mass = self._mass(qf)
+            mass = self.fd.mass(qf)
             jac = self.swing_f.jacobian(qf)
             dq = dmx - self.swing_f.d_jac_transpose_times(qf, lam)
             d = dq @ jqf - mass @ jvf[:, :nz]
@@ -314,10 +314,6 @@ class ZeroDynamicsGait:
 
         prob.constrain("invariance.velocity", [self.theta_plus, self.theta_minus, self.alpha,
                                                self.rate[0], self.v_plus], self.nv, post_velocity)
-
-    def _mass(self, qf: np.ndarray) -> np.ndarray:
-        m = pin.crba(self.fd.model, self.fd.data, qf)
-        return np.triu(m) + np.triu(m, 1).T
 
     # -- costs and constraints ------------------------------------------------------------
     def _time_weights(self, thp, thm, thd_all):
