@@ -1,7 +1,10 @@
 """Trajectory optimisation cost: IPOPT on pinleg's collocation, exact vs quasi-Newton Hessian.
 
 * the five-bar's rest-to-rest crank swing (one loop, 20 intervals);
-* the floating three-link biped's periodic step (impact and relabelling, 12 intervals).
+* the floating three-link biped's periodic step (impact and relabelling, 12 intervals);
+* seed 003's gait design on the hybrid zero dynamics (20 intervals, goal < 10 s), the same
+  design by full-order collocation warm-started from it, and the closed-loop walk's
+  simulated steps per second (against real time).
 
 Each is solved with pinleg's Hessian (forward differences of the exact first derivatives,
 per term) and, as the baseline in the same process, IPOPT's limited-memory quasi-Newton
@@ -60,6 +63,34 @@ def run(name: str, build) -> None:
     print(f"  quasi-Newton / exact wall time: {rows['quasi-Newton'][0] / rows['exact'][0]:.1f}x")
 
 
+def hzd(nodes: int = 20) -> None:
+    from test_optimize import design_problem, full_order_design_problem  # the tests'
+
+    from pinleg import dynamics as dyn
+    from pinleg.control import walking_modes
+
+    zd, gait = design_problem(nodes)
+    sol = opt.solve(gait.problem)
+    print(f"HZD gait design ({nodes} intervals, {gait.problem.n} variables): "
+          f"{sol.wall_time:.1f} s, {sol.iterations} iterations (goal < 10 s: "
+          f"{sol.wall_time / 10:.2f} of it)")
+    g = gait.gait(sol.values)
+    t, _ = full_order_design_problem(zd, g, nodes)
+    full = opt.solve(t.problem)
+    print(f"  full order ({t.problem.n} variables), warm-started from it: {full.wall_time:.1f} s, "
+          f"{full.iterations} iterations ({full.wall_time / sol.wall_time:.1f}x the HZD solve)")
+    modes = walking_modes(zd, g["alpha"], g["theta_plus"], g["theta_minus"], 400.0, 40.0)
+    step = zd.step(g["alpha"], g["theta_plus"], g["theta_minus"])
+    q, d1, _ = zd.surface(g["alpha"], g["theta_plus"], g["theta_minus"], 0.0)
+    qf, vf = zd.floating_state(q, d1 * step.delta * -(2 * step.fixed_point) ** 0.5)
+    t0 = time.perf_counter()
+    walk = dyn.simulate_hybrid(zd.floating, modes, "single", qf, vf, 10 * g["t"][-1], 2e-3)
+    wall = time.perf_counter() - t0
+    print(f"  closed-loop walk (RK4, 2 ms): {len(walk.events) / wall:.1f} steps/s, "
+          f"{walk.t[-1] / wall:.2f}x real time")
+
+
 if __name__ == "__main__":
     run("five-bar swing", five_bar)
     run("biped step", biped)
+    hzd()

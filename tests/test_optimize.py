@@ -11,8 +11,10 @@ from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
 from pinleg import optimize as opt
 from pinleg.exceptions import InvalidInput, OptimizationFailed, UnknownName, UnsupportedModel
+from pinleg.gait.curves import bernstein
 from pinleg.model import registry
 from pinleg.optimize import derivatives as d
+from pinleg.optimize.outputs import VirtualConstraints
 
 
 def fd(f, x, h=1e-6):
@@ -105,6 +107,11 @@ def test_every_transcription_derivative_matches_finite_differences(rng):
     check = opt.check_derivatives(p, x)
     assert check.jacobian_error <= 1e-6 * max(1.0, check.scale), check
     assert check.gradient_error <= 1e-6, check
+    assert_hessian_matches(p, x, rng)
+
+
+def assert_hessian_matches(p, x, rng):
+    """The Lagrangian Hessian (upper triangle stored) against differences of its gradient."""
     lam = rng.normal(size=p.m)
     rows, cols = p.hessian_structure()
     hess = np.zeros((p.n, p.n))
@@ -226,8 +233,6 @@ def hzd_setup(nodes, min_rate=0.05):
 
 
 def test_bezier_derivatives_match_finite_differences(rng):
-    from pinleg.gait.curves import bernstein
-
     s = rng.uniform(0.05, 0.95, 7)
     b = bernstein(5, s, 3)
     for order in range(3):
@@ -341,3 +346,121 @@ def test_twenty_steps_from_the_orbit_and_from_a_perturbed_start():
     assert sim.contact_drift.max() <= 1e-8
     _, d = walk(1.2, 20)
     assert len(d) >= 20 and d[-1] <= d[0] / 10
+
+
+def full_order_hzd(nodes, min_rate=0.5):
+    """The floating biped's step on Bezier curves of degree 5, by full-order collocation."""
+    m = mech("three_link_biped_floating")
+    spec = registry.bundled("three_link_biped").relabel
+    relabel = dyn.relabel_matrix(m, spec["joints"], spec["matrix"])
+    t = opt.Transcription(m, [opt.Phase("step", ("stance_foot",), nodes, (0.1, 3.0))],
+                          cycle=opt.Impact(("swing_foot",), relabel=relabel), free=["base_x"])
+    vc = VirtualConstraints(t, "step", "stance", ["swing_hip", "torso_hip"], min_rate=min_rate)
+    return t, vc
+
+
+@pytest.mark.parametrize("scuff", [False, True])
+def test_virtual_constraint_derivatives_match_finite_differences(scuff, rng):
+    """Outputs, their rate and acceleration, clearance in the phase variable (with and
+    without the mid-step scuff allowed), lift-off: Jacobian, gradient and Hessian."""
+    t, vc = full_order_hzd(3)
+    vc.clearance("swing_foot", 0.02, start=0.4, scuff=scuff)
+    vc.lifts_off("cycle", "stance_foot")
+    opt.terms.friction_cone(t, 0.7)
+    opt.terms.effort(t, power=1, smoothing=1e-2)
+    p = t.problem
+    p.set_guess(vc.theta_plus, 0.25)
+    p.set_guess(vc.theta_minus, -0.25)
+    p.set_guess(vc.alpha, rng.normal(size=(6, 2)) * 0.3)
+    x = p.guess + 0.05 * rng.normal(size=p.n)
+    check = opt.check_derivatives(p, x)
+    assert check.jacobian_error <= 1e-6 * max(1.0, check.scale), check
+    assert check.gradient_error <= 1e-6, check
+    assert_hessian_matches(p, x, rng)
+
+
+def test_virtual_constraint_input_errors():
+    t, _ = full_order_hzd(2)
+    with pytest.raises(UnknownName):
+        VirtualConstraints(t, "flight", "stance", ["swing_hip"])
+    with pytest.raises(UnknownName):
+        VirtualConstraints(t, "step", "knee", ["swing_hip"])
+    with pytest.raises(InvalidInput):
+        VirtualConstraints(t, "step", "stance", ["swing_hip"], degree=2)
+    _, vc = full_order_hzd(2)
+    with pytest.raises(InvalidInput):
+        vc.clearance("swing_foot", 0.02, start=1.0)
+    with pytest.raises(UnknownName):
+        vc.clearance("hand", 0.02)
+    with pytest.raises(UnknownName):
+        vc.lifts_off("landing", "stance_foot")
+
+
+def test_a_sweep_warm_starts_each_solve_from_the_previous_one():
+    """Step lengths 0.40 … 0.50 m of the biped: each warm-started solve reaches the optimum a
+    cold solve finds, in fewer iterations in total."""
+
+    def build(length):
+        _, t, _ = biped_problem(nodes=6)
+        t.problem.constraints[:] = [c for c in t.problem.constraints
+                                    if not c.name.startswith("displacement")]
+        opt.terms.displacement(t, "base_x", length)
+        opt.terms.effort(t)
+        return t.problem
+
+    lengths = [0.40, 0.45, 0.50]
+    swept = opt.sweep(build, lengths)
+    cold = [opt.solve(build(x)) for x in lengths]
+    for a, b in zip(swept, cold, strict=True):
+        assert a.success and a.violation <= 1e-8
+        assert abs(a.objective - b.objective) <= 1e-6 * abs(b.objective)
+    assert sum(s.iterations for s in swept[1:]) < sum(s.iterations for s in cold[1:])
+    with pytest.raises(InvalidInput):
+        opt.solve(biped_problem(nodes=4)[1].problem, warm=swept[0])  # another layout
+
+
+def design_problem(nodes):
+    """∫‖u‖² dt on the zero dynamics, μ = 0.7, |θ̇| ≥ 0.5 rad/s, clearance once ahead."""
+    zd, gait, alpha, thp, thm = hzd_setup(nodes, min_rate=0.5)
+    gait.set_guess(zd, alpha, thp, thm)
+    gait.friction(0.7)
+    gait.clearance(0.02, start=0.5, scuff=True)
+    gait.minimize_effort(power=2)
+    return zd, gait
+
+
+def full_order_design_problem(zd, gait, nodes):
+    """The same design by full-order collocation, guessed from a zero-dynamics gait."""
+    t, vc = full_order_hzd(nodes, min_rate=0.5)
+    vc.clearance("swing_foot", 0.02, start=0.5, scuff=True)
+    vc.lifts_off("cycle", "stance_foot")
+    opt.terms.friction_cone(t, 0.7)
+    opt.terms.effort(t, power=2)
+    vc.set_guess(zd, gait)
+    return t, vc
+
+
+def test_full_order_collocation_finds_the_zero_dynamics_optimum():
+    """One design problem (∫‖u‖² dt, μ = 0.7, |θ̇| ≥ 0.5 rad/s, clearance ahead) solved in
+    the zero dynamics and by full-order collocation of the floating biped with the curves
+    held at every node: the optima agree to the transcriptions' O(h²) at 20 intervals (the
+    two grids, uniform in s and in t, differ), the full-order one holds its curves and
+    its ground force is inside the cone."""
+    zd, gait = design_problem(20)
+    zsol = opt.solve(gait.problem)
+    g = gait.gait(zsol.values)
+    t, vc = full_order_design_problem(zd, g, 20)
+    fsol = opt.solve(t.problem)
+    assert fsol.success and fsol.violation <= 1e-8
+    al, tp, tm = vc.curves(fsol.values)
+    assert abs(fsol.objective / zsol.objective - 1) <= 0.06
+    assert np.abs(al - g["alpha"]).max() <= 0.015
+    assert abs(tp - g["theta_plus"]) <= 5e-3 and abs(tm - g["theta_minus"]) <= 5e-3
+    tr = t.trajectory(fsol.values, "step")
+    assert abs(tr["v"][-1][2] - g["theta_dot"][-1]) <= 0.03  # θ̇⁻, stance coordinate
+    forces = tr["forces"]
+    assert forces[:, 1].min() > 0 and np.all(np.abs(forces[:, 0]) <= 0.7 * forces[:, 1] + 1e-8)
+    for q in tr["q"]:
+        s = vc.phase_of(q, [tp], [tm])
+        b = bernstein(5, s, 0)[0] @ al
+        assert np.abs(q[[3, 4]] - b).max() <= 1e-8

@@ -8,6 +8,9 @@
   (:class:`Transcription`, :class:`Phase`, :class:`Impact`).
 * :mod:`~pinleg.optimize.terms`: costs and constraints to combine.
 * :mod:`~pinleg.optimize.hzd`: gait design on the hybrid zero dynamics (seed 003).
+* :mod:`~pinleg.optimize.outputs`: the same design by full-order collocation, the virtual
+  constraints held at every node (:class:`VirtualConstraints`).
+* :func:`sweep`: a family of problems along a parameter, each warm-started from the last.
 """
 
 from pinleg.optimize import terms
@@ -19,7 +22,9 @@ from pinleg.optimize.nlp import (
     Var,
     check_derivatives,
     solve,
+    sweep,
 )
+from pinleg.optimize.outputs import VirtualConstraints
 
 __all__ = [
     "DerivativeCheck",
@@ -29,7 +34,9 @@ __all__ = [
     "Solution",
     "Transcription",
     "Var",
+    "VirtualConstraints",
     "check_derivatives",
     "solve",
+    "sweep",
     "terms",
 ]

@@ -164,8 +164,8 @@ class Transcription:
         self.problem = Problem()
         self.dynamics = InverseDynamics(mech)
         self.nv, self.n_act = mech.nv, mech.n_act
-        self._select = np.zeros((self.nv, self.n_act))
-        self._select[mech.actuated_v, np.arange(self.n_act)] = 1.0
+        self.selection = np.zeros((self.nv, self.n_act))
+        self.selection[mech.actuated_v, np.arange(self.n_act)] = 1.0
         self._loops = loop_points(mech)
         self.impacts: dict[str, tuple[Var, Var, dict]] = {}
         self.vars: dict[str, PhaseVars] = {}
@@ -327,7 +327,7 @@ class Transcription:
         n_loop: int,
         skip: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> None:
-        prob, sel, nv = self.problem, self._select, self.nv
+        prob, sel, nv = self.problem, self.selection, self.nv
         rnea = self.dynamics
         n_c = pts.size
 

@@ -416,26 +416,27 @@ class ZeroDynamicsGait:
                                [self.v_plus, self.theta_plus, self.theta_minus, self.alpha,
                                 self.rate[-1]], 1, lifts, 0.0, np.inf)
 
-    def clearance(self, height: float, start: float = 0.0) -> None:
-        """The swing foot stays above the ground inside the step, and above
-        ``height · 4 u (1 − u)``, ``u = (s − start)/(1 − start)``, once ``s > start`` [m].
+    def clearance(self, height: float, start: float = 0.0, scuff: bool = False) -> None:
+        """The swing foot above :func:`clearance_profile` at the interior nodes [m].
 
         A walker without knees cannot lift its swing foot while the swing leg passes the
-        stance leg (at mid-step both are near vertical and the foot is at the ground);
-        ``start = 0.5`` asks for clearance only once the swing foot is ahead.
+        stance leg: at mid-step both are near vertical and the foot touches the ground
+        tangentially, so ``z ≥ 0`` there is a stiff constraint whose value between the
+        nodes the transcription does not see. ``start = 0.5`` asks for clearance only once
+        the swing foot is ahead; ``scuff=True`` lets the foot below the ground before
+        ``start`` (compass-gait models let it pass through the ground at mid-step).
         """
         if not 0.0 <= start < 1.0:
             raise InvalidInput("start", f"need 0 ≤ start < 1, got {start}")
         for j in range(1, self.n):
-            u = max(0.0, (self.s[j] - start) / (1.0 - start))
+            floor = clearance_profile(self.s[j], height, start, scuff)[0]
 
             def fn(thp, thm, alpha, thd, thdd, j=j):
                 (q, _, _), (jq, _, _) = self.node_state(j, thp, thm, alpha, thd, thdd)
                 z = self.swing_pinned.position(q)[2:3]
                 return z, self._split(self.swing_pinned.jacobian(q)[2:3] @ jq)
 
-            self.problem.constrain(f"[{j}].clearance", self.node_blocks(j), 1, fn,
-                                   height * 4 * u * (1 - u), np.inf)
+            self.problem.constrain(f"[{j}].clearance", self.node_blocks(j), 1, fn, floor, np.inf)
 
     # -- guesses and results --------------------------------------------------------------
     def invariant_curves(self, zd: ZeroDynamics, theta_minus: float,
@@ -526,6 +527,24 @@ class ZeroDynamicsGait:
             "u": np.array([values[u.name] for u in self.u]), "t": t,
             "alpha": alpha, "theta_plus": thp[0], "theta_minus": thm[0],
         }
+
+
+def clearance_profile(s: float, height: float, start: float, scuff: bool) -> tuple[float, float]:
+    """The swing foot's lowest allowed height at phase ``s`` and its ``s``-derivative [m].
+
+    ``height · 4u(1 − u)`` with ``u = (s − start)/(1 − start)`` where ``u > 0``: zero at
+    ``start`` and at touchdown, ``height`` half way. Before ``start`` the ground (``0``), or
+    with ``scuff`` the line ``height · 4u`` continuing the parabola with its slope (below the
+    ground: a foot that passes through it at mid-step). Both are continuous in ``s``, which
+    a transcription whose nodes move in ``s`` needs.
+    """
+    u = (s - start) / (1.0 - start)
+    du = 1.0 / (1.0 - start)
+    if u > 0:
+        return height * 4 * u * (1 - u), height * 4 * (1 - 2 * u) * du
+    if scuff:
+        return height * 4 * u, height * 4 * du
+    return 0.0, 0.0
 
 
 def seed003_guess(curves: Sequence[Sequence[float]]) -> np.ndarray:

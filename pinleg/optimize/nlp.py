@@ -383,6 +383,8 @@ class Solution:
         iterations: IPOPT iterations.
         wall_time: Wall time of the solve [s].
         violation: Largest constraint or bound violation at ``x``.
+        multipliers: ``(λ_g, z_L, z_U)``: IPOPT's constraint and bound multipliers at ``x``
+            (a warm start of a nearby problem reuses them).
     """
 
     x: np.ndarray
@@ -393,6 +395,7 @@ class Solution:
     iterations: int
     wall_time: float
     violation: float
+    multipliers: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
     @property
     def success(self) -> bool:
@@ -412,18 +415,32 @@ DEFAULT_OPTIONS: dict[str, object] = {
 }
 
 
+#: IPOPT options of a warm start from a solution's primal and dual point: start close to
+#: the boundary it converged at, with a small barrier parameter.
+WARM_START_OPTIONS: dict[str, object] = {
+    "warm_start_init_point": "yes",
+    "warm_start_bound_push": 1e-9,
+    "warm_start_slack_bound_push": 1e-9,
+    "warm_start_mult_bound_push": 1e-9,
+    "mu_init": 1e-6,
+}
+
+
 def solve(
     problem: Problem,
     guess: np.ndarray | None = None,
     options: Mapping[str, object] | None = None,
+    warm: Solution | None = None,
 ) -> Solution:
     """Solve the problem with IPOPT.
 
     Args:
         problem: The program.
-        guess: Initial decision vector (a previous solution's ``x``: a warm start); default
-            the blocks' guesses.
+        guess: Initial decision vector (a previous solution's ``x``: a primal warm start);
+            default the blocks' guesses.
         options: IPOPT options over :data:`DEFAULT_OPTIONS`.
+        warm: A solution of a problem of the same layout (the same blocks and rows, other
+            data): start from its ``x`` and multipliers with :data:`WARM_START_OPTIONS`.
 
     Raises:
         MissingDependency: ``cyipopt`` is not installed.
@@ -434,6 +451,13 @@ def solve(
         import cyipopt  # noqa: PLC0415 (an optional, heavy dependency)
     except ImportError as exc:  # pragma: no cover - the package depends on it
         raise MissingDependency("cyipopt-wheels", "trajectory optimisation", "optimize") from exc
+    if warm is not None:
+        if warm.multipliers is None or warm.x.shape != (problem.n,) or \
+                len(warm.multipliers[0]) != problem.m:
+            raise InvalidInput("warm", f"a solution of a problem with {problem.n} variables "
+                                       f"and {problem.m} constraint rows, with multipliers")
+        guess = warm.x
+        options = {**WARM_START_OPTIONS, **(options or {})}
     x0 = problem.guess if guess is None else np.asarray(guess, dtype=float).copy()
     if x0.shape != (problem.n,):
         raise InvalidInput("guess", f"expected shape ({problem.n},), got {x0.shape}")
@@ -476,7 +500,10 @@ def solve(
     for key, val in {**DEFAULT_OPTIONS, **(options or {})}.items():
         nlp.add_option(key, val)
     start = time.perf_counter()
-    x, info = nlp.solve(np.clip(x0, xl, xu))
+    if warm is not None and warm.multipliers is not None:
+        x, info = nlp.solve(np.clip(x0, xl, xu), *warm.multipliers)
+    else:
+        x, info = nlp.solve(np.clip(x0, xl, xu))
     wall = time.perf_counter() - start
     msg = info["status_msg"]
     sol = Solution(
@@ -488,10 +515,48 @@ def solve(
         iterations=iterations[0],
         wall_time=wall,
         violation=problem.violation(x),
+        multipliers=(np.asarray(info["mult_g"]), np.asarray(info["mult_x_L"]),
+                     np.asarray(info["mult_x_U"])),
     )
     if not sol.success:
         raise OptimizationFailed(sol.status, sol.message, sol.iterations, sol.violation, sol)
     return sol
+
+
+def sweep(
+    build: Callable[[float], Problem],
+    values: Sequence[float],
+    options: Mapping[str, object] | None = None,
+) -> list[Solution]:
+    """Solve a family of problems along a parameter, each from the previous solution.
+
+    ``build(value)`` must give problems of one layout (the same blocks and rows: a speed, a
+    step length or a friction coefficient changes, the transcription does not). The first
+    is solved from its own guess; each next one warm-starts from its neighbour's primal and
+    dual point, and if that fails, once more from its neighbour's ``x`` alone.
+
+    Raises:
+        OptimizationFailed: A problem of the sweep did not converge; the message names its
+            value, and ``error.solution`` is its last iterate.
+    """
+    out: list[Solution] = []
+    for value in values:
+        problem = build(value)
+        try:
+            if not out:
+                out.append(solve(problem, options=options))
+                continue
+            try:
+                out.append(solve(problem, options=options, warm=out[-1]))
+            except OptimizationFailed:
+                out.append(solve(problem, guess=out[-1].x, options=options))
+        except OptimizationFailed as exc:
+            sol = exc.solution
+            assert isinstance(sol, Solution)
+            raise OptimizationFailed(sol.status, f"{sol.message} (at the sweep's value "
+                                     f"{value!r}, after {len(out)} solved)", sol.iterations,
+                                     sol.violation, sol) from exc
+    return out
 
 
 @dataclass(frozen=True)

@@ -28,13 +28,22 @@ import pinocchio as pin
 from scipy.optimize import brentq
 
 from pinleg.control.zero_dynamics import ZeroDynamics, walking_modes
-from pinleg.dynamics import relabel_matrix, simulate_hybrid
+from pinleg.dynamics import (
+    forward_dynamics,
+    periodic_orbit,
+    relabel_matrix,
+    return_map,
+    simulate_hybrid,
+)
 from pinleg.exceptions import PinlegError
 from pinleg.kinematics import foot_position
 from pinleg.model import load
 from pinleg.model.registry import bundled
+from pinleg.optimize import terms
+from pinleg.optimize.collocation import Impact, Phase, Transcription
 from pinleg.optimize.hzd import ZeroDynamicsGait
 from pinleg.optimize.nlp import solve
+from pinleg.optimize.outputs import VirtualConstraints
 from pinleg.studies.base import Animation, Study, describe
 from pinleg.studies.findings import Finding, save_figure, save_results
 
@@ -44,10 +53,18 @@ SEED_GUESS = {"z": (-0.2618, -1.2), "q2": (0.2, 0.40, 0.5236), "q3": (2.3, 2.50,
 SEED_F = (-0.2371, -2.5081, 0.0204, 0.2206, 0.3940, 2.5591, 2.4610, 2.3839)
 #: The seed's search box half-widths (its "epsilon for angle" and "for velocity").
 SEED_EPS = (15 * np.pi / 180, 75 * np.pi / 180)
+#: The search box of q1⁻ (the seed's z₁ ± ε, kept below 0).
+SEARCH_BOX = (SEED_GUESS["z"][0] - SEED_EPS[0], min(SEED_GUESS["z"][0] + SEED_EPS[0], -1e-2))
 #: Intervals of the coarse solve that warm-starts each design.
 COARSE_NODES = 12
+#: Agreement of the full-order and zero-dynamics optima: exact cost (relative), curves [rad].
+FULL_ORDER_TOL = (0.05, 0.02)
 #: The costs compared: name -> (power, per step length).
 COSTS = {"seed: ∫‖u‖dt": (1, False), "∫‖u‖²dt / L": (2, True), "∫‖u‖dt / L": (1, True)}
+#: The cost whose design is repeated by full-order collocation: a smooth one. ∫‖u‖ dt
+#: concentrates torque in short bursts that the two transcriptions' nodes (uniform in s,
+#: uniform in t) resolve differently, so its two optima differ by more than either's error.
+FULL_ORDER_COST = "∫‖u‖²dt / L"
 
 
 @dataclass(frozen=True)
@@ -58,15 +75,23 @@ class Settings:
     mu: float = 0.7  # friction coefficient of the stance foot (pinleg's choice)
     min_rate: float = 0.5  # |θ̇| at every node [rad/s]: a walk, not a crawl
     clearance: float = 0.02  # swing foot height once ahead of the stance foot [m]
+    #: the kneeless legs cross at mid-step with the swing foot at the ground: allow it
+    #: through the ground before s = 0.5 (compass-gait convention), and measure the price of not
+    scuff: bool = True
     steps: int = 20
     perturbation: float = 0.2  # relative error of the first post-impact rate
     gains: tuple[float, float] = (400.0, 40.0)
+    #: ε of the smoothed ‖u‖ = √(‖u‖² + ε²) − ε [N·m]: ∫‖u‖ dt is a group-sparsity cost
+    #: whose optima rest the actuators (u = 0) on arcs, at the norm's kink; with ε = 0.01
+    #: IPOPT cycles there. The exact orbits' costs use the true norm.
+    smoothing: float = 0.1
+    saturation: float = 1.2  # torque limit of the saturated walk / the orbit's peak torque
     dt: float = 2e-3
 
     @classmethod
     def quick(cls) -> Settings:
-        """Coarse: 12 nodes, 6 steps."""
-        return cls(nodes=12, steps=6)
+        """Coarse: 20 nodes, 6 steps."""
+        return cls(nodes=20, steps=6)
 
 
 @dataclass(frozen=True)
@@ -85,12 +110,39 @@ class Gait:
     min_normal: float  # smallest ground normal force over the step [N]
     max_friction: float  # largest |F_x| / F_z
     max_torque: float
+    min_height: float  # lowest swing foot inside the step, 201 samples of the orbit [m]
     s: np.ndarray
     theta: np.ndarray
     theta_dot: np.ndarray
     q: np.ndarray
     u: np.ndarray
     t: np.ndarray
+
+
+@dataclass(frozen=True)
+class FullOrder:
+    """The seed cost's design by full-order collocation, and the zero-dynamics one's."""
+
+    gait: Gait  # its curves' exact zero-dynamics orbit
+    objective: float  # the transcription's cost
+    zd_objective: float  # the zero-dynamics transcription's cost
+    iterations: int
+    wall_time: float
+    violation: float
+
+
+@dataclass(frozen=True)
+class Walk:
+    """A closed-loop walk of the floating biped."""
+
+    distance: np.ndarray  # |θ̇⁻ − θ̇*| at each impact [rad/s]
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    tau: np.ndarray
+    friction_ratio: np.ndarray  # F_x / F_z at the stance foot
+    saturated: float  # fraction of torque samples at the limit
+    dt: float  # of the samples [s]
 
 
 @dataclass(frozen=True)
@@ -103,9 +155,12 @@ class Seed003Results:
     seed_alpha5: float  # the periodic value (nan if none)
     optima: dict[str, Gait]
     solver: dict[str, tuple[int, float, float]]  # iterations, wall time [s], violation
-    walk_distance: np.ndarray  # |θ̇⁻ − θ̇*| at each impact of the perturbed walk
-    walk_q: np.ndarray
-    walk_dt: float
+    other_clearance: Gait  # the seed cost's optimum with the other scuff setting
+    full_order: FullOrder
+    walk: Walk  # from a perturbed start
+    saturated: Walk  # the same, torques clipped
+    torque_limit: float  # of the saturated walk [N·m]
+    eigenvalues: np.ndarray  # of the full-order return map, largest first
 
 
 def _setup():
@@ -129,7 +184,7 @@ def evaluate(zd: ZeroDynamics, name: str, alpha, theta_plus, theta_minus,
     if not (zeta_minus > 0 and np.all(zeta > 0)):
         empty = np.zeros(0)
         return Gait(name, alpha, theta_plus, theta_minus, rate, step.eigenvalue,
-                    dict.fromkeys(COSTS, nan), nan, nan, nan, nan, nan, step.s, step.theta,
+                    dict.fromkeys(COSTS, nan), nan, nan, nan, nan, nan, nan, step.s, step.theta,
                     empty, empty, empty, empty)
     rates = -np.sqrt(2 * zeta)
     model = zd.pinned.model
@@ -149,6 +204,7 @@ def evaluate(zd: ZeroDynamics, name: str, alpha, theta_plus, theta_minus,
     dtheta = np.diff(orbit.theta)
     t = np.concatenate([[0.0], np.cumsum(0.5 * dtheta * (1 / rates[:-1] + 1 / rates[1:]))])
     length = abs(foot_position(zd.pinned, q[-1], zd.swing_foot)[0])
+    height = min(foot_position(zd.pinned, x, zd.swing_foot)[2] for x in q[1:-1])
     norm = np.linalg.norm(u, axis=1)
     costs = {}
     for key, (power, per) in COSTS.items():
@@ -156,7 +212,7 @@ def evaluate(zd: ZeroDynamics, name: str, alpha, theta_plus, theta_minus,
         costs[key] = val / length if per else val
     return Gait(name, alpha, theta_plus, theta_minus, rate, step.eigenvalue, costs, length,
                 float(t[-1]), float(f[:, 2].min()), float(np.max(np.abs(f[:, 0]) / f[:, 2])),
-                float(np.abs(u).max()), orbit.s, orbit.theta, rates, q, u, t)
+                float(np.abs(u).max()), float(height), orbit.s, orbit.theta, rates, q, u, t)
 
 
 def _seed_curves(gait: ZeroDynamicsGait, zd: ZeroDynamics, f, torso_end: float):
@@ -205,48 +261,139 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         seed_periodic = evaluate(zd, "seed f, torso α₅ periodic", al, tp, f[0])
 
     # pinleg's optima, from the seed's initial guess
-    optima, solver = {}, {}
-    def design(nodes: int, power: int, per: bool) -> ZeroDynamicsGait:
+    def design(nodes: int, power: int, per: bool, scuff: bool) -> ZeroDynamicsGait:
         g = ZeroDynamicsGait(pinned, floating, relabel, "stance_foot", "swing_foot",
                              degree=5, nodes=nodes, min_rate=s.min_rate)
-        lo, hi = SEED_GUESS["z"][0] - SEED_EPS[0], SEED_GUESS["z"][0] + SEED_EPS[0]
-        g.problem.set_bounds(g.theta_minus, lo, min(hi, -1e-2))  # the seed's search box
+        g.problem.set_bounds(g.theta_minus, *SEARCH_BOX)
         g.friction(s.mu)
-        g.clearance(s.clearance, start=0.5)
-        g.minimize_effort(power=power, per_step_length=per, smoothing=1e-2)
+        g.clearance(s.clearance, start=0.5, scuff=scuff)
+        g.minimize_effort(power=power, per_step_length=per, smoothing=s.smoothing)
         return g
 
-    for key, (power, per) in COSTS.items():
-        # from the seed's initial guess on a coarse grid, then refined (a warm start)
-        z = SEED_GUESS
-        coarse = design(COARSE_NODES, power, per)
-        interior = np.array([z["q2"], [x - np.pi for x in z["q3"]]]).T
-        end = np.array([-2 * z["z"][0], z["q3"][-1] - np.pi])
-        guess_alpha, guess_tp = coarse.invariant_curves(zd, z["z"][0], interior, end)
-        coarse.set_guess(zd, guess_alpha, guess_tp, z["z"][0])
-        sol = solve(coarse.problem)
+    # ∫‖u‖² dt on a coarse grid from the seed's initial guess, the smooth start of every design
+    z = SEED_GUESS
+    first = design(COARSE_NODES, 2, False, s.scuff)
+    interior = np.array([z["q2"], [x - np.pi for x in z["q3"]]]).T
+    end = np.array([-2 * z["z"][0], z["q3"][-1] - np.pi])
+    guess_alpha, guess_tp = first.invariant_curves(zd, z["z"][0], interior, end)
+    first.set_guess(zd, guess_alpha, guess_tp, z["z"][0])
+    start = solve(first.problem)
+
+    def optimise(power: int, per: bool, scuff: bool):
+        # the cost on the coarse grid from the smooth start, then refined (warm starts):
+        # ∫‖u‖ dt from the seed's guess directly cycles on the norm's kink where a torque
+        # changes sign
+        coarse = design(COARSE_NODES, power, per, scuff)
+        sol = solve(coarse.problem, guess=start.x)
+        wall = start.wall_time + sol.wall_time
         g = coarse
         if s.nodes != COARSE_NODES:
-            g = design(s.nodes, power, per)
+            g = design(s.nodes, power, per, scuff)
             g.set_guess_from(coarse, sol.values)
-            wall = sol.wall_time
             sol = solve(g.problem)
-            sol = dataclasses.replace(sol, wall_time=sol.wall_time + wall)
+        return g, dataclasses.replace(sol, wall_time=sol.wall_time + wall)
+
+    optima, solver, designs = {}, {}, {}
+    for key, (power, per) in COSTS.items():
+        g, sol = optimise(power, per, s.scuff)
         solver[key] = (sol.iterations, sol.wall_time, sol.violation)
         res = g.gait(sol.values)
+        designs[key] = (g, sol, res)
         optima[key] = evaluate(zd, key, res["alpha"], res["theta_plus"], res["theta_minus"])
+    key = next(iter(COSTS))
+    g, sol = optimise(*COSTS[key], scuff=not s.scuff)
+    res = g.gait(sol.values)
+    other = evaluate(zd, f"{key}, scuff {not s.scuff}", res["alpha"], res["theta_plus"],
+                     res["theta_minus"])
 
-    # closed-loop walking on the seed cost's optimum, from a perturbed start
-    main = optima[next(iter(COSTS))]
-    modes = walking_modes(zd, main.alpha, main.theta_plus, main.theta_minus, *s.gains)
-    q, d1, _ = zd.surface(main.alpha, main.theta_plus, main.theta_minus, 0.0)
-    delta = zd.impact_ratio(main.alpha, main.theta_plus, main.theta_minus)[0]
-    qf, vf = zd.floating_state(q, d1 * delta * main.rate_minus * (1 + s.perturbation))
-    sim = simulate_hybrid(floating, modes, "single", qf, vf,
-                          (s.steps + 0.5) * 1.3 * main.duration, s.dt)
+    # the smooth cost's design again, by full-order collocation of the floating biped
+    smooth = FULL_ORDER_COST
+    _, zsol, zres = designs[smooth]
+    t = Transcription(floating, [Phase("step", ("stance_foot",), s.nodes, (0.1, 3.0))],
+                      cycle=Impact(("swing_foot",), relabel=_floating_relabel(floating)),
+                      free=["base_x"])
+    vc = VirtualConstraints(t, "step", "stance", ["swing_hip", "torso_hip"], degree=5,
+                            min_rate=s.min_rate)
+    t.problem.set_bounds(vc.theta_minus, *SEARCH_BOX)
+    vc.clearance("swing_foot", s.clearance, start=0.5, scuff=s.scuff)
+    vc.lifts_off("cycle", "stance_foot")
+    terms.friction_cone(t, s.mu)
+    power, per = COSTS[smooth]
+    terms.effort(t, power=power, per_distance="base_x" if per else None)
+    vc.set_guess(zd, zres)
+    fsol = solve(t.problem)
+    full_order = evaluate(zd, "full-order collocation", *vc.curves(fsol.values))
+    full = FullOrder(full_order, fsol.objective, zsol.objective, fsol.iterations,
+                     fsol.wall_time, fsol.violation)
+
+    # closed-loop walking on the seed cost's optimum: perturbed, saturated, its return map
+    main = optima[key]
+    peak = s.saturation * main.max_torque
+    free_walk = _walk(zd, main, s, None)
+    saturated = _walk(zd, main, s, peak)
+    eig = _return_map_eigenvalues(zd, main, s)
+    return Seed003Results(s, seed_periodic, seed_flat, seed_alpha5, optima, solver, other,
+                          full, free_walk, saturated, peak, eig)
+
+
+def _floating_relabel(floating) -> np.ndarray:
+    spec = bundled("three_link_biped").relabel
+    return relabel_matrix(floating, spec["joints"], spec["matrix"])
+
+
+def _walk(zd: ZeroDynamics, g: Gait, s: Settings, max_torque: float | None) -> Walk:
+    """The floating biped walking ``s.steps`` steps under feedback linearisation.
+
+    It starts at the orbit's post-impact state with ``θ̇⁺`` off by ``s.perturbation``.
+    """
+    modes = walking_modes(zd, g.alpha, g.theta_plus, g.theta_minus, *s.gains, max_torque)
+    q, d1, _ = zd.surface(g.alpha, g.theta_plus, g.theta_minus, 0.0)
+    delta = zd.impact_ratio(g.alpha, g.theta_plus, g.theta_minus)[0]
+    qf, vf = zd.floating_state(q, d1 * delta * g.rate_minus * (1 + s.perturbation))
+    sim = simulate_hybrid(zd.floating, modes, "single", qf, vf,
+                          (s.steps + 0.5) * 1.3 * g.duration, s.dt)
     rates = np.array([e.v_minus[zd.cols[zd.i_theta]] for e in sim.events])
-    return Seed003Results(s, seed_periodic, seed_flat, seed_alpha5, optima, solver,
-                          np.abs(rates - main.rate_minus), sim.q[::5], 5 * s.dt)
+    keep = np.arange(0, len(sim.t), 5)
+    ratio = []
+    for k in keep:
+        fd = forward_dynamics(zd.floating, sim.q[k], sim.v[k], sim.tau_act[k],
+                              [zd.stance_foot], check_loops=False)
+        f = fd.contact_forces[0]
+        ratio.append(f[0] / f[2])
+    limit = np.inf if max_torque is None else max_torque
+    return Walk(np.abs(rates - g.rate_minus), sim.t[keep], sim.q[keep], sim.v[keep],
+                sim.tau_act[keep], np.array(ratio),
+                float(np.mean(np.abs(sim.tau_act) >= limit * (1 - 1e-9))), 5 * s.dt)
+
+
+def _return_map_eigenvalues(zd: ZeroDynamics, g: Gait, s: Settings) -> np.ndarray:
+    """Eigenvalues of the closed-loop walk's full-order return map at the orbit.
+
+    The section's coordinates are the post-impact joint angles and rates; the Jacobian is
+    by central differences of simulated steps.
+    """
+    modes = walking_modes(zd, g.alpha, g.theta_plus, g.theta_minus, *s.gains)
+
+    def build(z):
+        return zd.floating_state(z[:3], z[3:])
+
+    def measure(q, v):
+        return np.concatenate([q[zd.cols], v[zd.cols]])
+
+    step = return_map(zd.floating, modes, "single", "touchdown", build, measure, s.dt,
+                      2 * g.duration)
+    q, d1, _ = zd.surface(g.alpha, g.theta_plus, g.theta_minus, 0.0)
+    delta = zd.impact_ratio(g.alpha, g.theta_plus, g.theta_minus)[0]
+    z0 = np.concatenate([q, d1 * delta * g.rate_minus])
+    orbit = periodic_orbit(step, z0, tol=1e-8, fd_step=1e-5)
+    return orbit.eigenvalues[np.argsort(-np.abs(orbit.eigenvalues))]
+
+
+def orbit_distance(a: Gait, b: Gait) -> float:
+    """Largest ``|Δq|`` (rad) or ``|Δq̇1|`` (rad/s) between two orbits at equal phase ``s``."""
+    if not (len(a.theta_dot) and len(b.theta_dot)):
+        return float("nan")
+    return float(max(np.abs(a.q - b.q).max(), np.abs(a.theta_dot - b.theta_dot).max()))
 
 
 def _fmt(g: Gait | None) -> str:
@@ -258,6 +405,42 @@ def _fmt(g: Gait | None) -> str:
             f" in {g.duration:.3f} s, ∫‖u‖dt = {g.costs['seed: ∫‖u‖dt']:.3f} N·m·s, "
             f"|u| ≤ {g.max_torque:.1f} N·m, min F_z {g.min_normal:.1f} N, max |F_x/F_z| "
             f"{g.max_friction:.3f}")
+
+
+def _converged(d: np.ndarray, slope: float) -> bool:
+    """The error shrank at least at the pace ``slope + 0.03`` per step."""
+    return len(d) > 1 and bool(d[-1] <= d[0] * (slope + 0.03) ** (len(d) - 1))
+
+
+def _walk_finding(r: Seed003Results, best: Gait) -> Finding:
+    s, d, ds = r.settings, r.walk.distance, r.saturated.distance
+    ratio = float(np.median(d[1:] / d[:-1])) if len(d) > 1 else float("nan")
+    lam = r.eigenvalues
+    on_pace = ratio < 1 and abs(ratio - best.eigenvalue) <= 0.03
+    dominant = abs(abs(lam[0]) - best.eigenvalue) <= 0.03 and bool(
+        np.all(np.abs(lam[1:]) < abs(lam[0])))
+    grip = max(np.abs(r.walk.friction_ratio).max(), np.abs(r.saturated.friction_ratio).max())
+    pace = best.eigenvalue
+    ok = on_pace and dominant and _converged(d, pace) and _converged(ds, pace) and grip <= s.mu
+    tenth = np.log(0.1) / np.log(best.eigenvalue) if 0 < best.eigenvalue < 1 else np.inf
+    return Finding(
+        "Feedback linearisation attracts the biped to the zero-dynamics manifold and walks.",
+        f"{len(d)} steps from a start {100 * s.perturbation:.0f} % fast: |θ̇⁻ − θ̇*| from "
+        f"{d[0]:.3e} to {d[-1]:.3e} rad/s, median ratio per step {ratio:.3f} (restricted map "
+        f"slope {best.eigenvalue:.3f}: a tenth of the error takes {tenth:.0f} steps). With "
+        f"torques clipped at {r.torque_limit:.1f} N·m ({r.settings.saturation}× the orbit's "
+        f"peak; {100 * r.saturated.saturated:.1f} % of samples at the limit): from "
+        f"{ds[0]:.3e} to {ds[-1]:.3e} rad/s. Full-order return map (post-impact angles and "
+        f"rates) at the orbit: |λ| = {', '.join(f'{abs(x):.3g}' for x in lam)}. Largest "
+        f"|F_x/F_z| over both walks {grip:.3f}.",
+        "agree" if ok else "disagree",
+        "Criterion: both walks converge inside the friction cone, their errors shrinking at "
+        "least at the restricted map's slope + 0.03 per step (the median ratio within 0.03 "
+        "of it), and "
+        "the full-order map's dominant eigenvalue is that slope (within 0.03), all others "
+        "smaller: the outputs are back on the manifold after each impact and the zero dynamics "
+        "set the pace.",
+    )
 
 
 def findings(r: Seed003Results) -> list[Finding]:
@@ -294,46 +477,72 @@ def findings(r: Seed003Results) -> list[Finding]:
     ref = sp or r.seed_flat
     better = np.isfinite(best.costs[key]) and (not np.isfinite(ref.costs[key])
                                                or best.costs[key] <= ref.costs[key])
+    slowest = float(np.abs(best.theta_dot).min()) if len(best.theta_dot) else float("nan")
+    alt = r.other_clearance
+    scuff = (f"the swing foot dips to {1e3 * best.min_height:.1f} mm at mid-step, where the "
+             "kneeless legs cross (allowed: the compass-gait convention); held above the "
+             f"ground there too, the optimum costs {alt.costs[key]:.3g} "
+             f"({alt.costs[key] / best.costs[key]:.1f}×, lowest {1e3 * alt.min_height:.1f} mm)"
+             if s.scuff else
+             f"the swing foot's lowest point inside the step {1e3 * best.min_height:.1f} mm; "
+             f"allowed through the ground at mid-step the optimum costs {alt.costs[key]:.3g}")
     rows.append(Finding(
         "Optimisation in the zero dynamics gives a feasible, periodic, efficient gait.",
         f"pinleg's optimum of ∫‖u‖dt (μ = {s.mu}, |θ̇| ≥ {s.min_rate} rad/s, clearance "
         f"{s.clearance} m ahead): {_fmt(best)}; IPOPT {r.solver[key][0]} iterations, "
-        f"{r.solver[key][1]:.1f} s, violation {r.solver[key][2]:.1e}.",
+        f"{r.solver[key][1]:.1f} s, violation {r.solver[key][2]:.1e}. Slowest |θ̇| on the "
+        f"exact orbit {slowest:.3f} rad/s"
+        + (" (the rate bound is active: the cost wants a slower walk)"
+           if slowest <= 1.02 * s.min_rate else "") + f"; {scuff}.",
         "agree" if better and best.min_normal > 0 else "disagree",
         "Criterion: the optimum's orbit exists (ζ > 0 over the step), F_z > 0, and its cost is "
         "no higher than the seed's f's. Its restricted map's slope "
         f"{best.eigenvalue:.3f} {'<' if best.eigenvalue < 1 else '≥'} 1: "
         f"{'stable' if 0 <= best.eigenvalue < 1 else 'unstable'}.",
     ))
-    d = r.walk_distance
-    ratio = float(np.median(d[1:] / d[:-1])) if len(d) > 1 else float("nan")
-    ok = ratio < 1 and abs(ratio - best.eigenvalue) <= 0.03
-    tenth = np.log(0.1) / np.log(best.eigenvalue) if 0 < best.eigenvalue < 1 else np.inf
+    fo, ref_fo = r.full_order, r.optima[FULL_ORDER_COST]
+    d_alpha = float(np.abs(fo.gait.alpha - ref_fo.alpha).max())
+    d_cost = abs(fo.objective / fo.zd_objective - 1)
     rows.append(Finding(
-        "Feedback linearisation attracts the biped to the zero-dynamics manifold and walks.",
-        f"{len(d)} steps from a start {100 * s.perturbation:.0f} % fast: |θ̇⁻ − θ̇*| from "
-        f"{d[0]:.3e} to {d[-1]:.3e} rad/s, median ratio per step {ratio:.3f} (restricted map "
-        f"slope {best.eigenvalue:.3f}: a tenth of the error takes {tenth:.0f} steps).",
-        "agree" if ok else "disagree",
-        "Criterion: the walk converges to the orbit, its error shrinking each step by the "
-        "restricted Poincaré map's slope (within 0.03, below 1): the outputs are back on the "
-        "manifold after each impact and the zero dynamics set the pace.",
+        "The zero dynamics are the biped's dynamics on the constraint surface: a gait "
+        "designed in (q1, q̇1) is the full biped's gait.",
+        f"The design for {FULL_ORDER_COST} again by full-order collocation of the floating "
+        f"biped ({s.nodes} intervals uniform in t; equations of motion, held stance foot and "
+        "impact in full, the curves held at every node; IPOPT "
+        f"{fo.iterations} iterations, {fo.wall_time:.1f} s, violation {fo.violation:.1e}): "
+        f"its cost {fo.objective:.4g} against the zero-dynamics transcription's "
+        f"{fo.zd_objective:.4g} ({100 * d_cost:.1f} %); curves {d_alpha:.4f} rad apart "
+        f"(largest α), θ⁻ {abs(fo.gait.theta_minus - ref_fo.theta_minus):.4f} rad; the "
+        f"curves' exact orbits: θ̇⁻* {fo.gait.rate_minus:.4f} and {ref_fo.rate_minus:.4f} "
+        f"rad/s, {FULL_ORDER_COST} {fo.gait.costs[FULL_ORDER_COST]:.4g} and "
+        f"{ref_fo.costs[FULL_ORDER_COST]:.4g}.",
+        "agree" if d_cost <= FULL_ORDER_TOL[0] and d_alpha <= FULL_ORDER_TOL[1] else "disagree",
+        "Criterion: the optima of one continuous problem, discretised two ways (uniform in s "
+        f"and in t, trapezoidal, O(h²)), agree to {100 * FULL_ORDER_TOL[0]:.0f} % in cost and "
+        f"{FULL_ORDER_TOL[1]} rad in the curves. A wrong reduction (κ₁, κ₂, the impact map) "
+        "would move the zero-dynamics optimum, not the full-order one.",
     ))
+    rows.append(_walk_finding(r, best))
     names = list(r.optima)
-    spread = max(abs(r.optima[a].rate_minus - r.optima[b].rate_minus) for a in names
-                 for b in names)
+    pairs = [(a, b) for i, a in enumerate(names) for b in names[i + 1:]]
+    dist = {(a, b): orbit_distance(r.optima[a], r.optima[b]) for a, b in pairs}
+    closest = min(dist.values())
     cross = "; ".join(
         f"{a}: " + ", ".join(f"{c} {r.optima[a].costs[c]:.3g}" for c in names) for a in names)
-    own_best = all(r.optima[c].costs[c] <= min(r.optima[a].costs[c] for a in names) * 1.001
-                   for c in names)
+    own_best = all(r.optima[c].costs[c] * 1.001 < min(r.optima[a].costs[c] for a in names
+                                                      if a != c) for c in names)
     rows.append(Finding(
         "Different cost functions give different limit cycles.",
-        f"Largest difference of θ̇⁻* between the optima {spread:.3f} rad/s; each optimum "
-        f"under each cost: {cross}.",
-        "agree" if spread > 0.05 and own_best else ("partly" if spread > 0.05 else "disagree"),
-        "Criterion: the optima's pre-impact rates differ by more than 0.05 rad/s, and each "
-        "optimum is the cheapest gait under its own cost (a check that each solve found its "
-        "own optimum).",
+        "Distance between the optima's orbits (largest |Δq|, |Δq̇1| at equal s): "
+        + ", ".join(f"{a} to {b} {d:.3f}" for (a, b), d in dist.items())
+        + f"; each optimum under each cost: {cross}.",
+        "agree" if closest > 0.05 and own_best else ("partly" if own_best else "disagree"),
+        "Criterion: each optimum is the cheapest gait under its own cost by more than 0.1 % "
+        "(distinct optima, and each solve found its own), and every two orbits are more than 0.05 (rad, rad/s) "
+        "apart (partly if only the first holds)."
+        + (f" All three press on the rate bound |θ̇| ≥ {s.min_rate} rad/s, which holds them "
+           "together." if all(np.abs(r.optima[c].theta_dot).min() <= 1.02 * s.min_rate
+                              for c in names) else ""),
     ))
     return rows
 
@@ -364,12 +573,40 @@ def write(r: Seed003Results, out: Path) -> list[Path]:
     axes[1].set_ylabel("u [N·m]")
     axes[1].legend(["swing_hip", "torso_hip"], fontsize=7)
     save_figure(fig, out / "gait.png", files)
-    fig, ax = plt.subplots(figsize=(5, 3.5))
-    ax.semilogy(np.arange(1, len(r.walk_distance) + 1), r.walk_distance, "o-")
-    ax.set_xlabel("step")
-    ax.set_ylabel("|θ̇⁻ − θ̇*| [rad/s]")
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.5))
+    for walk, label in ((r.walk, "feedback linearisation"), (r.saturated, "torques clipped")):
+        axes[0].semilogy(np.arange(1, len(walk.distance) + 1), walk.distance, "o-", label=label)
+    axes[0].set_xlabel("step")
+    axes[0].set_ylabel("|θ̇⁻ − θ̇*| [rad/s]")
+    axes[0].legend(fontsize=7)
+    i_th = 2  # the floating biped's stance coordinate (base_x, base_z, stance, ...)
+    axes[1].plot(r.walk.q[:, i_th], r.walk.v[:, i_th], lw=0.8, label="walk (perturbed start)")
+    axes[1].plot(main.theta, main.theta_dot, "k--", label="zero-dynamics orbit")
+    axes[1].set_xlabel("q1 [rad]")
+    axes[1].set_ylabel("q̇1 [rad/s]")
+    axes[1].legend(fontsize=7)
     save_figure(fig, out / "walk_convergence.png", files)
-    arrays = {"walk_distance": r.walk_distance, "walk_q": r.walk_q}
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.2))
+    w = r.saturated
+    axes[0].plot(w.t, w.q[:, 2:])
+    axes[0].set_ylabel("q [rad]")
+    axes[0].legend(["stance", "swing_hip", "torso_hip"], fontsize=7)
+    axes[1].plot(w.t, w.tau)
+    axes[1].axhline(r.torque_limit, color="k", lw=0.5)
+    axes[1].axhline(-r.torque_limit, color="k", lw=0.5)
+    axes[1].set_ylabel("u [N·m] (clipped)")
+    axes[2].plot(r.walk.t, r.walk.friction_ratio, label="walk")
+    axes[2].plot(w.t, w.friction_ratio, label="clipped")
+    axes[2].axhline(r.settings.mu, color="k", lw=0.5)
+    axes[2].axhline(-r.settings.mu, color="k", lw=0.5)
+    axes[2].set_ylabel("F_x / F_z at the stance foot")
+    axes[2].legend(fontsize=7)
+    for ax in axes:
+        ax.set_xlabel("t [s]")
+    save_figure(fig, out / "walk.png", files)
+    arrays = {"walk_distance": r.walk.distance, "saturated_distance": r.saturated.distance,
+              "walk_q": r.walk.q, "walk_tau": r.walk.tau, "eigenvalues": r.eigenvalues,
+              "full_order_alpha": r.full_order.gait.alpha}
     for k, g in enumerate(r.optima.values()):
         arrays[f"optimum{k}_alpha"] = g.alpha
         arrays[f"optimum{k}_theta_dot"] = g.theta_dot
@@ -378,7 +615,7 @@ def write(r: Seed003Results, out: Path) -> list[Path]:
 
 def animation(r: Seed003Results) -> Animation:
     """The perturbed walk of the floating biped."""
-    return Animation("three_link_biped_floating", r.walk_q, r.walk_dt)
+    return Animation("three_link_biped_floating", r.walk.q, r.walk.dt)
 
 
 STUDY = Study("seed003", "003", "three_link_biped", *describe(__doc__), settings=Settings,
