@@ -271,6 +271,7 @@ def test_hzd_transcription_derivatives_match_finite_differences(rng):
     gait.clearance(0.02)
     gait.minimize_effort(power=1, smoothing=1e-2)
     gait.minimize_effort(power=2, per_step_length=True)
+    gait.minimize_cost_of_transport()
     p = gait.problem
     x = p.guess + 0.01 * rng.normal(size=p.n)
     check = opt.check_derivatives(p, x)
@@ -464,3 +465,21 @@ def test_full_order_collocation_finds_the_zero_dynamics_optimum():
         s = vc.phase_of(q, [tp], [tm])
         b = bernstein(5, s, 0)[0] @ al
         assert np.abs(q[[3, 4]] - b).max() <= 1e-8
+
+
+def test_hzd_cost_of_transport_is_exact_positive_work():
+    """Minimising the cost of transport on the zero dynamics (a small ∫‖u‖² dt keeps the
+    torques determined where they do no positive work): at the optimum every slack is the
+    positive part of its actuator's power, so the cost is the positive work per m g L."""
+    zd, gait = design_problem(12)
+    start = opt.solve(gait.problem)
+    gait.problem.costs.clear()
+    gait.minimize_cost_of_transport()
+    gait.minimize_effort(power=2, weight=1e-6)
+    gait.problem.set_guesses(start.values)  # the slacks are new blocks
+    sol = opt.solve(gait.problem)
+    assert sol.success and sol.violation <= 1e-8
+    g = gait.gait(sol.values)
+    slack = np.array([sol.values[f"[{j}].positive_power"] for j in range(13)])
+    power = g["u"] * g["v"][:, 1:]  # the actuated coordinates' rates
+    assert np.abs(slack - np.maximum(power, 0)).max() <= 1e-6 * np.abs(power).max()

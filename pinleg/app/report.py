@@ -73,7 +73,7 @@ def write_report(out: str | Path, quick: bool = False, studies: list[str] | None
 
     Args:
         out: Output folder (created).
-        quick: Coarse study grids (seconds instead of about half a minute).
+        quick: Coarse study grids (a check that everything runs, not the results).
         studies: Which studies (default: all of :data:`pinleg.studies.STUDIES`).
 
     Returns:

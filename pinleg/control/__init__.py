@@ -18,7 +18,7 @@ Modules: :mod:`~pinleg.control.virtual_constraints` (outputs and phases),
 from pinleg.control.lqr import CartPole, composite_cart_pole, linearise, lqr
 from pinleg.control.output import DECOUPLING_COND_MAX, OutputController
 from pinleg.control.virtual_constraints import Outputs, Phase, phase, virtual_constraints
-from pinleg.control.zero_dynamics import ZeroDynamics, ZeroDynamicsStep
+from pinleg.control.zero_dynamics import ZeroDynamics, ZeroDynamicsStep, walking_modes
 
 __all__ = [
     "DECOUPLING_COND_MAX",
@@ -33,4 +33,5 @@ __all__ = [
     "virtual_constraints",
     "ZeroDynamics",
     "ZeroDynamicsStep",
+    "walking_modes",
 ]

@@ -21,9 +21,11 @@ impact's velocities and impulse. Every function is composed from Pinocchio's RNE
 kinematics derivatives, so the Jacobian is exact (checked against finite differences).
 
 Costs: :meth:`ZeroDynamicsGait.minimize_effort` (seed 003's ``∫‖u‖ dt``, or ``∫‖u‖² dt``, per
-step length if asked). Constraints: unilateral ground force inside a friction pyramid
-(the stance pivot's reaction, from the centre-of-mass acceleration), swing-foot clearance,
-torque bounds from the robot file, a pushing impact impulse and a lifting trailing foot.
+step length if asked), :meth:`ZeroDynamicsGait.minimize_cost_of_transport` (positive
+actuator work per weight and distance, exact through slacks). Constraints: unilateral ground
+force inside a friction pyramid (the stance pivot's reaction, from the centre-of-mass
+acceleration), swing-foot clearance, torque bounds from the robot file, a pushing impact
+impulse and a lifting trailing foot.
 """
 
 from __future__ import annotations
@@ -362,6 +364,46 @@ class ZeroDynamicsGait:
 
         self.problem.minimize(f"effort{power}" + ("/length" if per_step_length else ""), blocks,
                               fn, weight)
+
+    def minimize_cost_of_transport(self, weight: float = 1.0) -> None:
+        """Minimise the cost of transport ``∫ Σᵢ max(uᵢ q̇ᵢ, 0) dt / (m g L)``: positive
+        actuator work per weight and step length ``L``.
+
+        Exact through slacks ``pᵢ ≥ uᵢ q̇ᵢ``, ``pᵢ ≥ 0`` at every node (at the optimum each is
+        the positive part: the cost pushes it down onto the larger bound).
+        """
+        n, prob, act = self.n, self.problem, self.act
+        slacks = []
+        for j in range(n + 1):
+            p = prob.variable(f"[{j}].positive_power", self.n_a, 0.0, np.inf)
+            slacks.append(p)
+
+            def above(thp, thm, alpha, thd, thdd, u, pw, j=j):
+                (_, v, _), (_, jv, _) = self.node_state(j, thp, thm, alpha, thd, thdd)
+                va = v[act]
+                return pw - u * va, [*self._split(-u[:, None] * jv[act]), -np.diag(va),
+                                     np.eye(self.n_a)]
+
+            prob.constrain(f"[{j}].positive_power", [*self.node_blocks(j), self.u[j], p],
+                           self.n_a, above, 0.0, np.inf, linear=(6,))
+        weight_force = float(self.masses.sum() * np.linalg.norm(self.gravity))
+
+        def fn(thp, thm, alpha, *rest):
+            rates = np.array([r[0] for r in rest[: n + 1]])
+            power = np.array([np.sum(x) for x in rest[n + 1:]])
+            w, dwp, dwm, dwr = self._time_weights(thp[0], thm[0], rates)
+            work = float(w @ power)
+            length, dlen = self._step_length(thp, thm, alpha)
+            den = weight_force * length
+            cot = work / den
+            g_p = np.array([dwp @ power]) / den - cot / length * dlen[0]
+            g_m = np.array([dwm @ power]) / den - cot / length * dlen[1]
+            g_a = -cot / length * dlen[2]
+            return cot, [g_p, g_m, g_a, *[np.array([x]) for x in dwr * power / den],
+                         *[np.full(self.n_a, w[j] / den) for j in range(n + 1)]]
+
+        prob.minimize("cost_of_transport", [self.theta_plus, self.theta_minus, self.alpha,
+                                            *self.rate, *slacks], fn, weight)
 
     def _step_length(self, thp, thm, alpha):
         """Swing foot ``x`` at touchdown (stance foot at the origin) and its gradients."""

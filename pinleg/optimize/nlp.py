@@ -177,6 +177,14 @@ class Problem:
         value = np.broadcast_to(np.asarray(value, dtype=float), var.shape).ravel()
         self._guess[k] = np.clip(value, self._lower[k], self._upper[k])
 
+    def set_guesses(self, values: Mapping[str, np.ndarray]) -> None:
+        """Guesses of the blocks named in ``values`` (a solution's ``values``): a warm start
+        of a problem that has more or fewer blocks than the one solved.
+        """
+        for name, value in values.items():
+            if name in self.variables:
+                self.set_guess(name, value)
+
     def set_bounds(self, var: Var | str, lower: float | np.ndarray, upper: float | np.ndarray):
         """Replace a block's bounds (fix a block with ``lower == upper``)."""
         var = self.variables[var] if isinstance(var, str) else var

@@ -22,6 +22,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -59,8 +60,25 @@ SEARCH_BOX = (SEED_GUESS["z"][0] - SEED_EPS[0], min(SEED_GUESS["z"][0] + SEED_EP
 COARSE_NODES = 12
 #: Agreement of the full-order and zero-dynamics optima: exact cost (relative), curves [rad].
 FULL_ORDER_TOL = (0.05, 0.02)
-#: The costs compared: name -> (power, per step length).
-COSTS = {"seed: ∫‖u‖dt": (1, False), "∫‖u‖²dt / L": (2, True), "∫‖u‖dt / L": (1, True)}
+
+
+class CostSpec(NamedTuple):
+    """A cost of the study.
+
+    ``∫‖u‖^power dt`` (per step length if ``per_length``), or with ``power`` None the cost
+    of transport (positive actuator work per ``m g L``).
+    """
+
+    power: int | None
+    per_length: bool
+
+
+#: The costs compared.
+COSTS = {"seed: ∫‖u‖dt": CostSpec(1, False), "∫‖u‖²dt / L": CostSpec(2, True),
+         "∫‖u‖dt / L": CostSpec(1, True), "CoT": CostSpec(None, True)}
+#: Weight of the ∫‖u‖² dt that keeps the torques determined where the cost of transport does
+#: not see them (arcs of negative power) [1/(N² m² s)].
+COT_REGULARISATION = 1e-6
 #: The cost whose design is repeated by full-order collocation: a smooth one. ∫‖u‖ dt
 #: concentrates torque in short bursts that the two transcriptions' nodes (uniform in s,
 #: uniform in t) resolve differently, so its two optima differ by more than either's error.
@@ -189,7 +207,7 @@ def evaluate(zd: ZeroDynamics, name: str, alpha, theta_plus, theta_minus,
     rates = -np.sqrt(2 * zeta)
     model = zd.pinned.model
     data = model.createData()
-    qs, us, forces = [], [], []
+    qs, us, vs, forces = [], [], [], []
     mass = sum(i.mass for i in model.inertias)
     for s, w in zip(orbit.s, rates, strict=True):
         q, d1, d2 = zd.surface(alpha, theta_plus, theta_minus, s)
@@ -199,17 +217,23 @@ def evaluate(zd: ZeroDynamics, name: str, alpha, theta_plus, theta_minus,
         pin.centerOfMass(model, data, q, v, a)
         forces.append(mass * (data.acom[0] - model.gravity.linear))
         qs.append(q)
+        vs.append(v)
         us.append(zd.torques(alpha, theta_plus, theta_minus, s, w))
     q, u, f = np.array(qs), np.array(us), np.array(forces)
+    positive = np.maximum(u * np.array(vs)[:, zd.act], 0.0).sum(axis=1)
     dtheta = np.diff(orbit.theta)
     t = np.concatenate([[0.0], np.cumsum(0.5 * dtheta * (1 / rates[:-1] + 1 / rates[1:]))])
     length = abs(foot_position(zd.pinned, q[-1], zd.swing_foot)[0])
     height = min(foot_position(zd.pinned, x, zd.swing_foot)[2] for x in q[1:-1])
     norm = np.linalg.norm(u, axis=1)
     costs = {}
-    for key, (power, per) in COSTS.items():
-        val = float(np.trapezoid(norm**power, t))
-        costs[key] = val / length if per else val
+    for key, spec in COSTS.items():
+        if spec.power is None:
+            costs[key] = float(np.trapezoid(positive, t)) / (
+                mass * np.linalg.norm(model.gravity.linear) * length)
+            continue
+        val = float(np.trapezoid(norm**spec.power, t))
+        costs[key] = val / length if spec.per_length else val
     return Gait(name, alpha, theta_plus, theta_minus, rate, step.eigenvalue, costs, length,
                 float(t[-1]), float(f[:, 2].min()), float(np.max(np.abs(f[:, 0]) / f[:, 2])),
                 float(np.abs(u).max()), float(height), orbit.s, orbit.theta, rates, q, u, t)
@@ -223,7 +247,7 @@ def _seed_curves(gait: ZeroDynamicsGait, zd: ZeroDynamics, f, torso_end: float):
 
 
 def run(settings: Settings | None = None, processes: int | None = None) -> Seed003Results:
-    """Evaluate the seed's f, optimise three costs, walk on the seed's cost's optimum."""
+    """Evaluate the seed's f, optimise each cost, walk on the seed's cost's optimum."""
     s = settings or Settings()
     pinned, floating, relabel, zd = _setup()
 
@@ -261,47 +285,53 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         seed_periodic = evaluate(zd, "seed f, torso α₅ periodic", al, tp, f[0])
 
     # pinleg's optima, from the seed's initial guess
-    def design(nodes: int, power: int, per: bool, scuff: bool) -> ZeroDynamicsGait:
+    def design(nodes: int, cost: CostSpec, scuff: bool) -> ZeroDynamicsGait:
         g = ZeroDynamicsGait(pinned, floating, relabel, "stance_foot", "swing_foot",
                              degree=5, nodes=nodes, min_rate=s.min_rate)
         g.problem.set_bounds(g.theta_minus, *SEARCH_BOX)
         g.friction(s.mu)
         g.clearance(s.clearance, start=0.5, scuff=scuff)
-        g.minimize_effort(power=power, per_step_length=per, smoothing=s.smoothing)
+        if cost.power is None:
+            g.minimize_cost_of_transport()
+            g.minimize_effort(power=2, weight=COT_REGULARISATION)
+        else:
+            g.minimize_effort(power=cost.power, per_step_length=cost.per_length,
+                              smoothing=s.smoothing)
         return g
 
     # ∫‖u‖² dt on a coarse grid from the seed's initial guess, the smooth start of every design
     z = SEED_GUESS
-    first = design(COARSE_NODES, 2, False, s.scuff)
+    first = design(COARSE_NODES, CostSpec(2, False), s.scuff)
     interior = np.array([z["q2"], [x - np.pi for x in z["q3"]]]).T
     end = np.array([-2 * z["z"][0], z["q3"][-1] - np.pi])
     guess_alpha, guess_tp = first.invariant_curves(zd, z["z"][0], interior, end)
     first.set_guess(zd, guess_alpha, guess_tp, z["z"][0])
     start = solve(first.problem)
 
-    def optimise(power: int, per: bool, scuff: bool):
+    def optimise(cost: CostSpec, scuff: bool):
         # the cost on the coarse grid from the smooth start, then refined (warm starts):
         # ∫‖u‖ dt from the seed's guess directly cycles on the norm's kink where a torque
         # changes sign
-        coarse = design(COARSE_NODES, power, per, scuff)
-        sol = solve(coarse.problem, guess=start.x)
+        coarse = design(COARSE_NODES, cost, scuff)
+        coarse.problem.set_guesses(start.values)
+        sol = solve(coarse.problem)
         wall = start.wall_time + sol.wall_time
         g = coarse
         if s.nodes != COARSE_NODES:
-            g = design(s.nodes, power, per, scuff)
+            g = design(s.nodes, cost, scuff)
             g.set_guess_from(coarse, sol.values)
             sol = solve(g.problem)
         return g, dataclasses.replace(sol, wall_time=sol.wall_time + wall)
 
     optima, solver, designs = {}, {}, {}
-    for key, (power, per) in COSTS.items():
-        g, sol = optimise(power, per, s.scuff)
+    for key, spec in COSTS.items():
+        g, sol = optimise(spec, s.scuff)
         solver[key] = (sol.iterations, sol.wall_time, sol.violation)
         res = g.gait(sol.values)
         designs[key] = (g, sol, res)
         optima[key] = evaluate(zd, key, res["alpha"], res["theta_plus"], res["theta_minus"])
     key = next(iter(COSTS))
-    g, sol = optimise(*COSTS[key], scuff=not s.scuff)
+    g, sol = optimise(COSTS[key], scuff=not s.scuff)
     res = g.gait(sol.values)
     other = evaluate(zd, f"{key}, scuff {not s.scuff}", res["alpha"], res["theta_plus"],
                      res["theta_minus"])
@@ -318,8 +348,9 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
     vc.clearance("swing_foot", s.clearance, start=0.5, scuff=s.scuff)
     vc.lifts_off("cycle", "stance_foot")
     terms.friction_cone(t, s.mu)
-    power, per = COSTS[smooth]
-    terms.effort(t, power=power, per_distance="base_x" if per else None)
+    spec = COSTS[smooth]
+    assert spec.power is not None
+    terms.effort(t, power=spec.power, per_distance="base_x" if spec.per_length else None)
     vc.set_guess(zd, zres)
     fsol = solve(t.problem)
     full_order = evaluate(zd, "full-order collocation", *vc.curves(fsol.values))
@@ -540,7 +571,7 @@ def findings(r: Seed003Results) -> list[Finding]:
         "Criterion: each optimum is the cheapest gait under its own cost by more than 0.1 % "
         "(distinct optima, and each solve found its own), and every two orbits are more than 0.05 (rad, rad/s) "
         "apart (partly if only the first holds)."
-        + (f" All three press on the rate bound |θ̇| ≥ {s.min_rate} rad/s, which holds them "
+        + (f" All press on the rate bound |θ̇| ≥ {s.min_rate} rad/s, which holds them "
            "together." if all(np.abs(r.optima[c].theta_dot).min() <= 1.02 * s.min_rate
                               for c in names) else ""),
     ))
