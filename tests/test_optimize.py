@@ -483,3 +483,15 @@ def test_hzd_cost_of_transport_is_exact_positive_work():
     slack = np.array([sol.values[f"[{j}].positive_power"] for j in range(13)])
     power = g["u"] * g["v"][:, 1:]  # the actuated coordinates' rates
     assert np.abs(slack - np.maximum(power, 0)).max() <= 1e-6 * np.abs(power).max()
+
+
+def test_a_solve_is_reproducible():
+    """The same problem solved twice gives the same iterate, bit for bit (IPOPT and MUMPS
+    are deterministic; pinleg's Hessian uses no random numbers)."""
+    runs = []
+    for _ in range(2):
+        _, t, _ = biped_problem(nodes=4)
+        opt.terms.effort(t)
+        runs.append(opt.solve(t.problem))
+    assert np.array_equal(runs[0].x, runs[1].x)
+    assert runs[0].iterations == runs[1].iterations
