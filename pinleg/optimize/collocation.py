@@ -207,9 +207,10 @@ class Transcription:
     def points(
         self, feet: Sequence[str]
     ) -> tuple[Points, dict[str, tuple[np.ndarray, np.ndarray]]]:
-        """The loop closures and ``feet`` (against a world point at the origin), redundant
-        rows dropped at the reference posture; and for each foot its kept rows' positions and
-        axes.
+        """The loop closures and ``feet`` as point pairs, and each foot's kept rows.
+
+        Feet are held against a world point at the origin; redundant rows are dropped at the
+        reference posture. For each foot: its kept rows' positions and axes.
         """
         for f in feet:
             if f not in self.mech.feet:
@@ -271,9 +272,10 @@ class Transcription:
 
     @staticmethod
     def _skipped_rows(pts, foot_rows, n_loop, entry, kept) -> tuple[np.ndarray, np.ndarray] | None:
-        """Rows of a phase's first node that its entry already imposes, ``(position rows,
-        velocity rows)``: they would make the constraint Jacobian rank-deficient.
+        """Rows of a phase's first node that its entry already imposes.
 
+        Returned as ``(position rows, velocity rows)``: they would make the constraint
+        Jacobian rank-deficient.
 
         Entered through a join, the loops close at the first node because they closed at the
         previous phase's last node (a reset maps closed states to closed states); feet held
@@ -440,7 +442,9 @@ class Transcription:
     def _impact(
         self, tag: str, a: PhaseVars, b: PhaseVars, imp: Impact, free: Sequence[int]
     ) -> None:
-        """``M(q⁻)(v⁺ − v⁻) = J_iᵀ Λ``, ``J_i v⁺ = 0`` (the feet ``imp.feet`` and the loops),
+        """The impact and relabelling between two phases.
+
+        ``M(q⁻)(v⁺ − v⁻) = J_iᵀ Λ``, ``J_i v⁺ = 0`` (the feet ``imp.feet`` and the loops),
         ``q_next = R q⁻`` (but ``free``), ``v_next = R v⁺``. The touchdown itself (striking
         feet at ground height) is the next phase's first-node position constraint.
         """

@@ -319,8 +319,9 @@ class ZeroDynamicsGait:
 
     # -- costs and constraints ------------------------------------------------------------
     def _time_weights(self, thp, thm, thd_all):
-        """Trapezoidal weights ``w_j`` with ``∫ f dt ≈ Σ w_j f_j`` (``dt = dθ/θ̇``), and their
-        derivatives w.r.t. ``θ⁺``, ``θ⁻`` and each ``θ̇_j``.
+        """Trapezoidal weights ``w_j`` with ``∫ f dt ≈ Σ w_j f_j`` (``dt = dθ/θ̇``).
+
+        Also their derivatives w.r.t. ``θ⁺``, ``θ⁻`` and each ``θ̇_j``.
         """
         n = self.n
         base = np.ones(n + 1)
@@ -331,8 +332,10 @@ class ZeroDynamicsGait:
 
     def minimize_effort(self, power: int = 1, per_step_length: bool = False,
                         smoothing: float = 1e-6, weight: float = 1.0) -> None:
-        """Minimise ``∫ ‖u‖ dt`` (``power=1``, seed 003's cost) or ``∫ ‖u‖² dt`` over the step,
-        optionally divided by the step length (the swing foot's ``x`` at touchdown).
+        """Minimise ``∫ ‖u‖ dt`` (``power=1``, seed 003's cost) or ``∫ ‖u‖² dt``.
+
+        The integral is over the step, optionally divided by the step length (the swing
+        foot's ``x`` at touchdown).
         """
         if power not in (1, 2):
             raise InvalidInput("power", f"1 or 2, got {power}")
@@ -366,8 +369,9 @@ class ZeroDynamicsGait:
                               fn, weight)
 
     def minimize_cost_of_transport(self, weight: float = 1.0) -> None:
-        """Minimise the cost of transport ``∫ Σᵢ max(uᵢ q̇ᵢ, 0) dt / (m g L)``: positive
-        actuator work per weight and step length ``L``.
+        """Minimise the cost of transport ``∫ Σᵢ max(uᵢ q̇ᵢ, 0) dt / (m g L)``.
+
+        It is the positive actuator work per weight and step length ``L``.
 
         Exact through slacks ``pᵢ ≥ uᵢ q̇ᵢ``, ``pᵢ ≥ 0`` at every node (at the optimum each is
         the positive part: the cost pushes it down onto the larger bound).
@@ -414,8 +418,9 @@ class ZeroDynamicsGait:
                         np.sign(x) * jac[2 : 2 + (self.m + 1) * self.n_a]]
 
     def ground_reaction(self, j: int, thp, thm, alpha, thd, thdd):
-        """The stance foot's ground force ``F = Σ mᵢ a_cᵢ − m g`` (world, the motion's plane
-        rows) at node ``j``, and its Jacobian w.r.t. ``(θ⁺, θ⁻, α, θ̇, θ̈)``.
+        """The stance foot's ground force ``F = Σ mᵢ a_cᵢ − m g`` at node ``j``.
+
+        World axes, the motion's plane rows; with its Jacobian w.r.t. ``(θ⁺, θ⁻, α, θ̇, θ̈)``.
         """
         (q, v, a), (jq, jv, ja) = self.node_state(j, thp, thm, alpha, thd, thdd)
         acc, dq, dv, da = self.coms.acceleration(q, v, a)
@@ -483,9 +488,10 @@ class ZeroDynamicsGait:
     # -- guesses and results --------------------------------------------------------------
     def invariant_curves(self, zd: ZeroDynamics, theta_minus: float,
                          interior: np.ndarray, end: np.ndarray) -> tuple[np.ndarray, float]:
-        """Complete Bezier coefficients from ``α₂ … α_{M−1}`` (``interior``) and ``α_M``
-        (``end``) by impact invariance: ``α₀ = (R q⁻)_act``, ``α₁`` from the post-impact
-        velocity. Returns ``(α, θ⁺)``.
+        """Complete Bezier coefficients by impact invariance; returns ``(α, θ⁺)``.
+
+        From ``α₂ … α_{M−1}`` (``interior``) and ``α_M`` (``end``): ``α₀ = (R q⁻)_act``,
+        ``α₁`` from the post-impact velocity.
         """
         m = self.m
         alpha = np.zeros((m + 1, self.n_a))
@@ -506,9 +512,10 @@ class ZeroDynamicsGait:
 
     def set_guess(self, zd: ZeroDynamics, alpha: np.ndarray, theta_plus: float,
                   theta_minus: float, rate_minus: float | None = None) -> None:
-        """A consistent guess from curves: the zero dynamics integrated over the step (from
-        the restricted Poincaré map's fixed point, or from ``rate_minus``), the torques that
-        hold the surface, and the impact.
+        """A consistent guess from curves.
+
+        The zero dynamics integrated over the step (from the restricted Poincaré map's fixed
+        point, or from ``rate_minus``), the torques that hold the surface, and the impact.
         """
         p = self.problem
         p.set_guess(self.theta_minus, theta_minus)
@@ -535,8 +542,9 @@ class ZeroDynamicsGait:
         p.set_guess(self.impulse, np.asarray(res.contact_impulses).reshape(-1, 3)[0][self.plane])
 
     def set_guess_from(self, other: ZeroDynamicsGait, values: dict[str, np.ndarray]) -> None:
-        """Warm start from another transcription's solution (node values interpolated in
-        ``s``): solve coarse, then refine.
+        """Warm start from another transcription's solution: solve coarse, then refine.
+
+        Node values are interpolated in ``s``.
         """
         p = self.problem
         for name in ("theta_plus", "theta_minus", "alpha", "impact.v_base_minus",
@@ -590,7 +598,8 @@ def clearance_profile(s: float, height: float, start: float, scuff: bool) -> tup
 
 
 def seed003_guess(curves: Sequence[Sequence[float]]) -> np.ndarray:
-    """Bezier coefficients of degree ``len(curves[0]) − 1`` for ``(swing_hip, torso_hip)``
-    from the seed's per-joint lists (a convenience for ``set_guess``).
+    """Bezier coefficients for ``(swing_hip, torso_hip)`` from the seed's per-joint lists.
+
+    Degree ``len(curves[0]) − 1``; a convenience for ``set_guess``.
     """
     return np.array(curves, dtype=float).T

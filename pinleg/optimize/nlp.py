@@ -178,8 +178,9 @@ class Problem:
         self._guess[k] = np.clip(value, self._lower[k], self._upper[k])
 
     def set_guesses(self, values: Mapping[str, np.ndarray]) -> None:
-        """Guesses of the blocks named in ``values`` (a solution's ``values``): a warm start
-        of a problem that has more or fewer blocks than the one solved.
+        """Guesses of the blocks named in ``values`` (a solution's ``values``).
+
+        A warm start of a problem that has more or fewer blocks than the one solved.
         """
         for name, value in values.items():
             if name in self.variables:
@@ -260,8 +261,9 @@ class Problem:
 
     # -- second derivatives -----------------------------------------------------------------
     def _hessian_layout(self):
-        """Per term: its variable indices, which of them are nonlinear, and where its
-        lower-triangle entries go in the sparse Hessian.
+        """Per term: its variable indices, its nonlinear ones, its Hessian entries.
+
+        The entries are where its lower-triangle entries go in the sparse Hessian.
         """
         terms = []
         keys = []

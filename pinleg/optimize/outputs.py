@@ -95,8 +95,9 @@ class VirtualConstraints:
         return float((q[self.i_theta] - thp[0]) / (thm[0] - thp[0]))
 
     def output(self, order: int, q, v, a, thp, thm, alpha):
-        """``y``, ``ẏ`` or ``ÿ`` (``order`` 0, 1, 2) and its Jacobians w.r.t.
-        ``(q, v, a, θ⁺, θ⁻, α)``.
+        """``y``, ``ẏ`` or ``ÿ`` (``order`` 0, 1, 2) and its Jacobians.
+
+        The Jacobians are w.r.t. ``(q, v, a, θ⁺, θ⁻, α)``.
         """
         nv, it, n_o = self.t.nv, self.i_theta, self.n_o
         dlt = thm[0] - thp[0]
@@ -176,9 +177,11 @@ class VirtualConstraints:
     # -- constraints of seed 003's design, stated as the zero-dynamics transcription does ----
     def clearance(self, foot: str, height: float, start: float = 0.0,
                   scuff: bool = False) -> None:
-        """The foot above :func:`~pinleg.optimize.hzd.clearance_profile` at the interior
-        nodes, ``s`` the node's phase (it moves with the node's ``θ``, so the profile is
-        continuous in ``s``): :meth:`pinleg.optimize.hzd.ZeroDynamicsGait.clearance` [m].
+        """The foot above :func:`~pinleg.optimize.hzd.clearance_profile` at interior nodes.
+
+        ``s`` is the node's phase (it moves with the node's ``θ``, so the profile is
+        continuous in ``s``), as in :meth:`pinleg.optimize.hzd.ZeroDynamicsGait.clearance`
+        [m].
         """
         if not 0.0 <= start < 1.0:
             raise InvalidInput("start", f"need 0 ≤ start < 1, got {start}")
@@ -221,9 +224,10 @@ class VirtualConstraints:
 
     # -- guesses and results ----------------------------------------------------------------
     def set_guess(self, zd: ZeroDynamics, gait: dict[str, np.ndarray]) -> None:
-        """A guess from a zero-dynamics gait (:meth:`ZeroDynamicsGait.gait`): curves, the
-        floating states at the transcription's nodes (uniform in time), their accelerations,
-        and the torques.
+        """A guess from a zero-dynamics gait (:meth:`ZeroDynamicsGait.gait`).
+
+        Curves, the floating states at the transcription's nodes (uniform in time), their
+        accelerations, the torques, the foot forces and the impact.
         """
         p, pv = self.t.problem, self.pv
         p.set_guess(self.theta_plus, gait["theta_plus"])

@@ -201,8 +201,9 @@ def positive_work(
 
 
 def cost_of_transport(t: Transcription, joint: str, weight: float = 1.0) -> None:
-    """Minimise the cost of transport, positive work over ``m g d`` (``d``: the distance
-    ``joint``'s coordinate covers over the gait).
+    """Minimise the cost of transport, positive work over ``m g d``.
+
+    ``d`` is the distance ``joint``'s coordinate covers over the gait.
     """
     mass = sum(inertia.mass for inertia in t.mech.model.inertias)
     g = float(np.linalg.norm(t.mech.model.gravity.linear))
@@ -210,8 +211,10 @@ def cost_of_transport(t: Transcription, joint: str, weight: float = 1.0) -> None
 
 
 def friction_cone(t: Transcription, mu: float, phases: Sequence[str] | None = None) -> None:
-    """Unilateral normal force and the friction pyramid ``|F_t| ≤ μ F_z`` at every held foot
-    and node, and on every impact impulse (world axes; ground normal ``+z``).
+    """Unilateral normal force and the friction pyramid ``|F_t| ≤ μ F_z``.
+
+    At every held foot and node, and on every impact impulse (world axes; ground normal
+    ``+z``).
     """
     if not mu >= 0:
         raise InvalidInput("mu", f"need μ ≥ 0, got {mu}")
@@ -269,8 +272,9 @@ def clearance(t: Transcription, phase: str, foot: str, height: float) -> None:
 
 
 def displacement(t: Transcription, joint: str, lower: float, upper: float | None = None) -> None:
-    """The distance ``joint``'s coordinate covers over the gait lies in ``[lower, upper]``
-    (``upper`` default ``lower``: a fixed step length) [m or rad].
+    """The distance ``joint``'s coordinate covers over the gait lies in ``[lower, upper]``.
+
+    ``upper`` defaults to ``lower``: a fixed step length [m or rad].
     """
     blocks, fn = _distance(t, joint)
 
