@@ -253,7 +253,11 @@ class VirtualConstraints:
             # the held feet's forces that balance the equations of motion (least squares)
             rhs = self.t.dynamics(q, v, a)[0] - sel @ tau
             p.set_guess(pv.forces[k], np.linalg.lstsq(pts.jacobian(q).T, rhs, rcond=None)[0])
-        for vp, impulse, rows in self.t.impacts.values():
+        name = pv.phase.name
+        last = self.t.phases[-1].name == name
+        for tag, (vp, impulse, rows) in self.t.impacts.items():
+            if not (tag.startswith(f"{name}->") or (tag == "cycle" and last)):
+                continue  # an impact that ends another phase
             res = impact(self.t.mech, qf[-1], vf[-1], list(rows), actuators="free")
             p.set_guess(vp, res.v_plus)
             lam = np.asarray(res.contact_impulses).reshape(-1, 3)
