@@ -330,8 +330,12 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         res = g.gait(sol.values)
         designs[key] = (g, sol, res)
         optima[key] = evaluate(zd, key, res["alpha"], res["theta_plus"], res["theta_minus"])
+    # the seed cost with the other clearance, warm-started from its optimum: from the coarse
+    # start it ends in a local optimum several times as expensive
     key = next(iter(COSTS))
-    g, sol = optimise(COSTS[key], scuff=not s.scuff)
+    g = design(s.nodes, COSTS[key], not s.scuff)
+    g.problem.set_guesses(designs[key][1].values)
+    sol = solve(g.problem)
     res = g.gait(sol.values)
     other = evaluate(zd, f"{key}, scuff {not s.scuff}", res["alpha"], res["theta_plus"],
                      res["theta_minus"])
@@ -512,7 +516,7 @@ def findings(r: Seed003Results) -> list[Finding]:
     alt = r.other_clearance
     scuff = (f"the swing foot dips to {1e3 * best.min_height:.1f} mm at mid-step, where the "
              "kneeless legs cross (allowed: the compass-gait convention); held above the "
-             f"ground there too, the optimum costs {alt.costs[key]:.3g} "
+             f"ground there too (solved from this optimum), the optimum costs {alt.costs[key]:.3g} "
              f"({alt.costs[key] / best.costs[key]:.1f}×, lowest {1e3 * alt.min_height:.1f} mm)"
              if s.scuff else
              f"the swing foot's lowest point inside the step {1e3 * best.min_height:.1f} mm; "
