@@ -181,10 +181,15 @@ class Seed003Results:
     eigenvalues: np.ndarray  # of the full-order return map, largest first
 
 
+def _relabel(mech) -> np.ndarray:
+    """The legs' swap at an impact, on ``mech``'s coordinates (the robot file's relabel)."""
+    spec = bundled("three_link_biped").relabel
+    return relabel_matrix(mech, spec["joints"], spec["matrix"])
+
+
 def _setup():
     pinned, floating = load("three_link_biped"), load("three_link_biped_floating")
-    spec = bundled("three_link_biped").relabel
-    relabel = relabel_matrix(pinned, spec["joints"], spec["matrix"])
+    relabel = _relabel(pinned)
     zd = ZeroDynamics(pinned, floating, relabel, "swing_foot", "stance_foot")
     return pinned, floating, relabel, zd
 
@@ -344,7 +349,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
     smooth = FULL_ORDER_COST
     _, zsol, zres = designs[smooth]
     t = Transcription(floating, [Phase("step", ("stance_foot",), s.nodes, (0.1, 3.0))],
-                      cycle=Impact(("swing_foot",), relabel=_floating_relabel(floating)),
+                      cycle=Impact(("swing_foot",), relabel=_relabel(floating)),
                       free=["base_x"])
     vc = VirtualConstraints(t, "step", "stance", ["swing_hip", "torso_hip"], degree=5,
                             min_rate=s.min_rate)
@@ -371,9 +376,11 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
                           full, free_walk, saturated, peak, eig)
 
 
-def _floating_relabel(floating) -> np.ndarray:
-    spec = bundled("three_link_biped").relabel
-    return relabel_matrix(floating, spec["joints"], spec["matrix"])
+def _post_impact(zd: ZeroDynamics, g: Gait, factor: float = 1.0):
+    """The orbit's post-impact floating state, its ``θ̇⁺`` scaled by ``factor``."""
+    q, d1, _ = zd.surface(g.alpha, g.theta_plus, g.theta_minus, 0.0)
+    delta = zd.impact_ratio(g.alpha, g.theta_plus, g.theta_minus)[0]
+    return q, d1 * delta * g.rate_minus * factor
 
 
 def _walk(zd: ZeroDynamics, g: Gait, s: Settings, max_torque: float | None) -> Walk:
@@ -382,9 +389,7 @@ def _walk(zd: ZeroDynamics, g: Gait, s: Settings, max_torque: float | None) -> W
     It starts at the orbit's post-impact state with ``θ̇⁺`` off by ``s.perturbation``.
     """
     modes = walking_modes(zd, g.alpha, g.theta_plus, g.theta_minus, *s.gains, max_torque)
-    q, d1, _ = zd.surface(g.alpha, g.theta_plus, g.theta_minus, 0.0)
-    delta = zd.impact_ratio(g.alpha, g.theta_plus, g.theta_minus)[0]
-    qf, vf = zd.floating_state(q, d1 * delta * g.rate_minus * (1 + s.perturbation))
+    qf, vf = zd.floating_state(*_post_impact(zd, g, 1 + s.perturbation))
     sim = simulate_hybrid(zd.floating, modes, "single", qf, vf,
                           (s.steps + 0.5) * 1.3 * g.duration, s.dt)
     rates = np.array([e.v_minus[zd.cols[zd.i_theta]] for e in sim.events])
@@ -417,9 +422,7 @@ def _return_map_eigenvalues(zd: ZeroDynamics, g: Gait, s: Settings) -> np.ndarra
 
     step = return_map(zd.floating, modes, "single", "touchdown", build, measure, s.dt,
                       2 * g.duration)
-    q, d1, _ = zd.surface(g.alpha, g.theta_plus, g.theta_minus, 0.0)
-    delta = zd.impact_ratio(g.alpha, g.theta_plus, g.theta_minus)[0]
-    z0 = np.concatenate([q, d1 * delta * g.rate_minus])
+    z0 = np.concatenate(_post_impact(zd, g))
     orbit = periodic_orbit(step, z0, tol=1e-8, fd_step=1e-5)
     return orbit.eigenvalues[np.argsort(-np.abs(orbit.eigenvalues))]
 
