@@ -2,6 +2,7 @@
 
 * the five-bar's rest-to-rest crank swing (one loop, 20 intervals);
 * the floating three-link biped's periodic step (impact and relabelling, 12 intervals);
+* trapezoidal vs Hermite–Simpson: error against an error-controlled simulation per wall time;
 * seed 003's gait design on the hybrid zero dynamics (20 intervals, goal < 10 s), the same
   design by full-order collocation warm-started from it, and the closed-loop walk's
   simulated steps per second (against real time).
@@ -90,7 +91,33 @@ def hzd(nodes: int = 20) -> None:
           f"{walk.t[-1] / wall:.2f}x real time")
 
 
+def rules() -> None:
+    """Trapezoidal vs Hermite–Simpson: final-state error of the parallel ankle's passive fall
+    (the tests' ``passive_fall``) against DOP853, and the solve's wall time."""
+    import numpy as np
+    from conftest import mech
+    from test_optimize import passive_fall
+
+    from pinleg import dynamics as dyn
+
+    m = mech("parallel_ankle")
+    ref = dyn.simulate(m, m.q0, np.zeros(m.nv), 0.3, 0.3, rtol=1e-11, atol=1e-12,
+                       joint_limits="ignore")
+    print("passive fall of the parallel ankle, 0.3 s (error of q at the end vs DOP853):")
+    base = None
+    for method in opt.METHODS:
+        for nodes in (4, 8, 16):
+            t0 = time.perf_counter()
+            _, tr = passive_fall(method, nodes)
+            wall = time.perf_counter() - t0
+            base = base or wall
+            err = np.abs(tr["q"][-1] - ref.q[-1]).max()
+            print(f"  {method:15s} {nodes:3d} intervals: error {err:.2e} rad, {wall:5.2f} s "
+                  f"({wall / base:.1f}x trapezoidal at 4)")
+
+
 if __name__ == "__main__":
+    rules()
     run("five-bar swing", five_bar)
     run("biped step", biped)
     hzd()

@@ -65,7 +65,7 @@ def test_kinematic_and_dynamic_derivatives_match_finite_differences(name, rng):
     assert np.abs(dmx - fd(lambda x: rnea.mass_times(x, a)[0], q)).max() <= 1e-7 * scale
 
 
-def biped_problem(nodes=4):
+def biped_problem(nodes=4, method="trapezoidal"):
     m = mech("three_link_biped_floating")
     spec = registry.bundled("three_link_biped").relabel
     relabel = dyn.relabel_matrix(m, spec["joints"], spec["matrix"])
@@ -74,10 +74,11 @@ def biped_problem(nodes=4):
         [opt.Phase("step", ("stance_foot",), nodes, (0.2, 1.5), guess=0.6)],
         cycle=opt.Impact(("swing_foot",), relabel=relabel),
         free=["base_x"],
+        method=method,
     )
     pv = t.vars["step"]
-    for k in range(nodes + 1):  # a symmetric step: stance leg from +0.25 to -0.25 rad
-        phi = 0.25 - 0.5 * k / nodes
+    for k, s in enumerate(pv.fractions):  # a symmetric step: stance leg from +0.25 to -0.25 rad
+        phi = 0.25 - 0.5 * s
         q = np.array([0.0, 0.0, phi, -2 * phi, 0.1 - phi])
         p = kin.foot_position(m, q, "stance_foot")
         q[0] -= p[0]
@@ -97,10 +98,11 @@ def every_cost(t):
     opt.terms.average_speed(t, "base_x", 0.6)
 
 
-def test_every_transcription_derivative_matches_finite_differences(rng):
+@pytest.mark.parametrize("method", opt.METHODS)
+def test_every_transcription_derivative_matches_finite_differences(method, rng):
     """Jacobian, gradient and the Lagrangian Hessian of a hybrid, periodic transcription with
     every cost and constraint, away from feasibility."""
-    _, t, _ = biped_problem()
+    _, t, _ = biped_problem(method=method)
     every_cost(t)
     p = t.problem
     x = p.guess + 0.1 * rng.normal(size=p.n)
@@ -125,16 +127,16 @@ def assert_hessian_matches(p, x, rng):
     assert np.abs(hess - exact).max() <= 1e-4 * max(1.0, np.abs(exact).max())
 
 
-def five_bar_swing(nodes):
+def five_bar_swing(nodes, method="trapezoidal"):
     """The five-bar's rest-to-rest crank swing in 0.4 s, for ∫‖τ‖² dt."""
     m = mech("ostrich_leg")
     qa0 = m.q0[m.actuated_q]
     start = kin.assemble(m, q_act=qa0, q_guess=m.q0)
     end = kin.assemble(m, q_act=qa0 + np.array([0.3, -0.2, 0.0]), q_guess=m.q0)
-    t = opt.Transcription(m, [opt.Phase("swing", nodes=nodes, duration=0.4)])
+    t = opt.Transcription(m, [opt.Phase("swing", nodes=nodes, duration=0.4)], method=method)
     pv, p = t.vars["swing"], t.problem
-    for k, x in enumerate(pv.q):
-        p.set_guess(x, start + (end - start) * k / nodes)
+    for x, s in zip(pv.q, pv.fractions, strict=True):
+        p.set_guess(x, start + (end - start) * s)
     p.set_bounds(pv.q[0], start, start)
     p.set_bounds(pv.q[-1], end, end)
     for v in (pv.v[0], pv.v[-1]):
@@ -143,12 +145,13 @@ def five_bar_swing(nodes):
     return m, t
 
 
-def test_a_loop_closing_swing_is_the_real_dynamics():
-    """A rest-to-rest crank swing of the five-bar: the loops close at every node, and at
-    every node the optimised actuator forces are what pinleg's own inverse dynamics (a
-    separate implementation, the loops eliminated by the velocity basis) gives for the
-    node's motion."""
-    m, t = five_bar_swing(10)
+@pytest.mark.parametrize("method", opt.METHODS)
+def test_a_loop_closing_swing_is_the_real_dynamics(method):
+    """A rest-to-rest crank swing of the five-bar: the loops close at every sample (nodes and
+    Hermite–Simpson midpoints), and at every sample the optimised actuator forces are what
+    pinleg's own inverse dynamics (a separate implementation, the loops eliminated by the
+    velocity basis) gives for the sample's motion."""
+    m, t = five_bar_swing(10, method)
     sol = opt.solve(t.problem)
     assert sol.success and sol.violation <= 1e-8 and sol.iterations > 0
     tr = t.trajectory(sol.values, "swing")
@@ -159,11 +162,51 @@ def test_a_loop_closing_swing_is_the_real_dynamics():
         assert np.abs(ref.tau_act - tau).max() <= 1e-7
 
 
-def test_a_periodic_biped_gait_with_its_impact():
+def passive_fall(method, nodes, duration=0.3):
+    """The parallel ankle released from rest with its actuators unpowered: the transcription
+    is then an integrator of the closed-loop dynamics, with nothing to optimise."""
+    m = mech("parallel_ankle")
+    t = opt.Transcription(m, [opt.Phase("fall", nodes=nodes, duration=duration)], method=method)
+    pv, p = t.vars["fall"], t.problem
+    p.set_bounds(pv.q[0], m.q0, m.q0)
+    p.set_bounds(pv.v[0], 0.0, 0.0)
+    for tau in pv.tau:
+        p.set_bounds(tau, 0.0, 0.0)
+    for x in pv.q[1:] + pv.v[1:]:  # the simulation passes the joint and speed limits too
+        p.set_bounds(x, -np.inf, np.inf)
+    for x in pv.q:
+        p.set_guess(x, m.q0)
+    sol = opt.solve(p)
+    return m, t.trajectory(sol.values, "fall")
+
+
+def test_the_collocation_rules_converge_at_their_orders():
+    """Against an independent error-controlled simulation (DOP853 at 1e-11, loops projected):
+    halving the step divides the final-state error by about 4 (trapezoidal, second order)
+    and 16 (Hermite–Simpson, fourth order), on closed loops."""
+    m = mech("parallel_ankle")
+    ref = dyn.simulate(
+        m, m.q0, np.zeros(m.nv), 0.3, 0.3, rtol=1e-11, atol=1e-12, joint_limits="ignore"
+    )
+    assert np.abs(ref.q[-1] - m.q0).max() > 0.3  # a real motion, not a rest state [rad]
+    for method, order in (("trapezoidal", 2), ("hermite-simpson", 4)):
+        errors = []
+        for nodes in (4, 8):
+            _, tr = passive_fall(method, nodes)
+            errors.append(np.abs(tr["q"][-1] - ref.q[-1]).max())
+            for q in tr["q"]:
+                assert np.abs(kin.loop_residual(m, q)).max() <= 1e-8
+        ratio = errors[0] / errors[1]
+        assert 0.85 * 2**order <= ratio <= 1.15 * 2**order, (method, errors)
+    assert errors[1] <= 1e-4  # Hermite–Simpson, 8 intervals over 0.3 s [rad]
+
+
+@pytest.mark.parametrize("method", opt.METHODS)
+def test_a_periodic_biped_gait_with_its_impact(method):
     """The floating three-link biped: one step, the swing foot's inelastic impact and the
     leg relabelling close the cycle. The impact the optimiser found is pinleg's impact map,
     the ground pushes inside the friction cone, and the swing foot clears the ground."""
-    m, t, relabel = biped_problem(nodes=12)
+    m, t, relabel = biped_problem(nodes=12, method=method)
     opt.terms.effort(t)
     sol = opt.solve(t.problem)
     assert sol.success and sol.violation <= 1e-8
@@ -202,6 +245,8 @@ def test_optimisation_input_errors():
         opt.Transcription(m, [opt.Phase("a", ("toe",))])
     with pytest.raises(InvalidInput, match="interval"):
         opt.Phase("a", nodes=0)
+    with pytest.raises(InvalidInput, match="method"):
+        opt.Transcription(m, [opt.Phase("a")], method="euler")
     t = opt.Transcription(m, [opt.Phase("a", nodes=2)])
     with pytest.raises(InvalidInput, match="power"):
         opt.terms.effort(t, power=3)
@@ -349,22 +394,24 @@ def test_twenty_steps_from_the_orbit_and_from_a_perturbed_start():
     assert len(d) >= 20 and d[-1] <= d[0] / 10
 
 
-def full_order_hzd(nodes, min_rate=0.5):
+def full_order_hzd(nodes, min_rate=0.5, method="trapezoidal"):
     """The floating biped's step on Bezier curves of degree 5, by full-order collocation."""
     m = mech("three_link_biped_floating")
     spec = registry.bundled("three_link_biped").relabel
     relabel = dyn.relabel_matrix(m, spec["joints"], spec["matrix"])
     t = opt.Transcription(m, [opt.Phase("step", ("stance_foot",), nodes, (0.1, 3.0))],
-                          cycle=opt.Impact(("swing_foot",), relabel=relabel), free=["base_x"])
+                          cycle=opt.Impact(("swing_foot",), relabel=relabel), free=["base_x"],
+                          method=method)
     vc = VirtualConstraints(t, "step", "stance", ["swing_hip", "torso_hip"], min_rate=min_rate)
     return t, vc
 
 
-@pytest.mark.parametrize("scuff", [False, True])
-def test_virtual_constraint_derivatives_match_finite_differences(scuff, rng):
+@pytest.mark.parametrize(("scuff", "method"), [(False, "trapezoidal"), (True, "hermite-simpson")])
+def test_virtual_constraint_derivatives_match_finite_differences(scuff, method, rng):
     """Outputs, their rate and acceleration, clearance in the phase variable (with and
-    without the mid-step scuff allowed), lift-off: Jacobian, gradient and Hessian."""
-    t, vc = full_order_hzd(3)
+    without the mid-step scuff allowed), lift-off: Jacobian, gradient and Hessian (the
+    curves held at the Hermite–Simpson midpoints too)."""
+    t, vc = full_order_hzd(3, method=method)
     vc.clearance("swing_foot", 0.02, start=0.4, scuff=scuff)
     vc.lifts_off("cycle", "stance_foot")
     opt.terms.friction_cone(t, 0.7)

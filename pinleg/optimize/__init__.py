@@ -5,7 +5,8 @@
 * :mod:`~pinleg.optimize.derivatives`: exact first derivatives of inverse dynamics, loop and
   foot kinematics from Pinocchio's analytical derivatives.
 * :mod:`~pinleg.optimize.collocation`: direct collocation of phases joined by impacts
-  (:class:`Transcription`, :class:`Phase`, :class:`Impact`).
+  (:class:`Transcription`, :class:`Phase`, :class:`Impact`), trapezoidal or
+  Hermite–Simpson.
 * :mod:`~pinleg.optimize.terms`: costs and constraints to combine.
 * :mod:`~pinleg.optimize.hzd`: gait design on the hybrid zero dynamics (seed 003).
 * :mod:`~pinleg.optimize.outputs`: the same design by full-order collocation, the virtual
@@ -14,7 +15,7 @@
 """
 
 from pinleg.optimize import terms
-from pinleg.optimize.collocation import Impact, Phase, Transcription
+from pinleg.optimize.collocation import METHODS, Impact, Phase, Transcription
 from pinleg.optimize.nlp import (
     DerivativeCheck,
     Problem,
@@ -28,6 +29,7 @@ from pinleg.optimize.outputs import VirtualConstraints
 
 __all__ = [
     "DerivativeCheck",
+    "METHODS",
     "Impact",
     "Phase",
     "Problem",

@@ -17,13 +17,29 @@ coordinates would need the derivative of the dependent-coordinate map, which cha
 and conditioning across a leg's workspace; the full form needs only Pinocchio's RNEA and
 kinematics derivatives (:mod:`pinleg.optimize.derivatives`).
 
-**Integration: trapezoidal with Posa's projection.** Between nodes
+**Integration: trapezoidal or Hermite–Simpson, with Posa's projection.** Trapezoidal
+(``method="trapezoidal"``, second order) between nodes:
 
     q₊ = q + h/2 (v + v₊) + J_c(q₊)ᵀ γ_q,    v₊ = v + h/2 (a + a₊) + J_c(q₊)ᵀ γ_v,
 
 where ``γ`` are extra variables (Posa, Cantu, Tedrake 2016): without them the position,
 velocity and acceleration constraints at every node over-determine the discretised motion;
 with them the count is right and ``γ = O(h³)``.
+
+Hermite–Simpson (``method="hermite-simpson"``, fourth order, separated form) adds a
+midpoint ``c`` to every interval with its own ``q, v, a, τ, μ`` and the full node
+constraints (equations of motion and all three constraint levels, so the midpoint is on the
+closed loops too). The midpoint is the cubic Hermite interpolant of the nodes, and the
+interval's update is Simpson's rule, each corrected the same way:
+
+    q_c = (q + q₊)/2 + h/8 (v − v₊) + J_c(q_c)ᵀ γ_qc,  q₊ = q + h/6 (v + 4 v_c + v₊) + J_c(q₊)ᵀ γ_q,
+    v_c = (v + v₊)/2 + h/8 (a − a₊) + J_c(q_c)ᵀ γ_vc,  v₊ = v + h/6 (a + 4 a_c + a₊) + J_c(q₊)ᵀ γ_v.
+
+The midpoint's constraints fix its ``γ_c`` as the node's fix ``γ``, so the count stays
+square. Midpoints are samples like nodes: a phase's variable lists hold ``2N + 1`` samples
+in time order (node ``k`` at ``2k``), :attr:`PhaseVars.fractions` gives their times as
+fractions of ``T`` and :attr:`PhaseVars.weights` the quadrature (Simpson) weights that the
+cost terms integrate with.
 
 Redundant constraint rows (a planar loop closed by a point, a planar robot's out-of-plane foot
 row) are dropped once per phase at the mechanism's reference posture by a pivoted QR of
@@ -116,6 +132,33 @@ class PhaseVars:
     anchors: Var | None = None
     #: For each held foot, the positions of its kept axes in ``forces`` and the axes.
     foot_rows: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+    #: Each sample's time as a fraction of the phase duration (nodes, and midpoints under
+    #: Hermite–Simpson), increasing from 0 to 1.
+    fractions: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    #: Quadrature weights of the samples: ``∫ f dt ≈ T Σ_k weights[k] f_k``.
+    weights: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    def label(self, k: int) -> str:
+        """Sample ``k``'s name: ``"stance[3]"`` for a node, ``"stance[2.5]"`` for a midpoint."""
+        per = (len(self.fractions) - 1) // self.phase.nodes
+        return f"{self.phase.name}[{k // per}{'.5' if k % per else ''}]"
+
+
+#: The transcription methods: integration rule between nodes.
+METHODS = ("trapezoidal", "hermite-simpson")
+
+
+def _samples(method: str, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Sample times (fractions of ``T``) and quadrature weights of ``n`` intervals."""
+    if method == "trapezoidal":
+        w = np.full(n + 1, 1.0 / n)
+        w[0] = w[-1] = 0.5 / n
+        return np.linspace(0.0, 1.0, n + 1), w
+    w = np.zeros(2 * n + 1)
+    w[0:-1:2] += 1.0 / (6 * n)
+    w[1::2] = 4.0 / (6 * n)
+    w[2::2] += 1.0 / (6 * n)
+    return np.linspace(0.0, 1.0, 2 * n + 1), w
 
 
 def _independent(jac: np.ndarray) -> np.ndarray:
@@ -126,6 +169,23 @@ def _independent(jac: np.ndarray) -> np.ndarray:
     diag = np.abs(np.diag(r))
     rank = int(np.sum(diag > RANK_RTOL * max(diag.max(initial=0.0), 1.0)))
     return np.sort(piv[:rank])
+
+
+# The integration rules as defects ``Σ (c + d h) x`` over terms ``(x, c, d)`` (``ẋ = y``).
+def _trapezoidal(x0: Var, x1: Var, y0: Var, y1: Var) -> list[tuple[Var, float, float]]:
+    """``x₁ − x₀ − h/2 (y₀ + y₁)``."""
+    return [(x1, 1.0, 0.0), (x0, -1.0, 0.0), (y0, 0.0, -0.5), (y1, 0.0, -0.5)]
+
+
+def _hermite(xc: Var, x0: Var, x1: Var, y0: Var, y1: Var) -> list[tuple[Var, float, float]]:
+    """``x_c − (x₀ + x₁)/2 − h/8 (y₀ − y₁)``: the cubic Hermite interpolant's midpoint."""
+    return [(xc, 1.0, 0.0), (x0, -0.5, 0.0), (x1, -0.5, 0.0), (y0, 0.0, -1 / 8), (y1, 0.0, 1 / 8)]
+
+
+def _simpson(x0: Var, x1: Var, y0: Var, yc: Var, y1: Var) -> list[tuple[Var, float, float]]:
+    """``x₁ − x₀ − h/6 (y₀ + 4 y_c + y₁)``."""
+    w = -1 / 6
+    return [(x1, 1.0, 0.0), (x0, -1.0, 0.0), (y0, 0.0, w), (yc, 0.0, 4 * w), (y1, 0.0, w)]
 
 
 class Transcription:
@@ -140,6 +200,10 @@ class Transcription:
         phases: The phases in order.
         joins: What joins phase ``i`` to ``i + 1``: an :class:`Impact` or ``None`` (the
             state is continuous); ``len(phases) − 1`` entries.
+        cycle: What joins the last phase to the first: an :class:`Impact`, ``"continuous"``
+            or ``None`` (an open gait).
+        free: Coordinates the cycle does not repeat (``"base_x"``: the gait moves on).
+        method: ``"trapezoidal"`` or ``"hermite-simpson"`` (see the module).
     """
 
     def __init__(
@@ -149,8 +213,12 @@ class Transcription:
         joins: Sequence[Impact | None] = (),
         cycle: Impact | str | None = None,
         free: Sequence[str] = (),
+        method: str = "trapezoidal",
     ):
         check_model(mech)
+        if method not in METHODS:
+            raise InvalidInput("method", f"one of {METHODS}, got {method!r}")
+        self.method = method
         if not phases:
             raise InvalidInput("phases", "need at least one phase")
         if len(joins) != len(phases) - 1:
@@ -257,8 +325,9 @@ class Transcription:
         v_max = mech.model.velocityLimit
         effort = mech.actuator_effort_limits
         q0 = mech.q0
-        for k in range(ph.nodes + 1):
-            tag = f"{ph.name}[{k}]"
+        pv.fractions, pv.weights = _samples(self.method, ph.nodes)
+        for k in range(len(pv.fractions)):
+            tag = pv.label(k)
             pv.q.append(prob.variable(f"{tag}.q", nv, q_lo, q_hi, q0))
             pv.v.append(prob.variable(f"{tag}.v", nv, -v_max, v_max))
             pv.a.append(prob.variable(f"{tag}.a", nv))
@@ -269,6 +338,53 @@ class Transcription:
         for k in range(ph.nodes):
             self._interval(f"{ph.name}[{k}:{k + 1}]", pv, k, pts)
         self.vars[ph.name] = pv
+
+    def _defect(
+        self,
+        name: str,
+        terms: Sequence[tuple[Var, float, float]],
+        at: Var,
+        gamma: Var,
+        dur: Var,
+        n: int,
+        pts: Points,
+    ) -> None:
+        """Add ``Σ (c + d h) x − J_c(at)ᵀ γ = 0`` over ``terms = [(x, c, d), ...]``, ``h = T/n``.
+
+        One form for every interpolation and update rule; ``at`` may be one of the ``x``.
+        """
+        nv, n_c = self.nv, pts.size
+        blocks: list[Var] = []
+        for x in [*(x for x, _, _ in terms), at]:
+            if all(b.name != x.name for b in blocks):
+                blocks.append(x)
+        names = [b.name for b in blocks]
+        i_at = names.index(at.name)
+        blocks += [gamma, dur]
+        pos = [names.index(x.name) for x, _, _ in terms]
+        eye = np.eye(nv)
+
+        def fn(*args):
+            h = args[-1][0] / n
+            val = np.zeros(nv)
+            jacs = [np.zeros((nv, b.size)) for b in blocks]
+            d_t = np.zeros(nv)
+            for p, (_, c, d) in zip(pos, terms, strict=True):
+                val += (c + d * h) * args[p]
+                jacs[p] = jacs[p] + (c + d * h) * eye
+                d_t += d * args[p] / n
+            if n_c:
+                q_at, g = args[i_at], args[-2]
+                jac = pts.jacobian(q_at)
+                val -= jac.T @ g
+                jacs[i_at] = jacs[i_at] - pts.d_jac_transpose_times(q_at, g)
+                jacs[-2] = -jac.T
+            jacs[-1] = d_t[:, None]
+            return val, jacs
+
+        nonlinear = {i_at, len(blocks) - 1}
+        linear = tuple(i for i in range(len(blocks)) if i not in nonlinear)
+        self.problem.constrain(name, blocks, nv, fn, linear=linear)
 
     @staticmethod
     def _skipped_rows(pts, foot_rows, n_loop, entry, kept) -> tuple[np.ndarray, np.ndarray] | None:
@@ -394,34 +510,27 @@ class Transcription:
         prob.constrain(f"{tag}.acceleration", [q, v, a], n_c, acceleration, linear=(2,))
 
     def _interval(self, tag: str, pv: PhaseVars, k: int, pts: Points) -> None:
-        prob, nv, n = self.problem, self.nv, pv.phase.nodes
-        n_c = pts.size
-        eye = np.eye(nv)
+        """Interval ``k``'s integration rule (trapezoidal, or Hermite–Simpson via its midpoint)."""
+        prob, n, n_c = self.problem, pv.phase.nodes, pts.size
+        T = pv.duration
+        if self.method == "trapezoidal":
+            i, j = k, k + 1
+        else:
+            i, c, j = 2 * k, 2 * k + 1, 2 * k + 2
+        q0, q1, v0, v1, a0, a1 = pv.q[i], pv.q[j], pv.v[i], pv.v[j], pv.a[i], pv.a[j]
         gq = prob.variable(f"{tag}.gamma_q", n_c)
         gv = prob.variable(f"{tag}.gamma_v", n_c)
-
-        def step(x0, x1, d0, d1, q1, gamma, dur):
-            h = dur[0] / n
-            jac = pts.jacobian(q1) if n_c else np.zeros((0, nv))
-            val = x1 - x0 - 0.5 * h * (d0 + d1) - jac.T @ gamma
-            dcorr = pts.d_jac_transpose_times(q1, gamma) if n_c else np.zeros((nv, nv))
-            dT = (-(d0 + d1) / (2 * n))[:, None]
-            return val, [-eye, eye, -0.5 * h * eye, -0.5 * h * eye, -dcorr, -jac.T, dT]
-
-        def pos_step(q0, q1, v0, v1, gamma, dur):
-            val, j = step(q0, q1, v0, v1, q1, gamma, dur)
-            return val, [j[0], j[1] + j[4], j[2], j[3], j[5], j[6]]
-
-        q0, q1, v0, v1 = pv.q[k], pv.q[k + 1], pv.v[k], pv.v[k + 1]
-        prob.constrain(
-            f"{tag}.q", [q0, q1, v0, v1, gq, pv.duration], nv, pos_step, linear=(0, 2, 3, 4)
-        )
-
-        def vel_step(v0, v1, a0, a1, q1, gamma, dur):
-            return step(v0, v1, a0, a1, q1, gamma, dur)
-
-        blocks = [v0, v1, pv.a[k], pv.a[k + 1], q1, gv, pv.duration]
-        prob.constrain(f"{tag}.v", blocks, nv, vel_step, linear=(0, 1, 2, 3, 5))
+        if self.method == "trapezoidal":
+            rule_q, rule_v = _trapezoidal(q0, q1, v0, v1), _trapezoidal(v0, v1, a0, a1)
+        else:
+            qc, vc, ac = pv.q[c], pv.v[c], pv.a[c]
+            gqc = prob.variable(f"{tag}.gamma_qc", n_c)
+            gvc = prob.variable(f"{tag}.gamma_vc", n_c)
+            self._defect(f"{tag}.q_mid", _hermite(qc, q0, q1, v0, v1), qc, gqc, T, n, pts)
+            self._defect(f"{tag}.v_mid", _hermite(vc, v0, v1, a0, a1), qc, gvc, T, n, pts)
+            rule_q, rule_v = _simpson(q0, q1, v0, vc, v1), _simpson(v0, v1, a0, ac, a1)
+        self._defect(f"{tag}.q", rule_q, q1, gq, T, n, pts)
+        self._defect(f"{tag}.v", rule_v, q1, gv, T, n, pts)
 
     # -- joins ----------------------------------------------------------------------------
     def _continuity(self, tag: str, a: PhaseVars, b: PhaseVars, free: Sequence[int]) -> None:
@@ -491,11 +600,13 @@ class Transcription:
 
     # -- reading a solution ---------------------------------------------------------------
     def trajectory(self, values: dict[str, np.ndarray], phase: str) -> dict[str, np.ndarray]:
-        """A phase's nodes from a solution: ``t, q, v, a, tau, forces`` (stacked per node)."""
+        """A phase's samples from a solution: ``t, q, v, a, tau, forces`` (stacked per sample).
+
+        Samples are the nodes, and under Hermite–Simpson the midpoints between them.
+        """
         pv = self.vars[phase]
-        n = pv.phase.nodes
         dur = float(values[pv.duration.name][0])
-        out = {"t": np.linspace(0.0, dur, n + 1)}
+        out = {"t": pv.fractions * dur}
         for key in ("q", "v", "a", "tau", "forces"):
             out[key] = np.array([values[x.name] for x in getattr(pv, key)])
         return out
@@ -503,11 +614,11 @@ class Transcription:
     def set_guess(
         self, phase: str, t: np.ndarray, q: np.ndarray, v: np.ndarray, duration: float | None = None
     ) -> None:
-        """Initial guess of a phase's nodes from a sampled motion (linear interpolation)."""
+        """Initial guess of a phase's samples from a sampled motion (linear interpolation)."""
         pv = self.vars[phase]
         dur = float(t[-1] - t[0]) if duration is None else duration
         self.problem.set_guess(pv.duration, dur)
-        tn = np.linspace(t[0], t[0] + dur, pv.phase.nodes + 1)
+        tn = t[0] + pv.fractions * dur
         for k, tk in enumerate(tn):
             self.problem.set_guess(
                 pv.q[k], np.array([np.interp(tk, t, q[:, i]) for i in range(self.nv)])

@@ -7,12 +7,14 @@ equations of motion, the held stance foot and the impact are the full ones: the 
 
     y = q_out − h_d(s),   s = (θ − θ⁺)/(θ⁻ − θ⁺),   h_d(s) = Σ α_k b_k(s)   (Bezier, degree M)
 
-are zero at every node, with ``α``, ``θ⁺``, ``θ⁻`` decision variables. The step starts at
+are zero at every sample, with ``α``, ``θ⁺``, ``θ⁻`` decision variables. The step starts at
 ``θ = θ⁺`` and ends at ``θ = θ⁻``; at the first node (just after the relabelled impact) also
 ``ẏ = 0`` (impact invariance: the post-impact state is on the surface) and ``ÿ = 0`` (the
 state leaves it along the surface). That count is square: per interval the torques are
-fixed by ``y = 0`` at the next node, and at the first node by ``ÿ = 0``; ``ẏ`` and ``ÿ``
-at later nodes are zero up to the trapezoidal rule's ``O(h²)``.
+fixed by ``y = 0`` at the next node (and, under Hermite–Simpson, at the midpoint, where the
+outputs are held too), and at the first node by ``ÿ = 0``; ``ẏ`` and ``ÿ`` at later
+samples are zero up to the integration rule's error (``O(h²)`` trapezoidal, ``O(h⁴)``
+Hermite–Simpson).
 
 The two transcriptions discretise one continuous problem, so their optima agree to their
 discretisation errors: a check of the reduction (``κ₁``, ``κ₂``, the closed-form impact map)
@@ -141,7 +143,7 @@ class VirtualConstraints:
                 val, j = self.output(0, q, q, q, thp, thm, alpha)
                 return val, [j[0], *j[3:]]
 
-            prob.constrain(f"{pv.phase.name}[{k}].outputs", [q, *par], self.n_o, hold)
+            prob.constrain(f"{pv.label(k)}.outputs", [q, *par], self.n_o, hold)
         q0, v0, a0 = pv.q[0], pv.v[0], pv.a[0]
 
         def on_surface(q, v, thp, thm, alpha):
@@ -177,7 +179,7 @@ class VirtualConstraints:
     # -- constraints of seed 003's design, stated as the zero-dynamics transcription does ----
     def clearance(self, foot: str, height: float, start: float = 0.0,
                   scuff: bool = False) -> None:
-        """The foot above :func:`~pinleg.optimize.hzd.clearance_profile` at interior nodes.
+        """The foot above :func:`~pinleg.optimize.hzd.clearance_profile` at interior samples.
 
         ``s`` is the node's phase (it moves with the node's ``θ``, so the profile is
         continuous in ``s``), as in :meth:`pinleg.optimize.hzd.ZeroDynamicsGait.clearance`
@@ -202,8 +204,8 @@ class VirtualConstraints:
                                          np.array([[dg * s / dlt]])]
 
         pv = self.pv
-        for k in range(1, pv.phase.nodes):
-            t.problem.constrain(f"{pv.phase.name}[{k}].clearance[{foot}]",
+        for k in range(1, len(pv.q) - 1):
+            t.problem.constrain(f"{pv.label(k)}.clearance[{foot}]",
                                 [pv.q[k], self.theta_plus, self.theta_minus], 1, above, 0.0,
                                 np.inf)
 
@@ -226,7 +228,7 @@ class VirtualConstraints:
     def set_guess(self, zd: ZeroDynamics, gait: dict[str, np.ndarray]) -> None:
         """A guess from a zero-dynamics gait (:meth:`ZeroDynamicsGait.gait`).
 
-        Curves, the floating states at the transcription's nodes (uniform in time), their
+        Curves, the floating states at the transcription's samples (uniform in time), their
         accelerations, the torques, the foot forces and the impact.
         """
         p, pv = self.t.problem, self.pv
@@ -239,7 +241,7 @@ class VirtualConstraints:
         vf = np.array([x[1] for x in states])
         af = np.gradient(vf, t, axis=0)
         self.t.set_guess(pv.phase.name, t, qf, vf)
-        tn = np.linspace(0.0, t[-1], pv.phase.nodes + 1)
+        tn = pv.fractions * t[-1]
 
         def at(arr: np.ndarray, tk: float) -> np.ndarray:
             return np.array([np.interp(tk, t, arr[:, i]) for i in range(arr.shape[1])])

@@ -1,8 +1,9 @@
 """Costs and constraints for a :class:`~pinleg.optimize.collocation.Transcription`.
 
 Each function adds its pieces to ``t.problem`` and returns nothing; combine them freely.
-Integrals are trapezoidal over the phase's nodes (the same rule as the dynamics), with the
-phase duration ``T`` a variable. Every piece carries its exact derivatives.
+Integrals use the transcription's own quadrature over a phase's samples (trapezoidal, or
+Simpson's rule over nodes and midpoints), with the phase duration ``T`` a variable.
+Constraints hold at every sample. Every piece carries its exact derivatives.
 
 Costs: :func:`effort` (``∫‖τ‖² dt``, or ``∫‖τ‖ dt`` with ``power=1``, optionally per unit
 distance), :func:`positive_work` (``∫ Σ max(τ_i q̇_i, 0) dt``, exact through slack
@@ -23,12 +24,6 @@ from pinleg.exceptions import InvalidInput, UnknownName
 from pinleg.optimize.collocation import PhaseVars, Transcription
 from pinleg.optimize.derivatives import Point, Points, foot_point
 from pinleg.optimize.nlp import Var
-
-
-def _weights(n: int) -> np.ndarray:
-    w = np.ones(n + 1)
-    w[0] = w[-1] = 0.5
-    return w / n  # times T: the trapezoidal weights of the nodes
 
 
 def _phases(t: Transcription, phases: Sequence[str] | None) -> list[PhaseVars]:
@@ -84,7 +79,7 @@ def _integral(
         pos = 0
         for pv, start, sizes in layout:
             dur = args[start][0]
-            w = _weights(pv.phase.nodes)
+            w = pv.weights
             pos = start + 1
             for k, size in enumerate(sizes):
                 val, g = per_node(*args[pos : pos + size])
@@ -148,8 +143,8 @@ def _power_slacks(t: Transcription, phases) -> list[tuple[PhaseVars, list[Var]]]
     act = t.mech.actuated_v
     for pv in _phases(t, phases):
         slacks = []
-        for k in range(pv.phase.nodes + 1):
-            p = t.problem.variable(f"{pv.phase.name}[{k}].positive_power", t.n_act, 0.0)
+        for k in range(len(pv.tau)):
+            p = t.problem.variable(f"{pv.label(k)}.positive_power", t.n_act, 0.0)
             sel = np.zeros((t.n_act, t.nv))
             sel[np.arange(t.n_act), act] = 1.0
 
@@ -161,7 +156,7 @@ def _power_slacks(t: Transcription, phases) -> list[tuple[PhaseVars, list[Var]]]
                 ]
 
             t.problem.constrain(
-                f"{pv.phase.name}[{k}].positive_power",
+                f"{pv.label(k)}.positive_power",
                 [p, pv.tau[k], pv.v[k]],
                 t.n_act,
                 above,
@@ -244,25 +239,24 @@ def friction_cone(t: Transcription, mu: float, phases: Sequence[str] | None = No
 
     for pv in _phases(t, phases):
         for k, var in enumerate(pv.forces):
-            add(f"{pv.phase.name}[{k}]", var, pv.foot_rows)
+            add(pv.label(k), var, pv.foot_rows)
     for tag, (_, impulse, rows) in t.impacts.items():
         add(tag, impulse, rows)
 
 
 def clearance(t: Transcription, phase: str, foot: str, height: float) -> None:
-    """The foot stays above ``height · 4 s (1 − s)`` at the interior nodes (``s = k/N``) [m].
+    """The foot stays above ``height · 4 s (1 − s)`` at the interior samples [m].
 
-    zero at the ends, ``height`` at mid-phase.
+    ``s = t/T``: zero at the ends, ``height`` at mid-phase.
     """
     (pv,) = _phases(t, [phase])
     if foot not in t.mech.feet:
         raise UnknownName("foot", foot, t.mech.feet, t.mech.name)
     pts = Points(t.mech, [(foot_point(t.mech, foot), Point(0, pin.SE3.Identity()))], np.array([2]))
-    n = pv.phase.nodes
-    for k in range(1, n):
-        s = k / n
+    for k in range(1, len(pv.q) - 1):
+        s = pv.fractions[k]
         t.problem.constrain(
-            f"{phase}[{k}].clearance[{foot}]",
+            f"{pv.label(k)}.clearance[{foot}]",
             [pv.q[k]],
             1,
             lambda q: (pts.position(q), [pts.jacobian(q)]),
