@@ -542,3 +542,160 @@ def test_a_solve_is_reproducible():
         runs.append(opt.solve(t.problem))
     assert np.array_equal(runs[0].x, runs[1].x)
     assert runs[0].iterations == runs[1].iterations
+
+
+# -- multiple shooting ----------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("name", "feet"),
+    [("parallel_ankle", ()), ("ostrich_leg", ()), ("three_link_biped_floating", ("stance_foot",))],
+)
+def test_constrained_forward_dynamics_and_its_derivatives(name, feet, rng):
+    """Accelerations under loops and a held foot are pinleg's forward dynamics (Pinocchio's
+    constraintDynamics), and their derivatives by the implicit function theorem match central
+    differences."""
+    m = mech(name)
+    t = opt.Transcription(m, [opt.Phase("a", feet, nodes=1)])
+    pts, _ = t.points(feet)
+    cd = d.ConstrainedDynamics(m, pts, t.selection)
+    q = m.q0.copy()
+    if feet:
+        q = np.array([0.0, 0.0, 0.2, -0.4, 0.1])
+        p = kin.foot_position(m, q, feet[0])
+        q[0] -= p[0]
+        q[1] -= p[2]
+    basis = np.linalg.svd(pts.jacobian(q))[2][pts.size :].T
+    v = basis @ rng.normal(size=basis.shape[1])
+    tau = rng.normal(size=m.n_act)
+    a, _, dq, dv, dt = cd(q, v, tau)
+    assert np.abs(a - dyn.forward_dynamics(m, q, v, tau, contacts=list(feet)).a).max() <= 1e-10
+    scale = max(1.0, np.abs(dq).max())
+    for jac, f, x in (
+        (dq, lambda z: np.concatenate(cd(z, v, tau)[:2]), q),
+        (dv, lambda z: np.concatenate(cd(q, z, tau)[:2]), v),
+        (dt, lambda z: np.concatenate(cd(q, v, z)[:2]), tau),
+    ):
+        assert np.abs(jac - fd(f, x)).max() <= 1e-8 * scale
+
+
+class ConstantTorque:
+    """The simplest law: ``τ = p``."""
+
+    def __init__(self, mech):
+        self.size, self.nv = mech.n_act, mech.nv
+
+    def __call__(self, q, v, p):
+        n = self.size
+        return p.copy(), np.zeros((n, self.nv)), np.zeros((n, self.nv)), np.eye(n)
+
+
+def test_a_shooting_segment_is_rk4_of_the_closed_loop_dynamics():
+    """One segment of the parallel ankle under constant torques against DOP853 (loops
+    projected): RK4's error falls 16x per halving of its step (fourth order)."""
+    m = mech("parallel_ankle")
+    law = ConstantTorque(m)
+    tau = np.array([0.3, -0.2])
+    ref = dyn.simulate(m, m.q0, np.zeros(m.nv), 0.3, 0.3, tau_act=lambda t, q, v: tau,
+                       rtol=1e-11, atol=1e-12, joint_limits="ignore")
+    errors = []
+    for steps in (16, 32):
+        t = opt.MultipleShooting(m, [opt.Phase("fall", nodes=1, duration=0.3)], law, steps=steps)
+        x1, *_ = t.flows["fall"](np.concatenate([m.q0, np.zeros(m.nv)]), tau, 0.3)
+        errors.append(np.abs(x1[: m.nv] - ref.q[-1]).max())
+    assert np.abs(ref.q[-1] - m.q0).max() > 0.3
+    assert 14 <= errors[0] / errors[1] <= 18, errors
+
+
+def shooting_walk(nodes, steps, theta=(0.2, -0.2), duration=0.6):
+    """The floating biped's periodic step under PD tracking of Bezier virtual constraints
+    (400 N·m/rad, 40 N·m·s/rad), by multiple shooting."""
+    m = mech("three_link_biped_floating")
+    spec = registry.bundled("three_link_biped").relabel
+    relabel = dyn.relabel_matrix(m, spec["joints"], spec["matrix"])
+    law = opt.OutputPD(m, "stance", ["swing_hip", "torso_hip"], *theta, 5, 400.0, 40.0)
+    phase = opt.Phase("step", ("stance_foot",), nodes, (0.1, 3.0), guess=duration)
+    t = opt.MultipleShooting(m, [phase], law,
+                             cycle=opt.Impact(("swing_foot",), relabel=relabel),
+                             free=["base_x"], steps=steps)
+    return m, t, law
+
+
+def test_shooting_derivatives_match_finite_differences(rng):
+    """Flow continuity (exact RK4 sensitivities, through the stance foot and the impact),
+    torque limits and friction at the nodes, the effort per distance: Jacobian and gradient."""
+    m, t, law = shooting_walk(2, 6)
+    opt.terms.displacement(t, "base_x", 0.3)
+    t.friction_cone(0.7)
+    t.minimize_effort(per_distance="base_x")
+    p = t.problem
+    s = np.arange(6) / 5  # the guessed motion's outputs, linear in s: Bezier α_k = h(k/M)
+    p.set_guess(t.parameters, law.pack(np.column_stack([-0.4 + 0.8 * s, -0.1 + 0.4 * s])))
+    pv = t.vars["step"]
+    for k, s in enumerate(pv.fractions):
+        phi = 0.2 - 0.4 * s
+        q = np.array([0.0, 0.0, phi, -2 * phi, 0.1 - phi])
+        f = kin.foot_position(m, q, "stance_foot")
+        q[0] -= f[0]
+        q[1] -= f[2]
+        p.set_guess(pv.q[k], q)
+        p.set_guess(pv.v[k], [0.8, 0.0, -0.8, 1.6, 0.8])
+    x = p.guess + 0.01 * rng.normal(size=p.n)
+    check = opt.check_derivatives(p, x)
+    assert check.jacobian_error <= 1e-6 * max(1.0, check.scale), check
+    assert check.gradient_error <= 1e-6 * max(1.0, np.abs(p.gradient(x)).max()), check
+    with pytest.raises(InvalidInput, match="shooting"):
+        opt.terms.effort(t)
+    with pytest.raises(InvalidInput, match="actuator"):
+        opt.OutputPD(m, "stance", ["swing_hip"], 0.2, -0.2)
+
+
+def pd_walk_guess(t, law, zd, g, steps=8):
+    """Guess a shooting walk from the closed loop itself: the last step of a PD walk
+    (simulate_hybrid) started on the zero-dynamics gait ``g``'s orbit."""
+    import dataclasses
+
+    from pinleg.control.zero_dynamics import walking_modes
+
+    al, tp, tm = g["alpha"], g["theta_plus"], g["theta_minus"]
+    p0 = law.pack(al)
+    t.problem.set_guess(t.parameters, p0)
+    single = walking_modes(zd, al, tp, tm, law.kp, law.kd)["single"]
+    modes = {"single": dataclasses.replace(single, tau_act=lambda _, q, v: law(q, v, p0)[0])}
+    step = zd.step(al, tp, tm)
+    q, d1, _ = zd.surface(al, tp, tm, 0.0)
+    qf, vf = zd.floating_state(q, d1 * step.delta * -np.sqrt(2 * step.fixed_point))
+    sim = dyn.simulate_hybrid(t.mech, modes, "single", qf, vf, steps * 1.1 * g["t"][-1], 1e-3,
+                              max_events=2 * steps)
+    first, last = sim.events[-3], sim.events[-2]
+    keep = (sim.t > first.t) & (sim.t < last.t)
+    qs = np.vstack([first.q_plus, sim.q[keep], last.q_minus])
+    vs = np.vstack([first.v_plus, sim.v[keep], last.v_minus])
+    ts = np.concatenate([[first.t], sim.t[keep], [last.t]])
+    qs[:, 0] -= kin.foot_position(t.mech, qs[0], "stance_foot")[0]
+    t.set_guess("step", ts - ts[0], qs, vs)
+    t.guess_impacts()
+    return modes
+
+
+def test_multiple_shooting_finds_the_closed_loop_orbit():
+    """With the curves fixed, shooting solves for the PD walker's periodic step (a square
+    system: no cost). simulate_hybrid (RK4 at 1 ms, the touchdown located as an event) from
+    the solution's first node lands after the solution's duration in the state the solution
+    starts from (relabelled), to the shooting's RK4 error."""
+    zd, gait = design_problem(12)
+    g = gait.gait(opt.solve(gait.problem).values)
+    m, t, law = shooting_walk(4, 10, (g["theta_plus"], g["theta_minus"]), g["t"][-1])
+    modes = pd_walk_guess(t, law, zd, g)
+    p0 = law.pack(g["alpha"])
+    t.problem.set_bounds(t.parameters, p0, p0)
+    sol = opt.solve(t.problem, options={"hessian_approximation": "limited-memory"})
+    assert sol.success and sol.violation <= 1e-8
+    tr = t.trajectory(sol.values, "step")
+    one = dyn.simulate_hybrid(m, modes, "single", tr["q"][0], tr["v"][0], 1.5 * tr["t"][-1],
+                              1e-3, max_events=2)
+    event = one.events[0]
+    assert abs(event.t - tr["t"][-1]) <= 1e-5  # [s]; measured 2e-7
+    start = np.concatenate([tr["q"][0][1:], tr["v"][0]])  # base_x is free
+    after = np.concatenate([event.q_plus[1:], event.v_plus])
+    assert np.abs(after - start).max() <= 2e-4  # measured 4e-5 (10 RK4 steps of 15 ms)

@@ -11,6 +11,8 @@
 * :mod:`~pinleg.optimize.hzd`: gait design on the hybrid zero dynamics (seed 003).
 * :mod:`~pinleg.optimize.outputs`: the same design by full-order collocation, the virtual
   constraints held at every node (:class:`VirtualConstraints`).
+* :mod:`~pinleg.optimize.shooting`: direct multiple shooting under a parametrised feedback
+  law (:class:`MultipleShooting`, :class:`OutputPD`), exact RK4 sensitivities.
 * :func:`sweep`: a family of problems along a parameter, each warm-started from the last.
 """
 
@@ -25,15 +27,20 @@ from pinleg.optimize.nlp import (
     solve,
     sweep,
 )
-from pinleg.optimize.outputs import VirtualConstraints
+from pinleg.optimize.outputs import BezierOutputs, VirtualConstraints
+from pinleg.optimize.shooting import MultipleShooting, OutputPD, TorqueLaw
 
 __all__ = [
+    "BezierOutputs",
     "DerivativeCheck",
     "METHODS",
     "Impact",
+    "MultipleShooting",
+    "OutputPD",
     "Phase",
     "Problem",
     "Solution",
+    "TorqueLaw",
     "Transcription",
     "Var",
     "VirtualConstraints",

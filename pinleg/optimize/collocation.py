@@ -55,7 +55,8 @@ import numpy as np
 import pinocchio as pin
 import scipy.linalg
 
-from pinleg.exceptions import InvalidInput, UnknownName
+from pinleg.dynamics.impact import impact
+from pinleg.exceptions import InvalidInput, LoopNotClosed, UnknownName
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.linalg import RANK_RTOL
 from pinleg.optimize.derivatives import (
@@ -236,7 +237,9 @@ class Transcription:
         self.selection[mech.actuated_v, np.arange(self.n_act)] = 1.0
         self._loops = loop_points(mech)
         self.impacts: dict[str, tuple[Var, Var, dict]] = {}
+        self._before_impact: dict[str, str] = {}  # impact tag -> the phase it ends
         self.vars: dict[str, PhaseVars] = {}
+        self._declare()
         self._free = self._coordinates(free)
         # how each phase is entered: None (the gait's start), "continuous" or an Impact
         entries: list[Impact | str | None] = [
@@ -260,6 +263,9 @@ class Transcription:
                 self._continuity(tag, a, b, free_here)
             elif isinstance(entry, Impact):
                 self._impact(tag, a, b, entry, free_here)
+
+    def _declare(self) -> None:
+        """Blocks a subclass needs before its phases (none here)."""
 
     def _coordinates(self, joints: Sequence[str]) -> list[int]:
         model = self.mech.model
@@ -298,13 +304,37 @@ class Transcription:
 
     def _add_phase(self, ph: Phase, entry: Impact | str | None, prev: Phase | None) -> None:
         prob, mech, nv = self.problem, self.mech, self.nv
+        pv, pts, n_loop_rows, kept = self._begin_phase(ph, entry, prev)
+        n_c = pts.size
+        q_lo, q_hi = mech.model.lowerPositionLimit, mech.model.upperPositionLimit
+        v_max = mech.model.velocityLimit
+        effort = mech.actuator_effort_limits
+        q0 = mech.q0
+        pv.fractions, pv.weights = _samples(self.method, ph.nodes)
+        for k in range(len(pv.fractions)):
+            tag = pv.label(k)
+            pv.q.append(prob.variable(f"{tag}.q", nv, q_lo, q_hi, q0))
+            pv.v.append(prob.variable(f"{tag}.v", nv, -v_max, v_max))
+            pv.a.append(prob.variable(f"{tag}.a", nv))
+            pv.tau.append(prob.variable(f"{tag}.tau", self.n_act, -effort, effort))
+            pv.forces.append(prob.variable(f"{tag}.mu", n_c))
+            skip = self._skipped_rows(pts, pv.foot_rows, n_loop_rows, entry, kept)
+            self._node(tag, pv, k, pts, n_loop_rows, skip if k == 0 else None)
+        for k in range(ph.nodes):
+            self._interval(f"{ph.name}[{k}:{k + 1}]", pv, k, pts)
+        self.vars[ph.name] = pv
+
+    def _begin_phase(
+        self, ph: Phase, entry: Impact | str | None, prev: Phase | None
+    ) -> tuple[PhaseVars, Points, int, set[str]]:
+        """A phase's duration, held points and anchors: ``(vars, points, loop rows, kept feet)``."""
+        prob = self.problem
         lo, hi = ph.bounds
         dur = prob.variable(f"{ph.name}.T", 1, lo, hi, ph.guess or 0.5 * (lo + hi))
         pv = PhaseVars(ph, dur)
         pts, foot_rows = self.points(ph.contacts)
         pv.foot_rows = foot_rows
         n_loop_rows = int(np.sum(pts.rows < 3 * len(self._loops)))
-        n_c = pts.size
         # Anchors: one per held foot and phase, at ground height. A foot held across a
         # continuous join keeps the previous phase's anchor (the same contact). The gait's
         # first phase holding feet fixes its horizontal position (anchors at x = y = 0).
@@ -321,23 +351,7 @@ class Transcription:
             )
             if kept and prev is not None and prev.name in self.vars:
                 self._share_anchors(pv, self.vars[prev.name], kept)
-        q_lo, q_hi = mech.model.lowerPositionLimit, mech.model.upperPositionLimit
-        v_max = mech.model.velocityLimit
-        effort = mech.actuator_effort_limits
-        q0 = mech.q0
-        pv.fractions, pv.weights = _samples(self.method, ph.nodes)
-        for k in range(len(pv.fractions)):
-            tag = pv.label(k)
-            pv.q.append(prob.variable(f"{tag}.q", nv, q_lo, q_hi, q0))
-            pv.v.append(prob.variable(f"{tag}.v", nv, -v_max, v_max))
-            pv.a.append(prob.variable(f"{tag}.a", nv))
-            pv.tau.append(prob.variable(f"{tag}.tau", self.n_act, -effort, effort))
-            pv.forces.append(prob.variable(f"{tag}.mu", n_c))
-            skip = self._skipped_rows(pts, foot_rows, n_loop_rows, entry, kept) if k == 0 else None
-            self._node(tag, pv, k, pts, n_loop_rows, skip)
-        for k in range(ph.nodes):
-            self._interval(f"{ph.name}[{k}:{k + 1}]", pv, k, pts)
-        self.vars[ph.name] = pv
+        return pv, pts, n_loop_rows, kept
 
     def _defect(
         self,
@@ -444,7 +458,13 @@ class Transcription:
         pts: Points,
         n_loop: int,
         skip: tuple[np.ndarray, np.ndarray] | None = None,
+        kinematic_only: bool = False,
     ) -> None:
+        """Node ``k``'s equations of motion and constraint levels.
+
+        ``kinematic_only``: the position and velocity levels alone (a shooting node, whose
+        dynamics are integrated).
+        """
         prob, sel, nv = self.problem, self.selection, self.nv
         rnea = self.dynamics
         n_c = pts.size
@@ -462,10 +482,13 @@ class Transcription:
                 ]
             return t - sel @ tau, [dq, dv, da, -sel, np.zeros((nv, 0))]
 
-        q, v, a = pv.q[k], pv.v[k], pv.a[k]
-        prob.constrain(
-            f"{tag}.dynamics", [q, v, a, pv.tau[k], pv.forces[k]], nv, dynamics, linear=(2, 3, 4)
-        )
+        q, v = pv.q[k], pv.v[k]
+        if not kinematic_only:
+            a = pv.a[k]
+            prob.constrain(
+                f"{tag}.dynamics", [q, v, a, pv.tau[k], pv.forces[k]], nv, dynamics,
+                linear=(2, 3, 4),
+            )
         if not n_c:
             return
         anchor_map = np.zeros((n_c, n_c - n_loop))
@@ -507,7 +530,8 @@ class Transcription:
             val, dq, dv, da = pts.acceleration(q, v, a)
             return val, [dq, dv, da]
 
-        prob.constrain(f"{tag}.acceleration", [q, v, a], n_c, acceleration, linear=(2,))
+        if not kinematic_only:
+            prob.constrain(f"{tag}.acceleration", [q, v, a], n_c, acceleration, linear=(2,))
 
     def _interval(self, tag: str, pv: PhaseVars, k: int, pts: Points) -> None:
         """Interval ``k``'s integration rule (trapezoidal, or Hermite–Simpson via its midpoint)."""
@@ -597,6 +621,31 @@ class Transcription:
             linear=(0, 1),
         )
         self.impacts[tag] = (vp, impulse, foot_rows)
+        self._before_impact[tag] = a.phase.name
+
+    def guess_impacts(self, phase: str | None = None) -> None:
+        """Guess the impacts (``v⁺``, impulses) from the guessed pre-impact states.
+
+        pinleg's impact map at the guessed last node of the phase each impact ends (only
+        those that end ``phase``, if given); an impact whose guessed state opens the loops
+        keeps its guess.
+        """
+        p = self.problem
+        for tag, (vp, impulse, rows) in self.impacts.items():
+            before = self.vars[self._before_impact[tag]]
+            if phase is not None and before.phase.name != phase:
+                continue
+            q = p.value(p.guess, before.q[-1])
+            v = p.value(p.guess, before.v[-1])
+            try:
+                res = impact(self.mech, q, v, list(rows), actuators="free")
+            except LoopNotClosed:  # a guess that opens the loops: keep the zero guess
+                continue
+            p.set_guess(vp, res.v_plus)
+            lam = np.asarray(res.contact_impulses).reshape(-1, 3)
+            p.set_guess(
+                impulse, np.concatenate([lam[i][axes] for i, (_, axes) in enumerate(rows.values())])
+            )
 
     # -- reading a solution ---------------------------------------------------------------
     def trajectory(self, values: dict[str, np.ndarray], phase: str) -> dict[str, np.ndarray]:

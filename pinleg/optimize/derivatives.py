@@ -247,3 +247,58 @@ class InverseDynamics:
         m = np.triu(m) + np.triu(m, 1).T
         dg = pin.computeGeneralizedGravityDerivatives(self.model, self.data, q)
         return m @ x, dq - dg
+
+
+class ConstrainedDynamics:
+    """Forward dynamics under loop closures and held feet, with exact first derivatives.
+
+    ``a`` and the constraint forces ``μ`` (the rows of ``pts``, world axes) solve
+
+        M a − J_cᵀ μ = Sᵀ τ − b(q, v),    J_c a = −J̇_c v,
+
+    and their derivatives follow from the implicit function theorem on the residual
+    ``F = (rnea(q, v, a) − Sᵀτ − J_cᵀμ, J_c a + J̇_c v)``: ``d(a, μ) = −K⁻¹ ∂F``, ``K`` the
+    KKT matrix ``[[M, −J_cᵀ], [J_c, 0]]``. Only the inverse dynamics' and the kinematics'
+    derivatives enter (no ``computeConstraintDynamicsDerivatives``).
+
+    Args:
+        mech: The mechanism (flat coordinates).
+        pts: The held pairs (independent rows: ``K`` must be invertible).
+        selection: ``Sᵀ``, shape ``(nv, n_act)``.
+    """
+
+    def __init__(self, mech: Mechanism, pts: Points, selection: np.ndarray):
+        self.rnea = InverseDynamics(mech)
+        self.pts, self.sel = pts, selection
+        self.nv, self.n_c = mech.nv, pts.size
+
+    def __call__(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, ...]:
+        """``(a, μ, ∂(a, μ)/∂q, ∂(a, μ)/∂v, ∂(a, μ)/∂τ)``; derivatives stacked ``(nv + n_c, ·)``."""
+        nv, n_c, pts = self.nv, self.n_c, self.pts
+        m = self.rnea.mass(q)
+        bias = pin.rnea(self.rnea.model, self.rnea.data, q, v, np.zeros(nv))
+        kkt = np.zeros((nv + n_c, nv + n_c))
+        kkt[:nv, :nv] = m
+        rhs = np.empty(nv + n_c)
+        rhs[:nv] = self.sel @ tau - bias
+        jac = np.zeros((0, nv))
+        if n_c:
+            jac = pts.jacobian(q)
+            kkt[:nv, nv:] = -jac.T
+            kkt[nv:, :nv] = jac
+            rhs[nv:] = -pts.acceleration(q, v, np.zeros(nv))[0]
+        # numpy's solve: scipy's lu_solve costs milliseconds on this small system; a NaN state
+        # (an optimiser's trial step) gives NaN, which IPOPT answers by cutting its step
+        sol = np.linalg.solve(kkt, rhs)
+        a, mu = sol[:nv], sol[nv:]
+        _, tq, tv, _ = self.rnea(q, v, a)
+        f_q, f_v = np.zeros((nv + n_c, nv)), np.zeros((nv + n_c, nv))
+        f_q[:nv], f_v[:nv] = tq, tv
+        if n_c:
+            _, cq, cv, _ = pts.acceleration(q, v, a)
+            f_q[:nv] -= pts.d_jac_transpose_times(q, mu)
+            f_q[nv:], f_v[nv:] = cq, cv
+        f_tau = np.zeros((nv + n_c, self.sel.shape[1]))
+        f_tau[:nv] = -self.sel
+        d = -np.linalg.solve(kkt, np.hstack([f_q, f_v, f_tau]))
+        return a, mu, d[:, :nv], d[:, nv : 2 * nv], d[:, 2 * nv :]

@@ -91,6 +91,8 @@ class Problem:
     _upper: list[np.ndarray] = field(default_factory=list, repr=False)
     _guess: list[np.ndarray] = field(default_factory=list, repr=False)
     _n: int = 0
+    #: IPOPT options this problem wants over :data:`DEFAULT_OPTIONS` (a caller's override).
+    options: dict[str, object] = field(default_factory=dict)
 
     # -- building -------------------------------------------------------------------------
     def variable(
@@ -448,7 +450,7 @@ def solve(
         problem: The program.
         guess: Initial decision vector (a previous solution's ``x``: a primal warm start);
             default the blocks' guesses.
-        options: IPOPT options over :data:`DEFAULT_OPTIONS`.
+        options: IPOPT options over :data:`DEFAULT_OPTIONS` and ``problem.options``.
         warm: A solution of a problem of the same layout (the same blocks and rows, other
             data): start from its ``x`` and multipliers with :data:`WARM_START_OPTIONS`.
 
@@ -507,7 +509,7 @@ def solve(
     nlp = cyipopt.Problem(
         n=problem.n, m=problem.m, problem_obj=_Callbacks(), lb=xl, ub=xu, cl=cl, cu=cu
     )
-    for key, val in {**DEFAULT_OPTIONS, **(options or {})}.items():
+    for key, val in {**DEFAULT_OPTIONS, **problem.options, **(options or {})}.items():
         nlp.add_option(key, val)
     start = time.perf_counter()
     if warm is not None and warm.multipliers is not None:

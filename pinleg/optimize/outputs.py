@@ -29,68 +29,32 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg.control.zero_dynamics import ZeroDynamics
-from pinleg.dynamics.impact import impact
 from pinleg.exceptions import InvalidInput, UnknownName
 from pinleg.gait.curves import bernstein
+from pinleg.model.mechanism import Mechanism
 from pinleg.optimize.collocation import Transcription
 from pinleg.optimize.derivatives import Point, Points, foot_point
 from pinleg.optimize.hzd import clearance_profile
-from pinleg.optimize.nlp import Var
+from pinleg.optimize.nlp import Problem, Var
 
 
-class VirtualConstraints:
-    """Bezier virtual constraints ``q_out = h_d(s(θ))`` on one phase of a transcription.
+class BezierOutputs:
+    """The outputs ``y = q_out − h_d(s)``, ``s = (θ − θ⁺)/(θ⁻ − θ⁺)``, and their derivatives.
 
     Args:
-        t: The transcription (built, before solving).
-        phase: The phase that walks on the constraints.
-        theta: The joint whose coordinate is the phase variable ``θ`` (the stance leg's
-            absolute angle for a walker on a base of prismatic joints).
-        outputs: The joints held on the curves (the actuated ones).
+        mech: The mechanism (flat coordinates).
+        theta: The joint whose coordinate is ``θ``.
+        outputs: The joints held on the curves.
         degree: Bezier degree ``M``.
-        direction: ``-1`` if ``θ`` decreases along the step, ``+1`` otherwise.
-        min_rate: ``direction · θ̇ ≥ min_rate`` at every node [rad/s].
     """
 
-    def __init__(
-        self,
-        t: Transcription,
-        phase: str,
-        theta: str,
-        outputs: Sequence[str],
-        degree: int = 5,
-        direction: int = -1,
-        min_rate: float = 0.0,
-    ):
-        if phase not in t.vars:
-            raise UnknownName("phase", phase, list(t.vars), t.mech.name)
-        if direction not in (-1, 1) or degree < 3:
-            raise InvalidInput("virtual constraints", "direction ±1 and degree ≥ 3")
-        self.t, self.pv = t, t.vars[phase]
-        self.m, self.direction = int(degree), direction
-        self.i_theta = self._coordinate(theta)
-        self.out = np.array([self._coordinate(j) for j in outputs])
+    def __init__(self, mech: Mechanism, theta: str, outputs: Sequence[str], degree: int = 5):
+        if degree < 3:
+            raise InvalidInput("virtual constraints", f"degree ≥ 3, got {degree}")
+        self.mech, self.m = mech, int(degree)
+        self.i_theta = _coordinate(mech, theta)
+        self.out = np.array([_coordinate(mech, j) for j in outputs])
         self.n_o = len(self.out)
-        prob, model = t.problem, t.mech.model
-        lo, hi = model.lowerPositionLimit, model.upperPositionLimit
-        it = self.i_theta
-        self.theta_plus = prob.variable(f"{phase}.theta_plus", 1, lo[it], hi[it])
-        self.theta_minus = prob.variable(f"{phase}.theta_minus", 1, lo[it], hi[it])
-        shape = (self.m + 1, self.n_o)
-        self.alpha = prob.variable(f"{phase}.alpha", shape, np.broadcast_to(lo[self.out], shape),
-                                   np.broadcast_to(hi[self.out], shape))
-        self._build(min_rate)
-
-    def _coordinate(self, joint: str) -> int:
-        model = self.t.mech.model
-        if not model.existJointName(joint):
-            raise UnknownName("joint", joint, list(model.names)[1:], self.t.mech.name)
-        return int(model.joints[model.getJointId(joint)].idx_v)
-
-    @property
-    def parameters(self) -> list[Var]:
-        """``θ⁺, θ⁻, α``: the curves' blocks."""
-        return [self.theta_plus, self.theta_minus, self.alpha]
 
     def phase_of(self, q: np.ndarray, thp, thm) -> float:
         """``s`` of a configuration."""
@@ -101,7 +65,7 @@ class VirtualConstraints:
 
         The Jacobians are w.r.t. ``(q, v, a, θ⁺, θ⁻, α)``.
         """
-        nv, it, n_o = self.t.nv, self.i_theta, self.n_o
+        nv, it, n_o = self.mech.nv, self.i_theta, self.n_o
         dlt = thm[0] - thp[0]
         s = (q[it] - thp[0]) / dlt
         b = bernstein(self.m, s, order + 1)  # (order + 2, M + 1)
@@ -134,6 +98,76 @@ class VirtualConstraints:
         jp = (d_s * (s - 1) / dlt - d_dlt)[:, None]
         jm = (-d_s * s / dlt + d_dlt)[:, None]
         return val, [jq, jv, ja, jp, jm, np.kron(d_alpha[None], np.eye(n_o))]
+
+
+def _coordinate(mech: Mechanism, joint: str) -> int:
+    model = mech.model
+    if not model.existJointName(joint):
+        raise UnknownName("joint", joint, list(model.names)[1:], mech.name)
+    return int(model.joints[model.getJointId(joint)].idx_v)
+
+
+def curve_parameters(problem: Problem, mech: Mechanism, name: str,
+                     curve: BezierOutputs) -> tuple[Var, Var, Var]:
+    """The blocks ``θ⁺``, ``θ⁻`` and ``α`` of a curve, bounded by the joint limits."""
+    lo, hi = mech.model.lowerPositionLimit, mech.model.upperPositionLimit
+    it, out = curve.i_theta, curve.out
+    thp = problem.variable(f"{name}.theta_plus", 1, lo[it], hi[it])
+    thm = problem.variable(f"{name}.theta_minus", 1, lo[it], hi[it])
+    shape = (curve.m + 1, curve.n_o)
+    alpha = problem.variable(f"{name}.alpha", shape, np.broadcast_to(lo[out], shape),
+                             np.broadcast_to(hi[out], shape))
+    return thp, thm, alpha
+
+
+class VirtualConstraints:
+    """Bezier virtual constraints ``q_out = h_d(s(θ))`` on one phase of a transcription.
+
+    Args:
+        t: The transcription (built, before solving).
+        phase: The phase that walks on the constraints.
+        theta: The joint whose coordinate is the phase variable ``θ`` (the stance leg's
+            absolute angle for a walker on a base of prismatic joints).
+        outputs: The joints held on the curves (the actuated ones).
+        degree: Bezier degree ``M``.
+        direction: ``-1`` if ``θ`` decreases along the step, ``+1`` otherwise.
+        min_rate: ``direction · θ̇ ≥ min_rate`` at every node [rad/s].
+    """
+
+    def __init__(
+        self,
+        t: Transcription,
+        phase: str,
+        theta: str,
+        outputs: Sequence[str],
+        degree: int = 5,
+        direction: int = -1,
+        min_rate: float = 0.0,
+    ):
+        if phase not in t.vars:
+            raise UnknownName("phase", phase, list(t.vars), t.mech.name)
+        if direction not in (-1, 1):
+            raise InvalidInput("virtual constraints", f"direction ±1, got {direction}")
+        self.t, self.pv = t, t.vars[phase]
+        self.curve = BezierOutputs(t.mech, theta, outputs, degree)
+        self.m, self.direction = self.curve.m, direction
+        self.i_theta, self.out, self.n_o = self.curve.i_theta, self.curve.out, self.curve.n_o
+        self.theta_plus, self.theta_minus, self.alpha = curve_parameters(
+            t.problem, t.mech, phase, self.curve)
+        self._build(min_rate)
+
+    @property
+    def parameters(self) -> list[Var]:
+        """``θ⁺, θ⁻, α``: the curves' blocks."""
+        return [self.theta_plus, self.theta_minus, self.alpha]
+
+    def phase_of(self, q: np.ndarray, thp, thm) -> float:
+        """``s`` of a configuration."""
+        return self.curve.phase_of(q, thp, thm)
+
+    def output(self, order: int, q, v, a, thp, thm, alpha):
+        """``y``, ``ẏ`` or ``ÿ`` and its Jacobians (:meth:`BezierOutputs.output`)."""
+        return self.curve.output(order, q, v, a, thp, thm, alpha)
 
     def _build(self, min_rate: float) -> None:
         prob, pv, it = self.t.problem, self.pv, self.i_theta
@@ -255,16 +289,7 @@ class VirtualConstraints:
             # the held feet's forces that balance the equations of motion (least squares)
             rhs = self.t.dynamics(q, v, a)[0] - sel @ tau
             p.set_guess(pv.forces[k], np.linalg.lstsq(pts.jacobian(q).T, rhs, rcond=None)[0])
-        name = pv.phase.name
-        last = self.t.phases[-1].name == name
-        for tag, (vp, impulse, rows) in self.t.impacts.items():
-            if not (tag.startswith(f"{name}->") or (tag == "cycle" and last)):
-                continue  # an impact that ends another phase
-            res = impact(self.t.mech, qf[-1], vf[-1], list(rows), actuators="free")
-            p.set_guess(vp, res.v_plus)
-            lam = np.asarray(res.contact_impulses).reshape(-1, 3)
-            p.set_guess(impulse, np.concatenate([lam[i][axes] for i, (_, axes)
-                                                 in enumerate(rows.values())]))
+        self.t.guess_impacts(pv.phase.name)
 
     def curves(self, values: dict[str, np.ndarray]) -> tuple[np.ndarray, float, float]:
         """``(α, θ⁺, θ⁻)`` of a solution."""

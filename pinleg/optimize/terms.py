@@ -26,11 +26,20 @@ from pinleg.optimize.derivatives import Point, Points, foot_point
 from pinleg.optimize.nlp import Var
 
 
-def _phases(t: Transcription, phases: Sequence[str] | None) -> list[PhaseVars]:
+def _phases(
+    t: Transcription, phases: Sequence[str] | None, inputs: bool = False
+) -> list[PhaseVars]:
+    """The phases named (all by default); ``inputs``: the term needs torque variables."""
     names = list(t.vars) if phases is None else list(phases)
     for name in names:
         if name not in t.vars:
             raise UnknownName("phase", name, list(t.vars), t.mech.name)
+        if inputs and not t.vars[name].tau:
+            raise InvalidInput(
+                "terms",
+                f"phase {name!r} has no torque variables (a shooting transcription): use its "
+                "own minimize_effort and friction_cone",
+            )
     return [t.vars[n] for n in names]
 
 
@@ -41,7 +50,7 @@ def _coordinate(t: Transcription, joint: str) -> int:
     return int(model.joints[model.getJointId(joint)].idx_v)
 
 
-def _distance(
+def distance_term(
     t: Transcription, joint: str
 ) -> tuple[list[Var], Callable[..., tuple[float, list[np.ndarray]]]]:
     """Blocks and ``(value, grads)`` of the distance covered by ``joint`` over the gait."""
@@ -62,7 +71,7 @@ def _integral(
     """Add ``weight · Σ_phases ∫ per_node dt`` (optionally divided by a distance)."""
     blocks: list[Var] = []
     layout = []
-    for pv in _phases(t, phases):
+    for pv in _phases(t, phases, inputs=True):
         node_blocks = per_node.blocks(pv)
         layout.append((pv, len(blocks), [len(nb) for nb in node_blocks]))
         blocks.append(pv.duration)
@@ -70,7 +79,7 @@ def _integral(
             blocks.extend(nb)
     n_int = len(blocks)
     if per_distance is not None:
-        dist_blocks, dist = _distance(t, per_distance)
+        dist_blocks, dist = distance_term(t, per_distance)
         blocks.extend(dist_blocks)
 
     def fn(*args):
@@ -141,7 +150,7 @@ def effort(
 def _power_slacks(t: Transcription, phases) -> list[tuple[PhaseVars, list[Var]]]:
     out = []
     act = t.mech.actuated_v
-    for pv in _phases(t, phases):
+    for pv in _phases(t, phases, inputs=True):
         slacks = []
         for k in range(len(pv.tau)):
             p = t.problem.variable(f"{pv.label(k)}.positive_power", t.n_act, 0.0)
@@ -205,6 +214,27 @@ def cost_of_transport(t: Transcription, joint: str, weight: float = 1.0) -> None
     positive_work(t, weight / (mass * g), per_distance=joint)
 
 
+def cone_rows(
+    rows: dict[str, tuple[np.ndarray, np.ndarray]], foot: str, size: int, mu: float
+) -> np.ndarray:
+    """``A`` with ``A f ≥ 0`` the friction pyramid of ``foot`` on a force vector of ``size``.
+
+    ``rows[foot]``: the foot's kept rows in the vector and their world axes. Rows: ``F_z``,
+    then ``μ F_z ± F_t`` per tangential axis kept.
+    """
+    pos, axes = rows[foot]
+    if 2 not in axes:
+        raise InvalidInput("friction cone", f"foot {foot!r} has no normal (z) row")
+    eye = np.eye(size)
+    iz = pos[list(axes).index(2)]
+    mat = [eye[iz]]
+    for ax in (0, 1):
+        if ax in axes:
+            it = pos[list(axes).index(ax)]
+            mat.extend(mu * eye[iz] + sign * eye[it] for sign in (1.0, -1.0))
+    return np.array(mat)
+
+
 def friction_cone(t: Transcription, mu: float, phases: Sequence[str] | None = None) -> None:
     """Unilateral normal force and the friction pyramid ``|F_t| ≤ μ F_z``.
 
@@ -215,18 +245,8 @@ def friction_cone(t: Transcription, mu: float, phases: Sequence[str] | None = No
         raise InvalidInput("mu", f"need μ ≥ 0, got {mu}")
 
     def add(name: str, var: Var, rows: dict[str, tuple[np.ndarray, np.ndarray]]) -> None:
-        for foot, (pos, axes) in rows.items():
-            if 2 not in axes:
-                raise InvalidInput("friction cone", f"foot {foot!r} has no normal (z) row")
-            iz = pos[list(axes).index(2)]
-            mat = [np.eye(var.size)[iz]]
-            for ax in (0, 1):
-                if ax in axes:
-                    it = pos[list(axes).index(ax)]
-                    for sign in (1.0, -1.0):
-                        row = mu * np.eye(var.size)[iz] + sign * np.eye(var.size)[it]
-                        mat.append(row)
-            a = np.array(mat)
+        for foot in rows:
+            a = cone_rows(rows, foot, var.size, mu)
             t.problem.constrain(
                 f"{name}.friction[{foot}]",
                 [var],
@@ -237,7 +257,7 @@ def friction_cone(t: Transcription, mu: float, phases: Sequence[str] | None = No
                 linear=(0,),
             )
 
-    for pv in _phases(t, phases):
+    for pv in _phases(t, phases, inputs=True):
         for k, var in enumerate(pv.forces):
             add(pv.label(k), var, pv.foot_rows)
     for tag, (_, impulse, rows) in t.impacts.items():
@@ -270,7 +290,7 @@ def displacement(t: Transcription, joint: str, lower: float, upper: float | None
 
     ``upper`` defaults to ``lower``: a fixed step length [m or rad].
     """
-    blocks, fn = _distance(t, joint)
+    blocks, fn = distance_term(t, joint)
 
     def con(*args):
         d, grads = fn(*args)
@@ -289,7 +309,7 @@ def displacement(t: Transcription, joint: str, lower: float, upper: float | None
 
 def average_speed(t: Transcription, joint: str, speed: float) -> None:
     """The gait's distance over its total duration equals ``speed`` [m/s]: ``d − v T = 0``."""
-    blocks, fn = _distance(t, joint)
+    blocks, fn = distance_term(t, joint)
     durations = [t.vars[p.name].duration for p in t.phases]
     nb = len(blocks)
 
