@@ -3,6 +3,8 @@
 * the five-bar's rest-to-rest crank swing (one loop, 20 intervals);
 * the floating three-link biped's periodic step (impact and relabelling, 12 intervals);
 * trapezoidal vs Hermite–Simpson: error against an error-controlled simulation per wall time;
+* multiple shooting of a PD walker: one segment flow with sensitivities, the orbit solve and
+  the curves' redesign;
 * seed 003's gait design on the hybrid zero dynamics (20 intervals, goal < 10 s), the same
   design by full-order collocation warm-started from it, and the closed-loop walk's
   simulated steps per second (against real time).
@@ -116,7 +118,33 @@ def rules() -> None:
                   f"({wall / base:.1f}x trapezoidal at 4)")
 
 
+def shooting() -> None:
+    """Multiple shooting of the PD walker (4 segments of 10 RK4 steps): one flow with its
+    sensitivities, the square orbit solve and the curve redesign (the tests' setup)."""
+    import numpy as np
+    from test_optimize import pd_curve_design
+
+    t0 = time.perf_counter()
+    fixed, sol, t, _, _ = pd_curve_design()
+    total = time.perf_counter() - t0
+    flow = t.flows["step"]
+    x = np.concatenate([sol.values["step[0].q"], sol.values["step[0].v"]])
+    p, dur = sol.values["parameters"], float(sol.values["step.T"][0])
+    t0 = time.perf_counter()
+    for k in range(5):
+        flow(x + 1e-9 * k, p, dur)  # distinct inputs: no cache hit
+    one = (time.perf_counter() - t0) / 5
+    print(f"multiple shooting, PD walker ({t.problem.n} variables): one segment flow with "
+          f"sensitivities {1e3 * one:.1f} ms ({t.steps} RK4 steps)")
+    print(f"  orbit on fixed curves (square, quasi-Newton): {fixed.wall_time:.1f} s, "
+          f"{fixed.iterations} iterations")
+    print(f"  curves redesigned (exact Hessian by differences): {sol.wall_time:.1f} s, "
+          f"{sol.iterations} iterations, effort {sol.objective:.4g} vs {fixed.objective:.4g} "
+          f"on the zero-dynamics curves ({total:.0f} s with the setup)")
+
+
 if __name__ == "__main__":
+    shooting()
     rules()
     run("five-bar swing", five_bar)
     run("biped step", biped)

@@ -699,3 +699,48 @@ def test_multiple_shooting_finds_the_closed_loop_orbit():
     start = np.concatenate([tr["q"][0][1:], tr["v"][0]])  # base_x is free
     after = np.concatenate([event.q_plus[1:], event.v_plus])
     assert np.abs(after - start).max() <= 2e-4  # measured 4e-5 (10 RK4 steps of 15 ms)
+
+
+def pd_curve_design(nodes=4, steps=10):
+    """The PD walker's periodic step on the zero-dynamics optimum's curves (the square
+    problem), then its curves re-optimised by shooting for ∫‖τ‖² dt at the same step length,
+    μ = 0.7, swing foot above ground at the nodes. Returns both solutions and the pieces."""
+    zd, gait = design_problem(12)
+    g = gait.gait(opt.solve(gait.problem).values)
+    theta = (g["theta_plus"], g["theta_minus"])
+    m, t, law = shooting_walk(nodes, steps, theta, g["t"][-1])
+    modes = pd_walk_guess(t, law, zd, g)
+    p0 = law.pack(g["alpha"])
+    t.problem.set_bounds(t.parameters, p0, p0)
+    t.minimize_effort()
+    fixed = opt.solve(t.problem, options={"hessian_approximation": "limited-memory"})
+    q = t.trajectory(fixed.values, "step")["q"]
+    length = float(q[-1][0] - q[0][0])
+    m, design, law = shooting_walk(nodes, steps, theta, g["t"][-1])
+    design.problem.set_guesses(fixed.values)
+    opt.terms.displacement(design, "base_x", length)
+    opt.terms.clearance(design, "step", "swing_foot", 0.0)
+    design.friction_cone(0.7)
+    design.minimize_effort()
+    return fixed, opt.solve(design.problem), design, law, modes
+
+
+@pytest.mark.slow
+def test_shooting_redesigns_the_curves_for_the_pd_closed_loop():
+    """The curves re-optimised for the PD closed loop (about a minute): a periodic orbit of
+    the closed loop by simulate_hybrid, cheaper than the zero-dynamics curves under the same
+    law at the same step length."""
+    import dataclasses
+
+    fixed, sol, t, law, modes = pd_curve_design()
+    assert sol.success and sol.violation <= 1e-8
+    assert sol.objective < fixed.objective
+    p = sol.values["parameters"]
+    single = dataclasses.replace(modes["single"], tau_act=lambda _, q, v: law(q, v, p)[0])
+    tr = t.trajectory(sol.values, "step")
+    one = dyn.simulate_hybrid(t.mech, {"single": single}, "single", tr["q"][0], tr["v"][0],
+                              1.5 * tr["t"][-1], 1e-3, max_events=2)
+    event = one.events[0]
+    assert abs(event.t - tr["t"][-1]) <= 1e-4
+    start = np.concatenate([tr["q"][0][1:], tr["v"][0]])
+    assert np.abs(np.concatenate([event.q_plus[1:], event.v_plus]) - start).max() <= 1e-3

@@ -154,10 +154,10 @@ class Walk:
     """A closed-loop walk of the floating biped."""
 
     distance: np.ndarray  # |θ̇⁻ − θ̇*| at each impact [rad/s]
-    t: np.ndarray
-    q: np.ndarray
-    v: np.ndarray
-    tau: np.ndarray
+    t: np.ndarray  # sample times [s]
+    q: np.ndarray  # floating coordinates per sample (base x, z [m]; angles [rad])
+    v: np.ndarray  # their rates [m/s, rad/s]
+    tau: np.ndarray  # actuator torques per sample [N·m]
     friction_ratio: np.ndarray  # F_x / F_z at the stance foot
     saturated: float  # fraction of torque samples at the limit
     dt: float  # of the samples [s]
