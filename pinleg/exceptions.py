@@ -195,6 +195,18 @@ class StrokeExceeded(PinlegError):
         )
 
 
+class DriveLimitExceeded(PinlegError):
+    """A motor asked for more force, speed or voltage than it has (seed 004, Eq. 8)."""
+
+    def __init__(self, drive: str, quantity: str, value: float, limit: float, sample: int):
+        self.drive, self.quantity = drive, quantity
+        self.value, self.limit, self.sample = float(value), float(limit), int(sample)
+        super().__init__(
+            f"{drive}: |{quantity}| = {self.value:.6g} exceeds its limit {self.limit:.6g} "
+            f"(at sample {self.sample})"
+        )
+
+
 class SingularConfiguration(PinlegError):
     """A configuration where the loop or foot Jacobian loses rank."""
 

@@ -4,7 +4,8 @@ Modules: :mod:`~pinleg.model.closures` (loop closures: cut joints, their residua
 and drift), :mod:`~pinleg.model.mechanism` (the :class:`Mechanism` and its builder),
 :mod:`~pinleg.model.registry` (the bundled robots: xacro sources, generated URDFs,
 parameters), :mod:`~pinleg.model.loader` (:func:`load`, one entry point for every source),
-:mod:`~pinleg.model.formats` (URDF/xacro, SDF, MJCF and example-robot-data readers).
+:mod:`~pinleg.model.formats` (URDF/xacro, SDF, MJCF and example-robot-data readers),
+:mod:`~pinleg.model.drives` (series elastic actuators, DC motors and their scaling laws).
 """
 
 from pinleg.model.closures import LoopClosure

@@ -1,0 +1,78 @@
+"""Series elastic actuators, DC motors and the motor scaling laws (seed 004, Eq. 5-10)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pinleg.exceptions import DriveLimitExceeded, InvalidInput
+from pinleg.model.drives import DCMotor, MotorScaling, SeriesElastic
+
+
+def test_a_series_elastic_spring_by_hand():
+    """Eq. 5 on numbers worked by hand: k = 10, b = 2·0.2·√(10·1) = 1.2649, l₀ = 1."""
+    sea = SeriesElastic.from_damping_ratio(10.0, 0.2, 1.0, rest=1.0)
+    assert sea.damping == pytest.approx(0.4 * np.sqrt(10.0), rel=1e-15)
+    # compressed by 0.1 with the motor 0.05 out, closing at 0.3 against a motor at 0.1
+    force = sea.force(q=0.95, qd=-0.3, u=0.05, ud=0.1)
+    assert force == pytest.approx(10.0 * 0.1 + sea.damping * 0.4, rel=1e-15)
+    assert sea.energy(0.95, 0.05) == pytest.approx(0.5 * 10.0 * 0.01, rel=1e-14)
+    assert sea.damping_loss(-0.3, 0.1) == pytest.approx(sea.damping * 0.16, rel=1e-15)
+    with pytest.raises(InvalidInput, match="stiffness"):
+        SeriesElastic(0.0)
+    with pytest.raises(InvalidInput, match="damping ratio"):
+        SeriesElastic.from_damping_ratio(10.0, -0.1, 1.0)
+
+
+def test_the_dc_motor_is_ohm_and_the_motor_constant():
+    """Eq. 7 from the physical motor (n, k, R, U₀) agrees with Eq. 6 at any voltage and speed;
+    the electrical power is U·i, split into mechanical power and copper losses."""
+    n, k, r, u0 = 50.0, 0.02, 1.5, 24.0
+    motor = DCMotor.from_physical(n, k, r, u0, loss_limit=0.3, rotor_inertia=2e-3)
+    assert motor.peak_power == pytest.approx(u0**2 / r)
+    assert motor.max_speed == pytest.approx(u0 / (n * k))
+    rng = np.random.default_rng(0)
+    volts, speed = rng.uniform(-u0, u0, 20), rng.uniform(-20, 20, 20)
+    current = (volts - speed * n * k) / r  # Eq. 6
+    force = motor.force(volts / u0, speed)
+    assert np.allclose(force, n * k * current, rtol=1e-13)
+    assert np.allclose(motor.thermal_loss(force), r * current**2, rtol=1e-13)
+    assert np.allclose(motor.electrical_power(force, speed), volts * current, rtol=1e-12,
+                       atol=1e-12)
+    assert np.allclose(motor.voltage_ratio(force, speed), volts / u0, rtol=1e-13)
+    # stall at full voltage: the stall force, all power lost as heat; no load: full speed
+    assert motor.force(1.0, 0.0) == pytest.approx(motor.stall_force)
+    assert motor.thermal_loss(motor.stall_force) == pytest.approx(motor.peak_power)
+    assert motor.force(1.0, motor.max_speed) == pytest.approx(0.0, abs=1e-12)
+    # Eq. 9: the rotor's own inertia, j_mot = j_unsc / u̇_max²
+    assert motor.motor_force(3.0, 100.0) == pytest.approx(3.0 + 100.0 * 2e-3)
+
+
+def test_the_motor_limits_refuse_what_the_motor_cannot_do():
+    motor = DCMotor(peak_power=100.0, max_speed=10.0, loss_limit=0.2)
+    assert motor.force_limit == pytest.approx(2.0) and motor.speed_limit == pytest.approx(8.0)
+    motor.check([1.9, -1.9], [7.9, -7.9])
+    with pytest.raises(DriveLimitExceeded, match=r"hip: \|force\| = 2.1 exceeds .* sample 1"):
+        motor.check([0.0, 2.1], [0.0, 0.0], name="hip")
+    with pytest.raises(DriveLimitExceeded, match="speed"):
+        motor.check([0.0], [8.5])
+    with pytest.raises(InvalidInput):
+        motor.check([np.nan], [0.0])
+    with pytest.raises(InvalidInput, match="loss_limit"):
+        DCMotor(100.0, 10.0, loss_limit=1.5)
+
+
+def test_the_scaling_laws_reproduce_the_seeds_normalised_constants():
+    """Eq. 10 from the regression constants (4700 m^1.35 W, 23.4 m^1.26 J, 0.055 m^-0.37)
+    and the prototype (5 kg, 0.4 m, 0.6 kg of motors): the seed's rounded 24, 0.6, 0.07."""
+    norm = MotorScaling().normalised(robot_mass=5.0, leg_length=0.4, motor_mass=0.6)
+    (ap, ep), (aj, ej), (ac, ec) = norm.power, norm.inertia, norm.loss_limit
+    assert round(ap) == 24 and ep == 1.35
+    assert round(aj, 1) == 0.6 and ej == 1.26
+    assert round(ac, 2) == 0.07 and ec == -0.37
+    # ρ = 1 is the prototype's motor: its power in watts over m₀ g √(g l₀)
+    si = MotorScaling().motor(0.6, 1.0)
+    assert norm.motor(1.0, 1.0).peak_power == pytest.approx(
+        si.peak_power / (5.0 * 9.81 * np.sqrt(9.81 * 0.4)), rel=1e-14
+    )
+    assert norm.motor(2.0, 1.0).peak_power == pytest.approx(ap * 2.0**1.35, rel=1e-14)
