@@ -76,3 +76,52 @@ def test_the_scaling_laws_reproduce_the_seeds_normalised_constants():
         si.peak_power / (5.0 * 9.81 * np.sqrt(9.81 * 0.4)), rel=1e-14
     )
     assert norm.motor(2.0, 1.0).peak_power == pytest.approx(ap * 2.0**1.35, rel=1e-14)
+
+
+def test_the_sea_hopper_carries_its_table_i_springs():
+    """Table I's springs, read from the transmissions, in both unit systems: the SI damping is
+    the normalised one times m₀ √(g/l₀) (a dimension check of the xacro)."""
+    import pinleg
+
+    norm, si = pinleg.load("sea_hopper"), pinleg.load("sea_hopper_si")
+    leg, hip = norm.drives["leg"].spring, norm.drives["hip"].spring
+    assert leg.stiffness == pytest.approx(10.0) and hip.stiffness == pytest.approx(5.0)
+    assert leg.damping == pytest.approx(2 * 0.2 * np.sqrt(10.0 * 1.0))
+    m0, l0, g = 5.0, 0.4, 9.81
+    assert si.drives["leg"].spring.stiffness == pytest.approx(leg.stiffness * m0 * g / l0)
+    assert si.drives["leg"].spring.damping == pytest.approx(leg.damping * m0 * np.sqrt(g / l0))
+    assert si.drives["hip"].spring.damping == pytest.approx(
+        hip.damping * m0 * l0**2 * np.sqrt(g / l0))
+    assert norm.drives["leg"].motor is None
+
+
+TEMPLATE = """<robot name="r" xmlns:pinleg="urn:pinleg">
+  <link name="a"/><link name="b"><inertial><mass value="1"/>
+    <inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1" effort="10" velocity="10"/></joint>
+  <transmission name="t"><joint name="j"/>
+    <actuator name="j"><mechanicalReduction>2</mechanicalReduction>{drive}</actuator>
+  </transmission>
+</robot>"""
+
+
+def test_drive_elements_are_read_or_refused():
+    from pinleg.exceptions import DescriptionError
+    from pinleg.model.formats.urdf import load_urdf_text
+
+    m = load_urdf_text(TEMPLATE.format(drive='<pinleg:series_elastic stiffness="3" damping="0.5"/>'
+                                       '<pinleg:dc_motor peak_power="50" max_speed="4"/>'), "t")
+    drive = m.drives["j"]
+    assert drive.reduction == 2.0 and drive.spring.damping == 0.5
+    assert drive.motor.stall_force == pytest.approx(12.5)
+    for bad, message in (
+        ('<pinleg:series_elastic stiffnes="3"/>', "unknown attributes"),
+        ('<pinleg:series_elastic damping="3"/>', "missing"),
+        ('<pinleg:series_elastic stiffness="3" damping_ratio="0.2"/>', "needs mass"),
+        ('<pinleg:series_elastic stiffness="-3"/>', "stiffness"),
+        ('<pinleg:dc_motor peak_power="50" max_speed="fast"/>', "not a number"),
+    ):
+        with pytest.raises(DescriptionError, match=message):
+            load_urdf_text(TEMPLATE.format(drive=bad), "t")
+    assert load_urdf_text(TEMPLATE.format(drive=""), "t").drives == {}

@@ -7,8 +7,9 @@
      planar floating base (base_x, base_z, base_pitch), main body, hip revolute (hip, angle
      alpha), upper leg, prismatic leg joint (leg, l - l0), lower leg with a round foot.
      At q = 0 the leg is vertical and uncompressed and the foot touches the ground z = 0.
-     The springs of the SEAs act between these joints and their motors; the rigid model here
-     carries the joints, the actuator model is added by the dynamics. units:=normalised|si. -->
+     The springs of the SEAs act between these joints and their motors (Table I's stiffness and
+     damping ratios, in each transmission's pinleg:series_elastic); the motor position is an
+     input of the dynamics. units:=normalised|si. -->
 <robot name="sea_hopper" xmlns:pinleg="urn:pinleg">
   <!-- [N·m] hip torque limit; pinleg design assumption -->
   <material name="grey">
@@ -93,6 +94,7 @@
     </joint>
     <actuator name="hip">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:series_elastic damping_ratio="0.2" mass="0.03070000000000001" rest="0" stiffness="98.10000000000001" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <link name="lower_leg">
@@ -130,6 +132,7 @@
     </joint>
     <actuator name="leg">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:series_elastic damping_ratio="0.2" mass="5.0" rest="0" stiffness="1226.25" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <link name="foot"/>

@@ -223,3 +223,18 @@ class MotorScaling:
             (aj * mm**ej / (m0 * g * l0), ej),
             (ac * mm**ec, ec),
         )
+
+
+@dataclass(frozen=True)
+class Drive:
+    """What stands between an actuator's command and its joint.
+
+    Attributes:
+        reduction: The transmission's ``mechanicalReduction`` [1] (as the URDF states it).
+        spring: A series elastic element, or ``None`` (a stiff transmission).
+        motor: A DC motor model, or ``None`` (no electrical model: force sources).
+    """
+
+    reduction: float = 1.0
+    spring: SeriesElastic | None = None
+    motor: DCMotor | None = None

@@ -13,7 +13,7 @@ Layouts:
 from __future__ import annotations
 
 import warnings
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import NamedTuple
@@ -23,6 +23,7 @@ import pinocchio as pin
 
 from pinleg.exceptions import DescriptionError, UnknownName, UnsupportedLoop
 from pinleg.model import closures as _closures
+from pinleg.model.drives import Drive
 from pinleg.numerics.linalg import LOOP_COND_WARN, RANK_RTOL, numerical_rank, velocity_basis_from
 
 #: Tolerance [m] on the loop residual of an assembled configuration.
@@ -84,6 +85,8 @@ class Mechanism:
         visual_model: Visual geometry for the viewer when the format carries it outside a
             URDF (SDF meshes, example-robot-data); None for URDF robots, whose visuals the
             viewer reads from the file.
+        drives: The actuators' drive models by actuator name (series elastic springs, DC
+            motors; :class:`~pinleg.model.drives.Drive`), for those the description gives.
     """
 
     name: str
@@ -103,6 +106,7 @@ class Mechanism:
     assembly_tol: float = ASSEMBLY_TOL
     cond_warn: float = LOOP_COND_WARN
     visual_model: pin.GeometryModel | None = field(default=None, repr=False)
+    drives: dict[str, Drive] = field(default_factory=dict)
 
     @cached_property
     def nq(self) -> int:
@@ -357,6 +361,7 @@ def build_mechanism(
     feet: Sequence[str],
     q_guess: np.ndarray | None = None,
     implausible_inertia: str = "raise",
+    drives: Mapping[str, Drive] | None = None,
 ) -> Mechanism:
     """Validate a description and assemble its reference posture.
 
@@ -372,6 +377,7 @@ def build_mechanism(
         implausible_inertia: ``"raise"`` (default) or ``"warn"``: what to do with principal
             moments that break the triangle inequality (a data error some published files
             have; a negative mass or a non-PSD inertia always raises).
+        drives: Drive models by actuator name.
 
     Returns:
         The mechanism, with ``q0`` closed to :data:`ASSEMBLY_TOL`.
@@ -383,6 +389,10 @@ def build_mechanism(
         UnsupportedLoop: A closure pinleg cannot model exactly.
     """
     closures = tuple(closures)
+    drives = dict(drives or {})
+    for act in drives:
+        if act not in actuators:
+            raise UnknownName("actuator", act, list(actuators), f"drives of {source}")
     _check_inertias(model, source, implausible_inertia)
     data = model.createData()
     aq, av = _actuator_indices(model, actuator_joints, source)
@@ -447,4 +457,5 @@ def build_mechanism(
         foot_actuators=foot_act,
         q0=q,
         data=data,
+        drives=drives,
     )

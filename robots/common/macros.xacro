@@ -90,6 +90,21 @@
     </transmission>
   </xacro:macro>
 
+  <!-- A transmission whose actuator drives its joint through a series elastic spring and damper
+       (pinleg:series_elastic, seed 004 Eq. 5): F = k (rest + u - q) + b (du - dq), b from the
+       damping ratio and the mass (or inertia) the spring moves. -->
+  <xacro:macro name="sea_actuated" params="joint stiffness damping_ratio mass rest:=0">
+    <transmission name="${joint}_transmission">
+      <type>transmission_interface/SimpleTransmission</type>
+      <joint name="${joint}"><hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface></joint>
+      <actuator name="${joint}">
+        <mechanicalReduction>1</mechanicalReduction>
+        <pinleg:series_elastic xmlns:pinleg="urn:pinleg" stiffness="${stiffness}"
+                               damping_ratio="${damping_ratio}" mass="${mass}" rest="${rest}"/>
+      </actuator>
+    </transmission>
+  </xacro:macro>
+
   <!-- Cut joint of a loop (Drake / Isaac Sim / RigidBodyDynamics.jl convention). -->
   <xacro:macro name="loop" params="name type link1 x1 y1 z1 link2 x2 y2 z2 axis:='0 1 0'">
     <loop_joint name="${name}" type="${type}">

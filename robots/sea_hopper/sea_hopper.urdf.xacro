@@ -3,8 +3,9 @@
      planar floating base (base_x, base_z, base_pitch), main body, hip revolute (hip, angle
      alpha), upper leg, prismatic leg joint (leg, l - l0), lower leg with a round foot.
      At q = 0 the leg is vertical and uncompressed and the foot touches the ground z = 0.
-     The springs of the SEAs act between these joints and their motors; the rigid model here
-     carries the joints, the actuator model is added by the dynamics. units:=normalised|si. -->
+     The springs of the SEAs act between these joints and their motors (Table I's stiffness and
+     damping ratios, in each transmission's pinleg:series_elastic); the motor position is an
+     input of the dynamics. units:=normalised|si. -->
 <robot name="sea_hopper" xmlns:xacro="http://www.ros.org/wiki/xacro" xmlns:pinleg="urn:pinleg">
   <xacro:include filename="../common/macros.xacro"/>
   <xacro:include filename="params.xacro"/>
@@ -41,7 +42,7 @@
   </link>
   <xacro:joint name="hip" type="revolute" parent="body" child="upper_leg" x="0" y="0" z="0"
                axis="0 -1 0" lower="${-sea_hip_range}" upper="${sea_hip_range}" effort="${sea_torque}" velocity="1000"/>
-  <xacro:actuated joint="hip"/>
+  <xacro:sea_actuated joint="hip" stiffness="${sea_ka}" damping_ratio="${sea_zeta_a}" mass="${sea_leg_inertia}"/>
   <link name="lower_leg">
     <inertial>
       <origin xyz="0 0 ${-(sea_l0 - sea_l3)}" rpy="0 0 0"/>
@@ -58,7 +59,7 @@
   <!-- leg = l - l0 (negative in compression), along the leg towards the foot -->
   <xacro:joint name="leg" type="prismatic" parent="upper_leg" child="lower_leg" x="0" y="0" z="0"
                axis="0 0 -1" lower="${-sea_stroke}" upper="${0.1*sea_l0}" effort="${sea_force}" velocity="1000"/>
-  <xacro:actuated joint="leg"/>
+  <xacro:sea_actuated joint="leg" stiffness="${sea_kl}" damping_ratio="${sea_zeta_l}" mass="${sea_leg_mass}"/>
   <!-- the foot centre; the contact point is sea_rfoot below it when the foot rolls on flat ground -->
   <xacro:foot name="foot" parent="lower_leg" x="0" y="0" z="${-sea_l0}"/>
 </robot>

@@ -12,6 +12,10 @@ for Pinocchio, yourdfpy and ``check_urdf``):
   ``<pinleg:foot link/>`` (a foot/contact frame), ``<pinleg:base type="fixed|free_flyer"/>``,
   ``<pinleg:gravity xyz/>`` [m/s²] and ``<pinleg:reference joint value/>`` (an assembly guess
   for the reference posture; joints default to 0).
+* Inside a transmission's ``<actuator>``: ``<pinleg:series_elastic stiffness damping rest/>``
+  (or ``damping_ratio`` and ``mass`` instead of ``damping``) and ``<pinleg:dc_motor
+  peak_power max_speed loss_limit inertia/>`` (:mod:`pinleg.model.drives`, SI or the
+  file's units), on :attr:`Mechanism.drives`.
 """
 
 from __future__ import annotations
@@ -23,8 +27,9 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from pinleg.exceptions import DescriptionError, UnknownName
+from pinleg.exceptions import DescriptionError, InvalidInput, UnknownName
 from pinleg.model import closures as _closures
+from pinleg.model.drives import DCMotor, Drive, SeriesElastic
 from pinleg.model.mechanism import Mechanism, build_mechanism
 
 NS = "urn:pinleg"
@@ -140,6 +145,7 @@ def load_urdf_text(
 
     actuators: list[str] = []
     actuator_joints: list[str] = []
+    drives: dict[str, Drive] = {}
     for tr in root.findall("transmission"):
         j = tr.find("joint")
         if j is None or not j.get("name"):
@@ -148,6 +154,10 @@ def load_urdf_text(
         joint = j.get("name", "")
         actuator_joints.append(joint)
         actuators.append((act.get("name") if act is not None else None) or joint)
+        if act is not None:
+            drive = _drive(act, source, actuators[-1])
+            if drive is not None:
+                drives[actuators[-1]] = drive
 
     links = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
     given = feet is not None
@@ -189,7 +199,61 @@ def load_urdf_text(
         actuator_joints=actuator_joints,
         feet=feet,
         q_guess=q_guess,
+        drives=drives,
     )
+
+
+_SPRING = {"stiffness", "damping", "damping_ratio", "mass", "rest"}
+_MOTOR = {"peak_power", "max_speed", "loss_limit", "inertia"}
+
+
+def _attributes(el: ET.Element, allowed: set[str], required: set[str], what: str,
+                source: str) -> dict[str, float]:
+    unknown = set(el.attrib) - allowed
+    if unknown:
+        raise DescriptionError(source, f"{what}: unknown attributes {sorted(unknown)}; "
+                                       f"allowed {sorted(allowed)}")
+    missing = required - set(el.attrib)
+    if missing:
+        raise DescriptionError(source, f"{what}: missing {sorted(missing)}")
+    out = {}
+    for key, text in el.attrib.items():
+        try:
+            out[key] = float(text)
+        except ValueError as err:
+            raise DescriptionError(source, f"{what}: {key}={text!r} is not a number") from err
+    return out
+
+
+def _drive(act: ET.Element, source: str, name: str) -> Drive | None:
+    """An actuator's ``mechanicalReduction``, ``<pinleg:series_elastic>``, ``<pinleg:dc_motor>``."""
+    red_el = act.find("mechanicalReduction")
+    spring_el, motor_el = act.find(f"{{{NS}}}series_elastic"), act.find(f"{{{NS}}}dc_motor")
+    if spring_el is None and motor_el is None:
+        return None
+    try:
+        reduction = 1.0 if red_el is None or not (red_el.text or "").strip() else float(
+            red_el.text or "")
+        spring = motor = None
+        if spring_el is not None:
+            a = _attributes(spring_el, _SPRING, {"stiffness"}, f"series_elastic of {name!r}",
+                            source)
+            if "damping_ratio" in a:
+                if "damping" in a or "mass" not in a:
+                    raise DescriptionError(source, f"series_elastic of {name!r}: damping_ratio "
+                                                   "needs mass (and no damping)")
+                spring = SeriesElastic.from_damping_ratio(a["stiffness"], a["damping_ratio"],
+                                                          a["mass"], a.get("rest", 0.0))
+            else:
+                spring = SeriesElastic(a["stiffness"], a.get("damping", 0.0), a.get("rest", 0.0))
+        if motor_el is not None:
+            a = _attributes(motor_el, _MOTOR, {"peak_power", "max_speed"},
+                            f"dc_motor of {name!r}", source)
+            motor = DCMotor(a["peak_power"], a["max_speed"], a.get("loss_limit", 1.0),
+                            a.get("inertia", 0.0))
+    except (ValueError, InvalidInput) as err:
+        raise DescriptionError(source, f"drive of actuator {name!r}: {err}") from err
+    return Drive(reduction, spring, motor)
 
 
 def load_urdf(
