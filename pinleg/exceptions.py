@@ -207,6 +207,17 @@ class DriveLimitExceeded(PinlegError):
         )
 
 
+class NoDriveModel(PinlegError):
+    """A quantity needs an actuator's drive model (a DC motor) that its description lacks."""
+
+    def __init__(self, robot: str, quantity: str, detail: str):
+        self.robot, self.quantity = robot, quantity
+        super().__init__(
+            f"{robot}: {quantity} needs a motor model: {detail} (add <pinleg:dc_motor> to the "
+            "transmission's <actuator>)"
+        )
+
+
 class SingularConfiguration(PinlegError):
     """A configuration where the loop or foot Jacobian loses rank."""
 

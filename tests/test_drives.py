@@ -125,3 +125,34 @@ def test_drive_elements_are_read_or_refused():
         with pytest.raises(DescriptionError, match=message):
             load_urdf_text(TEMPLATE.format(drive=bad), "t")
     assert load_urdf_text(TEMPLATE.format(drive=""), "t").drives == {}
+
+
+def test_electrical_power_of_a_trajectory_from_the_described_motor():
+    """A stiffly driven joint with a geared motor in its transmission: the power is U·i of the
+    motor at the actuator side (ROS reduction: speed n q̇, force τ/n), regeneration negative;
+    robots without motor data, and springs between motor and joint, are refused."""
+    import pinleg
+    from pinleg import dynamics as dyn
+    from pinleg.exceptions import NoDriveModel
+    from pinleg.model.formats.urdf import load_urdf_text
+
+    drive = '<pinleg:dc_motor peak_power="500" max_speed="40" loss_limit="0.5" inertia="8"/>'
+    m = load_urdf_text(TEMPLATE.format(drive=drive), "t")  # reduction 2
+    tau = np.array([[1.0], [-1.0], [0.5]])
+    qd = np.array([[3.0], [3.0], [-2.0]])
+    qdd = np.array([[0.0], [0.0], [10.0]])
+    power = dyn.electrical_power(m, tau, qd, qdd)
+    motor = m.drives["j"].motor
+    for k in range(3):
+        force = tau[k, 0] / 2 + 2 * qdd[k, 0] * 8 / 40**2
+        speed = 2 * qd[k, 0]
+        ratio = motor.voltage_ratio(force, speed)
+        current = force / motor.stall_force  # i / i_stall, and U/U₀ = ratio
+        assert power[k, 0] == pytest.approx(ratio * current * motor.peak_power, rel=1e-12)
+    assert power[1, 0] < 0 < power[0, 0]  # braking a joint that keeps moving regenerates
+    with pytest.raises(NoDriveModel, match="without a DC motor"):
+        dyn.electrical_power(pinleg.load("ostrich_leg"), np.zeros(3), np.zeros(3))
+    sprung = load_urdf_text(TEMPLATE.format(drive=drive + '<pinleg:series_elastic stiffness="3"/>'),
+                            "t")
+    with pytest.raises(NoDriveModel, match="series elastic"):
+        dyn.electrical_power(sprung, np.zeros(1), np.zeros(1))

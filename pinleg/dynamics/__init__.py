@@ -7,6 +7,7 @@ Layouts: ``q (nq,)``, ``v, a (nv,)`` as Pinocchio's; actuator vectors ordered as
 from pinleg.dynamics.energy import (
     Work,
     actuator_power,
+    electrical_power,
     kinetic_energy,
     mechanical_energy,
     potential_energy,
@@ -102,6 +103,7 @@ __all__ = [
     "TrajectoryInverseDynamics",
     "Work",
     "actuator_power",
+    "electrical_power",
     "foot_space_dynamics",
     "forward_dynamics",
     "forward_solver",

@@ -9,7 +9,7 @@ import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from pinleg.dynamics._common import check_state, has_mimic, mass_matrix
-from pinleg.exceptions import InvalidInput
+from pinleg.exceptions import InvalidInput, NoDriveModel
 from pinleg.model.mechanism import Mechanism
 
 
@@ -96,3 +96,59 @@ def work(t: np.ndarray, power: np.ndarray) -> Work:
     positive = np.sum(np.where(same, pos_same, pos_cross), axis=0)
     negative = net - positive
     return Work(net=net, positive=positive, negative=negative, absolute=positive - negative)
+
+
+def electrical_power(
+    mech: Mechanism,
+    tau_act: ArrayLike,
+    qd_act: ArrayLike,
+    qdd_act: ArrayLike | None = None,
+) -> np.ndarray:
+    """Electrical power each stiffly driven actuator draws [W], shape like ``tau_act``.
+
+    For actuators whose description gives a DC motor (:attr:`Mechanism.drives`, seed 004's
+    Eq. 7-9): with the transmission's reduction ``n`` (actuator speed ``n q̇``, force
+    ``τ/n``, ROS's convention), the motor's force adds its rotor's ``ü j_unsc/u̇_max²``
+    (``qdd_act`` given), and the power is ``F u̇`` plus the copper losses; negative power is
+    regenerated. Samples over the motor's limits raise
+    :class:`~pinleg.exceptions.DriveLimitExceeded`.
+
+    Args:
+        mech: The mechanism.
+        tau_act: Actuator forces [N or N·m], ``(n_act,)`` or ``(N, n_act)``.
+        qd_act: Actuator coordinate rates [m/s or rad/s], the same shape.
+        qdd_act: Their accelerations (for the rotor's inertia), the same shape; ``None``
+            ignores the rotor.
+
+    Raises:
+        NoDriveModel: An actuator without a motor model (nothing is made up), or one whose
+            motor drives a series elastic spring (its motor moves as ``u``, not as the joint:
+            the SEA models compute that power).
+        InvalidInput: Shapes that do not match ``n_act``.
+    """
+    tau = np.asarray(tau_act, dtype=float)
+    qd = np.asarray(qd_act, dtype=float)
+    if tau.shape != qd.shape or tau.shape[-1:] != (mech.n_act,):
+        raise InvalidInput("electrical_power", f"shapes {tau.shape}, {qd.shape}; need "
+                                               f"(..., {mech.n_act})")
+    qdd = np.zeros_like(tau) if qdd_act is None else np.asarray(qdd_act, dtype=float)
+    if qdd.shape != tau.shape:
+        raise InvalidInput("qdd_act", f"shape {qdd.shape}, expected {tau.shape}")
+    missing = [a for a in mech.actuators if a not in mech.drives or mech.drives[a].motor is None]
+    sprung = [a for a in mech.actuators if a in mech.drives and mech.drives[a].spring is not None]
+    if missing or sprung:
+        raise NoDriveModel(
+            mech.name, "electrical power",
+            f"actuators without a DC motor model: {missing}" if missing else
+            f"actuators behind series elastic springs (their motors move as u): {sprung}",
+        )
+    out = np.empty_like(tau)
+    for i, name in enumerate(mech.actuators):
+        drive = mech.drives[name]
+        motor, n = drive.motor, drive.reduction
+        assert motor is not None
+        speed = n * qd[..., i]
+        force = motor.motor_force(tau[..., i] / n, n * qdd[..., i])
+        motor.check(force, speed, name)
+        out[..., i] = motor.electrical_power(force, speed)
+    return out
