@@ -156,3 +156,45 @@ def test_electrical_power_of_a_trajectory_from_the_described_motor():
                             "t")
     with pytest.raises(NoDriveModel, match="series elastic"):
         dyn.electrical_power(sprung, np.zeros(1), np.zeros(1))
+
+
+def test_a_fourier_motion_and_its_derivatives():
+    from pinleg.dynamics import FourierMotion
+
+    motion = FourierMotion(1.3, (0.1, -0.05, 0.02), (0.03, 0.0, -0.01))
+    t = np.linspace(0.0, 1.0, 7)
+    u, ud, udd = motion(t)
+    h = 1e-6
+    assert np.allclose(ud, (motion(t + h)[0] - motion(t - h)[0]) / (2 * h), atol=1e-8)
+    assert np.allclose(udd, (motion(t + h)[1] - motion(t - h)[1]) / (2 * h), atol=1e-6)
+    assert np.allclose(motion(t + 1 / 1.3)[0], u)  # periodic in T = 1/f
+    assert motion(0.0)[0] == pytest.approx(0.03 - 0.01)  # Σ b_i
+    with pytest.raises(InvalidInput):
+        FourierMotion(1.0, (0.1,), ())
+
+
+def test_a_sea_hopper_on_its_springs_balances_its_energy():
+    """The hopper on a held foot, motors at rest: the springs and gravity move it, and the
+    mechanical energy plus the springs' energy falls by exactly the damping's dissipation."""
+    import pinleg
+    from pinleg import dynamics as dyn
+
+    m = pinleg.load("sea_hopper")
+    rest = {a: dyn.FourierMotion.rest(1.0) for a in m.actuators}
+    law = dyn.series_elastic_law(m, rest)
+    v0 = np.zeros(m.nv)
+    sim = dyn.simulate(m, m.q0, v0, 1.0, 1e-3, tau_act=law, contacts=["foot"], rtol=1e-10,
+                       atol=1e-12)
+    springs = [m.drives[a].spring for a in m.actuators]
+    q_act, qd_act = sim.q[:, m.actuated_q], sim.v[:, m.actuated_v]
+    stored = sum(s.energy(q_act[:, k], 0.0) for k, s in enumerate(springs))
+    loss = sum(s.damping_loss(qd_act[:, k], 0.0) for k, s in enumerate(springs))
+    energy = np.array([dyn.mechanical_energy(m, q, v) for q, v in zip(sim.q, sim.v, strict=True)])
+    dissipated = np.concatenate([[0.0], np.cumsum(0.5 * (loss[1:] + loss[:-1]) * np.diff(sim.t))])
+    balance = energy + stored + dissipated
+    assert np.ptp(energy) > 0.01  # it moved [normalised J]
+    assert np.abs(balance - balance[0]).max() <= 1e-6
+    tau = law(0.3, sim.q[300], sim.v[300])
+    k, b = springs[1].stiffness, springs[1].damping
+    leg, rate = sim.q[300][m.actuated_q[1]], sim.v[300][m.actuated_v[1]]
+    assert tau[1] == pytest.approx(-k * leg - b * rate)

@@ -4,6 +4,7 @@ Layouts: ``q (nq,)``, ``v, a (nv,)`` as Pinocchio's; actuator vectors ordered as
 ``mech.actuators``; forces in world axes unless a docstring says otherwise.
 """
 
+from pinleg.dynamics.actuation import FourierMotion, motor_power, series_elastic_law
 from pinleg.dynamics.energy import (
     Work,
     actuator_power,
@@ -70,6 +71,9 @@ from pinleg.dynamics.simulation import JointStop, LimitContact, Simulation, simu
 from pinleg.dynamics.trajectory import TrajectoryInverseDynamics, inverse_dynamics_trajectory
 
 __all__ = [
+    "FourierMotion",
+    "motor_power",
+    "series_elastic_law",
     "Event",
     "HybridSimulation",
     "Mode",
