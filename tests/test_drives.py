@@ -198,3 +198,38 @@ def test_a_sea_hopper_on_its_springs_balances_its_energy():
     k, b = springs[1].stiffness, springs[1].damping
     leg, rate = sim.q[300][m.actuated_q[1]], sim.v[300][m.actuated_v[1]]
     assert tau[1] == pytest.approx(-k * leg - b * rate)
+
+
+def test_the_hoppers_round_foot_rolls_and_lands_rolling():
+    """Seed 004's rolling foot (Eq. 2-4) as a RollingContact on the foot's centre frame: in
+    stance the centre moves by −r times the leg's absolute rotation (a disc rolling without
+    slip, derived by hand for the x-z plane, axes −y), at constant height r; at touchdown the
+    contact point stops (J v⁺ = 0) and kinetic energy is lost."""
+    import pinleg
+    from pinleg import dynamics as dyn
+    from pinleg import kinematics as kin
+
+    m = pinleg.load("sea_hopper")
+    r = 0.05  # Table I foot radius, normalised
+    foot = dyn.RollingContact("foot", r)
+    law = dyn.series_elastic_law(m, {a: dyn.FourierMotion.rest(1.0) for a in m.actuators})
+    rows, _ = dyn.constraint_rows(m, m.q0, np.zeros(m.nv), [foot])  # no loops: the foot's
+    basis = np.linalg.svd(rows)[2][np.linalg.matrix_rank(rows):].T
+    v0 = basis @ np.linalg.lstsq(basis, np.array([1.0, 0.0, 2.0, -1.0, 0.0]), rcond=None)[0]
+    sim = dyn.simulate(m, m.q0, v0, 0.4, 1e-3, tau_act=law, contacts=[foot], rtol=1e-10,
+                       atol=1e-12, joint_limits="ignore")
+    centre = np.array([kin.foot_position(m, q, "foot") for q in sim.q])
+    i_pitch, i_hip = (int(m.model.joints[m.model.getJointId(j)].idx_q)
+                      for j in ("base_pitch", "hip"))
+    turned = (sim.q[:, i_pitch] + sim.q[:, i_hip]) - (m.q0[i_pitch] + m.q0[i_hip])
+    assert np.ptp(turned) > 0.05  # it rolled [rad]
+    assert np.abs((centre[:, 0] - centre[0, 0]) + r * turned).max() <= 1e-6
+    assert np.abs(centre[:, 2] - r).max() <= 1e-6
+    # touchdown while swinging the leg: the contact point stops, rolling allowed
+    v = np.zeros(m.nv)
+    v[1], v[2] = -1.0, 0.8  # falling, pitching
+    res = dyn.impact(m, m.q0, v, [foot], actuators="free")
+    assert np.abs(rows @ res.v_plus).max() <= 1e-10
+    assert res.kinetic_energy_loss > 0
+    point = dyn.impact(m, m.q0, v, ["foot"], actuators="free")
+    assert res.kinetic_energy_loss < point.kinetic_energy_loss  # the disc may roll on

@@ -1,4 +1,4 @@
-"""Energetics: kinetic and potential energy, actuator power, and work over a trajectory."""
+"""Energetics: kinetic and potential energy, actuator and electrical power, work."""
 
 from __future__ import annotations
 

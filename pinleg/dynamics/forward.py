@@ -64,9 +64,13 @@ class RollingContact:
     holonomic row, the axle height ``z = ground + r``, is held by a Baumgarte term of
     natural frequency ``baumgarte`` so that integration does not let the wheel drift.
 
+    A round foot that rolls (seed 004's hopper, Eq. 2) is the same contact: name its centre's
+    frame (a foot) instead of a joint.
+
     Attributes:
-        wheel: Name of the wheel's joint (its origin is the axle centre).
-        radius: Wheel radius [m].
+        wheel: Name of the wheel's joint (its origin is the axle centre), or of a frame at the
+            centre of a round foot.
+        radius: Wheel (foot) radius [m].
         ground: Height of the ground [m].
         baumgarte: Natural frequency of the height stabilisation [1/s] (0: none).
     """
@@ -342,8 +346,11 @@ def _check_contacts(mech: Mechanism, contacts: tuple[Contact, ...]) -> None:
     """Names in contacts must exist (raises ``UnknownName`` listing the valid ones)."""
     names = list(mech.model.names)
     for c in contacts:
-        if isinstance(c, RollingContact) and c.wheel not in names:
-            raise UnknownName("wheel joint", c.wheel, names[1:], mech.name)
+        if isinstance(c, RollingContact) and c.wheel not in names and not (
+            mech.model.existFrame(c.wheel)
+        ):
+            frames = [f.name for f in mech.model.frames]
+            raise UnknownName("wheel joint or frame", c.wheel, names[1:] + frames, mech.name)
         if isinstance(c, _HELD):
             c.v_indices(mech)
 
@@ -376,13 +383,11 @@ def constraint_rows(
             rows.append(pin.getFrameJacobian(model, data, fid, lwa)[:3])
             drift.append(pin.getFrameClassicalAcceleration(model, data, fid, lwa).linear)
         elif isinstance(c, RollingContact):
-            j = model.getJointId(c.wheel)
-            jac = pin.getJointJacobian(model, data, j, lwa)
-            acc = pin.getClassicalAcceleration(model, data, j, lwa)
-            rows.append(jac[:3] + c.radius * _SKEW_Z @ jac[3:])
+            jac, acc, centre = rolling_centre(model, data, c.wheel)
+            rows.append(rolling_rows(model, data, c))
             gamma = acc.linear + c.radius * _SKEW_Z @ acc.angular
             # z'' = -2 w z' - w^2 (z - z_ref) on the axle height, the one holonomic row
-            height_error = data.oMi[j].translation[2] - c.ground - c.radius
+            height_error = centre[2] - c.ground - c.radius
             gamma[2] += 2 * c.baumgarte * (jac[2] @ v) + c.baumgarte**2 * height_error
             drift.append(gamma)
         else:
@@ -390,6 +395,40 @@ def constraint_rows(
             rows.append(np.eye(model.nv)[idx])
             drift.append(np.zeros(len(idx)))
     return np.vstack(rows), np.concatenate(drift)
+
+
+def _centre_jacobian(model: pin.Model, data: pin.Data, name: str) -> np.ndarray:
+    """World-aligned Jacobian ``(6, nv)`` of a joint's or a frame's origin."""
+    lwa = pin.LOCAL_WORLD_ALIGNED
+    if model.existJointName(name):
+        return pin.getJointJacobian(model, data, model.getJointId(name), lwa)
+    return pin.getFrameJacobian(model, data, model.getFrameId(name), lwa)
+
+
+def rolling_centre(
+    model: pin.Model, data: pin.Data, name: str
+) -> tuple[np.ndarray, pin.Motion, np.ndarray]:
+    """A rolling wheel's (foot's) centre: Jacobian, classical acceleration, position.
+
+    World-aligned, after ``computeJointJacobians``, ``updateFramePlacements`` and
+    ``forwardKinematics(q, v, 0)``; ``name`` is a joint or a frame.
+    """
+    lwa = pin.LOCAL_WORLD_ALIGNED
+    jac = _centre_jacobian(model, data, name)
+    if model.existJointName(name):
+        j = model.getJointId(name)
+        return jac, pin.getClassicalAcceleration(model, data, j, lwa), data.oMi[j].translation
+    fid = model.getFrameId(name)
+    return jac, pin.getFrameClassicalAcceleration(model, data, fid, lwa), data.oMf[fid].translation
+
+
+def rolling_rows(model: pin.Model, data: pin.Data, c: RollingContact) -> np.ndarray:
+    """The no-slip rows ``J_c + r ẑ × J_ω`` of a rolling contact, ``(3, nv)``.
+
+    After ``computeJointJacobians`` and ``updateFramePlacements``.
+    """
+    jac = _centre_jacobian(model, data, c.wheel)
+    return jac[:3] + c.radius * _SKEW_Z @ jac[3:]
 
 
 def _kkt_forward(

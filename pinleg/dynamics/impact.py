@@ -23,6 +23,7 @@ from numpy.typing import ArrayLike
 
 from pinleg import kinematics as kin
 from pinleg.dynamics._common import check_state, foot_ids, mass_matrix
+from pinleg.dynamics.forward import RollingContact, rolling_rows
 from pinleg.exceptions import ImpactInfeasible, InvalidInput, NoConsistentImpact, UnknownName
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
@@ -55,7 +56,7 @@ def impact(
     mech: Mechanism,
     q: ArrayLike,
     v_minus: ArrayLike,
-    contacts: Sequence[str],
+    contacts: Sequence[str | RollingContact],
     restitution: float = 0.0,
     actuators: str = "locked",
 ) -> Impact:
@@ -65,7 +66,9 @@ def impact(
         mech: The mechanism.
         q: Configuration at impact (closed loops), shape ``(nq,)``.
         v_minus: Pre-impact velocity, shape ``(nv,)``.
-        contacts: Feet that strike (3D point contacts).
+        contacts: Feet that strike: names (3D point contacts) or
+            :class:`~pinleg.dynamics.RollingContact` s (a round foot or a wheel whose contact
+            point stops, seed 004's Eq. 4).
         restitution: Coefficient ``e`` in ``[0, 1]`` of the contact normal and tangential
             velocities (0: perfectly inelastic, the seed 004 collision). It applies to the
             contact rows only: locked actuators hold their rates, which absorbs energy even
@@ -85,12 +88,14 @@ def impact(
     model, data = mech.model, mech.data
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
-    fids = foot_ids(mech, contacts)
-    jc = (
-        np.vstack([pin.getFrameJacobian(model, data, f, pin.LOCAL_WORLD_ALIGNED)[:3] for f in fids])
-        if fids
-        else np.zeros((0, mech.nv))
-    )
+    rows = []
+    for c in contacts:
+        if isinstance(c, RollingContact):
+            rows.append(rolling_rows(model, data, c))
+        else:
+            (fid,) = foot_ids(mech, [c])
+            rows.append(pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3])
+    jc = np.vstack(rows) if rows else np.zeros((0, mech.nv))
     jl = _closures.jacobian(model, data, mech.closures) if mech.closures else np.zeros((0, mech.nv))
     ja = np.eye(mech.nv)[mech.actuated_v] if actuators == "locked" else np.zeros((0, mech.nv))
     jac = np.vstack([jc, jl, ja])
