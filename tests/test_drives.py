@@ -233,3 +233,14 @@ def test_the_hoppers_round_foot_rolls_and_lands_rolling():
     assert res.kinetic_energy_loss > 0
     point = dyn.impact(m, m.q0, v, ["foot"], actuators="free")
     assert res.kinetic_energy_loss < point.kinetic_energy_loss  # the disc may roll on
+
+
+def test_the_one_dimensional_hopper_lumps_body_and_upper_leg():
+    """The seed's 1-D model: x, ϕ and α fixed, m_mb = m1 + m2 (Table I: 0.85 + 0.1)."""
+    import pinleg
+
+    m = pinleg.load("sea_hopper_1d")
+    assert list(m.model.names)[1:] == ["base_z", "leg"] and m.actuators == ("leg",)
+    masses = [inertia.mass for inertia in m.model.inertias][1:]
+    assert masses == pytest.approx([0.95, 0.05])
+    assert m.drives["leg"].spring.stiffness == pytest.approx(10.0)

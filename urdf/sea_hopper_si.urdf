@@ -9,7 +9,8 @@
      At q = 0 the leg is vertical and uncompressed and the foot touches the ground z = 0.
      The springs of the SEAs act between these joints and their motors (Table I's stiffness and
      damping ratios, in each transmission's pinleg:series_elastic); the motor position is an
-     input of the dynamics. units:=normalised|si. -->
+     input of the dynamics. units:=normalised|si; dims:=1 is the seed's 1-D hopper (base_x,
+     base_pitch and hip fixed: the body and upper leg lumped). -->
 <robot name="sea_hopper" xmlns:pinleg="urn:pinleg">
   <!-- [N·m] hip torque limit; pinleg design assumption -->
   <material name="grey">

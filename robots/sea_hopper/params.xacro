@@ -6,6 +6,8 @@
      leg's centre of mass, l3 from the foot centre to the lower leg's centre of mass. -->
 <robot xmlns:xacro="http://www.ros.org/wiki/xacro">
   <xacro:arg name="units" default="normalised"/>
+  <xacro:arg name="dims" default="2"/>
+  <xacro:property name="sea_planar" value="${'$(arg dims)' == '2'}"/>  <!-- [1] 1 for the planar (x, z, pitch, hip, leg) model, 0 for the seed's 1-D one (dims:=1: x, pitch and hip fixed, body and upper leg lumped) -->
   <xacro:property name="sea_si" value="${'$(arg units)' == 'si'}"/>   <!-- [1] 1 for the SI prototype variant (xacro arg units:=si), 0 normalised -->
   <xacro:property name="sea_m0" value="${5.0 if sea_si else 1.0}"/>   <!-- [kg] total mass; prototype 5 kg (seed), 1 when normalised -->
   <xacro:property name="sea_l0" value="${0.4 if sea_si else 1.0}"/>   <!-- [m] uncompressed leg length; prototype 0.4 m (seed), 1 when normalised -->

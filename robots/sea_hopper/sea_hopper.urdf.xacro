@@ -5,7 +5,8 @@
      At q = 0 the leg is vertical and uncompressed and the foot touches the ground z = 0.
      The springs of the SEAs act between these joints and their motors (Table I's stiffness and
      damping ratios, in each transmission's pinleg:series_elastic); the motor position is an
-     input of the dynamics. units:=normalised|si. -->
+     input of the dynamics. units:=normalised|si; dims:=1 is the seed's 1-D hopper (base_x,
+     base_pitch and hip fixed: the body and upper leg lumped). -->
 <robot name="sea_hopper" xmlns:xacro="http://www.ros.org/wiki/xacro" xmlns:pinleg="urn:pinleg">
   <xacro:include filename="../common/macros.xacro"/>
   <xacro:include filename="params.xacro"/>
@@ -15,7 +16,7 @@
   <pinleg:base type="fixed"/>
   <xacro:massless_link name="base_x_link"/>
   <xacro:massless_link name="base_z_link"/>
-  <xacro:joint name="base_x" type="prismatic" parent="ground" child="base_x_link" x="0" y="0" z="${sea_l0 + sea_rfoot}"
+  <xacro:joint name="base_x" type="${'prismatic' if sea_planar else 'fixed'}" parent="ground" child="base_x_link" x="0" y="0" z="${sea_l0 + sea_rfoot}"
                axis="1 0 0" lower="-1000" upper="1000" effort="0" velocity="1000"/>
   <xacro:joint name="base_z" type="prismatic" parent="base_x_link" child="base_z_link" x="0" y="0" z="0"
                axis="0 0 1" lower="-1000" upper="1000" effort="0" velocity="1000"/>
@@ -30,7 +31,7 @@
       <material name="blue"/>
     </visual>
   </link>
-  <xacro:joint name="base_pitch" type="revolute" parent="base_z_link" child="body" x="0" y="0" z="0"
+  <xacro:joint name="base_pitch" type="${'revolute' if sea_planar else 'fixed'}" parent="base_z_link" child="body" x="0" y="0" z="0"
                axis="0 -1 0" lower="-100" upper="100" effort="0" velocity="1000"/>
   <link name="upper_leg">
     <inertial>
@@ -40,9 +41,11 @@
     </inertial>
     <xacro:rod_visual ax="0" ay="0" az="0" bx="0" by="0" bz="${-2*sea_l2}" r="${0.04*sea_l0}" color="orange"/>
   </link>
-  <xacro:joint name="hip" type="revolute" parent="body" child="upper_leg" x="0" y="0" z="0"
+  <xacro:joint name="hip" type="${'revolute' if sea_planar else 'fixed'}" parent="body" child="upper_leg" x="0" y="0" z="0"
                axis="0 -1 0" lower="${-sea_hip_range}" upper="${sea_hip_range}" effort="${sea_torque}" velocity="1000"/>
-  <xacro:sea_actuated joint="hip" stiffness="${sea_ka}" damping_ratio="${sea_zeta_a}" mass="${sea_leg_inertia}"/>
+  <xacro:if value="${sea_planar}">
+    <xacro:sea_actuated joint="hip" stiffness="${sea_ka}" damping_ratio="${sea_zeta_a}" mass="${sea_leg_inertia}"/>
+  </xacro:if>
   <link name="lower_leg">
     <inertial>
       <origin xyz="0 0 ${-(sea_l0 - sea_l3)}" rpy="0 0 0"/>
