@@ -109,6 +109,8 @@ class Points:
 
     def jacobian(self, q: np.ndarray) -> np.ndarray:
         """``J = ∂φ/∂q``, shape ``(size, nv)``."""
+        if not self.pairs:  # a flight phase of a robot without loops
+            return np.zeros((0, self.nv))
         pin.computeJointJacobians(self.model, self.data, q)
         out = np.vstack([self._jac(a) - self._jac(b) for a, b in self.pairs])
         return out[self.rows]

@@ -323,3 +323,77 @@ def average_speed(t: Transcription, joint: str, speed: float) -> None:
     t.problem.constrain(
         f"speed[{joint}]", blocks + durations, 1, con, linear=tuple(range(nb + len(durations)))
     )
+
+
+def series_elastic(t: Transcription, actuator: str, terms: int = 5) -> Var:
+    """Drive ``actuator`` through its series elastic spring from a Fourier motor motion.
+
+    Seed 004's actuation (Eq. 5, 11): at every sample the actuator force is the spring's,
+    ``τ = k (q₀ + u − q) + b (u̇ − q̇)``, with the motor position
+    ``u(t) = Σ_i a_i sin(2π i t/T_g) + b_i cos(2π i t/T_g)`` over the gait's period ``T_g``
+    (the sum of its phase durations: the motion repeats with the gait). The spring comes
+    from the description (:attr:`Mechanism.drives`).
+
+    Returns:
+        The coefficients' block ``(terms, 2)``: column 0 the ``a_i``, column 1 the ``b_i``
+        [m or rad] (for guesses, bounds and costs).
+
+    Raises:
+        UnknownName: An actuator the robot does not have.
+        InvalidInput: An actuator without a series elastic spring, or ``terms < 1``.
+    """
+    mech = t.mech
+    if actuator not in mech.actuators:
+        raise UnknownName("actuator", actuator, list(mech.actuators), mech.name)
+    drive = mech.drives.get(actuator)
+    if drive is None or drive.spring is None:
+        raise InvalidInput("series_elastic", f"actuator {actuator!r} has no "
+                                             "<pinleg:series_elastic> in the description")
+    if terms < 1:
+        raise InvalidInput("terms", f"need at least one Fourier term, got {terms}")
+    spring = drive.spring
+    i_act = mech.actuator_index(actuator)
+    jq, jv = int(mech.actuated_q[i_act]), int(mech.actuated_v[i_act])
+    coeffs = t.problem.variable(f"{actuator}.fourier", (terms, 2))
+    durations = [t.vars[p.name].duration for p in t.phases]
+    harmonics = 2 * np.pi * np.arange(1, terms + 1)
+    k_s, b_s, rest = spring.stiffness, spring.damping, spring.rest
+    n_t = len(durations)
+    for p_index, pv in enumerate(_phases(t, None, inputs=True)):
+        for k in range(len(pv.q)):
+            s = float(pv.fractions[k])
+
+            def con(q, v, tau, c, *dur, s=s, p_index=p_index):
+                total = sum(d[0] for d in dur)
+                offset = sum(d[0] for d in dur[:p_index])
+                phi = (offset + s * dur[p_index][0]) / total  # fraction of the gait
+                d_phi = np.array([(1.0 if m < p_index else s if m == p_index else 0.0)
+                                  for m in range(n_t)]) / total - phi / total
+                ang = harmonics * phi
+                sin, cos = np.sin(ang), np.cos(ang)
+                a, b = c[:, 0], c[:, 1]
+                u = sin @ a + cos @ b
+                du = harmonics * (cos * a - sin * b)  # ∂u/∂φ per term
+                ddu = -(harmonics**2) * (sin * a + cos * b)
+                ud = du.sum() / total
+                val = tau[i_act] - k_s * (rest + u - q[jq]) - b_s * (ud - v[jv])
+                d_q = np.zeros((1, t.nv))
+                d_q[0, jq] = k_s
+                d_v = np.zeros((1, t.nv))
+                d_v[0, jv] = b_s
+                d_tau = np.zeros((1, t.n_act))
+                d_tau[0, i_act] = 1.0
+                d_a = -k_s * sin - b_s * harmonics * cos / total
+                d_b = -k_s * cos + b_s * harmonics * sin / total
+                d_c = np.column_stack([d_a, d_b]).reshape(1, -1)
+                u_phi = du.sum()
+                d_u = u_phi * d_phi
+                d_ud = ddu.sum() * d_phi / total - u_phi / total**2
+                d_t = -k_s * d_u - b_s * d_ud
+                return np.array([val]), [d_q, d_v, d_tau, d_c, *[np.array([[x]]) for x in d_t]]
+
+            t.problem.constrain(
+                f"{pv.label(k)}.series_elastic[{actuator}]",
+                [pv.q[k], pv.v[k], pv.tau[k], coeffs, *durations], 1, con, linear=(0, 1, 2),
+            )
+    return coeffs
