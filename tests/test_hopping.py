@@ -86,7 +86,43 @@ def test_an_optimised_hop_is_a_periodic_orbit_of_the_hybrid_dynamics():
     tau = sim.tau_act[:, 0]
     cost = float(np.sum(0.5 * (tau[1:] ** 2 + tau[:-1] ** 2) * np.diff(sim.t)))
     assert abs(cost / sol.objective - 1) <= 1e-4  # 1.4e-5 seen
+    # the copper losses of a motor on this motion, the optimiser's quadrature against the
+    # simulation's (the rotor's force from the motion's own acceleration)
+    from pinleg.model.drives import MotorScaling
+
+    motor = MotorScaling().normalised(5.0, 0.4, 0.6).motor(1.0, 2.0)
+    t.problem.costs.clear()
+    opt.terms.motor_cost(t, "leg", "loss", motor)
+    force = motor.motor_force(tau, motion(sim.t)[2])
+    loss = motor.thermal_loss(force)
+    simulated = float(np.sum(0.5 * (loss[1:] + loss[:-1]) * np.diff(sim.t)))
+    assert abs(simulated / t.problem.objective(sol.x) - 1) <= 1e-4
     assert t.trajectory(sol.values, "stance")["forces"].min() >= -1e-9  # the ground pushes
+
+
+def test_motor_cost_derivatives_match_finite_differences(rng):
+    """Copper losses with the transmission free, positive mechanical and electrical work
+    through slacks, the rotor's inertia included (seed 004's normalised motor at ρ = 1):
+    Jacobian and gradient."""
+    from pinleg.model.drives import MotorScaling
+
+    motor = MotorScaling().normalised(5.0, 0.4, 0.6).motor(1.0, 2.0)
+    _, t = hop("hermite-simpson", 2)
+    t.problem.costs.clear()
+    vmax = t.problem.variable("leg.max_speed", 1, 0.5, 10.0, 2.0)
+    opt.terms.motor_cost(t, "leg", "loss", motor, max_speed=vmax)
+    opt.terms.motor_cost(t, "leg", "mech", motor)
+    opt.terms.motor_cost(t, "leg", "el", motor, weight=0.5)
+    p = t.problem
+    p.set_guess("leg.fourier", rng.normal(size=(3, 2)) * 0.1)
+    x = p.guess + 0.01 * rng.normal(size=p.n)
+    check = opt.check_derivatives(p, x)
+    assert check.jacobian_error <= 1e-6 * max(1.0, check.scale), check
+    assert check.gradient_error <= 1e-6 * max(1.0, np.abs(p.gradient(x)).max()), check
+    with pytest.raises(InvalidInput, match="kind"):
+        opt.terms.motor_cost(t, "leg", "heat", motor)
+    with pytest.raises(InvalidInput, match="motor model"):
+        opt.terms.motor_cost(t, "leg", "el")
 
 
 def test_series_elastic_drive_input_errors():

@@ -238,6 +238,8 @@ class Transcription:
         self._loops = loop_points(mech)
         self.impacts: dict[str, tuple[Var, Var, dict]] = {}
         self._before_impact: dict[str, str] = {}  # impact tag -> the phase it ends
+        #: Fourier motor motions by actuator (:func:`pinleg.optimize.terms.series_elastic`).
+        self.motions: dict[str, Var] = {}
         self.vars: dict[str, PhaseVars] = {}
         self._declare()
         self._free = self._coordinates(free)

@@ -15,12 +15,14 @@ feet and on impact impulses), :func:`clearance` (swing-foot height), :func:`disp
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Sequence
 
 import numpy as np
 import pinocchio as pin
 
 from pinleg.exceptions import InvalidInput, UnknownName
+from pinleg.model.drives import DCMotor
 from pinleg.optimize.collocation import PhaseVars, Transcription
 from pinleg.optimize.derivatives import Point, Points, foot_point
 from pinleg.optimize.nlp import Var
@@ -325,6 +327,37 @@ def average_speed(t: Transcription, joint: str, speed: float) -> None:
     )
 
 
+def _fourier(c: np.ndarray, dur: Sequence[np.ndarray], s: float, phase: int):
+    """A Fourier motor motion at a sample: ``(u, u̇, ü)`` and their derivatives.
+
+    Derivatives w.r.t. the coefficients ``(3, 2·terms)`` (row-major ``(a_i, b_i)`` pairs) and
+    w.r.t. the phase durations ``(3, n_phases)``. The sample is at fraction ``s`` of phase
+    ``phase``; the motion's period is the gait's, ``T_g = Σ T_p``, and its phase
+    ``φ = (Σ_{p<phase} T_p + s T_phase) / T_g``.
+    """
+    n_t = len(dur)
+    total = sum(d[0] for d in dur)
+    phi = (sum(d[0] for d in dur[:phase]) + s * dur[phase][0]) / total
+    d_phi = np.array([(1.0 if m < phase else s if m == phase else 0.0) for m in range(n_t)])
+    d_phi = d_phi / total - phi / total
+    w = 2 * np.pi * np.arange(1, len(c) + 1)
+    sin, cos = np.sin(w * phi), np.cos(w * phi)
+    a, b = c[:, 0], c[:, 1]
+    # ∂ⁿu/∂φⁿ, n = 0..3, and their coefficient rows
+    basis = [np.column_stack([sin, cos]), w[:, None] * np.column_stack([cos, -sin]),
+             w[:, None] ** 2 * np.column_stack([-sin, -cos]),
+             w[:, None] ** 3 * np.column_stack([-cos, sin])]
+    u_n = [float(np.sum(bn[:, 0] * a + bn[:, 1] * b)) for bn in basis]
+    vals = np.array([u_n[0], u_n[1] / total, u_n[2] / total**2])
+    d_c = np.vstack([basis[0].ravel(), basis[1].ravel() / total, basis[2].ravel() / total**2])
+    d_t = np.vstack([
+        u_n[1] * d_phi,
+        u_n[2] * d_phi / total - u_n[1] / total**2,
+        u_n[3] * d_phi / total**2 - 2 * u_n[2] / total**3,
+    ])
+    return vals, d_c, d_t
+
+
 def series_elastic(t: Transcription, actuator: str, terms: int = 5) -> Var:
     """Drive ``actuator`` through its series elastic spring from a Fourier motor motion.
 
@@ -355,27 +388,15 @@ def series_elastic(t: Transcription, actuator: str, terms: int = 5) -> Var:
     i_act = mech.actuator_index(actuator)
     jq, jv = int(mech.actuated_q[i_act]), int(mech.actuated_v[i_act])
     coeffs = t.problem.variable(f"{actuator}.fourier", (terms, 2))
+    t.motions[actuator] = coeffs
     durations = [t.vars[p.name].duration for p in t.phases]
-    harmonics = 2 * np.pi * np.arange(1, terms + 1)
     k_s, b_s, rest = spring.stiffness, spring.damping, spring.rest
-    n_t = len(durations)
     for p_index, pv in enumerate(_phases(t, None, inputs=True)):
         for k in range(len(pv.q)):
             s = float(pv.fractions[k])
 
             def con(q, v, tau, c, *dur, s=s, p_index=p_index):
-                total = sum(d[0] for d in dur)
-                offset = sum(d[0] for d in dur[:p_index])
-                phi = (offset + s * dur[p_index][0]) / total  # fraction of the gait
-                d_phi = np.array([(1.0 if m < p_index else s if m == p_index else 0.0)
-                                  for m in range(n_t)]) / total - phi / total
-                ang = harmonics * phi
-                sin, cos = np.sin(ang), np.cos(ang)
-                a, b = c[:, 0], c[:, 1]
-                u = sin @ a + cos @ b
-                du = harmonics * (cos * a - sin * b)  # ∂u/∂φ per term
-                ddu = -(harmonics**2) * (sin * a + cos * b)
-                ud = du.sum() / total
+                (u, ud, _), d_c, d_t = _fourier(c, dur, s, p_index)
                 val = tau[i_act] - k_s * (rest + u - q[jq]) - b_s * (ud - v[jv])
                 d_q = np.zeros((1, t.nv))
                 d_q[0, jq] = k_s
@@ -383,17 +404,120 @@ def series_elastic(t: Transcription, actuator: str, terms: int = 5) -> Var:
                 d_v[0, jv] = b_s
                 d_tau = np.zeros((1, t.n_act))
                 d_tau[0, i_act] = 1.0
-                d_a = -k_s * sin - b_s * harmonics * cos / total
-                d_b = -k_s * cos + b_s * harmonics * sin / total
-                d_c = np.column_stack([d_a, d_b]).reshape(1, -1)
-                u_phi = du.sum()
-                d_u = u_phi * d_phi
-                d_ud = ddu.sum() * d_phi / total - u_phi / total**2
-                d_t = -k_s * d_u - b_s * d_ud
-                return np.array([val]), [d_q, d_v, d_tau, d_c, *[np.array([[x]]) for x in d_t]]
+                d_coeffs = -(k_s * d_c[0] + b_s * d_c[1])[None]
+                d_dur = -(k_s * d_t[0] + b_s * d_t[1])
+                return np.array([val]), [d_q, d_v, d_tau, d_coeffs,
+                                         *[np.array([[x]]) for x in d_dur]]
 
             t.problem.constrain(
                 f"{pv.label(k)}.series_elastic[{actuator}]",
                 [pv.q[k], pv.v[k], pv.tau[k], coeffs, *durations], 1, con, linear=(0, 1, 2),
             )
     return coeffs
+
+
+#: Seed 004's motor costs: thermal losses (Eq. 15), positive mechanical work (Eq. 19) and
+#: positive electrical work (Eq. 20).
+MOTOR_COSTS = ("loss", "mech", "el")
+
+
+def motor_cost(
+    t: Transcription,
+    actuator: str,
+    kind: str,
+    motor: DCMotor | None = None,
+    max_speed: Var | None = None,
+    weight: float = 1.0,
+) -> None:
+    """Minimise a motor cost of a series elastic actuator (after :func:`series_elastic`).
+
+    With the spring force ``F_l = τ``, the motor's force ``F_mot = F_l + ü j_unsc/u̇_max²``
+    (Eq. 9) and speed ``u̇``:
+
+    * ``"loss"``: ``∫ F_mot² u̇_max²/P_max dt``, the copper losses (Eq. 15);
+    * ``"mech"``: ``∫ max(F_l u̇, 0) dt``, positive mechanical work (Eq. 19);
+    * ``"el"``: ``∫ max(F_mot u̇ + P_loss, 0) dt``, positive electrical work (Eq. 20).
+
+    Positive parts are exact, through slacks ``p ≥ 0, p ≥ P`` per sample.
+
+    Args:
+        t: The transcription.
+        actuator: An actuator driven by :func:`series_elastic`.
+        kind: One of :data:`MOTOR_COSTS`.
+        motor: The motor (default: the description's ``<pinleg:dc_motor>``).
+        max_speed: A one-variable block for the transmission ``u̇_max`` (the seed optimises
+            it for ``c_loss``); default the motor's.
+        weight: Weight in the objective.
+    """
+    if kind not in MOTOR_COSTS:
+        raise InvalidInput("kind", f"one of {MOTOR_COSTS}, got {kind!r}")
+    if actuator not in t.motions:
+        raise InvalidInput("motor_cost", f"actuator {actuator!r} has no Fourier motion: call "
+                                         "series_elastic first")
+    if motor is None:
+        drive = t.mech.drives.get(actuator)
+        motor = drive.motor if drive is not None else None
+    if motor is None and kind != "mech":
+        raise InvalidInput("motor", f"actuator {actuator!r} has no motor model: pass one")
+    i_act = t.mech.actuator_index(actuator)
+    coeffs, durations = t.motions[actuator], [t.vars[p.name].duration for p in t.phases]
+    n_t = len(durations)
+    speed_blocks = [max_speed] if max_speed is not None else []
+
+    def power(tau, c, *rest, s, phase):
+        """The sample's integrand ``P`` and its gradients w.r.t. its blocks."""
+        dur = rest[:n_t]
+        (_, ud, udd), d_c, d_t = _fourier(c, dur, s, phase)
+        f_l = tau[i_act]
+        e = np.zeros(t.n_act)
+        e[i_act] = 1.0
+        if kind == "mech":
+            return f_l * ud, [e * ud, f_l * d_c[1], *(f_l * d_t[1])]
+        assert motor is not None
+        vmax = rest[n_t][0] if max_speed is not None else motor.max_speed
+        j = motor.inertia / vmax**2
+        f_m = f_l + udd * j
+        df_c, df_t = j * d_c[2], j * d_t[2]
+        df_v = -2 * udd * motor.inertia / vmax**3  # ∂F_mot/∂u̇_max
+        r = vmax**2 / motor.peak_power
+        loss = r * f_m**2
+        if kind == "loss":
+            grads = [2 * r * f_m * e, 2 * r * f_m * df_c, *(2 * r * f_m * df_t)]
+            d_v = 2 * vmax / motor.peak_power * f_m**2 + 2 * r * f_m * df_v
+        else:
+            p_el = f_m * ud + loss
+            g_f = ud + 2 * r * f_m  # ∂P/∂F_mot
+            grads = [g_f * e, g_f * df_c + f_m * d_c[1], *(g_f * df_t + f_m * d_t[1])]
+            d_v = g_f * df_v + 2 * vmax / motor.peak_power * f_m**2
+            loss = p_el
+        return loss, grads + ([np.array([d_v])] if max_speed is not None else [])
+
+    for p_index, pv in enumerate(_phases(t, None, inputs=True)):
+        for k in range(len(pv.q)):
+            s = float(pv.fractions[k])
+            w = float(pv.weights[k])
+            blocks = [pv.tau[k], coeffs, *durations, *speed_blocks]
+            fn = functools.partial(power, s=s, phase=p_index)
+            if kind == "loss":
+                def cost(*args, fn=fn, w=w, p_index=p_index):
+                    val, g = fn(*args)
+                    dur = args[2 + p_index][0]
+                    grads = [w * dur * np.ravel(x) for x in g]
+                    grads[2 + p_index] = grads[2 + p_index] + w * val
+                    return w * dur * val, grads
+
+                t.problem.minimize(f"{pv.label(k)}.{kind}[{actuator}]", blocks, cost, weight)
+                continue
+            slack = t.problem.variable(f"{pv.label(k)}.{kind}[{actuator}]", 1, 0.0)
+
+            def above(p, *args, fn=fn):
+                val, g = fn(*args)
+                return p - val, [np.ones((1, 1)), *[-np.atleast_2d(np.ravel(x)) for x in g]]
+
+            t.problem.constrain(f"{pv.label(k)}.{kind}[{actuator}]", [slack, *blocks], 1,
+                                above, 0.0, np.inf, linear=(0,))
+
+            def integral(p, dur, w=w):
+                return w * dur[0] * p[0], [np.array([w * dur[0]]), np.array([w * p[0]])]
+
+            t.problem.minimize(f"{pv.label(k)}.{kind}", [slack, pv.duration], integral, weight)
