@@ -125,6 +125,57 @@ def test_motor_cost_derivatives_match_finite_differences(rng):
         opt.terms.motor_cost(t, "leg", "el")
 
 
+def peak_design(nodes, terms=3):
+    """c_peak (Eq. 21): the smallest motor ρ_mot, and its transmission, that hops in place."""
+    from pinleg.model.drives import MotorScaling
+
+    m, t = hop("hermite-simpson", nodes, terms)
+    scaling = MotorScaling().normalised(5.0, 0.4, 0.6)
+    p = t.problem
+    rho = p.variable("leg.rho", 1, 1e-3, 10.0, 1.0)
+    vmax = p.variable("leg.max_speed", 1, 1e-2, 20.0, 2.0)
+    opt.terms.motor_limits(t, "leg", scaling, rho, vmax)
+    return m, t, scaling, rho, vmax
+
+
+def test_motor_limit_derivatives_match_finite_differences(rng):
+    _, t, _, _, _ = peak_design(2)
+    p = t.problem
+    p.set_guess("leg.fourier", rng.normal(size=(3, 2)) * 0.1)
+    x = p.guess + 0.01 * rng.normal(size=p.n)
+    check = opt.check_derivatives(p, x)
+    assert check.jacobian_error <= 1e-6 * max(1.0, check.scale), check
+
+
+def test_the_smallest_motor_that_hops_is_at_its_limits():
+    """Minimising ρ_mot over the hop, the motor and the transmission: evaluated by pinleg's
+    DCMotor at the samples (independently of the transcription's constraint), the optimal
+    motor is used exactly up to its Eq. 8 limits, and a motor 2 % smaller on the same
+    transmission is refused."""
+    from pinleg.exceptions import DriveLimitExceeded
+
+    m, t, scaling, rho, vmax = peak_design(10)
+    t.problem.costs.clear()
+    t.problem.minimize("c_peak", [rho], lambda r: (float(r[0]), [np.ones(1)]))
+    sol = opt.solve(t.problem)
+    assert sol.success and sol.violation <= 1e-8
+    r, v = float(sol.values["leg.rho"][0]), float(sol.values["leg.max_speed"][0])
+    durations = [float(sol.values[f"{n}.T"][0]) for n in t.vars]
+    c = sol.values["leg.fourier"]
+    motion = dyn.FourierMotion(1.0 / sum(durations), tuple(c[:, 0]), tuple(c[:, 1]))
+    times = np.concatenate([np.cumsum([0.0, *durations])[i] + t.vars[n].fractions * durations[i]
+                            for i, n in enumerate(t.vars)])
+    tau = np.concatenate([t.trajectory(sol.values, n)["tau"][:, 0] for n in t.vars])
+    _, ud, udd = motion(times)
+    motor = scaling.motor(r, v)
+    force = motor.motor_force(tau, udd)
+    use = max(np.abs(force).max() / motor.force_limit, np.abs(ud).max() / motor.speed_limit)
+    assert abs(use - 1) <= 1e-6  # the optimal motor is used up to its limit, not beyond
+    smaller = scaling.motor(0.98 * r, v)
+    with pytest.raises(DriveLimitExceeded):
+        smaller.check(smaller.motor_force(tau, udd), ud, "leg")
+
+
 def test_series_elastic_drive_input_errors():
     m, t = hop("trapezoidal", 2)
     with pytest.raises(UnknownName):

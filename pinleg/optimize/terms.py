@@ -22,7 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg.exceptions import InvalidInput, UnknownName
-from pinleg.model.drives import DCMotor
+from pinleg.model.drives import DCMotor, MotorScaling
 from pinleg.optimize.collocation import PhaseVars, Transcription
 from pinleg.optimize.derivatives import Point, Points, foot_point
 from pinleg.optimize.nlp import Var
@@ -521,3 +521,63 @@ def motor_cost(
                 return w * dur[0] * p[0], [np.array([w * dur[0]]), np.array([w * p[0]])]
 
             t.problem.minimize(f"{pv.label(k)}.{kind}", [slack, pv.duration], integral, weight)
+
+
+def motor_limits(
+    t: Transcription, actuator: str, scaling: MotorScaling, scale: Var, max_speed: Var
+) -> None:
+    """A series elastic actuator's motor within its limits (Eq. 8), sized by ``ρ_mot``.
+
+    The motor is ``scaling.motor(ρ, u̇_max)`` (:class:`~pinleg.model.drives.MotorScaling`:
+    ``P_max``, ``j_unsc`` and ``c_lim`` as powers of ``ρ``); at every sample
+    ``|F_mot| ≤ c_lim P_max/u̇_max`` and ``|u̇| ≤ u̇_max (1 − c_lim)``, with
+    ``F_mot = τ + ü j_unsc/u̇_max²`` (Eq. 9). Minimising the one-variable block ``scale``
+    is seed 004's ``c_peak = ρ_mot`` (Eq. 21).
+
+    Args:
+        t: The transcription (after :func:`series_elastic` for ``actuator``).
+        actuator: The actuator.
+        scaling: The motor laws, in the transcription's units.
+        scale: ``ρ_mot``, a one-variable block (bound it above zero).
+        max_speed: ``u̇_max``, a one-variable block (bound it above zero).
+    """
+    if actuator not in t.motions:
+        raise InvalidInput("motor_limits", f"actuator {actuator!r} has no Fourier motion: call "
+                                           "series_elastic first")
+    i_act = t.mech.actuator_index(actuator)
+    coeffs, durations = t.motions[actuator], [t.vars[p.name].duration for p in t.phases]
+    n_t = len(durations)
+    (ap, ep), (aj, ej), (ac, ec) = scaling.power, scaling.inertia, scaling.loss_limit
+
+    def limits(tau, c, *rest, s, phase):
+        dur, rho, vmax = rest[:n_t], rest[n_t][0], rest[n_t + 1][0]
+        (_, ud, udd), d_c, d_t = _fourier(c, dur, s, phase)
+        c_lim = ac * rho**ec
+        j = aj * rho**ej
+        f_lim = c_lim * ap * rho**ep / vmax
+        s_lim = vmax * (1.0 - c_lim)
+        f_m = tau[i_act] + udd * j / vmax**2
+        e = np.zeros(t.n_act)
+        e[i_act] = 1.0
+        # rows: f_lim ∓ F_mot, s_lim ∓ u̇
+        val = np.array([f_lim - f_m, f_lim + f_m, s_lim - ud, s_lim + ud])
+        df_c, df_t = (j / vmax**2) * d_c[2], (j / vmax**2) * d_t[2]
+        df_rho, df_v = udd * ej * j / rho / vmax**2, -2 * udd * j / vmax**3
+        dfl_rho, dfl_v = (ec + ep) * f_lim / rho, -f_lim / vmax
+        ds_rho, ds_v = -vmax * ec * c_lim / rho, 1.0 - c_lim
+        sign = np.array([-1.0, 1.0])
+        d_tau = np.vstack([sign[0] * e, sign[1] * e, 0 * e, 0 * e])
+        d_co = np.vstack([sign[0] * df_c, sign[1] * df_c, -d_c[1], d_c[1]])
+        d_du = np.vstack([sign[0] * df_t, sign[1] * df_t, -d_t[1], d_t[1]])  # (4, n_t)
+        d_rho = np.array([[dfl_rho - df_rho], [dfl_rho + df_rho], [ds_rho], [ds_rho]])
+        d_v = np.array([[dfl_v - df_v], [dfl_v + df_v], [ds_v], [ds_v]])
+        return val, [d_tau, d_co, *[d_du[:, [m]] for m in range(n_t)], d_rho, d_v]
+
+    for p_index, pv in enumerate(_phases(t, None, inputs=True)):
+        for k in range(len(pv.q)):
+            fn = functools.partial(limits, s=float(pv.fractions[k]), phase=p_index)
+            t.problem.constrain(
+                f"{pv.label(k)}.motor_limits[{actuator}]",
+                [pv.tau[k], coeffs, *durations, scale, max_speed], 4, fn, 0.0, np.inf,
+                linear=(0,),
+            )
