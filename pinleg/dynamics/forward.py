@@ -384,7 +384,7 @@ def constraint_rows(
             drift.append(pin.getFrameClassicalAcceleration(model, data, fid, lwa).linear)
         elif isinstance(c, RollingContact):
             jac, acc, centre = rolling_centre(model, data, c.wheel)
-            rows.append(rolling_rows(model, data, c))
+            rows.append(_no_slip(jac, c.radius))
             gamma = acc.linear + c.radius * _SKEW_Z @ acc.angular
             # z'' = -2 w z' - w^2 (z - z_ref) on the axle height, the one holonomic row
             height_error = centre[2] - c.ground - c.radius
@@ -427,8 +427,12 @@ def rolling_rows(model: pin.Model, data: pin.Data, c: RollingContact) -> np.ndar
 
     After ``computeJointJacobians`` and ``updateFramePlacements``.
     """
-    jac = _centre_jacobian(model, data, c.wheel)
-    return jac[:3] + c.radius * _SKEW_Z @ jac[3:]
+    return _no_slip(_centre_jacobian(model, data, c.wheel), c.radius)
+
+
+def _no_slip(jac: np.ndarray, radius: float) -> np.ndarray:
+    """The contact point's velocity rows ``J_c + r ẑ × J_ω`` from the centre's ``(6, nv)``."""
+    return jac[:3] + radius * _SKEW_Z @ jac[3:]
 
 
 def _kkt_forward(

@@ -313,6 +313,7 @@ class Transcription:
         effort = mech.actuator_effort_limits
         q0 = mech.q0
         pv.fractions, pv.weights = _samples(self.method, ph.nodes)
+        skip = self._skipped_rows(pts, pv.foot_rows, n_loop_rows, entry, kept)
         for k in range(len(pv.fractions)):
             tag = pv.label(k)
             pv.q.append(prob.variable(f"{tag}.q", nv, q_lo, q_hi, q0))
@@ -320,7 +321,6 @@ class Transcription:
             pv.a.append(prob.variable(f"{tag}.a", nv))
             pv.tau.append(prob.variable(f"{tag}.tau", self.n_act, -effort, effort))
             pv.forces.append(prob.variable(f"{tag}.mu", n_c))
-            skip = self._skipped_rows(pts, pv.foot_rows, n_loop_rows, entry, kept)
             self._node(tag, pv, k, pts, n_loop_rows, skip if k == 0 else None)
         for k in range(ph.nodes):
             self._interval(f"{ph.name}[{k}:{k + 1}]", pv, k, pts)

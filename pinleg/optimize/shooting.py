@@ -272,11 +272,11 @@ class MultipleShooting(Transcription):
         pv.fractions = np.linspace(0.0, 1.0, n + 1)
         pv.weights = np.full(n + 1, 1.0 / n)
         pv.weights[[0, -1]] = 0.5 / n
+        skip = self._skipped_rows(pts, pv.foot_rows, n_loop_rows, entry, kept)
         for k in range(n + 1):
             tag = pv.label(k)
             pv.q.append(prob.variable(f"{tag}.q", nv, q_lo, q_hi, mech.q0))
             pv.v.append(prob.variable(f"{tag}.v", nv, -v_max, v_max))
-            skip = self._skipped_rows(pts, pv.foot_rows, n_loop_rows, entry, kept)
             self._node(tag, pv, k, pts, n_loop_rows, skip if k == 0 else None, kinematic_only=True)
         flow = _Flow(self, pts, n)
         self.flows[ph.name], self._points[ph.name] = flow, pts

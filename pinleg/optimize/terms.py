@@ -416,6 +416,14 @@ def series_elastic(t: Transcription, actuator: str, terms: int = 5) -> Var:
     return coeffs
 
 
+def _motion(t: Transcription, actuator: str, who: str) -> Var:
+    """The Fourier coefficients of ``actuator``'s motor (refused before :func:`series_elastic`)."""
+    if actuator not in t.motions:
+        raise InvalidInput(who, f"actuator {actuator!r} has no Fourier motion: call "
+                                "series_elastic first")
+    return t.motions[actuator]
+
+
 #: Seed 004's motor costs: thermal losses (Eq. 15), positive mechanical work (Eq. 19) and
 #: positive electrical work (Eq. 20).
 MOTOR_COSTS = ("loss", "mech", "el")
@@ -438,7 +446,8 @@ def motor_cost(
     * ``"mech"``: ``∫ max(F_l u̇, 0) dt``, positive mechanical work (Eq. 19);
     * ``"el"``: ``∫ max(F_mot u̇ + P_loss, 0) dt``, positive electrical work (Eq. 20).
 
-    Positive parts are exact, through slacks ``p ≥ 0, p ≥ P`` per sample.
+    Each is an energy [J, or m₀ g l₀ in normalised units]. Positive parts are exact, through
+    slacks ``p ≥ 0, p ≥ P`` per sample.
 
     Args:
         t: The transcription.
@@ -451,16 +460,14 @@ def motor_cost(
     """
     if kind not in MOTOR_COSTS:
         raise InvalidInput("kind", f"one of {MOTOR_COSTS}, got {kind!r}")
-    if actuator not in t.motions:
-        raise InvalidInput("motor_cost", f"actuator {actuator!r} has no Fourier motion: call "
-                                         "series_elastic first")
+    coeffs = _motion(t, actuator, "motor_cost")
     if motor is None:
         drive = t.mech.drives.get(actuator)
         motor = drive.motor if drive is not None else None
     if motor is None and kind != "mech":
         raise InvalidInput("motor", f"actuator {actuator!r} has no motor model: pass one")
     i_act = t.mech.actuator_index(actuator)
-    coeffs, durations = t.motions[actuator], [t.vars[p.name].duration for p in t.phases]
+    durations = [t.vars[p.name].duration for p in t.phases]
     n_t = len(durations)
     speed_blocks = [max_speed] if max_speed is not None else []
 
@@ -541,11 +548,9 @@ def motor_limits(
         scale: ``ρ_mot``, a one-variable block (bound it above zero).
         max_speed: ``u̇_max``, a one-variable block (bound it above zero).
     """
-    if actuator not in t.motions:
-        raise InvalidInput("motor_limits", f"actuator {actuator!r} has no Fourier motion: call "
-                                           "series_elastic first")
+    coeffs = _motion(t, actuator, "motor_limits")
     i_act = t.mech.actuator_index(actuator)
-    coeffs, durations = t.motions[actuator], [t.vars[p.name].duration for p in t.phases]
+    durations = [t.vars[p.name].duration for p in t.phases]
     n_t = len(durations)
     (ap, ep), (aj, ej), (ac, ec) = scaling.power, scaling.inertia, scaling.loss_limit
 
