@@ -13,7 +13,29 @@ import numpy as np
 
 
 class PinlegError(Exception):
-    """Base class of every error pinleg raises on bad input or an impossible request."""
+    """Base class of every error pinleg raises on bad input or an impossible request.
+
+    Errors pickle with their constructor's arguments and attributes, so an error raised in
+    a worker process (:func:`pinleg.analysis.sweep`) reaches the caller intact.
+    """
+
+    _init_args: tuple[tuple, dict]
+
+    def __new__(cls, *args: object, **kwargs: object):  # noqa: D102 (keeps the arguments)
+        self = super().__new__(cls, *args)
+        self._init_args = (args, kwargs)
+        return self
+
+    def __reduce__(self):
+        args, kwargs = getattr(self, "_init_args", (self.args, {}))
+        state = {k: v for k, v in self.__dict__.items() if k != "_init_args"}
+        return (_rebuild, (type(self), args, kwargs, state))
+
+
+def _rebuild(cls: type, args: tuple, kwargs: dict, state: dict) -> PinlegError:
+    error = cls(*args, **kwargs)
+    error.__dict__.update(state)
+    return error
 
 
 def _fmt(values: Sequence[float] | np.ndarray) -> str:
