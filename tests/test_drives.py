@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from pinleg.exceptions import DriveLimitExceeded, InvalidInput
-from pinleg.model.drives import DCMotor, MotorScaling, SeriesElastic
+from pinleg.model.drives import DCMotor, MotorDuty, MotorScaling, SeriesElastic
 
 
 def test_a_series_elastic_spring_by_hand():
@@ -86,7 +86,7 @@ def test_the_sea_hopper_carries_its_table_i_springs():
     norm, si = pinleg.load("sea_hopper"), pinleg.load("sea_hopper_si")
     leg, hip = norm.drives["leg"].spring, norm.drives["hip"].spring
     assert leg.stiffness == pytest.approx(10.0) and hip.stiffness == pytest.approx(5.0)
-    assert leg.damping == pytest.approx(2 * 0.2 * np.sqrt(10.0 * 1.0))
+    assert leg.damping == pytest.approx(2 * 0.2 * np.sqrt(10.0 * 0.05))  # the lower leg's mass
     m0, l0, g = 5.0, 0.4, 9.81
     assert si.drives["leg"].spring.stiffness == pytest.approx(leg.stiffness * m0 * g / l0)
     assert si.drives["leg"].spring.damping == pytest.approx(leg.damping * m0 * np.sqrt(g / l0))
@@ -244,3 +244,49 @@ def test_the_one_dimensional_hopper_lumps_body_and_upper_leg():
     masses = [inertia.mass for inertia in m.model.inertias][1:]
     assert masses == pytest.approx([0.95, 0.05])
     assert m.drives["leg"].spring.stiffness == pytest.approx(10.0)
+
+
+def _duty(n=4001):
+    """A stride of a sine load and motion, T = 1: F = 1 + sin, u = 0.1 sin (2π t)."""
+    t = np.linspace(0.0, 1.0, n)
+    w = 2 * np.pi
+    return MotorDuty.trapezoidal(t, 1 + np.sin(w * t), 0.1 * w * np.cos(w * t),
+                                 -0.1 * w**2 * np.sin(w * t))
+
+
+def test_a_motor_duty_costs_by_hand():
+    """c_F2 = ∫(1 + sin)² = 1.5; c_mech of F u̇ = 0.1 w cos (1 + sin): ∫ over cos > 0 of
+    0.1 w cos dt = 0.1 w · 2/w = 0.2 (the sin·cos part cancels over each half); c_loss with
+    F_mot = F + ü j/v² integrated in closed form."""
+    d = _duty()
+    assert d.force_squared() == pytest.approx(1.5, rel=1e-6)
+    assert d.positive_work() == pytest.approx(0.2 / np.pi * np.pi, rel=1e-5)
+    motor = DCMotor(2.0, 1.5, 0.5, 0.3)
+    c = motor.inertia / motor.max_speed**2
+    # F_mot = 1 + (1 − 0.4π² c) sin: ∫F_mot² = 1 + ½ (1 − 0.4π² c)²
+    expected = (1 + 0.5 * (1 - 0.4 * np.pi**2 * c) ** 2) * motor.max_speed**2 / motor.peak_power
+    assert d.copper_loss(motor) == pytest.approx(expected, rel=1e-6)
+    with pytest.raises(InvalidInput, match="decrease"):
+        MotorDuty.trapezoidal([0.0, 1.0, 0.5], [1, 1, 1], [0, 0, 0], [0, 0, 0])
+    with pytest.raises(InvalidInput, match="NaN"):
+        MotorDuty(np.ones(2), np.array([1.0, np.nan]), np.zeros(2), np.zeros(2))
+
+
+def test_the_best_transmissions_beat_their_neighbours():
+    """The copper-loss transmission is the closed-form minimum; the electrical one a minimum
+    of the searched cost; the smallest motor is used exactly up to Eq. 8's limits and a 1 %
+    smaller one cannot do the duty on any transmission of a fine scan."""
+    d = _duty()
+    base = DCMotor(24.0, 1.0, 0.07, 0.6)
+    for best, cost in ((d.loss_optimal(base), d.copper_loss),
+                       (d.electrical_optimal(base), d.electrical_work)):
+        for f in (0.98, 1.02):
+            near = DCMotor(base.peak_power, best.max_speed * f, base.loss_limit, base.inertia)
+            assert cost(best) < cost(near)
+    scaling = MotorScaling().normalised(5.0, 0.4, 0.6)
+    rho, motor = d.smallest_motor(scaling)
+    assert d.limit_use(motor) == pytest.approx(1.0, abs=1e-9)
+    speeds = motor.max_speed * np.exp(np.linspace(-2, 2, 801))
+    assert min(d.limit_use(scaling.motor(0.99 * rho, v)) for v in speeds) > 1.0
+    with pytest.raises(InvalidInput, match="no motor"):
+        d.smallest_motor(scaling, (1e-3, 1e-2))
