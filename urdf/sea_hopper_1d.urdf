@@ -123,7 +123,7 @@
     </joint>
     <actuator name="leg">
       <mechanicalReduction>1</mechanicalReduction>
-      <pinleg:series_elastic damping_ratio="0.2" mass="1.0" rest="0" stiffness="10.0" xmlns:pinleg="urn:pinleg"/>
+      <pinleg:series_elastic damping_ratio="0.2" mass="0.05" rest="0" stiffness="10.0" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <link name="foot"/>

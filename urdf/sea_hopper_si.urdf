@@ -133,7 +133,7 @@
     </joint>
     <actuator name="leg">
       <mechanicalReduction>1</mechanicalReduction>
-      <pinleg:series_elastic damping_ratio="0.2" mass="5.0" rest="0" stiffness="1226.25" xmlns:pinleg="urn:pinleg"/>
+      <pinleg:series_elastic damping_ratio="0.2" mass="0.25" rest="0" stiffness="1226.25" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <link name="foot"/>

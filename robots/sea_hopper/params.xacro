@@ -25,7 +25,7 @@
   <xacro:property name="sea_zeta_l" value="0.2"/>              <!-- [1] leg spring damping ratio, Table I -->
   <xacro:property name="sea_ka" value="${5*sea_m0*sea_g*sea_l0}"/>   <!-- [N·m/rad] hip spring stiffness, Table I -->
   <xacro:property name="sea_zeta_a" value="0.2"/>              <!-- [1] hip spring damping ratio, Table I -->
-  <xacro:property name="sea_leg_mass" value="${sea_m0}"/>       <!-- [kg] mass the leg spring's damping ratio refers to: the whole robot on its leg; pinleg interpretation (the seed does not say) -->
+  <xacro:property name="sea_leg_mass" value="${sea_m3}"/>       <!-- [kg] mass the leg spring's damping ratio refers to: the distal segment the spring is attached to (the lower leg); pinleg's reading, the seed does not say. It reproduces the seed's thermal/mechanical 15 % and c_el = c_mech + 55 % (the seed004 study, which also runs the whole-robot reading m0) -->
   <xacro:property name="sea_leg_inertia" value="${sea_j2 + sea_m2*sea_l2**2 + sea_j3 + sea_m3*(sea_l0 - sea_l3)**2}"/>  <!-- [kg·m^2] inertia the hip spring's damping ratio refers to: the leg about the hip; pinleg interpretation -->
   <xacro:property name="sea_stroke" value="${0.5*sea_l0}"/>    <!-- [m] leg compression limit; pinleg design assumption -->
   <xacro:property name="sea_hip_range" value="${pi/2}"/>       <!-- [rad] hip angle limit; pinleg design assumption -->
