@@ -1,0 +1,937 @@
+"""Seed 004: five cost functions for hopping on series elastic actuators (1-D in-place hopping).
+
+Remy, Buffinton and Siegwart excite a hopper's series elastic springs with motors that move
+as Fourier series (Eq. 11) and compare the gaits that five costs choose: ∫F_l²dt (Eq. 14), the
+motor's copper losses (Eq. 15), positive mechanical (Eq. 19) and electrical (Eq. 20) work, and
+the smallest motor (Eq. 21). pinleg does the same on sea_hopper_1d (Table I, normalised,
+body and upper leg lumped): a flight-stance-flight cycle from apex to apex by Hermite–Simpson
+collocation with exact derivatives (IPOPT), the leg spring's force from the Fourier motion at
+every sample, the touchdown a perfectly inelastic impact, lift-off where the normal force
+reaches zero, each solve started from the seed's guess (the robot dropped from the apex with
+its motor at rest, simulated).
+
+Every optimised gait is then re-simulated by simulate_hybrid from its apex under its own motor
+motion (touchdown and lift-off found as events) and evaluated on that simulation under every
+cost, the transmission (and for c_peak the motor size) chosen for each gait and cost as the
+seed's Fig. 7 does; the motor is the seed's prototype scaling (5 kg, 0.4 m, 0.6 kg of motors,
+Eq. 10) at ρ_mot = 1.
+
+Reading of the seed: the hopping height is the hip's height over the ground at the apex; the
+foot rolls (Eq. 2), which in 1-D is the contact point r_foot below the foot centre, so the
+foot centre touches down at z = r_foot. The 2-D runner (ẋ = 1, hip spring, rolling foot) is
+not studied yet.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from pinleg import analysis
+from pinleg.dynamics import (
+    FourierMotion,
+    HybridSimulation,
+    Mode,
+    Transition,
+    foot_height,
+    impact,
+    impact_reset,
+    normal_force,
+    series_elastic_law,
+    simulate_hybrid,
+)
+from pinleg.exceptions import InvalidInput, PinlegError
+from pinleg.kinematics import foot_position
+from pinleg.model import load
+from pinleg.model.drives import MotorDuty, MotorScaling, SeriesElastic
+from pinleg.model.mechanism import Mechanism
+from pinleg.optimize import terms
+from pinleg.optimize.collocation import Impact, Phase, Transcription
+from pinleg.optimize.nlp import Solution, Var, solve
+from pinleg.studies.base import Animation, Study, describe
+from pinleg.studies.findings import Finding, save_figure, save_results
+
+#: The costs, in the seed's order (Eq. 14, 15, 19, 20, 21).
+COSTS = ("F2", "loss", "mech", "el", "peak")
+#: How the tables name them.
+LABELS = {"F2": "c_F2", "loss": "c_loss", "mech": "c_mech", "el": "c_el", "peak": "c_peak"}
+#: The seed's prototype: robot mass [kg], leg length [m], motor mass [kg] (Eq. 10).
+PROTOTYPE = (5.0, 0.4, 0.6)
+#: Table I: the foot's radius [l0].
+FOOT_RADIUS = 0.05
+#: The actuator the 1-D study drives.
+LEG = "leg"
+#: Bounds of each phase's duration [√(l0/g)].
+DURATION = (0.05, 3.0)
+#: Bounds of the optimised transmission u̇_max [√(g l0)] and motor scale ρ_mot.
+SPEED_BOUNDS, RHO_BOUNDS = (1e-2, 50.0), (1e-3, 10.0)
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The study's parameters (normalised units: m0 = l0 = g = 1).
+
+    Attributes:
+        nodes: Collocation intervals per phase (Hermite–Simpson).
+        terms: Fourier pairs of the motor motion (the seed: 5).
+        apex: Hip height over the ground at the apex [l0] (the seed: 1.2).
+        heights: Apex heights of the sweep of c_el/c_mech [l0] (the seed: 1.1 to 1.3).
+        rho: Motor scale ρ_mot of c_loss and c_el (the seed: 1, "ample power").
+        dt: Step of the re-simulations [√(l0/g)].
+        mu: Friction coefficient (1-D: only unilaterality matters).
+        extension: The leg's largest extension beyond its rest length [l0] (None: the
+            description's joint limit; the seed states none).
+        damping: The leg spring's damping b [m0 √(g/l0)] (None: the description's, ζ = 0.2
+            referred to the lower leg; the seed does not say which mass).
+        method: The collocation rule (:data:`pinleg.optimize.METHODS`).
+    """
+
+    nodes: int = 10
+    terms: int = 5
+    apex: float = 1.2
+    heights: tuple[float, ...] = (1.1, 1.15, 1.2, 1.25, 1.3)
+    rho: float = 1.0
+    dt: float = 1e-3
+    mu: float = 1.0
+    extension: float | None = None
+    damping: float | None = None
+    method: str = "hermite-simpson"
+
+    @classmethod
+    def quick(cls) -> Settings:
+        """A coarse variant: 6 intervals per phase, 3 Fourier pairs, one more height."""
+        return cls(nodes=6, terms=3, heights=(1.3,), dt=2e-3)
+
+
+def scaling() -> MotorScaling:
+    """Eq. 10 in normalised units: the seed's regression scaled to its prototype."""
+    m0, l0, motor_mass = PROTOTYPE
+    return MotorScaling().normalised(m0, l0, motor_mass)
+
+
+def base_height(mech: Mechanism, apex: float) -> float:
+    """The base coordinate at which the hip is ``apex`` over the ground.
+
+    The contact holds the foot centre at ``z = 0``: the ground under the rolling foot is
+    ``r_foot`` lower. At ``q = 0`` the hip stands at the body frame's height.
+    """
+    model, data = mech.model, mech.data
+    pin.framesForwardKinematics(model, data, pin.neutral(model))
+    hip = float(data.oMf[model.getFrameId("body")].translation[2])
+    return apex - FOOT_RADIUS - hip
+
+
+# -- the optimal control problem ------------------------------------------------------------
+@dataclass
+class Hop:
+    """One cost's transcription of the 1-D hop.
+
+    Attributes:
+        mech: ``sea_hopper_1d``.
+        transcription: Phases ``fall``, ``stance``, ``rise`` (continuous cycle).
+        cost: One of :data:`COSTS`.
+        max_speed: The optimised transmission's block, where the cost needs one.
+        rho: The optimised motor scale's block (``c_peak``).
+    """
+
+    mech: Mechanism
+    transcription: Transcription
+    cost: str
+    max_speed: Var | None = None
+    rho: Var | None = None
+
+
+def modes(mech: Mechanism, law) -> dict[str, Mode]:
+    """The hybrid system of the hop: flight, touchdown (inelastic), stance, lift-off."""
+    return {
+        "flight": Mode((), (Transition("touchdown", foot_height(mech, "foot"), "stance",
+                                       impact_reset(mech, ["foot"])),)),
+        "stance": Mode(("foot",), (Transition("liftoff", normal_force(mech, "foot", ["foot"], law),
+                                              "flight"),)),
+    }
+
+
+def drop(mech: Mechanism, apex: float, terms_: int, dt: float = 1e-3):
+    """The seed's guess: dropped from the apex with the motor at rest.
+
+    The drop is simulated through touchdown into stance; at rest the motor feeds no energy,
+    so the robot does not spring back to the apex: the stance guess ends at lift-off, or
+    where the body has sprung back to its touchdown height (or stops rising), and the rise
+    is the fall reversed.
+
+    Returns ``[(t, q, v)]`` of the fall, stance and rise, each from its own start.
+    """
+    law = series_elastic_law(mech, {LEG: FourierMotion.rest(1.0, terms_)})
+    q0 = np.array([base_height(mech, apex), 0.0])
+    sim = simulate_hybrid(mech, modes(mech, law), "flight", q0, np.zeros(2), 3.0, dt, law,
+                          max_events=50)
+    cuts = [*(np.flatnonzero(np.diff(sim.t) == 0) + 1), len(sim.t)]  # resets split phases
+    cut, stop = int(cuts[0]), int(cuts[1])
+    fall = (sim.t[:cut], sim.q[:cut], sim.v[:cut])
+    t, q, v = sim.t[cut:stop] - sim.t[cut], sim.q[cut:stop], sim.v[cut:stop]
+    rising = np.flatnonzero(v[:, 0] > 0)
+    if not len(rising):
+        raise InvalidInput("drop", "the dropped hopper never springs back")
+    after = np.arange(len(t)) > rising[0]
+    end = np.flatnonzero(after & ((q[:, 0] >= q[0, 0]) | (v[:, 0] <= 0)))
+    k = int(end[0]) + 1 if len(end) else len(t)
+    stance = (t[:k], q[:k], v[:k])
+    rise = (fall[0][-1] - fall[0][::-1], fall[1][::-1], -fall[2][::-1])
+    return [fall, stance, rise]
+
+
+def hop(settings: Settings, cost: str, apex: float | None = None) -> Hop:
+    """The hop's transcription under ``cost``, guessed from the seed's drop.
+
+    Raises:
+        InvalidInput: An unknown cost.
+    """
+    if cost not in COSTS:
+        raise InvalidInput("cost", f"one of {COSTS}, got {cost!r}")
+    apex = settings.apex if apex is None else apex
+    mech = load("sea_hopper_1d")
+    if settings.damping is not None:
+        drive = mech.drives[LEG]
+        assert drive.spring is not None
+        spring = dataclasses.replace(drive.spring, damping=settings.damping)
+        mech.drives[LEG] = dataclasses.replace(drive, spring=spring)
+    n = settings.nodes
+    phases = [Phase("fall", (), n, DURATION), Phase("stance", ("foot",), n, DURATION),
+              Phase("rise", (), n, DURATION)]
+    t = Transcription(mech, phases, [Impact(("foot",)), None], cycle="continuous",
+                      method=settings.method)
+    terms.series_elastic(t, LEG, settings.terms)
+    p = t.problem
+    for name, (tt, q, v) in zip(t.vars, drop(mech, apex, settings.terms), strict=True):
+        t.set_guess(name, tt, q, v)
+    t.guess_impacts()
+    fall, stance = t.vars["fall"], t.vars["stance"]
+    p.set_bounds(fall.v[0], 0.0, 0.0)
+    p.set_bounds(stance.forces[-1], 0.0, 0.0)  # lift-off: the normal force reaches zero
+    terms.friction_cone(t, settings.mu)  # the ground only pushes
+    for name in ("fall", "rise"):  # the foot flies above the ground ...
+        terms.clearance(t, name, "foot", 0.0)
+    centre = float(foot_position(mech, np.zeros(mech.nq), "foot")[2])  # ... also at the apex
+    p.set_bounds(fall.q[0], np.array([base_height(mech, apex), -np.inf]),
+                 np.array([base_height(mech, apex), base_height(mech, apex) + centre]))
+    if settings.extension is not None:
+        i_leg = mech.model.joints[mech.model.getJointId(LEG)].idx_q
+        for pv in t.vars.values():
+            for q in pv.q:
+                lower, upper = (b[q.index] for b in p.bounds)
+                upper[i_leg] = settings.extension
+                p.set_bounds(q, lower, upper)
+    out = Hop(mech, t, cost)
+    motor = scaling().motor(settings.rho, 1.0)
+    if cost == "F2":
+        terms.effort(t)
+    elif cost == "mech":
+        terms.motor_cost(t, LEG, "mech")
+    elif cost in ("loss", "el"):
+        out.max_speed = p.variable(f"{LEG}.max_speed", 1, *SPEED_BOUNDS, 1.0)
+        terms.motor_cost(t, LEG, cost, motor, max_speed=out.max_speed)
+    else:
+        out.rho = p.variable(f"{LEG}.rho", 1, *RHO_BOUNDS, 1.0)
+        out.max_speed = p.variable(f"{LEG}.max_speed", 1, *SPEED_BOUNDS, 1.0)
+        terms.motor_limits(t, LEG, scaling(), out.rho, out.max_speed)
+        p.minimize("c_peak", [out.rho], lambda r: (float(r[0]), [np.ones(1)]))
+    return out
+
+
+# -- an optimised gait, re-simulated and evaluated ----------------------------------------
+@dataclass(frozen=True)
+class Gait:
+    """One optimised hop, its re-simulation and its costs.
+
+    Attributes:
+        cost: The cost it minimises.
+        apex: Its apex height [l0].
+        objective: The optimiser's value of its cost (``c_peak``: ρ_mot).
+        status: IPOPT's status (0: solved); ``iterations``, ``wall_time`` [s], ``violation``.
+        durations: Fall, stance and rise [√(l0/g)].
+        motion: The leg motor's Fourier motion.
+        max_speed: The optimised transmission u̇_max, where the cost has one.
+        rho: The optimised ρ_mot (``c_peak``).
+        values: The optimiser's blocks by name (a guess for neighbouring problems).
+        sim: The re-simulation from its apex under its motion, one period.
+        costs: Every cost of the re-simulated hop (each with its best transmission).
+        speeds: The best transmission u̇_max for ``loss``, ``el`` and ``peak``.
+        periodicity: Largest |state(T) − state(0)| of the re-simulation.
+        event_error: Largest |event time − the optimiser's phase end| [√(l0/g)].
+        momentum_share: Touchdown impulse over the stride's gravity impulse m0 g T.
+        collision_loss: Kinetic energy lost at touchdown [m0 g l0].
+        damping_loss: Energy the leg spring's damper dissipates over the stride [m0 g l0].
+        spring: The leg's series elastic spring of the solve.
+        at_bounds: The bounds the optimum presses on (phase durations, the leg's stroke,
+            the actuator force, the transmission and motor size), as text.
+        variant: ``""`` for the study's main set-up, else the variant's name.
+        start: Where the solve started: ``"drop"`` (the seed's guess) or the optimum it was
+            warm-started from.
+    """
+
+    cost: str
+    apex: float
+    objective: float
+    status: int
+    iterations: int
+    wall_time: float
+    violation: float
+    durations: np.ndarray
+    motion: FourierMotion
+    max_speed: float | None
+    rho: float | None
+    values: dict[str, np.ndarray]
+    sim: HybridSimulation
+    costs: dict[str, float]
+    speeds: dict[str, float]
+    periodicity: float
+    event_error: float
+    momentum_share: float
+    collision_loss: float
+    damping_loss: float
+    spring: SeriesElastic
+    at_bounds: tuple[str, ...] = ()
+    variant: str = ""
+    start: str = "drop"
+
+    @property
+    def period(self) -> float:
+        """The stride's duration [√(l0/g)]."""
+        return float(self.durations.sum())
+
+    def duty(self) -> MotorDuty:
+        """The motor's duty along the re-simulation."""
+        return duty_of(self.sim, self.motion)
+
+
+def duty_of(sim: HybridSimulation, motion: FourierMotion) -> MotorDuty:
+    """The leg motor's duty along a simulated hop (trapezoidal rule)."""
+    _, ud, udd = motion(sim.t)
+    return MotorDuty.trapezoidal(sim.t, sim.tau_act[:, 0], ud, udd)
+
+
+def evaluate(duty: MotorDuty, rho: float) -> tuple[dict[str, float], dict[str, float]]:
+    """Every cost of a duty, each with its best transmission (Fig. 7), and those speeds."""
+    motor = scaling().motor(rho, 1.0)
+    loss, el = duty.loss_optimal(motor), duty.electrical_optimal(motor)
+    try:
+        peak_rho, peak = duty.smallest_motor(scaling())
+        peak_speed = peak.max_speed
+    except InvalidInput:  # no motor of the scaling's range does it
+        peak_rho, peak_speed = float("inf"), float("nan")
+    costs = {"F2": duty.force_squared(), "loss": duty.copper_loss(loss),
+             "mech": duty.positive_work(), "el": duty.electrical_work(el), "peak": peak_rho}
+    return costs, {"loss": loss.max_speed, "el": el.max_speed, "peak": peak_speed}
+
+
+def _scalar(values: dict[str, np.ndarray], name: str) -> float | None:
+    return float(values[name][0]) if name in values else None
+
+
+def optimise(
+    settings: Settings,
+    cost: str,
+    apex: float | None = None,
+    guess: Mapping[str, np.ndarray] | None = None,
+    variant: str = "",
+    start: str = "drop",
+) -> Gait:
+    """Optimise one cost at one apex height, re-simulate and evaluate it.
+
+    The solve starts from the seed's drop, or from ``guess`` (a neighbouring optimum's
+    ``values``, named ``start``); ``variant`` names a set-up other than the study's main
+    one.
+
+    Raises:
+        OptimizationFailed: IPOPT did not converge (the last iterate in ``.solution``).
+        TooManyEvents: The re-simulation leaves the hop's phases for good.
+    """
+    apex = settings.apex if apex is None else apex
+    h = hop(settings, cost, apex)
+    t, mech = h.transcription, h.mech
+    if guess is not None:
+        t.problem.set_guesses(guess)
+    sol: Solution = solve(t.problem)
+    vals = sol.values
+    durations = np.array([float(vals[f"{n}.T"][0]) for n in t.vars])
+    c = vals[f"{LEG}.fourier"]
+    motion = FourierMotion(1.0 / durations.sum(), tuple(c[:, 0]), tuple(c[:, 1]))
+    law = series_elastic_law(mech, {LEG: motion})
+    q0, v0 = vals["fall[0].q"], vals["fall[0].v"]
+    sim = simulate_hybrid(mech, modes(mech, law), "flight", q0, v0, float(durations.sum()),
+                          settings.dt, law, max_events=20)
+    ends = np.cumsum(durations)[:2]
+    times = np.array([e.t for e in sim.events])
+    # more events than touchdown and lift-off: the hybrid dynamics do not follow the phases
+    event_error = (float(np.abs(times - ends).max()) if len(times) == 2 else float("inf"))
+    periodicity = float(np.abs(np.concatenate([sim.q[-1] - q0, sim.v[-1] - v0])).max())
+    duty = duty_of(sim, motion)
+    costs, speeds = evaluate(duty, settings.rho)
+    touchdown = next(e for e in sim.events if e.name == "touchdown")
+    hit = impact(mech, touchdown.q_minus, touchdown.v_minus, ["foot"], actuators="free")
+    weight = float(pin.computeTotalMass(mech.model) * -mech.model.gravity.linear[2])
+    spring = mech.drives[LEG].spring
+    assert spring is not None
+    _, ud, _ = motion(sim.t)
+    damping = float(duty.weights @ spring.damping_loss(sim.v[:, 1], ud))
+    return Gait(cost, apex, float(sol.objective), sol.status, sol.iterations, sol.wall_time,
+                sol.violation, durations, motion, _scalar(vals, f"{LEG}.max_speed"),
+                _scalar(vals, f"{LEG}.rho"), vals, sim, costs, speeds, periodicity,
+                event_error, float(hit.contact_impulses[0][2]) / (weight * durations.sum()),
+                float(hit.kinetic_energy_loss), damping, spring, at_bounds(h, sol), variant,
+                start)
+
+
+def at_bounds(h: Hop, sol: Solution, tol: float = 1e-6) -> tuple[str, ...]:
+    """The bounds an optimum presses on, as text (durations, stroke, force, motor)."""
+    t, p = h.transcription, h.transcription.problem
+    lower, upper = p.bounds
+    i_leg = h.mech.model.joints[h.mech.model.getJointId(LEG)].idx_q
+    out = []
+
+    def check(label: str, var, element: int = 0) -> None:
+        x = sol.x[var.index][element]
+        lo, hi = lower[var.index][element], upper[var.index][element]
+        if lo == hi:
+            return
+        for side, b in (("≥", lo), ("≤", hi)):
+            if np.isfinite(b) and abs(x - b) <= tol * (1 + abs(b)):
+                out.append(f"{label} {side} {b:g}")
+
+    for name, pv in t.vars.items():
+        check(f"{name} duration", pv.duration)
+        before = len(out)
+        for var in pv.q:
+            check(f"{LEG} stroke in {name}", var, i_leg)
+        for var in pv.tau:
+            check(f"leg force in {name}", var)
+        out[before:] = sorted(set(out[before:]))
+    for extra in (h.max_speed, h.rho):
+        if extra is not None:
+            check(extra.name, extra)
+    return tuple(out)
+
+
+# -- the study ------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Seed004Results:
+    """What the study computed.
+
+    Attributes:
+        settings: Its settings.
+        gaits: The optimum of each cost at the apex height, by cost.
+        sweep: The optima of ``loss``, ``mech`` and ``el`` at each height of the sweep
+            (the apex height's are the ``gaits``), ``{height: {cost: Gait}}``.
+        variants: The same problems on other readings of the seed, ``{variant: {cost:
+            Gait}}``: :data:`FREE_STROKE` (c_F2 without the leg's extension limit) and
+            :data:`ROBOT_DAMPING` (the leg's damping ratio referred to the whole robot).
+        failures: ``(cost, height, message)`` of the solves that did not converge.
+    """
+
+    settings: Settings
+    gaits: dict[str, Gait]
+    sweep: dict[float, dict[str, Gait]]
+    variants: dict[str, dict[str, Gait]]
+    failures: list[tuple[str, float, str]]
+
+
+#: The costs of the height sweep.
+SWEEP_COSTS = ("loss", "mech", "el")
+#: The variants: c_F2 with the leg free to extend (1 l0), and the damping ratio referred to
+#: the whole robot instead of the lower leg.
+FREE_STROKE, ROBOT_DAMPING = "leg free to extend", "damping ratio of the whole robot"
+#: Table I's damping ratio of the leg spring.
+TABLE_I_ZETA = 0.2
+
+
+def robot_damping(mech: Mechanism) -> float:
+    """The leg spring's damping with ζ referred to the whole robot's mass [m0 √(g/l0)]."""
+    spring = mech.drives[LEG].spring
+    assert spring is not None
+    mass = pin.computeTotalMass(mech.model)
+    return SeriesElastic.from_damping_ratio(spring.stiffness, TABLE_I_ZETA, mass).damping
+
+
+def _attempt(job: tuple) -> Gait | tuple[str, float, str]:
+    """:func:`optimise` of ``(settings, cost, apex, guess, variant, start)``, or its failure."""
+    try:
+        return optimise(*job)
+    except PinlegError as exc:  # no convergence, or a re-simulation that is not this hop
+        return (job[1], job[2], f"{type(exc).__name__}: {exc}")
+
+
+def run(settings: Settings | None = None, processes: int | None = None) -> Seed004Results:
+    """Optimise each cost and the variants, then sweep the heights.
+
+    Each height starts twice, from the drop and from the apex height's optimum; the better
+    optimum is kept.
+    """
+    s = settings or Settings()
+    failures: list[tuple[str, float, str]] = []
+    free = dataclasses.replace(s, extension=1.0)
+    damped = dataclasses.replace(s, damping=robot_damping(load("sea_hopper_1d")))
+    jobs: list[tuple] = [(s, c, s.apex, None, "") for c in COSTS]
+    jobs += [(free, "F2", s.apex, None, FREE_STROKE)]
+    jobs += [(damped, c, s.apex, None, ROBOT_DAMPING) for c in ("loss", "mech", "el", "peak")]
+    gaits: dict[str, Gait] = {}
+    variants: dict[str, dict[str, Gait]] = {}
+    for r in analysis.sweep(_attempt, jobs, processes, "seed 004"):
+        if not isinstance(r, Gait):
+            failures.append(r)
+        elif r.variant:
+            variants.setdefault(r.variant, {})[r.cost] = r
+        else:
+            gaits[r.cost] = r
+    # second starts (the costs are not convex; the better local optimum is kept): the costs
+    # that need more than the spring from the c_loss optimum, each other height from the drop
+    # and from the apex height's optimum
+    jobs = []
+    if "loss" in gaits:
+        jobs += [(s, c, s.apex, gaits["loss"].values, "", "c_loss optimum")
+                 for c in ("mech", "el", "peak")]
+    heights = [h for h in s.heights if not np.isclose(h, s.apex)]
+    jobs += [(s, c, h, x, "", start) for h in heights for c in SWEEP_COSTS if c in gaits
+             for x, start in ((None, "drop"), (gaits[c].values, f"the {s.apex} optimum"))]
+    tried: dict[tuple[str, float], list] = {}
+    for r in analysis.sweep(_attempt, jobs, processes, "seed 004 restarts"):
+        key = (r.cost, r.apex) if isinstance(r, Gait) else (r[0], r[1])
+        tried.setdefault(key, []).append(r)
+    by_height: dict[float, dict[str, Gait]] = {}
+    for (c, h), results in tried.items():
+        solved = [x for x in results if isinstance(x, Gait)]
+        if np.isclose(h, s.apex) and c in gaits:
+            solved.append(gaits[c])
+        if solved:
+            best = min(solved, key=lambda x: x.objective)
+            if np.isclose(h, s.apex):
+                gaits[c] = best
+            else:
+                by_height.setdefault(h, {})[c] = best
+        else:
+            failures.extend(results)
+    by_height[s.apex] = {c: gaits[c] for c in SWEEP_COSTS if c in gaits}
+    return Seed004Results(s, gaits, dict(sorted(by_height.items())), variants, failures)
+
+
+# -- what the findings read off a gait ------------------------------------------------------
+def body_weight(mech: Mechanism) -> float:
+    """``m_mb g``: the weight the leg spring carries (everything above the leg joint)."""
+    model = mech.model
+    leg = model.getJointId(LEG)
+    below = sum(model.inertias[j].mass for j in range(1, model.njoints)
+                if j == leg or leg in model.supports[j].tolist())
+    return float((pin.computeTotalMass(model) - below) * -model.gravity.linear[2])
+
+
+@dataclass(frozen=True)
+class LossAnalysis:
+    """Eq. 16-18 on a gait: the active acceleration and the analytical optimum.
+
+    Attributes:
+        mean_force: ``F̄_mot``, the motor force's stride average [m0 g].
+        weight: ``m_mb g`` [m0 g] (the impulse balance says ``F̄_mot = m_mb g``).
+        sigma: ``σ(ü_act)``, the RMS of the active acceleration [g].
+        max_speed: Eq. 17's ``u̇_max = √(j_unsc σ / (m_mb g))`` [√(g l0)].
+        loss: Eq. 18's ``c_loss = 2 T m_mb g σ j_unsc / P_max`` [m0 g l0].
+        active: ``ü_act`` at the re-simulation's samples [g].
+    """
+
+    mean_force: float
+    weight: float
+    sigma: float
+    max_speed: float
+    loss: float
+    active: np.ndarray
+
+
+def loss_analysis(g: Gait, rho: float, mech: Mechanism) -> LossAnalysis:
+    """Eq. 16-18 on a gait's re-simulation, on the gait's copper-loss-optimal transmission."""
+    duty = g.duty()
+    motor = scaling().motor(rho, g.speeds["loss"])
+    force = motor.motor_force(duty.load, duty.acceleration)
+    period = float(duty.weights.sum())
+    mean = float(duty.weights @ force) / period
+    j = motor.inertia
+    active = (force - mean) * motor.max_speed**2 / j
+    sigma = float(np.sqrt(duty.weights @ active**2 / period))
+    weight = body_weight(mech)
+    return LossAnalysis(mean, weight, sigma, float(np.sqrt(j * sigma / weight)),
+                        2 * period * weight * sigma * j / motor.peak_power, active)
+
+
+def stance_window(g: Gait, first: bool = True) -> np.ndarray:
+    """The re-simulation's samples in the first (or second) half of stance."""
+    td, lo = np.cumsum(g.durations)[:2]
+    mid = 0.5 * (td + lo)
+    return (g.sim.t >= td) & (g.sim.t <= mid) if first else (g.sim.t >= mid) & (g.sim.t <= lo)
+
+
+def idle_share(g: Gait) -> float:
+    """``max |u̇|`` in the first half of stance over ``max |u̇|`` over the stride."""
+    speed = np.abs(g.duty().speed)
+    return float(speed[stance_window(g)].max() / speed.max())
+
+
+def negative_share(g: Gait) -> float:
+    """The motor's negative work ``∫ min(F_l u̇, 0) dt`` over its positive work (magnitude)."""
+    d = g.duty()
+    power = d.load * d.speed
+    return float(-(d.weights @ np.minimum(power, 0.0)) / (d.weights @ np.maximum(power, 0.0)))
+
+
+# -- findings -------------------------------------------------------------------------------
+#: Relative tolerances of a number against the seed's: agree within the first, partly within
+#: the second.
+NUMBER_TOL = (0.25, 0.5)
+#: Tolerance of an analytical estimate (Eq. 17, 18) against the numerical optimum.
+ANALYTIC_TOL = (0.05, 0.2)
+#: Agreement of the optimiser's cost with the re-simulation's (relative) and the periodicity
+#: of the re-simulation [l0, √(g l0)].
+RESIM_TOL = (1e-3, 1e-3)
+
+
+def relative_verdict(value: float, target: float, tol: tuple[float, float]) -> str:
+    """``agree`` within ``tol[0]`` of ``target`` (relative), ``partly`` within ``tol[1]``."""
+    err = abs(value / target - 1)
+    return "agree" if err <= tol[0] else "partly" if err <= tol[1] else "disagree"
+
+
+def _criterion(target: float, tol: tuple[float, float]) -> str:
+    return (f"Criterion: within {100 * tol[0]:.0f} % of the seed's {target:g} (partly within "
+            f"{100 * tol[1]:.0f} %).")
+
+
+def _by_cost(r: Seed004Results, fn, fmt: str = ".3g") -> str:
+    return ", ".join(f"{LABELS[c]} {fn(g):{fmt}}" for c, g in r.gaits.items())
+
+
+def _missing(r: Seed004Results, *costs: str) -> list[str]:
+    return [LABELS[c] for c in costs if c not in r.gaits]
+
+
+def _unsolved(claim: str, missing: list[str]) -> Finding:
+    return Finding(claim, f"The optimum of {', '.join(missing)} was not found (see the "
+                   "failures).", "n/a", "IPOPT did not converge from the seed's guess.")
+
+
+def findings(r: Seed004Results) -> list[Finding]:
+    """The findings table, each row decided by a stated criterion."""
+    s, g = r.settings, r.gaits
+    mech = load("sea_hopper_1d")
+    rows: list[Finding] = []
+    claim = ("Direct collocation with a second-order integration law finds periodic hopping "
+             "gaits for every cost from the seed's guess (the robot dropped from the apex, "
+             "motor at rest).")
+    if g:
+        own = {c: abs(x.objective / x.costs[c] - 1) for c, x in g.items()}
+        worst_p = max(x.periodicity for x in g.values())
+        worst_e = max(x.event_error for x in g.values())
+        extra = [f"{LABELS[c]} ({', '.join(e.name for e in x.sim.events)})"
+                 for c, x in g.items() if len(x.sim.events) != 2]
+        ok = (not r.failures and not extra and max(own.values()) <= RESIM_TOL[0]
+              and worst_p <= RESIM_TOL[1])
+        rows.append(Finding(
+            claim,
+            f"Hermite–Simpson, {s.nodes} intervals per phase, {s.terms} Fourier pairs: "
+            + "; ".join(f"{LABELS[c]} {x.iterations} iterations, {x.wall_time:.1f} s"
+                        + (f" (best from the {x.start})" if x.start != "drop" else "")
+                        for c, x in g.items())
+            + f". Re-simulated by simulate_hybrid (RK4, dt = {s.dt}) from each apex under its "
+            "own motor motion: the optimiser's cost against the simulation's "
+            + ", ".join(f"{LABELS[c]} {e:.1e}" for c, e in own.items())
+            + f" (relative); state after one period within {worst_p:.1e} of the start"
+            + (f"; events within {worst_e:.1e} of the phase ends" if not extra else
+               f"; the simulation leaves the optimiser's phases: {'; '.join(extra)}")
+            + (f"; not converged: {r.failures}" if r.failures else "") + ".",
+            "agree" if ok else "partly" if g else "disagree",
+            f"Criterion: every solve converges, and each optimum is a gait of the hybrid "
+            f"dynamics: its cost to {RESIM_TOL[0]:g} (relative) and its period to "
+            f"{RESIM_TOL[1]:g} on re-simulation.",
+        ))
+    # c_F2: momentum through the foot
+    claim = ("c_F2 transfers 83 % of the momentum gravity induces to the foot, where the "
+             "touchdown collision eliminates it.")
+    if "F2" in g:
+        share = g["F2"].momentum_share
+        free = r.variants.get(FREE_STROKE, {}).get("F2")
+        shares = [share] + ([free.momentum_share] if free else [])
+        bounds = "; ".join(g["F2"].at_bounds) or "none"
+        rows.append(Finding(
+            claim,
+            f"Touchdown impulse over m0 g T: {_by_cost(r, lambda x: 100 * x.momentum_share, '.1f')}"
+            f" (%); the c_F2 optimum presses on: {bounds}."
+            + (f" With the leg free to extend (1 l0): {100 * free.momentum_share:.1f} %, "
+               f"c_F2 {free.objective:.3g} against {g['F2'].objective:.3g}, pressing on: "
+               f"{'; '.join(free.at_bounds) or 'none'}." if free else ""),
+            "agree" if min(abs(x - 0.83) for x in shares) <= 0.05 else
+            "partly" if max(shares) >= 0.5 else "disagree",
+            "Criterion: a c_F2 optimum's share within 5 percentage points of 83 % (partly: at "
+            "least half of the momentum through the foot, the strategy the seed describes). "
+            "The impulse is pinleg's impact map at the re-simulated touchdown. The share is "
+            "set by what bounds the strategy: the leg's stroke, then the shortest stance "
+            "allowed; the seed states neither.",
+        ))
+        others = [x for c, x in g.items() if c != "F2"]
+        peak_acc = {c: float(np.abs(x.duty().acceleration).max()) for c, x in g.items()}
+        worse = [peak_acc["F2"] >= 2 * max(peak_acc[x.cost] for x in others),
+                 g["F2"].collision_loss >= 2 * max(x.collision_loss for x in others)]
+        rows.append(Finding(
+            "c_F2 produces very large actuator accelerations and high collision losses.",
+            f"Peak |ü|: {_by_cost(r, lambda x: np.abs(x.duty().acceleration).max())}; kinetic "
+            f"energy lost at touchdown: {_by_cost(r, lambda x: x.collision_loss)}.",
+            "agree" if all(worse) else "partly" if any(worse) else "disagree",
+            "Criterion: both at least twice every other gait's (partly: one of them).",
+        ))
+    else:
+        rows.append(_unsolved(claim, ["c_F2"]))
+    # Eq. 17-18 against the numerical c_loss optimum
+    if "loss" in g:
+        a = loss_analysis(g["loss"], s.rho, mech)
+        v_opt, c_opt = g["loss"].max_speed or float("nan"), g["loss"].objective
+        rows.append(Finding(
+            "Eq. 17: the optimal transmission of c_loss is u̇_max = √(j_unsc σ(ü_act) / m_mb g).",
+            f"On the c_loss optimum: F̄_mot = {a.mean_force:.4f} against m_mb g = {a.weight:.4f} "
+            f"(the impulse balance), σ(ü_act) = {a.sigma:.4f}; Eq. 17 gives u̇_max = "
+            f"{a.max_speed:.4f}, the optimiser {v_opt:.4f}.",
+            relative_verdict(a.max_speed, v_opt, ANALYTIC_TOL),
+            f"Criterion: within {100 * ANALYTIC_TOL[0]:.0f} % (partly "
+            f"{100 * ANALYTIC_TOL[1]:.0f} %). Eq. 17 treats ü_act as fixed while the "
+            "transmission changes; the exact optimum of a fixed motion is v⁴ = j² ∫ü² / ∫F_l².",
+        ))
+        rows.append(Finding(
+            "Eq. 18: c_loss = 2 T m_mb g σ(ü_act) j_unsc / P_max.",
+            f"Eq. 18 gives {a.loss:.4f}; the optimiser {c_opt:.4f} (T = {g['loss'].period:.3f}).",
+            relative_verdict(a.loss, c_opt, ANALYTIC_TOL),
+            f"Criterion: within {100 * ANALYTIC_TOL[0]:.0f} % (partly "
+            f"{100 * ANALYTIC_TOL[1]:.0f} %).",
+        ))
+    else:
+        rows.append(_unsolved("Eq. 17-18: the analytical c_loss optimum.", ["c_loss"]))
+    # c_mech: motionless in the first half of stance, no negative work; damping ordering
+    if not _missing(r, "mech", "loss", "el"):
+        idle = idle_share(g["mech"])
+        rows.append(Finding(
+            "Under c_mech the actuator remains motionless during the first half of stance and "
+            "extends in the second; under c_loss its motion spreads over the stride.",
+            "max |u̇| in the first half of stance over the stride's: "
+            + _by_cost(r, idle_share, ".2f") + ".",
+            "agree" if idle <= 0.1 and idle_share(g["loss"]) > 0.1 else
+            "partly" if idle <= 0.25 else "disagree",
+            "Criterion: c_mech's ratio ≤ 0.1 and c_loss's above it (partly: c_mech's ≤ 0.25).",
+        ))
+        neg = negative_share(g["mech"])
+        rows.append(Finding(
+            "c_mech avoids negative actuator work entirely.",
+            "Negative over positive work of F_l u̇: " + _by_cost(r, negative_share, ".1e") + ".",
+            "agree" if neg <= 0.01 else "partly" if neg <= 0.05 else "disagree",
+            "Criterion: c_mech's ratio ≤ 1 % (partly ≤ 5 %).",
+        ))
+        d = {c: g[c].damping_loss for c in ("mech", "el", "loss")}
+        order = d["mech"] <= d["el"] <= d["loss"]
+        rows.append(Finding(
+            "Damping losses are smallest under c_mech; c_el is a trade-off between c_loss and "
+            "c_mech.",
+            "Leg damper's dissipation per stride: " + _by_cost(r, lambda x: x.damping_loss) + ".",
+            "agree" if order else "partly" if d["mech"] == min(d.values()) else "disagree",
+            "Criterion: c_mech ≤ c_el ≤ c_loss (partly: c_mech's the smallest only).",
+        ))
+        ratio = g["loss"].objective / g["mech"].objective
+        rows.append(Finding(
+            "Thermal losses are about 15 % of the positive mechanical work, each cost "
+            "optimised separately: they do not dominate.",
+            f"c_loss of its optimum {g['loss'].objective:.4f}, c_mech of its optimum "
+            f"{g['mech'].objective:.4f}: {100 * ratio:.1f} %.",
+            relative_verdict(ratio, 0.15, NUMBER_TOL),
+            _criterion(0.15, NUMBER_TOL) + (" Thermal losses stay below the mechanical work."
+                                            if ratio < 1 else ""),
+        ))
+        excess = g["el"].objective / g["mech"].objective - 1
+        rows.append(Finding(
+            "c_el exceeds c_mech by about 55 %.",
+            f"c_el of its optimum {g['el'].objective:.4f} against c_mech's "
+            f"{g['mech'].objective:.4f}: +{100 * excess:.0f} %.",
+            relative_verdict(excess, 0.55, NUMBER_TOL), _criterion(0.55, NUMBER_TOL),
+        ))
+    if not _missing(r, "peak", "el"):
+        rho, rho_el = g["peak"].objective, g["el"].costs["peak"]
+        rows.append(Finding(
+            "c_peak reduces the motor to ρ_mot = 0.145.",
+            f"ρ_mot = {rho:.3f} (u̇_max {g['peak'].max_speed:.3f}); the smallest motor of "
+            f"the re-simulated gait {g['peak'].costs['peak']:.3f}; the optimum presses on: "
+            f"{'; '.join(g['peak'].at_bounds) or 'none'}.",
+            relative_verdict(rho, 0.145, NUMBER_TOL), _criterion(0.145, NUMBER_TOL),
+        ))
+        rows.append(Finding(
+            "The c_el gait needs ρ_mot = 0.681, 4.7 times c_peak's.",
+            f"The smallest motor for the c_el gait (transmission re-optimised): ρ_mot = "
+            f"{rho_el:.3f}, {rho_el / rho:.2f}× c_peak's.",
+            relative_verdict(rho_el / rho, 4.7, NUMBER_TOL), _criterion(4.7, NUMBER_TOL),
+        ))
+    other = r.variants.get(ROBOT_DAMPING, {})
+    if not _missing(r, "loss", "mech", "el") and all(c in other for c in ("loss", "mech", "el")):
+        def energy_ratios(x: dict[str, Gait]) -> tuple[float, float]:
+            return (x["loss"].objective / x["mech"].objective,
+                    x["el"].objective / x["mech"].objective - 1)
+
+        here, there = energy_ratios(g), energy_ratios(other)
+        closer = all(abs(a / t - 1) < abs(b / t - 1)
+                     for a, b, t in zip(here, there, (0.15, 0.55), strict=True))
+        rows.append(Finding(
+            "Table I: the leg spring's damping ratio ζ_l = 0.2 (the seed does not say which "
+            "mass it refers to).",
+            f"Referred to the lower leg (b = {g['mech'].spring.damping:.3f}, pinleg's "
+            f"description): c_loss/c_mech {100 * here[0]:.0f} %, c_el − c_mech "
+            f"+{100 * here[1]:.0f} %"
+            + (f", ρ_mot {g['peak'].objective:.3f}" if "peak" in g else "")
+            + f". Referred to the whole robot (b = {other['mech'].spring.damping:.3f}): "
+            f"{100 * there[0]:.0f} %, +{100 * there[1]:.0f} %"
+            + (f", ρ_mot {other['peak'].objective:.3f}" if "peak" in other else "") + ".",
+            "agree" if closer else "disagree",
+            "Criterion: the description's reading is the closer one to the seed's 15 % and "
+            "+55 % on both ratios. The damper dissipates most of the mechanical work, so its "
+            "reading moves every energy number.",
+        ))
+    # Fig. 7: the cross-evaluation
+    if g:
+        own_best = {c: min(g, key=lambda a: g[a].costs[c]) for c in g}
+        wrong = [c for c, best in own_best.items() if best != c and
+                 g[c].costs[c] > 1.001 * g[best].costs[c]]
+        rows.append(Finding(
+            "Fig. 7: each gait evaluated under every cost (the transmission, for c_peak the "
+            "motor, chosen per gait and cost); the gaits differ widely.",
+            "Cost of each gait (rows: optimised for) under each cost: " + "; ".join(
+                f"{LABELS[a]}: " + ", ".join(f"{LABELS[c]} {g[a].costs[c]:.3g}" for c in g)
+                for a in g) + ".",
+            "agree" if not wrong else "partly",
+            "Criterion: under every cost its own optimum is the cheapest gait within 0.1 % "
+            "(a check that each solve found its cost's optimum)"
+            + (f"; not so for {', '.join(LABELS[c] for c in wrong)}." if wrong else "."),
+        ))
+        speeds = {c: g[c].speeds[c] for c in ("loss", "el", "peak") if c in g}
+        if len(speeds) >= 2:
+            spread = max(speeds.values()) / min(speeds.values())
+            rows.append(Finding(
+                "The optimal transmissions differ by a factor of two between cost functions.",
+                "1-D leg, each gait under its own cost: "
+                + ", ".join(f"{LABELS[c]} u̇_max {v:.3f}" for c, v in speeds.items())
+                + f": {spread:.2f}× from the slowest to the fastest.",
+                relative_verdict(spread, 2.0, NUMBER_TOL),
+                _criterion(2.0, NUMBER_TOL) + " The seed's factor comes from the 2-D runner's "
+                "hip, which pinleg does not study yet.",
+            ))
+    heights = {h: x for h, x in r.sweep.items() if "el" in x and "mech" in x}
+    if len(heights) >= 2:
+        ratios = {h: x["el"].objective / x["mech"].objective for h, x in heights.items()}
+        spread = max(ratios.values()) / min(ratios.values())
+        rows.append(Finding(
+            "The ratio of electrical to mechanical energy is nearly constant over hopping "
+            "heights 1.1 to 1.3.",
+            "c_el/c_mech (each optimised): "
+            + ", ".join(f"{h:g}: {v:.3f}" for h, v in ratios.items())
+            + f"; largest over smallest {spread:.3f}.",
+            "agree" if spread <= 1.1 else "partly" if spread <= 1.25 else "disagree",
+            "Criterion: the ratio varies by at most 10 % (partly 25 %).",
+        ))
+    for claim in ("In 2-D running at ẋ = 1 the costs rise 2.5-fold over in-place hopping, "
+                  "mostly from the prismatic leg.",
+                  "In 2-D the mechanical losses almost double (damping, leg compression speed "
+                  "+50 %).",
+                  "In 2-D only c_loss stores energy in the hip spring (pitching over 0.15 rad)."):
+        rows.append(Finding(claim, "Not measured.", "n/a",
+                            "pinleg does not yet run the 2-D runner (rolling foot in "
+                            "collocation, hip spring): seed 004's 2-D half is still open."))
+    return rows
+
+
+# -- figures, data, animation ---------------------------------------------------------------
+def _stride(ax, g: Gait, y: np.ndarray, label: str) -> None:
+    """Plot over the stride t/T, marking touchdown and lift-off on the curve."""
+    x = g.sim.t / g.period
+    (line,) = ax.plot(x, y, lw=1.0, label=label)
+    for e in g.sim.events:
+        k = int(np.searchsorted(g.sim.t, e.t))
+        ax.plot(x[k], y[k], "|", color=line.get_color(), ms=10)
+
+
+def write(r: Seed004Results, out: Path) -> list[Path]:
+    """Figures (the seed's Fig. 2-5 and 7 for the 1-D hop, the height sweep), data, findings."""
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    files: list[Path] = []
+    mech = load("sea_hopper_1d")
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)
+    for c, g in r.gaits.items():
+        d = g.duty()
+        u, ud, _ = g.motion(g.sim.t)
+        _stride(axes[0, 0], g, u, LABELS[c])
+        if c != "F2":
+            _stride(axes[0, 1], g, loss_analysis(g, r.settings.rho, mech).active, LABELS[c])
+        _stride(axes[1, 0], g, g.spring.damping_loss(g.sim.v[:, 1], ud), LABELS[c])
+        _stride(axes[1, 1], g, d.load * d.speed, LABELS[c])
+    for ax, name in zip(axes.flat, ("motor position u [l0] (Fig. 4a)",
+                                    "active acceleration ü_act [g] (Fig. 3)",
+                                    "damping loss b (u̇ − l̇)² [m0 g √(g l0)] (Fig. 4b)",
+                                    "motor power F_l u̇ [m0 g √(g l0)] (Fig. 5)"), strict=True):
+        ax.set_title(name, fontsize=9)
+        ax.legend(fontsize=7)
+    for ax in axes[1]:
+        ax.set_xlabel("t / T (apex to apex; ticks: touchdown, lift-off)")
+    save_figure(fig, out / "hop_profiles.png", files)
+    names = list(r.gaits)
+    if names:
+        values = np.array([[r.gaits[a].costs[c] for c in COSTS] for a in names])
+        rel = values / values.min(axis=0)
+        fig, ax = plt.subplots(figsize=(7, 4.2))
+        ax.imshow(np.log(rel), cmap="viridis_r", aspect="auto")
+        for i, a in enumerate(names):
+            for j, c in enumerate(COSTS):
+                speed = r.gaits[a].speeds.get(c)
+                ax.text(j, i, f"{values[i, j]:.3g}" + (f"\n({speed:.2f})" if speed else ""),
+                        ha="center", va="center", fontsize=7,
+                        color="white" if rel[i, j] > 2 else "black")
+        ax.set_xticks(range(len(COSTS)), [LABELS[c] for c in COSTS])
+        ax.set_yticks(range(len(names)), [f"optimised for {LABELS[a]}" for a in names])
+        ax.set_title("Fig. 7, 1-D: each gait under each cost (u̇_max)", fontsize=9)
+        save_figure(fig, out / "cross_evaluation.png", files)
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    hs = [h for h, x in r.sweep.items() if "el" in x and "mech" in x]
+    ax.plot(hs, [r.sweep[h]["el"].objective / r.sweep[h]["mech"].objective for h in hs], "o-",
+            label="c_el / c_mech")
+    ax.plot([h for h in hs if "loss" in r.sweep[h]],
+            [r.sweep[h]["loss"].objective / r.sweep[h]["mech"].objective for h in hs
+             if "loss" in r.sweep[h]], "s-", label="c_loss / c_mech")
+    ax.set_xlabel("hopping height [l0]")
+    ax.legend(fontsize=7)
+    save_figure(fig, out / "heights.png", files)
+    arrays: dict[str, np.ndarray] = {"costs": np.array(COSTS)}
+    for c, g in r.gaits.items():
+        arrays[f"{c}_t"], arrays[f"{c}_q"], arrays[f"{c}_v"] = g.sim.t, g.sim.q, g.sim.v
+        arrays[f"{c}_force"] = g.sim.tau_act[:, 0]
+        arrays[f"{c}_fourier"] = np.column_stack([g.motion.sine, g.motion.cosine])
+        arrays[f"{c}_durations"] = g.durations
+        arrays[f"{c}_evaluated"] = np.array([g.costs[k] for k in COSTS])
+    return save_results(out, "seed004", arrays, findings(r), files)
+
+
+def animation(r: Seed004Results) -> Animation | None:
+    """Three strides of the c_el hop (the seed's most faithful energy cost)."""
+    g = r.gaits.get("el") or next(iter(r.gaits.values()), None)
+    if g is None:
+        return None
+    dt = 1.0 / 60.0
+    times = np.arange(0.0, g.period, dt)
+    idx = g.sim.at(times)
+    q = np.tile(g.sim.q[idx], (3, 1))
+    stance = np.tile(g.sim.mode[idx] == "stance", 3)
+    return Animation("sea_hopper_1d", q, dt, stance={"foot": stance},
+                     tau_act=np.tile(g.sim.tau_act[idx], (3, 1)))
+
+
+STUDY = Study("seed004", "004", "sea_hopper", *describe(__doc__), settings=Settings,
+              run=run, write=write, findings=findings, animation=animation)
