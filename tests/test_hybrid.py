@@ -300,3 +300,35 @@ def dropped_planar(m, height):
     q = m.q0.copy()
     q[1] += height - min(kin.foot_position(m, q, f)[2] for f in m.feet)
     return q
+
+
+def test_a_round_foot_lands_rolls_and_lifts_off():
+    """Seed 004's 2-D hopper running into a rolling stance: modes may hold RollingContacts.
+    The touchdown stops the contact point (J v⁺ = 0), the foot's centre stays r above the
+    ground while it rolls on (it moves; no anchor holds it), and the spring throws the robot
+    off again."""
+    import pinleg
+
+    m = pinleg.load("sea_hopper")
+    r = 0.05
+    foot = dyn.RollingContact("foot", r)
+    law = dyn.series_elastic_law(m, {a: dyn.FourierMotion.rest(1.0) for a in m.actuators})
+    modes = {
+        "flight": dyn.Mode((), (dyn.Transition("touchdown", dyn.foot_height(m, "foot", r),
+                                               "stance", dyn.impact_reset(m, [foot])),)),
+        "stance": dyn.Mode((foot,), (dyn.Transition(
+            "liftoff", dyn.normal_force(m, "foot", [foot], law), "flight"),)),
+    }
+    q0 = m.q0.copy()
+    q0[1] = 0.1  # 0.1 above touchdown
+    v0 = np.zeros(m.nv)
+    v0[0] = 1.0  # running forward
+    sim = dyn.simulate_hybrid(m, modes, "flight", q0, v0, 1.5, 1e-3, law, max_events=2)
+    assert [e.name for e in sim.events][:2] == ["touchdown", "liftoff"]
+    td = sim.events[0]
+    rows, _ = dyn.constraint_rows(m, td.q_plus, np.zeros(m.nv), [foot])
+    assert np.abs(rows @ td.v_plus).max() <= 1e-10
+    stance = sim.mode == "stance"
+    centre = np.array([kin.foot_position(m, q, "foot") for q in sim.q[stance]])
+    assert np.abs(centre[:, 2] - r).max() <= 1e-6
+    assert np.ptp(centre[:, 0]) > 0.01  # it rolled forward

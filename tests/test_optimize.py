@@ -22,20 +22,23 @@ def fd(f, x, h=1e-6):
 
 
 @pytest.mark.parametrize(
-    "name",
+    ("name", "roll"),
     [
-        "ostrich_leg",
-        "hybrid_quadruped_leg",
-        "demirel_leg",
-        "parallel_ankle",
-        "three_link_biped_floating",
+        ("ostrich_leg", 0.0),
+        ("hybrid_quadruped_leg", 0.0),
+        ("demirel_leg", 0.0),
+        ("parallel_ankle", 0.0),
+        ("three_link_biped_floating", 0.0),
+        ("sea_hopper", 0.05),  # a round foot rolling on the ground (seed 004, Eq. 2)
     ],
 )
-def test_kinematic_and_dynamic_derivatives_match_finite_differences(name, rng):
+def test_kinematic_and_dynamic_derivatives_match_finite_differences(name, roll, rng):
     """Every piece against central differences, loops and a foot against a world point."""
     m = mech(name)
     world = d.Point(0, pin.SE3(np.eye(3), np.array([0.1, 0.2, 0.3])))
-    pts = d.Points(m, d.loop_points(m) + [(d.foot_point(m, m.feet[0]), world)])
+    foot = d.foot_point(m, m.feet[0])
+    foot = d.Point(foot.joint, foot.placement, roll)
+    pts = d.Points(m, d.loop_points(m) + [(foot, world)])
     q = m.q0 + 0.1 * rng.normal(size=m.nq)
     v, a = rng.normal(size=m.nv), rng.normal(size=m.nv)
     f = rng.normal(size=pts.size)
@@ -744,3 +747,50 @@ def test_shooting_redesigns_the_curves_for_the_pd_closed_loop():
     assert abs(event.t - tr["t"][-1]) <= 1e-4
     start = np.concatenate([tr["q"][0][1:], tr["v"][0]])
     assert np.abs(np.concatenate([event.q_plus[1:], event.v_plus]) - start).max() <= 1e-3
+
+
+def test_a_rolling_foot_in_collocation_is_the_dynamics_rolling_contact(rng):
+    """seed 004's round foot (Eq. 2) in a transcription: at a rolled stance state the node's
+    equations of motion, position, velocity and acceleration rows vanish at the accelerations
+    and ground force of forward_dynamics with the same RollingContact."""
+    import pinleg
+
+    m = pinleg.load("sea_hopper")
+    r = 0.05
+    foot = dyn.RollingContact("foot", r)
+    q = m.q0.copy()
+    q[2:] = [0.1, -0.25, -0.05]  # pitch, hip, leg: the leg turned and compressed
+    data = m.model.createData()
+    fid = m.model.getFrameId("foot")
+
+    def centre(q):
+        pin.framesForwardKinematics(m.model, data, q)
+        return data.oMf[fid]
+
+    q[1] += r - centre(q).translation[2]  # the centre r above the ground
+    rot = centre(q).rotation
+    q[0] -= centre(q).translation[0] - r * np.arctan2(rot[0, 2], rot[2, 2])  # contact at x = 0
+    rows, _ = dyn.constraint_rows(m, q, np.zeros(m.nv), [foot])
+    basis = np.linalg.svd(rows)[2][np.linalg.matrix_rank(rows):].T
+    v = basis @ rng.normal(size=basis.shape[1])
+    tau = rng.normal(size=m.n_act)
+    fd = dyn.forward_dynamics(m, q, v, tau, [foot])
+    t = opt.Transcription(m, [opt.Phase("stance", ("foot",), 1)], rolling={"foot": r})
+    p, pv = t.problem, t.vars["stance"]
+    _, axes = pv.foot_rows["foot"]
+    for k in range(len(pv.q)):
+        for var, value in ((pv.q[k], q), (pv.v[k], v), (pv.a[k], fd.a), (pv.tau[k], tau),
+                           (pv.forces[k], fd.contact_forces[0][axes])):
+            p.set_bounds(var, -np.inf, np.inf)
+            p.set_guess(var, value)
+    x = p.guess
+    checked = 0
+    for c in p.constraints:
+        if c.name.split(".")[-1] in ("dynamics", "position", "velocity", "acceleration"):
+            val = np.ravel(c.fn(*[x[b.index].reshape(b.shape) for b in c.blocks])[0])
+            assert np.abs(val).max() <= 1e-9, (c.name, val)
+            checked += 1
+    assert checked >= 8
+    with pytest.raises(UnsupportedModel, match="x-z plane"):
+        opt.Transcription(mech("hybrid_quadruped_leg"), [opt.Phase("s", (), 1)],
+                          rolling={mech("hybrid_quadruped_leg").feet[0]: 0.02})

@@ -48,15 +48,16 @@ row) are dropped once per phase at the mechanism's reference posture by a pivote
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
 import scipy.linalg
 
+from pinleg.dynamics.forward import RollingContact
 from pinleg.dynamics.impact import impact
-from pinleg.exceptions import InvalidInput, LoopNotClosed, UnknownName
+from pinleg.exceptions import InvalidInput, LoopNotClosed, UnknownName, UnsupportedModel
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.linalg import RANK_RTOL
 from pinleg.optimize.derivatives import (
@@ -173,6 +174,17 @@ def _independent(jac: np.ndarray) -> np.ndarray:
 
 
 # The integration rules as defects ``Σ (c + d h) x`` over terms ``(x, c, d)`` (``ẋ = y``).
+def _check_planar(mech: Mechanism, foot: str) -> None:
+    """Refuse a rolling foot whose frame leaves the x-z plane (its roll is about y only)."""
+    model = mech.model
+    data = model.createData()
+    frame = model.getFrameId(foot)
+    jac = pin.computeFrameJacobian(model, data, mech.q0, frame, pin.LOCAL_WORLD_ALIGNED)
+    if np.abs(jac[[1, 3, 5]]).max() > 1e-12:
+        raise UnsupportedModel(mech.name, "a rolling foot",
+                               f"foot {foot!r} does not move in the x-z plane alone")
+
+
 def _trapezoidal(x0: Var, x1: Var, y0: Var, y1: Var) -> list[tuple[Var, float, float]]:
     """``x₁ − x₀ − h/2 (y₀ + y₁)``."""
     return [(x1, 1.0, 0.0), (x0, -1.0, 0.0), (y0, 0.0, -0.5), (y1, 0.0, -0.5)]
@@ -205,6 +217,15 @@ class Transcription:
             or ``None`` (an open gait).
         free: Coordinates the cycle does not repeat (``"base_x"``: the gait moves on).
         method: ``"trapezoidal"`` or ``"hermite-simpson"`` (see the module).
+        rolling: Round feet ``{foot: radius}`` [m] that roll without slipping on the level
+            ground about the world ``y`` axis (seed 004's Eq. 2, planar models in x-z): the
+            foot's frame is the centre, held ``radius`` above the ground, and its x row is
+            the contact point's (:class:`~pinleg.optimize.derivatives.Point`); forces are
+            the ground's at the contact point, impacts stop that point (Eq. 4).
+
+    Raises:
+        UnknownName: A rolling foot the robot does not have.
+        UnsupportedModel: A rolling foot that does not move in the x-z plane.
     """
 
     def __init__(
@@ -215,8 +236,16 @@ class Transcription:
         cycle: Impact | str | None = None,
         free: Sequence[str] = (),
         method: str = "trapezoidal",
+        rolling: Mapping[str, float] | None = None,
     ):
         check_model(mech)
+        self.rolling = dict(rolling or {})
+        for foot, radius in self.rolling.items():
+            if foot not in mech.feet:
+                raise UnknownName("foot", foot, mech.feet, mech.name)
+            if not (np.isfinite(radius) and radius > 0):
+                raise InvalidInput("rolling", f"radius of {foot!r} must be > 0, got {radius}")
+            _check_planar(mech, foot)
         if method not in METHODS:
             raise InvalidInput("method", f"one of {METHODS}, got {method!r}")
         self.method = method
@@ -291,8 +320,7 @@ class Transcription:
         for f in feet:
             if f not in self.mech.feet:
                 raise UnknownName("foot", f, self.mech.feet, self.mech.name)
-        world = Point(0, pin.SE3.Identity())
-        pairs = self._loops + [(foot_point(self.mech, f), world) for f in feet]
+        pairs = self._loops + [self._foot_pair(f) for f in feet]
         full = Points(self.mech, pairs)
         rows = _independent(full.jacobian(self.mech.q0))
         pts = Points(self.mech, pairs, rows)
@@ -303,6 +331,15 @@ class Transcription:
             keep = np.flatnonzero(np.isin(rows, axes))
             out[f] = (keep, rows[keep] - first - 3 * i)
         return pts, out
+
+    def _foot_pair(self, foot: str) -> tuple[Point, Point]:
+        """A held foot against the ground: its frame, or a rolling foot's centre ``r`` up."""
+        point = foot_point(self.mech, foot)
+        radius = self.rolling.get(foot, 0.0)
+        if not radius:
+            return point, Point(0, pin.SE3.Identity())
+        return (Point(point.joint, point.placement, radius),
+                Point(0, pin.SE3(np.eye(3), np.array([0.0, 0.0, radius]))))
 
     def _add_phase(self, ph: Phase, entry: Impact | str | None, prev: Phase | None) -> None:
         prob, mech, nv = self.problem, self.mech, self.nv
@@ -640,7 +677,9 @@ class Transcription:
             q = p.value(p.guess, before.q[-1])
             v = p.value(p.guess, before.v[-1])
             try:
-                res = impact(self.mech, q, v, list(rows), actuators="free")
+                feet = [RollingContact(f, self.rolling[f]) if f in self.rolling else f
+                        for f in rows]
+                res = impact(self.mech, q, v, feet, actuators="free")
             except LoopNotClosed:  # a guess that opens the loops: keep the zero guess
                 continue
             p.set_guess(vp, res.v_plus)

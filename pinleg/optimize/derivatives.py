@@ -53,10 +53,17 @@ def _skew(w: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Point:
-    """A point fixed in a joint frame (``joint == 0``: a point fixed in the world)."""
+    """A point fixed in a joint frame (``joint == 0``: a point fixed in the world).
+
+    ``roll``: the radius ``r`` of a round foot centred at the point that rolls without
+    slipping on level ground about the world ``y`` axis (a planar model in x-z): its x row is
+    then the contact point's, ``x − r φ_y`` with ``φ_y`` the frame's rotation about ``y``
+    (velocity ``ẋ − r ω_y``, seed 004's Eq. 2); the other rows stay the centre's.
+    """
 
     joint: int
     placement: pin.SE3
+    roll: float = 0.0
 
 
 class Points:
@@ -95,6 +102,10 @@ class Points:
         out = np.empty(3 * len(self.pairs))
         for k, (a, b) in enumerate(self.pairs):
             out[3 * k : 3 * k + 3] = self._world(a) - self._world(b)
+            for sign, p in ((1.0, a), (-1.0, b)):
+                if p.roll:
+                    rot = (self.data.oMi[p.joint] * p.placement).rotation
+                    out[3 * k] -= sign * p.roll * np.arctan2(rot[0, 2], rot[2, 2])
         return out[self.rows]
 
     def _world(self, p: Point) -> np.ndarray:
@@ -105,7 +116,11 @@ class Points:
     def _jac(self, p: Point) -> np.ndarray:
         if p.joint == 0:
             return np.zeros((3, self.nv))
-        return pin.getFrameJacobian(self.model, self.data, p.joint, p.placement, LWA)[:3]
+        jac = pin.getFrameJacobian(self.model, self.data, p.joint, p.placement, LWA)
+        out = jac[:3].copy()
+        if p.roll:
+            out[0] -= p.roll * jac[4]  # the contact point: ẋ − r ω_y
+        return out
 
     def jacobian(self, q: np.ndarray) -> np.ndarray:
         """``J = ∂φ/∂q``, shape ``(size, nv)``."""
@@ -127,9 +142,12 @@ class Points:
         model, data = self.model, self.data
         dq, _ = pin.getFrameVelocityDerivatives(model, data, p.joint, p.placement, pin.LOCAL)
         rot = (data.oMi[p.joint] * p.placement).rotation
-        lin = rot @ p.placement.actInv(data.v[p.joint]).linear
+        vel = p.placement.actInv(data.v[p.joint])
         j_ang = pin.getFrameJacobian(model, data, p.joint, p.placement, LWA)[3:]
-        return rot @ dq[:3] - _skew(lin) @ j_ang
+        out = rot @ dq[:3] - _skew(rot @ vel.linear) @ j_ang
+        if p.roll:  # ∂(ω_y)/∂q of the LOCAL_WORLD_ALIGNED angular velocity, likewise
+            out[0] -= p.roll * (rot @ dq[3:] - _skew(rot @ vel.angular) @ j_ang)[1]
+        return out
 
     def d_jac_times(self, q: np.ndarray, x: np.ndarray) -> np.ndarray:
         """``∂(J(q) x)/∂q``, shape ``(size, nv)``."""
@@ -182,6 +200,13 @@ class Points:
                 dq[k] += sign * (rot @ dc_q - _skew(rot @ c) @ j_ang)
                 dv[k] += sign * (rot @ dc_v)
                 da[k] += sign * (rot @ aa[:3])
+                if p.roll:  # − r ω̇_y, the world angular acceleration R α_loc
+                    alpha = rot @ acc.angular
+                    radius = sign * p.roll
+                    val[k, 0] -= radius * alpha[1]
+                    dq[k, 0] -= radius * (rot @ aq[3:] - _skew(alpha) @ j_ang)[1]
+                    dv[k, 0] -= radius * (rot @ av[3:])[1]
+                    da[k, 0] -= radius * (rot @ aa[3:])[1]
         r = self.rows
         return (
             val.ravel()[r],

@@ -8,7 +8,7 @@ import numpy as np
 
 from pinleg import kinematics as kin
 from pinleg.dynamics._common import foot_ids
-from pinleg.dynamics.forward import forward_dynamics
+from pinleg.dynamics.forward import Contact, RollingContact, forward_dynamics
 from pinleg.dynamics.hybrid.modes import GuardFn, ResetFn
 from pinleg.dynamics.impact import impact
 from pinleg.dynamics.integrate import TorqueFn, torque_law
@@ -33,13 +33,14 @@ def foot_height(mech: Mechanism, foot: str, ground: float = 0.0) -> GuardFn:
 
 
 def _ground_force(
-    mech: Mechanism, foot: str, contacts: Sequence[str], tau_act: TorqueFn | None
+    mech: Mechanism, foot: str, contacts: Sequence[Contact], tau_act: TorqueFn | None
 ) -> Callable[[float, np.ndarray, np.ndarray], np.ndarray]:
     """``(t, q, v) ->`` the ground's force on ``foot`` [N] in a phase holding ``contacts``."""
     contacts = tuple(contacts)
-    if foot not in contacts:
+    names = [c.wheel if isinstance(c, RollingContact) else c for c in contacts]
+    if foot not in names:
         raise InvalidInput("foot", f"{foot!r} is not among the contacts {contacts}")
-    index = contacts.index(foot)
+    index = names.index(foot)
     torque = torque_law(mech, tau_act)
 
     def force(t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -53,7 +54,7 @@ def _ground_force(
 def normal_force(
     mech: Mechanism,
     foot: str,
-    contacts: Sequence[str],
+    contacts: Sequence[Contact],
     tau_act: TorqueFn | None = None,
     axis: int = 2,
 ) -> GuardFn:
@@ -74,7 +75,7 @@ def normal_force(
 def friction_margin(
     mech: Mechanism,
     foot: str,
-    contacts: Sequence[str],
+    contacts: Sequence[Contact],
     mu: float,
     tau_act: TorqueFn | None = None,
 ) -> GuardFn:
@@ -98,7 +99,7 @@ def friction_margin(
 
 def impact_reset(
     mech: Mechanism,
-    contacts: Sequence[str],
+    contacts: Sequence[str | RollingContact],
     restitution: float = 0.0,
     actuators: str = "free",
     relabel: ResetFn | None = None,
@@ -106,11 +107,12 @@ def impact_reset(
     """Reset map: a rigid impact of ``contacts``, then an optional relabelling.
 
     The impact is :func:`pinleg.dynamics.impact` (perfectly inelastic by default, actuators
-    free); the relabelling, for instance seed 003's
-    relabelling of the legs (:func:`~pinleg.dynamics.linear_relabel`).
+    free; a :class:`~pinleg.dynamics.RollingContact` stops its contact point); the
+    relabelling, for instance seed 003's relabelling of the legs
+    (:func:`~pinleg.dynamics.linear_relabel`).
     """
     contacts = tuple(contacts)
-    foot_ids(mech, contacts)
+    foot_ids(mech, [c for c in contacts if isinstance(c, str)])
 
     def reset(q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         v_plus = impact(mech, q, v, contacts, restitution, actuators).v_plus

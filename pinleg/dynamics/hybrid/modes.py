@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pinleg.dynamics.forward import Contact
 from pinleg.dynamics.integrate import TorqueFn
 
 GuardFn = Callable[[float, np.ndarray, np.ndarray], float]
@@ -47,13 +48,14 @@ class Mode:
     """A continuous phase.
 
     Attributes:
-        contacts: Feet held on the ground during the phase.
+        contacts: The phase's contacts: feet held on the ground (names), round feet or
+            wheels that roll (:class:`~pinleg.dynamics.RollingContact`).
         transitions: The events that end it.
         tau_act: The phase's own torque law ``(t, q, v) -> τ_act`` (a stance controller, a
             flight controller); ``None`` uses the simulation's.
     """
 
-    contacts: tuple[str, ...] = ()
+    contacts: tuple[Contact, ...] = ()
     transitions: tuple[Transition, ...] = ()
     tau_act: TorqueFn | None = None
 

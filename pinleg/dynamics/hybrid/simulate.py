@@ -115,7 +115,8 @@ def _check_modes(mech: Mechanism, modes: Mapping[str, Mode], start: str) -> None
     if start not in modes:
         raise UnknownName("mode", start, names, mech.name)
     for name, mode in modes.items():
-        foot_ids(mech, mode.contacts)
+        foot_ids(mech, [c for c in mode.contacts if isinstance(c, str)])
+        forward_solver(mech, mode.contacts)  # rolling contacts: raises on an unknown one
         for tr in mode.transitions:
             if isinstance(tr.target, str) and tr.target not in modes:
                 raise UnknownName(f"target mode of {name}/{tr.name}", tr.target, names, mech.name)
@@ -197,7 +198,9 @@ def simulate_hybrid(
         mode = modes[name]
         law[0] = torque_law(mech, mode.tau_act if mode.tau_act is not None else tau_act)
         solver = forward_solver(mech, mode.contacts)
-        anchors = [(f, kin.foot_position(mech, q, f)) for f in mode.contacts]
+        # held feet stay where they landed; rolling ones move on by design
+        anchors = [(f, kin.foot_position(mech, q, f)) for f in mode.contacts
+                   if isinstance(f, str)]
 
         def accel(tt: float, qq: np.ndarray, vv: np.ndarray, solver=solver) -> np.ndarray:
             return solver.accelerations(qq, vv, torque(tt, qq, vv))
