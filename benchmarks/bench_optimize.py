@@ -7,12 +7,15 @@
   the curves' redesign;
 * seed 003's gait design on the hybrid zero dynamics (20 intervals, goal < 10 s), the same
   design by full-order collocation warm-started from it, and the closed-loop walk's
-  simulated steps per second (against real time).
+  simulated steps per second (against real time);
+* seed 004's hops and running stride at the study's resolution (goals: 1-D < 60 s, 2-D
+  < 5 min per optimisation), each with its re-simulation and evaluation; with ``--study``
+  the whole study.
 
 Each is solved with pinleg's Hessian (forward differences of the exact first derivatives,
 per term) and, as the baseline in the same process, IPOPT's limited-memory quasi-Newton
 Hessian. Printed: wall time, iterations, the ratio, and the cost of one Jacobian evaluation.
-Run ``python benchmarks/bench_optimize.py``. Figures, not tests.
+Run ``python benchmarks/bench_optimize.py [--study]``. Figures, not tests.
 """
 
 from __future__ import annotations
@@ -143,7 +146,33 @@ def shooting() -> None:
           f"on the zero-dynamics curves ({total:.0f} s with the setup)")
 
 
+def seed004(study: bool = False) -> None:
+    """Seed 004 at the study's resolution: each 1-D cost and the 2-D c_loss stride."""
+    from pinleg.studies import seed004 as s4
+
+    settings = s4.Settings()
+    run("seed 004 hop, c_loss", lambda: s4.hop(settings, "loss").transcription)
+    goal = {1: 60.0, 2: 300.0}
+    gaits = {}
+    for cost in s4.COSTS:
+        t0 = time.perf_counter()
+        gaits[cost] = g = s4.optimise(settings, cost)
+        total = time.perf_counter() - t0
+        print(f"  1-D {cost:5s}: solve {g.wall_time:5.1f} s ({g.iterations} iterations), "
+              f"with re-simulation {total:5.1f} s = {total / goal[1]:.2f} of the goal")
+    t0 = time.perf_counter()
+    g = s4.optimise(settings, "loss", dims=2, base=gaits["loss"])
+    total = time.perf_counter() - t0
+    print(f"  2-D loss : solve {g.wall_time:5.1f} s ({g.iterations} iterations), with "
+          f"re-simulation {total:5.1f} s = {total / goal[2]:.2f} of the goal")
+    if study:
+        t0 = time.perf_counter()
+        s4.run(settings)
+        print(f"  the whole study: {time.perf_counter() - t0:.0f} s (2 processes)")
+
+
 if __name__ == "__main__":
+    seed004("--study" in sys.argv)
     shooting()
     rules()
     run("five-bar swing", five_bar)

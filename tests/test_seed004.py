@@ -7,6 +7,7 @@ import dataclasses
 import functools
 import pickle
 
+import numpy as np
 import pytest
 
 from pinleg.exceptions import InvalidInput, OptimizationFailed
@@ -35,6 +36,9 @@ def test_every_cost_gives_a_hop_of_the_hybrid_dynamics():
     assert not r.failures and list(r.gaits) == list(seed004.COSTS)
     for c, g in r.gaits.items():
         assert g.status == 0 and g.violation <= 1e-8
+        for x in ("q", "v"):  # the optimised cycle closes: apex to apex
+            gap = g.values[f"rise[{r.settings.nodes}].{x}"] - g.values[f"fall[0].{x}"]
+            assert np.abs(gap).max() <= 1e-6, (c, x, gap)
         # c_peak rides its limits at several samples: the coarse grid resolves it worst
         assert g.periodicity <= (5e-2 if c == "peak" else 5e-3), (c, g.periodicity)
         assert g.event_error <= (1e-2 if c == "peak" else 1e-3), (c, g.event_error)
@@ -44,7 +48,7 @@ def test_every_cost_gives_a_hop_of_the_hybrid_dynamics():
         assert abs(apex - r.settings.apex) <= 1e-9
     # the transmission the optimiser chose is the fixed motion's exact optimum (closed form)
     loss = r.gaits["loss"]
-    assert abs(loss.speeds["loss"] / loss.max_speed - 1) <= 1e-3
+    assert abs(loss.speeds["loss"]["leg"] / loss.max_speed - 1) <= 1e-3
 
 
 def test_the_cross_evaluation_is_the_gaits_own_costs():
@@ -110,3 +114,28 @@ def test_bad_input_and_errors_across_processes():
     err = OptimizationFailed(2, "infeasible", 10, 0.5, None)
     back = pickle.loads(pickle.dumps(err))  # a sweep's worker hands its error back intact
     assert type(back) is OptimizationFailed and back.status == 2 and str(back) == str(err)
+
+
+@pytest.mark.slow
+def test_a_running_stride_is_a_gait_of_the_rolling_hybrid_dynamics():
+    """The 2-D runner under c_loss (coarse), built on the 1-D optimum: re-simulated on its
+    rolling foot it is periodic but for x, advances at the asked speed, its costs are the
+    optimiser's, and the foot's centre rolls at its radius over the ground in stance."""
+    from pinleg import kinematics as kin
+
+    s = seed004.Settings.quick()
+    g1 = seed004.optimise(s, "loss")
+    g2 = seed004.optimise(s, "loss", dims=2, base=g1)
+    assert g2.status == 0 and [e.name for e in g2.sim.events] == ["touchdown", "liftoff"]
+    assert g2.periodicity <= 2e-2 and g2.event_error <= 5e-3
+    assert abs(g2.costs["loss"] / g2.objective - 1) <= 5e-3
+    m = seed004.load("sea_hopper")
+    i_x = m.model.joints[m.model.getJointId("base_x")].idx_q
+    assert abs((g2.sim.q[-1, i_x] - g2.sim.q[0, i_x]) / g2.period - s.speed) <= 2e-2
+    stance = g2.sim.mode == "stance"
+    centre = np.array([kin.foot_position(m, q, "foot") for q in g2.sim.q[stance]])
+    assert np.abs(centre[:, 2] - seed004.FOOT_RADIUS).max() <= 1e-6
+    r = dataclasses.replace(results(), running={"loss": g2},
+                            settings=dataclasses.replace(s, running=True))
+    rows = seed004.running_findings(r)
+    assert rows and all(f.verdict in ("agree", "partly", "disagree") for f in rows)

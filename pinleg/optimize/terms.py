@@ -266,23 +266,32 @@ def friction_cone(t: Transcription, mu: float, phases: Sequence[str] | None = No
         add(tag, impulse, rows)
 
 
-def clearance(t: Transcription, phase: str, foot: str, height: float) -> None:
-    """The foot stays above ``height · 4 s (1 − s)`` at the interior samples [m].
+def clearance(
+    t: Transcription,
+    phase: str,
+    foot: str,
+    height: float,
+    floor: float = 0.0,
+    ends: bool = False,
+) -> None:
+    """The foot stays above ``floor + height · 4 s (1 − s)`` at the interior samples [m].
 
-    ``s = t/T``: zero at the ends, ``height`` at mid-phase.
+    ``s = t/T``: ``floor`` at the ends, ``floor + height`` at mid-phase (``floor``: a round
+    foot's radius, its centre's lowest height). ``ends``: the phase's first and last samples
+    too (a flight phase that starts at an apex).
     """
     (pv,) = _phases(t, [phase])
     if foot not in t.mech.feet:
         raise UnknownName("foot", foot, t.mech.feet, t.mech.name)
     pts = Points(t.mech, [(foot_point(t.mech, foot), Point(0, pin.SE3.Identity()))], np.array([2]))
-    for k in range(1, len(pv.q) - 1):
+    for k in range(len(pv.q)) if ends else range(1, len(pv.q) - 1):
         s = pv.fractions[k]
         t.problem.constrain(
             f"{pv.label(k)}.clearance[{foot}]",
             [pv.q[k]],
             1,
             lambda q: (pts.position(q), [pts.jacobian(q)]),
-            height * 4 * s * (1 - s),
+            floor + height * 4 * s * (1 - s),
             np.inf,
         )
 

@@ -1,4 +1,4 @@
-"""Seed 004: five cost functions for hopping on series elastic actuators (1-D in-place hopping).
+"""Seed 004: five cost functions for hopping and running on series elastic actuators.
 
 Remy, Buffinton and Siegwart excite a hopper's series elastic springs with motors that move
 as Fourier series (Eq. 11) and compare the gaits that five costs choose: ∫F_l²dt (Eq. 14), the
@@ -8,25 +8,30 @@ body and upper leg lumped): a flight-stance-flight cycle from apex to apex by He
 collocation with exact derivatives (IPOPT), the leg spring's force from the Fourier motion at
 every sample, the touchdown a perfectly inelastic impact, lift-off where the normal force
 reaches zero, each solve started from the seed's guess (the robot dropped from the apex with
-its motor at rest, simulated).
+its motor at rest, simulated), the costs that need more than the spring also from the c_loss
+optimum (the costs are not convex: the better optimum is kept).
 
-Every optimised gait is then re-simulated by simulate_hybrid from its apex under its own motor
-motion (touchdown and lift-off found as events) and evaluated on that simulation under every
-cost, the transmission (and for c_peak the motor size) chosen for each gait and cost as the
-seed's Fig. 7 does; the motor is the seed's prototype scaling (5 kg, 0.4 m, 0.6 kg of motors,
-Eq. 10) at ρ_mot = 1.
+Then the planar runner (sea_hopper) at ẋ = 1 under c_loss, c_mech and c_el, as the seed
+does: both joints behind their springs, the round foot rolling without slip in stance (Eq. 2),
+each stride started from the 1-D optimum of its cost.
 
-Reading of the seed: the hopping height is the hip's height over the ground at the apex; the
-foot rolls (Eq. 2), which in 1-D is the contact point r_foot below the foot centre, so the
-foot centre touches down at z = r_foot. The 2-D runner (ẋ = 1, hip spring, rolling foot) is
-not studied yet.
+Every optimised gait is re-simulated by simulate_hybrid from its apex under its own motor
+motions (touchdown and lift-off found as events) and evaluated on that simulation under every
+cost, the transmission (and for c_peak the motor size) chosen for each gait, actuator and
+cost as the seed's Fig. 7 does; the motor is the seed's prototype scaling (5 kg, 0.4 m, 0.6 kg
+of motors, Eq. 10) at ρ_mot = 1.
+
+Readings of the seed: the hopping height is the hip's height over the ground at the apex; in
+1-D the rolling foot is the contact point r_foot below the foot centre. The leg spring's
+damping ratio refers to the lower leg it is attached to (the study also runs the whole-robot
+reading), and c_F2 also without the leg's stroke limit (the seed states none).
 """
 
 from __future__ import annotations
 
 import dataclasses
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -37,6 +42,7 @@ from pinleg.dynamics import (
     FourierMotion,
     HybridSimulation,
     Mode,
+    RollingContact,
     Transition,
     foot_height,
     impact,
@@ -46,7 +52,6 @@ from pinleg.dynamics import (
     simulate_hybrid,
 )
 from pinleg.exceptions import InvalidInput, PinlegError
-from pinleg.kinematics import foot_position
 from pinleg.model import load
 from pinleg.model.drives import MotorDuty, MotorScaling, SeriesElastic
 from pinleg.model.mechanism import Mechanism
@@ -64,8 +69,12 @@ LABELS = {"F2": "c_F2", "loss": "c_loss", "mech": "c_mech", "el": "c_el", "peak"
 PROTOTYPE = (5.0, 0.4, 0.6)
 #: Table I: the foot's radius [l0].
 FOOT_RADIUS = 0.05
-#: The actuator the 1-D study drives.
+#: The leg's actuator (the 1-D hopper's only one).
 LEG = "leg"
+#: The robots: in-place hopping (1-D) and running (2-D).
+ROBOTS = {1: "sea_hopper_1d", 2: "sea_hopper"}
+#: The costs the seed runs in 2-D (c_peak converged too poorly, it says).
+RUNNING_COSTS = ("loss", "mech", "el")
 #: Bounds of each phase's duration [√(l0/g)].
 DURATION = (0.05, 3.0)
 #: Bounds of the optimised transmission u̇_max [√(g l0)] and motor scale ρ_mot.
@@ -84,6 +93,8 @@ class Settings:
         rho: Motor scale ρ_mot of c_loss and c_el (the seed: 1, "ample power").
         dt: Step of the re-simulations [√(l0/g)].
         mu: Friction coefficient (1-D: only unilaterality matters).
+        speed: The runner's average forward speed [√(g l0)] (the seed: 1).
+        running: Also run the 2-D runner (minutes per cost; the quick variant does not).
         extension: The leg's largest extension beyond its rest length [l0] (None: the
             description's joint limit; the seed states none).
         damping: The leg spring's damping b [m0 √(g/l0)] (None: the description's, ζ = 0.2
@@ -98,14 +109,16 @@ class Settings:
     rho: float = 1.0
     dt: float = 1e-3
     mu: float = 1.0
+    speed: float = 1.0
+    running: bool = True
     extension: float | None = None
     damping: float | None = None
     method: str = "hermite-simpson"
 
     @classmethod
     def quick(cls) -> Settings:
-        """A coarse variant: 6 intervals per phase, 3 Fourier pairs, one more height."""
-        return cls(nodes=6, terms=3, heights=(1.3,), dt=2e-3)
+        """A coarse variant: 6 intervals per phase, 3 Fourier pairs, one more height, 1-D."""
+        return cls(nodes=6, terms=3, heights=(1.3,), dt=2e-3, running=False)
 
 
 def scaling() -> MotorScaling:
@@ -114,50 +127,66 @@ def scaling() -> MotorScaling:
     return MotorScaling().normalised(m0, l0, motor_mass)
 
 
-def base_height(mech: Mechanism, apex: float) -> float:
+def base_height(mech: Mechanism, apex: float, rolling: bool = False) -> float:
     """The base coordinate at which the hip is ``apex`` over the ground.
 
-    The contact holds the foot centre at ``z = 0``: the ground under the rolling foot is
-    ``r_foot`` lower. At ``q = 0`` the hip stands at the body frame's height.
+    At ``q = 0`` the hip stands at the body frame's height and the foot touches the ground.
+    The 1-D hopper's point contact holds the foot centre at ``z = 0``, ``r_foot`` above the
+    ground under the foot (``rolling=False``); the 2-D runner's rolling foot holds it at
+    ``z = r_foot`` over the ground ``z = 0``.
     """
     model, data = mech.model, mech.data
     pin.framesForwardKinematics(model, data, pin.neutral(model))
     hip = float(data.oMf[model.getFrameId("body")].translation[2])
-    return apex - FOOT_RADIUS - hip
+    return apex - hip - (0.0 if rolling else FOOT_RADIUS)
+
+
+def _index(mech: Mechanism, joint: str) -> int:
+    """A joint's index in ``q`` (and ``v``: the models are flat)."""
+    return int(mech.model.joints[mech.model.getJointId(joint)].idx_q)
 
 
 # -- the optimal control problem ------------------------------------------------------------
 @dataclass
 class Hop:
-    """One cost's transcription of the 1-D hop.
+    """One cost's transcription of a hop (1-D, in place) or a running stride (2-D).
 
     Attributes:
-        mech: ``sea_hopper_1d``.
+        mech: ``sea_hopper_1d`` or ``sea_hopper``.
         transcription: Phases ``fall``, ``stance``, ``rise`` (continuous cycle).
         cost: One of :data:`COSTS`.
-        max_speed: The optimised transmission's block, where the cost needs one.
+        dims: 1 (in-place hopping) or 2 (running).
+        speeds: The optimised transmissions' blocks by actuator, where the cost has them.
         rho: The optimised motor scale's block (``c_peak``).
     """
 
     mech: Mechanism
     transcription: Transcription
     cost: str
-    max_speed: Var | None = None
+    dims: int = 1
+    speeds: dict[str, Var] = field(default_factory=dict)
     rho: Var | None = None
 
 
-def modes(mech: Mechanism, law) -> dict[str, Mode]:
-    """The hybrid system of the hop: flight, touchdown (inelastic), stance, lift-off."""
+def foot_contact(dims: int) -> str | RollingContact:
+    """The stance contact: the 1-D hopper's point, the 2-D runner's rolling foot (Eq. 2)."""
+    return "foot" if dims == 1 else RollingContact("foot", FOOT_RADIUS)
+
+
+def modes(mech: Mechanism, law, dims: int = 1) -> dict[str, Mode]:
+    """The hybrid system: flight, touchdown (inelastic, Eq. 3-4), stance, lift-off."""
+    foot = foot_contact(dims)
+    ground = 0.0 if dims == 1 else FOOT_RADIUS  # the foot centre's height at touchdown
     return {
-        "flight": Mode((), (Transition("touchdown", foot_height(mech, "foot"), "stance",
-                                       impact_reset(mech, ["foot"])),)),
-        "stance": Mode(("foot",), (Transition("liftoff", normal_force(mech, "foot", ["foot"], law),
-                                              "flight"),)),
+        "flight": Mode((), (Transition("touchdown", foot_height(mech, "foot", ground), "stance",
+                                       impact_reset(mech, [foot])),)),
+        "stance": Mode((foot,), (Transition("liftoff", normal_force(mech, "foot", [foot], law),
+                                            "flight"),)),
     }
 
 
 def drop(mech: Mechanism, apex: float, terms_: int, dt: float = 1e-3):
-    """The seed's guess: dropped from the apex with the motor at rest.
+    """The seed's guess: the 1-D hopper dropped from the apex with the motor at rest.
 
     The drop is simulated through touchdown into stance; at rest the motor feeds no energy,
     so the robot does not spring back to the apex: the stance guess ends at lift-off, or
@@ -185,60 +214,130 @@ def drop(mech: Mechanism, apex: float, terms_: int, dt: float = 1e-3):
     return [fall, stance, rise]
 
 
-def hop(settings: Settings, cost: str, apex: float | None = None) -> Hop:
-    """The hop's transcription under ``cost``, guessed from the seed's drop.
+def running_guess(mech: Mechanism, hop1d: Gait, speed: float):
+    """The 2-D runner's guess from a 1-D hop (the seed builds 2-D on its 1-D results).
+
+    Height and leg length as the hop's, the base moving on at ``speed``, the body level, and
+    the leg swung about the hip so the foot centre stays over its touchdown point in stance
+    (forward at touchdown, back at lift-off, swung forward again in flight).
+
+    Returns ``[(t, q, v)]`` of the fall, stance and rise, each from its own start.
+    """
+    sim = hop1d.sim
+    cuts = [0, *(np.flatnonzero(np.diff(sim.t) == 0) + 1), len(sim.t)]
+    lift = base_height(mech, 0.0, True) - base_height(load("sea_hopper_1d"), 0.0)
+    i_x, i_z, i_hip, i_leg = (_index(mech, j) for j in ("base_x", "base_z", "hip", LEG))
+    td, lo = np.cumsum(hop1d.durations)[:2]
+    half = np.arcsin(min(0.9, 0.5 * speed * (lo - td)))  # the leg's angle at touchdown
+    out = []
+    for k in range(3):
+        idx = np.arange(cuts[k], cuts[k + 1]) if k < len(cuts) - 1 else np.zeros(0, int)
+        t = sim.t[idx]
+        q = np.zeros((len(t), mech.nq))
+        q[:, i_x] = speed * t
+        q[:, i_z] = sim.q[idx, 0] + lift
+        q[:, i_leg] = sim.q[idx, 1]
+        if k == 1:
+            s = (t - td) / (lo - td)
+            angle = half * (1 - 2 * s)
+        else:  # flight: from −half at lift-off through 0 at the apex to +half at touchdown
+            s = np.where(t <= td, (t + hop1d.period - lo) / (hop1d.period - lo + td),
+                         (t - lo) / (hop1d.period - lo + td))
+            angle = half * (2 * s - 1)
+        q[:, i_hip] = angle
+        v = np.gradient(q, t, axis=0) if len(t) > 1 else np.zeros_like(q)
+        out.append((t - t[0], q, v))
+    return out
+
+
+def hop(
+    settings: Settings,
+    cost: str,
+    apex: float | None = None,
+    dims: int = 1,
+    base: Gait | None = None,
+) -> Hop:
+    """The transcription of a hop (``dims=1``) or running stride (``dims=2``) under ``cost``.
+
+    The 1-D hop is guessed from the seed's drop; the 2-D stride from ``base``, a 1-D
+    optimum (:func:`running_guess`, its leg motion and durations), and runs at
+    ``settings.speed`` on its rolling foot with both actuators behind their springs.
 
     Raises:
-        InvalidInput: An unknown cost.
+        InvalidInput: An unknown cost, a 2-D stride without a 1-D base or under a cost the
+            seed does not run in 2-D.
     """
     if cost not in COSTS:
         raise InvalidInput("cost", f"one of {COSTS}, got {cost!r}")
+    if dims == 2 and (base is None or cost not in RUNNING_COSTS):
+        raise InvalidInput("running", f"needs a 1-D optimum to start from and a cost of "
+                                      f"{RUNNING_COSTS}")
     apex = settings.apex if apex is None else apex
-    mech = load("sea_hopper_1d")
+    mech = load(ROBOTS[dims])
     if settings.damping is not None:
         drive = mech.drives[LEG]
         assert drive.spring is not None
         spring = dataclasses.replace(drive.spring, damping=settings.damping)
         mech.drives[LEG] = dataclasses.replace(drive, spring=spring)
+    rolling = dims == 2
     n = settings.nodes
     phases = [Phase("fall", (), n, DURATION), Phase("stance", ("foot",), n, DURATION),
               Phase("rise", (), n, DURATION)]
     t = Transcription(mech, phases, [Impact(("foot",)), None], cycle="continuous",
-                      method=settings.method)
-    terms.series_elastic(t, LEG, settings.terms)
+                      method=settings.method, free=["base_x"] if rolling else [],
+                      rolling={"foot": FOOT_RADIUS} if rolling else None)
+    for actuator in mech.actuators:
+        terms.series_elastic(t, actuator, settings.terms)
     p = t.problem
-    for name, (tt, q, v) in zip(t.vars, drop(mech, apex, settings.terms), strict=True):
+    if base is None:
+        guess = drop(mech, apex, settings.terms)
+    else:
+        guess = running_guess(mech, base, settings.speed)
+        p.set_guess(f"{LEG}.fourier", base.values[f"{LEG}.fourier"])
+    for name, (tt, q, v) in zip(t.vars, guess, strict=True):
         t.set_guess(name, tt, q, v)
     t.guess_impacts()
     fall, stance = t.vars["fall"], t.vars["stance"]
-    p.set_bounds(fall.v[0], 0.0, 0.0)
-    p.set_bounds(stance.forces[-1], 0.0, 0.0)  # lift-off: the normal force reaches zero
+    i_z = _index(mech, "base_z")
+    lower, upper = (b[fall.q[0].index].copy() for b in p.bounds)
+    lower[i_z] = upper[i_z] = base_height(mech, apex, rolling)
+    p.set_bounds(fall.q[0], lower, upper)
+    lower, upper = (b[fall.v[0].index].copy() for b in p.bounds)
+    lower[i_z] = upper[i_z] = 0.0  # the apex
+    p.set_bounds(fall.v[0], lower, upper)
+    _, axes = stance.foot_rows["foot"]
+    lower, upper = (b[stance.forces[-1].index].copy() for b in p.bounds)
+    lower[axes == 2] = upper[axes == 2] = 0.0  # lift-off: the normal force reaches zero
+    p.set_bounds(stance.forces[-1], lower, upper)
     terms.friction_cone(t, settings.mu)  # the ground only pushes
-    for name in ("fall", "rise"):  # the foot flies above the ground ...
-        terms.clearance(t, name, "foot", 0.0)
-    centre = float(foot_position(mech, np.zeros(mech.nq), "foot")[2])  # ... also at the apex
-    p.set_bounds(fall.q[0], np.array([base_height(mech, apex), -np.inf]),
-                 np.array([base_height(mech, apex), base_height(mech, apex) + centre]))
+    floor = FOOT_RADIUS if rolling else 0.0
+    for name in ("fall", "rise"):  # the foot flies above the ground, the apex too
+        terms.clearance(t, name, "foot", 0.0, floor=floor, ends=name == "fall")
+    if rolling:
+        terms.average_speed(t, "base_x", settings.speed)
     if settings.extension is not None:
-        i_leg = mech.model.joints[mech.model.getJointId(LEG)].idx_q
+        i_leg = _index(mech, LEG)
         for pv in t.vars.values():
             for q in pv.q:
-                lower, upper = (b[q.index] for b in p.bounds)
+                lower, upper = (b[q.index].copy() for b in p.bounds)
                 upper[i_leg] = settings.extension
                 p.set_bounds(q, lower, upper)
-    out = Hop(mech, t, cost)
+    out = Hop(mech, t, cost, dims)
     motor = scaling().motor(settings.rho, 1.0)
     if cost == "F2":
         terms.effort(t)
     elif cost == "mech":
-        terms.motor_cost(t, LEG, "mech")
+        for actuator in mech.actuators:
+            terms.motor_cost(t, actuator, "mech")
     elif cost in ("loss", "el"):
-        out.max_speed = p.variable(f"{LEG}.max_speed", 1, *SPEED_BOUNDS, 1.0)
-        terms.motor_cost(t, LEG, cost, motor, max_speed=out.max_speed)
+        for actuator in mech.actuators:
+            start = base.max_speeds.get(actuator, 1.0) if base is not None else 1.0
+            out.speeds[actuator] = p.variable(f"{actuator}.max_speed", 1, *SPEED_BOUNDS, start)
+            terms.motor_cost(t, actuator, cost, motor, max_speed=out.speeds[actuator])
     else:
         out.rho = p.variable(f"{LEG}.rho", 1, *RHO_BOUNDS, 1.0)
-        out.max_speed = p.variable(f"{LEG}.max_speed", 1, *SPEED_BOUNDS, 1.0)
-        terms.motor_limits(t, LEG, scaling(), out.rho, out.max_speed)
+        out.speeds[LEG] = p.variable(f"{LEG}.max_speed", 1, *SPEED_BOUNDS, 1.0)
+        terms.motor_limits(t, LEG, scaling(), out.rho, out.speeds[LEG])
         p.minimize("c_peak", [out.rho], lambda r: (float(r[0]), [np.ones(1)]))
     return out
 
@@ -246,27 +345,33 @@ def hop(settings: Settings, cost: str, apex: float | None = None) -> Hop:
 # -- an optimised gait, re-simulated and evaluated ----------------------------------------
 @dataclass(frozen=True)
 class Gait:
-    """One optimised hop, its re-simulation and its costs.
+    """One optimised hop or running stride, its re-simulation and its costs.
 
     Attributes:
         cost: The cost it minimises.
         apex: Its apex height [l0].
+        dims: 1 (in-place hopping, ``sea_hopper_1d``) or 2 (running, ``sea_hopper``).
         objective: The optimiser's value of its cost (``c_peak``: ρ_mot).
         status: IPOPT's status (0: solved); ``iterations``, ``wall_time`` [s], ``violation``.
         durations: Fall, stance and rise [√(l0/g)].
-        motion: The leg motor's Fourier motion.
-        max_speed: The optimised transmission u̇_max, where the cost has one.
+        motions: Each actuator's Fourier motor motion.
+        max_speeds: The optimised transmissions u̇_max by actuator, where the cost has them.
         rho: The optimised ρ_mot (``c_peak``).
         values: The optimiser's blocks by name (a guess for neighbouring problems).
-        sim: The re-simulation from its apex under its motion, one period.
-        costs: Every cost of the re-simulated hop (each with its best transmission).
-        speeds: The best transmission u̇_max for ``loss``, ``el`` and ``peak``.
-        periodicity: Largest |state(T) − state(0)| of the re-simulation.
+        sim: The re-simulation from its apex under its motions, one period.
+        costs: Every cost of the re-simulated stride, summed over the actuators, each
+            actuator on its best transmission (``peak``: 1-D only, NaN in 2-D).
+        actuator_costs: The same by actuator.
+        speeds: The best transmissions ``{cost: {actuator: u̇_max}}`` for ``loss``, ``el``
+            (and ``peak``).
+        periodicity: Largest |state(T) − state(0)| of the re-simulation (``base_x``'s
+            position excepted).
         event_error: Largest |event time − the optimiser's phase end| [√(l0/g)].
         momentum_share: Touchdown impulse over the stride's gravity impulse m0 g T.
         collision_loss: Kinetic energy lost at touchdown [m0 g l0].
-        damping_loss: Energy the leg spring's damper dissipates over the stride [m0 g l0].
-        spring: The leg's series elastic spring of the solve.
+        damping_losses: Energy each spring's damper dissipates over the stride [m0 g l0].
+        springs: Each actuator's series elastic spring.
+        joints: Each actuator's index in ``q`` and ``v``.
         at_bounds: The bounds the optimum presses on (phase durations, the leg's stroke,
             the actuator force, the transmission and motor size), as text.
         variant: ``""`` for the study's main set-up, else the variant's name.
@@ -276,25 +381,28 @@ class Gait:
 
     cost: str
     apex: float
+    dims: int
     objective: float
     status: int
     iterations: int
     wall_time: float
     violation: float
     durations: np.ndarray
-    motion: FourierMotion
-    max_speed: float | None
+    motions: dict[str, FourierMotion]
+    max_speeds: dict[str, float]
     rho: float | None
     values: dict[str, np.ndarray]
     sim: HybridSimulation
     costs: dict[str, float]
-    speeds: dict[str, float]
+    actuator_costs: dict[str, dict[str, float]]
+    speeds: dict[str, dict[str, float]]
     periodicity: float
     event_error: float
     momentum_share: float
     collision_loss: float
-    damping_loss: float
-    spring: SeriesElastic
+    damping_losses: dict[str, float]
+    springs: dict[str, SeriesElastic]
+    joints: dict[str, int]
     at_bounds: tuple[str, ...] = ()
     variant: str = ""
     start: str = "drop"
@@ -304,33 +412,55 @@ class Gait:
         """The stride's duration [√(l0/g)]."""
         return float(self.durations.sum())
 
-    def duty(self) -> MotorDuty:
-        """The motor's duty along the re-simulation."""
-        return duty_of(self.sim, self.motion)
+    @property
+    def motion(self) -> FourierMotion:
+        """The leg motor's motion."""
+        return self.motions[LEG]
+
+    @property
+    def max_speed(self) -> float | None:
+        """The leg's optimised transmission u̇_max, where the cost has one."""
+        return self.max_speeds.get(LEG)
+
+    @property
+    def damping_loss(self) -> float:
+        """The leg spring's damping loss per stride [m0 g l0]."""
+        return self.damping_losses[LEG]
+
+    @property
+    def spring(self) -> SeriesElastic:
+        """The leg's spring."""
+        return self.springs[LEG]
+
+    def duty(self, actuator: str = LEG) -> MotorDuty:
+        """An actuator's motor duty along the re-simulation (trapezoidal rule)."""
+        return duty_of(self.sim, self.motions, actuator)
 
 
-def duty_of(sim: HybridSimulation, motion: FourierMotion) -> MotorDuty:
-    """The leg motor's duty along a simulated hop (trapezoidal rule)."""
-    _, ud, udd = motion(sim.t)
-    return MotorDuty.trapezoidal(sim.t, sim.tau_act[:, 0], ud, udd)
+def duty_of(sim: HybridSimulation, motions: Mapping[str, FourierMotion], actuator: str
+            ) -> MotorDuty:
+    """An actuator's motor duty along a simulation driven by ``motions`` (in actuator order)."""
+    k = list(motions).index(actuator)
+    _, ud, udd = motions[actuator](sim.t)
+    return MotorDuty.trapezoidal(sim.t, sim.tau_act[:, k], ud, udd)
 
 
-def evaluate(duty: MotorDuty, rho: float) -> tuple[dict[str, float], dict[str, float]]:
+def evaluate(
+    duty: MotorDuty, rho: float, peak: bool = True
+) -> tuple[dict[str, float], dict[str, float]]:
     """Every cost of a duty, each with its best transmission (Fig. 7), and those speeds."""
     motor = scaling().motor(rho, 1.0)
     loss, el = duty.loss_optimal(motor), duty.electrical_optimal(motor)
-    try:
-        peak_rho, peak = duty.smallest_motor(scaling())
-        peak_speed = peak.max_speed
-    except InvalidInput:  # no motor of the scaling's range does it
-        peak_rho, peak_speed = float("inf"), float("nan")
+    peak_rho, peak_speed = float("nan"), float("nan")
+    if peak:
+        try:
+            peak_rho, smallest = duty.smallest_motor(scaling())
+            peak_speed = smallest.max_speed
+        except InvalidInput:  # no motor of the scaling's range does it
+            peak_rho = float("inf")
     costs = {"F2": duty.force_squared(), "loss": duty.copper_loss(loss),
              "mech": duty.positive_work(), "el": duty.electrical_work(el), "peak": peak_rho}
     return costs, {"loss": loss.max_speed, "el": el.max_speed, "peak": peak_speed}
-
-
-def _scalar(values: dict[str, np.ndarray], name: str) -> float | None:
-    return float(values[name][0]) if name in values else None
 
 
 def optimise(
@@ -340,58 +470,80 @@ def optimise(
     guess: Mapping[str, np.ndarray] | None = None,
     variant: str = "",
     start: str = "drop",
+    dims: int = 1,
+    base: Gait | None = None,
 ) -> Gait:
     """Optimise one cost at one apex height, re-simulate and evaluate it.
 
-    The solve starts from the seed's drop, or from ``guess`` (a neighbouring optimum's
-    ``values``, named ``start``); ``variant`` names a set-up other than the study's main
-    one.
+    The 1-D hop starts from the seed's drop, or from ``guess`` (a neighbouring optimum's
+    ``values``, named ``start``); the 2-D stride (``dims=2``) from ``base``, the 1-D
+    optimum of the same cost. ``variant`` names a set-up other than the study's main one.
 
     Raises:
         OptimizationFailed: IPOPT did not converge (the last iterate in ``.solution``).
-        TooManyEvents: The re-simulation leaves the hop's phases for good.
+        TooManyEvents: The re-simulation leaves the stride's phases for good.
     """
     apex = settings.apex if apex is None else apex
-    h = hop(settings, cost, apex)
+    h = hop(settings, cost, apex, dims, base)
     t, mech = h.transcription, h.mech
     if guess is not None:
         t.problem.set_guesses(guess)
     sol: Solution = solve(t.problem)
     vals = sol.values
     durations = np.array([float(vals[f"{n}.T"][0]) for n in t.vars])
-    c = vals[f"{LEG}.fourier"]
-    motion = FourierMotion(1.0 / durations.sum(), tuple(c[:, 0]), tuple(c[:, 1]))
-    law = series_elastic_law(mech, {LEG: motion})
+    motions = {}
+    for actuator in mech.actuators:
+        c = vals[f"{actuator}.fourier"]
+        motions[actuator] = FourierMotion(1.0 / durations.sum(), tuple(c[:, 0]), tuple(c[:, 1]))
+    law = series_elastic_law(mech, motions)
     q0, v0 = vals["fall[0].q"], vals["fall[0].v"]
-    sim = simulate_hybrid(mech, modes(mech, law), "flight", q0, v0, float(durations.sum()),
-                          settings.dt, law, max_events=20)
+    sim = simulate_hybrid(mech, modes(mech, law, dims), "flight", q0, v0,
+                          float(durations.sum()), settings.dt, law, max_events=20)
     ends = np.cumsum(durations)[:2]
     times = np.array([e.t for e in sim.events])
     # more events than touchdown and lift-off: the hybrid dynamics do not follow the phases
     event_error = (float(np.abs(times - ends).max()) if len(times) == 2 else float("inf"))
-    periodicity = float(np.abs(np.concatenate([sim.q[-1] - q0, sim.v[-1] - v0])).max())
-    duty = duty_of(sim, motion)
-    costs, speeds = evaluate(duty, settings.rho)
+    moved = np.zeros(mech.nq)  # the runner moves on: base_x is not periodic
+    if dims == 2:
+        i_x = _index(mech, "base_x")
+        moved[i_x] = sim.q[-1, i_x] - q0[i_x]
+    periodicity = float(np.abs(np.concatenate([sim.q[-1] - q0 - moved, sim.v[-1] - v0])).max())
+    joints = {a: int(mech.actuated_v[k]) for k, a in enumerate(mech.actuators)}
+    springs: dict[str, SeriesElastic] = {}
+    per: dict[str, dict[str, float]] = {}
+    speeds: dict[str, dict[str, float]] = {}
+    damping: dict[str, float] = {}
+    for a in mech.actuators:
+        duty = duty_of(sim, motions, a)
+        per[a], sp = evaluate(duty, settings.rho, peak=dims == 1)
+        for kind, speed in sp.items():
+            speeds.setdefault(kind, {})[a] = speed
+        spring = mech.drives[a].spring
+        assert spring is not None
+        springs[a] = spring
+        damping[a] = float(duty.weights @ spring.damping_loss(sim.v[:, joints[a]], duty.speed))
+    total = {c: float(sum(per[a][c] for a in mech.actuators)) for c in COSTS}
     touchdown = next(e for e in sim.events if e.name == "touchdown")
-    hit = impact(mech, touchdown.q_minus, touchdown.v_minus, ["foot"], actuators="free")
+    hit = impact(mech, touchdown.q_minus, touchdown.v_minus, [foot_contact(dims)],
+                 actuators="free")
     weight = float(pin.computeTotalMass(mech.model) * -mech.model.gravity.linear[2])
-    spring = mech.drives[LEG].spring
-    assert spring is not None
-    _, ud, _ = motion(sim.t)
-    damping = float(duty.weights @ spring.damping_loss(sim.v[:, 1], ud))
-    return Gait(cost, apex, float(sol.objective), sol.status, sol.iterations, sol.wall_time,
-                sol.violation, durations, motion, _scalar(vals, f"{LEG}.max_speed"),
-                _scalar(vals, f"{LEG}.rho"), vals, sim, costs, speeds, periodicity,
-                event_error, float(hit.contact_impulses[0][2]) / (weight * durations.sum()),
-                float(hit.kinetic_energy_loss), damping, spring, at_bounds(h, sol), variant,
-                start)
+    return Gait(
+        cost, apex, dims, float(sol.objective), sol.status, sol.iterations, sol.wall_time,
+        sol.violation, durations, motions,
+        {a: float(vals[f"{a}.max_speed"][0]) for a in mech.actuators
+         if f"{a}.max_speed" in vals},
+        float(vals[f"{LEG}.rho"][0]) if f"{LEG}.rho" in vals else None, vals, sim, total, per,
+        speeds, periodicity, event_error,
+        float(hit.contact_impulses[0][2]) / (weight * durations.sum()),
+        float(hit.kinetic_energy_loss), damping, springs, joints, at_bounds(h, sol), variant,
+        start)
 
 
 def at_bounds(h: Hop, sol: Solution, tol: float = 1e-6) -> tuple[str, ...]:
     """The bounds an optimum presses on, as text (durations, stroke, force, motor)."""
     t, p = h.transcription, h.transcription.problem
     lower, upper = p.bounds
-    i_leg = h.mech.model.joints[h.mech.model.getJointId(LEG)].idx_q
+    i_leg = _index(h.mech, LEG)
     out = []
 
     def check(label: str, var, element: int = 0) -> None:
@@ -409,9 +561,10 @@ def at_bounds(h: Hop, sol: Solution, tol: float = 1e-6) -> tuple[str, ...]:
         for var in pv.q:
             check(f"{LEG} stroke in {name}", var, i_leg)
         for var in pv.tau:
-            check(f"leg force in {name}", var)
+            for k, actuator in enumerate(h.mech.actuators):
+                check(f"{actuator} force in {name}", var, k)
         out[before:] = sorted(set(out[before:]))
-    for extra in (h.max_speed, h.rho):
+    for extra in (*h.speeds.values(), h.rho):
         if extra is not None:
             check(extra.name, extra)
     return tuple(out)
@@ -430,6 +583,8 @@ class Seed004Results:
         variants: The same problems on other readings of the seed, ``{variant: {cost:
             Gait}}``: :data:`FREE_STROKE` (c_F2 without the leg's extension limit) and
             :data:`ROBOT_DAMPING` (the leg's damping ratio referred to the whole robot).
+        running: The 2-D runner's optimum of each of :data:`RUNNING_COSTS` (started from the
+            1-D optimum of the same cost), by cost.
         failures: ``(cost, height, message)`` of the solves that did not converge.
     """
 
@@ -438,6 +593,7 @@ class Seed004Results:
     sweep: dict[float, dict[str, Gait]]
     variants: dict[str, dict[str, Gait]]
     failures: list[tuple[str, float, str]]
+    running: dict[str, Gait] = field(default_factory=dict)
 
 
 #: The costs of the height sweep.
@@ -457,19 +613,49 @@ def robot_damping(mech: Mechanism) -> float:
     return SeriesElastic.from_damping_ratio(spring.stiffness, TABLE_I_ZETA, mass).damping
 
 
-def _attempt(job: tuple) -> Gait | tuple[str, float, str]:
-    """:func:`optimise` of ``(settings, cost, apex, guess, variant, start)``, or its failure."""
+def _attempt(job: tuple):
+    """:func:`optimise` of a job's arguments, or its failure ``(cost, apex, message)``.
+
+    A job is ``(settings, cost, apex, guess, variant, start[, dims, base])``, or
+    ``("chain", settings, heights, optima)`` for :func:`_continue`.
+    """
+    if job[0] == "chain":
+        return _continue(*job[1:])
     try:
         return optimise(*job)
     except PinlegError as exc:  # no convergence, or a re-simulation that is not this hop
         return (job[1], job[2], f"{type(exc).__name__}: {exc}")
 
 
+def _continue(settings: Settings, heights: list[float], optima: dict[str, Gait]) -> list:
+    """The sweep's optima, height after height, each from the previous height's.
+
+    c_mech and c_el also start from the same height's c_loss optimum (the better kept).
+    Failures come back as ``(cost, apex, message)``.
+    """
+    out: list = []
+    for h in heights:
+        here: dict[str, Gait] = {}
+        for c in SWEEP_COSTS:
+            tries = [(optima[c].values, f"the {optima[c].apex:g} optimum")] if c in optima else []
+            if c != "loss" and "loss" in here:
+                tries.append((here["loss"].values, "c_loss optimum"))
+            results = [_attempt((settings, c, h, guess, "", start)) for guess, start in tries]
+            solved = [x for x in results if isinstance(x, Gait)]
+            if solved:
+                here[c] = min(solved, key=lambda x: x.objective)
+                out.append(here[c])
+            else:
+                out.extend(results)
+        optima = {**optima, **here}
+    return out
+
+
 def run(settings: Settings | None = None, processes: int | None = None) -> Seed004Results:
     """Optimise each cost and the variants, then sweep the heights.
 
-    Each height starts twice, from the drop and from the apex height's optimum; the better
-    optimum is kept.
+    The heights are continued from the apex height's optima (see :func:`_continue`); c_mech,
+    c_el and c_peak start again from the c_loss optimum, the better optimum kept.
     """
     s = settings or Settings()
     failures: list[tuple[str, float, str]] = []
@@ -488,34 +674,42 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         else:
             gaits[r.cost] = r
     # second starts (the costs are not convex; the better local optimum is kept): the costs
-    # that need more than the spring from the c_loss optimum, each other height from the drop
-    # and from the apex height's optimum
+    # that need more than the spring from the c_loss optimum; the 2-D runner from the 1-D
+    # optima; and the height sweep by continuation, up and down from the apex height
     jobs = []
+    if s.running:
+        jobs += [(s, c, s.apex, None, "", "1-D optimum", 2, gaits[c]) for c in RUNNING_COSTS
+                 if c in gaits]
     if "loss" in gaits:
         jobs += [(s, c, s.apex, gaits["loss"].values, "", "c_loss optimum")
                  for c in ("mech", "el", "peak")]
-    heights = [h for h in s.heights if not np.isclose(h, s.apex)]
-    jobs += [(s, c, h, x, "", start) for h in heights for c in SWEEP_COSTS if c in gaits
-             for x, start in ((None, "drop"), (gaits[c].values, f"the {s.apex} optimum"))]
-    tried: dict[tuple[str, float], list] = {}
-    for r in analysis.sweep(_attempt, jobs, processes, "seed 004 restarts"):
-        key = (r.cost, r.apex) if isinstance(r, Gait) else (r[0], r[1])
-        tried.setdefault(key, []).append(r)
+    chains = [sorted(h for h in s.heights if h > s.apex + 1e-9),
+              sorted((h for h in s.heights if h < s.apex - 1e-9), reverse=True)]
+    base = {c: gaits[c] for c in SWEEP_COSTS if c in gaits}
+    jobs += [("chain", s, chain, base) for chain in chains if chain]
+    running: dict[str, Gait] = {}
     by_height: dict[float, dict[str, Gait]] = {}
-    for (c, h), results in tried.items():
-        solved = [x for x in results if isinstance(x, Gait)]
-        if np.isclose(h, s.apex) and c in gaits:
-            solved.append(gaits[c])
-        if solved:
-            best = min(solved, key=lambda x: x.objective)
-            if np.isclose(h, s.apex):
-                gaits[c] = best
+    for r, job in zip(analysis.sweep(_attempt, jobs, processes, "seed 004 continued"), jobs,
+                      strict=True):
+        if job[0] == "chain":
+            for x in r:
+                if isinstance(x, Gait):
+                    by_height.setdefault(x.apex, {})[x.cost] = x
+                else:
+                    failures.append(x)
+        elif len(job) > 6:  # the 2-D runner
+            if isinstance(r, Gait):
+                running[r.cost] = r
             else:
-                by_height.setdefault(h, {})[c] = best
+                failures.append((f"{r[0]} (2-D)", r[1], r[2]))
+        elif isinstance(r, Gait):
+            if r.objective < gaits[r.cost].objective:
+                gaits[r.cost] = r
         else:
-            failures.extend(results)
+            failures.append(r)
     by_height[s.apex] = {c: gaits[c] for c in SWEEP_COSTS if c in gaits}
-    return Seed004Results(s, gaits, dict(sorted(by_height.items())), variants, failures)
+    return Seed004Results(s, gaits, dict(sorted(by_height.items())), variants, failures,
+                          running)
 
 
 # -- what the findings read off a gait ------------------------------------------------------
@@ -552,7 +746,7 @@ class LossAnalysis:
 def loss_analysis(g: Gait, rho: float, mech: Mechanism) -> LossAnalysis:
     """Eq. 16-18 on a gait's re-simulation, on the gait's copper-loss-optimal transmission."""
     duty = g.duty()
-    motor = scaling().motor(rho, g.speeds["loss"])
+    motor = scaling().motor(rho, g.speeds["loss"][LEG])
     force = motor.motor_force(duty.load, duty.acceleration)
     period = float(duty.weights.sum())
     mean = float(duty.weights @ force) / period
@@ -812,7 +1006,7 @@ def findings(r: Seed004Results) -> list[Finding]:
             "(a check that each solve found its cost's optimum)"
             + (f"; not so for {', '.join(LABELS[c] for c in wrong)}." if wrong else "."),
         ))
-        speeds = {c: g[c].speeds[c] for c in ("loss", "el", "peak") if c in g}
+        speeds = {c: g[c].speeds[c][LEG] for c in ("loss", "el", "peak") if c in g}
         if len(speeds) >= 2:
             spread = max(speeds.values()) / min(speeds.values())
             rows.append(Finding(
@@ -837,14 +1031,147 @@ def findings(r: Seed004Results) -> list[Finding]:
             "agree" if spread <= 1.1 else "partly" if spread <= 1.25 else "disagree",
             "Criterion: the ratio varies by at most 10 % (partly 25 %).",
         ))
-    for claim in ("In 2-D running at ẋ = 1 the costs rise 2.5-fold over in-place hopping, "
-                  "mostly from the prismatic leg.",
-                  "In 2-D the mechanical losses almost double (damping, leg compression speed "
-                  "+50 %).",
-                  "In 2-D only c_loss stores energy in the hip spring (pitching over 0.15 rad)."):
-        rows.append(Finding(claim, "Not measured.", "n/a",
-                            "pinleg does not yet run the 2-D runner (rolling foot in "
-                            "collocation, hip spring): seed 004's 2-D half is still open."))
+    rows += running_findings(r)
+    return rows
+
+
+# -- the 2-D runner ---------------------------------------------------------------------------
+def touchdown_angle(g: Gait) -> float:
+    """The leg's angle from the vertical at touchdown (pitch + hip) [deg]."""
+    mech = load(ROBOTS[g.dims])
+    q = next(e for e in g.sim.events if e.name == "touchdown").q_minus
+    return float(np.degrees(q[_index(mech, "base_pitch")] + q[_index(mech, "hip")]))
+
+
+def spring_energy(g: Gait, actuator: str) -> np.ndarray:
+    """An actuator spring's stored energy along the re-simulation [m0 g l0]."""
+    u, _, _ = g.motions[actuator](g.sim.t)
+    return g.springs[actuator].energy(g.sim.q[:, g.joints[actuator]], u)
+
+
+def pitch_amplitude(g: Gait) -> float:
+    """Half the body's pitch range over the stride [rad]."""
+    return 0.5 * float(np.ptp(g.sim.q[:, _index(load(ROBOTS[g.dims]), "base_pitch")]))
+
+
+def compression_speed(g: Gait) -> float:
+    """The leg's fastest compression or extension in stance, ``max |l̇|`` [√(g l0)]."""
+    stance = g.sim.mode == "stance"
+    return float(np.abs(g.sim.v[stance, g.joints[LEG]]).max())
+
+
+def motor_amplitude(g: Gait, actuator: str = LEG) -> float:
+    """The range of an actuator's motor position over the stride [l0 or rad]."""
+    return float(np.ptp(g.motions[actuator](g.sim.t)[0]))
+
+
+def running_findings(r: Seed004Results) -> list[Finding]:
+    """The rows of the 2-D analysis (or why they are not measured)."""
+    claims = (
+        "From in-place hopping to running at ẋ = 1 the cost rises 2.5-fold, equally for "
+        "c_loss, c_mech and c_el.",
+        "The increase comes mostly from the prismatic leg.",
+        "The leg's excitation is qualitatively that of hopping, its amplitude almost doubled.",
+        "Leg compression speed rises by up to 50 %; damping losses double and make most of "
+        "the mechanical losses.",
+        "The leg hits the ground at an angle of attack of about 30°.",
+        "Only c_loss stores energy in the hip spring; c_mech and c_el use the hip SEA as a "
+        "force source, and c_loss's stored energy pitches the body by over 0.15 rad.",
+        "The hip's optimal transmissions differ: a low gear (fast) under c_mech and c_el, a "
+        "higher one under c_loss.",
+    )
+    run, hop1 = r.running, r.gaits
+    costs = [c for c in RUNNING_COSTS if c in run and c in hop1]
+    if not costs:
+        why = ("Not run: the quick settings leave the 2-D runner out (pinleg study seed004 "
+               "runs it)." if not r.settings.running else "No 2-D optimum was found (see the "
+               "first row's failures).")
+        return [Finding(c, "Not measured.", "n/a", why) for c in claims]
+    rows = []
+    ratio = {c: run[c].objective / hop1[c].objective for c in costs}
+    rows.append(Finding(
+        claims[0],
+        "Running over hopping, each optimised: "
+        + ", ".join(f"{LABELS[c]} {run[c].objective:.4g} / {hop1[c].objective:.4g} = "
+                    f"{ratio[c]:.2f}×" for c in costs) + ".",
+        "agree" if all(relative_verdict(x, 2.5, NUMBER_TOL) == "agree" for x in ratio.values())
+        else "partly" if all(relative_verdict(x, 2.5, NUMBER_TOL) != "disagree"
+                             for x in ratio.values()) else "disagree",
+        _criterion(2.5, NUMBER_TOL) + " (every cost).",
+    ))
+    share = {c: (run[c].actuator_costs[LEG][c] - hop1[c].costs[c])
+             / (run[c].costs[c] - hop1[c].costs[c]) for c in costs}
+    rows.append(Finding(
+        claims[1],
+        "The leg's part of the increase (re-simulated costs): "
+        + ", ".join(f"{LABELS[c]} {100 * share[c]:.0f} %" for c in costs) + ".",
+        "agree" if all(x > 0.5 for x in share.values()) else
+        "partly" if any(x > 0.5 for x in share.values()) else "disagree",
+        "Criterion: more than half of each cost's increase is the leg actuator's.",
+    ))
+    amp = {c: motor_amplitude(run[c]) / motor_amplitude(hop1[c]) for c in costs}
+    rows.append(Finding(
+        claims[2],
+        "Leg motor range, running over hopping: "
+        + ", ".join(f"{LABELS[c]} {amp[c]:.2f}×" for c in costs) + ".",
+        "agree" if all(relative_verdict(x, 2.0, NUMBER_TOL) == "agree" for x in amp.values())
+        else "partly" if all(x > 1 for x in amp.values()) else "disagree",
+        _criterion(2.0, NUMBER_TOL) + " (partly: larger for every cost).",
+    ))
+    speed = {c: compression_speed(run[c]) / compression_speed(hop1[c]) for c in costs}
+    damp = {c: run[c].damping_loss / hop1[c].damping_loss for c in costs}
+    part = {c: sum(run[c].damping_losses.values()) / run[c].costs["mech"] for c in costs}
+    ok = [relative_verdict(speed[c], 1.5, NUMBER_TOL) == "agree" and
+          relative_verdict(damp[c], 2.0, NUMBER_TOL) == "agree" and part[c] > 0.5
+          for c in costs]
+    rows.append(Finding(
+        claims[3],
+        "Running over hopping, peak |l̇| in stance: "
+        + ", ".join(f"{LABELS[c]} {speed[c]:.2f}×" for c in costs)
+        + "; leg damping loss: " + ", ".join(f"{LABELS[c]} {damp[c]:.2f}×" for c in costs)
+        + "; damping over positive mechanical work in running: "
+        + ", ".join(f"{LABELS[c]} {100 * part[c]:.0f} %" for c in costs) + ".",
+        "agree" if all(ok) else "partly" if any(ok) or all(x > 0.5 for x in part.values())
+        else "disagree",
+        "Criterion: per cost, the speed within 25 % of 1.5×, the damping within 25 % of 2× and "
+        "damping above half of c_mech (partly: for some cost, or damping dominant throughout).",
+    ))
+    angle = {c: touchdown_angle(run[c]) for c in costs}
+    rows.append(Finding(
+        claims[4],
+        "Leg angle from the vertical at touchdown: "
+        + ", ".join(f"{LABELS[c]} {angle[c]:.1f}°" for c in costs) + ".",
+        "agree" if all(relative_verdict(abs(x), 30.0, NUMBER_TOL) == "agree"
+                       for x in angle.values()) else
+        "partly" if any(relative_verdict(abs(x), 30.0, NUMBER_TOL) != "disagree"
+                        for x in angle.values()) else "disagree",
+        _criterion(30.0, NUMBER_TOL) + " (every cost).",
+    ))
+    energy = {c: float(spring_energy(run[c], "hip").max()) for c in costs}
+    pitch = {c: pitch_amplitude(run[c]) for c in costs}
+    others = [energy[c] for c in costs if c != "loss"]
+    stores = "loss" in energy and others and energy["loss"] >= 3 * max(others)
+    rows.append(Finding(
+        claims[5],
+        "Peak energy in the hip spring: " + ", ".join(f"{LABELS[c]} {energy[c]:.3g}"
+                                                     for c in costs)
+        + "; pitch amplitude: " + ", ".join(f"{LABELS[c]} {pitch[c]:.3f} rad" for c in costs)
+        + ".",
+        "agree" if stores and pitch.get("loss", 0.0) > 0.15 else "partly" if stores else
+        "disagree",
+        "Criterion: c_loss's peak hip-spring energy at least 3× the others' and its pitch "
+        "amplitude above 0.15 rad (partly: the energy alone).",
+    ))
+    hip = {c: run[c].speeds[c]["hip"] for c in costs if c in ("loss", "el")}
+    if len(hip) == 2:
+        spread = hip["el"] / hip["loss"]
+        rows.append(Finding(
+            claims[6],
+            f"The hip's best u̇_max, each gait under its own cost: c_el {hip['el']:.3f}, "
+            f"c_loss {hip['loss']:.3f} ({spread:.2f}×).",
+            relative_verdict(spread, 2.0, NUMBER_TOL),
+            _criterion(2.0, NUMBER_TOL) + " (the seed's 'factor of two').",
+        ))
     return rows
 
 
@@ -856,6 +1183,41 @@ def _stride(ax, g: Gait, y: np.ndarray, label: str) -> None:
     for e in g.sim.events:
         k = int(np.searchsorted(g.sim.t, e.t))
         ax.plot(x[k], y[k], "|", color=line.get_color(), ms=10)
+
+
+def _panels(fig, axes, titles, path: Path, files: list[Path]) -> None:
+    """Title the 2×2 panels over the stride, add legends and save."""
+    for ax, name in zip(axes.flat, titles, strict=True):
+        ax.set_title(name, fontsize=9)
+        ax.legend(fontsize=7)
+    for ax in axes[1]:
+        ax.set_xlabel("t / T (apex to apex; ticks: touchdown, lift-off)")
+    save_figure(fig, path, files)
+
+
+def _heat_map(gaits: Mapping[str, Gait], columns, title: str, path: Path,
+              files: list[Path]) -> None:
+    """Fig. 7: each gait (rows) under each cost (columns).
+
+    Shaded by the ratio to the column's best, the best transmissions in parentheses.
+    """
+    import matplotlib.pyplot as plt
+
+    names = list(gaits)
+    values = np.array([[gaits[a].costs[c] for c in columns] for a in names])
+    rel = values / values.min(axis=0)
+    fig, ax = plt.subplots(figsize=(7, 0.6 + 0.75 * len(names)))
+    ax.imshow(np.log(rel), cmap="viridis_r", aspect="auto")
+    for i, a in enumerate(names):
+        for j, c in enumerate(columns):
+            sp = [v for v in gaits[a].speeds.get(c, {}).values() if np.isfinite(v)]
+            note = "\n(" + ", ".join(f"{v:.2f}" for v in sp) + ")" if sp else ""
+            ax.text(j, i, f"{values[i, j]:.3g}{note}", ha="center", va="center", fontsize=7,
+                    color="white" if rel[i, j] > 2 else "black")
+    ax.set_xticks(range(len(columns)), [LABELS[c] for c in columns])
+    ax.set_yticks(range(len(names)), [f"optimised for {LABELS[a]}" for a in names])
+    ax.set_title(title, fontsize=9)
+    save_figure(fig, path, files)
 
 
 def write(r: Seed004Results, out: Path) -> list[Path]:
@@ -872,33 +1234,16 @@ def write(r: Seed004Results, out: Path) -> list[Path]:
         _stride(axes[0, 0], g, u, LABELS[c])
         if c != "F2":
             _stride(axes[0, 1], g, loss_analysis(g, r.settings.rho, mech).active, LABELS[c])
-        _stride(axes[1, 0], g, g.spring.damping_loss(g.sim.v[:, 1], ud), LABELS[c])
+        _stride(axes[1, 0], g, g.spring.damping_loss(g.sim.v[:, g.joints[LEG]], ud), LABELS[c])
         _stride(axes[1, 1], g, d.load * d.speed, LABELS[c])
-    for ax, name in zip(axes.flat, ("motor position u [l0] (Fig. 4a)",
-                                    "active acceleration ü_act [g] (Fig. 3)",
-                                    "damping loss b (u̇ − l̇)² [m0 g √(g l0)] (Fig. 4b)",
-                                    "motor power F_l u̇ [m0 g √(g l0)] (Fig. 5)"), strict=True):
-        ax.set_title(name, fontsize=9)
-        ax.legend(fontsize=7)
-    for ax in axes[1]:
-        ax.set_xlabel("t / T (apex to apex; ticks: touchdown, lift-off)")
-    save_figure(fig, out / "hop_profiles.png", files)
-    names = list(r.gaits)
-    if names:
-        values = np.array([[r.gaits[a].costs[c] for c in COSTS] for a in names])
-        rel = values / values.min(axis=0)
-        fig, ax = plt.subplots(figsize=(7, 4.2))
-        ax.imshow(np.log(rel), cmap="viridis_r", aspect="auto")
-        for i, a in enumerate(names):
-            for j, c in enumerate(COSTS):
-                speed = r.gaits[a].speeds.get(c)
-                ax.text(j, i, f"{values[i, j]:.3g}" + (f"\n({speed:.2f})" if speed else ""),
-                        ha="center", va="center", fontsize=7,
-                        color="white" if rel[i, j] > 2 else "black")
-        ax.set_xticks(range(len(COSTS)), [LABELS[c] for c in COSTS])
-        ax.set_yticks(range(len(names)), [f"optimised for {LABELS[a]}" for a in names])
-        ax.set_title("Fig. 7, 1-D: each gait under each cost (u̇_max)", fontsize=9)
-        save_figure(fig, out / "cross_evaluation.png", files)
+    _panels(fig, axes, ("motor position u [l0] (Fig. 4a)",
+                        "active acceleration ü_act [g] (Fig. 3)",
+                        "damping loss b (u̇ − l̇)² [m0 g √(g l0)] (Fig. 4b)",
+                        "motor power F_l u̇ [m0 g √(g l0)] (Fig. 5)"),
+            out / "hop_profiles.png", files)
+    if r.gaits:
+        _heat_map(r.gaits, COSTS, "Fig. 7, 1-D: each gait under each cost (u̇_max)",
+                  out / "cross_evaluation.png", files)
     fig, ax = plt.subplots(figsize=(5, 3.5))
     hs = [h for h, x in r.sweep.items() if "el" in x and "mech" in x]
     ax.plot(hs, [r.sweep[h]["el"].objective / r.sweep[h]["mech"].objective for h in hs], "o-",
@@ -909,7 +1254,13 @@ def write(r: Seed004Results, out: Path) -> list[Path]:
     ax.set_xlabel("hopping height [l0]")
     ax.legend(fontsize=7)
     save_figure(fig, out / "heights.png", files)
+    if r.running:
+        files.extend(_running_figures(r, out))
     arrays: dict[str, np.ndarray] = {"costs": np.array(COSTS)}
+    for c, g in r.running.items():
+        arrays[f"running_{c}_t"], arrays[f"running_{c}_q"] = g.sim.t, g.sim.q
+        arrays[f"running_{c}_tau"] = g.sim.tau_act
+        arrays[f"running_{c}_evaluated"] = np.array([g.costs[k] for k in COSTS])
     for c, g in r.gaits.items():
         arrays[f"{c}_t"], arrays[f"{c}_q"], arrays[f"{c}_v"] = g.sim.t, g.sim.q, g.sim.v
         arrays[f"{c}_force"] = g.sim.tau_act[:, 0]
@@ -919,17 +1270,45 @@ def write(r: Seed004Results, out: Path) -> list[Path]:
     return save_results(out, "seed004", arrays, findings(r), files)
 
 
+def _running_figures(r: Seed004Results, out: Path) -> list[Path]:
+    """Fig. 6 (leg and hip motors, the hip spring's energy, the pitch) and the 2-D Fig. 7."""
+    import matplotlib.pyplot as plt
+
+    files: list[Path] = []
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)
+    mech = load(ROBOTS[2])
+    for c, g in r.running.items():
+        _stride(axes[0, 0], g, g.motions[LEG](g.sim.t)[0], f"{LABELS[c]} running")
+        if c in r.gaits:
+            h = r.gaits[c]
+            axes[0, 0].plot(h.sim.t / h.period, h.motion(h.sim.t)[0], "--", lw=0.8,
+                            label=f"{LABELS[c]} hopping")
+        _stride(axes[0, 1], g, g.motions["hip"](g.sim.t)[0], LABELS[c])
+        _stride(axes[1, 0], g, spring_energy(g, "hip"), LABELS[c])
+        _stride(axes[1, 1], g, g.sim.q[:, _index(mech, "base_pitch")], LABELS[c])
+    _panels(fig, axes, ("leg motor u_l [l0] (Fig. 6a)", "hip motor u_α [rad]",
+                        "hip spring energy [m0 g l0] (Fig. 6b)", "body pitch [rad]"),
+            out / "running_profiles.png", files)
+    _heat_map(r.running, [c for c in COSTS if c != "peak"],
+              "Fig. 7, running: each gait under each cost (u̇_max per actuator)",
+              out / "running_cross_evaluation.png", files)
+    return files
+
+
 def animation(r: Seed004Results) -> Animation | None:
-    """Three strides of the c_el hop (the seed's most faithful energy cost)."""
-    g = r.gaits.get("el") or next(iter(r.gaits.values()), None)
+    """Three strides of the c_el runner (the seed's most faithful energy cost), or hop."""
+    g = r.running.get("el") or r.gaits.get("el") or next(iter(r.gaits.values()), None)
     if g is None:
         return None
+    mech = load(ROBOTS[g.dims])
     dt = 1.0 / 60.0
-    times = np.arange(0.0, g.period, dt)
-    idx = g.sim.at(times)
+    idx = g.sim.at(np.arange(0.0, g.period, dt))
     q = np.tile(g.sim.q[idx], (3, 1))
+    if g.dims == 2:  # the runner moves on by a stride's length each stride
+        i_x = _index(mech, "base_x")
+        q[:, i_x] += np.repeat(np.arange(3), len(idx)) * (g.sim.q[-1, i_x] - g.sim.q[0, i_x])
     stance = np.tile(g.sim.mode[idx] == "stance", 3)
-    return Animation("sea_hopper_1d", q, dt, stance={"foot": stance},
+    return Animation(ROBOTS[g.dims], q, dt, stance={"foot": stance},
                      tau_act=np.tile(g.sim.tau_act[idx], (3, 1)))
 
 
