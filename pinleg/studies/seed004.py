@@ -1015,8 +1015,9 @@ def findings(r: Seed004Results) -> list[Finding]:
                 + ", ".join(f"{LABELS[c]} u̇_max {v:.3f}" for c, v in speeds.items())
                 + f": {spread:.2f}× from the slowest to the fastest.",
                 relative_verdict(spread, 2.0, NUMBER_TOL),
-                _criterion(2.0, NUMBER_TOL) + " The seed's factor comes from the 2-D runner's "
-                "hip, which pinleg does not study yet.",
+                _criterion(2.0, NUMBER_TOL) + " The seed's factor of two is the 2-D runner's "
+                "hip (its own row below); c_peak, which the seed leaves out of Fig. 7's gears, "
+                "picks the slowest.",
             ))
     heights = {h: x for h, x in r.sweep.items() if "el" in x and "mech" in x}
     if len(heights) >= 2:
@@ -1047,6 +1048,13 @@ def spring_energy(g: Gait, actuator: str) -> np.ndarray:
     """An actuator spring's stored energy along the re-simulation [m0 g l0]."""
     u, _, _ = g.motions[actuator](g.sim.t)
     return g.springs[actuator].energy(g.sim.q[:, g.joints[actuator]], u)
+
+
+def stance_energy(g: Gait, actuator: str = "hip") -> float:
+    """A spring's mean stored energy over the middle 80 % of stance [m0 g l0]."""
+    td, lo = np.cumsum(g.durations)[:2]
+    inner = (g.sim.t >= td + 0.1 * (lo - td)) & (g.sim.t <= lo - 0.1 * (lo - td))
+    return float(spring_energy(g, actuator)[inner].mean())
 
 
 def pitch_amplitude(g: Gait) -> float:
@@ -1148,18 +1156,22 @@ def running_findings(r: Seed004Results) -> list[Finding]:
         _criterion(30.0, NUMBER_TOL) + " (every cost).",
     ))
     energy = {c: float(spring_energy(run[c], "hip").max()) for c in costs}
+    held = {c: stance_energy(run[c]) for c in costs}
     pitch = {c: pitch_amplitude(run[c]) for c in costs}
-    others = [energy[c] for c in costs if c != "loss"]
-    stores = "loss" in energy and others and energy["loss"] >= 3 * max(others)
+    others = [held[c] for c in costs if c != "loss"]
+    stores = "loss" in held and bool(others) and held["loss"] >= 3 * max(others)
     rows.append(Finding(
         claims[5],
-        "Peak energy in the hip spring: " + ", ".join(f"{LABELS[c]} {energy[c]:.3g}"
+        "Mean energy in the hip spring over the middle 80 % of stance: "
+        + ", ".join(f"{LABELS[c]} {held[c]:.3g}" for c in costs)
+        + "; its peak over the stride: " + ", ".join(f"{LABELS[c]} {energy[c]:.3g}"
                                                      for c in costs)
         + "; pitch amplitude: " + ", ".join(f"{LABELS[c]} {pitch[c]:.3f} rad" for c in costs)
         + ".",
         "agree" if stores and pitch.get("loss", 0.0) > 0.15 else "partly" if stores else
         "disagree",
-        "Criterion: c_loss's peak hip-spring energy at least 3× the others' and its pitch "
+        "Criterion: c_loss's mean stance energy at least 3× the others' (the seed: the others "
+        "compress the hip spring only around touchdown and lift-off) and its pitch "
         "amplitude above 0.15 rad (partly: the energy alone).",
     ))
     hip = {c: run[c].speeds[c]["hip"] for c in costs if c in ("loss", "el")}
@@ -1229,11 +1241,12 @@ def write(r: Seed004Results, out: Path) -> list[Path]:
     mech = load("sea_hopper_1d")
     fig, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)
     for c, g in r.gaits.items():
+        if c == "F2":  # an order of magnitude off every scale: its numbers are in the table
+            continue
         d = g.duty()
         u, ud, _ = g.motion(g.sim.t)
         _stride(axes[0, 0], g, u, LABELS[c])
-        if c != "F2":
-            _stride(axes[0, 1], g, loss_analysis(g, r.settings.rho, mech).active, LABELS[c])
+        _stride(axes[0, 1], g, loss_analysis(g, r.settings.rho, mech).active, LABELS[c])
         _stride(axes[1, 0], g, g.spring.damping_loss(g.sim.v[:, g.joints[LEG]], ud), LABELS[c])
         _stride(axes[1, 1], g, d.load * d.speed, LABELS[c])
     _panels(fig, axes, ("motor position u [l0] (Fig. 4a)",
