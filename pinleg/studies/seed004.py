@@ -364,9 +364,9 @@ class Gait:
         actuator_costs: The same by actuator.
         speeds: The best transmissions ``{cost: {actuator: u̇_max}}`` for ``loss``, ``el``
             (and ``peak``).
-        periodicity: Largest |state(T) − state(0)| of the re-simulation (``base_x``'s
+        periodicity: Largest ``|state(T) − state(0)|`` of the re-simulation (``base_x``'s
             position excepted).
-        event_error: Largest |event time − the optimiser's phase end| [√(l0/g)].
+        event_error: Largest ``|event time − phase end|`` (the optimiser's) [√(l0/g)].
         momentum_share: Touchdown impulse over the stride's gravity impulse m0 g T.
         collision_loss: Kinetic energy lost at touchdown [m0 g l0].
         damping_losses: Energy each spring's damper dissipates over the stride [m0 g l0].
