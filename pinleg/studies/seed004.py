@@ -913,7 +913,10 @@ def findings(r: Seed004Results) -> list[Finding]:
             "Under c_mech the actuator remains motionless during the first half of stance and "
             "extends in the second; under c_loss its motion spreads over the stride.",
             "max |u̇| in the first half of stance over the stride's: "
-            + _by_cost(r, idle_share, ".2f") + ".",
+            + _by_cost(r, idle_share, ".2f")
+            + ("; running: " + ", ".join(f"{LABELS[c]} {idle_share(x):.2f}"
+                                         for c, x in r.running.items()) if r.running else "")
+            + ".",
             "agree" if idle <= 0.1 and idle_share(g["loss"]) > 0.1 else
             "partly" if idle <= 0.25 else "disagree",
             "Criterion: c_mech's ratio ≤ 0.1 and c_loss's above it (partly: c_mech's ≤ 0.25).",
