@@ -396,15 +396,11 @@ class MotorDuty:
         start = (float(best.fun), float(best.x)) if best.fun <= values[k] else (values[k], grid[k])
         # the optimum may sit where the feasible sizes shrink to a point (narrower than the
         # grid): polish (log ρ, log u̇_max) under every sample's limits
-        force, accel = self.load, self.acceleration
-        (ap, ep), (aj, ej), (ac, ec) = scaling.power, scaling.inertia, scaling.loss_limit
-
         def margins(x: np.ndarray) -> np.ndarray:
-            rho, v = np.exp(x)
-            c = min(ac * rho**ec, 1.0)
-            f_lim = c * ap * rho**ep / v
-            f_mot = np.abs(force + accel * aj * rho**ej / v**2)
-            return np.concatenate([1 - f_mot / f_lim, 1 - np.abs(self.speed) / (v * (1 - c))])
+            motor = scaling.motor(*(float(y) for y in np.exp(x)))
+            force = np.abs(motor.motor_force(self.load, self.acceleration))
+            return np.concatenate([1 - force / motor.force_limit,
+                                   1 - np.abs(self.speed) / motor.speed_limit])
 
         polished = minimize(lambda x: x[0], np.array(start), jac=lambda x: np.array([1.0, 0.0]),
                             method="SLSQP", constraints=[{"type": "ineq", "fun": margins}],
