@@ -316,3 +316,92 @@ def test_a_closing_frame_without_its_pair_is_named():
     text = _fourbar_urdf_with("closing frames").replace("closing_B_2", "closing_C_2")
     with pytest.raises(DescriptionError, match="closing_B_2"):
         load_urdf_text(text, "unpaired")
+
+
+def _toolbox_fourbar(tmp_path: Path, kind: str, extra: str = "", retype: str = "") -> Path:
+    """The test four-bar as toolbox-parallel-robots writes it: a URDF of the tree, frames
+    ``fermeture1_A``/``_B`` on either side of the cut, the loop and motor in ``robot.yaml``.
+
+    ``kind`` ``3d`` closes the point B; ``6d`` welds a pin link (on the coupler, its joint
+    ``to_rotule_B`` made a ball by ``joint_type``) to the rocker: the same point constraint.
+    """
+    import re
+
+    text = _fourbar_urdf_with("closing frames").replace("closing_B_", "fermeture1_")
+    text = re.sub(r"<transmission.*?</transmission>", "", text, flags=re.S)
+    if kind == "6d":  # the coupler side's frame on a pin link whose joint becomes a ball
+        on_coupler = text.split('<child link="fermeture1_1"/><origin xyz="')[1].split('"')[0]
+        text = text.replace(
+            f'<joint name="fermeture1_1_frame" type="fixed"><parent link="coupler"/>'
+            f'<child link="fermeture1_1"/><origin xyz="{on_coupler}"/></joint>',
+            f'<joint name="to_rotule_B" type="revolute"><parent link="coupler"/>'
+            f'<child link="fermeture1_1"/><origin xyz="{on_coupler}"/><axis xyz="0 -1 0"/>'
+            f'<limit effort="0" lower="-6.3" upper="6.3" velocity="50"/></joint>')
+        text = text.replace('<link name="fermeture1_1"/>', '<link name="fermeture1_1">'
+                            '<inertial><mass value="1e-3"/><inertia ixx="1e-8" iyy="1e-8" '
+                            'izz="1e-8" ixy="0" ixz="0" iyz="0"/></inertial></link>')
+        retype = retype or "joint_name: ['to_rotule_B']\njoint_type: ['SPHERICAL']\n"
+    text = text.replace("</robot>", extra + "</robot>")
+    folder = tmp_path / f"fourbar_{kind}"
+    folder.mkdir()
+    (folder / "robot.urdf").write_text(text)
+    (folder / "robot.yaml").write_text(
+        f"closed_loop: [['fermeture1_1', 'fermeture1_2']]\ntype: ['{kind}']\n"
+        f"name_mot: ['crank']\n{retype}")
+    return folder
+
+
+@pytest.mark.parametrize("kind", ["3d", "6d"])
+def test_toolbox_parallel_robots_yaml_loads_as_the_same_mechanism(tmp_path, kind):
+    """A URDF folder with toolbox-parallel-robots' robot.yaml: loop, motors, ball joints."""
+    other = pinleg.load(_toolbox_fourbar(tmp_path, kind))
+    reference = pinleg.load(FOURBAR)
+    assert [c.kind for c in other.closures] == [{"3d": "spherical", "6d": "fixed"}[kind]]
+    assert other.actuator_joints == ("crank",)
+    if kind == "6d":
+        ball = other.model.joints[other.model.getJointId("to_rotule_B")]
+        assert ball.shortname() == "JointModelSpherical"
+        assert pin.computeTotalMass(other.model) == pytest.approx(
+            pin.computeTotalMass(reference.model) + 1e-3)
+    assert np.abs(kin.loop_residual(other, other.q0)).max() <= 1e-10
+    for crank in (-0.2, 0.0, 0.1, 0.15):
+        q1 = kin.assemble(other, q_act=[crank])
+        q2 = kin.assemble(reference, q_act=[crank])
+        assert np.abs(kin.loop_residual(other, q1)).max() <= 1e-10
+        assert kin.foot_position(other, q1) == pytest.approx(kin.foot_position(reference, q2),
+                                                             abs=1e-10)
+
+
+def test_toolbox_yaml_locks_fixed_joints_and_can_be_ignored(tmp_path):
+    spare = ('<link name="spare"><inertial><mass value="0.02"/><inertia ixx="1e-6" iyy="1e-6" '
+             'izz="1e-6" ixy="0" ixz="0" iyz="0"/></inertial></link><joint name="spare_joint" '
+             'type="revolute"><parent link="rocker"/><child link="spare"/><axis xyz="1 0 0"/>'
+             '<limit effort="0" lower="-1" upper="1" velocity="5"/></joint>')
+    folder = _toolbox_fourbar(tmp_path, "3d", spare,
+                              "joint_name: ['spare_joint']\njoint_type: ['FIXED']\n")
+    locked = pinleg.load(folder)
+    assert not locked.model.existJointName("spare_joint") and locked.nv == 3
+    from pinleg.model.formats.urdf import load_urdf
+
+    as_tree = load_urdf(folder / "robot.urdf", robot_yaml=False, actuators=["crank"])
+    assert not as_tree.closures and as_tree.model.existJointName("spare_joint")
+
+
+@pytest.mark.parametrize("yaml_text, match", [
+    ("closed_loop: [['fermeture1_1']]\ntype: ['3d']\n", "two frame names"),
+    ("closed_loop: [['fermeture1_1', 'fermeture1_2']]\ntype: ['4d']\n", "'4d'"),
+    ("closed_loop: [['fermeture1_1', 'nowhere']]\ntype: ['3d']\n", "nowhere"),
+    ("closed_loop: [['fermeture1_1', 'fermeture1_2']]\ntype: ['3d', '6d']\n", "2 'type'"),
+    ("closed_loop: [['fermeture1_1', 'fermeture1_2']]\njoint_name: ['joint_A']\n"
+     "joint_type: ['PRISMATIC']\n", "PRISMATIC"),
+    ("closed_loop: [['fermeture1_1', 'fermeture1_2']]\njoint_name: ['joint_Z']\n"
+     "joint_type: ['FIXED']\n", "joint_Z"),
+    ("closed_loop: [[unclosed\n", "malformed YAML"),
+])
+def test_toolbox_yaml_errors_name_the_problem(tmp_path, yaml_text, match):
+    from pinleg.exceptions import PinlegError
+
+    folder = _toolbox_fourbar(tmp_path, "3d")
+    (folder / "robot.yaml").write_text(yaml_text)
+    with pytest.raises(PinlegError, match=match):
+        pinleg.load(folder)

@@ -28,7 +28,9 @@ def load(
     file (pinleg's own reader; loops from joints whose child already has a parent), an MJCF
     ``.xml`` (``<equality><connect>`` and ``<weld>`` loops), ``"cassie"`` (the SDF shipped in
     example-robot-data), or the name of an open-chain example-robot-data robot
-    (``"solo12"``, ``"talos"``, ...).
+    (``"solo12"``, ``"talos"``, ...). A folder with ``robot.urdf`` and toolbox-parallel-robots'
+    ``robot.yaml`` (:mod:`pinleg.model.formats.robot_yaml`) loads both; so does the URDF's path
+    when the YAML sits beside it.
 
     Args:
         name_or_path: The robot.
@@ -66,6 +68,8 @@ def load(
             source, urdf_text = str(robot.xacro), robots.render(text, xacro_args)
         return urdf.load_urdf_text(urdf_text, source, text, reference, feet, actuators, free,
                                    choose_free)
+    if path.is_dir() and (path / "robot.urdf").is_file():  # example-parallel-robots' layout
+        path = path / "robot.urdf"
     if path.suffix in (".urdf", ".xacro"):
         return urdf.load_urdf(path, None, reference, xacro_args, feet, actuators, free,
                               choose_free)

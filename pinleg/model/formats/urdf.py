@@ -37,6 +37,15 @@ import pinocchio as pin
 from pinleg.exceptions import DescriptionError, InvalidInput, UnknownName
 from pinleg.model import closures as _closures
 from pinleg.model.drives import DCMotor, Drive, SeriesElastic
+from pinleg.model.formats.robot_yaml import FILENAME as ROBOT_YAML
+from pinleg.model.formats.robot_yaml import (
+    RobotYaml,
+    beside,
+    lock_joints,
+    make_spherical,
+    read_robot_yaml,
+    yaml_closures,
+)
 from pinleg.model.mechanism import Mechanism, build_mechanism
 from pinleg.model.passive import JointElements
 
@@ -88,6 +97,7 @@ def load_urdf_text(
     actuators: Sequence[str] | None = None,
     free: Sequence[str] = (),
     choose_free: bool | None = None,
+    robot_yaml: RobotYaml | None = None,
 ) -> Mechanism:
     """Build a mechanism from URDF text with pinleg's loop/actuator/foot elements.
 
@@ -105,6 +115,9 @@ def load_urdf_text(
             (see :func:`~pinleg.model.mechanism.build_mechanism`).
         choose_free: Choose the remaining free passive coordinates by the loop Jacobian
             (see :func:`~pinleg.model.mechanism.build_mechanism`).
+        robot_yaml: toolbox-parallel-robots' sidecar (:mod:`.robot_yaml`): its frame pairs
+            close loops, its joint types retype joints, its motors are the actuated joints
+            when neither ``actuators`` nor the URDF's transmissions name them.
 
     Raises:
         DescriptionError: Malformed XML or inconsistent elements.
@@ -119,6 +132,8 @@ def load_urdf_text(
         raise DescriptionError(source, f"root element is <{root.tag}>, expected <robot>")
 
     passive = _passive(root, source)  # before Pinocchio, whose errors name less
+    if robot_yaml is not None and lock_joints(root, robot_yaml):
+        text = ET.tostring(root, encoding="unicode")
     base = root.find(f"{{{NS}}}base")
     base_type = "fixed" if base is None else base.get("type", "fixed")
     try:
@@ -131,6 +146,8 @@ def load_urdf_text(
     except (RuntimeError, ValueError) as err:
         raise DescriptionError(source, f"Pinocchio could not parse the URDF: {err}") from err
 
+    if robot_yaml is not None:
+        model = make_spherical(model, robot_yaml)
     grav = root.find(f"{{{NS}}}gravity")
     if grav is not None:
         model.gravity.linear = _floats(grav.get("xyz"), 3, 0.0, source, "pinleg:gravity")
@@ -162,6 +179,8 @@ def load_urdf_text(
         )
 
     closures += _closing_frames(model, source) + _gazebo_joints(root, model, source)
+    if robot_yaml is not None:
+        closures += yaml_closures(model, robot_yaml)
 
     actuators_: list[str] = []
     actuator_joints: list[str] = []
@@ -179,6 +198,8 @@ def load_urdf_text(
             if drive is not None:
                 drives[actuators_[-1]] = drive
 
+    if actuators is None and not actuator_joints and robot_yaml and robot_yaml.motors:
+        actuators = robot_yaml.motors
     if actuators is not None:  # the caller's actuated joints replace the transmissions
         by_joint = dict(zip(actuator_joints, actuators_, strict=True))
         actuator_joints = list(actuators)
@@ -384,6 +405,7 @@ def load_urdf(
     actuators: Sequence[str] | None = None,
     free: Sequence[str] = (),
     choose_free: bool | None = None,
+    robot_yaml: str | Path | bool | None = None,
 ) -> Mechanism:
     """Load a ``.urdf`` file, or a ``.xacro`` file (run through xacro first).
 
@@ -396,6 +418,9 @@ def load_urdf(
         actuators: Actuated joints, instead of the file's transmissions.
         free: Joints to make free passive coordinates (see :func:`load_urdf_text`).
         choose_free: Choose the remaining ones (see :func:`load_urdf_text`).
+        robot_yaml: toolbox-parallel-robots' ``robot.yaml`` (see :func:`load_urdf_text`):
+            its path; True for the one in the file's folder; by default that one if it has
+            ``closed_loop``; False to ignore it.
 
     Raises:
         DescriptionError: A missing or malformed file; ``xacro_args`` for a plain URDF.
@@ -409,7 +434,13 @@ def load_urdf(
         if not path.is_file():
             raise DescriptionError(str(path), "no such file")
         text = path.read_text()
-    return load_urdf_text(text, str(path), name, reference, feet, actuators, free, choose_free)
+    if robot_yaml is None or robot_yaml is True:  # True: it must be there
+        sidecar = beside(path) if robot_yaml is None else path.parent / ROBOT_YAML
+    else:
+        sidecar = None if robot_yaml is False else Path(robot_yaml)
+    spec = None if sidecar is None else read_robot_yaml(sidecar)
+    return load_urdf_text(text, str(path), name, reference, feet, actuators, free, choose_free,
+                          spec)
 
 
 def visual_geometry(mech: Mechanism) -> pin.GeometryModel | None:
