@@ -75,16 +75,17 @@ def test_constrained_accelerations_and_loops_are_mujocos(name, rng):
     mujoco.mj_forward(model, data)
     closed = data.efc_type == mujoco.mjtConstraint.mjCNSTR_EQUALITY
     assert np.abs(data.efc_pos[closed]).max() < 1e-12  # the loops close at q0 in MuJoCo too
-    a_mj = np.linalg.solve(exported.embedding(q), data.qacc - exported.embedding_rate(q, v))
-    ind = m.independent_v
-    error = np.abs(a_mj[ind] - a[ind]).max() / np.abs(a[ind]).max()
+    error = _acceleration_error(m, exported, data, q, v, a)
+    leak = exported.softness(q, v).leak
+    assert error < 5e-3 + leak  # what MuJoCo gets wrong, its softness lets through
     if name == "demirel_leg":
         # MuJoCo regularises each equality row by (1 - d)/d times its diagonal approximation
-        # of J M⁻¹ Jᵀ, from the light cables' inertia, and caps d at 0.9999: the two
-        # redundant cables' rows come out soft, tens of percent in the leg's accelerations
-        assert error > 0.1
+        # of J M⁻¹ Jᵀ, and caps d at 0.9999: the approximation sees the light cables' fast
+        # swing where the shank's load runs along them, and the loops come out soft, tens
+        # of percent in the leg's accelerations; softness() sees it (rods="tendons" cures it)
+        assert error > 0.1 and leak > 0.3
     else:
-        assert error < 5e-3
+        assert leak < 1e-3
     # 0.1 s of MuJoCo from rest at q0: the loops stay closed to 1e-4 m (the ostrich five-bar,
     # whose light wheel makes it fast, drifts most)
     mujoco.mj_resetData(model, data)
@@ -94,6 +95,58 @@ def test_constrained_accelerations_and_loops_are_mujocos(name, rng):
         mujoco.mj_step(model, data)
         worst = max(worst, float(np.abs(data.efc_pos[data.efc_type == 0]).max(initial=0.0)))
     assert worst < 1e-4
+
+
+def _acceleration_error(m, exported, data, q, v, a) -> float:
+    """MuJoCo's accelerations of pinleg's independent coordinates against pinleg's."""
+    e = exported.embedding(q)
+    expected = e @ a + exported.embedding_rate(q, v)
+    rows = np.abs(e[:, m.independent_v]).max(axis=1) > 0
+    return float(np.abs(data.qacc[rows] - expected[rows]).max() / np.abs(expected[rows]).max())
+
+
+def test_light_rods_as_tendons_make_the_demirel_cables_stiff(tmp_path, rng):
+    """rods="tendons": the four 1 g cables become tendons of fixed length, MuJoCo's loops
+    let through 1e-4 (not 0.5), and its accelerations are pinleg's to 0.5 % (the cables'
+    mass moved to their ends)."""
+    m = mech("demirel_leg")
+    exported = to_mjcf(m, rods="tendons")
+    assert sorted(exported.rods) == sorted(c.name for c in m.closures)
+    assert all(r.length == pytest.approx(0.14) and len(r.joints) == 2
+               for r in exported.rods.values())
+    model = mujoco.MjModel.from_xml_string(exported.xml)
+    assert model.nv == m.nv - 8 and model.ntendon == model.neq == 4
+    assert all(model.eq_type[k] == mujoco.mjtEq.mjEQ_TENDON for k in range(4))
+    on_ground = sum(r.mass[0] for r in exported.rods.values())  # the cables' fixed ends
+    assert sum(model.body_mass) == pytest.approx(pin.computeTotalMass(m.model) - on_ground,
+                                                 abs=1e-5)
+    assert exported.softness().leak < 1e-3
+    data = mujoco.MjData(model)
+    q = m.q0
+    v = kin.velocity_basis(m, q) @ rng.normal(size=len(m.independent_v))
+    tau = rng.normal(size=m.n_act) * np.minimum(10.0, m.actuator_effort_limits)
+    a = dyn.forward_dynamics(m, q, v, tau).a
+    model.actuator_ctrllimited[:] = 0
+    data.qpos[:], data.qvel[:], data.ctrl[:] = exported.qpos(q), exported.qvel(q, v), tau
+    mujoco.mj_forward(model, data)
+    assert np.abs(data.efc_pos[data.efc_type == 0]).max() < 1e-12  # the tendons' lengths
+    assert _acceleration_error(m, exported, data, q, v, a) < 5e-3
+    with pytest.raises(UnsupportedModel, match="<equality><tendon"):
+        pinleg.load(exported.save(tmp_path / "tendons.xml"))  # pinleg reads no tendons
+
+
+def test_export_options_are_checked():
+    from pinleg.exceptions import InvalidInput
+
+    m = mech("ostrich_leg")
+    with pytest.raises(InvalidInput, match="timestep"):
+        to_mjcf(m, timestep=0.0)
+    with pytest.raises(InvalidInput, match="rods"):
+        to_mjcf(m, rods="cables")
+    exported = to_mjcf(m, timestep=1e-3, rods="tendons")  # the five-bar has no light rod
+    model = mujoco.MjModel.from_xml_string(exported.xml)
+    assert not exported.rods and model.opt.timestep == 1e-3
+    assert tuple(model.eq_solref[0]) == (2e-3, 1.0)
 
 
 def test_passive_elements_and_limits_go_across(tmp_path):
@@ -143,7 +196,12 @@ def test_an_exported_file_loads_back_with_the_same_dynamics(tmp_path, rng):
 def test_cli_export_writes_and_never_overwrites(tmp_path, capsys):
     out = tmp_path / "leg.xml"
     assert main(["export", "mjcf", "demirel_leg", "-o", str(out)]) == 0
-    assert "4 loops as equalities" in capsys.readouterr().out
+    said = capsys.readouterr().out
+    assert "4 loops as equalities" in said and "try --rods tendons" in said
+    assert main(["export", "mjcf", "demirel_leg", "-o", str(tmp_path / "t.xml"),
+                 "--rods", "tendons"]) == 0
+    said = capsys.readouterr().out
+    assert said.count("m tendon") == 4 and "try --rods" not in said
     mujoco.MjModel.from_xml_path(str(out))
     before = out.read_text()
     assert main(["export", "mjcf", "demirel_leg", "-o", str(out)]) == 2
@@ -173,6 +231,19 @@ def test_cassie_goes_to_mujoco_with_its_geared_rotors(rng):
     bias = pin.rnea(m.model, m.data, q, v, np.zeros(m.nv))
     reduced = e.T @ (data.qfrc_bias + full @ exported.embedding_rate(q, v))
     assert reduced == pytest.approx(bias, abs=tol * max(1.0, np.abs(bias).max()))
+
+
+def test_reading_back_refuses_the_couplings_it_cannot_read(tmp_path):
+    """Cassie's rotors go to MuJoCo as joint equalities, which pinleg's reader does not
+    take: it says so rather than load a robot without its gears."""
+    exported = to_mjcf(mech("cassie"))
+    path = exported.save(tmp_path / "cassie.xml")
+    with pytest.raises(UnsupportedModel, match="<equality><joint"):
+        pinleg.load(path)
+    text = to_mjcf(mech("ostrich_leg")).xml.replace(' joint="crank_O"', ' tendon="t"', 1)
+    (tmp_path / "tendon_motor.xml").write_text(text)
+    with pytest.raises(UnsupportedModel, match="tendon='t'"):
+        pinleg.load(tmp_path / "tendon_motor.xml")
 
 
 def test_joints_mujoco_lacks_are_refused():

@@ -14,6 +14,7 @@ Examples::
     pinleg study seed000 --out out/seed000          # figures, data, findings table
     pinleg study seed000 --quick --out /tmp/s000    # coarse grids, a few seconds
     pinleg export mjcf ostrich_leg -o ostrich_leg.xml   # MuJoCo model, loops as equalities
+    pinleg export mjcf demirel_leg -o leg.xml --rods tendons   # its cables as tendons
     pinleg export urdf my_leg.urdf.xacro -o my_leg.urdf # one URDF, loops as <loop_joint>
 
 User errors print one line (``pinleg: error: ...``) and exit with status 2.
@@ -53,7 +54,7 @@ def _cmd_urdf(args: argparse.Namespace) -> int:
 def _cmd_export(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from pinleg.model.formats.mjcf_writer import to_mjcf
+    from pinleg.model.formats.mjcf_writer import SOFT_LOOPS, mujoco_available, to_mjcf
     from pinleg.model.formats.urdf_writer import to_urdf
     from pinleg.model.loader import load
 
@@ -66,10 +67,19 @@ def _cmd_export(args: argparse.Namespace) -> int:
         out.write_text(to_urdf(mech))
         print(f"wrote {out} ({mech.model.njoints - 1} joints, {len(mech.closures)} loop_joints)")
         return 0
-    exported = to_mjcf(mech)
+    exported = to_mjcf(mech, timestep=args.timestep, rods=args.rods)
     out.write_text(exported.xml)
     print(f"wrote {out} ({len(exported.joints)} joints, "
           f"{len(exported.mech.closures)} loops as equalities)")
+    for loop, rod in exported.rods.items():
+        print(f"  {loop}: the rod {'/'.join(rod.joints)} as a {rod.length:.4g} m tendon, its "
+              f"{sum(rod.mass):.3g} kg moved to its ends")
+    if mujoco_available():
+        soft = exported.softness()
+        print(f"  MuJoCo's loops let through {100 * soft.leak:.2g} % of the unconstrained "
+              f"acceleration at the reference posture ({', '.join(soft.equalities)})")
+        if soft.leak > SOFT_LOOPS and not exported.rods and args.rods == "bodies":
+            print("  that is soft: a light rod on a heavy body? try --rods tendons")
     for joint, inertia in exported.balanced_inertia.items():
         print(f"  {joint}: {inertia:.3g} kg·m² added to its two smaller principal moments "
               "(they broke the triangle inequality, which MuJoCo refuses)")
@@ -332,6 +342,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("robot", help="bundled robot name or a file")
     p.add_argument("-o", "--output", required=True, help="the file to write")
     p.add_argument("--force", action="store_true", help="overwrite an existing file")
+    p.add_argument("--timestep", type=float, default=5e-4,
+                   help="MJCF: MuJoCo's step [s]; the loops' time constant is two (5e-4)")
+    p.add_argument("--rods", choices=("bodies", "tendons"), default="bodies",
+                   help="MJCF: write light rods that close loops as tendons (stiff in MuJoCo)")
     p.set_defaults(func=_cmd_export)
 
     p = sub.add_parser("demo", help="load, assemble and tabulate robots")

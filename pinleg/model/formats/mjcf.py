@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from pinleg.exceptions import DescriptionError, InvalidInput
+from pinleg.exceptions import DescriptionError, InvalidInput, UnsupportedModel
 from pinleg.model.closures import LoopClosure
 from pinleg.model.mechanism import Mechanism, build_mechanism
 from pinleg.model.passive import JointElements
@@ -124,6 +124,44 @@ def _passive_and_limits(
     return out
 
 
+#: The equalities pinleg reads as loop closures.
+READ_EQUALITIES = ("connect", "weld")
+
+
+def _refuse_what_is_not_read(root: ET.Element, source: str, own_actuators: bool) -> None:
+    """Refuse a file whose equalities or actuators pinleg would drop.
+
+    A ``<joint>`` equality (a geared coupling, how MuJoCo writes a mimic joint), a
+    ``<tendon>`` or ``<distance>`` equality, or an actuator on a tendon or site changes the
+    dynamics; reading the file without it would give another robot.
+
+    Raises:
+        UnsupportedModel: Such an element, named.
+    """
+    robot = root.get("model", Path(source).stem)
+    for equality in root.iter("equality"):
+        for el in equality:
+            if el.tag in READ_EQUALITIES or el.get("active", "true") == "false":
+                continue
+            raise UnsupportedModel(robot, "the MJCF reader",
+                                   f"<equality><{el.tag} name={el.get('name')!r}> is not read "
+                                   f"(only {' and '.join(READ_EQUALITIES)} close loops in "
+                                   "pinleg); reading the file without it would drop a "
+                                   "constraint")
+    if not own_actuators:
+        return
+    for act in root.iter("actuator"):
+        for el in act:
+            if el.get("joint") is None:
+                target = next((f"{k}={el.get(k)!r}" for k in ("tendon", "site", "body",
+                                                               "jointinparent") if el.get(k)),
+                              "no joint")
+                raise UnsupportedModel(robot, "the MJCF reader",
+                                       f"actuator {el.get('name')!r} names {target}; pinleg "
+                                       "reads an actuator by its joint: name the actuated "
+                                       "joints with actuators=[...]")
+
+
 def load_mjcf(
     path: str | Path,
     actuators: Sequence[str] | None = None,
@@ -142,6 +180,8 @@ def load_mjcf(
 
     Raises:
         DescriptionError: Malformed file, or Pinocchio could not read it.
+        UnsupportedModel: An equality other than ``connect`` and ``weld``, or (unless
+            ``actuators`` is given) an actuator on something other than a joint.
     """
     path = Path(path)
     if not path.is_file():
@@ -150,6 +190,7 @@ def load_mjcf(
         root = ET.parse(path).getroot()
     except ET.ParseError as err:
         raise DescriptionError(str(path), f"malformed XML: {err}") from err
+    _refuse_what_is_not_read(root, str(path), actuators is None)
     try:
         model, constraints, frame_anchors = pin.buildModelAndConstraintsFromMJCF(str(path))
     except Exception as err:  # Pinocchio raises ValueError/RuntimeError

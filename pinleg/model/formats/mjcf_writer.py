@@ -17,8 +17,19 @@ What MuJoCo needs and Pinocchio does not:
   ``min_inertia`` on each principal axis, listed in :attr:`MjcfModel.added_mass`;
 * principal moments that break the triangle inequality are balanced (the least added to
   the two smaller moments), listed in :attr:`MjcfModel.balanced_inertia`;
-* the equalities are soft constraints: :data:`EQUALITY_SOLREF` and :data:`EQUALITY_SOLIMP`
-  make them stiff (a time constant of two steps, the impedance near 1).
+* the equalities are soft constraints. Their reference dynamics get a time constant of
+  two steps (:data:`SOLREF_STEPS`, the stiffest MuJoCo integrates stably) and their impedance
+  MuJoCo's cap (:data:`EQUALITY_SOLIMP`). What is left is set by the mechanism's
+  constraint-space inertia ``A = J M⁻¹ Jᵀ``: MuJoCo regularises the rows by
+  ``R = (1 − d)/d · diag``, the diagonal from per-body approximations of ``A``, so a direction
+  of ``A`` with eigenvalue ``λ`` lets ``R/(λ + R)`` of the unconstrained acceleration through.
+  :meth:`MjcfModel.softness` measures it at a state with MuJoCo's own ``R``. It is large
+  where a light rod carries a heavy body (the Demirel leg's 1 g cables on its 0.2 kg
+  shank: the approximation takes the rod's fast swing where the load runs along the rod);
+* ``rods="tendons"`` writes such a rod (a light link on a universal joint closed by a
+  spherical joint: a two-force member of fixed length) as a spatial tendon of that length
+  held by a ``<tendon>`` equality, one exact row, its mass moved to its two ends (the centre
+  of mass kept): :attr:`MjcfModel.rods` lists them.
 
 Coordinates: MuJoCo's ``qpos`` of a hinge or slide is pinleg's ``q`` (the body poses are
 written at ``q = 0``); a ball's quaternion is written ``(w, x, y, z)`` where Pinocchio has
@@ -35,23 +46,66 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from pinleg.exceptions import UnsupportedModel
+try:  # MjcfModel.softness compiles the file with MuJoCo when it is installed
+    import mujoco
+except ImportError:  # pragma: no cover - the test extra installs it
+    mujoco = None
+
+from pinleg.exceptions import InvalidInput, UnsupportedModel
 from pinleg.model.formats.urdf import visual_geometry
 from pinleg.model.formats.urdf_writer import _fmt, _joint_axis, _num
 from pinleg.model.mechanism import Mechanism
 
-#: MuJoCo's integration step written into the file [s].
+#: MuJoCo's integration step written into the file by default [s].
 TIMESTEP = 5e-4
-#: Equality constraints: time constant (two steps, the stiffest MuJoCo integrates stably)
-#: and damping ratio.
-EQUALITY_SOLREF = (2 * TIMESTEP, 1.0)
-#: Equality constraints: impedance ``d0 = dwidth`` near 1 (a nearly rigid constraint), width.
+#: Equality constraints: the time constant in steps (two: MuJoCo's stability floor, below
+#: which its ``refsafe`` flag raises it) and the damping ratio (critical).
+SOLREF_STEPS, SOLREF_DAMPING = 2, 1.0
+#: Equality constraints: impedance ``d0 = dwidth`` at MuJoCo's cap (it clamps to 0.9999: the
+#: stiffest constraint it allows), width.
 EQUALITY_SOLIMP = (0.9999, 0.9999, 0.001)
+#: A rod exported as a tendon weighs at most this fraction of the robot.
+ROD_MASS_FRACTION = 0.02
+#: A :meth:`MjcfModel.softness` leak above this is reported as soft loops.
+SOFT_LOOPS = 0.01
+
+
+def mujoco_available() -> bool:
+    """Whether the mujoco package is installed (:meth:`MjcfModel.softness` needs it)."""
+    return mujoco is not None
 #: Mass [kg] and principal inertia [kg·m²] given to a moving body pinleg models as massless.
 MIN_MASS = 1e-6
 MIN_INERTIA = 1e-10
 #: Joint limits at or beyond this size [rad or m] are written as no limit.
 NO_LIMIT = 1e3
+
+
+@dataclass(frozen=True)
+class Rod:
+    """A rod written as a MuJoCo tendon.
+
+    Attributes:
+        joints: Its joints (a universal pair), not in the MJCF.
+        length: Its length between the joint centre and the closure point [m].
+        mass: Its mass [kg], moved to its ends: ``(at the base, at the tip)``.
+    """
+
+    joints: tuple[str, ...]
+    length: float
+    mass: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class Softness:
+    """What MuJoCo's soft loops let through (:meth:`MjcfModel.softness`).
+
+    Attributes:
+        leak: The largest fraction of the unconstrained acceleration a loop direction passes.
+        equalities: The equalities that carry that direction (over 10 % of its weight).
+    """
+
+    leak: float
+    equalities: tuple[str, ...]
 
 
 @dataclass(frozen=True)
@@ -74,6 +128,46 @@ class MjcfModel:
     added_mass: dict[str, tuple[float, float]]
     mech: Mechanism
     balanced_inertia: dict[str, float] = field(default_factory=dict)
+    rods: dict[str, Rod] = field(default_factory=dict)
+
+    def softness(self, q: np.ndarray | None = None, v: np.ndarray | None = None) -> Softness:
+        """How much of the unconstrained acceleration MuJoCo's loops let through at a state.
+
+        Compiles the file with MuJoCo at ``(q, v)`` (default: the reference posture at rest),
+        forms the exact ``A = J M⁻¹ Jᵀ`` of the equality rows and MuJoCo's regularisation
+        ``R``, and returns the largest ``σ/(1 + σ)`` over the generalised eigenvalues ``σ``
+        of ``(R, A)`` on the range of ``A`` (the redundant directions carry no motion).
+
+        Raises:
+            UnsupportedModel: mujoco is not installed.
+        """
+        if mujoco is None:
+            raise UnsupportedModel(self.mech.name, "MjcfModel.softness",
+                                   "it needs the mujoco package (pip install mujoco)")
+        q = self.mech.q0 if q is None else np.asarray(q, dtype=float)
+        v = np.zeros(self.mech.nv) if v is None else np.asarray(v, dtype=float)
+        model = mujoco.MjModel.from_xml_string(self.xml)
+        model.opt.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
+        data = mujoco.MjData(model)
+        data.qpos[:], data.qvel[:] = self.qpos(q), self.qvel(q, v)
+        mujoco.mj_forward(model, data)
+        rows = data.efc_type == mujoco.mjtConstraint.mjCNSTR_EQUALITY
+        if not rows.any():
+            return Softness(0.0, ())
+        jac = data.efc_J.reshape(data.nefc, model.nv)[rows]
+        minv_jt = np.zeros_like(jac)  # row k: M⁻¹ J_kᵀ
+        mujoco.mj_solveM(model, data, minv_jt, np.ascontiguousarray(jac))
+        lam, basis = np.linalg.eigh(jac @ minv_jt.T)
+        keep = lam > 1e-12 * lam.max()
+        scaled = basis[:, keep] / np.sqrt(lam[keep])
+        sigma, vectors = np.linalg.eigh(scaled.T @ np.diag(data.efc_R[rows]) @ scaled)
+        worst = scaled @ vectors[:, -1]  # the constraint-force direction that leaks most
+        share = worst**2 / (worst**2).sum()
+        ids = data.efc_id[rows]
+        carried = tuple(
+            model.eq(int(e)).name for e in np.unique(ids) if share[ids == e].sum() > 0.1
+        )
+        return Softness(float(sigma[-1] / (1 + sigma[-1])), carried)
 
     def _spans(self):
         model = self.mech.model
@@ -200,7 +294,10 @@ def _geoms(mech: Mechanism, root: ET.Element, bodies: dict[int, ET.Element]) -> 
             continue
         if go.meshColor is not None and len(go.meshColor) == 4:
             attrs["rgba"] = _fmt(go.meshColor)
-        geom = ET.SubElement(bodies[int(go.parentJoint)], "geom", **attrs)
+        body = bodies.get(int(go.parentJoint))
+        if body is None:  # on a rod written as a tendon
+            continue
+        geom = ET.SubElement(body, "geom", **attrs)
         _pose(geom, go.placement)
 
 
@@ -286,18 +383,82 @@ def _pose(el: ET.Element, placement: pin.SE3) -> None:
         el.set("quat", _fmt([quat.w, quat.x, quat.y, quat.z]))
 
 
+def _rod(mech: Mechanism, loop, side: int) -> tuple[int, int, np.ndarray, Rod] | None:
+    """Side ``side`` (1 or 2) of a spherical closure as a rod, if it is one.
+
+    A rod is two hinges about one point with independent axes (a universal joint) carrying
+    a link that nothing else hangs from, no actuator, no passive element, no foot and no
+    other loop, at most :data:`ROD_MASS_FRACTION` of the robot's mass, closed by the
+    spherical joint at a distance from the universal joint's centre. Returns ``(top joint,
+    joint it hangs from, its centre in that joint's frame, Rod)``.
+    """
+    model = mech.model
+    if loop.kind != "spherical":
+        return None
+    end = loop.joint1 if side == 1 else loop.joint2
+    tip = (loop.placement1 if side == 1 else loop.placement2).translation
+    chain, top = [end], end
+    while np.linalg.norm(model.jointPlacements[top].translation) < 1e-12:
+        top = int(model.parents[top])
+        if top == 0:
+            return None
+        chain.append(top)
+    if len(chain) != 2 or any(_kind(model.joints[j]) != "hinge" for j in chain):
+        return None
+    data = model.createData()
+    pin.forwardKinematics(model, data, mech.q0)
+    axes = [data.oMi[j].rotation @ _joint_axis(model.joints[j]) for j in chain]
+    if np.linalg.norm(np.cross(*axes)) < 1e-6:
+        return None
+    names = {model.names[j] for j in chain}
+    hanging = any(int(model.parents[j]) in chain and j not in chain
+                  for j in range(1, model.njoints))
+    feet = any(model.frames[model.getFrameId(f)].parentJoint in chain for f in mech.feet)
+    others = any({c.joint1, c.joint2} & set(chain) for c in mech.closures if c is not loop)
+    driven = names & set(mech.actuator_joints) or names & set(mech.passive.joints)
+    mass = sum(float(model.inertias[j].mass) for j in chain)
+    length = float(np.linalg.norm(tip))
+    if hanging or feet or others or driven or length < 1e-9 \
+            or mass > ROD_MASS_FRACTION * pin.computeTotalMass(model):
+        return None
+    base = data.oMi[top].translation
+    along = data.oMi[end].act(tip) - base
+    com = sum((data.oMi[j].act(model.inertias[j].lever) * float(model.inertias[j].mass)
+               for j in chain), np.zeros(3)) / mass if mass else base
+    at_tip = float(np.clip((com - base) @ along / length**2, 0.0, 1.0)) * mass
+    parent = int(model.parents[top])
+    rod = Rod(tuple(model.names[j] for j in reversed(chain)), length, (mass - at_tip, at_tip))
+    return top, parent, model.jointPlacements[top].translation.copy(), rod
+
+
 def to_mjcf(mech: Mechanism, min_mass: float = MIN_MASS,
-            min_inertia: float = MIN_INERTIA) -> MjcfModel:
+            min_inertia: float = MIN_INERTIA, timestep: float = TIMESTEP,
+            rods: str = "bodies") -> MjcfModel:
     """The mechanism as MJCF (see the module docstring).
 
     A mimic joint (Cassie's geared rotors) becomes a joint of its own held to the joint it
     follows by a ``<joint>`` equality (``q = offset + scaling q_followed``); MuJoCo then has
     more coordinates than pinleg, which :meth:`MjcfModel.embedding` maps.
 
+    Args:
+        mech: The mechanism.
+        min_mass: The least mass [kg] of a body with a joint.
+        min_inertia: The least principal inertia [kg·m²] of such a body.
+        timestep: MuJoCo's step [s]; the equalities' time constant is two of them.
+        rods: ``"bodies"`` writes every link as a body; ``"tendons"`` writes each light rod
+            that closes a loop (see the module docstring) as a tendon of fixed length, which MuJoCo
+            holds stiffly where a body would be soft. The rod's joints are then not in the
+            file (its coordinates follow from the others').
+
     Raises:
         UnsupportedModel: A joint MuJoCo has no kind for (unbounded revolute, planar or
             translation joints).
+        InvalidInput: A timestep that is not positive, or another ``rods``.
     """
+    if not timestep > 0:
+        raise InvalidInput("timestep", f"{timestep!r}: a positive step [s]")
+    if rods not in ("bodies", "tendons"):
+        raise InvalidInput("rods", f"{rods!r}: 'bodies' or 'tendons'")
     model = mech.model
     for j in range(1, model.njoints):
         if _kind(model.joints[j]) == "unsupported":
@@ -306,11 +467,25 @@ def to_mjcf(mech: Mechanism, min_mass: float = MIN_MASS,
                                    ", which has no MuJoCo joint kind (yet)")
     root = ET.Element("mujoco", model=mech.name)
     ET.SubElement(root, "compiler", angle="radian", autolimits="true", inertiafromgeom="false")
-    ET.SubElement(root, "option", timestep=f"{TIMESTEP:g}",
+    ET.SubElement(root, "option", timestep=f"{timestep:g}",
                   gravity=_fmt(model.gravity.linear))
     default = ET.SubElement(root, "default")
-    ET.SubElement(default, "equality", solref=_fmt(EQUALITY_SOLREF),
+    ET.SubElement(default, "equality", solref=_fmt([SOLREF_STEPS * timestep, SOLREF_DAMPING]),
                   solimp=_fmt(EQUALITY_SOLIMP))
+    # rods written as tendons: their joints are left out, their mass goes to their ends
+    as_tendons: dict[str, tuple[int, int, np.ndarray, Rod]] = {}
+    extra = {j: pin.Inertia.Zero() for j in range(model.njoints)}
+    for loop in mech.closures if rods == "tendons" else ():
+        found = _rod(mech, loop, 1) or _rod(mech, loop, 2)
+        if found is None:
+            continue
+        top, parent, centre, rod = found
+        far = loop.joint2 if top in _ancestry(model, loop.joint1) else loop.joint1
+        at_far = (loop.placement2 if far == loop.joint2 else loop.placement1).translation
+        extra[parent] += pin.Inertia(rod.mass[0], centre, np.zeros((3, 3)))
+        extra[far] += pin.Inertia(rod.mass[1], at_far, np.zeros((3, 3)))
+        as_tendons[loop.name] = found
+    left_out = {top for top, _, _, _ in as_tendons.values()}
     world = ET.SubElement(root, "worldbody")
     children: dict[int, list[int]] = {j: [] for j in range(model.njoints)}
     for j in range(1, model.njoints):
@@ -331,11 +506,13 @@ def to_mjcf(mech: Mechanism, min_mass: float = MIN_MASS,
     passive = dict(mech.passive.joints)
 
     def add(j: int) -> None:
+        if j in left_out:
+            return
         jm, name = model.joints[j], model.names[j]
         body = ET.SubElement(bodies[int(model.parents[j])], "body", name=_link_name(model, j))
         _pose(body, model.jointPlacements[j])
         bodies[j] = body
-        inertia = model.inertias[j]
+        inertia = model.inertias[j] + extra[j]
         mass = float(inertia.mass)
         rot = np.asarray(inertia.inertia, dtype=float)
         if mass < min_mass or np.linalg.eigvalsh(rot)[0] < min_inertia:
@@ -390,9 +567,28 @@ def to_mjcf(mech: Mechanism, min_mass: float = MIN_MASS,
         frame = model.frames[model.getFrameId(foot)]
         site(int(frame.parentJoint), foot, frame.placement)
     _geoms(mech, root, bodies)
+    tendons = ET.SubElement(root, "tendon")
     equality = ET.SubElement(root, "equality")
+    neutral = model.createData()
+    pin.forwardKinematics(model, neutral, pin.neutral(model))
     for loop in mech.closures:
         s1, s2 = f"{loop.name}_1", f"{loop.name}_2"
+        if loop.name in as_tendons:  # the rod's centre to the closure point on the far side
+            top, parent, centre, _ = as_tendons[loop.name]
+            far = loop.joint2 if top in _ancestry(model, loop.joint1) else loop.joint1
+            at_far = loop.placement2 if far == loop.joint2 else loop.placement1
+            site(parent, s1, pin.SE3(np.eye(3), centre))
+            site(far, s2, at_far)
+            spatial = ET.SubElement(tendons, "spatial", name=loop.name)
+            ET.SubElement(spatial, "site", site=s1)
+            ET.SubElement(spatial, "site", site=s2)
+            # MuJoCo holds length − (its length at qpos0) at polycoef[0]
+            at_qpos0 = np.linalg.norm(neutral.oMi[far].act(at_far.translation)
+                                      - neutral.oMi[parent].act(centre))
+            rod = as_tendons[loop.name][3]
+            ET.SubElement(equality, "tendon", name=loop.name, tendon1=loop.name,
+                          polycoef=_fmt([rod.length - at_qpos0, 0, 0, 0, 0]))
+            continue
         site(loop.joint1, s1, loop.placement1)
         site(loop.joint2, s2, loop.placement2)
         tag = "weld" if loop.kind == "fixed" else "connect"
@@ -406,6 +602,17 @@ def to_mjcf(mech: Mechanism, min_mass: float = MIN_MASS,
         effort = float(model.effortLimit[model.joints[model.getJointId(joint)].idx_v])
         if np.isfinite(effort) and 0 < effort < 1e9:
             motor.set("ctrlrange", _fmt([-effort, effort]))
+    if not len(tendons):
+        root.remove(tendons)
     ET.indent(root)
     return MjcfModel(ET.tostring(root, encoding="unicode") + "\n", tuple(order), added, mech,
-                     balanced)
+                     balanced, {name: found[3] for name, found in as_tendons.items()})
+
+
+def _ancestry(model: pin.Model, j: int) -> set[int]:
+    """Joint ``j`` and the joints it hangs from."""
+    out = {j}
+    while j:
+        j = int(model.parents[j])
+        out.add(j)
+    return out
