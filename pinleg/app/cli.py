@@ -15,6 +15,7 @@ Examples::
     pinleg study seed000 --quick --out /tmp/s000    # coarse grids, a few seconds
     pinleg export mjcf ostrich_leg -o ostrich_leg.xml   # MuJoCo model, loops as equalities
     pinleg export mjcf demirel_leg -o leg.xml --rods tendons   # its cables as tendons
+    pinleg map ostrich_leg --out maps/ostrich   # workspace, singularities, force capability
     pinleg export urdf my_leg.urdf.xacro -o my_leg.urdf # one URDF, loops as <loop_joint>
 
 User errors print one line (``pinleg: error: ...``) and exit with status 2.
@@ -86,6 +87,26 @@ def _cmd_export(args: argparse.Namespace) -> int:
     for joint, (mass, inertia) in exported.added_mass.items():
         print(f"  {joint}: {mass:.3g} kg and {inertia:.3g} kg·m² per axis added (MuJoCo needs "
               "mass and inertia on a moving body)")
+    return 0
+
+
+def _cmd_map(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from pinleg.analysis.maps import design_map
+    from pinleg.model.loader import load
+
+    mech = load(args.robot)
+    actuators = tuple(args.actuators.split(",")) if args.actuators else None
+    result = design_map(mech, args.foot, actuators, args.grid, args.spread)
+    out = Path(args.out or f"map_{mech.name}")
+    try:
+        files = result.save(out, args.force, figure=True)
+    except FileExistsError as err:
+        print(f"pinleg: error: {err}; pass --force", file=sys.stderr)
+        return 2
+    print(result.summary())
+    print("wrote " + ", ".join(str(f) for f in files))
     return 0
 
 
@@ -347,6 +368,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--rods", choices=("bodies", "tendons"), default="bodies",
                    help="MJCF: write light rods that close loops as tendons (stiff in MuJoCo)")
     p.set_defaults(func=_cmd_export)
+
+    p = sub.add_parser("map", help="design maps of a foot: workspace, singularities, "
+                       "transmission, force capability")
+    p.add_argument("robot", help="bundled robot name or a file")
+    p.add_argument("--foot", help="the foot (default: the robot's only one)")
+    p.add_argument("--actuators", help="the foot's actuators to sweep, comma-separated "
+                   "(default: all of them; two or three)")
+    p.add_argument("--grid", type=int, default=25, help="samples per actuator (default 25)")
+    p.add_argument("--spread", type=float, default=1.0,
+                   help="fraction of each stroke swept (default 1)")
+    p.add_argument("--out", help="output folder (default: map_ROBOT)")
+    p.add_argument("--force", action="store_true", help="overwrite the folder's map files")
+    p.set_defaults(func=_cmd_map)
 
     p = sub.add_parser("demo", help="load, assemble and tabulate robots")
     p.add_argument("robots", nargs="*", help="robots (default: all bundled robots and cassie)")
