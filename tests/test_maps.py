@@ -140,3 +140,24 @@ def test_cli_map_writes_the_maps_and_keeps_existing_files(tmp_path, capsys):
     assert main(["map", "ostrich_leg", "--grid", "7", "--out", str(out)]) == 2
     assert "--force" in capsys.readouterr().err and (out / "map.csv").read_text() == before
     assert main(["map", "ostrich_leg", "--grid", "7", "--out", str(out), "--force"]) == 0
+
+
+def test_the_five_bar_force_polytope_is_its_closed_form():
+    """The ostrich five-bar's polytope against the hand-differentiated loop (references)."""
+    import itertools
+
+    from pinleg.model.registry import parameters
+    from pinleg.references import fivebar
+
+    m = mech("ostrich_leg")
+    p = parameters("ostrich_leg")
+    fb = fivebar.from_params(p)
+    limits = m.actuator_effort_limits[:2]
+    corners = np.array(list(itertools.product((-1.0, 1.0), repeat=2))) * limits
+    for a, b in ((0.0, 0.0), (0.3, -0.2), (-0.4, 0.5)):
+        q = kin.assemble(m, q_act=[a, b, 0.0])
+        jac = fivebar.jacobian(fb, p["ost_alpha0"] + a, p["ost_beta0"] + b)  # seed (x, y)
+        closed = corners @ np.linalg.inv(jac.T).T  # F with Jᵀ F = τ at each corner
+        vertices = force_polytope(m, q)
+        assert np.abs(vertices[:, 1]).max() < 1e-9  # in the leg's plane (world x-z)
+        assert vertices[:, [0, 2]] == pytest.approx(closed, rel=1e-9)

@@ -232,3 +232,16 @@ def test_parallel_ankle_strokes_match_the_closed_form(rng):
         q = kin.assemble(m, q_act=sol.q_act + rng.uniform(-0.003, 0.003, 2))
         got = pa.strokes(p, q[pitch_q], q[roll_q])
         assert np.allclose(got, q[m.actuated_q], atol=1e-9)
+
+
+def test_fivebar_jacobian_is_the_derivative_of_its_forward_kinematics():
+    p = parameters("ostrich_leg")
+    fb = fivebar.from_params(p)
+    h = 1e-6
+    for alpha, beta in ((p["ost_alpha0"], p["ost_beta0"]), (2.0, 0.9), (1.5, 1.2)):
+        jac = fivebar.jacobian(fb, alpha, beta)
+        fd = np.column_stack([
+            (fivebar.forward(fb, alpha + h, beta) - fivebar.forward(fb, alpha - h, beta)) / (2 * h),
+            (fivebar.forward(fb, alpha, beta + h) - fivebar.forward(fb, alpha, beta - h)) / (2 * h),
+        ])
+        assert jac == pytest.approx(fd, abs=1e-8)

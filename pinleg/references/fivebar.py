@@ -75,6 +75,32 @@ def inverse(fb: FiveBar, x: float, y: float, branch_alpha: int, branch_beta: int
     return alpha, beta
 
 
+def jacobian(fb: FiveBar, alpha: float, beta: float, branch: int = -1) -> np.ndarray:
+    """``∂E/∂(α, β)``, shape ``(2, 2)`` [m/rad], by differentiating the loop by hand.
+
+    With ``u(φ) = (cos φ, sin φ)``, ``A = L1 u(α)``, ``C = D + L2 u(β)``, ``B = A + L3 u(θ)``
+    and ``E = A + (L3 + L6) u(θ)``: the loop ``|B − C|² = L4²`` gives
+    ``dθ = −(B − C)·(dA − dC) / (L3 (B − C)·u'(θ))``, and ``dE = dA + (L3 + L6) u'(θ) dθ``.
+    """
+    def u(phi: float) -> np.ndarray:
+        return np.array([np.cos(phi), np.sin(phi)])
+
+    def du(phi: float) -> np.ndarray:
+        return np.array([-np.sin(phi), np.cos(phi)])
+
+    a, c = fb.L1 * u(alpha), np.array([fb.L5, 0.0]) + fb.L2 * u(beta)
+    e = forward(fb, alpha, beta, branch)
+    r = fb.L3 + fb.L6
+    theta = float(np.arctan2(*(e - a)[::-1]))
+    b = a + fb.L3 * u(theta)
+    out = np.zeros((2, 2))
+    for k, (da, dc) in enumerate(((fb.L1 * du(alpha), np.zeros(2)),
+                                  (np.zeros(2), fb.L2 * du(beta)))):
+        dtheta = -(b - c) @ (da - dc) / (fb.L3 * ((b - c) @ du(theta)))
+        out[:, k] = da + r * du(theta) * dtheta
+    return out
+
+
 def from_params(p: dict[str, float], prefix: str = "ost_") -> FiveBar:
     """Lengths from :func:`pinleg.model.registry.parameters` of ``ostrich_leg``."""
     return FiveBar(*(p[f"{prefix}L{i}"] for i in range(1, 7)))
