@@ -265,6 +265,7 @@
     </joint>
     <actuator name="FL_cyl2">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:hydraulic_cylinder bore="0.035" rod="0.02" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <loop_joint name="FL_cyl2_pin" type="revolute">
@@ -321,6 +322,7 @@
     </joint>
     <actuator name="FL_cyl4">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:hydraulic_cylinder bore="0.035" rod="0.02" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <loop_joint name="FL_cyl4_pin" type="revolute">
@@ -424,6 +426,7 @@
     </joint>
     <actuator name="FL_cyl8">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:hydraulic_cylinder bore="0.035" rod="0.02" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <loop_joint name="FL_cyl8_pin" type="revolute">
@@ -659,6 +662,7 @@
     </joint>
     <actuator name="FR_cyl2">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:hydraulic_cylinder bore="0.035" rod="0.02" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <loop_joint name="FR_cyl2_pin" type="revolute">
@@ -715,6 +719,7 @@
     </joint>
     <actuator name="FR_cyl4">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:hydraulic_cylinder bore="0.035" rod="0.02" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <loop_joint name="FR_cyl4_pin" type="revolute">
@@ -818,6 +823,7 @@
     </joint>
     <actuator name="FR_cyl8">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:hydraulic_cylinder bore="0.035" rod="0.02" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <loop_joint name="FR_cyl8_pin" type="revolute">
@@ -1053,6 +1059,7 @@
     </joint>
     <actuator name="HL_cyl2">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:hydraulic_cylinder bore="0.035" rod="0.02" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <loop_joint name="HL_cyl2_pin" type="revolute">
@@ -1109,6 +1116,7 @@
     </joint>
     <actuator name="HL_cyl4">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:hydraulic_cylinder bore="0.035" rod="0.02" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <loop_joint name="HL_cyl4_pin" type="revolute">
@@ -1212,6 +1220,7 @@
     </joint>
     <actuator name="HL_cyl8">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:hydraulic_cylinder bore="0.035" rod="0.02" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <loop_joint name="HL_cyl8_pin" type="revolute">
@@ -1447,6 +1456,7 @@
     </joint>
     <actuator name="HR_cyl2">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:hydraulic_cylinder bore="0.035" rod="0.02" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <loop_joint name="HR_cyl2_pin" type="revolute">
@@ -1503,6 +1513,7 @@
     </joint>
     <actuator name="HR_cyl4">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:hydraulic_cylinder bore="0.035" rod="0.02" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <loop_joint name="HR_cyl4_pin" type="revolute">
@@ -1606,6 +1617,7 @@
     </joint>
     <actuator name="HR_cyl8">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:hydraulic_cylinder bore="0.035" rod="0.02" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <loop_joint name="HR_cyl8_pin" type="revolute">

@@ -251,6 +251,7 @@
     </joint>
     <actuator name="cyl2">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:hydraulic_cylinder bore="0.035" rod="0.02" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <loop_joint name="cyl2_pin" type="revolute">
@@ -307,6 +308,7 @@
     </joint>
     <actuator name="cyl4">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:hydraulic_cylinder bore="0.035" rod="0.02" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <loop_joint name="cyl4_pin" type="revolute">
@@ -410,6 +412,7 @@
     </joint>
     <actuator name="cyl8">
       <mechanicalReduction>1</mechanicalReduction>
+      <pinleg:hydraulic_cylinder bore="0.035" rod="0.02" xmlns:pinleg="urn:pinleg"/>
     </actuator>
   </transmission>
   <loop_joint name="cyl8_pin" type="revolute">

@@ -16,6 +16,7 @@ Examples::
     pinleg export mjcf ostrich_leg -o ostrich_leg.xml   # MuJoCo model, loops as equalities
     pinleg export mjcf demirel_leg -o leg.xml --rods tendons   # its cables as tendons
     pinleg map ostrich_leg --out maps/ostrich   # workspace, singularities, force capability
+    pinleg size hybrid_quadruped_leg --gait lateral --step 0.1   # cylinder pressures, flows
     pinleg export urdf my_leg.urdf.xacro -o my_leg.urdf # one URDF, loops as <loop_joint>
 
 User errors print one line (``pinleg: error: ...``) and exit with status 2.
@@ -237,6 +238,20 @@ def _cmd_gait(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_size(args: argparse.Namespace) -> int:
+    from pinleg import analysis
+    from pinleg.analysis.sizing import size_actuators
+    from pinleg.model.loader import load
+
+    leg = load(args.robot)
+    load_n = _robot_default(args, "load", "stance_force")
+    res = analysis.run_gait(leg, _leg_gait(args), (0.0, 0.0, load_n), args.samples)
+    print(f"{args.gait} gait on {args.robot}: step {args.step} m, lift {args.lift} m, "
+          f"stance load {load_n} N, period {res.period:.3g} s")
+    print(size_actuators(leg, res).table())
+    return 0
+
+
 def _sweep_point(point: tuple) -> tuple:
     from pinleg import analysis
     from pinleg.model.loader import load
@@ -292,8 +307,11 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
-def _gait_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--robot", default="hybrid_quadruped_leg", help="a fixed-hip leg")
+def _gait_arguments(p: argparse.ArgumentParser, robot_first: bool = False) -> None:
+    if robot_first:
+        p.add_argument("robot", help="a fixed-hip leg: bundled robot name or a file")
+    else:
+        p.add_argument("--robot", default="hybrid_quadruped_leg", help="a fixed-hip leg")
     p.add_argument("--gait", choices=_GAITS, default="straight")
     p.add_argument("--step", type=float, default=0.2, help="step length [m]")
     p.add_argument("--lift", type=float, default=0.06, help="swing height [m]")
@@ -341,6 +359,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("gait", help="one gait cycle on a leg: peaks and work per actuator")
     _gait_arguments(p)
     p.set_defaults(func=_cmd_gait)
+
+    p = sub.add_parser("size", help="actuator sizing along a gait cycle: forces, RMS, work, "
+                       "cylinder pressures and flows, motor limits")
+    _gait_arguments(p, robot_first=True)
+    p.set_defaults(func=_cmd_size)
 
     p = sub.add_parser("sweep", help="a gait parameter sweep: peaks and eta per value")
     _gait_arguments(p)

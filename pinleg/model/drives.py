@@ -1,4 +1,4 @@
-"""Actuator drive models: series elastic actuators and geared DC motors (seed 004, Eq. 5-10).
+"""Actuator drive models: series elastic actuators, geared DC motors, hydraulic cylinders.
 
 Formulas only, vectorised over samples; nothing here is tied to one robot.
 
@@ -15,6 +15,8 @@ Formulas only, vectorised over samples; nothing here is tied to one robot.
 * :class:`MotorScaling` (Eq. 10): the seed's regression of 132 Maxon RE/EC motors against the
   motor mass, and its normalisation to a prototype (``m₀ g √(g l₀)`` for power, ``m₀ g l₀``
   for energy): the normalised coefficients come out of the regression constants.
+* :class:`HydraulicCylinder`: a double-acting cylinder by its bore and rod, the chamber
+  pressure and flow its force and speed ask for.
 """
 
 from __future__ import annotations
@@ -230,6 +232,59 @@ class MotorScaling:
 
 
 @dataclass(frozen=True)
+class HydraulicCylinder:
+    """A double-acting hydraulic cylinder: what its load asks of the oil.
+
+    Force and speed are the actuator's (a prismatic joint's), positive when the cylinder
+    extends. A push loads the cap side, ``p = F / A_cap``; a pull the rod side,
+    ``p = −F / A_ann``; pressures are above the return line's. The chamber that grows takes
+    the flow, ``Q = A_cap ẋ`` extending and ``A_ann |ẋ|`` retracting. Where the loaded chamber
+    is the one that grows the supply must provide that pressure (the cylinder drives its
+    load); where it shrinks the load drives the cylinder and the valve holds the pressure on
+    the return (braking, no supply pressure needed). Leakage, friction and the valve's
+    pressure drop are not modelled.
+
+    Attributes:
+        bore: Piston diameter [m].
+        rod: Rod diameter [m], smaller than the bore.
+    """
+
+    bore: float
+    rod: float
+
+    def __post_init__(self) -> None:
+        _positive("bore", self.bore)
+        _positive("rod", self.rod)
+        if not self.rod < self.bore:
+            raise InvalidInput("rod", f"the rod ({self.rod} m) must be thinner than the bore "
+                                      f"({self.bore} m)")
+
+    @property
+    def cap_area(self) -> float:
+        """Piston area ``π D²/4`` [m²]."""
+        return float(np.pi * self.bore**2 / 4)
+
+    @property
+    def annulus_area(self) -> float:
+        """Rod-side area ``π (D² − d²)/4`` [m²]."""
+        return float(np.pi * (self.bore**2 - self.rod**2) / 4)
+
+    def pressure(self, force: ArrayLike) -> np.ndarray:
+        """Pressure in the loaded chamber [Pa] (cap side for a push, rod side for a pull)."""
+        f = np.asarray(force, dtype=float)
+        return np.where(f >= 0, f / self.cap_area, -f / self.annulus_area)
+
+    def flow(self, speed: ArrayLike) -> np.ndarray:
+        """Flow into the growing chamber [m³/s]."""
+        v = np.asarray(speed, dtype=float)
+        return np.where(v >= 0, v * self.cap_area, -v * self.annulus_area)
+
+    def driving(self, force: ArrayLike, speed: ArrayLike) -> np.ndarray:
+        """Whether the loaded chamber is the growing one (the supply drives the load)."""
+        return np.asarray(force, dtype=float) * np.asarray(speed, dtype=float) > 0
+
+
+@dataclass(frozen=True)
 class Drive:
     """What stands between an actuator's command and its joint.
 
@@ -237,11 +292,13 @@ class Drive:
         reduction: The transmission's ``mechanicalReduction`` [1] (as the URDF states it).
         spring: A series elastic element, or ``None`` (a stiff transmission).
         motor: A DC motor model, or ``None`` (no electrical model: force sources).
+        cylinder: A hydraulic cylinder, or ``None``.
     """
 
     reduction: float = 1.0
     spring: SeriesElastic | None = None
     motor: DCMotor | None = None
+    cylinder: HydraulicCylinder | None = None
 
 
 @dataclass(frozen=True)

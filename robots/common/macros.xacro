@@ -90,6 +90,19 @@
     </transmission>
   </xacro:macro>
 
+  <!-- A transmission whose actuator is a double-acting hydraulic cylinder of the given bore and
+       rod diameters [m] (pinleg:hydraulic_cylinder): its chamber pressures and flows. -->
+  <xacro:macro name="hydraulic_actuated" params="joint bore rod">
+    <transmission name="${joint}_transmission">
+      <type>transmission_interface/SimpleTransmission</type>
+      <joint name="${joint}"><hardwareInterface>hardware_interface/EffortJointInterface</hardwareInterface></joint>
+      <actuator name="${joint}">
+        <mechanicalReduction>1</mechanicalReduction>
+        <pinleg:hydraulic_cylinder xmlns:pinleg="urn:pinleg" bore="${bore}" rod="${rod}"/>
+      </actuator>
+    </transmission>
+  </xacro:macro>
+
   <!-- A transmission whose actuator drives its joint through a series elastic spring and damper
        (pinleg:series_elastic, seed 004 Eq. 5): F = k (rest + u - q) + b (du - dq), b from the
        damping ratio and the mass (or inertia) the spring moves. -->

@@ -24,7 +24,7 @@
                     bx="${cl*ux}" by="${cl*uy}" bz="${cl*uz}" r="0.012" color="grey"/>
     <xacro:joint name="${name}" type="prismatic" parent="${name}_barrel" child="${name}_rod" x="0" y="0" z="0"
                  axis="${ux} ${uy} ${uz}" lower="${-hq_stroke}" upper="${hq_stroke}" effort="${hq_force}" velocity="${hq_speed}"/>
-    <xacro:actuated joint="${name}"/>
+    <xacro:hydraulic_actuated joint="${name}" bore="${hq_bore}" rod="${hq_rod}"/>
     <xacro:loop name="${name}_pin" type="revolute" link1="${name}_rod" x1="${cl*ux}" y1="${cl*uy}" z1="${cl*uz}"
                 link2="${child_link}" x2="${cx}" y2="${cy}" z2="${cz}" axis="${axis_pivot}"/>
   </xacro:macro>

@@ -28,6 +28,8 @@
   <xacro:property name="hq_r_link" value="0.015"/>    <!-- [m] link radius (inertia, visuals); assumption -->
   <xacro:property name="hq_force" value="20000"/>     <!-- [N] cylinder force limit (21 MPa on a 35 mm bore); assumption -->
   <xacro:property name="hq_speed" value="0.5"/>       <!-- [m/s] cylinder speed limit; assumption -->
+  <xacro:property name="hq_bore" value="0.035"/>      <!-- [m] cylinder bore (the force limit's); assumption -->
+  <xacro:property name="hq_rod" value="0.020"/>       <!-- [m] cylinder rod diameter; assumption -->
   <xacro:property name="hq_m_body" value="150"/>      <!-- [kg] quadruped body with payload; assumption -->
   <xacro:property name="hq_hip_x" value="0.45"/>      <!-- [m] half distance between front and hind hips; assumption -->
   <xacro:property name="hq_hip_y" value="0.20"/>      <!-- [m] half distance between left and right hips; assumption -->

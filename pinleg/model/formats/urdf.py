@@ -21,8 +21,8 @@ for Pinocchio, yourdfpy and ``check_urdf``):
   :attr:`Mechanism.passive` (:mod:`pinleg.model.passive`).
 * Inside a transmission's ``<actuator>``: ``<pinleg:series_elastic stiffness damping rest/>``
   (or ``damping_ratio`` and ``mass`` instead of ``damping``) and ``<pinleg:dc_motor
-  peak_power max_speed loss_limit inertia/>`` (:mod:`pinleg.model.drives`, SI or the
-  file's units), on :attr:`Mechanism.drives`.
+  peak_power max_speed loss_limit inertia/>`` and ``<pinleg:hydraulic_cylinder bore rod/>``
+  (:mod:`pinleg.model.drives`, SI or the file's units), on :attr:`Mechanism.drives`.
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ import pinocchio as pin
 
 from pinleg.exceptions import DescriptionError, InvalidInput, UnknownName
 from pinleg.model import closures as _closures
-from pinleg.model.drives import DCMotor, Drive, SeriesElastic
+from pinleg.model.drives import DCMotor, Drive, HydraulicCylinder, SeriesElastic
 from pinleg.model.formats.robot_yaml import FILENAME as ROBOT_YAML
 from pinleg.model.formats.robot_yaml import (
     RobotYaml,
@@ -369,7 +369,8 @@ def _drive(act: ET.Element, source: str, name: str) -> Drive | None:
     """An actuator's ``mechanicalReduction``, ``<pinleg:series_elastic>``, ``<pinleg:dc_motor>``."""
     red_el = act.find("mechanicalReduction")
     spring_el, motor_el = act.find(f"{{{NS}}}series_elastic"), act.find(f"{{{NS}}}dc_motor")
-    if spring_el is None and motor_el is None:
+    cylinder_el = act.find(f"{{{NS}}}hydraulic_cylinder")
+    if spring_el is None and motor_el is None and cylinder_el is None:
         return None
     try:
         reduction = 1.0 if red_el is None or not (red_el.text or "").strip() else float(
@@ -391,9 +392,14 @@ def _drive(act: ET.Element, source: str, name: str) -> Drive | None:
                             f"dc_motor of {name!r}", source)
             motor = DCMotor(a["peak_power"], a["max_speed"], a.get("loss_limit", 1.0),
                             a.get("inertia", 0.0))
+        cylinder = None
+        if cylinder_el is not None:
+            a = _attributes(cylinder_el, {"bore", "rod"}, {"bore", "rod"},
+                            f"hydraulic_cylinder of {name!r}", source)
+            cylinder = HydraulicCylinder(a["bore"], a["rod"])
     except (ValueError, InvalidInput) as err:
         raise DescriptionError(source, f"drive of actuator {name!r}: {err}") from err
-    return Drive(reduction, spring, motor)
+    return Drive(reduction, spring, motor, cylinder)
 
 
 def load_urdf(

@@ -186,6 +186,9 @@ def to_urdf(mech: Mechanism) -> str:
             ET.SubElement(act, f"{{{NS}}}dc_motor", peak_power=_num(mo.peak_power),
                           max_speed=_num(mo.max_speed), loss_limit=_num(mo.loss_limit),
                           inertia=_num(mo.inertia))
+        if drive is not None and drive.cylinder is not None:
+            ET.SubElement(act, f"{{{NS}}}hydraulic_cylinder", bore=_num(drive.cylinder.bore),
+                          rod=_num(drive.cylinder.rod))
     for jn in _reference_joints(mech):
         iq = model.joints[model.getJointId(jn)].idx_q
         ET.SubElement(root, f"{{{NS}}}reference", joint=jn, value=_num(mech.q0[iq]))
