@@ -17,6 +17,7 @@ Examples::
     pinleg export mjcf demirel_leg -o leg.xml --rods tendons   # its cables as tendons
     pinleg map ostrich_leg --out maps/ostrich   # workspace, singularities, force capability
     pinleg size hybrid_quadruped_leg --gait lateral --step 0.1   # cylinder pressures, flows
+    pinleg design hybrid_quadruped_leg --vars hq_a=0.05:0.12,hq_MP=0.06:0.14 --out best
     pinleg export urdf my_leg.urdf.xacro -o my_leg.urdf # one URDF, loops as <loop_joint>
 
 User errors print one line (``pinleg: error: ...``) and exit with status 2.
@@ -252,6 +253,56 @@ def _cmd_size(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_design(args: argparse.Namespace) -> int:
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+
+    from pinleg import gait
+    from pinleg.analysis.design import DesignSpace, GaitObjectives, Variable, optimise
+    from pinleg.exceptions import InvalidInput
+    from pinleg.model import registry
+
+    variables = []
+    for item in args.vars.split(","):
+        try:
+            name, bounds = item.split("=")
+            low, high = (float(b) for b in bounds.split(":"))
+        except ValueError as err:
+            raise InvalidInput("--vars", f"name=low:high,..., got {item!r}") from err
+        variables.append(Variable(name.strip(), low, high))
+    space = DesignSpace(args.robot, tuple(variables))
+    defaults = registry.bundled(args.robot).gait
+    if "stance_height" not in defaults or "stance_force" not in defaults:
+        raise InvalidInput("robot", f"{args.robot} states no gait defaults (robot.toml)")
+    make = {"straight": gait.straight_walk, "lateral": gait.lateral_walk}
+    legs = []
+    for name in args.gaits.split(","):
+        if name not in make:
+            raise InvalidInput("--gaits", f"straight and/or lateral, got {name!r}")
+        legs.append(make[name](args.step, args.lift, height=defaults["stance_height"]).leg)
+    objectives = GaitObjectives(tuple(legs), tuple(defaults["stance_force"]), args.samples)
+    minimise = tuple(args.minimise.split(","))
+    if args.scheduler:
+        from dask.distributed import Client
+
+        with Client(args.scheduler) as client:
+            result = optimise(space, objectives, minimise, args.population, args.generations,
+                              args.seed, client.get_executor())
+    else:
+        with ProcessPoolExecutor(args.processes, mp_context=get_context("spawn")) as pool:
+            result = optimise(space, objectives, minimise, args.population, args.generations,
+                              args.seed, pool)
+    print(result.table())
+    if args.out:
+        try:
+            files = result.save(args.out, args.force)
+        except FileExistsError as err:
+            print(f"pinleg: error: {err} (pass --force)", file=sys.stderr)
+            return 2
+        print(f"wrote {files[0]} and {len(files) - 1} URDF files")
+    return 0
+
+
 def _sweep_point(point: tuple) -> tuple:
     from pinleg import analysis
     from pinleg.model.loader import load
@@ -364,6 +415,25 @@ def build_parser() -> argparse.ArgumentParser:
                        "cylinder pressures and flows, motor limits")
     _gait_arguments(p, robot_first=True)
     p.set_defaults(func=_cmd_size)
+
+    p = sub.add_parser("design", help="optimise a bundled leg's params.xacro values over gaits")
+    p.add_argument("robot", help="a bundled fixed-hip leg (hybrid_quadruped_leg, ...)")
+    p.add_argument("--vars", required=True, help="name=low:high,... (params.xacro properties)")
+    p.add_argument("--minimise", default="peak_force,positive_work",
+                   help="objectives: peak_force, peak_force_use, positive_work (comma-separated;"
+                   " two or more: the Pareto front)")
+    p.add_argument("--gaits", default="straight,lateral", help="straight and/or lateral")
+    p.add_argument("--step", type=float, default=0.1, help="step length [m]")
+    p.add_argument("--lift", type=float, default=0.06, help="swing height [m]")
+    p.add_argument("--samples", type=int, default=60, help="samples per gait cycle")
+    p.add_argument("--population", type=int, default=16)
+    p.add_argument("--generations", type=int, default=10)
+    p.add_argument("--seed", type=int, default=0, help="random seed (reproduces the search)")
+    p.add_argument("--processes", type=int, default=2, help="local worker processes")
+    p.add_argument("--scheduler", help="a Dask scheduler address (tcp://host:8786) to run on")
+    p.add_argument("--out", help="folder for designs.csv and the best designs' URDF files")
+    p.add_argument("--force", action="store_true", help="overwrite the folder's files")
+    p.set_defaults(func=_cmd_design)
 
     p = sub.add_parser("sweep", help="a gait parameter sweep: peaks and eta per value")
     _gait_arguments(p)

@@ -1,0 +1,116 @@
+"""Geometry optimisation over params.xacro (pinleg.analysis.design), locally and on Dask."""
+
+from __future__ import annotations
+
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
+
+import numpy as np
+import pytest
+
+from pinleg import gait
+from pinleg.analysis.design import (
+    DesignSpace,
+    GaitObjectives,
+    Variable,
+    evaluate,
+    optimise,
+)
+from pinleg.app.cli import main
+from pinleg.exceptions import InvalidInput, UnknownName
+from pinleg.model import registry
+
+SPACE = DesignSpace("hybrid_quadruped_leg", (Variable("hq_a", 0.05, 0.12),
+                                             Variable("hq_MP", 0.06, 0.14)))
+GAITS = GaitObjectives((gait.straight_walk(0.1, 0.06, height=-0.43).leg,
+                        gait.lateral_walk(0.1, 0.06, height=-0.43).leg), (0.0, 0.0, 1200.0), 30)
+
+
+def test_a_candidate_is_the_robot_rendered_with_its_values():
+    params = registry.bundled("hybrid_quadruped_leg").params
+    before = params.read_text()
+    base = SPACE.mechanism(SPACE.baseline())
+    assert SPACE.baseline() == pytest.approx([0.08, 0.10])
+    from conftest import mech
+
+    def pivots(m):
+        return np.array([p.translation for p in m.model.jointPlacements])
+
+    bundled = mech("hybrid_quadruped_leg")
+    assert np.abs(pivots(base) - pivots(bundled)).max() < 1e-12  # the baseline: the bundled
+    other = SPACE.mechanism([0.1, 0.12])
+    assert np.abs(pivots(other) - pivots(bundled)).max() > 1e-3  # the levers moved pivots
+    assert params.read_text() == before  # the sources are not touched
+    assert "0.12" in other.source and "hq_MP" in other.source
+
+
+def test_stronger_levers_lower_the_peak_force_and_infeasible_designs_are_reported():
+    base = evaluate(SPACE, GAITS, SPACE.baseline())
+    longer = evaluate(SPACE, GAITS, [0.12, 0.10])
+    assert base.feasible and longer.feasible
+    assert longer.objectives["peak_force"] < base.objectives["peak_force"]
+    tiny = DesignSpace("hybrid_quadruped_leg", (Variable("hq_l", 0.05, 0.3),))
+    bad = evaluate(tiny, GAITS, [0.05])  # a rhombus too short to reach the stance height
+    assert not bad.feasible and bad.objectives == {} and "TargetOutOfWorkspace" in bad.reason
+
+
+def test_the_search_reproduces_with_its_seed_and_finds_a_front():
+    one = optimise(SPACE, GAITS, ("peak_force", "positive_work"), population=6, generations=2,
+                   seed=3)
+    two = optimise(SPACE, GAITS, ("peak_force", "positive_work"), population=6, generations=2,
+                   seed=3)
+    assert [e.x.tolist() for e in one.evaluations] == [e.x.tolist() for e in two.evaluations]
+    assert one.best and all(e.feasible for e in one.best)
+    worse = [e for e in one.evaluations if e.feasible]
+    for b in one.best:  # nothing evaluated dominates a member of the front
+        for e in worse:
+            assert not all(e.objectives[k] <= b.objectives[k] for k in one.minimised) or all(
+                e.objectives[k] == b.objectives[k] for k in one.minimised)
+    single = optimise(SPACE, GAITS, ("peak_force",), population=6, generations=2, seed=3)
+    assert single.best[0].objectives["peak_force"] == min(
+        e.objectives["peak_force"] for e in single.evaluations if e.feasible)
+    assert single.best[0].objectives["peak_force"] < single.baseline.objectives["peak_force"]
+
+
+def test_the_search_is_the_same_on_processes_and_on_a_dask_cluster():
+    local = optimise(SPACE, GAITS, ("peak_force",), population=4, generations=1, seed=5)
+    with ProcessPoolExecutor(2, mp_context=get_context("spawn")) as pool:
+        pooled = optimise(SPACE, GAITS, ("peak_force",), population=4, generations=1, seed=5,
+                          executor=pool)
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        on_dask = optimise(SPACE, GAITS, ("peak_force",), population=4, generations=1, seed=5,
+                           executor=client.get_executor())
+    for other in (pooled, on_dask):
+        assert [e.x.tolist() for e in other.evaluations] == [e.x.tolist()
+                                                              for e in local.evaluations]
+        assert [e.objectives for e in other.evaluations] == [e.objectives
+                                                              for e in local.evaluations]
+
+
+def test_bad_spaces_and_requests_are_named():
+    with pytest.raises(UnknownName, match="hq_nope"):
+        DesignSpace("hybrid_quadruped_leg", (Variable("hq_nope", 0, 1),))
+    with pytest.raises(InvalidInput, match="low < high"):
+        DesignSpace("hybrid_quadruped_leg", (Variable("hq_a", 0.1, 0.05),))
+    with pytest.raises(InvalidInput, match="outside their bounds"):
+        SPACE.mechanism([0.2, 0.1])
+    with pytest.raises(UnknownName, match="speed"):
+        optimise(SPACE, GAITS, ("speed",), population=4, generations=1)
+
+
+def test_cli_design_writes_the_designs_and_their_urdf(tmp_path, capsys):
+    out = tmp_path / "best"
+    args = ["design", "hybrid_quadruped_leg", "--vars", "hq_a=0.06:0.12", "--minimise",
+            "peak_force", "--population", "4", "--generations", "1", "--samples", "20",
+            "--processes", "1", "--out", str(out)]
+    assert main(args) == 0
+    said = capsys.readouterr().out
+    assert "baseline" in said and "candidates evaluated" in said
+    assert (out / "designs.csv").exists() and (out / "best_0.urdf").exists()
+    from pinleg.model.formats.urdf import load_urdf_text
+
+    load_urdf_text((out / "best_0.urdf").read_text(), "best design")  # a URDF pinleg reads
+    assert main(args) == 2 and "--force" in capsys.readouterr().err
