@@ -35,6 +35,7 @@ from pymoo.core.problem import Problem
 from pymoo.optimize import minimize as pymoo_minimize
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 from scipy.optimize import differential_evolution
+from tqdm.auto import tqdm
 
 from pinleg.analysis.run import run_gait
 from pinleg.exceptions import InvalidInput, PinlegError, UnknownName
@@ -323,12 +324,14 @@ def optimise(
             if k not in baseline.objectives:
                 raise UnknownName("objective", k, sorted(baseline.objectives), "objectives")
     evaluations: list[Evaluation] = []
+    bar = tqdm(desc=f"design {space.robot}", unit="design", disable=None, leave=False)
 
     def run(xs: np.ndarray) -> list[Evaluation]:
         xs = np.clip(np.atleast_2d(xs), *space.bounds.T)
         out = list(executor.map(task, list(xs))) if executor is not None else \
             [task(x) for x in xs]
         evaluations.extend(out)
+        bar.update(len(out))
         return out
 
     rng_seed = int(seed)
@@ -364,4 +367,5 @@ def optimise(
                                 key=lambda e: e.objectives[minimised[0]]))
         else:
             best = ()
+    bar.close()
     return DesignResult(space, minimised, tuple(evaluations), best, baseline)

@@ -1,27 +1,57 @@
-"""Parameter sweeps, in parallel over the machine's cores, with a progress bar on stderr."""
+"""Parameter sweeps on any executor, with a progress bar, that resume after an interruption.
+
+:func:`sweep` evaluates a function at every point of a list and returns the results in the
+points' order, whatever runs them: this process, local worker processes (the default, over
+the machine's cores), or any ``concurrent.futures.Executor`` (a Dask cluster's
+``Client.get_executor()``). Each point's result depends on the point alone, so the results
+are the same on every executor. A progress bar (tqdm: a terminal or a notebook) counts the
+points done. With a ``checkpoint`` file every result is appended to it as it arrives; a
+sweep run again with the same file computes only the points it lacks, so an interrupted
+sweep keeps what it computed.
+"""
 
 from __future__ import annotations
 
 import multiprocessing
 import os
-import sys
+import pickle
 from collections.abc import Callable, Sequence
-from concurrent.futures import ProcessPoolExecutor
-from typing import TypeVar
+from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any, TypeVar
+
+from tqdm.auto import tqdm
+
+from pinleg.exceptions import InvalidInput
 
 T = TypeVar("T")
 R = TypeVar("R")
 
 
-def _progress(done: int, total: int, label: str) -> None:
-    if not sys.stderr.isatty():
-        return
-    width = 30
-    filled = int(width * done / max(total, 1))
-    sys.stderr.write(f"\r{label} [{'#' * filled}{'.' * (width - filled)}] {done}/{total}")
-    if done == total:
-        sys.stderr.write("\n")
-    sys.stderr.flush()
+def _read_checkpoint(path: Path, keys: list[str]) -> dict[int, Any]:
+    """The results a checkpoint holds, by point index.
+
+    Raises:
+        InvalidInput: The file holds a point this sweep does not have at that index (it
+            belongs to another sweep).
+    """
+    done: dict[int, Any] = {}
+    if not path.exists():
+        return done
+    with path.open("r+b") as f:
+        while True:
+            good = f.tell()
+            try:
+                index, key, result = pickle.load(f)
+            except (EOFError, pickle.UnpicklingError, ValueError, TypeError, AttributeError):
+                f.truncate(good)  # the end, or a record cut short by an interruption
+                break
+            if index >= len(keys) or keys[index] != key:
+                raise InvalidInput("checkpoint", f"{path} holds point {key} at index {index}, "
+                                                 "which this sweep does not have: another "
+                                                 "sweep's file")
+            done[index] = result
+    return done
 
 
 def sweep(
@@ -29,29 +59,66 @@ def sweep(
     points: Sequence[T],
     processes: int | None = None,
     label: str = "sweep",
+    executor: Executor | None = None,
+    checkpoint: str | Path | None = None,
 ) -> list[R]:
-    """Evaluate ``fn`` at every point, in order.
+    """Evaluate ``fn`` at every point; the results in the points' order.
 
     Args:
         fn: A picklable (module-level) function of one point.
-        points: The points.
-        processes: Worker processes (default: the number of cores, at most the points);
-            1 runs in this process.
-        label: Progress-bar label (shown on a terminal only).
+        points: The points (their ``repr`` identifies them in a checkpoint).
+        processes: Local worker processes when no executor is given (default: the number of
+            cores, at most the points); 1 runs in this process.
+        label: Progress-bar label.
+        executor: Where the points run (instead of local processes).
+        checkpoint: A file that keeps every result as it arrives; a sweep run again with it
+            computes only the points it lacks.
+
+    Raises:
+        InvalidInput: A checkpoint written by another sweep.
     """
     n = len(points)
-    processes = min(processes or os.cpu_count() or 1, n) if n else 1
-    out: list[R] = []
-    if processes <= 1:
-        for k, p in enumerate(points):
-            out.append(fn(p))
-            _progress(k + 1, n, label)
-        return out
-    # spawn, not fork: Pinocchio's batched calls start OpenMP threads, and a forked child of a
-    # threaded process can deadlock
-    ctx = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=processes, mp_context=ctx) as pool:
-        for k, r in enumerate(pool.map(fn, points, chunksize=max(1, n // (4 * processes)))):
-            out.append(r)
-            _progress(k + 1, n, label)
-    return out
+    keys = [repr(p) for p in points]
+    path = None if checkpoint is None else Path(checkpoint)
+    done = {} if path is None else _read_checkpoint(path, keys)
+    todo = [k for k in range(n) if k not in done]
+    bar = tqdm(total=n, initial=len(done), desc=label, disable=None, leave=False)
+    sink = None if path is None else path.open("ab")
+
+    def keep(k: int, result: R) -> None:
+        done[k] = result
+        if sink is not None:
+            pickle.dump((k, keys[k], result), sink)
+            sink.flush()
+        bar.update(1)
+
+    try:
+        workers = min(processes or os.cpu_count() or 1, len(todo)) if todo else 1
+        if executor is None and workers <= 1:
+            for k in todo:
+                keep(k, fn(points[k]))
+        elif executor is not None:
+            _run_on(executor, fn, points, todo, keep)
+        else:
+            # spawn, not fork: Pinocchio's batched calls start OpenMP threads, and a forked
+            # child of a threaded process can deadlock
+            ctx = multiprocessing.get_context("spawn")
+            with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+                _run_on(pool, fn, points, todo, keep)
+    finally:
+        bar.close()
+        if sink is not None:
+            sink.close()
+    return [done[k] for k in range(n)]
+
+
+def _run_on(executor: Executor, fn: Callable[[T], R], points: Sequence[T], todo: list[int],
+            keep: Callable[[int, R], None]) -> None:
+    """Submit every point left, keep each result as it completes."""
+    futures: dict[Future, int] = {executor.submit(fn, points[k]): k for k in todo}
+    try:
+        for future in as_completed(futures):
+            keep(futures[future], future.result())
+    finally:
+        for future in futures:
+            future.cancel()

@@ -26,6 +26,7 @@ User errors print one line (``pinleg: error: ...``) and exit with status 2.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from collections.abc import Sequence
 from typing import Any
@@ -253,6 +254,22 @@ def _cmd_size(args: argparse.Namespace) -> int:
     return 0
 
 
+@contextlib.contextmanager
+def _cluster(address: str | None):
+    """A Dask cluster's executor at ``address``, or None (run locally)."""
+    if not address:
+        yield None
+        return
+    try:
+        from dask.distributed import Client
+    except ImportError as err:
+        from pinleg.exceptions import InvalidInput
+
+        raise InvalidInput("--scheduler", "needs dask: pip install 'pinleg[cluster]'") from err
+    with Client(address) as client:
+        yield client.get_executor()
+
+
 def _cmd_design(args: argparse.Namespace) -> int:
     from concurrent.futures import ProcessPoolExecutor
     from multiprocessing import get_context
@@ -282,16 +299,14 @@ def _cmd_design(args: argparse.Namespace) -> int:
         legs.append(make[name](args.step, args.lift, height=defaults["stance_height"]).leg)
     objectives = GaitObjectives(tuple(legs), tuple(defaults["stance_force"]), args.samples)
     minimise = tuple(args.minimise.split(","))
-    if args.scheduler:
-        from dask.distributed import Client
-
-        with Client(args.scheduler) as client:
+    with _cluster(args.scheduler) as executor:
+        if executor is None and args.processes > 1:
+            with ProcessPoolExecutor(args.processes, mp_context=get_context("spawn")) as pool:
+                result = optimise(space, objectives, minimise, args.population,
+                                  args.generations, args.seed, pool)
+        else:
             result = optimise(space, objectives, minimise, args.population, args.generations,
-                              args.seed, client.get_executor())
-    else:
-        with ProcessPoolExecutor(args.processes, mp_context=get_context("spawn")) as pool:
-            result = optimise(space, objectives, minimise, args.population, args.generations,
-                              args.seed, pool)
+                              args.seed, executor)
     print(result.table())
     if args.out:
         try:
@@ -340,7 +355,9 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         )
         for v in values
     ]
-    out = analysis.sweep(_sweep_point, points, label=f"sweep {args.param}")
+    with _cluster(args.scheduler) as executor:
+        out = analysis.sweep(_sweep_point, points, label=f"sweep {args.param}",
+                             executor=executor, checkpoint=args.checkpoint)
     head = f"{args.param:>8} " + " ".join(f"{'|peak ' + n + '|':>14}" for n in leg.actuators)
     print(head + f" {'eta_positive':>13}")
     rows = []
@@ -444,6 +461,8 @@ def build_parser() -> argparse.ArgumentParser:
         help="comma-separated values [m, or s for the period]",
     )
     p.add_argument("--mass", type=float, default=220.0, help="robot mass for eta [kg]")
+    p.add_argument("--checkpoint", help="a file keeping each result: run again to resume")
+    p.add_argument("--scheduler", help="a Dask scheduler address (tcp://host:8786) to run on")
     p.set_defaults(func=_cmd_sweep)
 
     p = sub.add_parser("show", help="view a robot in the browser (meshcat), or export a page")
