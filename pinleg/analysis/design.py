@@ -38,6 +38,7 @@ from scipy.optimize import differential_evolution
 from tqdm.auto import tqdm
 
 from pinleg.analysis.run import run_gait
+from pinleg.analysis.sizing import size_actuators
 from pinleg.exceptions import InvalidInput, PinlegError, UnknownName
 from pinleg.gait.schedule import LegGait
 from pinleg.model import registry
@@ -165,10 +166,13 @@ class GaitObjectives:
         """The objectives of one mechanism.
 
         ``peak_force`` (the largest actuator force over the gaits [N or N·m]),
-        ``peak_force_use`` (the same over each actuator's force limit) and ``positive_work``
-        (the actuators' positive work, summed over the gaits [J]).
+        ``peak_force_use`` (the same over each actuator's force limit), ``positive_work``
+        (the actuators' positive work, summed over the gaits [J]), and for a hydraulic leg
+        ``supply_energy`` (a constant-pressure supply's energy, summed over the gaits [J])
+        and ``supply_pressure`` (the largest pressure the supply must give [Pa]),
+        :func:`~pinleg.analysis.sizing.size_actuators`.
         """
-        peak = use = work = 0.0
+        peak = use = work = supply = pressure = 0.0
         limits = mech.actuator_effort_limits
         for g in self.gaits:
             res = run_gait(mech, g, self.stance_force, self.samples)
@@ -176,7 +180,13 @@ class GaitObjectives:
             peak = max(peak, float(forces.max()))
             use = max(use, float((forces / limits).max()))
             work += float(res.work().positive.sum())
-        return {"peak_force": peak, "peak_force_use": use, "positive_work": work}
+            sizing = size_actuators(mech, res)
+            supply += sizing.supply_energy
+            pressure = max(pressure, sizing.supply_pressure)
+        out = {"peak_force": peak, "peak_force_use": use, "positive_work": work}
+        if any(d.cylinder is not None for d in mech.drives.values()):
+            out.update(supply_energy=supply, supply_pressure=pressure)
+        return out
 
 
 @dataclass(frozen=True)
@@ -215,13 +225,14 @@ def evaluate(space: DesignSpace, objectives: Objectives, x: ArrayLike) -> Evalua
 
 
 @dataclass(frozen=True)
-class _Task:
-    """A picklable evaluation (what an executor's workers run)."""
+class Evaluator:
+    """:func:`evaluate` of a space and objectives, picklable (what an executor's workers run)."""
 
     space: DesignSpace
     objectives: Objectives
 
     def __call__(self, x: np.ndarray) -> Evaluation:
+        """Evaluate candidate ``x``."""
         return evaluate(self.space, self.objectives, x)
 
 
@@ -317,7 +328,7 @@ def optimise(
     if population < 4 or generations < 1:
         raise InvalidInput("population", f"need population >= 4 and generations >= 1, got "
                                           f"{population} and {generations}")
-    task = _Task(space, objectives)
+    task = Evaluator(space, objectives)
     baseline = task(space.baseline())
     if baseline.feasible:
         for k in minimised:
