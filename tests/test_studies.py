@@ -15,7 +15,7 @@ from pinleg.studies.base import describe
 
 
 def test_every_study_is_registered_with_its_robot():
-    assert list(STUDIES) == ["seed000", "seed001", "seed002", "seed003", "seed004"]
+    assert list(STUDIES) == ["seed000", "seed001", "seed002", "seed003", "seed004", "design000"]
     for name, study in STUDIES.items():
         assert isinstance(study, Study) and study.name == name
         assert study.robot in bundled_robots()

@@ -1,0 +1,56 @@
+"""The design study of the seed 000 leg (pinleg.studies.design000)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from pinleg.analysis.design import DesignSpace, Evaluator, Variable
+from pinleg.studies import design000
+
+
+@pytest.fixture(scope="module")
+def quick():
+    return design000.run(design000.Settings.quick(), processes=1)
+
+
+def test_the_region_boundary_is_where_cylinder_8_takes_over(quick):
+    """Evaluated again just below and above the computed crossing, cylinder 8's share of
+    the peak is above and below 1."""
+    s = quick.settings
+    cross = quick.crossing()
+    assert cross is not None and s.pin[0] < cross < s.pin[1]
+    straight, lateral, force = design000._gaits(s)
+    j = int(np.argmin(np.abs(quick.barrels - quick.baseline_pins[1])))
+    space = DesignSpace("hybrid_quadruped_leg", (Variable("hq_MP", *s.pin),
+                                                 Variable("hq_R_dy", *s.barrel)))
+    peaks = Evaluator(space, design000.LateralPeaks(lateral, force, s.samples))
+    for pin, above in ((0.8 * cross, True), (1.25 * cross, False)):
+        got = peaks([pin, quick.barrels[j]]).objectives
+        share = got["cyl8"] / max(got["cyl2"], got["cyl4"])
+        assert (share > 1) == above, (pin, share)
+
+
+def test_the_verdict_follows_the_measurements(quick):
+    rows = design000.findings(quick)
+    assert rows[0].verdict == "partly" and "times shorter" in rows[0].why
+    k8 = quick.actuators.index("cyl8")
+    strong = quick.baseline_peaks.copy()
+    strong[k8] = 2 * strong.max()  # pinleg's geometry with cylinder 8 the most loaded
+    assert design000.findings(dataclasses.replace(quick, baseline_peaks=strong))[0].verdict \
+        == "agree"
+    weak = quick.peaks.copy()
+    weak[..., k8] *= 1e-3  # cylinder 8 nowhere the most loaded
+    assert design000.findings(dataclasses.replace(quick, peaks=weak))[0].verdict == "disagree"
+
+
+def test_the_front_and_the_files(quick, tmp_path):
+    fr = quick.front
+    assert fr.best and fr.baseline.feasible
+    assert {"peak_force", "supply_energy"} <= set(fr.baseline.objectives)
+    files = design000.write(quick, tmp_path)
+    names = {f.name for f in files}
+    assert {"front.png", "region.png", "designs.csv", "findings.md"} <= names
+    assert "best_0.urdf" in names
