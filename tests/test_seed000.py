@@ -92,3 +92,16 @@ def test_rerunning_gives_the_same_numbers(quick):
     again = seed000.run(seed000.Settings.quick(), processes=1)
     assert again.findings == quick.findings
     assert np.array_equal(again.eta_straight, quick.eta_straight)
+
+
+def test_the_hydraulics_row_is_the_sizing_of_the_two_cycles(quick):
+    """The pressure rating row: each cylinder's pressure is its force over the loaded area."""
+    row = next(f for f in quick.findings if "pressure rating" in f.claim)
+    for cycle, sz in zip((quick.straight, quick.lateral), quick.sizing, strict=True):
+        for k, name in enumerate(cycle.actuators):
+            c = sz.cylinders[name]
+            f = cycle.tau_act[:, k]
+            area = np.where(f >= 0, c.cylinder.cap_area, c.cylinder.annulus_area)
+            assert c.pressure == pytest.approx(np.abs(f) / area)
+        top = max(sz.cylinders.values(), key=lambda c: c.peak_pressure)
+        assert f"{top.peak_pressure / 1e6:.3g} MPa" in row.measured

@@ -25,6 +25,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg import analysis, gait
+from pinleg.analysis.sizing import Sizing, size_actuators
 from pinleg.model.loader import load
 from pinleg.model.registry import parameters
 from pinleg.studies.base import Animation, Study, describe
@@ -102,6 +103,8 @@ class Seed000Results:
         eta_straight: η per (variant, step, lift), shape ``(3, S, L)``.
         eta_lateral: Same, lateral.
         touchdown_phase: Phase of touchdown [1].
+        sizing: The actuator sizing of the straight and the lateral cycle
+            (:func:`pinleg.analysis.sizing.size_actuators`: cylinder pressures and flows).
         findings: The findings table.
     """
 
@@ -116,6 +119,7 @@ class Seed000Results:
     eta_straight: np.ndarray
     eta_lateral: np.ndarray
     touchdown_phase: float
+    sizing: tuple[Sizing, ...] = ()
     findings: list[Finding] = field(default_factory=list)
 
 
@@ -167,6 +171,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         eta_straight=etas(res_s, shape),
         eta_lateral=etas(res_l, lshape),
         touchdown_phase=1.0 - s.duty,
+        sizing=(size_actuators(load(ROBOT), straight), size_actuators(load(ROBOT), lateral)),
     )
     return Seed000Results(**{**out.__dict__, "findings": findings(out)})
 
@@ -334,7 +339,45 @@ def findings(r: Seed000Results) -> list[Finding]:
             + ".",
         )
     )
+    if r.sizing:
+        rows.append(_hydraulics(r))
     return rows
+
+
+def _hydraulics(r: Seed000Results) -> Finding:
+    """The hydraulic system the two single cycles ask for (from the sizing)."""
+    s = r.settings
+    parts, worst = [], (0.0, "", "")
+    for label, sz in zip(("straight", "lateral"), r.sizing, strict=True):
+        cyl = sz.cylinders
+        top = max(cyl, key=lambda n: cyl[n].peak_pressure)
+        c = cyl[top]
+        side = "cap side (a push)" if c.cap_loaded[int(np.argmax(c.pressure))] else \
+            "rod side (a pull)"
+        if c.peak_pressure > worst[0]:
+            worst = (c.peak_pressure, top, side)
+        parts.append(
+            f"{label} walk: peak pressure {c.peak_pressure / 1e6:.3g} MPa ({top}, {side}), "
+            f"supply {sz.supply_pressure / 1e6:.3g} MPa, pump flow peak "
+            f"{sz.pump_peak_flow * 6e4:.3g} L/min and mean {sz.pump_mean_flow * 6e4:.3g} "
+            f"L/min, supply energy {sz.supply_energy:.4g} J per cycle against "
+            f"{sum(sz.positive_work):.4g} J of positive work")
+    bores = {(c.cylinder.bore, c.cylinder.rod) for sz in r.sizing for c in sz.cylinders.values()}
+    ratios = [sz.supply_energy / sum(sz.positive_work) for sz in r.sizing]
+    bore_text = "; ".join(f"bore {1e3 * b:.3g} mm, rod {1e3 * d:.3g} mm" for b, d in bores)
+    return Finding(
+        claim="The peak cylinder forces set the hydraulic system's pressure rating",
+        measured=f"with pinleg's assumed cylinders ({bore_text}), steps "
+                 f"{1e3 * s.step:.0f} / {1e3 * s.lateral_step:.0f} mm: " + "; ".join(parts),
+        verdict="n/a",
+        why=f"the seed states the use, not a rating; the rating must cover "
+            f"{worst[0] / 1e6:.3g} MPa ({worst[1]}, {worst[2]}"
+            + (": a pull loads the smaller rod-side area, so the pressure peak need not come "
+               "with the force peak)" if "rod" in worst[2] else ")")
+            + f", and a constant-pressure supply spends {min(ratios):.2g} to "
+            f"{max(ratios):.2g} times the cylinders' positive work, the rest throttled in the "
+            "valves",
+    )
 
 
 def write(r: Seed000Results, out: Path) -> list[Path]:
