@@ -3,8 +3,9 @@
 For ``hybrid_quadruped_leg`` with two design variables (lever ``hq_a`` and cylinder 8's pin
 ``hq_MP``): one candidate is a xacro rendering from a copy of the sources, the assembly of
 its reference posture and one straight-walk cycle (100 samples) with its sizing. Printed:
-the time of one evaluation, and candidates per second in this process and on two spawned
-worker processes (the same candidates; the ratio is the parallel speed-up on this machine).
+the time of one evaluation, candidates per second in this process and on two spawned
+worker processes (the same candidates; the ratio is the parallel speed-up on this machine),
+and the wall time of the seed 000 design study at report resolution (goal: under 10 min).
 
 Run ``python benchmarks/bench_design.py``. Figures, not tests.
 """
@@ -19,6 +20,7 @@ import numpy as np
 
 from pinleg import gait
 from pinleg.analysis.design import DesignSpace, Evaluator, GaitObjectives, Variable
+from pinleg.studies import design000
 
 
 def main() -> None:
@@ -44,6 +46,10 @@ def main() -> None:
     print(f"candidates per second: {len(xs) / t_local:.1f} in one process, "
           f"{len(xs) / t_pool:.1f} on 2 processes (x{t_local / t_pool:.2f}); "
           f"same results: {same}")
+    t0 = time.perf_counter()
+    result = design000.run(design000.Settings(), processes=2)
+    print(f"design000 study (report resolution, 2 processes): {time.perf_counter() - t0:.1f} s "
+          f"for {len(result.front.evaluations) + result.peaks[..., 0].size} candidates")
 
 
 if __name__ == "__main__":
