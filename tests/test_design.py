@@ -114,3 +114,17 @@ def test_cli_design_writes_the_designs_and_their_urdf(tmp_path, capsys):
 
     load_urdf_text((out / "best_0.urdf").read_text(), "best design")  # a URDF pinleg reads
     assert main(args) == 2 and "--force" in capsys.readouterr().err
+
+
+def test_the_ostrich_five_bar_is_a_design_space_too():
+    """A planar leg's links as variables, walked straight at its robot.toml defaults."""
+    defaults = registry.bundled("ostrich_leg").gait
+    walk = GaitObjectives((gait.straight_walk(0.1, 0.03, height=defaults["stance_height"]).leg,),
+                          tuple(defaults["stance_force"]), 30)
+    space = DesignSpace("ostrich_leg", (Variable("ost_L3", 0.12, 0.2),
+                                        Variable("ost_L4", 0.12, 0.2)))
+    base = evaluate(space, walk, space.baseline())
+    assert base.feasible and base.objectives["peak_force"] > 0
+    assert "supply_energy" not in base.objectives  # no cylinders: no hydraulic objectives
+    short = evaluate(space, walk, [0.12, 0.12])  # too short to reach the stance height
+    assert not short.feasible and short.reason
