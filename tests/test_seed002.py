@@ -74,3 +74,18 @@ def test_full_multibody_model_is_the_composite_cart_pole(quick):
     for h, gap in quick.a_gap.items():
         assert gap < 1e-5, h
     assert quick.wheel_drift < 1e-3
+
+
+def test_the_servo_row_is_the_sizing_of_the_run(quick):
+    """The crank servos' row: peaks of the running gait over the cranks' stall torque."""
+    import dataclasses
+
+    sz = quick.run_sizing
+    row = next(f for f in quick.findings if "servos" in f.claim)
+    cranks = [sz.actuators.index(n) for n in ("crank_O", "crank_D")]
+    assert sz.peak_force[cranks] == pytest.approx(np.abs(quick.run_tau).max(axis=0))
+    holds = bool(sz.limit_use[cranks].max() <= 1)
+    assert row.verdict == ("agree" if holds else "disagree")
+    flipped = dataclasses.replace(sz, limit_use=sz.limit_use * (0.5 if not holds else 2.0))
+    other = seed002.findings(dataclasses.replace(quick, run_sizing=flipped))[-1]
+    assert other.verdict == ("disagree" if holds else "agree")

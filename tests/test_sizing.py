@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -42,11 +43,16 @@ def _cycle(n: int = 4001) -> GaitResult:
 
 
 class _Leg:
-    """The least a sizing needs of a mechanism: its drives and its actuated velocities."""
+    """The least a sizing needs of a mechanism: drives, actuators and their force limits."""
 
-    def __init__(self, drive: Drive):
+    def __init__(self, drive: Drive, effort: float = 2000.0):
         self.drives = {"act": drive}
         self.actuated_v = [0]
+        self.actuators = ("act",)
+        self.model = SimpleNamespace(effortLimit=np.array([effort]))
+
+    def actuator_index(self, name: str) -> int:
+        return self.actuators.index(name)
 
 
 def test_hydraulic_sizing_of_a_sine_cycle_by_hand():
@@ -55,6 +61,7 @@ def test_hydraulic_sizing_of_a_sine_cycle_by_hand():
     assert s.rms_force[0] == pytest.approx(1000 / np.sqrt(2), rel=1e-6)
     assert s.positive_work[0] == pytest.approx(50 / np.pi, rel=1e-5)  # ∫ max(25 sin 4πt·2, 0)
     assert s.net_work[0] == pytest.approx(0.0, abs=1e-9)
+    assert s.limit_use[0] == pytest.approx(0.5)  # 1000 N of a 2000 N limit
     c = s.cylinders["act"]
     assert c.peak_pressure == pytest.approx(1000 / ANN, rel=1e-9)  # the pull, on the annulus
     # driving: pushing while extending (t < ¼) and pulling while retracting (½ < t < ¾)

@@ -3,8 +3,9 @@
 From one gait cycle (:func:`pinleg.analysis.run_gait`) and the mechanism's drives
 (:attr:`Mechanism.drives`):
 
-* every actuator: its peak force and speed, its RMS force over the cycle and its positive
-  and net work;
+* every actuator: its peak force and speed, its RMS force over the cycle, its positive
+  and net work, and its peak over its force limit (the URDF's ``effort``: over 1, the
+  actuator cannot do the gait);
 * a hydraulic cylinder (:class:`~pinleg.model.drives.HydraulicCylinder`): the loaded
   chamber's pressure and the flow into the growing chamber at every sample, the peak
   pressure (the rating its seals and hoses need), the supply pressure it needs (the peak
@@ -99,6 +100,7 @@ class Sizing:
         rms_force: Per actuator, ``√(∫ F² dt / T)`` [N or N·m].
         positive_work: Per actuator, ``∫ max(F ẋ, 0) dt`` [J].
         net_work: Per actuator, ``∫ F ẋ dt`` [J].
+        limit_use: Per actuator, the peak force over its force limit [1] (NaN without one).
         join_impulses: The actuator impulses of the gait's velocity jumps, not sized [N·s].
         cylinders: ``{actuator: CylinderDuty}`` for the hydraulic ones.
         motors: ``{actuator: MotorSizing}`` for those with a DC motor.
@@ -115,6 +117,7 @@ class Sizing:
     rms_force: np.ndarray
     positive_work: np.ndarray
     net_work: np.ndarray
+    limit_use: np.ndarray
     join_impulses: np.ndarray
     cylinders: dict[str, CylinderDuty] = field(default_factory=dict)
     motors: dict[str, MotorSizing] = field(default_factory=dict)
@@ -125,12 +128,12 @@ class Sizing:
 
     def table(self) -> str:
         """The sizing as text: one line per actuator, then the hydraulic system."""
-        lines = [f"{'actuator':>12} {'peak F':>10} {'RMS F':>10} {'peak speed':>10} "
-                 f"{'work + [J]':>10} {'net [J]':>9}"]
+        lines = [f"{'actuator':>12} {'peak F':>10} {'of limit':>8} {'RMS F':>10} "
+                 f"{'peak speed':>10} {'work + [J]':>10} {'net [J]':>9}"]
         for k, name in enumerate(self.actuators):
-            lines.append(f"{name:>12} {self.peak_force[k]:10.4g} {self.rms_force[k]:10.4g} "
-                         f"{self.peak_speed[k]:10.4g} {self.positive_work[k]:10.4g} "
-                         f"{self.net_work[k]:9.4g}")
+            lines.append(f"{name:>12} {self.peak_force[k]:10.4g} {self.limit_use[k]:8.0%} "
+                         f"{self.rms_force[k]:10.4g} {self.peak_speed[k]:10.4g} "
+                         f"{self.positive_work[k]:10.4g} {self.net_work[k]:9.4g}")
         for name, c in self.cylinders.items():
             lines.append(f"{name:>12}: bore {1e3 * c.cylinder.bore:.4g} mm, rod "
                          f"{1e3 * c.cylinder.rod:.4g} mm; peak pressure "
@@ -191,6 +194,12 @@ def _best_gear(duty: MotorDuty, motor: DCMotor) -> float:
     return v if cost(found.x) <= duty.copper_loss(geared(best)) else float(best)
 
 
+def _effort(mech: Mechanism, actuator: str) -> float:
+    """An actuator's force limit [N or N·m], or NaN when it has none."""
+    effort = float(mech.model.effortLimit[mech.actuated_v[mech.actuator_index(actuator)]])
+    return effort if np.isfinite(effort) and 0 < effort < 1e9 else float("nan")
+
+
 def size_actuators(mech: Mechanism, result: GaitResult) -> Sizing:
     """Size the actuators of ``mech`` for the gait cycle ``result`` (module docstring)."""
     t = result.t
@@ -224,15 +233,18 @@ def size_actuators(mech: Mechanism, result: GaitResult) -> Sizing:
                 drive.motor, duty.limit_use(drive.motor), duty.copper_loss(drive.motor),
                 duty.electrical_work(drive.motor), _best_gear(duty, drive.motor))
     total = sum((c.flow for c in cylinders.values()), np.zeros(len(t)))
+    peak = np.abs(force).max(axis=0)
+    limits = np.array([_effort(mech, name) for name in result.actuators])
     supply = max((c.supply_pressure for c in cylinders.values()), default=0.0)
     return Sizing(
         actuators=tuple(result.actuators),
         period=period,
-        peak_force=np.abs(force).max(axis=0),
+        peak_force=peak,
         peak_speed=np.abs(speed).max(axis=0),
         rms_force=np.sqrt(integral(force**2) / period),
         positive_work=integral(np.maximum(power, 0.0)),
         net_work=integral(power),
+        limit_use=np.where(limits > 0, peak / np.where(limits > 0, limits, 1.0), np.nan),
         join_impulses=np.asarray(result.join_impulses),
         cylinders=cylinders,
         motors=motors,

@@ -31,6 +31,7 @@ from pinleg import analysis, control, dynamics, gait
 from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
 from pinleg.analysis import LipmWalk, lipm_walk
+from pinleg.analysis.sizing import Sizing, size_actuators
 from pinleg.exceptions import PinlegError
 from pinleg.model.loader import load
 from pinleg.model.registry import parameters
@@ -128,6 +129,8 @@ class Seed002Results:
         run_tau: Crank torques along the run [N·m], shape ``(N, 2)``.
         lipm: The planned LIPM walk.
         lipm_com_height: Its CoM height (the robot's, at the reference posture) [m].
+        run_sizing: The actuator sizing of the running gait
+            (:func:`pinleg.analysis.sizing.size_actuators`).
         findings: The findings table.
     """
 
@@ -154,6 +157,7 @@ class Seed002Results:
     run_tau: np.ndarray
     lipm: LipmWalk
     lipm_com_height: float
+    run_sizing: Sizing | None = None
     findings: list[Finding] = field(default_factory=list)
 
 
@@ -230,7 +234,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         t, z, d = wheeled.simulate(robot, k, xdot0, rate0, ref, dur)
         runs[name] = (t, z)
         drift = max(drift, d)
-    hinges, phase, run_tau = _kinetostatics(s)
+    hinges, phase, run_tau, run_sizing = _kinetostatics(s)
 
     rob = load("ostrich")
     pin.framesForwardKinematics(rob.model, rob.data, rob.q0)
@@ -261,11 +265,12 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         run_tau=run_tau,
         lipm=walk,
         lipm_com_height=z_c,
+        run_sizing=run_sizing,
     )
     return Seed002Results(**{**out.__dict__, "findings": findings(out)})
 
 
-def _kinetostatics(s: Settings) -> tuple[dict, np.ndarray, np.ndarray]:
+def _kinetostatics(s: Settings) -> tuple[dict, np.ndarray, np.ndarray, Sizing]:
     """Hinge reactions along a running gait: half the robot's weight on the wheel in stance."""
     leg = load(ROBOT)
     weight = 9.81 * pin.computeTotalMass(load("ostrich").model) / 2
@@ -293,7 +298,7 @@ def _kinetostatics(s: Settings) -> tuple[dict, np.ndarray, np.ndarray]:
             out[hinge][i] = np.linalg.norm(jf[leg.model.getJointId(joint) - 1][:3])
         out["B"][i] = np.linalg.norm(ident.loop_forces)
     cranks = [leg.actuator_index("crank_O"), leg.actuator_index("crank_D")]
-    return out, res.phase, res.tau_act[:, cranks]
+    return out, res.phase, res.tau_act[:, cranks], size_actuators(leg, res)
 
 
 def findings(r: Seed002Results) -> list[Finding]:
@@ -388,7 +393,37 @@ def findings(r: Seed002Results) -> list[Finding]:
             "CoM passes over the support point and hands over to the next with the same speed.",
         )
     )
+    if r.run_sizing is not None:
+        rows.append(_servos(r))
     return rows
+
+
+def _servos(r: Seed002Results) -> Finding:
+    """The crank servos against the running gait (from the sizing)."""
+    sz = r.run_sizing
+    assert sz is not None
+    s = r.settings
+    cranks = [sz.actuators.index(n) for n in ("crank_O", "crank_D")]
+    use = [float(sz.limit_use[k]) for k in cranks]
+    stall = [float(sz.peak_force[k] / sz.limit_use[k]) for k in cranks]
+    worst = int(np.argmax(use))
+    parts = [f"{n}: peak {sz.peak_force[k]:.3g} N·m ({use[i]:.0%} of {stall[i]:.3g} N·m), RMS "
+             f"{sz.rms_force[k]:.3g} N·m, peak speed {sz.peak_speed[k]:.3g} rad/s"
+             for i, (n, k) in enumerate(zip(("crank_O", "crank_D"), cranks, strict=True))]
+    holds = max(use) <= 1
+    return Finding(
+        claim="The selected SPT5410HV (10 kg) servos suffice for the cranks (seed 002's motor "
+              "selection)",
+        measured=f"Criterion: the peak crank torque along pinleg's running gait (step "
+                 f"{1e3 * s.run_step:.0f} mm, period {s.run_period:.3g} s, half the robot's "
+                 f"weight in stance) within the servo's stall torque (params.xacro). "
+                 + "; ".join(parts),
+        verdict="agree" if holds else "disagree",
+        why=("the servo covers the run with "
+             f"{1 - max(use):.0%} to spare on {('crank_O', 'crank_D')[worst]}" if holds else
+             f"{('crank_O', 'crank_D')[worst]} needs {max(use):.2f} times the servo's stall "
+             "torque on this run: a slower or shorter stride, or a stronger servo"),
+    )
 
 
 def write(r: Seed002Results, out: Path) -> list[Path]:
