@@ -9,8 +9,10 @@ import numpy as np
 import pytest
 
 from pinleg import gait
+from pinleg.analysis import sweep
 from pinleg.analysis.design import (
     DesignSpace,
+    Evaluator,
     GaitObjectives,
     Variable,
     evaluate,
@@ -83,6 +85,10 @@ def test_the_search_is_the_same_on_processes_and_on_a_dask_cluster():
             distributed.Client(cluster) as client:
         on_dask = optimise(SPACE, GAITS, ("peak_force",), population=4, generations=1, seed=5,
                            executor=client.get_executor())
+        points = [np.array([0.06, 0.08]), np.array([0.1, 0.12]), np.array([0.11, 0.07])]
+        swept = sweep(Evaluator(SPACE, GAITS), points, executor=client.get_executor())
+    here = sweep(Evaluator(SPACE, GAITS), points, processes=1)
+    assert [e.objectives for e in swept] == [e.objectives for e in here]
     for other in (pooled, on_dask):
         assert [e.x.tolist() for e in other.evaluations] == [e.x.tolist()
                                                               for e in local.evaluations]
