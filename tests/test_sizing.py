@@ -70,6 +70,10 @@ def test_hydraulic_sizing_of_a_sine_cycle_by_hand():
     assert c.mean_flow == pytest.approx(0.1 * (CAP + ANN) / np.pi, rel=1e-6)
     assert s.pump_mean_flow == pytest.approx(c.mean_flow)
     assert s.supply_energy == pytest.approx(c.supply_pressure * c.mean_flow, rel=1e-9)
+    # driving, the oil's power p Q is the load's F ẋ (the pressure on the loaded area)
+    power = s.cylinders["act"].power
+    load = 1000 * np.sin(2 * np.pi * _cycle().t) * 0.1 * np.cos(2 * np.pi * _cycle().t)
+    assert power == pytest.approx(np.maximum(load, 0.0), abs=1e-9)
     assert "peak pressure" in s.table() and "pump" in s.table()
 
 
@@ -90,6 +94,8 @@ def test_motor_sizing_of_a_sine_cycle_by_hand():
     # twice the power: u̇_max in [0.2, 0.4]; without a rotor the losses grow as u̇_max²
     big = size_actuators(_Leg(Drive(motor=DCMotor(800.0, 1.0, 0.5))), _cycle())  # type: ignore[arg-type]
     assert big.motors["act"].best_max_speed == pytest.approx(0.2, rel=1e-3)
+    # electrical work: F u̇ (no recuperation) plus the losses, also least at the slowest gear
+    assert big.motors["act"].best_max_speed_electrical == pytest.approx(0.2, rel=1e-3)
 
 
 def test_the_hybrid_leg_states_its_cylinders_and_sizes_a_gait(capsys):

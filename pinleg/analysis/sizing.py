@@ -15,7 +15,8 @@ From one gait cycle (:func:`pinleg.analysis.run_gait`) and the mechanism's drive
   per cycle, ``p_s ∫ ΣQ dt``, beside the actuators' positive work;
 * a DC motor (:class:`~pinleg.model.drives.DCMotor`): its use of the limits of seed 004's
   Eq. 8 (over 1: the motor cannot do the gait), its copper losses and electrical work per
-  cycle, and the no-load speed (gear) with the least copper losses within those limits.
+  cycle, and the no-load speeds (gears) with the least copper losses and with the least
+  electrical work within those limits.
 
 The integrals are trapezoidal over the gait's samples. The velocity jumps of a gait whose
 foot velocity is discontinuous at touchdown or lift-off (``GaitResult.join_impulses``) are
@@ -65,6 +66,15 @@ class CylinderDuty:
     peak_flow: float
     mean_flow: float
 
+    @property
+    def power(self) -> np.ndarray:
+        """Hydraulic power into the growing chamber at each sample, ``p Q`` [W].
+
+        The loaded chamber's pressure times the flow while the cylinder drives, 0 while it
+        brakes.
+        """
+        return np.where(self.driving, self.pressure * self.flow, 0.0)
+
 
 @dataclass(frozen=True)
 class MotorSizing:
@@ -79,6 +89,7 @@ class MotorSizing:
         best_max_speed: The no-load speed (the gear) with the least copper losses for this
             motor's power, loss limit and rotor among those within Eq. 8's limits [m/s or
             rad/s]; NaN when no gear keeps the motor within them.
+        best_max_speed_electrical: The same for the least electrical work.
     """
 
     motor: DCMotor
@@ -86,6 +97,7 @@ class MotorSizing:
     copper_loss: float
     electrical_work: float
     best_max_speed: float
+    best_max_speed_electrical: float = float("nan")
 
 
 @dataclass(frozen=True)
@@ -153,7 +165,9 @@ class Sizing:
             verdict = "within its limits" if m.limit_use <= 1 else "BEYOND its limits"
             lines.append(f"{name:>12}: motor {verdict} (use {m.limit_use:.3g}); copper loss "
                          f"{m.copper_loss:.4g} J, electrical work {m.electrical_work:.4g} J "
-                         f"per cycle; loss-optimal no-load speed {m.best_max_speed:.4g}")
+                         f"per cycle; no-load speed (gear) with the least losses "
+                         f"{m.best_max_speed:.4g}, the least electrical work "
+                         f"{m.best_max_speed_electrical:.4g}")
         if np.abs(self.join_impulses).max(initial=0.0) > 0:
             worst = np.abs(self.join_impulses).max()
             lines.append(f"  the gait's velocity jumps ask for impulses up to {worst:.3g} N·s "
@@ -165,8 +179,8 @@ class Sizing:
 GEAR_SPAN = 1e3
 
 
-def _best_gear(duty: MotorDuty, motor: DCMotor) -> float:
-    """The no-load speed with the least copper losses within Eq. 8's limits (or NaN).
+def _best_gear(duty: MotorDuty, motor: DCMotor, electrical: bool = False) -> float:
+    """The no-load speed with the least copper losses (or electrical work) within Eq. 8, or NaN.
 
     The motor's power, loss limit and unscaled rotor inertia are kept and its gear changed
     (seed 004's transmission choice): a grid in ``log u̇_max``, refined between the best
@@ -178,20 +192,21 @@ def _best_gear(duty: MotorDuty, motor: DCMotor) -> float:
         return dataclasses.replace(motor, max_speed=v)
 
     grid = np.geomspace(low, GEAR_SPAN * low, 241)
+    loss = duty.electrical_work if electrical else duty.copper_loss
     feasible = [v for v in grid if duty.limit_use(geared(v)) <= 1.0]
     if not feasible:
         return float("nan")
-    best = min(feasible, key=lambda v: duty.copper_loss(geared(v)))
+    best = min(feasible, key=lambda v: loss(geared(v)))
     k = int(np.searchsorted(grid, best))
     lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
 
     def cost(log_v: float) -> float:
         m = geared(float(np.exp(log_v)))
-        return duty.copper_loss(m) if duty.limit_use(m) <= 1.0 else np.inf
+        return loss(m) if duty.limit_use(m) <= 1.0 else np.inf
 
     found = minimize_scalar(cost, bounds=(np.log(lo), np.log(hi)), method="bounded")
     v = float(np.exp(found.x))
-    return v if cost(found.x) <= duty.copper_loss(geared(best)) else float(best)
+    return v if cost(found.x) <= loss(geared(best)) else float(best)
 
 
 def _effort(mech: Mechanism, actuator: str) -> float:
@@ -231,7 +246,8 @@ def size_actuators(mech: Mechanism, result: GaitResult) -> Sizing:
             duty = MotorDuty(weights, force[:, k], speed[:, k], acc[:, k])
             motors[name] = MotorSizing(
                 drive.motor, duty.limit_use(drive.motor), duty.copper_loss(drive.motor),
-                duty.electrical_work(drive.motor), _best_gear(duty, drive.motor))
+                duty.electrical_work(drive.motor), _best_gear(duty, drive.motor),
+                _best_gear(duty, drive.motor, electrical=True))
     total = sum((c.flow for c in cylinders.values()), np.zeros(len(t)))
     peak = np.abs(force).max(axis=0)
     limits = np.array([_effort(mech, name) for name in result.actuators])
