@@ -35,7 +35,7 @@ urdf: $(BIN)/.installed        ## regenerate urdf/ from robots/
 	$(BIN)/pinleg urdf
 
 bench: $(BIN)/.installed
-	cd benchmarks && ../$(BIN)/python bench_kinematics.py && ../$(BIN)/python bench_dynamics.py && ../$(BIN)/python bench_gait.py && ../$(BIN)/python bench_optimize.py && ../$(BIN)/python bench_design.py
+	cd benchmarks && ../$(BIN)/python bench_kinematics.py && ../$(BIN)/python bench_dynamics.py && ../$(BIN)/python bench_gait.py && ../$(BIN)/python bench_optimize.py && ../$(BIN)/python bench_design.py && ../$(BIN)/python bench_simulation.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info docs/_build docs/_api docs/tutorials

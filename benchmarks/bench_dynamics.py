@@ -6,7 +6,8 @@ For the planar five-bar (``ostrich_leg``) and ``hybrid_quadruped_leg``:
   minimal hand-written Pinocchio implementation of the same (RNEA, loop Jacobian, one solve),
   against a bare ``pin.rnea`` call (the floor);
 * trajectory inverse dynamics of 10 000 samples (samples per second, and time per sample
-  against the same bare ``pin.rnea`` floor; target ≤ 3×);
+  against the same bare ``pin.rnea`` floor; target ≤ 3×), on one thread (the default) and on
+  two against Pinocchio's own ``rneaInParallel`` on two;
 * loop-consistent motions from actuator trajectories (``motion_from_actuators``), batched and
   one sample at a time;
 * a forward step (``ForwardSolver.accelerations``, and the one-off ``forward_dynamics``
@@ -94,6 +95,16 @@ def bench(name: str, n_traj: int = 10_000) -> None:
     for _ in range(reps):
         dyn.inverse_dynamics_trajectory(m, motion)
     t_traj = (time.perf_counter() - t0) / reps / n_traj
+    t0 = time.perf_counter()
+    for _ in range(reps):
+        dyn.inverse_dynamics_trajectory(m, motion, threads=2)
+    t_traj_2 = (time.perf_counter() - t0) / reps / n_traj
+    pool = pin.ModelPool(m.model, 2)
+    qs, vs, as_ = motion.q.T.copy(), motion.v.T.copy(), motion.a.T.copy()
+    t0 = time.perf_counter()
+    for _ in range(reps):
+        pin.rneaInParallel(2, pool, qs, vs, as_)
+    t_rnea_2 = (time.perf_counter() - t0) / reps / n_traj
     feet = {m.feet[0]: np.tile([10.0, 0.0, 200.0], (n_traj, 1))}
     t0 = time.perf_counter()
     for _ in range(reps):
@@ -126,6 +137,7 @@ def bench(name: str, n_traj: int = 10_000) -> None:
         ("pinleg inverse_dynamics (one sample)", t_pl, t_rnea),
         (f"pinleg inverse_dynamics_trajectory, per sample of {n_traj}", t_traj, t_rnea),
         ("  same, against pin.rnea in a Python loop", t_traj, t_rnea_loop),
+        ("  same on 2 threads, against rneaInParallel on 2 threads", t_traj_2, t_rnea_2),
         ("  same, with a ground force on the foot", t_traj_f, t_rnea),
         (f"pinleg motion_from_actuators, per sample of {n_traj}", t_motion, t_rnea),
         ("  same, one sample at a time (the batch's baseline)", t_motion_one, t_rnea),

@@ -120,7 +120,7 @@ def inverse_dynamics_trajectory(
     mech: Mechanism,
     motion: Motion | tuple[ArrayLike, ArrayLike, ArrayLike],
     foot_forces_world: Mapping[str, np.ndarray] | None = None,
-    threads: int = 2,
+    threads: int = 1,
     check_loops: bool = True,
 ) -> TrajectoryInverseDynamics:
     """Actuator forces along a loop-consistent motion (see the module docstring).
@@ -131,7 +131,10 @@ def inverse_dynamics_trajectory(
             ``(q (N, nq), v (N, nv), a (N, nv))``.
         foot_forces_world: ``{foot: F (N, 3)}`` ground forces on the feet, world axes [N],
             or ``(N, 6)`` wrenches (force [N], torque [N·m] about the foot frame's origin).
-        threads: Threads for the batched RNEA.
+        threads: Threads for the batched RNEA (Pinocchio's ``rneaInParallel``). One by
+            default: on a loaded machine two threads were measured 6 to 28 times slower than
+            one at 100 samples; ask for more on an idle machine with long trajectories (the
+            results are the same).
         check_loops: Refuse samples whose loops are open or whose velocity breaks them (all
             samples are checked at once, as :func:`pinleg.kinematics.check_closed` checks
             one); False for a caller who knows.
