@@ -61,32 +61,59 @@ def test_bezier_derivatives_and_endpoints():
     assert np.allclose((b(s[1:-1] + h)[1] - b(s[1:-1] - h)[1]) / (2 * h), d2[1:-1], atol=1e-5)
 
 
+@pytest.mark.parametrize("frame", ["ground", "hip"])
 @pytest.mark.parametrize("xy", ["parabolic", "cycloidal"])
-def test_leg_gait_is_periodic_and_its_derivatives_are_consistent(xy):
+def test_leg_gait_is_periodic_and_its_derivatives_are_consistent(xy, frame):
     lg = gait.LegGait(
-        period=0.8, duty=0.6, step=(0.2, 0.05), lift=0.07, center=(0.0, 0.0, -0.43), swing_xy=xy
+        period=0.8, duty=0.6, step=(0.2, 0.05), lift=0.07, center=(0.0, 0.0, -0.43), swing_xy=xy,
+        swing_frame=frame,
     )
     t = np.linspace(0, 0.8, 2001)
     s = lg.sample(t)
     assert np.allclose(s.p[0], s.p[-1])  # periodic
     assert np.allclose(s.pd[0], s.pd[-1])
-    # positions integrate the velocities, except across lift-off and touchdown, where this
-    # swing profile (zero velocity at its ends) meets the stance's constant velocity: the
-    # hip-frame foot velocity jumps there (position stays continuous)
+    stance_v = [-0.2 / 0.48, -0.05 / 0.48, 0.0]  # −step / stance time
+    # positions integrate the velocities; over the ground the velocity is continuous through
+    # lift-off and touchdown, relative to the hip it jumps there (the swing ends at rest)
     dt = t[1] - t[0]
     jump = np.abs(np.diff(s.pd, axis=0)).max(axis=1) > 1e-2
     err = np.abs(np.diff(s.p, axis=0) - 0.5 * (s.pd[1:] + s.pd[:-1]) * dt).max(axis=1)
     assert err[~jump].max() < 1e-5
     assert np.abs(np.diff(s.p, axis=0)).max() < 1e-3  # no jump in position
     td = np.flatnonzero(np.diff(s.stance.astype(int)) == 1)[0]  # touchdown index
-    assert np.allclose(s.pd[td], 0.0, atol=1e-9)  # the swing ends at rest in the hip frame
-    assert np.allclose(s.pd[td + 1], [-0.2 / 0.48, -0.05 / 0.48, 0.0])
+    lo = np.flatnonzero(np.diff(s.stance.astype(int)) == -1)  # lift-off
+    if frame == "ground":
+        assert not jump.any()
+        assert np.allclose(s.pd[td], stance_v, atol=1e-3)  # meets the ground at rest on it
+        ground = s.pd + lg.body_velocity  # the foot's velocity over the ground
+        assert np.allclose(ground[td], 0.0, atol=2e-3) and np.allclose(ground[s.stance], 0.0)
+    else:
+        assert jump.sum() == 2 and len(lo) + 1 == 2  # at touchdown and at lift-off
+        assert np.allclose(s.pd[td], 0.0, atol=1e-9)  # the swing ends at rest in the hip frame
+    assert np.allclose(s.pd[td + 1], stance_v)
     # stance: constant velocity −step / stance time, at the stance height
     st = s.stance
-    assert np.allclose(s.pd[st], [-0.2 / 0.48, -0.05 / 0.48, 0.0])
+    assert np.allclose(s.pd[st], stance_v)
     assert np.allclose(s.p[st, 2], -0.43)
     assert s.p[:, 2].max() == pytest.approx(-0.43 + 0.07, abs=1e-6)
-    assert np.allclose(lg.body_velocity, [0.25, 0.0625, 0.0])
+    # the body moves at the stance's speed, step / duty per cycle
+    assert np.allclose(lg.body_velocity, [0.2 / 0.48, 0.05 / 0.48, 0.0])
+    assert lg.stride == pytest.approx(np.hypot(0.2, 0.05) / 0.6)
+
+
+def test_over_the_ground_the_swing_is_the_curve():
+    """The foot's ground path over the swing is the step profile times the stride."""
+    from pinleg.gait.curves import STEPS
+
+    lg = gait.LegGait(period=1.0, duty=0.5, step=(0.2, 0.0), lift=0.05, center=(0, 0, -0.4))
+    ts = 0.5
+    t = np.linspace(0.0, ts, 101)
+    s = lg.sample(t)
+    ground_x = s.p[:, 0] + lg.body_velocity[0] * t  # hip at body speed
+    f, _, _ = STEPS["parabolic"](t / ts)
+    assert ground_x - ground_x[0] == pytest.approx(lg.stride * f, abs=1e-12)
+    with pytest.raises(InvalidInput, match="swing_frame"):
+        gait.LegGait(1.0, 0.5, (0.2, 0.0), 0.05, (0, 0, -0.4), swing_frame="body")
 
 
 def test_gait_schedules_have_the_right_phases():

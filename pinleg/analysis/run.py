@@ -229,7 +229,7 @@ def run_gait(
         join_impulses=np.array([j.actuator_impulses for j in jumps]),
         join_work=np.array([j.actuator_work for j in jumps]),
         period=gait.period,
-        distance=float(np.linalg.norm(gait.step)),
+        distance=gait.stride,
         q=motion.q,
         v=motion.v,
         a=motion.a,

@@ -1,11 +1,19 @@
 """Gait schedules: per-leg foot trajectories in the hip frame.
 
 A :class:`LegGait` is one leg's periodic foot path: a swing (the first ``1 − duty`` of the
-cycle: the foot moves ``step`` forward relative to the hip along a swing curve, lifted by
-``lift``) then a stance (the foot moves back by ``step`` at constant velocity, the body's
-velocity relative to the ground, at the stance height). :class:`Gait` combines legs with
-their phase offsets. The hip frame is the leg's base frame (for ``hybrid_quadruped_leg`` the
-world frame of the model).
+cycle, the foot lifted by ``lift``) then a stance (the foot on the ground moves back by
+``step`` relative to the hip at constant velocity: the body moves over the ground at
+``step / (duty T)``, ``step / duty`` per cycle). :class:`Gait` combines legs with their phase
+offsets. The hip frame is the leg's base frame (for ``hybrid_quadruped_leg`` the world frame
+of the model).
+
+The swing curve (parabolic or cycloidal in x and y, cycloidal or sine in z) is applied over
+the ground by default (``swing_frame="ground"``, seed 000's gait: "smooth lift-off and
+touch-down"): the foot leaves and meets the ground at rest relative to it, so its velocity is
+continuous through both. ``swing_frame="hip"`` applies it relative to the hip instead: the
+foot then stops relative to the hip at the end of the swing and jumps to the body's velocity
+at touchdown (and back at lift-off), which the actuators must deliver as impulses
+(``GaitResult.join_impulses``).
 """
 
 from __future__ import annotations
@@ -47,13 +55,15 @@ class LegGait:
     Attributes:
         period: Cycle time ``T`` [s].
         duty: Stance fraction of the cycle [1], in ``(0, 1)``.
-        step: Foot displacement over the swing relative to the hip ``(dx, dy)`` [m]; the body
-            moves ``step`` per cycle.
+        step: The foot's stroke relative to the hip ``(dx, dy)`` [m]: it moves back by it in
+            stance and forward by it over the swing; the body moves ``step / duty`` per cycle.
         lift: Swing height [m].
         center: Centre of the stroke ``(x, y, z)`` in the hip frame [m] (z: stance height).
         offset: Phase offset [1] of this leg.
         swing_xy: Step profile of the swing in x and y (``"parabolic"``, ``"cycloidal"``).
         swing_z: Lift profile (``"cycloidal"``, ``"sine"``).
+        swing_frame: ``"ground"`` (the swing curve over the ground: no velocity jumps) or
+            ``"hip"`` (relative to the hip: jumps at touchdown and lift-off).
     """
 
     period: float
@@ -64,6 +74,7 @@ class LegGait:
     offset: float = 0.0
     swing_xy: str = "parabolic"
     swing_z: str = "cycloidal"
+    swing_frame: str = "ground"
 
     def __post_init__(self) -> None:
         if not self.period > 0 or not 0 < self.duty < 1 or self.lift < 0:
@@ -76,11 +87,19 @@ class LegGait:
             raise InvalidInput(
                 "LegGait", f"swing_xy in {sorted(STEPS)}, swing_z in {sorted(LIFTS)}"
             )
+        if self.swing_frame not in ("ground", "hip"):
+            raise InvalidInput("LegGait", f"swing_frame 'ground' or 'hip', got "
+                                          f"{self.swing_frame!r}")
 
     @property
     def body_velocity(self) -> np.ndarray:
-        """Body velocity over the ground [m/s], shape ``(3,)``."""
-        return np.array([self.step[0], self.step[1], 0.0]) / self.period
+        """Body velocity over the ground [m/s], shape ``(3,)``: the stance's."""
+        return np.array([self.step[0], self.step[1], 0.0]) / (self.duty * self.period)
+
+    @property
+    def stride(self) -> float:
+        """Distance the body travels per cycle [m]: ``|step| / duty``."""
+        return float(np.hypot(*self.step) / self.duty)
 
     def sample(self, t: np.ndarray) -> FootSamples:
         """Foot position, velocity and acceleration at times ``t`` [s]."""
@@ -96,9 +115,16 @@ class LegGait:
         f, df, ddf = STEPS[self.swing_xy](u_sw)
         h, dh, ddh = LIFTS[self.swing_z](u_sw)
         ez = np.array([0.0, 0.0, 1.0])
-        p_sw = c + np.outer(f - 0.5, step) + self.lift * np.outer(h, ez)
-        v_sw = np.outer(df / ts, step) + self.lift * np.outer(dh / ts, ez)
-        a_sw = np.outer(ddf / ts**2, step) + self.lift * np.outer(ddh / ts**2, ez)
+        if self.swing_frame == "ground":
+            # over the ground the foot travels the stride T/tst·step with the curve, while
+            # the hip moves on at step/tst: relative to the hip, f·T/tst − u·ts/tst
+            k = self.period / tst
+            g, dg, ddg = f * k - u_sw * ts / tst, df * k - ts / tst, ddf * k
+        else:
+            g, dg, ddg = f, df, ddf
+        p_sw = c + np.outer(g - 0.5, step) + self.lift * np.outer(h, ez)
+        v_sw = np.outer(dg / ts, step) + self.lift * np.outer(dh / ts, ez)
+        a_sw = np.outer(ddg / ts**2, step) + self.lift * np.outer(ddh / ts**2, ez)
         p_st = c + np.outer(0.5 - u_st, step)
         v_st = np.tile(-step / tst, (len(t), 1))
         a_st = np.zeros((len(t), 3))

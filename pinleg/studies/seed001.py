@@ -90,6 +90,7 @@ def ovoid(s: Settings) -> gait.LegGait:
         offset=-s.t_B / s.period % 1.0,
         swing_xy="linear",
         swing_z="sine",
+        swing_frame="hip",  # the paper's cycle is the foot relative to the hip (leg in the air)
     )
 
 
