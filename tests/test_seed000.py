@@ -105,3 +105,41 @@ def test_the_hydraulics_row_is_the_sizing_of_the_two_cycles(quick):
             assert c.pressure == pytest.approx(np.abs(f) / area)
         top = max(sz.cylinders.values(), key=lambda c: c.peak_pressure)
         assert f"{top.peak_pressure / 1e6:.3g} MPa" in row.measured
+
+
+def test_every_rule_can_return_each_verdict():
+    """The rules the rows use, fed data on both sides of their criteria (issue 14)."""
+    assert [seed000.share_verdict(x) for x in (1.0, 0.6, 0.2)] == ["agree", "partly",
+                                                                    "disagree"]
+    assert [seed000.spread_verdict(x) for x in (0.01, 0.1, 0.3)] == ["agree", "partly",
+                                                                      "disagree"]
+    assert [seed000.linear_verdict(r2, True) for r2 in (0.99, 0.9, 0.5)] == [
+        "agree", "partly", "disagree"]
+    assert seed000.linear_verdict(0.99, False) == "disagree"
+    window = seed000.optimum_verdict
+    assert window([0.1, 0.11], [True, True], 0.1) == "agree"
+    assert window([0.1, 0.2], [True, True], 0.1) == "partly"  # one interior, out of window
+    assert window([0.025, 0.25], [False, False], 0.1) == "disagree"  # minima on the edges
+
+
+def test_the_rows_follow_their_rules(quick):
+    """Move the results across a criterion and the row's verdict moves with it."""
+    import dataclasses
+
+    def verdict(results, key):
+        return next(f for f in seed000.findings(results) if key in f.claim).verdict
+
+    k = quick.settings.lifts.index(quick.settings.lift)
+    peaks = quick.peaks_lateral.copy()
+    peaks[:, k, 2] = 10 * np.abs(peaks[:, k, :2]).max()  # τ8 now the largest everywhere
+    assert verdict(dataclasses.replace(quick, peaks_lateral=peaks), "carries the largest") \
+        == "agree"
+    peaks[:, k, 2] = 0.0
+    assert verdict(dataclasses.replace(quick, peaks_lateral=peaks), "carries the largest") \
+        == "disagree"
+    eta = quick.eta_lateral.copy()
+    steps = np.array(quick.settings.lateral_steps)
+    eta[1] = ((steps - 0.1) ** 2)[:, None] + 1.0  # a minimum at 100 mm for every lift
+    assert verdict(dataclasses.replace(quick, eta_lateral=eta), "optimum") == "agree"
+    eta[1] = steps[:, None] + 0.0 * eta[1]  # growing with the step: the minimum on the edge
+    assert verdict(dataclasses.replace(quick, eta_lateral=eta), "optimum") == "disagree"

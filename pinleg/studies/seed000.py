@@ -188,7 +188,42 @@ def _monotonic(x: np.ndarray) -> str:
 def _r2(x: np.ndarray, y: np.ndarray) -> float:
     coef = np.polyfit(x, y, 1)
     res = y - np.polyval(coef, x)
-    return float(1 - res @ res / np.sum((y - y.mean()) ** 2))
+    spread = float(np.sum((y - y.mean()) ** 2))
+    return 1.0 if spread == 0 else float(1 - res @ res / spread)  # a constant: a line
+
+
+#: "About" in the seed: a location within this fraction of the stated value.
+ABOUT = 0.25
+
+
+def share_verdict(share: float, agree: float = 0.9, partly: float = 0.5) -> str:
+    """A claim about every case, by the share of cases where it holds."""
+    return "agree" if share >= agree else "partly" if share >= partly else "disagree"
+
+
+def spread_verdict(spread: float, agree: float = 0.05, partly: float = 0.15) -> str:
+    """'Largely independent': the relative spread within ``agree`` (or ``partly``)."""
+    return "agree" if spread <= agree else "partly" if spread <= partly else "disagree"
+
+
+def linear_verdict(r2: float, increasing: bool, agree: float = 0.95, partly: float = 0.8) -> str:
+    """'Increases about linearly': increasing with a linear fit's R² above ``agree``."""
+    if not increasing:
+        return "disagree"
+    return "agree" if r2 >= agree else "partly" if r2 >= partly else "disagree"
+
+
+def optimum_verdict(best: list[float], interior: list[bool], target: float) -> str:
+    """'An optimum at about ``target``': interior minima within :data:`ABOUT` of it.
+
+    Every case (lift) with an interior minimum inside the window: agree; some interior
+    minimum (elsewhere, or not in every case): partly; none: disagree.
+    """
+    inside = [i and abs(b - target) <= ABOUT * target for b, i in zip(best, interior,
+                                                                   strict=True)]
+    if all(inside):
+        return "agree"
+    return "partly" if any(interior) else "disagree"
 
 
 def findings(r: Seed000Results) -> list[Finding]:
@@ -225,21 +260,30 @@ def findings(r: Seed000Results) -> list[Finding]:
     other = float(np.median(ph[~at_td])) if (~at_td).any() else float("nan")
     rows.append(
         Finding(
-            claim="Each actuator's maximum force occurs at foot touchdown (start of stance) and its "
-            "size is largely independent of swing height",
-            measured=f"straight walking, planar cylinders: the peak is at touchdown in "
-            f"{100 * share:.0f}% of the cases (the others at phase {other:.2f}, lift-off); the peak "
-            f"changes by at most {100 * spread:.2g}% over lift heights {1e3 * s.lifts[0]:.0f}-"
-            f"{1e3 * s.lifts[-1]:.0f} mm",
-            verdict="agree"
-            if share == 1 and spread < 0.05
-            else "partly"
-            if spread < 0.05
-            else "disagree",
-            why="the peaks fall in stance, where the 1200 N load acts and the swing height plays no "
-            f"part; in the straight cycle cyl2 peaks at phase {pk_s['cyl2'].phase:.2f} and cyl4 at "
-            f"{pk_s['cyl4'].phase:.2f} (touchdown {r.touchdown_phase:.2f}): which end of the stance "
-            "loads a cylinder most is a matter of the lever geometry.",
+            claim="Each actuator's maximum force occurs at foot touchdown (start of stance)",
+            measured=f"Criterion: the peak within two samples of touchdown in at least 90 % of "
+            f"the cases (50 %: partly). Straight walking, planar cylinders, every step and "
+            f"lift: at touchdown in {100 * share:.0f}% of the cases"
+            + (f" (the others at phase {other:.2f})" if (~at_td).any() else ""),
+            verdict=share_verdict(share),
+            why="the peaks fall in stance, where the 1200 N load acts; in the straight cycle "
+            f"cyl2 peaks at phase {pk_s['cyl2'].phase:.2f} and cyl4 at {pk_s['cyl4'].phase:.2f} "
+            f"(touchdown {r.touchdown_phase:.2f}, lift-off 1.00): which end of the stance "
+            "loads a cylinder most is a matter of the lever geometry"
+            + ("" if np.abs(r.straight.join_impulses).max() > 1e-6 else
+               "; the foot meets the ground at rest on it (no impulse), so no impact peak"),
+        )
+    )
+    rows.append(
+        Finding(
+            claim="The maximum force is largely independent of the swing height",
+            measured=f"Criterion: the planar cylinders' peaks change by at most 5 % over the "
+            f"lifts (15 %: partly). They change by at most {100 * spread:.2g}% over lift "
+            f"heights {1e3 * s.lifts[0]:.0f}-{1e3 * s.lifts[-1]:.0f} mm",
+            verdict=spread_verdict(spread),
+            why="the peaks are in stance, where the swing height plays no part"
+            if spread <= 0.05 else "the swing's inertia loads the cylinders as much as the "
+            "stance load does",
         )
     )
 
@@ -267,19 +311,27 @@ def findings(r: Seed000Results) -> list[Finding]:
     largest = np.abs(r.peaks_lateral[:, li, :]).argmax(axis=1)
     rows.append(
         Finding(
-            claim="Lateral walking: peak τ8 increases about linearly with lateral step length, and "
-            "the lateral cylinder carries the largest force",
-            measured=f"|τ8| {t8[0]:.0f} → {t8[-1]:.0f} N ({_monotonic(t8)}, linear fit R² = "
-            f"{r2:.3f}); largest of the three per step: {', '.join(names[k] for k in largest)}",
-            verdict="agree"
-            if r2 > 0.95 and np.all(largest == 2)
-            else "partly"
-            if r2 > 0.95
-            else "disagree",
+            claim="Lateral walking: peak τ8 increases about linearly with lateral step length",
+            measured=f"Criterion: increasing, with a linear fit's R² ≥ 0.95 (0.8: partly). "
+            f"|τ8| {t8[0]:.0f} → {t8[-1]:.0f} N ({_monotonic(t8)}, linear fit R² = {r2:.3f})",
+            verdict=linear_verdict(r2, _monotonic(t8) == "increasing"),
             why="τ8 balances the moment of the load about the swing axis, whose arm grows about "
-            "linearly with the lateral foot offset; in pinleg's geometry the planar cylinders carry "
-            f"the load through {1e3 * lever:.0f} mm levers and stay the most loaded, whereas the "
-            "seed's lateral cylinder acts as a force-amplifying lever.",
+            "linearly with the lateral foot offset",
+        )
+    )
+    dominant = float(np.mean(largest == 2))
+    rows.append(
+        Finding(
+            claim="Lateral walking: the lateral cylinder (τ8) carries the largest force",
+            measured=f"Criterion: τ8 the largest of the three at at least 90 % of the lateral "
+            f"steps (50 %: partly). It is at {100 * dominant:.0f}%; the largest per step: "
+            f"{', '.join(names[k] for k in largest)}",
+            verdict=share_verdict(dominant),
+            why=("in pinleg's geometry the planar cylinders carry the load through "
+                 f"{1e3 * lever:.0f} mm levers and stay the most loaded, where the seed's "
+                 "lateral cylinder acts as a force-amplifying lever; the design000 study maps "
+                 "the lateral-linkage geometries where the claim holds"
+                 if dominant < 0.9 else "the lateral linkage's lever makes τ8 the largest"),
         )
     )
 
@@ -315,16 +367,19 @@ def findings(r: Seed000Results) -> list[Finding]:
         f"lift {1e3 * lift:.0f} mm: {1e3 * lsteps[b]:.0f} mm" + ("" if inner else " (edge)")
         for lift, b, inner in zip(s.lifts, best, interior, strict=True)
     )
+    target = 0.1
+    verdict = optimum_verdict([float(lsteps[b]) for b in best], interior, target)
     rows.append(
         Finding(
-            claim="Lateral walking: η has an optimum at a moderate lateral step (about 100 mm) and increases with lift height",
-            measured=f"the lateral step with the smallest η_positive, over {1e3 * lsteps[0]:.0f}-{1e3 * lsteps[-1]:.0f} mm: {per_lift}; η vs lift: {by_lift}",
-            verdict="agree"
-            if all(interior) and by_lift == "increasing"
-            else "partly"
-            if any(interior) or by_lift == "increasing"
-            else "disagree",
-            why="η divides the cycle's work by the distance travelled; whether the work per cycle grows faster than the step length, hence whether an interior optimum exists and where, depends on the leg's geometry, and pinleg's is not the seed's: "
+            claim="Lateral walking: η has an optimum at a moderate lateral step (about 100 mm)",
+            measured=f"Criterion: for every lift an interior minimum of η_positive within "
+            f"{100 * ABOUT:.0f} % of 100 mm ({1e3 * target * (1 - ABOUT):.0f}-"
+            f"{1e3 * target * (1 + ABOUT):.0f} mm); some interior minimum elsewhere: partly. "
+            f"Over {1e3 * lsteps[0]:.0f}-{1e3 * lsteps[-1]:.0f} mm: {per_lift}",
+            verdict=verdict,
+            why="η divides the cycle's work by the distance travelled; whether the work per "
+            "cycle grows faster than the stride, hence whether an interior optimum exists and "
+            "where, depends on the leg's geometry, and pinleg's is not the seed's: "
             + (
                 "here an interior optimum appears for lifts "
                 + ", ".join(
@@ -334,9 +389,22 @@ def findings(r: Seed000Results) -> list[Finding]:
                 )
                 + " mm"
                 if any(interior)
+                else "here η falls with the lateral step over the whole range"
+                if all(b == len(lsteps) - 1 for b in best)
                 else "here η grows with the lateral step over the whole range"
             )
             + ".",
+        )
+    )
+    rows.append(
+        Finding(
+            claim="Lateral walking: η increases with lift height",
+            measured=f"Criterion: η_positive increasing over the lifts at the middle lateral "
+            f"step. It is {by_lift}",
+            verdict="agree" if by_lift == "increasing" else "disagree",
+            why="a higher swing lifts and lowers the leg's mass further each cycle, work the "
+            "actuators cannot take back" if by_lift == "increasing" else
+            "the swing's work does not grow with its height in pinleg's leg",
         )
     )
     if r.sizing:
