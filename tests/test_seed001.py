@@ -59,3 +59,19 @@ def test_cli_study_seed001(tmp_path, capsys):
     for name in ("actuators.png", "reactions_velocities.png", "findings.md", "seed001.npz"):
         assert (tmp_path / name).stat().st_size > 0
     assert "V_KX" in capsys.readouterr().out
+
+
+def test_the_lift_bounds_are_reached_and_decide_their_rows():
+    """2 h/T and 8 h/T²: a parabolic lift reaches the acceleration bound and no lift beats
+    either; a printed value under its bound disagrees, one over it agrees."""
+    h, T = 0.05, 1 / 3
+    v_min, a_min = seed001.lift_bounds(h, T)
+    assert (v_min, a_min) == pytest.approx((0.3, 3.6))
+    t = np.linspace(0, T, 2001)
+    z = 4 * h * (t / T) * (1 - t / T)  # the parabola: constant acceleration 8 h / T²
+    assert np.abs(np.gradient(np.gradient(z, t), t)[5:-5]).max() == pytest.approx(a_min, rel=1e-6)
+    zc = h * np.sin(np.pi * t / T)  # a half sine, another lift: above both bounds
+    assert np.abs(np.gradient(zc, t)).max() >= v_min
+    assert np.abs(np.gradient(np.gradient(zc, t), t)).max() >= a_min
+    assert seed001._bound_row("x", 204.0, 300.0, "mm/s", "how").verdict == "disagree"
+    assert seed001._bound_row("x", 400.0, 300.0, "mm/s", "how").verdict == "agree"

@@ -46,9 +46,14 @@ PAPER = {
     "V_KX": 611.0,
     "V_KZ": 305.0,
     "a_KX": 6669.0,
+    "a_KZ": 0.2,
+    "V_FX": 611.0,
     "V_FZ": 204.0,
+    "a_FX": 6669.0,
     "a_FZ": 2044.0,
 }
+#: "About" in the paper: agreement within this fraction of its value.
+ABOUT = 0.15
 
 
 @dataclass(frozen=True)
@@ -206,9 +211,34 @@ def _row(
     ok = abs(ours - paper) <= tol * abs(paper)
     return Finding(
         claim=claim,
-        measured=f"{ours:.4g} {unit} (paper: {paper:g})",
+        measured=f"Criterion: within {100 * tol:.3g} % of the paper's value. {ours:.4g} {unit} "
+                 f"(paper: {paper:g}, {100 * (ours - paper) / paper:+.0f} %)",
         verdict="agree" if ok else "disagree",
         why=why_agree if ok else why_not,
+    )
+
+
+def lift_bounds(height: float, swing_time: float) -> tuple[float, float]:
+    """The least peak vertical speed and acceleration of a lift of ``height`` and back.
+
+    Within ``swing_time`` ``T``: ``2 h / T`` (one side of the apex lasts at most ``T/2`` and
+    rises or falls ``h``) and ``8 h / T²`` (at the apex the vertical speed is zero, so
+    ``h ≤ ½ a t²`` with ``t ≤ T/2`` on that side).
+    """
+    return 2 * height / swing_time, 8 * height / swing_time**2
+
+
+def _bound_row(claim: str, paper: float, bound: float, unit: str, how: str) -> Finding:
+    """A printed value against a bound every trajectory obeys."""
+    possible = paper >= bound
+    return Finding(
+        claim=claim,
+        measured=f"Criterion: at least the bound every trajectory obeys, {bound:.4g} {unit} "
+                 f"({how}); the paper prints {paper:g} {unit}",
+        verdict="agree" if possible else "disagree",
+        why="the printed value is possible" if possible else
+            f"no trajectory with the paper's timing and size can have it: the paper's value is "
+            f"{paper / bound:.2g} of the least possible (inconsistent with its own cycle)",
     )
 
 
@@ -235,8 +265,11 @@ def findings(r: Seed001Results) -> list[Finding]:
             f"Eq. 2 at the stroke ends x = ±S_L/2 = ±{1e3 * x_max:.0f} mm gives "
             f"arcsin({1e3 * x_max:.0f}/{1e3 * p['dml_l1']:.0f}) = "
             f"{np.degrees(np.arcsin(x_max / p['dml_l1'])):.2f}°; the paper's 42° corresponds "
-            f"to x = {1e3 * p['dml_l1'] * np.sin(np.radians(42)):.1f} mm, a shorter stroke or a "
-            "foot point off the shank axis.",
+            f"to x = {1e3 * p['dml_l1'] * np.sin(np.radians(42)):.1f} mm, or to "
+            f"arcsin({1e3 * x_max:.0f}/{1e3 * p['dml_l']:.0f}) = "
+            f"{np.degrees(np.arcsin(x_max / p['dml_l'])):.2f}° with Table 2's platform length "
+            f"l = {1e3 * p['dml_l']:.0f} mm in place of the thigh's l1 = "
+            f"{1e3 * p['dml_l1']:.0f} mm.",
             tol=0.01,
         ),
         _row(
@@ -281,11 +314,13 @@ def findings(r: Seed001Results) -> list[Finding]:
             "forces are split between its two axes and on the cable loads (the four cables are "
             "redundant: their share is statically indeterminate, pinleg reports the "
             "minimum-norm one).",
+            tol=ABOUT,
         ),
     ]
     for key, arr, axis, label in (
         ("V_KX", r.knee_v, 0, "knee x-velocity"),
         ("V_KZ", r.knee_v, 2, "knee z-velocity"),
+        ("V_FX", r.foot_v, 0, "foot x-velocity"),
         ("V_FZ", r.foot_v, 2, "foot z-velocity"),
     ):
         ours = 1e3 * float(np.abs(arr[:, axis]).max())
@@ -305,6 +340,7 @@ def findings(r: Seed001Results) -> list[Finding]:
         )
     for key, arr, axis, label in (
         ("a_KX", r.knee_a, 0, "knee x-acceleration"),
+        ("a_FX", r.foot_a, 0, "foot x-acceleration"),
         ("a_FZ", r.foot_a, 2, "foot z-acceleration"),
     ):
         ours = 1e3 * float(np.abs(arr[:, axis]).max())
@@ -320,6 +356,22 @@ def findings(r: Seed001Results) -> list[Finding]:
                 "(its CAD tool blends the corner in a way the paper does not give).",
             )
         )
+    swing = s.t_D - s.t_B
+    v_min, a_min = lift_bounds(1e3 * s.step_height, swing)
+    how = f"a {1e3 * s.step_height:.0f} mm lift and back in the {swing:.3g} s swing"
+    rows.append(_bound_row(f"V_FZ = {PAPER['V_FZ']:g} mm/s is possible on the paper's cycle",
+                           PAPER["V_FZ"], v_min, "mm/s", how + ": 2 S_H / T_swing"))
+    rows.append(_bound_row(f"a_FZ = {PAPER['a_FZ']:g} mm/s² is possible on the paper's cycle",
+                           PAPER["a_FZ"], a_min, "mm/s²", how + ": 8 S_H / T_swing²"))
+    # the knee rides the thigh's arc: it is lowest at the stroke's middle (its vertical speed
+    # zero) and l1 (1 − cos θ1,max) higher at the ends B and D; the swing crosses the middle,
+    # and one side of that crossing lasts at most half the swing
+    rise = 1e3 * p["dml_l1"] * (1 - np.cos(np.abs(r.theta1).max()))
+    half = swing / 2
+    rows.append(_bound_row(f"a_KZ = {PAPER['a_KZ']:g} mm/s² is possible on the paper's cycle",
+                           PAPER["a_KZ"], 2 * rise / half**2, "mm/s²",
+                           f"the knee rises {rise:.3g} mm on the thigh's arc from the stroke's "
+                           f"middle to its end in at most {half:.3g} s: 2 Δz / t²"))
     dt = s.period / s.samples
     near = {"B": s.t_B, "D": s.t_D}
 
