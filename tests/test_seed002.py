@@ -50,7 +50,7 @@ def test_statics_map_and_findings(quick):
     assert ok.mean() > 0.5  # most of the crank box assembles on the working branch
     assert abs(quick.dead_point_tau_d) < 1e-9
     claims = " ".join(f.claim for f in quick.findings)
-    for key in ("small crank torques", "dead point", "LQR", "Kinetostatics", "inverted pendulum"):
+    for key in ("M_O = x_E F", "dead point", "LQR", "Kinetostatics", "inverted pendulum"):
         assert key in claims
     assert set(quick.hinge_reactions) == {"O", "D", "A", "C", "B"}
     assert np.abs(quick.lipm.zmp - quick.lipm.feet[quick.lipm.step]).max() < 1e-9
@@ -89,3 +89,17 @@ def test_the_servo_row_is_the_sizing_of_the_run(quick):
     flipped = dataclasses.replace(sz, limit_use=sz.limit_use * (0.5 if not holds else 2.0))
     other = seed002.findings(dataclasses.replace(quick, run_sizing=flipped))[-1]
     assert other.verdict == ("disagree" if holds else "agree")
+
+
+def test_the_crank_formula_row_follows_its_criterion(quick):
+    """Were the seed's moments the chain's torques, the row would agree; as they are not,
+    it does not."""
+    import dataclasses
+
+    def row(results):
+        return next(f for f in seed002.findings(results) if "M_O = x_E F" in f.claim)
+
+    exact = dataclasses.replace(quick, seed_moments=-quick.tau)
+    assert row(exact).verdict == "agree"
+    assert row(quick).verdict in ("partly", "disagree")
+    assert next(f for f in quick.findings if "dead point" in f.claim).verdict == "n/a"

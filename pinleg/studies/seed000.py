@@ -29,7 +29,13 @@ from pinleg.analysis.sizing import Sizing, size_actuators
 from pinleg.model.loader import load
 from pinleg.model.registry import parameters
 from pinleg.studies.base import Animation, Study, describe
-from pinleg.studies.findings import Finding, save_figure, save_results
+from pinleg.studies.findings import (
+    Finding,
+    save_figure,
+    save_results,
+    share_verdict,
+    spread_verdict,
+)
 
 ROBOT = "hybrid_quadruped_leg"
 STANCE_FORCE = (0.0, 0.0, 1200.0)  # [N] seed 000
@@ -194,16 +200,6 @@ def _r2(x: np.ndarray, y: np.ndarray) -> float:
 
 #: "About" in the seed: a location within this fraction of the stated value.
 ABOUT = 0.25
-
-
-def share_verdict(share: float, agree: float = 0.9, partly: float = 0.5) -> str:
-    """A claim about every case, by the share of cases where it holds."""
-    return "agree" if share >= agree else "partly" if share >= partly else "disagree"
-
-
-def spread_verdict(spread: float, agree: float = 0.05, partly: float = 0.15) -> str:
-    """'Largely independent': the relative spread within ``agree`` (or ``partly``)."""
-    return "agree" if spread <= agree else "partly" if spread <= partly else "disagree"
 
 
 def linear_verdict(r2: float, increasing: bool, agree: float = 0.95, partly: float = 0.8) -> str:

@@ -38,7 +38,7 @@ from pinleg.model.registry import parameters
 from pinleg.references import fivebar
 from pinleg.studies import wheeled
 from pinleg.studies.base import Study, describe
-from pinleg.studies.findings import Finding, save_figure, save_results
+from pinleg.studies.findings import Finding, save_figure, save_results, share_verdict
 
 ROBOT = "ostrich_leg"
 
@@ -308,34 +308,39 @@ def findings(r: Seed002Results) -> list[Finding]:
     regular = ok & (r.cond < 100) & (r.cond_dependent < 10)
     ratio = np.abs(r.tau[regular]).max(axis=1) / np.abs(r.seed_moments[regular]).max(axis=1)
     diff = np.abs(r.tau[regular] - (-r.seed_moments[regular]))
-    share = float(np.mean(ratio < 1))
+    # the seed's formulas as crank torques: within 10 % of the virtual-work torques, per pose
+    close = np.all(diff <= 0.1 * np.abs(r.seed_moments[regular]), axis=1)
+    share = float(np.mean(close))
+    smaller = float(np.mean(ratio < 1))
     rows = [
         Finding(
-            claim="The parallel five-bar leg needs only small crank torques",
-            measured=f"for a {s.foot_force:g} N vertical foot force over the map's regular poses "
-            "(cond(J_p) < 100, passive joint rates below 10 times the crank rates): the larger "
-            f"crank torque is below the larger of the seed's moments M_O, M_D (which a serial "
-            f"hip would carry) at {100 * share:.0f}% of the poses; ratio median "
-            f"{np.median(ratio):.2f}, range {ratio.min():.2f}-{ratio.max():.2f}; max |τ| = {np.abs(r.tau[regular]).max():.2f} N·m",
-            verdict="agree" if share > 0.9 else "partly" if share > 0.5 else "disagree",
-            why="the two cranks share the foot force through the closed chain, so each carries "
-            "less than the moment of the force about its pivot; the seed's M_O and M_D are those "
-            "moments, not the chain's virtual-work torques (they differ by up to "
-            f"{diff.max():.2f} N·m here).",
+            claim="The crank torques for a vertical foot force F are M_O = x_E F and "
+            "M_D = (x_E − L5) F",
+            measured=f"Criterion: both formulas within 10 % of the chain's virtual-work "
+            f"torques (τ = −J_pᵀ F) at 90 % of the map's regular poses (cond(J_p) < 100, "
+            f"passive rates below 10 times the crank rates; 50 %: partly), for F = "
+            f"{s.foot_force:g} N. They are at {100 * share:.0f}%; the difference reaches "
+            f"{diff.max():.2f} N·m (the virtual-work torques up to "
+            f"{np.abs(r.tau[regular]).max():.2f} N·m, the formulas up to "
+            f"{np.abs(r.seed_moments[regular]).max():.2f} N·m)",
+            verdict=share_verdict(share),
+            why="M_O and M_D are the moments of F about O and D, what a serial hip at either "
+            "pivot would carry; in the closed chain the two cranks share the force, and the "
+            f"larger crank torque is below the larger moment at {100 * smaller:.0f}% of the "
+            f"poses (ratio median {np.median(ratio):.2f})",
         ),
         Finding(
-            claim="At the dead point (BC in line with the crank DC) the leg stands with no "
-            "motor torque",
-            measured=f"at the dead point crank D needs {r.dead_point_tau_d:.1e} N·m and crank O "
-            f"{r.dead_point_tau_o:.3f} N·m for the {s.foot_force:g} N foot force",
-            verdict="partly"
-            if abs(r.dead_point_tau_d) < 1e-9 and abs(r.dead_point_tau_o) > 1e-6
-            else "agree"
-            if abs(r.dead_point_tau_d) < 1e-9
-            else "disagree",
-            why="the foot force reaches crank D along the rod CB, through D's pivot: no torque "
-            "there; crank O still balances the moment of the force about O (it is zero only "
-            "when the foot is also under O).",
+            claim="At the dead point (rod BC vertical) the servo holds the robot standing with "
+            "no torque",
+            measured=f"not tested: the seed's dead point belongs to its wheel/foot conversion "
+            f"mechanism, which pinleg does not model. Its nearest analogue in the five-bar, "
+            f"crank DC in line with rod CB, needs {r.dead_point_tau_d:.1e} N·m at crank D "
+            f"(and {r.dead_point_tau_o:.3f} N·m at crank O) for the {s.foot_force:g} N foot "
+            "force",
+            verdict="n/a",
+            why="a different mechanism: in the five-bar the force along CB passes through D's "
+            "pivot, so crank D carries none, as the seed says of its conversion mechanism's "
+            "servo",
         ),
     ]
     stable = all(np.all(e.real < 0) for e in r.eigs.values())
