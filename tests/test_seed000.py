@@ -132,10 +132,13 @@ def test_the_rows_follow_their_rules(quick):
     k = quick.settings.lifts.index(quick.settings.lift)
     peaks = quick.peaks_lateral.copy()
     peaks[:, k, 2] = 10 * np.abs(peaks[:, k, :2]).max()  # τ8 now the largest everywhere
-    assert verdict(dataclasses.replace(quick, peaks_lateral=peaks), "carries the largest") \
-        == "agree"
+    mixed = quick.peaks_mixed.copy()
+    assert len(mixed) == len(quick.settings.mixed)
+    mixed[:, 2] = 10 * np.abs(mixed[:, :2]).max()
+    assert verdict(dataclasses.replace(quick, peaks_lateral=peaks, peaks_mixed=mixed),
+                   "carries ") == "agree"
     peaks[:, k, 2] = 0.0
-    assert verdict(dataclasses.replace(quick, peaks_lateral=peaks), "carries the largest") \
+    assert verdict(dataclasses.replace(quick, peaks_lateral=peaks), "carries ") \
         == "disagree"
     eta = quick.eta_lateral.copy()
     steps = np.array(quick.settings.lateral_steps)

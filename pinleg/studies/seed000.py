@@ -56,6 +56,8 @@ class Settings:
         steps: Straight step lengths of the sweep [m].
         lateral_steps: Lateral step lengths of the sweep [m].
         lifts: Lift heights of the sweep [m].
+        mixed: Steps ``(dx, dy)`` of the mixed (diagonal) gaits the dominance claim covers
+            ("all hybrid motions involving lateral stepping") [m], at the lift ``lift``.
         samples: Samples per cycle.
     """
 
@@ -68,6 +70,8 @@ class Settings:
     steps: tuple[float, ...] = tuple(np.round(np.linspace(0.05, 0.30, 10), 4))
     lateral_steps: tuple[float, ...] = tuple(np.round(np.linspace(0.025, 0.25, 10), 4))
     lifts: tuple[float, ...] = (0.02, 0.04, 0.06, 0.08, 0.10)
+    mixed: tuple[tuple[float, float], ...] = ((0.1, 0.05), (0.2, 0.05), (0.1, 0.1),
+                                              (0.2, 0.1), (0.05, 0.15))
     samples: int = 200
 
     @classmethod
@@ -77,16 +81,22 @@ class Settings:
             steps=(0.05, 0.13, 0.21, 0.29),
             lateral_steps=(0.04, 0.1, 0.16, 0.22),
             lifts=(0.03, 0.06, 0.09),
+            mixed=((0.1, 0.05), (0.05, 0.15)),
             samples=60,
         )
 
 
-def _leg_gait(s: Settings, step: float, lift: float, lateral: bool) -> gait.LegGait:
-    xy = (0.0, step) if lateral else (step, 0.0)
+def _leg_gait(s: Settings, step: float | tuple[float, float], lift: float,
+              lateral: bool) -> gait.LegGait:
+    if isinstance(step, tuple):  # a mixed step (dx, dy)
+        xy = step
+    else:
+        xy = (0.0, step) if lateral else (step, 0.0)
     return gait.LegGait(s.period, s.duty, xy, lift, (0.0, 0.0, s.height))
 
 
-def _run(args: tuple[Settings, float, float, bool]) -> analysis.GaitResult:
+def _run(args: tuple[Settings, float | tuple[float, float], float, bool]
+         ) -> analysis.GaitResult:
     s, step, lift, lateral = args
     return analysis.run_gait(
         load(ROBOT), _leg_gait(s, step, lift, lateral), STANCE_FORCE, s.samples
@@ -109,6 +119,7 @@ class Seed000Results:
         eta_straight: η per (variant, step, lift), shape ``(3, S, L)``.
         eta_lateral: Same, lateral.
         touchdown_phase: Phase of touchdown [1].
+        peaks_mixed: Peak force [N] per mixed step and actuator, shape ``(M, 3)``.
         sizing: The actuator sizing of the straight and the lateral cycle
             (:func:`pinleg.analysis.sizing.size_actuators`: cylinder pressures and flows).
         findings: The findings table.
@@ -125,6 +136,7 @@ class Seed000Results:
     eta_straight: np.ndarray
     eta_lateral: np.ndarray
     touchdown_phase: float
+    peaks_mixed: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     sizing: tuple[Sizing, ...] = ()
     findings: list[Finding] = field(default_factory=list)
 
@@ -145,11 +157,13 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         [(s, s.step, s.lift, False), (s, s.lateral_step, s.lift, True)]
         + [(s, st, li, False) for st, li in grid]
         + [(s, st, li, True) for st, li in lat_grid]
+        + [(s, xy, s.lift, False) for xy in s.mixed]
     )
     results = analysis.sweep(_run, jobs, processes=processes, label="seed 000")
     straight, lateral = results[0], results[1]
     res_s = results[2 : 2 + len(grid)]
-    res_l = results[2 + len(grid) :]
+    res_l = results[2 + len(grid) : 2 + len(grid) + len(lat_grid)]
+    res_m = results[2 + len(grid) + len(lat_grid) :]
     shape = (len(s.steps), len(s.lifts))
     lshape = (len(s.lateral_steps), len(s.lifts))
 
@@ -177,6 +191,8 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         eta_straight=etas(res_s, shape),
         eta_lateral=etas(res_l, lshape),
         touchdown_phase=1.0 - s.duty,
+        peaks_mixed=np.array([[pk.value for pk in r.peaks().values()] for r in res_m]
+                             ).reshape(len(res_m), 3),
         sizing=(size_actuators(load(ROBOT), straight), size_actuators(load(ROBOT), lateral)),
     )
     return Seed000Results(**{**out.__dict__, "findings": findings(out)})
@@ -315,13 +331,20 @@ def findings(r: Seed000Results) -> list[Finding]:
             "linearly with the lateral foot offset",
         )
     )
-    dominant = float(np.mean(largest == 2))
+    mixed_largest = np.abs(r.peaks_mixed).argmax(axis=1) if len(r.peaks_mixed) else \
+        np.zeros(0, int)
+    every = np.concatenate([largest, mixed_largest])
+    dominant = float(np.mean(every == 2))
+    mixed_text = ", ".join(f"({1e3 * dx:.0f}, {1e3 * dy:.0f}) mm: {names[k]}"
+                           for (dx, dy), k in zip(s.mixed, mixed_largest, strict=True))
     rows.append(
         Finding(
-            claim="Lateral walking: the lateral cylinder (τ8) carries the largest force",
-            measured=f"Criterion: τ8 the largest of the three at at least 90 % of the lateral "
-            f"steps (50 %: partly). It is at {100 * dominant:.0f}%; the largest per step: "
-            f"{', '.join(names[k] for k in largest)}",
+            claim="Across the motions with lateral stepping the lateral cylinder (τ8) carries "
+            "the largest force",
+            measured=f"Criterion: τ8 the largest of the three in at least 90 % of the lateral "
+            f"and mixed gaits (50 %: partly). It is in {100 * dominant:.0f}%; the largest per "
+            f"lateral step: {', '.join(names[k] for k in largest)}"
+            + (f"; per mixed step (dx, dy): {mixed_text}" if mixed_text else ""),
             verdict=share_verdict(dominant),
             why=("in pinleg's geometry the planar cylinders carry the load through "
                  f"{1e3 * lever:.0f} mm levers and stay the most loaded, where the seed's "
@@ -511,6 +534,24 @@ def write(r: Seed000Results, out: Path) -> list[Path]:
         ax.legend(fontsize=7)
     save_figure(fig, out / "eta.png", files)
 
+    if r.sizing:  # the oil each cylinder asks for along the two cycles
+        fig, axes = plt.subplots(2, 2, figsize=(11, 6), sharex=True)
+        for col, (label, cycle, sz) in enumerate(zip(("straight walk", "lateral walk"),
+                                                     (r.straight, r.lateral), r.sizing,
+                                                     strict=True)):
+            for name, c in sz.cylinders.items():
+                axes[0, col].plot(cycle.phase, c.pressure / 1e6, label=name)
+                axes[1, col].plot(cycle.phase, c.flow * 6e4, label=name)
+            axes[0, col].set_title(f"{label}: loaded-chamber pressure (supply "
+                                   f"{sz.supply_pressure / 1e6:.2g} MPa)")
+            axes[1, col].set_title(f"flow into the growing chamber (pump peak "
+                                   f"{sz.pump_peak_flow * 6e4:.3g} L/min)")
+            axes[0, col].set_ylabel("MPa")
+            axes[1, col].set_ylabel("L/min")
+            axes[1, col].set_xlabel("phase")
+            axes[0, col].legend()
+        save_figure(fig, out / "hydraulics.png", files)
+
     r.straight.save_csv(out / "straight_cycle.csv")
     r.lateral.save_csv(out / "lateral_cycle.csv")
     arrays = dict(
@@ -519,6 +560,8 @@ def write(r: Seed000Results, out: Path) -> list[Path]:
         lifts=s.lifts,
         peaks_straight=r.peaks_straight,
         peaks_lateral=r.peaks_lateral,
+        peaks_mixed=r.peaks_mixed,
+        mixed_steps=np.array(s.mixed),
         peak_phase_straight=r.peak_phase_straight,
         peak_phase_lateral=r.peak_phase_lateral,
         eta_straight=r.eta_straight,
