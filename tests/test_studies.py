@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -63,3 +64,14 @@ def test_a_new_study_reaches_the_report_through_the_protocol_alone(tmp_path, mon
     page = index.read_text()
     assert "toy: A toy study." in page and "measured 2" in page  # quick settings reached run
     assert (tmp_path / "toy" / "walk.html").exists()
+
+
+def test_every_study_settings_table_renders():
+    """The report's parameter table takes every study's settings, nested tuples too."""
+    for study in STUDIES.values():
+        for quick in (False, True):
+            settings = study.make_settings(quick)
+            table = report._settings_html(settings)
+            assert table.count("<tr>") == 1 + len(dataclasses.fields(settings))
+    assert report._value_text(((0.1, 0.05), (0.2, 0.1))) == "((0.1, 0.05), (0.2, 0.1))"
+    assert report._value_text("spline") == "spline" and report._value_text(True) == "True"

@@ -12,6 +12,8 @@ import html
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from pinleg._version import __version__
 from pinleg.app.demo import run as demo_table
 from pinleg.exceptions import UnknownName
@@ -46,13 +48,20 @@ def _findings_html(rows: list[Finding]) -> str:
     return "\n".join(out) + "</table>"
 
 
+def _value_text(value: Any) -> str:
+    """A setting as text: numbers with ``g``, tuples (nested too) in brackets."""
+    if isinstance(value, tuple | list):
+        return "(" + ", ".join(_value_text(v) for v in value) + ")"
+    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
+        return str(value)
+    return f"{float(value):g}"
+
+
 def _settings_html(settings: Any) -> str:
     rows = []
     for f in dataclasses.fields(settings):
-        value = getattr(settings, f.name)
-        if isinstance(value, tuple):
-            value = ", ".join(f"{float(v):g}" for v in value)
-        rows.append(f"<tr><td>{f.name}</td><td>{html.escape(str(value))}</td></tr>")
+        value = _value_text(getattr(settings, f.name))
+        rows.append(f"<tr><td>{f.name}</td><td>{html.escape(value)}</td></tr>")
     return "<table><tr><th>parameter</th><th>value (SI)</th></tr>" + "".join(rows) + "</table>"
 
 
