@@ -54,3 +54,9 @@ def test_the_front_and_the_files(quick, tmp_path):
     names = {f.name for f in files}
     assert {"front.png", "region.png", "designs.csv", "findings.md"} <= names
     assert "best_0.urdf" in names
+
+
+def test_the_report_animates_the_lateral_walk(quick):
+    anim = design000.STUDY.animation(quick)
+    assert anim is not None and anim.robot == "hybrid_quadruped_leg"
+    assert anim.q.shape == quick.walk.q.shape and anim.tau_act.shape[1] == 3

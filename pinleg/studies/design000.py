@@ -33,10 +33,11 @@ from pinleg.analysis.design import (
     Variable,
     optimise,
 )
-from pinleg.analysis.run import run_gait
+from pinleg.analysis.run import GaitResult, run_gait
+from pinleg.model.loader import load
 from pinleg.model.mechanism import Mechanism
 from pinleg.model.registry import bundled
-from pinleg.studies.base import Study, describe
+from pinleg.studies.base import Animation, Study, describe
 from pinleg.studies.findings import Finding, save_figure, save_results
 
 ROBOT = "hybrid_quadruped_leg"
@@ -108,6 +109,7 @@ class Design000Results:
         baseline_peaks: Those of pinleg's geometry.
         baseline_pins: pinleg's ``(hq_MP, hq_R_dy)``.
         front: The NSGA-II search.
+        walk: pinleg's geometry on the lateral gait (the motion the report animates).
         findings: The findings table.
     """
 
@@ -119,6 +121,7 @@ class Design000Results:
     baseline_peaks: np.ndarray
     baseline_pins: np.ndarray
     front: DesignResult
+    walk: GaitResult | None = None
     findings: list[Finding] = field(default_factory=list)
 
     @property
@@ -176,7 +179,8 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Desig
                          s.generations, s.seed, pool)
     out = Design000Results(s, actuators, pins, barrels, peaks,
                            np.array([base.objectives[a] for a in actuators]),
-                           region.baseline(), front)
+                           region.baseline(), front,
+                           run_gait(load(ROBOT), lateral, force, s.samples))
     return Design000Results(**{**out.__dict__, "findings": findings(out)})
 
 
@@ -304,6 +308,16 @@ def write(r: Design000Results, out: Path) -> list[Path]:
     return save_results(out, "design000", arrays, r.findings, files)
 
 
+def animation(r: Design000Results) -> Animation | None:
+    """Pinleg's geometry on the lateral gait, with the stance force and cylinder forces."""
+    w = r.walk
+    if w is None:
+        return None
+    foot = load(ROBOT).feet[0]
+    return Animation(robot=ROBOT, q=w.q, dt=w.period / len(w.q), forces={foot: w.foot_force},
+                     stance={foot: w.stance}, tau_act=w.tau_act)
+
+
 STUDY = Study(
     "design000",
     "000",
@@ -313,4 +327,5 @@ STUDY = Study(
     run=run,
     write=write,
     findings=lambda r: r.findings,
+    animation=animation,
 )
