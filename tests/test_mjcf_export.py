@@ -60,12 +60,9 @@ def test_mass_matrix_and_bias_are_mujocos(name, rng):
         assert reduced == pytest.approx(bias, abs=tol * max(1.0, np.abs(bias).max()))
 
 
-@pytest.mark.parametrize("name", [n for n in BUNDLED if mech(n).closures])
-def test_constrained_accelerations_and_loops_are_mujocos(name, rng):
-    """MuJoCo's soft equalities give pinleg's accelerations under actuation to 0.5 % (the
-    Demirel leg's light redundant cables excepted, below), and a passive MuJoCo run keeps the
-    loops closed."""
-    m, exported, model, data = _compiled(name)
+def _actuated(m, exported, model, data, rng):
+    """A loop-consistent state at q0 with random actuation, set in MuJoCo and forwarded;
+    returns ``(q, v, pinleg's accelerations)``."""
     q = m.q0
     v = kin.velocity_basis(m, q) @ rng.normal(size=len(m.independent_v))
     tau = rng.normal(size=m.n_act) * np.minimum(10.0, m.actuator_effort_limits)
@@ -73,6 +70,16 @@ def test_constrained_accelerations_and_loops_are_mujocos(name, rng):
     model.actuator_ctrllimited[:] = 0
     data.qpos[:], data.qvel[:], data.ctrl[:] = exported.qpos(q), exported.qvel(q, v), tau
     mujoco.mj_forward(model, data)
+    return q, v, a
+
+
+@pytest.mark.parametrize("name", [n for n in BUNDLED if mech(n).closures])
+def test_constrained_accelerations_and_loops_are_mujocos(name, rng):
+    """MuJoCo's soft equalities give pinleg's accelerations under actuation to 0.5 % (the
+    Demirel leg's light redundant cables excepted, below), and a passive MuJoCo run keeps the
+    loops closed."""
+    m, exported, model, data = _compiled(name)
+    q, v, a = _actuated(m, exported, model, data, rng)
     closed = data.efc_type == mujoco.mjtConstraint.mjCNSTR_EQUALITY
     assert np.abs(data.efc_pos[closed]).max() < 1e-12  # the loops close at q0 in MuJoCo too
     error = _acceleration_error(m, exported, data, q, v, a)
@@ -122,13 +129,7 @@ def test_light_rods_as_tendons_make_the_demirel_cables_stiff(tmp_path, rng):
                                                  abs=1e-5)
     assert exported.softness().leak < 1e-3
     data = mujoco.MjData(model)
-    q = m.q0
-    v = kin.velocity_basis(m, q) @ rng.normal(size=len(m.independent_v))
-    tau = rng.normal(size=m.n_act) * np.minimum(10.0, m.actuator_effort_limits)
-    a = dyn.forward_dynamics(m, q, v, tau).a
-    model.actuator_ctrllimited[:] = 0
-    data.qpos[:], data.qvel[:], data.ctrl[:] = exported.qpos(q), exported.qvel(q, v), tau
-    mujoco.mj_forward(model, data)
+    q, v, a = _actuated(m, exported, model, data, rng)
     assert np.abs(data.efc_pos[data.efc_type == 0]).max() < 1e-12  # the tendons' lengths
     assert _acceleration_error(m, exported, data, q, v, a) < 5e-3
     with pytest.raises(UnsupportedModel, match="<equality><tendon"):

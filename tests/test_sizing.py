@@ -50,6 +50,7 @@ class _Leg:
         self.actuated_v = [0]
         self.actuators = ("act",)
         self.model = SimpleNamespace(effortLimit=np.array([effort]))
+        self.actuator_effort_limits = np.array([effort])
 
     def actuator_index(self, name: str) -> int:
         return self.actuators.index(name)

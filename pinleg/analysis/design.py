@@ -174,17 +174,19 @@ class GaitObjectives:
         """
         peak = use = work = supply = pressure = 0.0
         limits = mech.actuator_effort_limits
+        hydraulic = any(d.cylinder is not None for d in mech.drives.values())
         for g in self.gaits:
             res = run_gait(mech, g, self.stance_force, self.samples)
             forces = np.abs(res.tau_act).max(axis=0)
             peak = max(peak, float(forces.max()))
             use = max(use, float((forces / limits).max()))
             work += float(res.work().positive.sum())
-            sizing = size_actuators(mech, res)
-            supply += sizing.supply_energy
-            pressure = max(pressure, sizing.supply_pressure)
+            if hydraulic:
+                sizing = size_actuators(mech, res)
+                supply += sizing.supply_energy
+                pressure = max(pressure, sizing.supply_pressure)
         out = {"peak_force": peak, "peak_force_use": use, "positive_work": work}
-        if any(d.cylinder is not None for d in mech.drives.values()):
+        if hydraulic:
             out.update(supply_energy=supply, supply_pressure=pressure)
         return out
 

@@ -209,12 +209,6 @@ def _best_gear(duty: MotorDuty, motor: DCMotor, electrical: bool = False) -> flo
     return v if cost(found.x) <= loss(geared(best)) else float(best)
 
 
-def _effort(mech: Mechanism, actuator: str) -> float:
-    """An actuator's force limit [N or N·m], or NaN when it has none."""
-    effort = float(mech.model.effortLimit[mech.actuated_v[mech.actuator_index(actuator)]])
-    return effort if np.isfinite(effort) and 0 < effort < 1e9 else float("nan")
-
-
 def size_actuators(mech: Mechanism, result: GaitResult) -> Sizing:
     """Size the actuators of ``mech`` for the gait cycle ``result`` (module docstring)."""
     t = result.t
@@ -250,7 +244,8 @@ def size_actuators(mech: Mechanism, result: GaitResult) -> Sizing:
                 _best_gear(duty, drive.motor, electrical=True))
     total = sum((c.flow for c in cylinders.values()), np.zeros(len(t)))
     peak = np.abs(force).max(axis=0)
-    limits = np.array([_effort(mech, name) for name in result.actuators])
+    efforts = mech.actuator_effort_limits[[mech.actuator_index(n) for n in result.actuators]]
+    limits = np.where(np.isfinite(efforts) & (efforts < 1e9), efforts, 0.0)  # 0: none
     supply = max((c.supply_pressure for c in cylinders.values()), default=0.0)
     return Sizing(
         actuators=tuple(result.actuators),

@@ -17,6 +17,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from pinleg.model.loader import load
 from pinleg.studies.findings import Finding
 
 
@@ -48,6 +49,17 @@ class Animation:
     forces: Mapping[str, np.ndarray] = field(default_factory=dict)
     stance: Mapping[str, np.ndarray] = field(default_factory=dict)
     tau_act: np.ndarray | None = None
+
+
+def gait_animation(robot: str, cycle: Any) -> Animation:
+    """One gait cycle of ``robot``'s only foot, with its stance and actuator forces.
+
+    ``cycle`` is a :class:`~pinleg.analysis.GaitResult` (forces in N or N·m, times in s).
+    """
+    foot = load(robot).feet[0]
+    return Animation(robot=robot, q=cycle.q, dt=cycle.period / len(cycle.q),
+                     forces={foot: cycle.foot_force}, stance={foot: cycle.stance},
+                     tau_act=cycle.tau_act)
 
 
 @dataclass(frozen=True)

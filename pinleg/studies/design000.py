@@ -37,7 +37,7 @@ from pinleg.analysis.run import GaitResult, run_gait
 from pinleg.model.loader import load
 from pinleg.model.mechanism import Mechanism
 from pinleg.model.registry import bundled
-from pinleg.studies.base import Animation, Study, describe
+from pinleg.studies.base import Animation, Study, describe, gait_animation
 from pinleg.studies.findings import Finding, save_figure, save_results
 
 ROBOT = "hybrid_quadruped_leg"
@@ -310,12 +310,7 @@ def write(r: Design000Results, out: Path) -> list[Path]:
 
 def animation(r: Design000Results) -> Animation | None:
     """Pinleg's geometry on the lateral gait, with the stance force and cylinder forces."""
-    w = r.walk
-    if w is None:
-        return None
-    foot = load(ROBOT).feet[0]
-    return Animation(robot=ROBOT, q=w.q, dt=w.period / len(w.q), forces={foot: w.foot_force},
-                     stance={foot: w.stance}, tau_act=w.tau_act)
+    return None if r.walk is None else gait_animation(ROBOT, r.walk)
 
 
 STUDY = Study(

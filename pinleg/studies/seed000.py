@@ -25,10 +25,10 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg import analysis, gait
-from pinleg.analysis.sizing import Sizing, size_actuators
+from pinleg.analysis.sizing import L_PER_MIN, MPA, Sizing, size_actuators
 from pinleg.model.loader import load
 from pinleg.model.registry import parameters
-from pinleg.studies.base import Animation, Study, describe
+from pinleg.studies.base import Animation, Study, describe, gait_animation
 from pinleg.studies.findings import (
     Finding,
     save_figure,
@@ -161,6 +161,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
     )
     results = analysis.sweep(_run, jobs, processes=processes, label="seed 000")
     straight, lateral = results[0], results[1]
+    leg = load(ROBOT)
     res_s = results[2 : 2 + len(grid)]
     res_l = results[2 + len(grid) : 2 + len(grid) + len(lat_grid)]
     res_m = results[2 + len(grid) + len(lat_grid) :]
@@ -193,7 +194,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         touchdown_phase=1.0 - s.duty,
         peaks_mixed=np.array([[pk.value for pk in r.peaks().values()] for r in res_m]
                              ).reshape(len(res_m), 3),
-        sizing=(size_actuators(load(ROBOT), straight), size_actuators(load(ROBOT), lateral)),
+        sizing=(size_actuators(leg, straight), size_actuators(leg, lateral)),
     )
     return Seed000Results(**{**out.__dict__, "findings": findings(out)})
 
@@ -444,9 +445,9 @@ def _hydraulics(r: Seed000Results) -> Finding:
         if c.peak_pressure > worst[0]:
             worst = (c.peak_pressure, top, side)
         parts.append(
-            f"{label} walk: peak pressure {c.peak_pressure / 1e6:.3g} MPa ({top}, {side}), "
-            f"supply {sz.supply_pressure / 1e6:.3g} MPa, pump flow peak "
-            f"{sz.pump_peak_flow * 6e4:.3g} L/min and mean {sz.pump_mean_flow * 6e4:.3g} "
+            f"{label} walk: peak pressure {c.peak_pressure / MPA:.3g} MPa ({top}, {side}), "
+            f"supply {sz.supply_pressure / MPA:.3g} MPa, pump flow peak "
+            f"{sz.pump_peak_flow / L_PER_MIN:.3g} L/min and mean {sz.pump_mean_flow / L_PER_MIN:.3g} "
             f"L/min, supply energy {sz.supply_energy:.4g} J per cycle against "
             f"{sum(sz.positive_work):.4g} J of positive work")
     bores = {(c.cylinder.bore, c.cylinder.rod) for sz in r.sizing for c in sz.cylinders.values()}
@@ -458,7 +459,7 @@ def _hydraulics(r: Seed000Results) -> Finding:
                  f"{1e3 * s.step:.0f} / {1e3 * s.lateral_step:.0f} mm: " + "; ".join(parts),
         verdict="n/a",
         why=f"the seed states the use, not a rating; the rating must cover "
-            f"{worst[0] / 1e6:.3g} MPa ({worst[1]}, {worst[2]}"
+            f"{worst[0] / MPA:.3g} MPa ({worst[1]}, {worst[2]}"
             + (": a pull loads the smaller rod-side area, so the pressure peak need not come "
                "with the force peak)" if "rod" in worst[2] else ")")
             + f", and a constant-pressure supply spends {min(ratios):.2g} to "
@@ -540,12 +541,12 @@ def write(r: Seed000Results, out: Path) -> list[Path]:
                                                      (r.straight, r.lateral), r.sizing,
                                                      strict=True)):
             for name, c in sz.cylinders.items():
-                axes[0, col].plot(cycle.phase, c.pressure / 1e6, label=name)
-                axes[1, col].plot(cycle.phase, c.flow * 6e4, label=name)
+                axes[0, col].plot(cycle.phase, c.pressure / MPA, label=name)
+                axes[1, col].plot(cycle.phase, c.flow / L_PER_MIN, label=name)
             axes[0, col].set_title(f"{label}: loaded-chamber pressure (supply "
-                                   f"{sz.supply_pressure / 1e6:.2g} MPa)")
+                                   f"{sz.supply_pressure / MPA:.2g} MPa)")
             axes[1, col].set_title(f"flow into the growing chamber (pump peak "
-                                   f"{sz.pump_peak_flow * 6e4:.3g} L/min)")
+                                   f"{sz.pump_peak_flow / L_PER_MIN:.3g} L/min)")
             axes[0, col].set_ylabel("MPa")
             axes[1, col].set_ylabel("L/min")
             axes[1, col].set_xlabel("phase")
@@ -573,17 +574,7 @@ def write(r: Seed000Results, out: Path) -> list[Path]:
 
 def animation(r: Seed000Results) -> Animation:
     """One cycle of straight walking, with the stance force and the cylinder forces."""
-    s = r.straight
-    foot = load(ROBOT).feet[0]
-    return Animation(
-        robot=ROBOT,
-        q=s.q,
-        dt=s.period / len(s.q),
-        forces={foot: s.foot_force},
-        stance={foot: s.stance},
-        tau_act=s.tau_act,
-    )
-
+    return gait_animation(ROBOT, r.straight)
 
 
 STUDY = Study(

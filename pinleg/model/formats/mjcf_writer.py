@@ -473,7 +473,8 @@ def to_mjcf(mech: Mechanism, min_mass: float = MIN_MASS,
     ET.SubElement(default, "equality", solref=_fmt([SOLREF_STEPS * timestep, SOLREF_DAMPING]),
                   solimp=_fmt(EQUALITY_SOLIMP))
     # rods written as tendons: their joints are left out, their mass goes to their ends
-    as_tendons: dict[str, tuple[int, int, np.ndarray, Rod]] = {}
+    # per rod: top joint, joint it hangs from, its centre there, Rod, far joint, closure there
+    as_tendons: dict[str, tuple[int, int, np.ndarray, Rod, int, pin.SE3]] = {}
     extra = {j: pin.Inertia.Zero() for j in range(model.njoints)}
     for loop in mech.closures if rods == "tendons" else ():
         found = _rod(mech, loop, 1) or _rod(mech, loop, 2)
@@ -481,11 +482,11 @@ def to_mjcf(mech: Mechanism, min_mass: float = MIN_MASS,
             continue
         top, parent, centre, rod = found
         far = loop.joint2 if top in _ancestry(model, loop.joint1) else loop.joint1
-        at_far = (loop.placement2 if far == loop.joint2 else loop.placement1).translation
+        at_far = loop.placement2 if far == loop.joint2 else loop.placement1
         extra[parent] += pin.Inertia(rod.mass[0], centre, np.zeros((3, 3)))
-        extra[far] += pin.Inertia(rod.mass[1], at_far, np.zeros((3, 3)))
-        as_tendons[loop.name] = found
-    left_out = {top for top, _, _, _ in as_tendons.values()}
+        extra[far] += pin.Inertia(rod.mass[1], at_far.translation, np.zeros((3, 3)))
+        as_tendons[loop.name] = (top, parent, centre, rod, far, at_far)
+    left_out = {found[0] for found in as_tendons.values()}
     world = ET.SubElement(root, "worldbody")
     children: dict[int, list[int]] = {j: [] for j in range(model.njoints)}
     for j in range(1, model.njoints):
@@ -574,9 +575,7 @@ def to_mjcf(mech: Mechanism, min_mass: float = MIN_MASS,
     for loop in mech.closures:
         s1, s2 = f"{loop.name}_1", f"{loop.name}_2"
         if loop.name in as_tendons:  # the rod's centre to the closure point on the far side
-            top, parent, centre, _ = as_tendons[loop.name]
-            far = loop.joint2 if top in _ancestry(model, loop.joint1) else loop.joint1
-            at_far = loop.placement2 if far == loop.joint2 else loop.placement1
+            _, parent, centre, rod, far, at_far = as_tendons[loop.name]
             site(parent, s1, pin.SE3(np.eye(3), centre))
             site(far, s2, at_far)
             spatial = ET.SubElement(tendons, "spatial", name=loop.name)
@@ -585,7 +584,6 @@ def to_mjcf(mech: Mechanism, min_mass: float = MIN_MASS,
             # MuJoCo holds length − (its length at qpos0) at polycoef[0]
             at_qpos0 = np.linalg.norm(neutral.oMi[far].act(at_far.translation)
                                       - neutral.oMi[parent].act(centre))
-            rod = as_tendons[loop.name][3]
             ET.SubElement(equality, "tendon", name=loop.name, tendon1=loop.name,
                           polycoef=_fmt([rod.length - at_qpos0, 0, 0, 0, 0]))
             continue
