@@ -146,3 +146,58 @@ def test_the_rows_follow_their_rules(quick):
     assert verdict(dataclasses.replace(quick, eta_lateral=eta), "optimum") == "agree"
     eta[1] = steps[:, None] + 0.0 * eta[1]  # growing with the step: the minimum on the edge
     assert verdict(dataclasses.replace(quick, eta_lateral=eta), "optimum") == "disagree"
+
+
+def test_the_touchdown_rows_follow_the_buffer_curve(quick):
+    """The impact and buffer rows (issue 14): computed from the curves, and they can flip."""
+    import dataclasses
+
+    def verdict(results, key):
+        return next(f for f in seed000.findings(results) if key in f.claim).verdict
+
+    lateral = quick.touchdown[1]
+    assert lateral.stiffness.tolist() == list(quick.settings.buffer_stiffness)
+    row = next(f for f in quick.findings if "foot impact" in f.claim)
+    assert f"{abs(lateral.impulse[0]):.3g} N·s" in row.measured
+    assert verdict(quick, "foot impact") == "agree"  # a stiff foot at 0.3 m/s
+    assert verdict(quick, "spring buffer") == "agree"
+    # a landing far gentler than the cycle: the impact no longer sets the peak
+    soft = dataclasses.replace(lateral, peak_actuator=1e-3 * lateral.peak_actuator)
+    gentle = dataclasses.replace(quick, touchdown=(quick.touchdown[0], soft))
+    assert verdict(gentle, "foot impact") == "disagree"
+    # peaks far above the force limits at every stiffness: no buffer is soft enough
+    hard = dataclasses.replace(lateral, peak_actuator=1e3 * lateral.peak_actuator)
+    assert verdict(dataclasses.replace(quick, touchdown=(quick.touchdown[0], hard)),
+                   "spring buffer") == "partly"
+    # and peaks that fall with the stiffness: the buffer does not do what the claim says
+    flat = dataclasses.replace(hard, peak_actuator=hard.peak_actuator[::-1])
+    assert verdict(dataclasses.replace(quick, touchdown=(quick.touchdown[0], flat)),
+                   "spring buffer") == "disagree"
+
+
+def test_every_split_row_can_flip(quick):
+    """τ8 zero, τ2/τ4 growth and the straight η trends are separate rows with rules."""
+    import dataclasses
+
+    def verdict(results, key):
+        return next(f for f in seed000.findings(results) if key in f.claim).verdict
+
+    assert verdict(quick, "lateral actuator force is zero") == "agree"
+    p = quick.peaks_straight.copy()
+    p[:, :, 2] = 0.5 * np.abs(p[:, :, 0])
+    assert verdict(dataclasses.replace(quick, peaks_straight=p),
+                   "lateral actuator force is zero") == "disagree"
+    p = quick.peaks_straight.copy()
+    p[:, :, 1] = p[::-1, :, 1]  # τ4 now falls with the step
+    assert verdict(dataclasses.replace(quick, peaks_straight=p), "τ2 and τ4") == "partly"
+    eta = quick.eta_straight.copy()
+    eta[1] = eta[1, ::-1, :]  # η_positive now grows with the step
+    assert verdict(dataclasses.replace(quick, eta_straight=eta),
+                   "η decreases with step length") == "partly"
+    eta[2] = eta[2, ::-1, :]
+    assert verdict(dataclasses.replace(quick, eta_straight=eta),
+                   "η decreases with step length") == "disagree"
+    eta = quick.eta_straight.copy()
+    eta[1:] = eta[1:, :, ::-1]
+    assert verdict(dataclasses.replace(quick, eta_straight=eta),
+                   "η increases with lift height") == "disagree"

@@ -22,11 +22,13 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 import scipy.linalg
+from numpy.typing import ArrayLike
 
 from pinleg.exceptions import DescriptionError, UnknownName, UnsupportedLoop
 from pinleg.model import closures as _closures
 from pinleg.model.drives import Drive
 from pinleg.model.passive import JointElements, PassiveElements
+from pinleg.numerics.checks import as_vector
 from pinleg.numerics.linalg import LOOP_COND_WARN, RANK_RTOL, numerical_rank, velocity_basis_from
 
 #: Tolerance [m] on the loop residual of an assembled configuration.
@@ -225,6 +227,20 @@ class Mechanism:
         passive = PassiveElements.of(model, joints, self.source, vs)
         model.armature = passive.armature.copy()
         return dataclasses.replace(self, model=model, data=model.createData(), passive=passive)
+
+    def with_gravity(self, gravity: ArrayLike) -> Mechanism:
+        """The same mechanism under another gravity vector ``gravity`` [m/s²], world axes.
+
+        For the statics of an external force alone (zero gravity), or for a leg whose hip
+        frame accelerates by ``a`` (gravity ``g − a``). Returns a new mechanism on a copy of
+        the model; this one is left as it is.
+
+        Raises:
+            InvalidInput: Not a finite 3-vector.
+        """
+        model = self.model.copy()
+        model.gravity.linear = as_vector(gravity, 3, "gravity")
+        return dataclasses.replace(self, model=model, data=model.createData())
 
     def actuator_index(self, name: str) -> int:
         """Position of an actuator in ``actuators``.

@@ -38,6 +38,11 @@ def spread_verdict(spread: float, agree: float = 0.05, partly: float = 0.15) -> 
     return "agree" if spread <= agree else "partly" if spread <= partly else "disagree"
 
 
+def count_verdict(holds: list[bool]) -> str:
+    """A claim made of several parts (or cases): all hold, some (partly) or none."""
+    return "agree" if all(holds) else "partly" if any(holds) else "disagree"
+
+
 def to_markdown(rows: list[Finding]) -> str:
     """The table as GitHub-flavoured Markdown."""
 

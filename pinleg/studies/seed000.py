@@ -10,7 +10,12 @@ gives no dimensions, see ``robots/hybrid_quadruped_leg/params.xacro``):
 3. peak force against step length: τ2, τ4 straight, τ8 lateral;
 4. the energy index η against step length and lift height (straight) and against lateral step
    length, in three variants (net, positive and absolute actuator work);
-5. a findings table built from those numbers.
+5. the touchdown transient: the leg held by its cylinders meets the ground at a stated
+   vertical speed carrying the mass whose weight is the stance load, through a rigid impact
+   (each cylinder's impulse) and through a foot-mounted spring-damper buffer whose
+   stiffness is swept (each cylinder's peak force against the stiffness: the buffer-design
+   curve the seed motivates), at the touchdown postures of both gaits;
+6. a findings table built from those numbers.
 
 The hip is fixed and the body moves at constant velocity (the hip frame is inertial); the
 robot's mass for η is ``m_body + 4 × m_leg`` from the URDF.
@@ -26,11 +31,14 @@ import pinocchio as pin
 
 from pinleg import analysis, gait
 from pinleg.analysis.sizing import L_PER_MIN, MPA, Sizing, size_actuators
+from pinleg.analysis.touchdown import TouchdownCurve, buffer_curve, buffered_landing
 from pinleg.model.loader import load
+from pinleg.model.mechanism import Mechanism
 from pinleg.model.registry import parameters
 from pinleg.studies.base import Animation, Study, describe, gait_animation
 from pinleg.studies.findings import (
     Finding,
+    count_verdict,
     save_figure,
     save_results,
     share_verdict,
@@ -59,6 +67,10 @@ class Settings:
         mixed: Steps ``(dx, dy)`` of the mixed (diagonal) gaits the dominance claim covers
             ("all hybrid motions involving lateral stepping") [m], at the lift ``lift``.
         samples: Samples per cycle.
+        touchdown_speed: Vertical foot speed at the touchdown transient's contact [m/s]
+            (0.3 m/s: a 4.6 mm drop, a terrain or timing error of the swing).
+        buffer_stiffness: Foot-buffer stiffnesses of the sweep [N/m].
+        buffer_damping: Damping ratio of every buffer [1].
     """
 
     height: float = -0.43
@@ -73,6 +85,9 @@ class Settings:
     mixed: tuple[tuple[float, float], ...] = ((0.1, 0.05), (0.2, 0.05), (0.1, 0.1),
                                               (0.2, 0.1), (0.05, 0.15))
     samples: int = 200
+    touchdown_speed: float = 0.3
+    buffer_stiffness: tuple[float, ...] = tuple(np.round(np.logspace(4, 7, 13), 1))
+    buffer_damping: float = 0.3
 
     @classmethod
     def quick(cls) -> Settings:
@@ -83,6 +98,7 @@ class Settings:
             lifts=(0.03, 0.06, 0.09),
             mixed=((0.1, 0.05), (0.05, 0.15)),
             samples=60,
+            buffer_stiffness=(1e4, 1e5, 1e6, 1e7),
         )
 
 
@@ -122,6 +138,8 @@ class Seed000Results:
         peaks_mixed: Peak force [N] per mixed step and actuator, shape ``(M, 3)``.
         sizing: The actuator sizing of the straight and the lateral cycle
             (:func:`pinleg.analysis.sizing.size_actuators`: cylinder pressures and flows).
+        touchdown: The touchdown transients at the straight and the lateral cycle's
+            touchdown postures (:func:`pinleg.analysis.touchdown.buffer_curve`).
         findings: The findings table.
     """
 
@@ -138,6 +156,7 @@ class Seed000Results:
     touchdown_phase: float
     peaks_mixed: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     sizing: tuple[Sizing, ...] = ()
+    touchdown: tuple[TouchdownCurve, ...] = ()
     findings: list[Finding] = field(default_factory=list)
 
 
@@ -195,8 +214,19 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         peaks_mixed=np.array([[pk.value for pk in r.peaks().values()] for r in res_m]
                              ).reshape(len(res_m), 3),
         sizing=(size_actuators(leg, straight), size_actuators(leg, lateral)),
+        touchdown=tuple(_touchdown(leg, cycle, s) for cycle in (straight, lateral)),
     )
     return Seed000Results(**{**out.__dict__, "findings": findings(out)})
+
+
+def _touchdown(leg: Mechanism, cycle: analysis.GaitResult, s: Settings) -> TouchdownCurve:
+    """The touchdown transient at a cycle's touchdown posture (its first stance sample).
+
+    The carried mass is the one whose weight is the stance load.
+    """
+    q = cycle.q[int(np.argmax(cycle.stance))]
+    mass = STANCE_FORCE[2] / -leg.model.gravity.linear[2]
+    return buffer_curve(leg, q, mass, s.touchdown_speed, s.buffer_stiffness, s.buffer_damping)
 
 
 def _monotonic(x: np.ndarray) -> str:
@@ -303,19 +333,31 @@ def findings(r: Seed000Results) -> list[Finding]:
     t2 = np.abs(r.peaks_straight[:, li, 0])
     t4 = np.abs(r.peaks_straight[:, li, 1])
     t8s = float(np.abs(r.peaks_straight[:, :, 2]).max())
+    zero = t8s <= 1e-3 * t2.max()
     rows.append(
         Finding(
-            claim="Straight walking: the lateral actuator force is zero; peak τ2 and τ4 increase "
-            "monotonically with step length",
-            measured=f"|τ8| ≤ {t8s:.1e} N ({t8s / t2.max():.0e} of |τ2|); "
-            f"|τ2| {t2[0]:.0f} → {t2[-1]:.0f} N ({_monotonic(t2)}), "
-            f"|τ4| {t4[0]:.0f} → {t4[-1]:.0f} N ({_monotonic(t4)}) over steps "
+            claim="Straight walking: the lateral actuator force is zero",
+            measured=f"Criterion: |τ8| at most 1e-3 of the largest |τ2| over every straight "
+            f"gait. |τ8| ≤ {t8s:.1e} N, {t8s / t2.max():.0e} of |τ2|",
+            verdict="agree" if zero else "disagree",
+            why="with no lateral motion cylinder 8 only holds the lateral linkage's weight"
+            if zero else "the straight gait loads the lateral linkage",
+        )
+    )
+    trends = [_monotonic(t2), _monotonic(t4)]
+    rows.append(
+        Finding(
+            claim="Straight walking: peak τ2 and τ4 increase monotonically with step length",
+            measured=f"Criterion: each peak increasing over the steps (both: agree, one: "
+            f"partly). |τ2| {t2[0]:.0f} → {t2[-1]:.0f} N ({trends[0]}), "
+            f"|τ4| {t4[0]:.0f} → {t4[-1]:.0f} N ({trends[1]}) over steps "
             f"{1e3 * steps[0]:.0f}-{1e3 * steps[-1]:.0f} mm",
-            verdict="agree"
-            if _monotonic(t2) == _monotonic(t4) == "increasing" and t8s < 1e-3 * t2.max()
-            else "disagree",
-            why="a longer step puts the stance foot further from the hip, lengthening the lever of "
-            "the load about the pantograph pivots; with no lateral motion cylinder 8 only holds the lateral linkage's weight.",
+            verdict=count_verdict([t == "increasing" for t in trends]),
+            why="a longer step puts the stance foot further from the hip, lengthening the lever "
+            "of the load about the pantograph pivots"
+            if trends == ["increasing", "increasing"] else
+            "in pinleg's pantograph the load's lever does not grow with the step for every "
+            "cylinder",
         )
     )
 
@@ -357,28 +399,34 @@ def findings(r: Seed000Results) -> list[Finding]:
 
     mid = len(s.steps) // 2
     eta_net = float(np.abs(r.eta_straight[0]).max())
-    trends = {
-        v: (_monotonic(r.eta_straight[k, :, li]), _monotonic(r.eta_straight[k, mid, :]))
-        for k, v in enumerate(VARIANTS)
-        if v != "net"
-    }
-    rows.append(
-        Finding(
-            claim="Straight walking: η decreases with step length and increases with lift height",
-            measured=f"|η_net| ≤ {eta_net:.1e}; "
-            + "; ".join(f"η_{v}: vs step {a}, vs lift {b}" for v, (a, b) in trends.items())
-            + f" (η_positive {r.eta_straight[1, 0, li]:.3f} → {r.eta_straight[1, -1, li]:.3f} "
-            "over the steps)",
-            verdict="agree"
-            if all(t == ("decreasing", "increasing") for t in trends.values())
-            else "partly"
-            if any(t == ("decreasing", "increasing") for t in trends.values())
-            else "disagree",
-            why="a rigid, conservative leg does no net work over a periodic cycle (η_net ≈ 0 for "
-            "every gait), so the trends live in the variants that do not recover negative work: "
-            "the antagonistic planar cylinders trade work through the pantograph in stance.",
+    work = [(k, v) for k, v in enumerate(VARIANTS) if v != "net"]
+    why_net = (f"a rigid, conservative leg does no net work over a periodic cycle (|η_net| ≤ "
+               f"{eta_net:.1e} on every gait), so the trends live in the variants that do not "
+               "recover negative work")
+    for claim, axis, want, label in (
+        ("Straight walking: η decreases with step length", "step", "decreasing",
+         f"over steps {1e3 * steps[0]:.0f}-{1e3 * steps[-1]:.0f} mm at lift "
+         f"{1e3 * s.lifts[li]:.0f} mm"),
+        ("Straight walking: η increases with lift height", "lift", "increasing",
+         f"over lifts {1e3 * s.lifts[0]:.0f}-{1e3 * s.lifts[-1]:.0f} mm at step "
+         f"{1e3 * steps[mid]:.0f} mm"),
+    ):
+        series = {v: r.eta_straight[k, :, li] if axis == "step" else r.eta_straight[k, mid, :]
+                  for k, v in work}
+        trend = {v: _monotonic(x) for v, x in series.items()}
+        rows.append(
+            Finding(
+                claim=claim,
+                measured=f"Criterion: η {want} in both work variants, positive and absolute "
+                f"(one: partly), {label}. "
+                + "; ".join(f"η_{v} {x[0]:.3f} → {x[-1]:.3f} ({trend[v]})"
+                            for v, x in series.items()),
+                verdict=count_verdict([t == want for t in trend.values()]),
+                why=why_net + ("; the planar cylinders trade work through the pantograph in "
+                               "stance" if axis == "step" else
+                               "; a higher swing lifts and lowers the leg further"),
+            )
         )
-    )
 
     best = [int(np.argmin(r.eta_lateral[1, :, k])) for k in range(len(s.lifts))]
     interior = [0 < b < len(lsteps) - 1 for b in best]
@@ -429,6 +477,83 @@ def findings(r: Seed000Results) -> list[Finding]:
     )
     if r.sizing:
         rows.append(_hydraulics(r))
+    if r.touchdown:
+        rows += _touchdown_rows(r)
+    return rows
+
+
+def _touchdown_rows(r: Seed000Results) -> list[Finding]:
+    """The impact claim and the buffer the seed sizes from it (the transient's rows)."""
+    s = r.settings
+    names = r.straight.actuators
+    planar = [names.index(n) for n in ("cyl2", "cyl4")]
+    rows = []
+    cycles = {"straight": (r.straight, r.touchdown[0]), "lateral": (r.lateral, r.touchdown[1])}
+    gait_peak = {g: np.abs([pk.value for pk in c.peaks().values()]) for g, (c, _) in
+                 cycles.items()}
+    curve = r.touchdown[1]  # the seed's validation gait
+    stiff = np.abs(curve.peak_actuator[-1])
+    exceeds = [bool(stiff[k] > gait_peak["lateral"][k]) for k in planar]
+    k_top = float(curve.stiffness[-1])
+    rows.append(
+        Finding(
+            claim="Each actuator's maximum force comes at foot impact, governed by decelerating "
+            "the leg and the mass it carries and by the impact impulse",
+            measured=f"Criterion: a held leg landing at {s.touchdown_speed:g} m/s at the lateral "
+            f"gait's touchdown posture, carrying the {curve.carried_mass:.0f} kg whose weight is "
+            f"the stance load, on a stiff foot ({k_top:.0e} N/m, damping ratio "
+            f"{curve.damping_ratio:g}): each planar cylinder's peak above its peak over the "
+            f"cycle (both: agree, one: partly). A rigid impact gives the impulses "
+            + ", ".join(f"{n} {abs(curve.impulse[k]):.3g} N·s" for k, n in enumerate(names))
+            + "; the stiff foot the peaks "
+            + ", ".join(f"{names[k]} {stiff[k]:.4g} N (cycle {gait_peak['lateral'][k]:.4g} N)"
+                        for k in planar),
+            verdict=count_verdict(exceeds),
+            why=("the landing force grows as v √(k M) above the sudden load's: a stiff "
+                 "foot stopping the carried mass at this speed outweighs the stance load, so "
+                 "the impact sets the peak"
+                 if all(exceeds) else
+                 "at this speed even a stiff foot stops the carried mass with less force than "
+                 "the stance load asks")
+            + "; pinleg's gait itself has no impact (its swing meets the ground at rest), so "
+            "the transient is what a touchdown speed adds to it",
+        )
+    )
+    grows = bool(np.all(np.diff(np.abs(curve.peak_actuator[:, planar]), axis=0) > 0))
+    limits = load(ROBOT).actuator_effort_limits
+    parts, rated = [], {}
+    for g, (_, c) in cycles.items():
+        rated[g] = c.stiffest_within(limits)
+        floor = c.sudden * np.abs(c.standing[planar]).max()
+        parts.append(f"{g} touchdown: the stiffest buffer within the force limits "
+                     + (f"{rated[g]:.3g} N/m" if np.isfinite(rated[g]) else "none")
+                     + " (peak foot force there "
+                     + (f"{c.peak_foot_force[list(c.stiffness).index(rated[g])]:.4g} N"
+                        if np.isfinite(rated[g]) else "n/a")
+                     + f"); the softest buffer's planar peak "
+                     f"{np.abs(c.peak_actuator[0, planar]).max():.4g} N against the sudden "
+                     f"load's floor {c.sudden:.3g} u M g = {floor:.4g} N and the cycle's "
+                     f"{gait_peak[g][planar].max():.4g} N")
+    soft_ok = bool(np.isfinite(rated["lateral"]))
+    stiff_over = bool(np.any(np.abs(curve.peak_actuator[-1]) > np.abs(limits)))
+    rows.append(
+        Finding(
+            claim="A foot-mounted spring buffer, sized from the impact peak, keeps the "
+            "actuator forces down",
+            measured=f"Criterion: over buffers of {curve.stiffness[0]:.0e}-{k_top:.0e} N/m the "
+            f"planar cylinders' landing peaks at {s.touchdown_speed:g} m/s grow with the "
+            "stiffness, and some buffer keeps every cylinder within its force limit (the "
+            f"URDF's effort) at the lateral touchdown (both: agree, one: partly). They grow: "
+            f"{grows}; the stiffest foot exceeds a limit: {stiff_over}; " + "; ".join(parts),
+            verdict=count_verdict([grows, soft_ok]),
+            why="the buffer spreads the impulse over its compression time, about π √(M/k)/2, "
+            f"so a softer buffer lowers the peak, down to {curve.sudden:.3g} times the "
+            "standing load: the whole weight arrives at once, and a damped spring taking a "
+            "load suddenly overshoots it"
+            + ("" if soft_ok else "; even the softest swept buffer exceeds a force limit at "
+               "this speed"),
+        )
+    )
     return rows
 
 
@@ -553,6 +678,34 @@ def write(r: Seed000Results, out: Path) -> list[Path]:
             axes[0, col].legend()
         save_figure(fig, out / "hydraulics.png", files)
 
+    if r.touchdown:  # the buffer-design curve
+        fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+        limits = np.abs(load(ROBOT).actuator_effort_limits)
+        for label, tc, ls in (("straight", r.touchdown[0], "--"),
+                             ("lateral", r.touchdown[1], "-")):
+            for k, name in enumerate(tc.actuators):
+                axes[0].loglog(tc.stiffness, np.abs(tc.peak_actuator[:, k]), ls, marker="o",
+                               ms=3, color=f"C{k}", label=f"{name}, {label} touchdown")
+        for k in range(len(limits)):
+            axes[0].axhline(limits[k], color=f"C{k}", lw=0.8, ls=":")
+        axes[0].set_xlabel("buffer stiffness [N/m]")
+        axes[0].set_ylabel("peak cylinder force [N] (dotted: force limits)")
+        axes[0].set_title(f"landing at {s.touchdown_speed:g} m/s, damping ratio "
+                          f"{s.buffer_damping:g}")
+        axes[0].legend(fontsize=6)
+        tc = r.touchdown[1]
+        for k in sorted({0, len(tc.stiffness) // 2, len(tc.stiffness) - 1}):
+            resp = buffered_landing(tc.carried_mass, tc.speed, tc.stiffness[k], tc.damping_ratio)
+            axes[1].plot(1e3 * resp.t, resp.force / 1e3, label=f"k = {tc.stiffness[k]:.0e} N/m")
+        axes[1].axhline(tc.carried_mass * 9.81 / 1e3, color="k", lw=0.8, ls="--",
+                        label="standing load")
+        axes[1].set_xlabel("time from contact [ms]")
+        axes[1].set_ylabel("foot force [kN]")
+        axes[1].set_xscale("log")
+        axes[1].set_title(f"foot force until the fall turns ({tc.carried_mass:.0f} kg)")
+        axes[1].legend(fontsize=7)
+        save_figure(fig, out / "buffer.png", files)
+
     r.straight.save_csv(out / "straight_cycle.csv")
     r.lateral.save_csv(out / "lateral_cycle.csv")
     arrays = dict(
@@ -569,6 +722,9 @@ def write(r: Seed000Results, out: Path) -> list[Path]:
         eta_lateral=r.eta_lateral,
         variants=VARIANTS,
         mass=r.mass,
+        buffer_stiffness=np.array(s.buffer_stiffness),
+        buffer_peaks=np.array([c.peak_actuator for c in r.touchdown]),
+        touchdown_impulses=np.array([c.impulse for c in r.touchdown]),
     )
     return save_results(out, "seed000", arrays, r.findings, files)
 
