@@ -50,7 +50,8 @@ def test_statics_map_and_findings(quick):
     assert ok.mean() > 0.5  # most of the crank box assembles on the working branch
     assert abs(quick.dead_point_tau_d) < 1e-9
     claims = " ".join(f.claim for f in quick.findings)
-    for key in ("M_O = x_E F", "dead point", "LQR", "Kinetostatics", "inverted pendulum"):
+    for key in ("M_O = ((L3 + L6)", "dead point", "LQR", "Kinetostatics", "inverted pendulum",
+                "one DC motor", "(θ, ω, i)"):
         assert key in claims
     assert set(quick.hinge_reactions) == {"O", "D", "A", "C", "B"}
     assert np.abs(quick.lipm.zmp - quick.lipm.feet[quick.lipm.step]).max() < 1e-9
@@ -61,6 +62,7 @@ def test_cli_study_seed002(tmp_path):
     for name in (
         "workspace.png",
         "balance.png",
+        "motor.png",
         "kinetostatics_lipm.png",
         "findings.md",
         "seed002.npz",
@@ -87,19 +89,83 @@ def test_the_servo_row_is_the_sizing_of_the_run(quick):
     holds = bool(sz.limit_use[cranks].max() <= 1)
     assert row.verdict == ("agree" if holds else "disagree")
     flipped = dataclasses.replace(sz, limit_use=sz.limit_use * (0.5 if not holds else 2.0))
-    other = seed002.findings(dataclasses.replace(quick, run_sizing=flipped))[-1]
+    other = next(f for f in seed002.findings(dataclasses.replace(quick, run_sizing=flipped))
+                 if "servos" in f.claim)
     assert other.verdict == ("disagree" if holds else "agree")
 
 
-def test_the_crank_formula_row_follows_its_criterion(quick):
-    """Were the seed's moments the chain's torques, the row would agree; as they are not,
-    it does not."""
+def test_the_moment_formula_row_follows_its_criterion(quick):
+    """The seed's M_O, M_D are the foot force's moments about O and D: the row checks the
+    formulas (from the model's link angles) against them, not against the crank torques."""
     import dataclasses
 
     def row(results):
-        return next(f for f in seed002.findings(results) if "M_O = x_E F" in f.claim)
+        return next(f for f in seed002.findings(results) if "M_O = ((L3 + L6)" in f.claim)
 
-    exact = dataclasses.replace(quick, seed_moments=-quick.tau)
-    assert row(exact).verdict == "agree"
-    assert row(quick).verdict in ("partly", "disagree")
+    ok = np.isfinite(quick.moments).all(axis=2)
+    assert ok.mean() > 0.5
+    assert quick.seed_moments[ok] == pytest.approx(quick.moments[ok], abs=1e-12)
+    assert row(quick).verdict == "agree"
+    off = quick.seed_moments.copy()
+    off[..., 0] += 0.01  # a formula 10 mm off in x_E
+    assert row(dataclasses.replace(quick, seed_moments=off)).verdict == "disagree"
+    # the virtual-work torques beside them, computed: they are not the moments
+    regular = ok & (quick.cond < 100) & (quick.cond_dependent < 10)
+    assert f"reach {np.abs(quick.tau[regular]).max():.2f} N·m" in row(quick).measured
     assert next(f for f in quick.findings if "dead point" in f.claim).verdict == "n/a"
+
+
+def test_the_seed_motor_is_read_from_its_table_and_cannot_be_one_motor():
+    m = seed002.SEED_MOTOR
+    motor = seed002.seed_motor(2e-3)
+    w_max, w_rated = m["max_rpm"] * seed002.RPM, m["rated_rpm"] * seed002.RPM
+    assert motor.constant * w_max == pytest.approx(m["voltage"])  # no-load: U = k ω
+    assert motor.resistance * m["current"] + motor.constant * w_rated == pytest.approx(
+        m["voltage"])  # rated point: U = R I + k ω
+    assert motor.stall_torque == pytest.approx(motor.constant * m["voltage"] /
+                                               motor.resistance)
+
+
+def test_the_electrical_model_is_the_torque_model_plus_the_current():
+    """With a tiny inductance the current follows the voltage: the 5-state model's slow
+    poles under the torque design's feedback are the torque model's."""
+    w = wheeled.standing(0.34)
+    a, b = wheeled.linearise(w)
+    motor = seed002.seed_motor(2e-3)
+    a5, b5 = wheeled.electrical(w, a, b, motor)
+    assert a5[:4, :4] == pytest.approx(a)
+    assert a5[:4, 4] == pytest.approx(b[:, 0] * motor.constant)
+    cx, ct = wheeled.wheel_rates(w)
+    assert cx == pytest.approx(-1 / w.radius, rel=1e-6)  # rolling: ω = −ẋ/r ...
+    assert ct == pytest.approx(1.0, rel=1e-6)  # ... relative to the pitching leg
+    # quasi-static current i = (U − k ω)/R: τ = k U/R − k² ω/R
+    k, res = motor.constant, motor.resistance
+    a_qs = a.copy()
+    a_qs[:, 2] += b[:, 0] * (-(k**2) / res) * cx
+    a_qs[:, 3] += b[:, 0] * (-(k**2) / res) * ct
+    b_qs = b * k / res
+    gain = np.array([[1.0, 30.0, 2.0, 3.0]])  # some stabilising voltage feedback
+    slow = np.sort_complex(np.linalg.eigvals(a_qs - b_qs @ gain))
+    full = np.linalg.eigvals(a5 - b5 @ np.hstack([gain, [[0.0]]]))
+    full = np.sort_complex(full[np.abs(full) < 1e3])  # drop the electrical pole
+    assert full == pytest.approx(slow, rel=2e-2, abs=1e-2)
+
+
+def test_the_motor_rows_follow_their_criteria(quick):
+    import dataclasses
+
+    def verdict(results, key):
+        return next(f for f in seed002.findings(results) if key in f.claim).verdict
+
+    assert verdict(quick, "one DC motor") == "disagree"
+    assert verdict(quick, "(θ, ω, i)") == "partly"  # the speed runs away
+    stable_whole = {h: (d, d) for h, (d, _) in quick.eigs_seed_state.items()}
+    assert verdict(dataclasses.replace(quick, eigs_seed_state=stable_whole),
+                   "(θ, ω, i)") == "agree"
+    assert verdict(quick, "recovers the balance") == "agree"
+    t, z, u = quick.motor_run
+    fallen = z.copy()
+    fallen[-1, 1] = 0.5
+    assert verdict(dataclasses.replace(quick, motor_run=(t, fallen, u)),
+                   "recovers the balance") == "partly"
+    assert np.abs(u).max() <= quick.motor.voltage

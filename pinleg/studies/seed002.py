@@ -15,12 +15,16 @@ On ``ostrich_leg`` and ``ostrich`` (pinleg's own lengths and masses: the seed gi
    same height) beside it; an LQR controller per leg height
    (``scipy.linalg.solve_continuous_are``); a push, a speed change and an emergency stop
    simulated on the nonlinear cart-pole with those parameters;
-4. a findings table.
+4. the wheel motor's electrical dynamics: the seed's motor table (12 V, 0.53 A, 0.11 N·m,
+   945 and 1250 rpm) read as one DC motor, the state extended with its current and the
+   voltage as input (:func:`pinleg.studies.wheeled.electrical`); the seed's LQR on
+   ``(θ, ω, i)`` with cost ``q₁₁ θ² + q₂₂ ω² + q₃₃ i² + r U²`` applied to the whole robot,
+   and pinleg's on ``(x, θ, ẋ, θ̇, i)``, recovering the push within the 12 V supply;
+5. a findings table.
 """
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -34,13 +38,25 @@ from pinleg.analysis import LipmWalk, lipm_walk
 from pinleg.analysis.sizing import Sizing, size_actuators
 from pinleg.exceptions import PinlegError
 from pinleg.model.loader import load
+from pinleg.model.mechanism import Mechanism
 from pinleg.model.registry import parameters
 from pinleg.references import fivebar
 from pinleg.studies import wheeled
 from pinleg.studies.base import Study, describe
-from pinleg.studies.findings import Finding, save_figure, save_results, share_verdict
+from pinleg.studies.findings import (
+    Finding,
+    count_verdict,
+    save_figure,
+    save_results,
+)
+from pinleg.studies.wheeled import WheelMotor
 
 ROBOT = "ostrich_leg"
+#: The seed's wheel motor, as its table prints it (the 3510 gimbal motor): rated voltage
+#: [V], current [A] and torque [N·m], rated and maximum speed [rpm].
+SEED_MOTOR = {"voltage": 12.0, "current": 0.53, "torque": 0.11, "rated_rpm": 945.0,
+              "max_rpm": 1250.0}
+RPM = 2 * np.pi / 60
 
 
 @dataclass(frozen=True)
@@ -60,6 +76,10 @@ class Settings:
         run_step, run_lift, run_period, run_samples: The running gait of the kinetostatics
             (step [m], lift [m], period [s], samples per cycle).
         lipm_step, lipm_time: Step length [m] and step time [s] of the LIPM walk.
+        motor_inductance: The wheel motor's inductance [H] (the seed's table gives none: a
+            pinleg assumption, of the order of a gimbal motor's).
+        current_weight: LQR weight on the current, ``q₃₃`` [1/A²].
+        voltage_weight: LQR weight on the voltage, ``r`` [1/V²].
     """
 
     grid: int = 41
@@ -77,6 +97,9 @@ class Settings:
     run_samples: int = 120
     lipm_step: float = 0.15
     lipm_time: float = 0.5
+    motor_inductance: float = 2e-3
+    current_weight: float = 0.01
+    voltage_weight: float = 0.1
 
     @classmethod
     def quick(cls) -> Settings:
@@ -90,6 +113,47 @@ class Settings:
 
 
 
+
+
+def _pivots(leg: Mechanism, q: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Pivots O, A, B (the cut joint on AB's side) and D at ``q`` [m], leg frame."""
+    data = leg.data
+    pin.forwardKinematics(leg.model, data, q)
+    cut = leg.closures[0]
+    b = (data.oMi[cut.joint1] * cut.placement1).translation
+    o, a, d = (data.oMi[leg.model.getJointId(n)].translation for n in
+               ("crank_O", "knee_A", "crank_D"))
+    return o.copy(), a.copy(), b.copy(), d.copy()
+
+
+def seed_motor(inductance: float) -> WheelMotor:
+    """The seed's wheel motor as one DC motor (hub drive, gear 1).
+
+    ``k = U/ω_max`` from the no-load speed and ``R = (U − k ω_rated)/I_rated`` from the rated
+    point: the voltage side of its table. Its rated torque would need ``k = τ/I``, which the
+    findings compare.
+    """
+    m = SEED_MOTOR
+    k = m["voltage"] / (m["max_rpm"] * RPM)
+    r = (m["voltage"] - k * m["rated_rpm"] * RPM) / m["current"]
+    return WheelMotor(constant=k, resistance=r, inductance=inductance, voltage=m["voltage"])
+
+
+#: The seed's LQR state within pinleg's ``(x, θ, ẋ, θ̇, i)``: pitch, pitch rate, current.
+SEED_STATE = [1, 3, 4]
+
+
+def _motor_designs(robot: wheeled.WheeledRobot, a: np.ndarray, b: np.ndarray,
+                   motor: WheelMotor, s: Settings) -> tuple[np.ndarray, np.ndarray, tuple]:
+    """The LQR with the motor (pinleg's state), and the seed's on ``(θ, ω, i)`` (design, whole robot)."""
+    a5, b5 = wheeled.electrical(robot, a, b, motor)
+    k5, eig5 = control.lqr(a5, b5, (*s.q_weights, s.current_weight), s.voltage_weight)
+    sel = SEED_STATE
+    q3 = [(*s.q_weights, s.current_weight)[i] for i in sel]
+    k3, eig3 = control.lqr(a5[np.ix_(sel, sel)], b5[sel], q3, s.voltage_weight)
+    whole = np.zeros((1, 5))
+    whole[0, sel] = k3[0]
+    return k5, eig5, (eig3, np.linalg.eigvals(a5 - b5 @ whole))
 
 
 def _lqr(a: np.ndarray, b: np.ndarray, s: Settings) -> tuple[np.ndarray, np.ndarray]:
@@ -111,7 +175,10 @@ class Seed002Results:
             the passive block alone can stay moderate), shape ``(G, G)``.
         parallel_singular: Where the passive joints lose their determination, ``(G, G)``.
         tau: pinleg's crank torques for the foot force [N·m], shape ``(G, G, 2)``.
-        seed_moments: The seed's ``M_O, M_D`` [N·m], shape ``(G, G, 2)``.
+        seed_moments: The seed's ``M_O, M_D`` [N·m], shape ``(G, G, 2)``, from the model's
+            crank and link angles.
+        moments: The moments of the foot force about O and D from the model's foot position
+            (about −y, the seed's sense) [N·m], shape ``(G, G, 2)``.
         dead_point_tau_d: Crank D's torque at the dead point [N·m].
         dead_point_tau_o: Crank O's torque there [N·m].
         plants: ``{height: (full, point_mass)}`` cart-poles.
@@ -131,6 +198,12 @@ class Seed002Results:
         lipm_com_height: Its CoM height (the robot's, at the reference posture) [m].
         run_sizing: The actuator sizing of the running gait
             (:func:`pinleg.analysis.sizing.size_actuators`).
+        motor: The seed's wheel motor as one DC motor (:func:`seed_motor`), or None.
+        eigs_motor: ``{height: eigenvalues}`` of pinleg's LQR on ``(x, θ, ẋ, θ̇, i)``.
+        eigs_seed_state: ``{height: (design, whole)}``: the eigenvalues of the seed's LQR on
+            ``(θ, ω, i)``, on that sub-model and on the whole robot's ``(x, θ, ẋ, θ̇, i)``.
+        motor_run: ``(t, states, voltage)`` of the push recovery with the motor at the middle
+            height, states ``(x, θ, ẋ, θ̇, i)``, voltage [V] clipped to the supply.
         findings: The findings table.
     """
 
@@ -143,6 +216,7 @@ class Seed002Results:
     parallel_singular: np.ndarray
     tau: np.ndarray
     seed_moments: np.ndarray
+    moments: np.ndarray
     dead_point_tau_d: float
     dead_point_tau_o: float
     plants: dict
@@ -158,6 +232,10 @@ class Seed002Results:
     lipm: LipmWalk
     lipm_com_height: float
     run_sizing: Sizing | None = None
+    motor: WheelMotor | None = None
+    eigs_motor: dict = field(default_factory=dict)
+    eigs_seed_state: dict = field(default_factory=dict)
+    motor_run: tuple = ()
     findings: list[Finding] = field(default_factory=list)
 
 
@@ -168,9 +246,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
     leg = load(ROBOT)
     p = parameters(ROBOT)
     fb = fivebar.from_params(p)
-    model = leg.model.copy()
-    model.gravity.setZero()  # the statics of the foot force alone, as the seed's formulas
-    m0 = dataclasses.replace(leg, model=model, data=model.createData())
+    m0 = leg.with_gravity([0.0, 0.0, 0.0])  # the foot force alone, as the seed's formulas
     lo, hi = leg.actuator_limits
     ka, kd = leg.actuator_index("crank_O"), leg.actuator_index("crank_D")
     da = np.linspace(s.spread * lo[ka], s.spread * hi[ka], s.grid)
@@ -182,6 +258,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
     par = np.zeros((g, g), bool)
     tau = np.full((g, g, 2), np.nan)
     seed = np.full((g, g, 2), np.nan)
+    moments = np.full((g, g, 2), np.nan)
     force = np.array([0.0, 0.0, s.foot_force])
     z = np.zeros(leg.nv)
     row_start = leg.q0
@@ -203,27 +280,35 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
             cond[i, j] = kin.singularity(m0, q).condition_number
             cond_dep[i, j] = np.abs(kin.velocity_basis(m0, q)).max()
             tau[i, j] = dyn.inverse_dynamics(m0, q, z, z, {"foot_E": force}).tau_act[[ka, kd]]
-            alpha = p["ost_alpha0"] + a
-            theta = np.arctan2(e[2] - fb.L1 * np.sin(alpha), e[0] - fb.L1 * np.cos(alpha))
+            # the seed's formulas from the model's own link angles (α of OA, θ of AB) ...
+            o, a_, b_, d = _pivots(m0, q)
+            alpha = np.arctan2(a_[2] - o[2], a_[0] - o[0])
+            theta = np.arctan2(b_[2] - a_[2], b_[0] - a_[0])
             seed[i, j] = fivebar.seed_crank_moments(fb, alpha, theta, s.foot_force)
+            # ... against the moments of F about O and D from the model's foot E
+            moments[i, j] = -np.cross(e - o, force)[1], -np.cross(e - d, force)[1]
     # the dead point at the reference crank O angle
     beta_dp = fivebar.dead_point_beta(fb, p["ost_alpha0"])
     q_dp = kin.assemble(m0, q_act=[0.0, beta_dp - p["ost_beta0"], 0.0])
     tau_dp = dyn.inverse_dynamics(m0, q_dp, z, z, {"foot_E": force}).tau_act
     # balance
     plants, eigs, eigs_pt, eigs_cp, a_gap = {}, {}, {}, {}, {}
+    motor = seed_motor(s.motor_inductance)
+    eigs_motor, eigs_seed = {}, {}
     for h in s.heights:
         full, point, _ = wheeled.cart_pole(h)
         plants[h] = (full, point)
         robot = wheeled.standing(h)
         a_full, b_full = wheeled.linearise(robot)
         eigs[h] = _lqr(a_full, b_full, s)[1]  # the full multibody model's own design
+        _, eigs_motor[h], eigs_seed[h] = _motor_designs(robot, a_full, b_full, motor, s)
         eigs_pt[h] = _lqr(*point.matrices(), s)[1]
         eigs_cp[h] = _lqr(*full.matrices(), s)[1]
         a_gap[h] = float(np.abs(a_full - full.matrices()[0]).max())
     mid = s.heights[len(s.heights) // 2]
     robot = wheeled.standing(mid)
-    k, _ = _lqr(*wheeled.linearise(robot), s)
+    a_mid, b_mid = wheeled.linearise(robot)
+    k, _ = _lqr(a_mid, b_mid, s)
     dur = s.duration
     runs, drift = {}, 0.0
     for name, xdot0, rate0, ref in (
@@ -234,6 +319,11 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         t, z, d = wheeled.simulate(robot, k, xdot0, rate0, ref, dur)
         runs[name] = (t, z)
         drift = max(drift, d)
+    k5 = _motor_designs(robot, a_mid, b_mid, motor, s)[0]
+    t5, z5, _ = wheeled.simulate(robot, k5, 0.0, s.push, lambda t: 0.0, dur, motor=motor)
+    ref = np.zeros_like(z5)
+    ref[:, 0] = z5[:, 0]  # the position is not regulated, as in the scenarios
+    volts = np.clip(-(z5 - ref) @ k5[0], -motor.voltage, motor.voltage)
     hinges, phase, run_tau, run_sizing = _kinetostatics(s)
 
     rob = load("ostrich")
@@ -251,6 +341,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         parallel_singular=par,
         tau=tau,
         seed_moments=seed,
+        moments=moments,
         dead_point_tau_d=float(tau_dp[kd]),
         dead_point_tau_o=float(tau_dp[ka]),
         plants=plants,
@@ -266,6 +357,10 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         lipm=walk,
         lipm_com_height=z_c,
         run_sizing=run_sizing,
+        motor=motor,
+        eigs_motor=eigs_motor,
+        eigs_seed_state=eigs_seed,
+        motor_run=(t5, z5, volts),
     )
     return Seed002Results(**{**out.__dict__, "findings": findings(out)})
 
@@ -306,28 +401,32 @@ def findings(r: Seed002Results) -> list[Finding]:
     s = r.settings
     ok = np.isfinite(r.tau).all(axis=2)
     regular = ok & (r.cond < 100) & (r.cond_dependent < 10)
-    ratio = np.abs(r.tau[regular]).max(axis=1) / np.abs(r.seed_moments[regular]).max(axis=1)
+    scale = np.abs(r.moments[ok]).max()
+    formula_gap = float(np.abs(r.seed_moments[ok] - r.moments[ok]).max() / scale)
     diff = np.abs(r.tau[regular] - (-r.seed_moments[regular]))
-    # the seed's formulas as crank torques: within 10 % of the virtual-work torques, per pose
+    # the formulas as crank torques: within 10 % of the virtual-work torques, per pose
     close = np.all(diff <= 0.1 * np.abs(r.seed_moments[regular]), axis=1)
     share = float(np.mean(close))
-    smaller = float(np.mean(ratio < 1))
+    ratio = np.abs(r.tau[regular]).max(axis=1) / np.abs(r.seed_moments[regular]).max(axis=1)
     rows = [
         Finding(
-            claim="The crank torques for a vertical foot force F are M_O = x_E F and "
-            "M_D = (x_E − L5) F",
-            measured=f"Criterion: both formulas within 10 % of the chain's virtual-work "
-            f"torques (τ = −J_pᵀ F) at 90 % of the map's regular poses (cond(J_p) < 100, "
-            f"passive rates below 10 times the crank rates; 50 %: partly), for F = "
-            f"{s.foot_force:g} N. They are at {100 * share:.0f}%; the difference reaches "
-            f"{diff.max():.2f} N·m (the virtual-work torques up to "
-            f"{np.abs(r.tau[regular]).max():.2f} N·m, the formulas up to "
-            f"{np.abs(r.seed_moments[regular]).max():.2f} N·m)",
-            verdict=share_verdict(share),
-            why="M_O and M_D are the moments of F about O and D, what a serial hip at either "
-            "pivot would carry; in the closed chain the two cranks share the force, and the "
-            f"larger crank torque is below the larger moment at {100 * smaller:.0f}% of the "
-            f"poses (ratio median {np.median(ratio):.2f})",
+            claim="The foot force F at E has the moments M_O = ((L3 + L6) cos θ + L1 cos α) F "
+            "and M_D = ((L3 + L6) cos θ + L1 cos α − L5) F about the leg's ends O and D",
+            measured=f"Criterion: the formulas, evaluated with the model's crank and link "
+            f"angles α and θ, equal the moments of F about O and D from the model's foot "
+            f"position to 1e-9 of their largest value, at every assembled pose of the map "
+            f"(F = {s.foot_force:g} N). Largest difference: {formula_gap:.1e}. Beside them, "
+            f"the cranks' virtual-work torques (τ = −J_pᵀ F) at the regular poses "
+            f"(cond(J_p) < 100, passive rates below 10 times the crank rates) reach "
+            f"{np.abs(r.tau[regular]).max():.2f} N·m against moments of up to "
+            f"{np.abs(r.seed_moments[regular]).max():.2f} N·m, and match them within 10 % at "
+            f"{100 * share:.0f}% of those poses (the larger crank torque over the larger "
+            f"moment: median {np.median(ratio):.2f})",
+            verdict="agree" if formula_gap <= 1e-9 else "disagree",
+            why="E lies on AB's extension at L3 + L6 from A, so the formulas are the foot's "
+            "moment arms about the pivots; they are what a serial hip at O or D would carry, "
+            "not the crank torques, since in the closed chain the two cranks share the force"
+            if formula_gap <= 1e-9 else "pinleg's foot is not where the formulas put it",
         ),
         Finding(
             claim="At the dead point (rod BC vertical) the servo holds the robot standing with "
@@ -400,6 +499,84 @@ def findings(r: Seed002Results) -> list[Finding]:
     )
     if r.run_sizing is not None:
         rows.append(_servos(r))
+    if r.motor is not None:
+        rows += _motor_rows(r)
+    return rows
+
+
+def _motor_rows(r: Seed002Results) -> list[Finding]:
+    """The wheel motor's table as one DC motor, and the LQR on its electrical state."""
+    s, m, motor = r.settings, SEED_MOTOR, r.motor
+    assert motor is not None
+    k_torque = m["torque"] / m["current"]
+    k_speed = motor.constant
+    k_reach = m["voltage"] / (m["rated_rpm"] * RPM)  # the most that reaches the rated speed
+    consistent = abs(k_torque - k_speed) <= 0.1 * k_speed
+    rows = [Finding(
+        claim=f"The wheel motor (the seed's table: {m['voltage']:g} V, {m['current']:g} A, "
+              f"{m['torque']:g} N·m rated at {m['rated_rpm']:g} rpm, {m['max_rpm']:g} rpm "
+              "maximum) is one DC motor",
+        measured=f"Criterion: the torque constant τ/I and the back-EMF constant U/ω_max "
+                 f"within 10 % (one motor has one k). τ/I = {k_torque:.3f} N·m/A, U/ω_max = "
+                 f"{k_speed:.4f} V·s/rad; at the rated speed the back-EMF leaves "
+                 f"{m['voltage'] - k_speed * m['rated_rpm'] * RPM:.2f} V for R I, so R = "
+                 f"{motor.resistance:.2f} Ω and the stall torque k U/R = "
+                 f"{motor.stall_torque:.3f} N·m",
+        verdict="agree" if consistent else "disagree",
+        why="the table's numbers describe one motor" if consistent else
+            f"with k = τ/I the back-EMF at the rated speed would be "
+            f"{k_torque * m['rated_rpm'] * RPM:.1f} V, above the {m['voltage']:g} V supply "
+            f"(k ≤ {k_reach:.3f} reaches it): no DC motor has this table; pinleg takes the "
+            f"voltage side (k = U/ω_max, R from the rated point), which gives "
+            f"{k_speed * m['current']:.3f} N·m at the rated current",
+    )]
+    design = {h: e[0] for h, e in r.eigs_seed_state.items()}
+    whole = {h: e[1] for h, e in r.eigs_seed_state.items()}
+    pitch_ok = all(np.all(e.real < 0) for e in design.values())
+    whole_ok = all(np.all(e.real <= 1e-9) for e in whole.values())
+    worst = max(float(e.real.max()) for e in whole.values())
+    rows.append(Finding(
+        claim="An LQR on the motor's state (θ, ω, i) with the voltage U as input, cost "
+              "q₁₁ θ² + q₂₂ ω² + q₃₃ i² + r U², balances the robot",
+        measured=f"Criterion: the seed's design, on the sub-model of pinleg's linearised "
+                 f"robot with the motor (L = {1e3 * motor.inductance:g} mH, assumed), has "
+                 f"stable poles, and applied to the whole robot (x, θ, ẋ, θ̇, i) none in the "
+                 f"right half-plane (both: agree, one: partly). Design poles stable at every "
+                 f"height: {pitch_ok}; whole robot: largest real part {worst:.3g} 1/s "
+                 + ", ".join(f"({1e3 * h:.0f} mm: {float(e.real.max()):.3g})"
+                             for h, e in whole.items()),
+        verdict=count_verdict([pitch_ok, whole_ok]),
+        why="the seed's state leaves out the wheel speed, which the back-EMF and the "
+            "pendulum couple to the pitch: its gain balances the pitch while the robot's speed "
+            "runs away slowly" if pitch_ok and not whole_ok else
+            "the sub-model's design carries over to the whole robot" if whole_ok else
+            "the design does not stabilise the pitch",
+    ))
+    t, z, volts = r.motor_run
+    sat = float(np.mean(np.abs(volts) >= motor.voltage * (1 - 1e-9)))
+    settled = abs(z[-1, 1]) < 1e-2
+    peak_i = float(np.abs(z[:, 4]).max())
+    stable = all(np.all(e.real < 0) for e in r.eigs_motor.values())
+    rows.append(Finding(
+        claim="With the motor in the model, the LQR recovers the balance after a push "
+              "(the wheel motor suffices)",
+        measured=f"Criterion: pinleg's LQR on (x, θ, ẋ, θ̇, i) with the voltage input, "
+                 f"stable at every height, brings the pitch within 0.01 rad "
+                 f"({np.degrees(0.01):.2f}°) {t[-1]:g} s after a {s.push:g} rad/s push on the "
+                 f"full nonlinear model, the voltage clipped to ±{motor.voltage:g} V (both: "
+                 f"agree, one: partly). Stable: {stable}; peak pitch "
+                 f"{np.degrees(np.abs(z[:, 1]).max()):.2f}°, final "
+                 f"{np.degrees(abs(z[-1, 1])):.2g}°; the voltage at the supply limit "
+                 f"{100 * sat:.0f}% of the time; peak current {peak_i:.2f} A "
+                 f"({peak_i / m['current']:.1f} times the rated {m['current']:g} A), peak "
+                 f"wheel torque {motor.constant * peak_i:.3f} N·m",
+        verdict=count_verdict([stable, bool(settled)]),
+        why=f"the electrical time constant L/R = "
+            f"{1e3 * motor.inductance / motor.resistance:.2f} ms is far below the pendulum's, "
+            "so the current follows the voltage and the loop behaves as the torque-input "
+            "design" + (", with the voltage saturating while the push is taken"
+                        if sat > 0 else ""),
+    ))
     return rows
 
 
@@ -494,6 +671,23 @@ def write(r: Seed002Results, out: Path) -> list[Path]:
         a.set_xlabel("t [s]")
         a.legend(fontsize=7)
     save_figure(fig, out / "balance.png", files)
+    if r.motor_run:  # the push recovery through the wheel motor
+        t, z, volts = r.motor_run
+        fig, ax = plt.subplots(1, 3, figsize=(13, 3.3))
+        t, z, volts = t[1:], z[1:], volts[1:]  # a log time axis: from the first step
+        ax[0].plot(t, np.degrees(z[:, 1]))
+        ax[0].set_ylabel("pitch [deg]")
+        ax[1].plot(t, volts)
+        ax[1].axhline(r.motor.voltage if r.motor else 0.0, color="k", lw=0.8, ls="--")
+        ax[1].set_ylabel("voltage [V] (dashed: supply)")
+        ax[2].plot(t, z[:, 4])
+        ax[2].axhline(SEED_MOTOR["current"], color="k", lw=0.8, ls="--")
+        ax[2].set_ylabel("current [A] (dashed: rated)")
+        for a in ax:
+            a.set_xlabel("t [s]")
+            a.set_xscale("log")
+        ax[1].set_title("push recovery with the wheel motor's electrical state")
+        save_figure(fig, out / "motor.png", files)
     fig, ax = plt.subplots(1, 2, figsize=(11, 3.5))
     order = np.argsort(r.run_phase, kind="stable")
     for hinge, val in r.hinge_reactions.items():

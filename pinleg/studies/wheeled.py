@@ -10,6 +10,14 @@ forward dynamics is pinleg's own solver with those contacts. The input is the wh
 ``linearise`` identifies ``(A, B)`` for the state ``(x, θ, ẋ, θ̇)`` (axle position, body pitch
 from its equilibrium) by finite differences of this model; ``simulate`` integrates it with
 RK4 under a state-feedback law.
+
+With the wheels' motors (:class:`WheelMotor`, a DC motor per wheel, gear ``n``: torque
+``n k i``, ``L di/dt = U − R i − n k ω``, ``ω`` the wheel's rate relative to the leg) the
+state gains the current ``i`` and the input becomes the voltage ``U`` (seed 002's LQR):
+``electrical`` extends ``(A, B)`` with them, and ``simulate(motor=...)`` carries the current
+along, clipped to the supply voltage. The electrical time constant ``L/R`` is far below the
+step, so each step advances the current exactly for the step's voltage and wheel rate
+(``i → i_ss + (i − i_ss) e^{−R Δt/L}``) and applies its mean over the step as the torque.
 """
 
 from __future__ import annotations
@@ -64,6 +72,58 @@ class WheeledRobot:
     def solver(self) -> ForwardSolver:
         """The forward dynamics with these contacts (kept with the mechanism)."""
         return forward_solver(self.mech, self.contacts)
+
+
+@dataclass(frozen=True)
+class WheelMotor:
+    """A DC motor driving each wheel (the same on both).
+
+    Attributes:
+        constant: ``k`` [N·m/A = V·s/rad].
+        resistance: ``R`` [Ω].
+        inductance: ``L`` [H].
+        voltage: Supply voltage, the limit of ``|U|`` [V].
+        gear: Gear ratio ``n`` (1: a hub motor).
+    """
+
+    constant: float
+    resistance: float
+    inductance: float
+    voltage: float
+    gear: float = 1.0
+
+    @property
+    def stall_torque(self) -> float:
+        """Wheel torque at standstill and full voltage ``n k U/R`` [N·m]."""
+        return self.gear * self.constant * self.voltage / self.resistance
+
+
+def wheel_rates(w: WheeledRobot) -> np.ndarray:
+    """The wheels' mean rate relative to the legs per ``(ẋ, θ̇)`` at upright [rad/m, 1]."""
+    data = w.mech.model.createData()
+    idx = [w.mech.model.joints[j].idx_v for j in w.wheels]
+    return np.array([np.mean(velocity(w, data, w.q_eq, *unit)[idx])
+                     for unit in ((1.0, 0.0), (0.0, 1.0))])
+
+
+def electrical(w: WheeledRobot, a: np.ndarray, b: np.ndarray,
+               motor: WheelMotor) -> tuple[np.ndarray, np.ndarray]:
+    """``(A, B)`` of the state ``(x, θ, ẋ, θ̇, i)`` with the motor voltage as input.
+
+    ``a``, ``b`` are :func:`linearise`'s (wheel-torque input); the torque is ``n k i`` and the
+    current follows ``L di/dt = U − R i − n k ω`` with ``ω`` the wheel rate (from
+    :func:`wheel_rates`).
+    """
+    nk = motor.gear * motor.constant
+    cx, ct = wheel_rates(w)
+    a5 = np.zeros((5, 5))
+    a5[:4, :4] = a
+    a5[:4, 4] = b[:, 0] * nk
+    a5[4, 2], a5[4, 3] = -nk * cx / motor.inductance, -nk * ct / motor.inductance
+    a5[4, 4] = -motor.resistance / motor.inductance
+    b5 = np.zeros((5, 1))
+    b5[4, 0] = 1.0 / motor.inductance
+    return a5, b5
 
 
 def posture(height: float) -> np.ndarray:
@@ -234,33 +294,50 @@ def simulate(
     speed_ref: Callable[[float], float],
     duration: float,
     dt: float = 2e-3,
+    motor: WheelMotor | None = None,
 ):
-    """RK4 on the full model under ``τ_w = −K (z − z_ref)``, ``z_ref = (x, 0, v_ref(t), 0)``.
+    """RK4 on the full model under ``u = −K (z − z_ref)``, ``z_ref = (x, 0, v_ref(t), 0[, 0])``.
+
+    Without ``motor`` the input ``u`` is the wheel torque and the state ``z = (x, θ, ẋ, θ̇)``;
+    with it, ``u`` is the voltage (clipped to ``±motor.voltage``) and ``z`` adds the current.
 
     Returns:
-        ``(t, z, drift)``: times, states ``(x, θ, ẋ, θ̇)`` and the largest wheel-height error
-        [m] over the run (held by the rolling contacts' Baumgarte term).
+        ``(t, z, drift)``: times, states (with the current [A] as a fifth column when there
+        is a motor) and the largest wheel-height error [m] over the run (held by the rolling
+        contacts' Baumgarte term).
     """
     model = w.mech.model
     data = model.createData()
     q = w.q_eq.copy()
     v = velocity(w, data, q, xdot0, pitch_rate0)
+    idx = [model.joints[j].idx_v for j in w.wheels]
+    current, applied = 0.0, 0.0  # the motor current [A]; the wheel torque of the step [N·m]
 
-    def torque(t: float, qq: np.ndarray, vv: np.ndarray) -> float:
+    def feedback(t: float, qq: np.ndarray, vv: np.ndarray) -> float:
         z = state(w, data, qq, vv)
         ref = np.array([z[0], 0.0, speed_ref(t), 0.0])
-        return float(-(gain @ (z - ref))[0])
+        if motor is None:
+            return float(-(gain @ (z - ref))[0])
+        return float(-(gain @ np.append(z - ref, current))[0])
 
     def f(t: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
-        return accelerations(w, qq, vv, torque(t, qq, vv))
+        return accelerations(w, qq, vv, feedback(t, qq, vv) if motor is None else applied)
 
     n = int(round(duration / dt))
-    ts, zs, drift = [0.0], [state(w, data, q, v)], 0.0
+    ts, drift = [0.0], 0.0
+    zs = [np.append(state(w, data, q, v), current) if motor else state(w, data, q, v)]
     for k in range(n):
         t = k * dt
+        if motor is not None:
+            u = float(np.clip(feedback(t, q, v), -motor.voltage, motor.voltage))
+            nk, tau_e = motor.gear * motor.constant, motor.inductance / motor.resistance
+            i_ss = (u - nk * float(np.mean(v[idx]))) / motor.resistance
+            decay = np.exp(-dt / tau_e)
+            applied = nk * (i_ss + (current - i_ss) * (1 - decay) * tau_e / dt)
+            current = i_ss + (current - i_ss) * decay
         q, v = rk4_step(model, f, t, q, v, dt)
         pin.forwardKinematics(model, data, q)
         drift = max(drift, max(abs(data.oMi[j].translation[2] - w.radius) for j in w.wheels))
         ts.append(t + dt)
-        zs.append(state(w, data, q, v))
+        zs.append(np.append(state(w, data, q, v), current) if motor else state(w, data, q, v))
     return np.array(ts), np.array(zs), drift
