@@ -169,3 +169,25 @@ def test_the_motor_rows_follow_their_criteria(quick):
     assert verdict(dataclasses.replace(quick, motor_run=(t, fallen, u)),
                    "recovers the balance") == "partly"
     assert np.abs(u).max() <= quick.motor.voltage
+
+
+def test_the_zmp_row_is_the_full_models_and_can_flip(quick):
+    """The LIPM row is no longer circular: the full model carries out the plan and its ZMP
+    (with the swing leg's momentum) is compared with the stance wheel's contact region."""
+    import dataclasses
+
+    def verdict(results):
+        return next(f for f in seed002.findings(results) if "pendulum keeps" in f.claim).verdict
+
+    mw = quick.walk_multibody
+    assert mw.com_error < 1e-9
+    assert mw.valid.sum() > 0.8 * len(mw.valid)
+    assert verdict(quick) == "disagree"  # 29 mm along x, the wheel gap across
+    on = dataclasses.replace(mw, zmp=mw.support.copy())
+    assert verdict(dataclasses.replace(quick, walk_multibody=on)) == "agree"
+    sagittal = mw.support.copy()
+    sagittal[:, 1] = mw.zmp[:, 1]  # on the contact along x only
+    assert verdict(dataclasses.replace(quick, walk_multibody=dataclasses.replace(
+        mw, zmp=sagittal))) == "partly"
+    anim = seed002.STUDY.animation(quick)
+    assert anim.robot == "ostrich" and anim.q.shape == mw.q.shape

@@ -43,6 +43,27 @@ def test_zmp_of_a_static_pose_is_the_com_projection():
     assert np.allclose(p, com[:2], atol=1e-9)
 
 
+def test_multibody_zmp_is_the_zmp_of_the_contact_forces():
+    """Any motion: the ZMP from the centroidal momentum rate equals the one from the ground
+    forces that cause it (the ostrich on its wheel contacts, driven by arbitrary torques)."""
+    m = mech("ostrich")
+    feet = ["left_foot_E", "right_foot_E"]
+    q = m.q0
+    pts = np.array([kin.foot_position(m, q, f) for f in feet])
+    rng = np.random.default_rng(3)
+    z = np.zeros(m.nv)
+    for _ in range(3):
+        tau = rng.uniform(-0.3, 0.3, m.n_act)
+        fwd = dyn.forward_dynamics(m, q, z, tau, contacts=feet)
+        expected = analysis.zmp(pts, fwd.contact_forces, height=pts[0, 2])
+        got = analysis.multibody_zmp(m, q, z, fwd.a, height=pts[0, 2])
+        assert got[0] == pytest.approx(expected, abs=1e-9)
+    with pytest.raises(InvalidInput, match="pull"):  # free fall faster than gravity
+        analysis.multibody_zmp(m, q, z, np.r_[0, 0, -20.0, np.zeros(m.nv - 3)])
+    with pytest.raises(InvalidInput, match="expected"):
+        analysis.multibody_zmp(m, q[:-1], z, z)
+
+
 def test_lipm_walk_keeps_the_zmp_on_the_support_foot():
     walk = analysis.lipm_walk(step_length=0.15, step_time=0.5, com_height=0.35, steps=4)
     feet = walk.feet[walk.step]

@@ -3,7 +3,7 @@
 from pinleg.analysis.maps import DesignMap, design_map, force_polytope, plot_map
 from pinleg.analysis.run import GaitResult, Peak, energy_index, run_gait
 from pinleg.analysis.sweep import sweep
-from pinleg.analysis.zmp import LipmWalk, lipm_walk, zmp
+from pinleg.analysis.zmp import LipmWalk, lipm_walk, multibody_zmp, zmp
 
 __all__ = [
     "DesignMap",
@@ -14,6 +14,7 @@ __all__ = [
     "energy_index",
     "force_polytope",
     "lipm_walk",
+    "multibody_zmp",
     "plot_map",
     "run_gait",
     "sweep",

@@ -14,8 +14,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 from pinleg.exceptions import InvalidInput
+from pinleg.model.mechanism import Mechanism
 
 
 def zmp(points: np.ndarray, forces: np.ndarray, height: float = 0.0) -> np.ndarray:
@@ -39,6 +41,53 @@ def zmp(points: np.ndarray, forces: np.ndarray, height: float = 0.0) -> np.ndarr
         raise InvalidInput("zmp", f"the ground must push up (F_z = {fz:.3g} N)")
     tau = np.cross(p, f).sum(axis=0)
     return np.array([-tau[1] / fz, tau[0] / fz])
+
+
+def multibody_zmp(mech: Mechanism, q: np.ndarray, v: np.ndarray, a: np.ndarray,
+                  height: float = 0.0) -> np.ndarray:
+    """Zero-moment point of a whole model's motion on a flat ground, whatever its contacts.
+
+    The ground must supply the wrench that changes the centroidal momentum against gravity:
+    ``F = ṗ − m g`` and, about the centre of mass ``c``, ``τ = L̇_c`` (Pinocchio's
+    ``computeCentroidalMomentumTimeVariation``; loop-closure forces are internal and drop
+    out). Its moment vanishes about ``p_x = c_x − (τ_y + (c_z − h) F_x)/F_z`` and
+    ``p_y = c_y + (τ_x − (c_z − h) F_y)/F_z``.
+
+    Args:
+        mech: The mechanism (a floating base: the ground wrench is what moves it).
+        q: Configurations, shape ``(N, nq)``.
+        v: Velocities, shape ``(N, nv)`` [m/s, rad/s].
+        a: Accelerations, shape ``(N, nv)``.
+        height: Ground height [m].
+
+    Returns:
+        ``(p_x, p_y)`` per sample [m], shape ``(N, 2)``.
+
+    Raises:
+        InvalidInput: Shapes that do not match the model, or a sample where the ground
+            would have to pull (``F_z ≤ 0``).
+    """
+    q, v, a = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, v, a))
+    model = mech.model
+    if q.shape[1] != model.nq or v.shape != a.shape or v.shape[1] != model.nv or \
+            len(q) != len(v):
+        raise InvalidInput("multibody_zmp", f"expected (N, {model.nq}), (N, {model.nv}) "
+                           f"twice, got {q.shape}, {v.shape}, {a.shape}")
+    data = model.createData()
+    mass = pin.computeTotalMass(model)
+    out = np.empty((len(q), 2))
+    for i in range(len(q)):
+        pin.computeCentroidalMomentumTimeVariation(model, data, q[i], v[i], a[i])
+        force = data.dhg.linear - mass * model.gravity.linear
+        tau = data.dhg.angular
+        c = data.com[0]
+        if not force[2] > 0:
+            raise InvalidInput("multibody_zmp", f"sample {i}: the ground would have to pull "
+                               f"(F_z = {force[2]:.3g} N)")
+        arm = c[2] - height
+        out[i] = (c[0] - (tau[1] + arm * force[0]) / force[2],
+                  c[1] + (tau[0] - arm * force[1]) / force[2])
+    return out
 
 
 @dataclass(frozen=True)

@@ -42,7 +42,7 @@ from pinleg.model.mechanism import Mechanism
 from pinleg.model.registry import parameters
 from pinleg.references import fivebar
 from pinleg.studies import wheeled
-from pinleg.studies.base import Study, describe
+from pinleg.studies.base import Animation, Study, describe
 from pinleg.studies.findings import (
     Finding,
     count_verdict,
@@ -76,6 +76,11 @@ class Settings:
         run_step, run_lift, run_period, run_samples: The running gait of the kinetostatics
             (step [m], lift [m], period [s], samples per cycle).
         lipm_step, lipm_time: Step length [m] and step time [s] of the LIPM walk.
+        lipm_lift: Swing wheel's lift in that walk [m].
+        lipm_samples: Samples per step of that walk.
+        contact_patch: Half the length of a wheel's contact patch along the tread [m] (a
+            pinleg assumption for a small rubber tyre): with the wheel's half width, the
+            support region of a stance wheel about its contact point.
         motor_inductance: The wheel motor's inductance [H] (the seed's table gives none: a
             pinleg assumption, of the order of a gimbal motor's).
         current_weight: LQR weight on the current, ``q₃₃`` [1/A²].
@@ -97,6 +102,9 @@ class Settings:
     run_samples: int = 120
     lipm_step: float = 0.15
     lipm_time: float = 0.5
+    lipm_lift: float = 0.03
+    lipm_samples: int = 50
+    contact_patch: float = 0.005
     motor_inductance: float = 2e-3
     current_weight: float = 0.01
     voltage_weight: float = 0.1
@@ -104,7 +112,7 @@ class Settings:
     @classmethod
     def quick(cls) -> Settings:
         """A coarse version for tests."""
-        return cls(grid=15, run_samples=40)
+        return cls(grid=15, run_samples=40, lipm_samples=20)
 
 
 
@@ -124,6 +132,91 @@ def _pivots(leg: Mechanism, q: np.ndarray) -> tuple[np.ndarray, ...]:
     o, a, d = (data.oMi[leg.model.getJointId(n)].translation for n in
                ("crank_O", "knee_A", "crank_D"))
     return o.copy(), a.copy(), b.copy(), d.copy()
+
+
+@dataclass(frozen=True)
+class MultibodyWalk:
+    """The LIPM walk carried out by the full ``ostrich`` model.
+
+    Attributes:
+        t: Sample times [s], shape ``(N,)``.
+        q: Configurations: the CoM on the plan, the stance wheel on its support point, the
+            swing wheel on a cycloid, the body upright, shape ``(N, nq)``.
+        zmp: The full model's ZMP (:func:`pinleg.analysis.zmp.multibody_zmp`) [m],
+            shape ``(N, 2)``.
+        support: The stance wheel's contact point [m], shape ``(N, 2)``.
+        valid: Samples away from the support switches, where finite differences in time
+            are smooth (the ZMP jumps at a switch), shape ``(N,)``.
+        com_error: Largest distance of the model's CoM from the plan [m].
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    zmp: np.ndarray
+    support: np.ndarray
+    valid: np.ndarray
+    com_error: float
+
+
+def multibody_walk(walk: LipmWalk, lift: float, com_height: float) -> MultibodyWalk:
+    """Carry out a planned LIPM walk with the whole ``ostrich`` model and take its ZMP.
+
+    At every sample the base is moved so that the model's centre of mass sits on the plan
+    (x from the LIPM, z at ``com_height`` above the ground, y and the body's attitude as in
+    the reference posture), with the stance wheel's axle above its support point and the
+    swing wheel on a cycloid (``lift`` [m] high) from the previous support to the next; the
+    legs reach them by :func:`pinleg.kinematics.inverse_kinematics`. Velocities and
+    accelerations are central differences in time on the configuration manifold.
+    """
+    rob = load("ostrich")
+    r_w = parameters(ROBOT)["ost_r_wheel"]
+    feet = rob.feet  # left first: the left wheel stands on the even steps
+    pin.framesForwardKinematics(rob.model, rob.data, rob.q0)
+    side_y = [rob.data.oMf[rob.model.getFrameId(f)].translation[1] for f in feet]
+    dt = float(walk.t[1] - walk.t[0])
+    step_len = float(walk.feet[1] - walk.feet[0])
+    q = rob.q0.copy()  # stood on the ground, its CoM over the plan's start
+    c0 = pin.centerOfMass(rob.model, rob.data, q)
+    q[:3] += [walk.com[0] - c0[0], 0.0, com_height - c0[2]]
+    qs, support, com_err = [], [], 0.0
+    n_per = int(np.sum(walk.step == 0))
+    for i, (x_c, k) in enumerate(zip(walk.com, walk.step, strict=True)):
+        tau = (i % n_per) / n_per  # phase within the step
+        stance, swing = k % 2, 1 - k % 2
+        x0, x1 = walk.feet[k] - step_len, walk.feet[k] + step_len
+        s_ = tau - np.sin(2 * np.pi * tau) / (2 * np.pi)
+        targets = {
+            feet[stance]: np.array([walk.feet[k], side_y[stance], r_w]),
+            feet[swing]: np.array([x0 + (x1 - x0) * s_, side_y[swing],
+                                   r_w + lift * (1 - np.cos(2 * np.pi * tau)) / 2]),
+        }
+        for _ in range(30):  # move the base until the CoM is on the plan
+            q = kin.inverse_kinematics(rob, targets, q_guess=q).q
+            c = pin.centerOfMass(rob.model, rob.data, q)
+            err = np.array([x_c - c[0], 0.0, com_height - c[2]])
+            if np.abs(err).max() < 1e-10:
+                break
+            q[:3] += err
+        com_err = max(com_err, float(np.abs(err).max()))
+        qs.append(q.copy())
+        support.append((walk.feet[k], side_y[stance]))
+    qa = np.array(qs)
+    n = len(qa)
+    v = np.zeros((n, rob.nv))
+    a = np.zeros((n, rob.nv))
+    for i in range(1, n - 1):
+        back = pin.difference(rob.model, qa[i - 1], qa[i])
+        ahead = pin.difference(rob.model, qa[i], qa[i + 1])
+        v[i], a[i] = (back + ahead) / (2 * dt), (ahead - back) / dt**2
+    valid = np.zeros(n, bool)
+    valid[1:-1] = True
+    switch = np.flatnonzero(np.diff(walk.step)) + 1  # first sample of each new step
+    for j in switch:
+        valid[max(0, j - 1): j + 2] = False
+    zmp_all = np.full((n, 2), np.nan)
+    zmp_all[valid] = analysis.multibody_zmp(rob, qa[valid], v[valid], a[valid])
+    return MultibodyWalk(t=walk.t, q=qa, zmp=zmp_all, support=np.array(support),
+                         valid=valid, com_error=com_err)
 
 
 def seed_motor(inductance: float) -> WheelMotor:
@@ -196,6 +289,7 @@ class Seed002Results:
         run_tau: Crank torques along the run [N·m], shape ``(N, 2)``.
         lipm: The planned LIPM walk.
         lipm_com_height: Its CoM height (the robot's, at the reference posture) [m].
+        walk_multibody: The same walk carried out by the full model, with its ZMP.
         run_sizing: The actuator sizing of the running gait
             (:func:`pinleg.analysis.sizing.size_actuators`).
         motor: The seed's wheel motor as one DC motor (:func:`seed_motor`), or None.
@@ -236,6 +330,7 @@ class Seed002Results:
     eigs_motor: dict = field(default_factory=dict)
     eigs_seed_state: dict = field(default_factory=dict)
     motor_run: tuple = ()
+    walk_multibody: MultibodyWalk | None = None
     findings: list[Finding] = field(default_factory=list)
 
 
@@ -330,7 +425,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
     pin.framesForwardKinematics(rob.model, rob.data, rob.q0)
     feet_z = min(rob.data.oMf[rob.model.getFrameId(f)].translation[2] for f in rob.feet)
     z_c = float(pin.centerOfMass(rob.model, rob.data, rob.q0)[2] - feet_z + p["ost_r_wheel"])
-    walk = lipm_walk(s.lipm_step, s.lipm_time, z_c, steps=4)
+    walk = lipm_walk(s.lipm_step, s.lipm_time, z_c, steps=4, samples_per_step=s.lipm_samples)
     out = Seed002Results(
         settings=s,
         alpha=p["ost_alpha0"] + da,
@@ -361,6 +456,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         eigs_motor=eigs_motor,
         eigs_seed_state=eigs_seed,
         motor_run=(t5, z5, volts),
+        walk_multibody=multibody_walk(walk, s.lipm_lift, z_c),
     )
     return Seed002Results(**{**out.__dict__, "findings": findings(out)})
 
@@ -484,24 +580,47 @@ def findings(r: Seed002Results) -> list[Finding]:
             "masses are pinleg's own.",
         )
     )
-    w = r.lipm
-    err = float(np.abs(w.zmp - w.feet[w.step]).max())
-    rows.append(
-        Finding(
-            claim="A walk planned with the linear inverted pendulum keeps its ZMP inside the support",
-            measured=f"4 steps of {1e3 * s.lipm_step:.0f} mm in {s.lipm_time:g} s at the robot's CoM "
-            f"height {1e3 * r.lipm_com_height:.0f} mm: the ZMP from the pendulum's dynamics is "
-            f"within {err:.1e} m of the support wheel throughout",
-            verdict="agree" if err < 1e-9 else "disagree",
-            why="each step starts at the symmetric orbit's speed S/(2T_c) coth(T/(2T_c)), so the "
-            "CoM passes over the support point and hands over to the next with the same speed.",
-        )
-    )
+    if r.walk_multibody is not None:
+        rows.append(_zmp_row(r))
     if r.run_sizing is not None:
         rows.append(_servos(r))
     if r.motor is not None:
         rows += _motor_rows(r)
     return rows
+
+
+def _zmp_row(r: Seed002Results) -> Finding:
+    """The LIPM walk's ZMP on the full model against the stance wheel's support region."""
+    s, mw = r.settings, r.walk_multibody
+    assert mw is not None
+    half_width = parameters(ROBOT)["ost_w_wheel"] / 2
+    dev = np.abs(mw.zmp[mw.valid] - mw.support[mw.valid])
+    inside = [bool(np.all(dev[:, 0] <= s.contact_patch)), bool(np.all(dev[:, 1] <= half_width))]
+    lipm_gap = float(np.abs(r.lipm.zmp - r.lipm.feet[r.lipm.step]).max())
+    return Finding(
+        claim="A walk planned with the linear inverted pendulum keeps the ZMP in the support "
+              "(single support: the stance wheel's contact)",
+        measured=f"Criterion: the full multibody model's ZMP (from its centroidal momentum "
+                 f"rate) carrying out the plan (4 steps of {1e3 * s.lipm_step:.0f} mm in "
+                 f"{s.lipm_time:g} s, CoM {1e3 * r.lipm_com_height:.0f} mm high, swing lift "
+                 f"{1e3 * s.lipm_lift:.0f} mm) stays within the stance wheel's contact region "
+                 f"(±{1e3 * s.contact_patch:g} mm along the tread, ±{1e3 * half_width:g} mm "
+                 f"across) at every sample away from the support switches (sagittal and "
+                 f"lateral: agree; one: partly). The ZMP leaves the contact point by up to "
+                 f"{1e3 * dev[:, 0].max():.1f} mm along x and {1e3 * dev[:, 1].max():.1f} mm "
+                 f"along y; the model's CoM follows the plan to {mw.com_error:.1e} m (the "
+                 f"pendulum's own ZMP is its support to {lipm_gap:.1e} m, by construction)",
+        verdict=count_verdict(inside),
+        why=("the pendulum is a point mass: holding the whole model's CoM on its path while "
+             "the swing wheel accelerates forward near the ground makes the body accelerate "
+             "back higher up, and that change of centroidal angular momentum moves the ZMP "
+             "along x beyond the contact patch" if not inside[0] else
+             "along x the swing's change of centroidal angular momentum, which the point "
+             "mass has not, moves the ZMP less than the contact patch")
+            + ("; across, the plan is sagittal and the planar legs cannot sway the body over "
+               "the stance wheel, so the ZMP stays between the wheels and the robot would "
+               "tip sideways in single support" if not inside[1] else ""),
+    )
 
 
 def _motor_rows(r: Seed002Results) -> list[Finding]:
@@ -697,11 +816,14 @@ def write(r: Seed002Results, out: Path) -> list[Path]:
     ax[0].legend()
     ax[0].set_title("kinetostatics along a running gait")
     ax[1].plot(r.lipm.t, r.lipm.com, label="CoM x")
-    ax[1].step(r.lipm.t, r.lipm.feet[r.lipm.step], where="post", label="support / ZMP")
+    ax[1].step(r.lipm.t, r.lipm.feet[r.lipm.step], where="post", label="support (LIPM ZMP)")
+    if r.walk_multibody is not None:
+        ax[1].plot(r.lipm.t, r.walk_multibody.zmp[:, 0], ".", ms=3,
+                   label="full model's ZMP")
     ax[1].set_xlabel("t [s]")
     ax[1].set_ylabel("x [m]")
     ax[1].legend()
-    ax[1].set_title("LIPM walk")
+    ax[1].set_title("LIPM walk carried out by the full model")
     save_figure(fig, out / "kinetostatics_lipm.png", files)
     arrays = dict(
         alpha=r.alpha,
@@ -714,6 +836,16 @@ def write(r: Seed002Results, out: Path) -> list[Path]:
     return save_results(out, "seed002", arrays, r.findings, files)
 
 
+def animation(r: Seed002Results) -> Animation | None:
+    """The full model carrying out the LIPM walk (the stance wheel marked)."""
+    mw = r.walk_multibody
+    if mw is None:
+        return None
+    feet = load("ostrich").feet
+    stance = {f: np.array([k % 2 == i for k in r.lipm.step]) for i, f in enumerate(feet)}
+    return Animation(robot="ostrich", q=mw.q, dt=float(mw.t[1] - mw.t[0]), stance=stance)
+
+
 STUDY = Study(
     "seed002",
     "002",
@@ -723,4 +855,5 @@ STUDY = Study(
     run=run,
     write=write,
     findings=lambda r: r.findings,
+    animation=animation,
 )

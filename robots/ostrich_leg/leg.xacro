@@ -54,7 +54,7 @@
       </inertial>
       <visual>
         <origin xyz="0 0 0" rpy="${pi/2} 0 0"/>
-        <geometry><cylinder radius="${ost_r_wheel}" length="0.02"/></geometry>
+        <geometry><cylinder radius="${ost_r_wheel}" length="${ost_w_wheel}"/></geometry>
         <material name="dark"/>
       </visual>
     </link>

@@ -17,6 +17,7 @@
   <xacro:property name="ost_m_CB" value="0.08"/>     <!-- [kg] link C-B -->
   <xacro:property name="ost_m_wheel" value="0.20"/>  <!-- [kg] wheel at E -->
   <xacro:property name="ost_r_wheel" value="0.05"/>  <!-- [m] wheel radius -->
+  <xacro:property name="ost_w_wheel" value="0.02"/>  <!-- [m] wheel width (its contact line across the tread) -->
   <xacro:property name="ost_r_rod" value="0.008"/>   <!-- [m] link radius (inertia, visuals) -->
   <xacro:property name="ost_m_hip" value="0.30"/>    <!-- [kg] hip plate with both servos -->
   <xacro:property name="ost_crank_effort" value="1.0"/>  <!-- [N·m] servo stall torque -->
