@@ -242,3 +242,29 @@ def test_energy_index_on_a_hand_checkable_case():
     power[:, 0] = -50.0
     assert energy_index(res, mass=100.0, variant="positive") == 0.0
     assert energy_index(res, mass=100.0, variant="absolute", g=10.0) == pytest.approx(0.8)
+
+
+def test_a_blended_path_is_c2_and_tends_to_the_sharp_one():
+    """LegGait.blend: p, ṗ, p̈ continuous through the joins (finite differences agree with
+    the returned derivatives), the velocity jump spread into a 2 Δv / b peak, and the sharp
+    path recovered as the blend vanishes."""
+    import dataclasses
+
+    sharp = gait.LegGait(1.0, 2 / 3, (0.2, 0.0), 0.05, (0.0, 0.0, -0.4), swing_xy="linear",
+                         swing_z="sine", swing_frame="hip")
+    t = np.linspace(0.0, 1.0, 4001)
+    dt = t[1] - t[0]
+    for b in (0.02, 0.1, 0.3):
+        g = dataclasses.replace(sharp, blend=b).sample(t)
+        fd_v = (g.p[2:] - g.p[:-2]) / (2 * dt)
+        fd_a = (g.pd[2:] - g.pd[:-2]) / (2 * dt)
+        assert np.abs(fd_v - g.pd[1:-1]).max() < 2e-3 * np.abs(g.pd).max()
+        assert np.abs(fd_a - g.pdd[1:-1]).max() < 2e-2 * np.abs(g.pdd).max()
+        assert np.abs(np.diff(g.pdd, axis=0)).max() < 0.05 * np.abs(g.pdd).max()  # no jumps
+        assert np.abs(g.pdd[:, 0]).max() == pytest.approx(2 * 0.9 / b, rel=1e-3)
+    fine = dataclasses.replace(sharp, blend=1e-4).sample(t[1:-1:7])
+    ref = sharp.sample(t[1:-1:7])
+    assert np.abs(fine.p - ref.p).max() < 1e-4
+    for bad in (-0.1, 0.34, np.nan):
+        with pytest.raises(InvalidInput, match="blend"):
+            dataclasses.replace(sharp, blend=bad)

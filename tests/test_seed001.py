@@ -75,3 +75,34 @@ def test_the_lift_bounds_are_reached_and_decide_their_rows():
     assert np.abs(np.gradient(np.gradient(zc, t), t)).max() >= a_min
     assert seed001._bound_row("x", 204.0, 300.0, "mm/s", "how").verdict == "disagree"
     assert seed001._bound_row("x", 400.0, 300.0, "mm/s", "how").verdict == "agree"
+
+
+def test_the_acceleration_rows_come_from_the_blended_cycles(quick):
+    """Issue 14: the phase changes blended (C²), the paper's accelerations compared on them;
+    the rows flip when the peaks move past the paper's values."""
+    import dataclasses
+
+    def verdict(results, key):
+        return next(f for f in seed001.findings(results) if key in f.claim).verdict
+
+    bl = quick.blended
+    assert sorted(bl) == list(quick.settings.blends)
+    # 2 Δv / blend: the x-speed jumps from −S_L/(2/3 s) to S_L/(1/3 s) at B
+    s = quick.settings
+    dv = s.step_length / (s.t_D - s.t_B) + s.step_length / (1 - (s.t_D - s.t_B))
+    for b, peaks in bl.items():
+        assert peaks["a_FX"] == pytest.approx(2 * dv / b, rel=1e-3)
+    assert verdict(quick, "a_FX =") == "agree"  # a blend near 270 ms gives 6669 mm/s²
+    assert verdict(quick, "a_FZ =") == "disagree"  # below any 50 mm lift's least peak
+    assert verdict(quick, "one trajectory") == "disagree"
+    scaled = {b: {k: (10 * v if k.startswith("a_") else v) for k, v in p.items()}
+              for b, p in bl.items()}
+    assert verdict(dataclasses.replace(quick, blended=scaled), "a_FX =") == "disagree"
+    same = {b: {**p, "a_FZ": p["a_FX"] * 2044 / 6669} for b, p in bl.items()}
+    assert verdict(dataclasses.replace(quick, blended=same), "one trajectory") == "agree"
+    # τ1: the static load at the stroke ends is the issue's 0.431 N·m (Table 3's masses)
+    assert np.abs(quick.static_tau1).max() == pytest.approx(0.431, abs=0.005)
+    hi = {b: {**p, "tau1": 2.0} for b, p in bl.items()}
+    assert verdict(quick, "τ1,max") == "agree"
+    assert verdict(dataclasses.replace(quick, blended=hi), "τ1,max") == "disagree"
+    assert seed001.STUDY.animation(quick).robot == "demirel_leg"

@@ -14,6 +14,14 @@ continuous through both. ``swing_frame="hip"`` applies it relative to the hip in
 foot then stops relative to the hip at the end of the swing and jumps to the body's velocity
 at touchdown (and back at lift-off), which the actuators must deliver as impulses
 (``GaitResult.join_impulses``).
+
+``blend`` rounds those corners: the path becomes the sharp one averaged over a sliding
+window of ``blend`` seconds with the raised-cosine weight ``K(s) = (1 + cos 2πs/b)/b``
+(``p = K ∗ p_sharp``, ``ṗ = K ∗ ṗ_sharp``, ``p̈ = K′ ∗ ṗ_sharp``, by Gauss-Legendre
+quadrature split at the joins, exact for the smooth pieces). ``K`` is continuous, so the
+velocity and the acceleration are continuous through the joins (C²) and the velocity jump
+``Δv`` becomes an acceleration peak of about ``2 Δv / b``; ``blend → 0`` is the sharp path,
+its limit.
 """
 
 from __future__ import annotations
@@ -48,6 +56,10 @@ class FootSamples:
     phase: np.ndarray
 
 
+#: Gauss-Legendre nodes per side of a join in a blended path's window.
+_BLEND_NODES = 24
+
+
 @dataclass(frozen=True)
 class LegGait:
     """One leg's periodic foot path in the hip frame.
@@ -64,6 +76,7 @@ class LegGait:
         swing_z: Lift profile (``"cycloidal"``, ``"sine"``).
         swing_frame: ``"ground"`` (the swing curve over the ground: no velocity jumps) or
             ``"hip"`` (relative to the hip: jumps at touchdown and lift-off).
+        blend: Width of the corner blend [s] (0: sharp), below the swing and stance times.
     """
 
     period: float
@@ -75,6 +88,7 @@ class LegGait:
     swing_xy: str = "parabolic"
     swing_z: str = "cycloidal"
     swing_frame: str = "ground"
+    blend: float = 0.0
 
     def __post_init__(self) -> None:
         if not self.period > 0 or not 0 < self.duty < 1 or self.lift < 0:
@@ -90,6 +104,10 @@ class LegGait:
         if self.swing_frame not in ("ground", "hip"):
             raise InvalidInput("LegGait", f"swing_frame 'ground' or 'hip', got "
                                           f"{self.swing_frame!r}")
+        shortest = min(self.duty, 1.0 - self.duty) * self.period
+        if not (np.isfinite(self.blend) and 0.0 <= self.blend < shortest):
+            raise InvalidInput("LegGait", f"blend {self.blend} s: need 0 ≤ blend < "
+                                          f"{shortest:.4g} s (the shorter phase)")
 
     @property
     def body_velocity(self) -> np.ndarray:
@@ -104,6 +122,39 @@ class LegGait:
     def sample(self, t: np.ndarray) -> FootSamples:
         """Foot position, velocity and acceleration at times ``t`` [s]."""
         t = np.asarray(t, dtype=float)
+        if self.blend == 0.0:
+            return self._sharp(t)
+        return self._blended(t)
+
+    def _blended(self, t: np.ndarray) -> FootSamples:
+        """The sharp path under the raised-cosine window (see the module)."""
+        b, period = self.blend, self.period
+        nodes, weights = np.polynomial.legendre.leggauss(_BLEND_NODES)
+        # the join (lift-off or touchdown) inside each window [t − b/2, t + b/2], if any:
+        # the window is shorter than either phase, so it holds at most one
+        joins = np.array([0.0, 1.0 - self.duty])
+        lag = np.mod(t[:, None] / period + self.offset - joins[None, :] + 0.5, 1.0) - 0.5
+        near = np.abs(lag * period).min(axis=1)
+        which = np.abs(lag * period).argmin(axis=1)
+        cut = np.where(near < b / 2, lag[np.arange(len(t)), which] * period, 0.0)
+        # s runs over [−b/2, b/2], split at s = cut (where t − s is the join)
+        p, pd, pdd = (np.zeros((len(t), 3)) for _ in range(3))
+        for lo, hi in ((np.full(len(t), -b / 2), cut), (cut, np.full(len(t), b / 2))):
+            half, mid = (hi - lo) / 2, (hi + lo) / 2
+            s_ = mid[:, None] + half[:, None] * nodes[None, :]  # (N, n)
+            w = half[:, None] * weights[None, :]
+            sharp = self._sharp((t[:, None] - s_).ravel())
+            k = (1 + np.cos(2 * np.pi * s_ / b)) / b
+            dk = -2 * np.pi / b**2 * np.sin(2 * np.pi * s_ / b)
+            ps, vs = sharp.p.reshape(*s_.shape, 3), sharp.pd.reshape(*s_.shape, 3)
+            p += np.einsum("nk,nkd->nd", w * k, ps)
+            pd += np.einsum("nk,nkd->nd", w * k, vs)
+            pdd += np.einsum("nk,nkd->nd", w * dk, vs)
+        base = self._sharp(t)
+        return FootSamples(t=t, p=p, pd=pd, pdd=pdd, stance=base.stance, phase=base.phase)
+
+    def _sharp(self, t: np.ndarray) -> FootSamples:
+        """The path with its corners (the swing and stance curves as they are)."""
         phase = np.mod(t / self.period + self.offset, 1.0)
         ts = (1.0 - self.duty) * self.period  # swing time
         tst = self.duty * self.period  # stance time

@@ -12,11 +12,10 @@ Reproduces the paper's simulation on ``demirel_leg`` (Table 2 dimensions, Table 
    about 6 N against a 7.5 N leg mean no ground contact): ``τ1``, ``F_L``, the reactions of hip
    joints A and B and knee joint U1, the velocities and accelerations of the knee and foot
    platform centres;
-4. a findings table against the numbers the paper prints.
-
-The velocity jumps at B and D (constant-speed support meeting constant-speed swing) are
-impulsive in this model; the paper's finite accelerations there come from its CAD tool's
-smoothing, which it does not describe.
+4. the same cycle with its corners at B and D blended (``LegGait.blend``: C² through both,
+   over a swept blend time), whose finite accelerations the paper's can be compared with;
+   the sharp cycle, whose velocity jumps at B and D are impulsive, is their limit;
+5. a findings table against the numbers the paper prints.
 """
 
 from __future__ import annotations
@@ -29,9 +28,10 @@ import pinocchio as pin
 
 from pinleg import analysis, dynamics, gait
 from pinleg.model.loader import load
+from pinleg.model.mechanism import Mechanism
 from pinleg.model.registry import parameters
 from pinleg.references import demirel
-from pinleg.studies.base import Study, describe
+from pinleg.studies.base import Animation, Study, describe, gait_animation
 from pinleg.studies.findings import Finding, save_figure, save_results
 
 ROBOT = "demirel_leg"
@@ -67,6 +67,7 @@ class Settings:
         t_B: Time of point B (end of support) [s].
         t_D: Time of point D (end of swing) [s].
         samples: Samples per step.
+        blends: Corner blend times of the blended cycles [s] (each below the swing's 1/3 s).
     """
 
     step_length: float = 0.200
@@ -75,15 +76,16 @@ class Settings:
     t_B: float = 1.0 / 3.0
     t_D: float = 2.0 / 3.0
     samples: int = 300
+    blends: tuple[float, ...] = (0.02, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3)
 
     @classmethod
     def quick(cls) -> Settings:
         """Fewer samples, for tests."""
-        return cls(samples=90)
+        return cls(samples=90, blends=(0.05, 0.15, 0.3))
 
 
-def ovoid(s: Settings) -> gait.LegGait:
-    """The ovoid cycle as a leg gait; its phase 0 is B (lift-off)."""
+def ovoid(s: Settings, blend: float = 0.0) -> gait.LegGait:
+    """The ovoid cycle as a leg gait; its phase 0 is B (lift-off); ``blend`` [s] rounds B, D."""
     p = parameters(ROBOT)
     duty = 1.0 - (s.t_D - s.t_B) / s.period
     return gait.LegGait(
@@ -96,6 +98,7 @@ def ovoid(s: Settings) -> gait.LegGait:
         swing_xy="linear",
         swing_z="sine",
         swing_frame="hip",  # the paper's cycle is the foot relative to the hip (leg in the air)
+        blend=blend,
     )
 
 
@@ -115,6 +118,11 @@ class Seed001Results:
         jumps: Actuator impulses at B and D [N·m·s or N·s], shape ``(2, 3)``.
         support: Support-phase flag of each sample, shape ``(N,)``.
         eq23_error: Largest difference between pinleg's θ1, s and the paper's Eq. 2-3 [rad, m].
+        blended: ``{blend [s]: peaks}`` on the blended cycles: ``peaks`` maps ``"V_KX"``,
+            ``"a_FZ"``... (the paper's names) to the largest magnitude [m/s, m/s²] and
+            ``"tau1"`` to τ1's [N·m].
+        static_tau1: τ1 holding the leg still at B and at D (the stroke ends) [N·m], ``(2,)``.
+        cycle: The sharp cycle's gait result (for the animation).
         findings: The findings table.
     """
 
@@ -134,6 +142,9 @@ class Seed001Results:
     jumps: np.ndarray
     support: np.ndarray
     eq23_error: float
+    blended: dict[float, dict[str, float]] = field(default_factory=dict)
+    static_tau1: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    cycle: analysis.GaitResult | None = None
     findings: list[Finding] = field(default_factory=list)
 
 
@@ -162,27 +173,22 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
             abs(t1 - q_act[i, k1]),
             abs(demirel.eq3_stroke(p["dml_l1"], p["dml_l2"], -z, t1) - q_act[i, ks]),
         )
-    # reactions and platform kinematics, sample by sample
-    model, data = leg.model, leg.model.createData()
-    reactions = {name: np.empty((len(res.t), 3)) for name in JOINTS}
-    kv, ka, fv, fa = (np.empty((len(res.t), 3)) for _ in range(4))
-    fid_k, fid_f = model.getFrameId("knee"), model.getFrameId("foot_H")
-    assert res.v is not None and res.a is not None  # run_gait records the motion
-    for i in range(len(res.t)):
-        q, v, a = res.q[i], res.v[i], res.a[i]
-        ident = dynamics.inverse_dynamics(leg, q, v, a, joint_forces=True)
-        jf = ident.joint_forces
-        assert jf is not None  # requested
-        pin.forwardKinematics(model, data, q, v, a)
-        pin.updateFramePlacements(model, data)
-        for name, joint in JOINTS.items():
-            jid = model.getJointId(joint)
-            reactions[name][i] = data.oMi[jid].rotation @ jf[jid - 1][:3]
-        for fid, vel, acc in ((fid_k, kv, ka), (fid_f, fv, fa)):
-            vel[i] = pin.getFrameVelocity(model, data, fid, pin.LOCAL_WORLD_ALIGNED).linear
-            acc[i] = pin.getFrameClassicalAcceleration(
-                model, data, fid, pin.LOCAL_WORLD_ALIGNED
-            ).linear
+    reactions, kv, ka, fv, fa = _trace(leg, res)
+    blended = {}
+    for blend in s.blends:
+        cyc = analysis.run_gait(leg, ovoid(s, blend), stance_force=(0.0, 0.0, 0.0),
+                                samples=s.samples)
+        _, bkv, bka, bfv, bfa = _trace(leg, cyc, reactions=False)
+        blended[float(blend)] = {
+            **{f"{kind}_{body}{ax.upper()}": float(np.abs(arr[:, i]).max())
+               for kind, body, arr in (("V", "K", bkv), ("V", "F", bfv), ("a", "K", bka),
+                                       ("a", "F", bfa))
+               for i, ax in ((0, "x"), (2, "z"))},
+            "tau1": float(np.abs(cyc.tau_act[:, k1]).max()),
+        }
+    z = np.zeros(leg.nv)
+    ends = (res.q[0], res.q[int(np.argmax(res.stance))])  # B (lift-off) and D (touchdown)
+    static = np.array([dynamics.inverse_dynamics(leg, q, z, z).tau_act[k1] for q in ends])
     t = (res.t + s.t_B) % s.period  # the paper's clock: A at t = 0
     out = Seed001Results(
         settings=s,
@@ -201,8 +207,37 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         jumps=res.join_impulses,
         support=res.stance,
         eq23_error=err,
+        blended=blended,
+        static_tau1=static,
+        cycle=res,
     )
     return Seed001Results(**{**out.__dict__, "findings": findings(out)})
+
+
+def _trace(leg: Mechanism, res: analysis.GaitResult, reactions: bool = True
+           ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Joint reactions (if asked) and the knee's and foot platform's motion along a cycle."""
+    model, data = leg.model, leg.model.createData()
+    react = {name: np.empty((len(res.t), 3)) for name in JOINTS} if reactions else {}
+    kv, ka, fv, fa = (np.empty((len(res.t), 3)) for _ in range(4))
+    fid_k, fid_f = model.getFrameId("knee"), model.getFrameId("foot_H")
+    assert res.v is not None and res.a is not None  # run_gait records the motion
+    for i in range(len(res.t)):
+        q, v, a = res.q[i], res.v[i], res.a[i]
+        pin.forwardKinematics(model, data, q, v, a)
+        pin.updateFramePlacements(model, data)
+        if reactions:
+            jf = dynamics.inverse_dynamics(leg, q, v, a, joint_forces=True).joint_forces
+            assert jf is not None  # requested
+            for name, joint in JOINTS.items():
+                jid = model.getJointId(joint)
+                react[name][i] = data.oMi[jid].rotation @ jf[jid - 1][:3]
+        for fid, vel, acc in ((fid_k, kv, ka), (fid_f, fv, fa)):
+            vel[i] = pin.getFrameVelocity(model, data, fid, pin.LOCAL_WORLD_ALIGNED).linear
+            acc[i] = pin.getFrameClassicalAcceleration(
+                model, data, fid, pin.LOCAL_WORLD_ALIGNED
+            ).linear
+    return react, kv, ka, fv, fa
 
 
 def _row(
@@ -239,6 +274,103 @@ def _bound_row(claim: str, paper: float, bound: float, unit: str, how: str) -> F
         why="the printed value is possible" if possible else
             f"no trajectory with the paper's timing and size can have it: the paper's value is "
             f"{paper / bound:.2g} of the least possible (inconsistent with its own cycle)",
+    )
+
+
+def blend_for(blended: dict[float, dict[str, float]], key: str, value: float) -> float | None:
+    """The blend time [s] whose blended cycle peaks at ``value`` in ``key``.
+
+    By log-log interpolation over the swept blends (the peaks fall as the blend widens);
+    None when ``value`` lies outside the swept peaks.
+    """
+    b = np.array(sorted(blended))
+    peaks = np.array([blended[x][key] for x in b])
+    if len(b) < 2 or not (peaks.min() <= value <= peaks.max()):
+        return None
+    order = np.argsort(peaks)
+    return float(np.exp(np.interp(np.log(value), np.log(peaks[order]), np.log(b[order]))))
+
+
+def _blend_row(r: Seed001Results, key: str, label: str, jump: float) -> Finding:
+    """An acceleration the paper prints, against the blended cycles' peaks."""
+    paper = 1e-3 * PAPER[key]  # [m/s²]
+    bl = r.blended
+    b = blend_for(bl, key, paper)
+    span = sorted(bl)
+    peaks = ", ".join(f"{1e3 * x:.0f} ms: {1e3 * bl[x][key]:.4g}" for x in span)
+    if b is not None:
+        why = (f"the sharp cycle's velocity jumps at B and D (actuator impulses up to "
+               f"{jump:.3g} N·s or N·m·s) become finite peaks once blended, about "
+               f"2 Δv / blend; a blend of {1e3 * b:.0f} ms gives the paper's value, so its CAD "
+               "curve rounds the corners over about that time (the paper does not say)")
+    else:
+        lowest = min(bl[x][key] for x in span)
+        why = (f"no blend up to {1e3 * span[-1]:.0f} ms (almost the whole swing) brings the "
+               f"peak down to the paper's: the least is {1e3 * lowest:.4g} mm/s²"
+               if paper < lowest else
+               f"even the {1e3 * span[0]:.0f} ms blend peaks below the paper's value")
+    return Finding(
+        claim=f"{key} = {PAPER[key]:g} mm/s² ({label}), largest at the phase changes B and D",
+        measured=f"Criterion: some blend of the corners at B and D within "
+                 f"{1e3 * span[0]:.0f}-{1e3 * span[-1]:.0f} ms (C² cycles) peaks within 10 % "
+                 f"of the paper's value (the sharp cycle is their impulsive limit). Peaks in "
+                 f"mm/s² per blend: {peaks}",
+        verdict="agree" if b is not None else "disagree",
+        why=why,
+    )
+
+
+def _one_blend_row(r: Seed001Results, needed: dict[str, float | None]) -> Finding:
+    """Whether one blended cycle gives all the paper's accelerations."""
+    found = {k: v for k, v in needed.items() if v is not None}
+    one = len(found) == len(needed) and max(found.values()) <= 1.15 * min(found.values())
+    text = ", ".join(f"{k}: {1e3 * v:.0f} ms" if v is not None else f"{k}: none"
+                     for k, v in needed.items())
+    return Finding(
+        claim="The printed accelerations (a_KX, a_FX, a_FZ) come from one trajectory",
+        measured=f"Criterion: the blend times that reproduce each of them agree within 15 %. "
+                 f"The blends needed: {text}",
+        verdict="agree" if one else "disagree",
+        why="one rounding of the corners gives them all" if one else
+            "no single rounding of the corners gives the printed accelerations together"
+            + (" (a_FZ is below what any 50 mm lift in the swing needs, see its bound row)"
+               if needed.get("a_FZ") is None else ""),
+    )
+
+
+def peak_at(blended: dict[float, dict[str, float]], key: str, blend: float) -> float:
+    """``key``'s peak on a blend between the swept ones (log-log interpolation)."""
+    b = np.array(sorted(blended))
+    peaks = np.array([blended[x][key] for x in b])
+    return float(np.exp(np.interp(np.log(blend), np.log(b), np.log(peaks))))
+
+
+def _tau1_row(r: Seed001Results, sharp: float) -> Finding:
+    """τ1's peak: the paper's unit, the static load at the stroke ends, and the swing speed."""
+    paper = PAPER["tau1_max"]
+    bl = r.blended
+    span = sorted(bl)
+    peaks = [bl[b]["tau1"] for b in span]
+    static = float(np.abs(r.static_tau1).max())
+    close = [b for b in span if abs(bl[b]["tau1"] - paper) <= 0.1 * paper]
+    b_kx = blend_for(bl, "a_KX", 1e-3 * PAPER["a_KX"])
+    return Finding(
+        claim="τ1,max = 0.271 'N·mm' (actuator A torque)",
+        measured=f"Criterion: the paper's value read as N·m (as {paper:g} N·mm it would be "
+                 f"{1e-3 * paper / static:.1g} of the leg's static load) within 10 % of τ1's "
+                 f"peak on a blended cycle. Holding the leg still at the stroke ends B and D takes "
+                 f"{static:.3g} N·m with Table 3's masses; the peak is "
+                 f"{sharp:.3g} N·m on the sharp cycle (besides the impulses at B and D) and "
+                 + ", ".join(f"{p:.3g}" for p in peaks)
+                 + f" N·m with blends of {', '.join(f'{1e3 * b:.0f}' for b in span)} ms",
+        verdict="agree" if close else "disagree",
+        why=(f"the paper's value is below the static load at the stroke ends "
+             f"({static:.3g} N·m): its leg does not dwell there, as a rounded cycle does not; "
+             if paper < static else "")
+            + "τ1's peak is the thigh's swing acceleration at B, where the swing speed takes "
+              "over from the support's: the shorter the blend, the higher the peak"
+            + (f"; on the {1e3 * b_kx:.0f} ms blend that reproduces a_KX it is "
+               f"{peak_at(bl, 'tau1', b_kx):.3g} N·m" if b_kx is not None else ""),
     )
 
 
@@ -283,17 +415,7 @@ def findings(r: Seed001Results) -> list[Finding]:
             f"the {1e3 * s.step_height:.0f} mm lift in swing: 0.72 cannot be millimetres "
             "(a units or printing error in the paper).",
         ),
-        _row(
-            "τ1,max = 0.271 'N·mm' (actuator A torque)",
-            PAPER["tau1_max"],
-            tau1,
-            "N·m",
-            "the value matches once read as N·m.",
-            "the value here is in N·m: the leg's weight on a thigh lever of 140 mm needs tenths "
-            "of a newton-metre, so the paper's unit must be N·m, not N·mm; the remaining "
-            "difference comes from the trajectory timing (constant-speed support and swing "
-            "here, an unspecified CAD curve there).",
-        ),
+        _tau1_row(r, tau1),
         _row(
             "F_L,max = 2.6 N (linear actuator)",
             PAPER["FL_max_N"],
@@ -338,24 +460,13 @@ def findings(r: Seed001Results) -> list[Finding]:
                 "curve is not given.",
             )
         )
-    for key, arr, axis, label in (
-        ("a_KX", r.knee_a, 0, "knee x-acceleration"),
-        ("a_FX", r.foot_a, 0, "foot x-acceleration"),
-        ("a_FZ", r.foot_a, 2, "foot z-acceleration"),
-    ):
-        ours = 1e3 * float(np.abs(arr[:, axis]).max())
-        rows.append(
-            Finding(
-                claim=f"{key} = {PAPER[key]:g} mm/s² ({label}), largest at the phase changes B and D",
-                measured=f"{ours:.4g} mm/s² between the phase changes; at B and D the velocity "
-                f"jumps (actuator impulses up to {float(np.abs(r.jumps).max()):.3g} N·s or "
-                "N·m·s)",
-                verdict="partly",
-                why="the largest accelerations are at B and D in both: here they are impulsive "
-                "(the support and swing speeds meet without a blend), in the paper finite "
-                "(its CAD tool blends the corner in a way the paper does not give).",
-            )
-        )
+    jump = float(np.abs(r.jumps).max())
+    needed = {}
+    for key, label in (("a_KX", "knee x-acceleration"), ("a_FX", "foot x-acceleration"),
+                       ("a_FZ", "foot z-acceleration")):
+        rows.append(_blend_row(r, key, label, jump))
+        needed[key] = blend_for(r.blended, key, 1e-3 * PAPER[key])
+    rows.append(_one_blend_row(r, needed))
     swing = s.t_D - s.t_B
     v_min, a_min = lift_bounds(1e3 * s.step_height, swing)
     how = f"a {1e3 * s.step_height:.0f} mm lift and back in the {swing:.3g} s swing"
@@ -437,6 +548,24 @@ def write(r: Seed001Results, out: Path) -> list[Path]:
     for a in ax:
         a.set_xlabel("t [s]")
     save_figure(fig, out / "reactions_velocities.png", files)
+    if r.blended:  # the blended cycles' peaks against the paper's values
+        fig, ax = plt.subplots(1, 2, figsize=(11, 3.5))
+        span = np.array(sorted(r.blended))
+        for key, color in (("a_KX", "C0"), ("a_FX", "C1"), ("a_FZ", "C2")):
+            ax[0].loglog(1e3 * span, [1e3 * r.blended[b][key] for b in span], "o-",
+                         color=color, label=key)
+            ax[0].axhline(PAPER[key], color=color, ls="--", lw=0.8)
+        ax[0].set_xlabel("corner blend at B and D [ms]")
+        ax[0].set_ylabel("peak [mm/s²] (dashed: the paper)")
+        ax[0].legend()
+        ax[1].semilogx(1e3 * span, [r.blended[b]["tau1"] for b in span], "o-", label="τ1 peak")
+        ax[1].axhline(PAPER["tau1_max"], color="k", ls="--", lw=0.8, label="the paper (as N·m)")
+        ax[1].axhline(float(np.abs(r.static_tau1).max()), color="C3", ls=":", lw=0.8,
+                      label="static at the stroke ends")
+        ax[1].set_xlabel("corner blend at B and D [ms]")
+        ax[1].set_ylabel("[N·m]")
+        ax[1].legend(fontsize=7)
+        save_figure(fig, out / "blends.png", files)
     arrays = dict(
         t=r.t,
         theta1=r.theta1,
@@ -454,6 +583,11 @@ def write(r: Seed001Results, out: Path) -> list[Path]:
     return save_results(out, "seed001", arrays, r.findings, files)
 
 
+def animation(r: Seed001Results) -> Animation | None:
+    """One sharp ovoid cycle of the leg in the air, with its actuator forces."""
+    return None if r.cycle is None else gait_animation(ROBOT, r.cycle)
+
+
 STUDY = Study(
     "seed001",
     "001",
@@ -463,4 +597,5 @@ STUDY = Study(
     run=run,
     write=write,
     findings=lambda r: r.findings,
+    animation=animation,
 )
