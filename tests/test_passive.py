@@ -11,6 +11,7 @@ from helpers import sample_actuators
 import pinleg
 from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
+from pinleg.dynamics import simulation
 from pinleg.exceptions import DescriptionError, InvalidInput, UnknownName
 from pinleg.model.formats.urdf import load_urdf_text
 from pinleg.model.passive import JointElements, PassiveElements, spring_force
@@ -107,9 +108,10 @@ def test_coulomb_friction_decelerates_at_f_over_m():
     sliding = sim.v[:, 0] > 0.2
     expected = 1.0 - 3.0 / MASS * sim.t[sliding]
     assert np.abs(sim.v[sliding, 0] - expected).max() < 1e-7
-    # it comes to rest (creeps below v_s) instead of reversing
+    # it comes to rest (creeps below v_s) instead of reversing: the speed decays towards 0
+    # from above, within the integrator's absolute tolerance of it
     late = dyn.simulate(m, np.zeros(1), np.array([1.0]), 1.5, 0.5)
-    assert 0 <= late.v[-1, 0] < m.passive.friction_velocity
+    assert -simulation.ATOL <= late.v[-1, 0] < m.passive.friction_velocity
     assert late.energy_drift < 1e-7
 
 
