@@ -19,7 +19,7 @@ test: $(BIN)/.installed        ## install, then lint, type-check, test, and buil
 	$(BIN)/ruff check pinleg tests benchmarks docs/conf.py
 	$(BIN)/mypy
 	$(MAKE) docs
-	$(BIN)/python -m pytest -q -m "not slow" tests notebooks --nbmake
+	$(BIN)/python -m pytest -q -m "not slow" --durations=15 tests notebooks --nbmake
 
 docs: $(BIN)/.installed        ## the documentation site in docs/_build/html (warnings are errors)
 	rm -rf docs/_api
