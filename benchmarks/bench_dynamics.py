@@ -11,7 +11,10 @@ For the planar five-bar (``ostrich_leg``) and ``hybrid_quadruped_leg``:
 * loop-consistent motions from actuator trajectories (``motion_from_actuators``), batched and
   one sample at a time;
 * a forward step (``ForwardSolver.accelerations``, and the one-off ``forward_dynamics``
-  without reactions) against a bare ``pin.constraintDynamics`` call (target ≤ 2×).
+  without reactions) against a bare ``pin.constraintDynamics`` call (target ≤ 2×);
+* the loop blocks: ``hybrid_quadruped``'s trajectory inverse dynamics per sample with its
+  four leg blocks solved apart (the default) and as one dense block, against
+  ``hybrid_quadruped_leg``'s (issue 17's target: ≤ 5× the leg's: four legs and a body).
 
 Run ``python benchmarks/bench_dynamics.py`` (or ``make bench``). Figures, not tests.
 """
@@ -152,6 +155,42 @@ def bench(name: str, n_traj: int = 10_000) -> None:
     print(f"  trajectory inverse dynamics: {1 / t_traj:,.0f} samples/s")
 
 
+def bench_blocks(n: int = 2000, rounds: int = 5) -> None:
+    """The quadruped's trajectory inverse dynamics: leg blocks apart, one dense block, a leg."""
+    from pinleg.dynamics import trajectory
+
+    def motion(m: pinleg.Mechanism) -> tuple[np.ndarray, ...]:
+        q = np.tile(m.q0, (n, 1))
+        return q, np.zeros((n, m.nv)), np.zeros((n, m.nv))
+
+    quad, leg = pinleg.load("hybrid_quadruped"), pinleg.load("hybrid_quadruped_leg")
+    mq, ml = motion(quad), motion(leg)
+    split = trajectory.loop_blocks
+
+    def dense(mech, rows):
+        return [(np.arange(len(rows)), np.arange(len(mech.dependent_v)),
+                 np.arange(len(mech.independent_v)))]
+
+    times: dict[str, list[float]] = {"blocks": [], "dense": [], "leg": []}
+    for _ in range(rounds):  # interleaved, the minimum of each
+        for label, m, mo, blocks in (("blocks", quad, mq, split), ("dense", quad, mq, dense),
+                                     ("leg", leg, ml, split)):
+            trajectory.loop_blocks = blocks
+            t0 = time.perf_counter()
+            dyn.inverse_dynamics_trajectory(m, mo)
+            times[label].append((time.perf_counter() - t0) / n)
+    trajectory.loop_blocks = split
+    best = {k: min(v) for k, v in times.items()}
+    print(f"\nloop blocks, trajectory inverse dynamics per sample ({n} samples)")
+    print(f"  hybrid_quadruped, 4 leg blocks apart   {best['blocks'] * 1e6:8.2f} µs "
+          f"({best['blocks'] / best['leg']:.2f}x the leg's; target ≤ 5x)")
+    print(f"  hybrid_quadruped, one dense block      {best['dense'] * 1e6:8.2f} µs "
+          f"({best['dense'] / best['leg']:.2f}x the leg's)")
+    print(f"  hybrid_quadruped_leg                   {best['leg'] * 1e6:8.2f} µs")
+
+
 if __name__ == "__main__":
     for robot in sys.argv[1:] or ["ostrich_leg", "hybrid_quadruped_leg"]:
         bench(robot)
+    if not sys.argv[1:]:
+        bench_blocks()

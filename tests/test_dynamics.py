@@ -758,3 +758,26 @@ def test_a_foot_wrench_is_a_force_and_a_torque(rng):
     assert np.allclose(traj.tau_act[0], tau_w, atol=1e-8 * np.abs(tau_w).max())
     with pytest.raises(InvalidInput, match="torque"):
         dyn.inverse_dynamics(m, q, v, a, {"foot": [1.0, 2.0, 3.0, 4.0]})
+
+
+def test_the_trajectory_form_solves_independent_loop_blocks_apart(monkeypatch, rng):
+    """Issue 17: the quadruped's 24 loops are four leg blocks, found from the tree's supports;
+    solving them apart gives what one dense solve gives, on random consistent states."""
+    from pinleg.dynamics import trajectory
+    from pinleg.numerics.linalg import independent_rows
+
+    m = mech("hybrid_quadruped")
+    jac = kin.loop_jacobian(m, m.q0)
+    blocks = trajectory.loop_blocks(m, independent_rows(jac[:, m.dependent_v]))
+    assert [(len(r), len(d)) for r, d, _ in blocks] == [(12, 12)] * 4
+    assert sorted(np.concatenate([d for _, d, _ in blocks])) == list(range(len(m.dependent_v)))
+    states = [random_state(m, rng) for _ in range(20)]
+    motion = dyn.Motion(*(np.array(x) for x in zip(*states, strict=True)))
+    split = dyn.inverse_dynamics_trajectory(m, motion)
+    monkeypatch.setattr(trajectory, "loop_blocks", lambda mech, rows: [
+        (np.arange(len(rows)), np.arange(len(mech.dependent_v)),
+         np.arange(len(mech.independent_v)))])
+    dense = dyn.inverse_dynamics_trajectory(m, motion)
+    assert np.abs(split.tau_act - dense.tau_act).max() <= 1e-12 * np.abs(dense.tau_act).max()
+    assert np.abs(split.loop_forces - dense.loop_forces).max() <= 1e-9 * np.abs(
+        dense.loop_forces).max()

@@ -11,6 +11,10 @@ The same mathematics as :func:`pinleg.dynamics.inverse_dynamics`, organised for 
   ``J_dep`` are picked once (pivoted QR at the first sample), so each sample needs only the
   square solve ``J_R,depᵀ μ = τ_dep`` instead of an SVD; the solves of a block are one batched
   ``numpy.linalg.solve``;
+* the square system split into its independent blocks (:func:`loop_blocks`: loops that share
+  no dependent joint, such as the legs of a quadruped, from the tree's structure), each
+  gathered and solved on its own, so a robot of four legs costs four legs' solves, not one
+  solve four times the size (a cube of it);
 * ``τ_ind = τ_tree,ind − J_R,indᵀ μ``, of which the actuator entries are ``τ_act``;
 * a sample whose solve amplifies its right-hand side by more than
   :data:`AMPLIFICATION_CHECK` (near a singular pose, or where the rows ``R`` of the first
@@ -103,6 +107,58 @@ def _svd_solve(jac_dep: np.ndarray, tau_dep: np.ndarray) -> tuple[np.ndarray, np
     return mu, bad
 
 
+def loop_blocks(mech: Mechanism, rows: np.ndarray) -> list[tuple[np.ndarray, np.ndarray,
+                                                                   np.ndarray]]:
+    """The independent blocks of the dependent system ``J_R,depᵀ μ = τ_dep``.
+
+    A loop row can only depend on the joints that support either of its closure frames
+    (``model.supports``): that pattern is structural, whatever the configuration. Dependent
+    coordinates linked through a common row form one block (connected components). Each
+    block is ``(rows, dep, ind)``: positions into ``rows``, into ``mech.dependent_v`` and into
+    ``mech.independent_v`` (the independent coordinates its rows can involve). Returns one
+    block with everything when the split would not give square blocks.
+    """
+    model, dep, ind = mech.model, mech.dependent_v, mech.independent_v
+    pos_dep = {int(c): i for i, c in enumerate(dep)}
+    pos_ind = {int(c): i for i, c in enumerate(ind)}
+    columns = []  # per closure: the v indices its rows can involve
+    for c in mech.closures:
+        cols: set[int] = set()
+        for j in (c.joint1, c.joint2):
+            for k in model.supports[j]:
+                cols.update(range(model.joints[k].idx_v,
+                                  model.joints[k].idx_v + model.joints[k].nv))
+        columns.append(cols)
+    owner = np.concatenate([[i] * c.rows for i, c in enumerate(mech.closures)])[rows]
+    parent = list(range(len(dep)))
+
+    def find(x: int) -> int:
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    for cols in columns:
+        d = [pos_dep[c] for c in cols if c in pos_dep]
+        for x in d[1:]:
+            parent[find(x)] = find(d[0])
+    groups: dict[int, list[int]] = {}
+    for i in range(len(dep)):
+        groups.setdefault(find(i), []).append(i)
+    blocks = []
+    for members in groups.values():
+        mset = set(members)
+        r = [i for i, o in enumerate(owner)
+             if any(pos_dep.get(c) in mset for c in columns[o])]
+        cols = set().union(*(columns[owner[i]] for i in r)) if r else set()
+        blocks.append((np.array(r, int), np.array(sorted(members)),
+                       np.array(sorted(pos_ind[c] for c in cols if c in pos_ind), int)))
+    covered = sorted(i for b in blocks for i in b[0])
+    if any(len(b[0]) != len(b[1]) for b in blocks) or covered != list(range(len(rows))):
+        return [(np.arange(len(rows)), np.arange(len(dep)), np.arange(len(ind)))]
+    return blocks
+
+
 def amplified(jdt: np.ndarray, mu: np.ndarray, tau_dep: np.ndarray) -> np.ndarray:
     """Which samples' solves ``J_R,depᵀ μ = τ_dep`` amplify beyond :data:`AMPLIFICATION_CHECK`.
 
@@ -188,6 +244,7 @@ def inverse_dynamics_trajectory(
     doubtful: list[int] = []
     if mech.closures or forces:
         rows = None
+        blocks = None
         by_svd = False  # the dependent block too ill-conditioned for a fixed row partition
         chunks = _Chunks.of(mech)
         step = _Chunks.SIZE if chunks.batch is not None else n
@@ -209,19 +266,28 @@ def inverse_dynamics_trajectory(
                 lam[sl] = mu
                 doubtful.extend(lo + np.flatnonzero(bad))
             elif mech.closures and len(dep):
-                sel = jac[rows]
-                jdt = np.ascontiguousarray(np.transpose(sel[:, dep], (2, 1, 0)))
-                try:
-                    mu = np.linalg.solve(jdt, tau[sl][:, dep, None])[..., 0]
-                except np.linalg.LinAlgError:
-                    raise SingularConfiguration(
-                        "the loop Jacobian block of the dependent joints",
-                        float("inf"),
-                        LOOP_COND_MAX,
-                    ) from None
-                t_ind[sl] -= np.einsum("rcn,nr->nc", sel[:, ind], mu)
-                lam[sl, rows] = mu
-                doubtful.extend(lo + np.flatnonzero(amplified(jdt, mu, tau[sl][:, dep])))
+                assert rows is not None  # chosen at the first block
+                if blocks is None:
+                    blocks = loop_blocks(mech, rows)
+                bad = np.zeros(sl.stop - sl.start, bool)
+                for rb, db, ib in blocks:
+                    r_b, d_b, i_b = rows[rb], dep[db], ind[ib]
+                    jdt = np.ascontiguousarray(np.transpose(jac[np.ix_(r_b, d_b)], (2, 1, 0)))
+                    tau_dep = tau[sl][:, d_b]
+                    try:
+                        mu = np.linalg.solve(jdt, tau_dep[..., None])[..., 0]
+                    except np.linalg.LinAlgError:
+                        raise SingularConfiguration(
+                            "the loop Jacobian block of the dependent joints",
+                            float("inf"),
+                            LOOP_COND_MAX,
+                        ) from None
+                    # samples last in both operands: einsum then runs 3x faster
+                    t_ind[sl, ib] -= np.einsum("rcn,rn->cn", jac[np.ix_(r_b, i_b)],
+                                               np.ascontiguousarray(mu.T)).T
+                    lam[sl, r_b] = mu
+                    bad |= amplified(jdt, mu, tau_dep)
+                doubtful.extend(lo + np.flatnonzero(bad))
     act, free = mech.actuator_columns, mech.free_columns
     for k in doubtful:  # near a singular pose: the one-sample form decides (and raises)
         one = inverse_dynamics(
@@ -252,7 +318,7 @@ def _check_samples(
             float(worst[k]), kin.STATE_LOOP_TOL, names,
             f"at sample {first + k}: assemble the configurations first (motion_from_actuators)",
         )
-    jv = np.abs(np.einsum("rvn,nv->nr", jac, v))  # (k, rows)
+    jv = np.abs(np.einsum("rvn,vn->nr", jac, np.ascontiguousarray(v.T)))  # (k, rows)
     tol = kin.STATE_VELOCITY_TOL * np.maximum(1.0, np.abs(v).max(axis=1))
     bad = np.flatnonzero(jv.max(axis=1) > tol)
     if len(bad):
