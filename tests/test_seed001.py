@@ -106,3 +106,16 @@ def test_the_acceleration_rows_come_from_the_blended_cycles(quick):
     assert verdict(quick, "τ1,max") == "agree"
     assert verdict(dataclasses.replace(quick, blended=hi), "τ1,max") == "disagree"
     assert seed001.STUDY.animation(quick).robot == "demirel_leg"
+
+
+def test_the_phase_change_row_follows_tau1s_peak(quick):
+    import dataclasses
+
+    def verdict(results):
+        return next(f for f in seed001.findings(results) if "phase changes B and D" in f.claim
+                    and "actuator torque" in f.claim).verdict
+
+    assert verdict(quick) == "agree"
+    tau1 = np.zeros_like(quick.tau1)
+    tau1[np.argmin(np.abs(quick.t - 0.5))] = 1.0  # a peak at C, mid-swing
+    assert verdict(dataclasses.replace(quick, tau1=tau1)) == "disagree"

@@ -191,3 +191,18 @@ def test_the_zmp_row_is_the_full_models_and_can_flip(quick):
         mw, zmp=sagittal))) == "partly"
     anim = seed002.STUDY.animation(quick)
     assert anim.robot == "ostrich" and anim.q.shape == mw.q.shape
+
+
+def test_the_balance_row_follows_its_criterion(quick):
+    import dataclasses
+
+    def verdict(results):
+        return next(f for f in seed002.findings(results)
+                    if f.claim.startswith("LQR balances")).verdict
+
+    assert verdict(quick) == "agree"
+    t, z = quick.runs["push recovery"]
+    fallen = z.copy()
+    fallen[-1, 1] = 0.3
+    runs = {**quick.runs, "push recovery": (t, fallen)}
+    assert verdict(dataclasses.replace(quick, runs=runs)) == "disagree"

@@ -496,7 +496,9 @@ def findings(r: Seed001Results) -> list[Finding]:
     rows.append(
         Finding(
             claim="The actuator torque and force are largest at the phase changes B and D",
-            measured="; ".join(
+            measured="Criterion: τ1's largest magnitude on the sharp cycle within two samples of "
+            "B or D (the actuator the claim is about; F_L and a_FZ reported beside it). "
+            + "; ".join(
                 f"{k}: largest at {'point ' + v if v else 'another time'}" for k, v in where.items()
             ),
             verdict="agree" if where["τ1"] else "disagree",
