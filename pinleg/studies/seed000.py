@@ -284,9 +284,9 @@ def findings(r: Seed000Results) -> list[Finding]:
             claim="Cylinder forces over a cycle with 1200 N stance load match an ADAMS model "
             "within about ±2 N",
             measured=f"straight walk, step {1e3 * s.step:.0f} mm: peaks "
-            + ", ".join(f"{n} {pk_s[n].value:.0f} N" for n in names)
+            + ", ".join(f"{n} {pk_s[n].value:.4g} N" for n in names)
             + f"; lateral walk, step {1e3 * s.lateral_step:.0f} mm: peaks "
-            + ", ".join(f"{n} {pk_l[n].value:.0f} N" for n in names),
+            + ", ".join(f"{n} {pk_l[n].value:.4g} N" for n in names),
             verdict="n/a",
             why="pinleg's leg geometry and masses are its own (the seed gives none), so its forces "
             "cannot be compared number for number; pinleg's inverse dynamics is checked instead "

@@ -81,7 +81,7 @@ class Settings:
     @classmethod
     def quick(cls) -> Settings:
         """Fewer samples, for tests."""
-        return cls(samples=90, blends=(0.05, 0.15, 0.3))
+        return cls(samples=90, blends=(0.05, 0.15, 0.25, 0.3))
 
 
 def ovoid(s: Settings, blend: float = 0.0) -> gait.LegGait:
@@ -297,12 +297,18 @@ def _blend_row(r: Seed001Results, key: str, label: str, jump: float) -> Finding:
     bl = r.blended
     b = blend_for(bl, key, paper)
     span = sorted(bl)
+    close = [x for x in span if abs(bl[x][key] - paper) <= 0.1 * paper]
     peaks = ", ".join(f"{1e3 * x:.0f} ms: {1e3 * bl[x][key]:.4g}" for x in span)
-    if b is not None:
+    if close:
         why = (f"the sharp cycle's velocity jumps at B and D (actuator impulses up to "
                f"{jump:.3g} N·s or N·m·s) become finite peaks once blended, about "
-               f"2 Δv / blend; a blend of {1e3 * b:.0f} ms gives the paper's value, so its CAD "
-               "curve rounds the corners over about that time (the paper does not say)")
+               f"2 Δv / blend; the {1e3 * close[0]:.0f} ms blend is within 10 % (interpolated, "
+               + (f"{1e3 * b:.0f} ms" if b is not None else "n/a")
+               + " gives it exactly), so the paper's CAD curve rounds the corners over about "
+               "that time (the paper does not say)")
+    elif b is not None:
+        why = (f"the swept blends step over the paper's value (about {1e3 * b:.0f} ms by "
+               "interpolation): a finer sweep decides")
     else:
         lowest = min(bl[x][key] for x in span)
         why = (f"no blend up to {1e3 * span[-1]:.0f} ms (almost the whole swing) brings the "
@@ -313,9 +319,10 @@ def _blend_row(r: Seed001Results, key: str, label: str, jump: float) -> Finding:
         claim=f"{key} = {PAPER[key]:g} mm/s² ({label}), largest at the phase changes B and D",
         measured=f"Criterion: some blend of the corners at B and D within "
                  f"{1e3 * span[0]:.0f}-{1e3 * span[-1]:.0f} ms (C² cycles) peaks within 10 % "
-                 f"of the paper's value (the sharp cycle is their impulsive limit). Peaks in "
+                 f"of the paper's value (its value between two swept peaks: partly; the sharp "
+                 f"cycle is their impulsive limit). Peaks in "
                  f"mm/s² per blend: {peaks}",
-        verdict="agree" if b is not None else "disagree",
+        verdict="agree" if close else "partly" if b is not None else "disagree",
         why=why,
     )
 
