@@ -1,7 +1,7 @@
 """Simulation cost and loop drift: pinleg's simulate beside MuJoCo on the exported model.
 
 For each looped leg, 10 s of passive motion from the reference posture at rest (gravity only,
-joint limits ignored):
+pinleg with its joints' hard stops, MuJoCo with the exported joint ranges):
 
 * pinleg's ``simulate`` (DOP853 with error control, projection onto the loops at each
   sample): wall time per simulated second, right-hand-side evaluations, the time per
@@ -40,13 +40,16 @@ def bench(name: str) -> None:
     m = pinleg.load(name)
     v0 = np.zeros(m.nv)
     t0 = time.perf_counter()
-    sim = dyn.simulate(m, m.q0, v0, DURATION, 0.01, joint_limits="ignore")
+    # the joints' hard stops on (the default): with them ignored the passive
+    # hybrid_quadruped_leg collapses past its limits into a singular pose at 0.64 s
+    sim = dyn.simulate(m, m.q0, v0, DURATION, 0.01)
     wall = time.perf_counter() - t0
     c = dyn.forward_solver(m)
     tau = np.zeros(m.nv)
     t_cd = per_call(lambda: pin.constraintDynamics(m.model, c.data, m.q0, v0, tau, c.models,
                                                    c.datas, c.prox))
-    print(f"\n{name} (nv = {m.nv}, {len(m.closures)} loops), {DURATION:g} s passive")
+    print(f"\n{name} (nv = {m.nv}, {len(m.closures)} loops), {DURATION:g} s passive, "
+          f"{len(sim.stops)} hard-stop events")
     print(f"  pinleg simulate: {wall / DURATION * 1e3:8.1f} ms per simulated s, "
           f"{sim.evaluations} evaluations, {wall / sim.evaluations * 1e6:.1f} µs each = "
           f"{wall / sim.evaluations / t_cd:.1f} x pin.constraintDynamics "
