@@ -250,6 +250,8 @@ def simulate(
     evaluations = 0
     work = loss = dissipated = 0.0
     passive = mech.passive
+    # dampers or friction to integrate the dissipation of (most robots have none: skip it)
+    dissipative = bool(passive.damping.any() or passive.friction.any())
     # a stop lets go when it would have to pull by more than this [N or N·m] (rounding of
     # a joint resting on its stop in equilibrium must not release and re-hit it)
     release_tol = RELEASE_RTOL * max(
@@ -315,7 +317,8 @@ def simulate(
                 qq = pin.integrate(model, q_start, delta)
                 tau = np.asarray(torque(tt, qq, vel), dtype=float)
                 acc = solver.accelerations(qq, vel, tau)
-                power = [float(tau @ vel[mech.actuated_v]), float(passive.dissipation(vel))]
+                power = [float(tau @ vel[mech.actuated_v]),
+                         float(passive.dissipation(vel)) if dissipative else 0.0]
                 if euclidean:
                     return np.concatenate([vel, acc, power])
                 jac = pin.dIntegrate(model, q_start, delta, pin.ArgumentPosition.ARG1)
