@@ -14,13 +14,15 @@ For the planar five-bar (``ostrich_leg``) and ``hybrid_quadruped_leg``:
   without reactions) against a bare ``pin.constraintDynamics`` call (target ≤ 2×);
 * the loop blocks: ``hybrid_quadruped``'s trajectory inverse dynamics per sample with its
   four leg blocks solved apart (the default) and as one dense block, against
-  ``hybrid_quadruped_leg``'s (issue 17's target: ≤ 5× the leg's: four legs and a body).
+  ``hybrid_quadruped_leg``'s (issue 17's target: ≤ 5× the leg's: four legs and a body), and
+  the one-sample ``inverse_dynamics`` with the SVD of ``J_dep`` from the blocks or dense.
 
 Run ``python benchmarks/bench_dynamics.py`` (or ``make bench``). Figures, not tests.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 
@@ -187,6 +189,15 @@ def bench_blocks(n: int = 2000, rounds: int = 5) -> None:
     print(f"  hybrid_quadruped, one dense block      {best['dense'] * 1e6:8.2f} µs "
           f"({best['dense'] / best['leg']:.2f}x the leg's)")
     print(f"  hybrid_quadruped_leg                   {best['leg'] * 1e6:8.2f} µs")
+    # the one-sample form: the SVD of J_dep from the legs' blocks, or dense
+    whole = dataclasses.replace(quad)
+    whole.__dict__["dependent_blocks"] = None  # the cached property: one dense block
+    z = np.zeros(quad.nv)
+    split_t = per_call(lambda: dyn.inverse_dynamics(quad, quad.q0, z, z))
+    dense_t = per_call(lambda: dyn.inverse_dynamics(whole, quad.q0, z, z))
+    rnea_t = per_call(lambda: pin.rnea(quad.model, quad.data, quad.q0, z, z))
+    print(f"  one sample, blocks apart / dense       {split_t * 1e6:8.1f} / {dense_t * 1e6:.1f} µs "
+          f"({split_t / rnea_t:.0f}x / {dense_t / rnea_t:.0f}x a bare rnea)")
 
 
 if __name__ == "__main__":

@@ -781,3 +781,31 @@ def test_the_trajectory_form_solves_independent_loop_blocks_apart(monkeypatch, r
     assert np.abs(split.tau_act - dense.tau_act).max() <= 1e-12 * np.abs(dense.tau_act).max()
     assert np.abs(split.loop_forces - dense.loop_forces).max() <= 1e-9 * np.abs(
         dense.loop_forces).max()
+
+
+@pytest.mark.parametrize("name", ["hybrid_quadruped", "ostrich"])
+def test_the_one_sample_form_solves_loop_blocks_apart(name, rng):
+    """Issue 17: the SVD of J_dep assembled from the legs' blocks gives the dense SVD's G,
+    condition number, actuator forces and (minimum-norm) loop reactions."""
+    from pinleg.numerics import linalg
+
+    m = mech(name)
+    assert m.dependent_blocks is not None and len(m.dependent_blocks) == (
+        4 if name == "hybrid_quadruped" else 2)
+    for _ in range(3):
+        q, v, a = random_state(m, rng)
+        jac = kin.loop_jacobian(m, q)
+        g_b, svd_b = linalg.velocity_basis_svd(jac, m.independent_v, m.dependent_v,
+                                               m.dependent_blocks)
+        g_d, svd_d = linalg.velocity_basis_svd(jac, m.independent_v, m.dependent_v)
+        assert np.abs(g_b - g_d).max() <= 1e-12 * max(1.0, np.abs(g_d).max())
+        assert linalg.condition_number(svd_b) == pytest.approx(linalg.condition_number(svd_d),
+                                                                rel=1e-10)
+        one = dyn.inverse_dynamics(m, q, v, a)
+        whole = dataclasses.replace(m)
+        whole.__dict__["dependent_blocks"] = None  # the cached property: one dense block
+        dense = dyn.inverse_dynamics(whole, q, v, a)
+        scale = max(1.0, np.abs(dense.tau_act).max())
+        assert np.abs(one.tau_act - dense.tau_act).max() <= 1e-10 * scale
+        assert np.abs(one.loop_forces - dense.loop_forces).max() <= 1e-9 * max(
+            1.0, np.abs(dense.loop_forces).max())

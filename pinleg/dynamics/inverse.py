@@ -162,7 +162,7 @@ def inverse_dynamics(
         jac = _closures.jacobian(mech.model, mech.data, mech.closures, q)
         if check_loops:
             kin.check_closed(mech, q, v, jac)
-        g, svd = velocity_basis_svd(jac, ind, dep)
+        g, svd = velocity_basis_svd(jac, ind, dep, mech.dependent_blocks)
         cond = condition_number(svd)
         warn_if_near_singular(f"the inverse dynamics of {mech.name}", cond, mech.cond_warn)
     else:

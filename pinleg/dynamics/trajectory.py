@@ -109,53 +109,22 @@ def _svd_solve(jac_dep: np.ndarray, tau_dep: np.ndarray) -> tuple[np.ndarray, np
 
 def loop_blocks(mech: Mechanism, rows: np.ndarray) -> list[tuple[np.ndarray, np.ndarray,
                                                                    np.ndarray]]:
-    """The independent blocks of the dependent system ``J_R,depᵀ μ = τ_dep``.
+    """The independent blocks of the square system ``J_R,depᵀ μ = τ_dep``.
 
-    A loop row can only depend on the joints that support either of its closure frames
-    (``model.supports``): that pattern is structural, whatever the configuration. Dependent
-    coordinates linked through a common row form one block (connected components). Each
-    block is ``(rows, dep, ind)``: positions into ``rows``, into ``mech.dependent_v`` and into
-    ``mech.independent_v`` (the independent coordinates its rows can involve). Returns one
-    block with everything when the split would not give square blocks.
+    :attr:`Mechanism.loop_blocks` restricted to the selected rows ``R``. Each block is
+    ``(rows, dep, ind)``: positions into ``rows``, into ``mech.dependent_v`` and into
+    ``mech.independent_v``. Returns one block with everything when a block would not be
+    square.
     """
-    model, dep, ind = mech.model, mech.dependent_v, mech.independent_v
-    pos_dep = {int(c): i for i, c in enumerate(dep)}
-    pos_ind = {int(c): i for i, c in enumerate(ind)}
-    columns = []  # per closure: the v indices its rows can involve
-    for c in mech.closures:
-        cols: set[int] = set()
-        for j in (c.joint1, c.joint2):
-            for k in model.supports[j]:
-                cols.update(range(model.joints[k].idx_v,
-                                  model.joints[k].idx_v + model.joints[k].nv))
-        columns.append(cols)
-    owner = np.concatenate([[i] * c.rows for i, c in enumerate(mech.closures)])[rows]
-    parent = list(range(len(dep)))
-
-    def find(x: int) -> int:
-        while parent[x] != x:
-            parent[x] = parent[parent[x]]
-            x = parent[x]
-        return x
-
-    for cols in columns:
-        d = [pos_dep[c] for c in cols if c in pos_dep]
-        for x in d[1:]:
-            parent[find(x)] = find(d[0])
-    groups: dict[int, list[int]] = {}
-    for i in range(len(dep)):
-        groups.setdefault(find(i), []).append(i)
+    where = {int(r): i for i, r in enumerate(rows)}
     blocks = []
-    for members in groups.values():
-        mset = set(members)
-        r = [i for i, o in enumerate(owner)
-             if any(pos_dep.get(c) in mset for c in columns[o])]
-        cols = set().union(*(columns[owner[i]] for i in r)) if r else set()
-        blocks.append((np.array(r, int), np.array(sorted(members)),
-                       np.array(sorted(pos_ind[c] for c in cols if c in pos_ind), int)))
-    covered = sorted(i for b in blocks for i in b[0])
-    if any(len(b[0]) != len(b[1]) for b in blocks) or covered != list(range(len(rows))):
-        return [(np.arange(len(rows)), np.arange(len(dep)), np.arange(len(ind)))]
+    for b in mech.loop_blocks:
+        mine = np.array(sorted(where[int(r)] for r in b.rows if int(r) in where), int)
+        blocks.append((mine, b.dependent, b.independent))
+    covered = sorted(i for blk in blocks for i in blk[0])
+    if any(len(r) != len(d) for r, d, _ in blocks) or covered != list(range(len(rows))):
+        return [(np.arange(len(rows)), np.arange(len(mech.dependent_v)),
+                 np.arange(len(mech.independent_v)))]
     return blocks
 
 

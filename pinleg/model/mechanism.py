@@ -142,6 +142,27 @@ class Mechanism:
         return np.setdiff1d(np.arange(self.nv), self.independent_v)
 
     @cached_property
+    def dependent_blocks(self) -> tuple[tuple[np.ndarray, np.ndarray], ...] | None:
+        """``(rows, dependent)`` of each loop block; None with a single block.
+
+        For the block-wise SVD of ``J_dep`` (:func:`pinleg.numerics.linalg.dependent_svd`).
+        """
+        blocks = self.loop_blocks
+        return tuple((b.rows, b.dependent) for b in blocks) if len(blocks) > 1 else None
+
+    @cached_property
+    def loop_blocks(self) -> tuple[LoopBlock, ...]:
+        """The loop rows split into blocks that share no dependent velocity (computed once).
+
+        A loop row can only involve the joints that support either of its closure frames
+        (``model.supports``), whatever the configuration: dependent velocities linked through
+        a common row form one block (connected components). The legs of a quadruped are four
+        blocks; a single leg's loops are usually one. Solves with the dependent block
+        ``J_dep`` (velocity basis, loop reactions) can run block by block.
+        """
+        return _loop_blocks(self.model, self.closures, self.dependent_v, self.independent_v)
+
+    @cached_property
     def actuator_columns(self) -> np.ndarray:
         """Column of ``G`` (position in ``independent_v``) of each actuator, shape ``(n_act,)``.
 
@@ -574,3 +595,60 @@ def build_mechanism(
         drives=drives,
         passive=elements,
     )
+
+
+class LoopBlock(NamedTuple):
+    """One block of :attr:`Mechanism.loop_blocks`.
+
+    Attributes:
+        rows: Its loop rows (indices into the stacked closure rows).
+        dependent: Its dependent velocities (positions in ``dependent_v``).
+        independent: The independent velocities its rows can involve (positions in
+            ``independent_v``).
+    """
+
+    rows: np.ndarray
+    dependent: np.ndarray
+    independent: np.ndarray
+
+
+def _loop_blocks(model: pin.Model, closures: Sequence[_closures.LoopClosure], dep: np.ndarray,
+                 ind: np.ndarray) -> tuple[LoopBlock, ...]:
+    """Connected components of the structural row/dependent-velocity pattern."""
+    pos_dep = {int(c): i for i, c in enumerate(dep)}
+    pos_ind = {int(c): i for i, c in enumerate(ind)}
+    parent = list(range(len(dep)))
+
+    def find(x: int) -> int:
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    columns = []  # per closure: the velocities its rows can involve
+    for c in closures:
+        cols: set[int] = set()
+        for j in (c.joint1, c.joint2):
+            for k in model.supports[j]:
+                cols.update(range(model.joints[k].idx_v,
+                                  model.joints[k].idx_v + model.joints[k].nv))
+        columns.append(cols)
+        d = [pos_dep[x] for x in cols if x in pos_dep]
+        for x in d[1:]:
+            parent[find(x)] = find(d[0])
+    groups: dict[int, list[int]] = {}
+    for i in range(len(dep)):
+        groups.setdefault(find(i), []).append(i)
+    starts = np.cumsum([0] + [c.rows for c in closures])
+    blocks = []
+    for members in groups.values():
+        mset = set(members)
+        mine = [k for k, cols in enumerate(columns) if any(pos_dep.get(x) in mset for x in cols)]
+        rows = np.concatenate([np.arange(starts[k], starts[k + 1]) for k in mine]) if mine \
+            else np.zeros(0, int)
+        cols_ind = set().union(*(columns[k] for k in mine)) if mine else set()
+        blocks.append(LoopBlock(rows.astype(int), np.array(sorted(members), int),
+                                np.array(sorted(pos_ind[x] for x in cols_ind if x in pos_ind),
+                                         int)))
+    return tuple(blocks)
+

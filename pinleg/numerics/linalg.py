@@ -7,6 +7,7 @@ once; the kinematics and dynamics layers import them rather than typing literals
 from __future__ import annotations
 
 import warnings
+from collections.abc import Sequence
 
 import numpy as np
 import scipy.linalg
@@ -40,13 +41,50 @@ def numerical_rank(a: np.ndarray) -> int:
     return int(np.linalg.matrix_rank(a, tol=rank_tolerance(a)))
 
 
-def dependent_svd(jac: np.ndarray, dep: np.ndarray) -> SVD:
+#: A block of the dependent system: its rows of ``J`` and its columns (positions in ``dep``).
+Block = tuple[np.ndarray, np.ndarray]
+
+
+def _block_svd(jac_dep: np.ndarray, blocks: Sequence[Block]) -> SVD:
+    """The thin SVD of a block-diagonal (up to permutation) ``J_dep`` from its blocks' SVDs.
+
+    The singular triplets of the whole are those of the blocks, sorted by value; a block with
+    fewer rows than columns contributes zeros (caught by the rank check).
+    """
+    m, n = jac_dep.shape
+    u = np.zeros((m, n))
+    vt = np.zeros((n, n))
+    s = np.zeros(n)
+    k = 0
+    for rows, cols in blocks:
+        if not len(cols):
+            continue
+        ub, sb, vtb = np.linalg.svd(jac_dep[np.ix_(rows, cols)], full_matrices=False)
+        r = len(sb)
+        u[rows, k:k + r] = ub
+        vt[k:k + r, cols] = vtb
+        s[k:k + r] = sb
+        k += r
+    order = np.argsort(-s, kind="stable")
+    return u[:, order], s[order], vt[order]
+
+
+def dependent_svd(jac: np.ndarray, dep: np.ndarray,
+                  blocks: Sequence[Block] | None = None) -> SVD:
     """Thin SVD ``(U, σ, Vᵀ)`` of the dependent block ``J[:, dep]``, checked for rank.
+
+    With ``blocks`` (rows and dependent columns that no other block shares, as
+    :attr:`~pinleg.model.mechanism.Mechanism.loop_blocks`) the SVD is assembled from the
+    blocks' own: the same decomposition (up to the order and signs of equal singular
+    values), at a fraction of the cost for a robot of several legs.
 
     Raises:
         SingularConfiguration: Its condition number exceeds :data:`LOOP_COND_MAX`.
     """
-    u, s, vt = np.linalg.svd(jac[:, dep], full_matrices=False)
+    if blocks is not None and len(blocks) > 1:
+        u, s, vt = _block_svd(jac[:, dep], blocks)
+    else:
+        u, s, vt = np.linalg.svd(jac[:, dep], full_matrices=False)
     if len(s) < len(dep) or s[-1] <= s[0] / LOOP_COND_MAX:
         cond = np.inf if len(s) < len(dep) or s[-1] == 0 else s[0] / s[-1]
         raise SingularConfiguration(
@@ -70,7 +108,8 @@ def warn_if_near_singular(what: str, cond: float, warn_above: float = LOOP_COND_
 
 
 def velocity_basis_svd(
-    jac: np.ndarray, independent_v: np.ndarray, dependent_v: np.ndarray | None = None
+    jac: np.ndarray, independent_v: np.ndarray, dependent_v: np.ndarray | None = None,
+    blocks: Sequence[Block] | None = None,
 ) -> tuple[np.ndarray, SVD | None]:
     """Velocity basis ``G`` and the SVD of the dependent block it was solved with.
 
@@ -84,6 +123,7 @@ def velocity_basis_svd(
         jac: Loop Jacobian, shape ``(m, nv)``.
         independent_v: Indices of the independent velocities, shape ``(k,)``.
         dependent_v: The other indices, if already known (saves a set difference).
+        blocks: Independent blocks of the dependent system (see :func:`dependent_svd`).
 
     Returns:
         ``(G, svd)``, ``G`` of shape ``(nv, k)``.
@@ -98,7 +138,7 @@ def velocity_basis_svd(
     g[ind, np.arange(len(ind))] = 1.0
     if len(dep) == 0:
         return g, None
-    u, s, vt = dependent_svd(jac, dep)
+    u, s, vt = dependent_svd(jac, dep, blocks)
     g[dep] = -(vt.T / s) @ (u.T @ jac[:, ind])
     return g, (u, s, vt)
 
