@@ -89,7 +89,8 @@ def project_onto_loops(
     qp = res.q
     jac = kin.loop_jacobian(mech, qp)
     vel = float(np.max(np.abs(jac @ v)))
-    g = linalg.velocity_basis_from(jac, mech.independent_v, mech.dependent_v)
+    g = linalg.velocity_basis_from(jac, mech.independent_v, mech.dependent_v,
+                                   mech.dependent_blocks)
     vp = g @ v[mech.independent_v]
     return qp, vp, pos, vel
 

@@ -43,7 +43,8 @@ def velocity_basis(mech: Mechanism, q: ArrayLike, check_loops: bool = True) -> n
     q = as_configuration(mech, q)
     if check_loops:
         check_closed(mech, q)
-    return velocity_basis_from(loop_jacobian(mech, q), mech.independent_v, mech.dependent_v)
+    return velocity_basis_from(loop_jacobian(mech, q), mech.independent_v, mech.dependent_v,
+                               mech.dependent_blocks)
 
 
 def foot_jacobian(

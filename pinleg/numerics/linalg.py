@@ -144,7 +144,8 @@ def velocity_basis_svd(
 
 
 def velocity_basis_from(
-    jac: np.ndarray, independent_v: np.ndarray, dependent_v: np.ndarray | None = None
+    jac: np.ndarray, independent_v: np.ndarray, dependent_v: np.ndarray | None = None,
+    blocks: Sequence[Block] | None = None,
 ) -> np.ndarray:
     """Velocity basis ``G`` from a loop Jacobian (see :func:`velocity_basis_svd`).
 
@@ -154,7 +155,7 @@ def velocity_basis_from(
     Raises:
         SingularConfiguration: The loops do not determine the dependent velocities.
     """
-    return velocity_basis_svd(jac, independent_v, dependent_v)[0]
+    return velocity_basis_svd(jac, independent_v, dependent_v, blocks)[0]
 
 
 def independent_rows(jac_dep: np.ndarray) -> np.ndarray:
