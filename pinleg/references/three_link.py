@@ -111,7 +111,7 @@ def De(b: ThreeLink, phi: np.ndarray) -> np.ndarray:  # noqa: N802
         (b.m, jac(z, b.r / 2 * dd2, z)),  # swing leg mass: p_h + (r/2) d2
         (b.Mt, jac(z, z, b.l * du3)),  # torso: p_h + l u3
     ]
-    return sum(mass * j.T @ j for mass, j in terms)
+    return np.sum([mass * j.T @ j for mass, j in terms], axis=0)
 
 
 def E2(b: ThreeLink, phi: np.ndarray) -> np.ndarray:  # noqa: N802
