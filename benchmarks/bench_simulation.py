@@ -12,6 +12,13 @@ pinleg with its joints' hard stops, MuJoCo with the exported joint ranges):
   0.5 ms, time per step and per simulated second, and its loop residual at 10 s (MuJoCo's
   loops are soft: the residual is what its equality constraints leave).
 
+Then batched rollouts (:func:`pinleg.dynamics.rollouts`, issue 17's target: 256 five-bar runs of
+1 s at 1 kHz within 10 s on 2 cores): ``ostrich_leg`` from 256 random loop-consistent
+velocities under a PD law, fixed-step RK4 at 1 ms, with 1 and 2 threads; the time per run and
+evaluation against a bare ``pin.constraintDynamics`` and a bare ``pin.aba`` call, the loop
+drift, the largest energy error, and the same runs one by one with ``simulate`` (a few of them,
+scaled to 256) as the baseline.
+
 The two do not integrate the same dynamics to the same accuracy: pinleg holds the loops to
 its assembly tolerance and the integration to its tolerances; MuJoCo steps at a fixed step
 with soft loops. Run ``python benchmarks/bench_simulation.py`` (needs mujoco). Figures, not
@@ -75,6 +82,46 @@ def bench(name: str) -> None:
               f"{np.abs(data.efc_pos[loops]).max(initial=0.0):.1e}")
 
 
+def bench_rollouts(runs: int = 256, duration: float = 1.0, dt: float = 1e-3) -> None:
+    m = pinleg.load("ostrich_leg")
+    rng = np.random.default_rng(17)
+    g = kin.velocity_basis(m, m.q0)
+    v0 = (g @ rng.normal(size=(g.shape[1], runs)) * 0.3).T
+    act_q, act_v, ref = m.actuated_q, m.actuated_v, m.q0[m.actuated_q]
+    kp = rng.uniform(5.0, 20.0, (runs, 1))  # per-run gains: a small design sweep
+
+    def law(t, q, v):
+        return -kp * (q[:, act_q] - ref) - 0.2 * v[:, act_v]
+
+    c = dyn.forward_solver(m)
+    tau = np.zeros(m.nv)
+    t_cd = per_call(lambda: pin.constraintDynamics(m.model, c.data, m.q0, np.zeros(m.nv), tau,
+                                                   c.models, c.datas, c.prox))
+    t_aba = per_call(lambda: pin.aba(m.model, c.data, m.q0, np.zeros(m.nv), tau))
+    print(f"\nbatched rollouts: {runs} ostrich_leg runs of {duration:g} s at {1 / dt:g} Hz "
+          f"(RK4, PD law with per-run gains)")
+    for threads in (1, 2):
+        t0 = time.perf_counter()
+        r = dyn.rollouts(m, m.q0, v0, duration, dt, tau_act=law, threads=threads,
+                         on_failure="mark")
+        wall = time.perf_counter() - t0
+        per = wall / (runs * r.evaluations)
+        print(f"  {threads} thread(s): {wall:6.2f} s wall, {per * 1e6:.2f} µs per run and "
+              f"evaluation = {per / t_cd:.2f} x pin.constraintDynamics ({t_cd * 1e6:.1f} µs), "
+              f"{per / t_aba:.1f} x pin.aba ({t_aba * 1e6:.2f} µs); {int(r.failed.sum())} "
+              f"failed; largest drift removed {np.nanmax(r.position_drift):.1e} m; largest "
+              f"energy error {np.nanmax(np.abs(r.energy_error)):.1e} J")
+    few = 4
+    t0 = time.perf_counter()
+    for k in range(few):
+        dyn.simulate(m, m.q0, v0[k], duration, dt,
+                     tau_act=lambda t, q, v, k=k: -kp[k] * (q[act_q] - ref) - 0.2 * v[act_v])
+    one = (time.perf_counter() - t0) / few
+    print(f"  simulate one run at a time (DOP853, hard stops): {one:.2f} s per run, "
+          f"{one * runs:.0f} s for {runs} (scaled from {few})")
+
+
 if __name__ == "__main__":
     for robot in sys.argv[1:] or ["ostrich_leg", "hybrid_quadruped_leg", "parallel_ankle"]:
         bench(robot)
+    bench_rollouts()

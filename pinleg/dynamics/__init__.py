@@ -70,6 +70,7 @@ from pinleg.dynamics.motion import (
     state_from_actuators,
     state_from_feet,
 )
+from pinleg.dynamics.rollouts import Rollouts, rollouts
 from pinleg.dynamics.simulation import JointStop, LimitContact, Simulation, simulate
 from pinleg.dynamics.statics import StaticEquilibrium, static_equilibrium
 from pinleg.dynamics.trajectory import TrajectoryInverseDynamics, inverse_dynamics_trajectory
@@ -131,6 +132,8 @@ __all__ = [
     "reduced_dynamics",
     "rk4_step",
     "simulate",
+    "Rollouts",
+    "rollouts",
     "spring_energy",
     "static_equilibrium",
     "state_from_actuators",

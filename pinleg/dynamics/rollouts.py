@@ -1,0 +1,445 @@
+"""Batched rollouts: many simulations of one mechanism at once, vectorised over the runs.
+
+:func:`~pinleg.dynamics.simulate` integrates one run with error control and hard stops; a
+design sweep or a learning loop needs hundreds of runs, where its Python per step dominates.
+:func:`~pinleg.dynamics.rollouts` steps ``N`` runs together with the classical fixed-step
+Runge-Kutta method (RK4, on the configuration vector: models whose joints all have
+``nq = nv``), and every operation of a step acts on all runs at once:
+
+* free accelerations ``a₀ = M⁻¹(τ − h)`` by Pinocchio's ``abaInParallel`` on a
+  ``ModelPool``, and ``M⁻¹ J_Rᵀ`` by the same call on the model without gravity at rest
+  (one batch of ``N · |R|`` columns);
+* the loop rows ``J`` and their bias ``γ = J̇ v`` from :mod:`pinleg.kinematics.batch`;
+* the loop forces from the Schur complement ``(J_R M⁻¹ J_Rᵀ) λ = −γ_R − J_R a₀`` on the
+  independent rows ``R`` (picked once, pivoted QR of the dependent block at the first run),
+  one batched ``numpy.linalg.solve``; ``a = a₀ + M⁻¹ J_Rᵀ λ`` is the constrained
+  acceleration, exactly the KKT system's;
+* after each step the loops are closed again by Newton's method on the dependent
+  coordinates (usually no iteration: RK4 leaves a residual below the tolerance) and the
+  velocity is put back on them, ``v_dep = −J_R,dep⁻¹ J_R,ind v_ind``; the residual and
+  ``|J v|`` removed are reported, as :func:`~pinleg.dynamics.simulate` reports them.
+
+The actuator work and the dampers' dissipation are integrated with the motion, so
+``energy_error`` measures the fixed step's accuracy as :attr:`Simulation.energy_error
+<pinleg.dynamics.simulation.Simulation.energy_error>` measures the error-controlled one's.
+
+What it does not do (use :func:`~pinleg.dynamics.simulate`): error control (choose
+``substeps``; check ``energy_error``), joint limits as hard stops (``beyond_limits``
+reports where a joint passes one), contacts, and configuration manifolds (free flyers,
+spherical joints).
+
+A run that meets a singular pose (the dependent block amplifies the velocity solve by more
+than :data:`~pinleg.dynamics.trajectory.AMPLIFICATION_CHECK`), whose loops the
+projection cannot close, or whose torques or accelerations are not finite, stops there: its
+samples from then on are NaN, ``failed_at`` gives the time and ``causes`` the reason. With
+``on_failure="raise"`` (the default) any failure raises
+:class:`~pinleg.exceptions.SimulationFailed` carrying the :class:`Rollouts`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike
+
+from pinleg._cache import derived
+from pinleg.dynamics._batch_motion import Targets, _Rows, scalar_q_index
+from pinleg.dynamics.simulation import _check_times
+from pinleg.dynamics.trajectory import AMPLIFICATION_CHECK, _check_samples, _pool, amplified
+from pinleg.exceptions import InvalidInput, SimulationFailed
+from pinleg.kinematics.batch import BatchKinematics
+from pinleg.model.mechanism import Mechanism
+from pinleg.numerics.linalg import independent_rows
+
+#: ``(t, q (N, nq), v (N, nv)) -> τ_act (N, n_act)`` [N or N·m]: a torque law of all runs.
+BatchTorqueFn = Callable[[float, np.ndarray, np.ndarray], ArrayLike]
+
+#: Newton iterations of the loop projection after a step.
+PROJECTION_ITER = 5
+
+
+@dataclass(frozen=True)
+class Rollouts:
+    """``N`` simulated runs of one mechanism, sampled at common times.
+
+    Attributes:
+        t: Sample times [s], ``(T,)``.
+        q: Configurations, ``(N, T, nq)`` (NaN after a run's failure).
+        v: Velocities, ``(N, T, nv)``.
+        tau_act: Actuator forces at each sample [N or N·m], ``(N, T, n_act)``.
+        position_drift: Largest loop residual the projections removed since the previous
+            sample [m], ``(N, T)``.
+        velocity_drift: Largest ``|J v|`` the projections removed since the previous sample
+            [m/s], ``(N, T)``.
+        energy: Mechanical energy (kinetic, gravitational, the joints' springs) [J],
+            ``(N, T)``.
+        work: Actuator work since the start [J], ``(N, T)``.
+        dissipated: Energy the joints' dampers and friction took since the start [J],
+            ``(N, T)``.
+        beyond_limits: Whether a one-dof joint lies beyond its position limits, ``(N, T)``.
+        failed_at: Time of each run's failure [s], NaN for runs that did not fail, ``(N,)``.
+        causes: Why each run failed (``""`` for runs that did not), ``N`` strings.
+        evaluations: Accelerations computed per run (4 per RK4 step).
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    tau_act: np.ndarray
+    position_drift: np.ndarray
+    velocity_drift: np.ndarray
+    energy: np.ndarray
+    work: np.ndarray
+    dissipated: np.ndarray
+    beyond_limits: np.ndarray
+    failed_at: np.ndarray
+    causes: tuple[str, ...]
+    evaluations: int
+
+    @property
+    def failed(self) -> np.ndarray:
+        """Which runs failed, ``(N,)``."""
+        return np.isfinite(self.failed_at)
+
+    @property
+    def energy_error(self) -> np.ndarray:
+        """``E − E₀ − W + D`` per run and sample [J]: what the fixed step made or lost."""
+        return self.energy - self.energy[:, :1] - self.work + self.dissipated
+
+
+class _Stepper:
+    """The batched right-hand side and loop projection of one mechanism (kept with it)."""
+
+    def __init__(self, mech: Mechanism, rows_at: np.ndarray):
+        self.mech = mech
+        bk = BatchKinematics.of(mech.model)
+        assert bk is not None  # checked by the caller (_covered)
+        self.bk: BatchKinematics = bk
+        self.rows = _Rows(mech, self.bk, Targets((), (), (), ()))
+        still = pin.Model(mech.model)
+        still.gravity = pin.Motion.Zero()
+        self.still = still
+        self.dep, self.ind = mech.dependent_v, mech.independent_v
+        self.dep_q = scalar_q_index(mech, self.dep)
+        st = self.bk.forward(rows_at[None, :])
+        self.r_sel = (
+            independent_rows(self.rows.jacobian(st)[:, self.dep, 0]) if mech.closures
+            else np.zeros(0, int)
+        )
+        self.tol = mech.assembly_tol
+
+    @classmethod
+    def of(cls, mech: Mechanism) -> _Stepper:
+        """The mechanism's stepper (kept with the mechanism)."""
+        return derived(mech, "rollout stepper", lambda: cls(mech, mech.q0))
+
+    def still_pool(self, threads: int) -> pin.ModelPool:
+        """A ModelPool of the model without gravity (``ABA(q, 0, f) = M⁻¹ f``)."""
+        return derived(self.mech, ("still pool", threads),
+                       lambda: pin.ModelPool(self.still, threads))
+
+    def energy(self, q: np.ndarray, v: np.ndarray, threads: int) -> np.ndarray:
+        """Mechanical energy of each run [J]: ``½ vᵀ M v`` (RNEA), gravity and the springs."""
+        mech, model = self.mech, self.mech.model
+        mv = pin.rneaInParallel(threads, self.still_pool(threads), q.T, np.zeros_like(v.T),
+                                v.T)
+        kinetic = 0.5 * np.einsum("cn,nc->n", np.asarray(mv).reshape(mech.nv, len(q)), v)
+        st = self.bk.forward(q)
+        g = np.asarray(model.gravity.linear)
+        potential = np.zeros(len(q))
+        for j in range(1, model.njoints):
+            inertia = model.inertias[j]
+            if inertia.mass:
+                potential -= inertia.mass * (g @ self.bk.points(st, j, inertia.lever))
+        springs = np.asarray(mech.passive.energy(q), dtype=float).reshape(-1)
+        return kinetic + potential + springs
+
+    def accelerations(
+        self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, threads: int
+    ) -> np.ndarray:
+        """Constrained accelerations ``(N, nv)`` (NaN for a run whose solve is singular)."""
+        mech, n = self.mech, len(q)
+        a0 = pin.abaInParallel(threads, _pool(mech, threads), q.T, v.T, tau.T)
+        a0 = np.asarray(a0).reshape(mech.nv, n)
+        if not mech.closures:
+            return a0.T.copy()
+        st = self.bk.forward(q)
+        jac = self.rows.jacobian(st)[self.r_sel]  # (r, nv, N)
+        gamma = self.rows.bias(self.bk, st, v)[self.r_sel]  # (r, N)
+        r = len(self.r_sel)
+        # M⁻¹ J_Rᵀ: ABA of the model without gravity, at rest, one batch of N·r columns
+        pool = self.still_pool(threads)
+        qs = np.tile(q.T, (1, r))
+        cols = np.transpose(jac, (1, 0, 2)).reshape(mech.nv, r * n)  # column k·N + i
+        minv_jt = np.asarray(
+            pin.abaInParallel(threads, pool, qs, np.zeros_like(cols), cols)
+        ).reshape(mech.nv, r, n)
+        schur = np.einsum("kcn,cjn->nkj", jac, minv_jt)  # (N, r, r)
+        rhs = -gamma.T - np.einsum("kcn,cn->nk", jac, a0)  # (N, r)
+        lam = _solve(schur, rhs)
+        return (a0 + np.einsum("cjn,nj->cn", minv_jt, lam)).T
+
+    def project(
+        self, q: np.ndarray, v: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Close the loops and put ``v`` on them.
+
+        Returns ``(q, v, drift_q, drift_v, unclosed, singular)``: ``singular`` marks runs
+        whose dependent block amplifies the velocity solve beyond
+        :data:`~pinleg.dynamics.trajectory.AMPLIFICATION_CHECK` (near a singular pose).
+        """
+        n = len(q)
+        zero = np.zeros(n)
+        if not self.mech.closures:
+            return q, v, zero, zero, np.zeros(n, bool), np.zeros(n, bool)
+        q = q.copy()
+        drift_q = None
+        closed = np.zeros(n, bool)
+        for _ in range(PROJECTION_ITER + 1):
+            st = self.bk.forward(q)
+            res, jac_dep = self.rows.residual_jacobian(st, self.dep, slice(0, n))
+            size = np.abs(res).max(axis=0)
+            if drift_q is None:
+                drift_q = size
+            closed = size <= self.tol
+            if closed.all():
+                break
+            js = np.ascontiguousarray(np.transpose(jac_dep[self.r_sel], (2, 0, 1)))
+            step = _solve(js, -res[self.r_sel].T)
+            step[closed] = 0.0
+            q[:, self.dep_q] += step
+        jac = self.rows.jacobian(st)  # (m, nv, N) at the closed loops
+        drift_v = np.abs(np.einsum("rcn,nc->rn", jac, v)).max(axis=0)
+        jr = jac[self.r_sel]
+        js = np.ascontiguousarray(np.transpose(jr[:, self.dep], (2, 0, 1)))
+        b = -np.einsum("rcn,nc->nr", jr[:, self.ind], v[:, self.ind])
+        v = v.copy()
+        v[:, self.dep] = _solve(js, b)
+        singular = ~np.isfinite(v).all(axis=1) | amplified(js, v[:, self.dep], b)
+        assert drift_q is not None
+        return q, v, drift_q, drift_v, ~closed, singular
+
+
+def _solve(mat: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """``mat⁻¹ rhs`` per run (``(N, k, k)``, ``(N, k)``); NaN for the runs that are singular."""
+    try:
+        return np.linalg.solve(mat, rhs[..., None])[..., 0]
+    except np.linalg.LinAlgError:
+        out = np.full(rhs.shape, np.nan)
+        for i in range(len(mat)):
+            try:
+                out[i] = np.linalg.solve(mat[i], rhs[i])
+            except np.linalg.LinAlgError:
+                pass
+        return out
+
+
+def _states(mech: Mechanism, q0: ArrayLike, v0: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """The initial states as ``(N, nq)``, ``(N, nv)`` (a single state is broadcast)."""
+    q = np.atleast_2d(np.asarray(q0, dtype=float))
+    v = np.atleast_2d(np.asarray(v0, dtype=float))
+    n = max(len(q), len(v))
+    if q.shape[1:] != (mech.nq,) or v.shape[1:] != (mech.nv,) or {len(q), len(v)} - {1, n}:
+        raise InvalidInput(
+            "q0, v0", f"shapes (N, {mech.nq}) and (N, {mech.nv}) (or one state), got "
+            f"{np.shape(q0)} and {np.shape(v0)}"
+        )
+    if not (np.isfinite(q).all() and np.isfinite(v).all()):
+        raise InvalidInput("q0, v0", "contain NaN or inf")
+    return np.broadcast_to(q, (n, mech.nq)).copy(), np.broadcast_to(v, (n, mech.nv)).copy()
+
+
+def _beyond(mech: Mechanism, q: np.ndarray) -> np.ndarray:
+    out = np.zeros(len(q), bool)
+    for _, iq, _, lo, hi in mech.limited_joints:
+        out |= (q[:, iq] < lo - 1e-9) | (q[:, iq] > hi + 1e-9)
+    return out
+
+
+def rollouts(
+    mech: Mechanism,
+    q0: ArrayLike,
+    v0: ArrayLike,
+    duration: float,
+    dt: float,
+    tau_act: BatchTorqueFn | None = None,
+    substeps: int = 1,
+    threads: int = 1,
+    on_failure: str = "raise",
+) -> Rollouts:
+    """Simulate ``N`` runs of a looped mechanism at once (fixed-step RK4, loops kept closed).
+
+    Args:
+        mech: The mechanism (joints with ``nq = nv``, point loop closures).
+        q0: Initial configurations with closed loops, ``(N, nq)`` (or one, for all runs).
+        v0: Initial loop-consistent velocities, ``(N, nv)`` (or one).
+        duration: Simulated time [s], ``>= 0``.
+        dt: Sampling interval [s], ``> 0``.
+        tau_act: ``(t, q (N, nq), v (N, nv)) -> τ_act (N, n_act)`` [N or N·m] for all runs
+            at once (default zero). Per-run parameters (gains, targets) are arrays the law
+            closes over.
+        substeps: RK4 steps per sample (the step is ``dt / substeps``).
+        threads: Threads of Pinocchio's batched ABA (one by default: see
+            :func:`~pinleg.dynamics.inverse_dynamics_trajectory`).
+        on_failure: ``"raise"`` (a run that fails raises ``SimulationFailed``, carrying the
+            rollouts) or ``"mark"`` (its samples are NaN from its failure, ``failed_at`` and
+            ``causes`` say when and why; the other runs go on).
+
+    Returns:
+        The :class:`Rollouts`, ``T = round(duration / dt) + 1`` samples per run.
+
+    Raises:
+        InvalidInput: Bad shapes or values, a model the batched step does not cover, a
+            torque law returning the wrong shape.
+        LoopNotClosed: An initial state breaks the loops (the message names the run).
+        SimulationFailed: A run failed and ``on_failure`` is ``"raise"``.
+    """
+    steps = _check_times(duration, dt)
+    if not (isinstance(substeps, int | np.integer) and substeps >= 1):
+        raise InvalidInput("substeps", f"an integer >= 1, got {substeps!r}")
+    if on_failure not in ("raise", "mark"):
+        raise InvalidInput("on_failure", f"'raise' or 'mark', got {on_failure!r}")
+    if not (isinstance(threads, int | np.integer) and threads >= 1):
+        raise InvalidInput("threads", f"an integer >= 1, got {threads!r}")
+    _covered(mech)
+    q, v = _states(mech, q0, v0)
+    n, nv = len(q), mech.nv
+    stepper = _Stepper.of(mech)
+    if mech.closures:
+        st = stepper.bk.forward(q)
+        _check_samples(
+            mech, stepper.bk.closure_residuals(st, mech.closures),
+            stepper.rows.jacobian(st), v, 0,
+        )
+
+    def torque(t: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
+        if tau_act is None:
+            return np.zeros((n, mech.n_act))
+        out = np.asarray(tau_act(t, qq, vv), dtype=float)
+        if out.shape != (n, mech.n_act):
+            raise InvalidInput(
+                "tau_act", f"must return shape ({n}, {mech.n_act}) (runs, actuators), got "
+                f"{out.shape}"
+            )
+        return out
+
+    def rhs(t: float, qq: np.ndarray, vv: np.ndarray) -> tuple[np.ndarray, ...]:
+        """``(a, Ẇ, Ḋ, τ, flagged)`` of all runs; NaN runs stay NaN."""
+        tau_a = torque(t, qq, vv)
+        tau = np.zeros((n, nv))
+        tau[:, mech.actuated_v] = tau_a
+        if mech.passive:
+            tau += mech.passive.force(qq, vv)
+        ok = np.isfinite(qq).all(axis=1) & np.isfinite(vv).all(axis=1) & np.isfinite(tau).all(
+            axis=1)
+        safe_q = np.where(ok[:, None], qq, mech.q0)
+        safe_v = np.where(ok[:, None], vv, 0.0)
+        acc = stepper.accelerations(safe_q, safe_v, np.where(ok[:, None], tau, 0.0), threads)
+        power = np.einsum("nc,nc->n", tau_a, vv[:, mech.actuated_v])
+        dissipation = (np.asarray(mech.passive.dissipation(vv), dtype=float).reshape(-1)
+                       if mech.passive else np.zeros(n))
+        flagged = np.full(n, "", dtype=object)
+        flagged[~np.isfinite(tau).all(axis=1) & np.isfinite(qq).all(axis=1)] = (
+            "tau_act or the passive forces are not finite")
+        acc = np.where(ok[:, None], acc, np.nan)
+        flagged[~np.isfinite(acc).all(axis=1) & (flagged == "") & ok] = \
+            "non-finite accelerations"
+        return acc, power, dissipation, tau_a, flagged
+
+    times = np.arange(steps + 1) * dt
+    shape = (n, steps + 1)
+    out_q, out_v = np.full((*shape, mech.nq), np.nan), np.full((*shape, nv), np.nan)
+    out_tau = np.full((*shape, mech.n_act), np.nan)
+    drift_q, drift_v = np.zeros(shape), np.zeros(shape)
+    energy, work_out, diss_out = np.zeros(shape), np.zeros(shape), np.zeros(shape)
+    beyond = np.zeros(shape, bool)
+    failed_at = np.full(n, np.nan)
+    causes = np.full(n, "", dtype=object)
+    work, dissipated = np.zeros(n), np.zeros(n)
+
+    def fail(where: np.ndarray, t: float, why: np.ndarray | str) -> None:
+        new = where & ~np.isfinite(failed_at)
+        failed_at[new] = t
+        causes[new] = why[new] if isinstance(why, np.ndarray) else why
+
+    def keep(k: int, qq: np.ndarray, vv: np.ndarray, tau: np.ndarray) -> None:
+        alive = ~np.isfinite(failed_at)
+        out_q[alive, k], out_v[alive, k], out_tau[alive, k] = qq[alive], vv[alive], tau[alive]
+        safe_q = np.where(alive[:, None], qq, mech.q0)
+        energy[:, k] = np.where(alive, stepper.energy(safe_q, np.where(alive[:, None], vv, 0.0),
+                                                      threads), np.nan)
+        work_out[:, k], diss_out[:, k] = work, dissipated
+        beyond[:, k] = alive & _beyond(mech, safe_q)
+
+    # a run going singular overflows before its check fails it: its values are dropped
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        h = dt / substeps
+        a1, p1, d1, tau1, why = rhs(0.0, q, v)
+        fail(why != "", 0.0, why)
+        keep(0, q, v, tau1)
+        evaluations = 0
+        for k in range(steps):
+            for s in range(substeps):
+                t = k * dt + s * h
+                if s or k:
+                    a1, p1, d1, _, why = rhs(t, q, v)
+                    fail(why != "", t, why)
+                v2 = v + a1 * (h / 2)
+                a2, p2, d2, _, why2 = rhs(t + h / 2, q + v * (h / 2), v2)
+                v3 = v + a2 * (h / 2)
+                a3, p3, d3, _, why3 = rhs(t + h / 2, q + v2 * (h / 2), v3)
+                v4 = v + a3 * h
+                a4, p4, d4, _, why4 = rhs(t + h, q + v3 * h, v4)
+                evaluations += 4
+                for w, tw in ((why2, t + h / 2), (why3, t + h / 2), (why4, t + h)):
+                    fail(w != "", tw, w)
+                q = q + (v + 2 * v2 + 2 * v3 + v4) * (h / 6)
+                v = v + (a1 + 2 * a2 + 2 * a3 + a4) * (h / 6)
+                work = work + (p1 + 2 * p2 + 2 * p3 + p4) * (h / 6)
+                dissipated = dissipated + (d1 + 2 * d2 + 2 * d3 + d4) * (h / 6)
+                dead = np.isfinite(failed_at)
+                q[dead], v[dead] = mech.q0, 0.0  # parked: their results are NaN from the failure
+                q, v, dq, dv, unclosed, singular = stepper.project(q, v)
+                fail(unclosed & ~dead, t + h,
+                     "the projection cannot close the loops (a singular pose?)")
+                fail(singular & ~dead, t + h, "a singular pose: the loop block amplifies the "
+                     f"velocity solve by more than {AMPLIFICATION_CHECK:.0e}")
+                drift_q[:, k + 1] = np.maximum(drift_q[:, k + 1], np.where(dead, 0.0, dq))
+                drift_v[:, k + 1] = np.maximum(drift_v[:, k + 1], np.where(dead, 0.0, dv))
+            tau_k = torque((k + 1) * dt, q, v)
+            keep(k + 1, q, v, tau_k)
+    for arr in (drift_q, drift_v, work_out, diss_out):
+        arr[np.isfinite(failed_at)[:, None] & (times[None, :] > failed_at[:, None])] = np.nan
+    result = Rollouts(
+        t=times, q=out_q, v=out_v, tau_act=out_tau, position_drift=drift_q,
+        velocity_drift=drift_v, energy=energy, work=work_out, dissipated=diss_out,
+        beyond_limits=beyond, failed_at=failed_at, causes=tuple(str(c) for c in causes),
+        evaluations=evaluations,
+    )
+    if on_failure == "raise" and result.failed.any():
+        first = int(np.nanargmin(failed_at))
+        raise SimulationFailed(
+            float(failed_at[first]),
+            f"{int(result.failed.sum())} of {n} runs failed, run {first} first: "
+            f"{causes[first]} (on_failure='mark' keeps the others)",
+            result,
+        )
+    return result
+
+
+def _covered(mech: Mechanism) -> None:
+    """Refuse models the batched step does not cover, saying what to use instead."""
+    why = ""
+    if BatchKinematics.of(mech.model) is None:
+        why = "a joint type the batched kinematics does not cover (mimic, planar, ...)"
+    elif mech.nq != mech.nv or scalar_q_index(mech, np.arange(mech.nv)) is None:
+        why = "joints whose configuration is not a vector (a free flyer, a spherical joint)"
+    elif any(c.rows != 3 for c in mech.closures):
+        why = "weld loop closures (6 rows)"
+    if why:
+        raise InvalidInput(
+            f"rollouts of {mech.name}", f"the batched step does not cover {why}; use simulate"
+        )
