@@ -13,9 +13,11 @@ from helpers import sample_actuators, swap_legs
 from pinleg import dynamics as dyn
 from pinleg import exceptions
 from pinleg import kinematics as kin
+from pinleg.dynamics._common import mass_matrix
 from pinleg.exceptions import InvalidInput, NonFiniteResult, UnknownName
 from pinleg.model import closures as loops
-from pinleg.model.registry import parameters
+from pinleg.model.mechanism import build_mechanism
+from pinleg.model.registry import bundled_robots, parameters
 from pinleg.references import three_link as tl
 
 FULLY_ACTUATED_LOOPED = ["ostrich_leg", "demirel_leg", "hybrid_quadruped_leg"]
@@ -809,3 +811,37 @@ def test_the_one_sample_form_solves_loop_blocks_apart(name, rng):
         assert np.abs(one.tau_act - dense.tau_act).max() <= 1e-10 * scale
         assert np.abs(one.loop_forces - dense.loop_forces).max() <= 1e-9 * max(
             1.0, np.abs(dense.loop_forces).max())
+
+
+@pytest.mark.parametrize("name", [*bundled_robots(), "cassie"])
+def test_crba_is_the_rnea_mass_matrix(name, rng):
+    """CRBA (mimic joints too) equals ``M e_i = RNEA(q, 0, e_i) − RNEA(q, 0, 0)`` and gives the
+    kinetic energy summed over the bodies, at a random pose: the joints are in depth-first
+    order (a breadth-first Cassie was 2.5 kg·m² off)."""
+    m = mech(name)
+    q = pin.integrate(m.model, m.q0, 0.2 * rng.normal(size=m.nv))
+    z = np.zeros(m.nv)
+    data = m.model.createData()
+    g = pin.rnea(m.model, data, q, z, z).copy()
+    cols = np.column_stack([pin.rnea(m.model, data, q, z, e) - g for e in np.eye(m.nv)])
+    mass = mass_matrix(m, q)
+    assert np.abs(mass - cols).max() <= 1e-10 * np.abs(cols).max()
+    v = rng.normal(size=m.nv)
+    pin.forwardKinematics(m.model, data, q, v)
+    bodies = sum(0.5 * m.model.inertias[j].vtiv(data.v[j]) for j in range(1, m.model.njoints))
+    rotors = 0.5 * v @ (m.model.armature * v)
+    assert 0.5 * v @ mass @ v == pytest.approx(bodies + rotors, rel=1e-10)
+
+
+def test_a_tree_not_in_depth_first_order_is_refused():
+    """Pinocchio's CRBA would be wrong on it, silently: the mechanism refuses it."""
+    model = pin.Model()
+    inertia = pin.Inertia.FromBox(1.0, 0.1, 0.1, 0.1)
+    a = model.addJoint(0, pin.JointModelRY(), pin.SE3.Identity(), "a")
+    model.addJoint(0, pin.JointModelRY(), pin.SE3.Identity(), "b")
+    model.addJoint(a, pin.JointModelRY(), pin.SE3(np.eye(3), np.array([0, 0, -1.0])), "c")
+    for j in (1, 2, 3):
+        model.appendBodyToJoint(j, inertia, pin.SE3.Identity())
+    with pytest.raises(exceptions.DescriptionError, match="depth-first order.*'a'"):
+        build_mechanism(name="bfs", source="test", model=model, closures=[],
+                        actuators=["a", "b", "c"], actuator_joints=["a", "b", "c"], feet=[])

@@ -108,18 +108,13 @@ def has_mimic(model: pin.Model) -> bool:
 
 
 def mass_matrix(mech: Mechanism, q: np.ndarray) -> np.ndarray:
-    """Joint-space inertia ``M(q)``, shape ``(nv, nv)`` [kg, kg·m, kg·m²].
+    """Joint-space inertia ``M(q)`` by CRBA, shape ``(nv, nv)`` [kg, kg·m, kg·m²].
 
-    CRBA, except for models with mimic joints: there Pinocchio 4.1's CRBA disagrees with its
-    RNEA and with the kinetic energy summed over the bodies (Cassie: 14.77 J against
-    13.74 J for the same velocity), so ``M`` is built from RNEA columns
-    ``M e_i = RNEA(q, 0, e_i) − RNEA(q, 0, 0)``, which agree with the body sum.
+    Mimic joints included (Cassie's geared rotors): CRBA agrees with RNEA and with the
+    kinetic energy summed over the bodies on every bundled robot and Cassie
+    (``tests/test_dynamics.py``), given joints in depth-first order, which
+    :func:`~pinleg.model.mechanism.build_mechanism` requires.
     """
     model, data = mech.model, mech.data
-    if has_mimic(model):
-        z = np.zeros(model.nv)
-        g = pin.rnea(model, data, q, z, z).copy()
-        m = np.column_stack([pin.rnea(model, data, q, z, e) - g for e in np.eye(model.nv)])
-        return 0.5 * (m + m.T)
     m = pin.crba(model, data, q)
     return np.triu(m) + np.triu(m, 1).T

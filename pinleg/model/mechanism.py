@@ -349,6 +349,29 @@ def _links_of(model: pin.Model, joint: int) -> list[str]:
     return [f.name for f in model.frames if f.type == pin.FrameType.BODY and f.parentJoint == joint]
 
 
+def _check_depth_first(model: pin.Model, source: str) -> None:
+    """Refuse a tree whose joints are not in depth-first order.
+
+    Pinocchio's CRBA and the factorisations of ``constraintDynamics`` take the dofs of a
+    joint's subtree to be the ones that follow its own; in another order (breadth first,
+    say) they return a wrong mass matrix without an error (pinleg's SDF reader once gave
+    Cassie one 2.5 kg·m² off). Mimic joints, which have no dof of their own, are skipped.
+    """
+    for j in range(1, model.njoints):
+        jm = model.joints[j]
+        if not jm.nv:
+            continue
+        dofs = sorted(
+            model.joints[k].idx_v + i for k in model.subtrees[j] for i in range(model.joints[k].nv)
+        )
+        if dofs != list(range(jm.idx_v, jm.idx_v + len(dofs))):
+            raise DescriptionError(
+                source, f"the joints are not in depth-first order: the subtree of "
+                f"{model.names[j]!r} does not hold the dofs that follow it (Pinocchio's CRBA "
+                "would return a wrong mass matrix); add each joint's children right after it"
+            )
+
+
 def _check_inertias(model: pin.Model, source: str, implausible: str = "raise") -> None:
     """Refuse physically impossible bodies, which would give finite but meaningless numbers.
 
@@ -510,6 +533,7 @@ def build_mechanism(
     for act in drives:
         if act not in actuators:
             raise UnknownName("actuator", act, list(actuators), f"drives of {source}")
+    _check_depth_first(model, source)
     _check_inertias(model, source, implausible_inertia)
     elements = PassiveElements.of(model, dict(passive or {}), source)
     model.armature = elements.armature.copy()

@@ -302,10 +302,17 @@ def _geoms(mech: Mechanism, root: ET.Element, bodies: dict[int, ET.Element]) -> 
 
 
 def _followed(model: pin.Model, j: int) -> tuple[int, float, float]:
-    """``(joint id it follows, scaling, offset)`` of mimic joint ``j``."""
-    k = list(model.mimicking_joints).index(j)
+    """``(joint id it follows, scaling, offset)`` of mimic joint ``j``.
+
+    The followed joint is the one whose velocity index the mimic shares: Pinocchio keeps
+    ``mimicking_joints`` and ``mimicked_joints`` each sorted, so they do not pair by position.
+    """
     mimic = model.joints[j].extract()
-    return int(model.mimicked_joints[k]), float(mimic.scaling), float(mimic.offset)
+    followed = next(
+        k for k in range(1, model.njoints)
+        if model.joints[k].nv and model.joints[k].idx_v == mimic.idx_v
+    )
+    return followed, float(mimic.scaling), float(mimic.offset)
 
 
 def _mimic_motion(model: pin.Model, j: int) -> tuple[str, np.ndarray, str, float, float]:
@@ -328,6 +335,9 @@ def _mimic_motion(model: pin.Model, j: int) -> tuple[str, np.ndarray, str, float
     twist = pin.log6(local(step) * local(0.0).inverse()).vector / (scaling * step)
     angular, linear = twist[3:], twist[:3]
     kind, axis = ("hinge", angular) if np.linalg.norm(angular) > 1e-9 else ("slide", linear)
+    if not np.linalg.norm(axis) > 1e-9:  # also NaN: never write an axis MuJoCo cannot use
+        raise UnsupportedModel(model.name, "MJCF export", f"mimic joint {model.names[j]!r} "
+                               f"does not move when {model.names[followed]!r} does")
     return kind, axis / np.linalg.norm(axis), model.names[followed], scaling, offset
 
 

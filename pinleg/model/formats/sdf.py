@@ -387,40 +387,47 @@ def load_sdf(
     link_frame[root] = model.addBodyFrame(root, jid, placement, parent_frame)
     link_joint[root] = jid
     tree_joint_of: dict[str, tuple[int, bool]] = {}
-    queue, seen = [root], {root}
-    while queue:
-        here = queue.pop(0)
-        for j in adjacency[here]:
-            there = j.child if j.parent == here else j.parent
-            if there in seen:
-                continue
-            seen.add(there)
-            reversed_ = j.parent != here
-            pid = link_joint[here]
-            frame = link_frame[here]
-            if j.type == "fixed":
-                cid = pid
-            else:
-                axis = -j.axis if reversed_ else j.axis
-                jm = _joint_model(j.type, axis, source, j.name)
-                cid = model.addJoint(pid, jm, joint_world[pid].inverse() * j.pose, j.name)
-                joint_world[cid] = j.pose
-                tree_joint_of[j.name] = (cid, reversed_)
-                frame = model.addJointFrame(cid, frame)
-                if jm.nq == 1:
-                    lo, hi = j.lower, j.upper  # a reversed joint keeps its coordinate
-                    iq, iv = model.joints[cid].idx_q, model.joints[cid].idx_v
-                    model.lowerPositionLimit[iq] = lo if np.isfinite(lo) else -1e4
-                    model.upperPositionLimit[iq] = hi if np.isfinite(hi) else 1e4
-                    effort = j.effort if np.isfinite(j.effort) else 1e4
-                    speed = j.velocity if np.isfinite(j.velocity) else 1e4
-                    model.upperEffortLimit[iv], model.lowerEffortLimit[iv] = effort, -effort
-                    model.upperVelocityLimit[iv], model.lowerVelocityLimit[iv] = speed, -speed
-            placement = joint_world[cid].inverse() * by_name[there].pose
-            model.appendBodyToJoint(cid, placement.act(by_name[there].inertia), pin.SE3.Identity())
-            link_frame[there] = model.addBodyFrame(there, cid, placement, frame)
-            link_joint[there] = cid
-            queue.append(there)
+    # depth first: Pinocchio's CRBA (and the Cholesky of constraintDynamics) take a joint's
+    # subtree to be the dofs that follow it, so the joints must come in depth-first order (a
+    # breadth-first order gave Cassie a mass matrix 2.5 kg·m² off its RNEA's)
+    stack, seen = [(root, iter(adjacency[root]))], {root}
+    while stack:
+        here, rest = stack[-1]
+        step = next(rest, None)
+        if step is None:
+            stack.pop()
+            continue
+        j = step
+        there = j.child if j.parent == here else j.parent
+        if there in seen:
+            continue
+        seen.add(there)
+        reversed_ = j.parent != here
+        pid = link_joint[here]
+        frame = link_frame[here]
+        if j.type == "fixed":
+            cid = pid
+        else:
+            axis = -j.axis if reversed_ else j.axis
+            jm = _joint_model(j.type, axis, source, j.name)
+            cid = model.addJoint(pid, jm, joint_world[pid].inverse() * j.pose, j.name)
+            joint_world[cid] = j.pose
+            tree_joint_of[j.name] = (cid, reversed_)
+            frame = model.addJointFrame(cid, frame)
+            if jm.nq == 1:
+                lo, hi = j.lower, j.upper  # a reversed joint keeps its coordinate
+                iq, iv = model.joints[cid].idx_q, model.joints[cid].idx_v
+                model.lowerPositionLimit[iq] = lo if np.isfinite(lo) else -1e4
+                model.upperPositionLimit[iq] = hi if np.isfinite(hi) else 1e4
+                effort = j.effort if np.isfinite(j.effort) else 1e4
+                speed = j.velocity if np.isfinite(j.velocity) else 1e4
+                model.upperEffortLimit[iv], model.lowerEffortLimit[iv] = effort, -effort
+                model.upperVelocityLimit[iv], model.lowerVelocityLimit[iv] = speed, -speed
+        placement = joint_world[cid].inverse() * by_name[there].pose
+        model.appendBodyToJoint(cid, placement.act(by_name[there].inertia), pin.SE3.Identity())
+        link_frame[there] = model.addBodyFrame(there, cid, placement, frame)
+        link_joint[there] = cid
+        stack.append((there, iter(adjacency[there])))
     missing = [ln.name for ln in links if ln.name not in seen]
     if missing:
         raise DescriptionError(source, f"links not connected to the root {root!r}: {missing}")
