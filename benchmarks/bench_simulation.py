@@ -17,7 +17,8 @@ Then batched rollouts (:func:`pinleg.dynamics.rollouts`, issue 17's target: 256 
 velocities under a PD law, fixed-step RK4 at 1 ms, with 1 and 2 threads; the time per run and
 evaluation against a bare ``pin.constraintDynamics`` and a bare ``pin.aba`` call, the loop
 drift, the largest energy error, and the same runs one by one with ``simulate`` (a few of them,
-scaled to 256) as the baseline.
+scaled to 256) as the baseline; and the cost per run and evaluation of the batched step and of
+the one-run-at-a-time step for 1 to 128 runs (where ``rollouts.BATCH_MIN`` should sit).
 
 The two do not integrate the same dynamics to the same accuracy: pinleg holds the loops to
 its assembly tolerance and the integration to its tolerances; MuJoCo steps at a fixed step
@@ -111,6 +112,22 @@ def bench_rollouts(runs: int = 256, duration: float = 1.0, dt: float = 1e-3) -> 
               f"{per / t_aba:.1f} x pin.aba ({t_aba * 1e6:.2f} µs); {int(r.failed.sum())} "
               f"failed; largest drift removed {np.nanmax(r.position_drift):.1e} m; largest "
               f"energy error {np.nanmax(np.abs(r.energy_error)):.1e} J")
+    # the crossover between the two steps: batched (fixed cost per call) and one run at a
+    # time (Pinocchio per sample), same runs, same law
+    rollouts_module = sys.modules["pinleg.dynamics.rollouts"]
+    batch_min = rollouts_module.BATCH_MIN
+    print(f"  per run and evaluation, batched / one run at a time (BATCH_MIN = {batch_min}):")
+    for size in (1, 8, 32, 128):
+        walls = []
+        for least in (1, 10**9):
+            rollouts_module.BATCH_MIN = least
+            sub = lambda t, q, v: -kp[: len(q)] * (q[:, act_q] - ref) - 0.2 * v[:, act_v]  # noqa: E731
+            t0 = time.perf_counter()
+            r = dyn.rollouts(m, m.q0, v0[:size], 0.2, dt, tau_act=sub)
+            walls.append((time.perf_counter() - t0) / (size * r.evaluations))
+        rollouts_module.BATCH_MIN = batch_min
+        print(f"    N = {size:4d}: {walls[0] * 1e6:8.2f} / {walls[1] * 1e6:8.2f} µs "
+              f"({walls[0] / t_cd:.1f} / {walls[1] / t_cd:.1f} x pin.constraintDynamics)")
     few = 4
     t0 = time.perf_counter()
     for k in range(few):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import pytest
 from conftest import mech
@@ -11,10 +13,19 @@ import pinleg
 from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
 from pinleg.dynamics.forward import _kkt_forward
-from pinleg.dynamics.rollouts import Rollouts, _Stepper, rollouts
+from pinleg.dynamics.rollouts import Rollouts, _OneByOne, _Stepper, rollouts
 from pinleg.exceptions import InvalidInput, LoopNotClosed, SimulationFailed
 
 LOOPED = ["ostrich_leg", "demirel_leg", "hybrid_quadruped_leg", "parallel_ankle"]
+STEPPERS = {"batched": _Stepper, "one by one": _OneByOne}
+ROLLOUTS = sys.modules["pinleg.dynamics.rollouts"]  # the module (the package exports the function)
+
+
+@pytest.fixture(params=list(STEPPERS), autouse=True)
+def stepper(request, monkeypatch):
+    """Every test runs on both steps: batched, and one run at a time (few runs)."""
+    monkeypatch.setattr(ROLLOUTS, "BATCH_MIN", 1 if request.param == "batched" else 10**9)
+    return STEPPERS[request.param]
 
 
 def moving(m: pinleg.Mechanism, rng: np.random.Generator, n: int, speed: float) -> np.ndarray:
@@ -24,8 +35,8 @@ def moving(m: pinleg.Mechanism, rng: np.random.Generator, n: int, speed: float) 
 
 
 @pytest.mark.parametrize("name", LOOPED)
-def test_accelerations_are_the_kkt_solution(name, rng):
-    """The batched Schur-complement step equals the KKT solve of each run to 1e-10 relative."""
+def test_accelerations_are_the_kkt_solution(name, rng, stepper):
+    """Each step's accelerations equal the KKT solve of each run to 1e-10 relative."""
     m = mech(name)
     n = 6
     q = np.array(sample_actuators(m, rng, n, 0.3))
@@ -33,7 +44,7 @@ def test_accelerations_are_the_kkt_solution(name, rng):
                   for qk in q])
     tau = np.zeros((n, m.nv))
     tau[:, m.actuated_v] = rng.normal(size=(n, m.n_act))
-    a = _Stepper.of(m).accelerations(q, v, tau, 1)
+    a = stepper.of(m).accelerations(q, v, tau, 1)
     for k in range(n):
         ref, _ = _kkt_forward(m, q[k], v[k], tau[k], ())
         assert np.abs(a[k] - ref).max() <= 1e-10 * max(1.0, np.abs(ref).max())
@@ -47,6 +58,30 @@ def test_runs_do_not_couple(rng):
     alone = rollouts(m, m.q0, v0[3], 0.05, 1e-3)
     assert np.abs(both.q[3] - alone.q[0]).max() <= 1e-12
     assert np.abs(both.v[3] - alone.v[0]).max() <= 1e-10
+
+
+@pytest.mark.parametrize("name", LOOPED)
+def test_the_two_steps_agree(name, rng, monkeypatch, stepper):
+    """The batched step and the one-run-at-a-time step give the same runs to 1e-9."""
+    if stepper is _OneByOne:
+        pytest.skip("the batched parametrisation compares both")
+    m = mech(name)
+    v0 = moving(m, rng, 3, 0.5)
+    gains = np.array([[1.0], [4.0], [9.0]])
+
+    def law(t, q, v):
+        return -gains * (q[:, m.actuated_q] - m.q0[m.actuated_q]) - 0.1 * v[:, m.actuated_v]
+
+    runs = {}
+    for key, least in (("batched", 1), ("one by one", 10**9)):
+        monkeypatch.setattr(ROLLOUTS, "BATCH_MIN", least)
+        runs[key] = rollouts(m, m.q0, v0, 0.1, 2e-3, tau_act=law)
+    a, b = runs["batched"], runs["one by one"]
+    assert not a.failed.any() and not b.failed.any()
+    for field in ("q", "v", "tau_act", "energy", "work", "dissipated"):
+        x, y = getattr(a, field), getattr(b, field)
+        assert np.abs(x - y).max() <= 1e-9 * max(1.0, np.abs(x).max()), field
+    assert np.abs(a.position_drift - b.position_drift).max() <= 1e-12
 
 
 def test_fourth_order_and_the_loops_closed(rng):
@@ -146,3 +181,35 @@ def test_bad_input(rng):
     with pytest.raises(InvalidInput, match="free flyer"):
         o = mech("ostrich")
         rollouts(o, o.q0, np.zeros(o.nv), 0.1, 1e-3)
+
+
+def test_constraint_dynamics_rows_lose_rk4_accuracy_off_the_loops(rng, stepper):
+    """Why the one-run step does not call constraintDynamics: its rows, right on the loops,
+    extend differently to RK4's stages off them, and cost the method orders of accuracy."""
+    if stepper is _OneByOne:
+        pytest.skip("one comparison suffices")
+    m = mech("demirel_leg")
+    v0 = moving(m, rng, 1, 2.0)
+    tau = np.zeros((1, m.nv))
+    tau[:, m.actuated_v] = [0.3, -0.2, 0.1]
+    ref = dyn.simulate(m, m.q0, v0[0], 0.1, 0.1, tau_act=lambda t, q, v: tau[0, m.actuated_v],
+                       rtol=1e-12, atol=1e-13, joint_limits="ignore").q[-1]
+    ours, solver = _OneByOne.of(m), dyn.forward_solver(m)
+
+    def pinocchio(q, v, t, threads):
+        return np.array([solver.accelerations(q[0], v[0], t[0, m.actuated_v])])
+
+    errors = []
+    for acc in (ours.accelerations, pinocchio):
+        q, v, h = m.q0[None].copy(), v0.copy(), 0.01
+        for _ in range(10):
+            a1 = acc(q, v, tau, 1)
+            a2 = acc(q + v * h / 2, v + a1 * h / 2, tau, 1)
+            a3 = acc(q + (v + a1 * h / 2) * h / 2, v + a2 * h / 2, tau, 1)
+            a4 = acc(q + (v + a2 * h / 2) * h, v + a3 * h, tau, 1)
+            v1, v2, v3, v4 = v, v + a1 * h / 2, v + a2 * h / 2, v + a3 * h
+            q = q + (v1 + 2 * v2 + 2 * v3 + v4) * h / 6
+            v = v + (a1 + 2 * a2 + 2 * a3 + a4) * h / 6
+            q, v, *_ = ours.project(q, v)
+        errors.append(np.abs(q[0] - ref).max())
+    assert errors[1] > 1e3 * errors[0], errors

@@ -28,6 +28,10 @@ What it does not do (use :func:`~pinleg.dynamics.simulate`): error control (choo
 reports where a joint passes one), contacts, and configuration manifolds (free flyers,
 spherical joints).
 
+Fewer than :data:`BATCH_MIN` runs are stepped one at a time instead (Pinocchio's ABA,
+``M⁻¹`` and frame Jacobians per run, the same rows and Schur complement), where the batched
+kinematics' fixed cost per call would dominate.
+
 A run that meets a singular pose (the dependent block amplifies the velocity solve by more
 than :data:`~pinleg.dynamics.trajectory.AMPLIFICATION_CHECK`), whose loops the
 projection cannot close, or whose torques or accelerations are not finite, stops there: its
@@ -47,10 +51,12 @@ from numpy.typing import ArrayLike
 
 from pinleg._cache import derived
 from pinleg.dynamics._batch_motion import Targets, _Rows, scalar_q_index
+from pinleg.dynamics.energy import mechanical_energy
 from pinleg.dynamics.simulation import _check_times
 from pinleg.dynamics.trajectory import AMPLIFICATION_CHECK, _check_samples, _pool, amplified
 from pinleg.exceptions import InvalidInput, SimulationFailed
 from pinleg.kinematics.batch import BatchKinematics
+from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.linalg import independent_rows
 
@@ -59,6 +65,11 @@ BatchTorqueFn = Callable[[float, np.ndarray, np.ndarray], ArrayLike]
 
 #: Newton iterations of the loop projection after a step.
 PROJECTION_ITER = 5
+
+#: Runs from which the step is batched; fewer are stepped one at a time with Pinocchio's
+#: per-sample algorithms (the same rows and results to rounding). Measured on the five-bar
+#: (``benchmarks/bench_simulation.py``): the two cost the same between 8 and 32 runs.
+BATCH_MIN = 16
 
 
 @dataclass(frozen=True)
@@ -223,6 +234,105 @@ class _Stepper:
         return q, v, drift_q, drift_v, ~closed, singular
 
 
+class _OneByOne(_Stepper):
+    """The same step one run at a time, with Pinocchio's per-sample algorithms.
+
+    Below :data:`BATCH_MIN` runs the batched kinematics' fixed cost per call (about half a
+    millisecond, whatever ``N``) outweighs what it saves. The rows are the batched step's:
+    both points of a loop taken where joint1's is, ``J = J₁(p₁) − J₂(p₁)`` and
+    ``γ = a₁(p₁) − a₂(p₁)`` (classical accelerations at zero joint acceleration).
+    Pinocchio's ``constraintDynamics`` (joint2's own point, the relative motion in joint1's
+    frame) agrees on the loops but not at RK4's intermediate stages off them, where its
+    extension costs the fixed step orders of magnitude of accuracy (a thousandfold at least
+    on ``demirel_leg``, ``tests/test_rollouts.py``).
+    """
+
+    def __init__(self, mech: Mechanism, rows_at: np.ndarray):
+        super().__init__(mech, rows_at)
+        self.data = mech.model.createData()
+        self.lower = np.tril_indices(mech.nv, -1)
+
+    @classmethod
+    def of(cls, mech: Mechanism) -> _OneByOne:
+        """The mechanism's one-run-at-a-time stepper (kept with the mechanism)."""
+        return derived(mech, "rollout stepper, one by one", lambda: cls(mech, mech.q0))
+
+    def energy(self, q: np.ndarray, v: np.ndarray, threads: int) -> np.ndarray:
+        """Mechanical energy of each run [J] (:func:`~pinleg.dynamics.mechanical_energy`)."""
+        return np.array([mechanical_energy(self.mech, qi, vi)
+                         for qi, vi in zip(q, v, strict=True)])
+
+    def rows_at(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The selected rows' ``J (r, nv)`` and ``γ (r,)`` at one state (points at joint1's)."""
+        model, data, lwa = self.mech.model, self.data, pin.LOCAL_WORLD_ALIGNED
+        pin.computeJointJacobians(model, data, q)
+        pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+        jac, gamma = [], []
+        for loop in self.mech.closures:
+            at = pin.SE3(np.eye(3), data.oMi[loop.joint1].act(loop.point1))
+            there = data.oMi[loop.joint2].actInv(at)
+            jac.append(pin.getFrameJacobian(model, data, loop.joint1, loop.placement1, lwa)[:3]
+                       - pin.getFrameJacobian(model, data, loop.joint2, there, lwa)[:3])
+            gamma.append(
+                pin.getFrameClassicalAcceleration(model, data, loop.joint1, loop.placement1,
+                                                  lwa).linear
+                - pin.getFrameClassicalAcceleration(model, data, loop.joint2, there, lwa).linear)
+        return np.concatenate(jac)[self.r_sel], np.concatenate(gamma)[self.r_sel]
+
+    def accelerations(
+        self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, threads: int
+    ) -> np.ndarray:
+        """Constrained accelerations ``(N, nv)``: ABA, ``M⁻¹`` and the Schur complement."""
+        model, data = self.mech.model, self.data
+        out = np.empty_like(v)
+        for i in range(len(q)):
+            a0 = pin.aba(model, data, q[i], v[i], tau[i]).copy()
+            if not self.mech.closures:
+                out[i] = a0
+                continue
+            jac, gamma = self.rows_at(q[i], v[i])
+            minv = pin.computeMinverse(model, data, q[i])  # its upper triangle
+            minv[self.lower] = minv.T[self.lower]
+            minv_jt = minv @ jac.T
+            try:
+                out[i] = a0 + minv_jt @ np.linalg.solve(jac @ minv_jt, -gamma - jac @ a0)
+            except np.linalg.LinAlgError:
+                out[i] = np.nan
+        return out
+
+    def project(
+        self, q: np.ndarray, v: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """As :meth:`_Stepper.project`, one run at a time."""
+        n, mech = len(q), self.mech
+        if not mech.closures:
+            return super().project(q, v)
+        model, data, loops = mech.model, self.data, mech.closures
+        q, v = q.copy(), v.copy()
+        drift_q, drift_v = np.zeros(n), np.zeros(n)
+        unclosed, singular = np.zeros(n, bool), np.zeros(n, bool)
+        rows, dep, ind = self.r_sel, self.dep, self.ind
+        for i in range(n):
+            qi = q[i]
+            for it in range(PROJECTION_ITER + 1):
+                res = _closures.residual(model, data, loops, qi)
+                size = float(np.abs(res).max())
+                drift_q[i] = size if it == 0 else drift_q[i]
+                unclosed[i] = not size <= self.tol
+                if not unclosed[i]:
+                    break
+                jac = _closures.jacobian(model, data, loops, qi)
+                qi[self.dep_q] += _solve(jac[rows][:, dep][None], -res[rows][None])[0]
+            jac = _closures.jacobian(model, data, loops, qi)
+            drift_v[i] = np.abs(jac @ v[i]).max()
+            js = jac[rows][:, dep]
+            b = -jac[rows][:, ind] @ v[i, ind]
+            v[i, dep] = _solve(js[None], b[None])[0]
+            singular[i] = (not np.isfinite(v[i]).all()) or bool(
+                amplified(js[None], v[i, dep][None], b[None])[0])
+        return q, v, drift_q, drift_v, unclosed, singular
+
+
 def _solve(mat: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     """``mat⁻¹ rhs`` per run (``(N, k, k)``, ``(N, k)``); NaN for the runs that are singular."""
     try:
@@ -307,7 +417,7 @@ def rollouts(
     _covered(mech)
     q, v = _states(mech, q0, v0)
     n, nv = len(q), mech.nv
-    stepper = _Stepper.of(mech)
+    stepper = _Stepper.of(mech) if n >= BATCH_MIN else _OneByOne.of(mech)
     if mech.closures:
         st = stepper.bk.forward(q)
         _check_samples(
@@ -326,8 +436,11 @@ def rollouts(
             )
         return out
 
-    def rhs(t: float, qq: np.ndarray, vv: np.ndarray) -> tuple[np.ndarray, ...]:
-        """``(a, Ẇ, Ḋ, τ, flagged)`` of all runs; NaN runs stay NaN."""
+    def rhs(t: float, qq: np.ndarray, vv: np.ndarray) -> tuple:
+        """``(a, Ẇ, Ḋ, τ, flagged)`` of all runs; NaN runs stay NaN.
+
+        ``flagged`` names each run's failure (``""`` for none), or is None when no run failed.
+        """
         tau_a = torque(t, qq, vv)
         tau = np.zeros((n, nv))
         tau[:, mech.actuated_v] = tau_a
@@ -335,18 +448,23 @@ def rollouts(
             tau += mech.passive.force(qq, vv)
         ok = np.isfinite(qq).all(axis=1) & np.isfinite(vv).all(axis=1) & np.isfinite(tau).all(
             axis=1)
-        safe_q = np.where(ok[:, None], qq, mech.q0)
-        safe_v = np.where(ok[:, None], vv, 0.0)
-        acc = stepper.accelerations(safe_q, safe_v, np.where(ok[:, None], tau, 0.0), threads)
+        if ok.all():
+            acc = stepper.accelerations(qq, vv, tau, threads)
+        else:  # the dead runs go through at a harmless state, their results dropped
+            acc = stepper.accelerations(np.where(ok[:, None], qq, mech.q0),
+                                        np.where(ok[:, None], vv, 0.0),
+                                        np.where(ok[:, None], tau, 0.0), threads)
+            acc[~ok] = np.nan
         power = np.einsum("nc,nc->n", tau_a, vv[:, mech.actuated_v])
         dissipation = (np.asarray(mech.passive.dissipation(vv), dtype=float).reshape(-1)
                        if mech.passive else np.zeros(n))
+        bad = ~np.isfinite(acc).all(axis=1)
+        if not bad.any():
+            return acc, power, dissipation, tau_a, None
         flagged = np.full(n, "", dtype=object)
         flagged[~np.isfinite(tau).all(axis=1) & np.isfinite(qq).all(axis=1)] = (
             "tau_act or the passive forces are not finite")
-        acc = np.where(ok[:, None], acc, np.nan)
-        flagged[~np.isfinite(acc).all(axis=1) & (flagged == "") & ok] = \
-            "non-finite accelerations"
+        flagged[bad & (flagged == "") & ok] = "non-finite accelerations"
         return acc, power, dissipation, tau_a, flagged
 
     times = np.arange(steps + 1) * dt
@@ -359,6 +477,10 @@ def rollouts(
     failed_at = np.full(n, np.nan)
     causes = np.full(n, "", dtype=object)
     work, dissipated = np.zeros(n), np.zeros(n)
+
+    def flag(why: np.ndarray | None, t: float) -> None:
+        if why is not None:
+            fail(why != "", t, why)
 
     def fail(where: np.ndarray, t: float, why: np.ndarray | str) -> None:
         new = where & ~np.isfinite(failed_at)
@@ -378,7 +500,7 @@ def rollouts(
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         h = dt / substeps
         a1, p1, d1, tau1, why = rhs(0.0, q, v)
-        fail(why != "", 0.0, why)
+        flag(why, 0.0)
         keep(0, q, v, tau1)
         evaluations = 0
         for k in range(steps):
@@ -386,7 +508,7 @@ def rollouts(
                 t = k * dt + s * h
                 if s or k:
                     a1, p1, d1, _, why = rhs(t, q, v)
-                    fail(why != "", t, why)
+                    flag(why, t)
                 v2 = v + a1 * (h / 2)
                 a2, p2, d2, _, why2 = rhs(t + h / 2, q + v * (h / 2), v2)
                 v3 = v + a2 * (h / 2)
@@ -395,7 +517,7 @@ def rollouts(
                 a4, p4, d4, _, why4 = rhs(t + h, q + v3 * h, v4)
                 evaluations += 4
                 for w, tw in ((why2, t + h / 2), (why3, t + h / 2), (why4, t + h)):
-                    fail(w != "", tw, w)
+                    flag(w, tw)
                 q = q + (v + 2 * v2 + 2 * v3 + v4) * (h / 6)
                 v = v + (a1 + 2 * a2 + 2 * a3 + a4) * (h / 6)
                 work = work + (p1 + 2 * p2 + 2 * p3 + p4) * (h / 6)
