@@ -15,7 +15,11 @@ For the planar five-bar (``ostrich_leg``) and ``hybrid_quadruped_leg``:
 * the loop blocks: ``hybrid_quadruped``'s trajectory inverse dynamics per sample with its
   four leg blocks solved apart (the default) and as one dense block, against
   ``hybrid_quadruped_leg``'s (issue 17's target: ≤ 5× the leg's: four legs and a body), and
-  the one-sample ``inverse_dynamics`` with the SVD of ``J_dep`` from the blocks or dense.
+  the one-sample ``inverse_dynamics`` with the SVD of ``J_dep`` from the blocks or dense;
+* the one-sample short path ``actuator_forces`` (no reactions) beside ``inverse_dynamics``;
+* Cassie's forward step (mimic joints: a KKT solve on CRBA's mass matrix);
+* the peak memory of 100 000 samples of ``hybrid_quadruped``'s trajectory inverse dynamics
+  (traced numpy buffers), against 10 000: the working memory is a chunk's.
 
 Run ``python benchmarks/bench_dynamics.py`` (or ``make bench``). Figures, not tests.
 """
@@ -25,6 +29,7 @@ from __future__ import annotations
 import dataclasses
 import sys
 import time
+import tracemalloc
 
 import numpy as np
 import pinocchio as pin
@@ -74,6 +79,13 @@ def bench(name: str, n_traj: int = 10_000) -> None:
     t_rnea = per_call(lambda: pin.rnea(m.model, data, q, v, a))
     t_hand = per_call(lambda: hand_written_id(m, data, q, v, a, rows, act_cols))
     t_pl = per_call(lambda: dyn.inverse_dynamics(m, q, v, a))
+    # the short path refuses a motion the actuators cannot make alone (a floating base with
+    # no foot forces, as here): timed on the fixed-base robots only
+    t_short = t_short_unchecked = float("nan")
+    if not len(m.free_columns):
+        assert np.allclose(dyn.actuator_forces(m, q, v, a), ref, atol=1e-9)
+        t_short = per_call(lambda: dyn.actuator_forces(m, q, v, a))
+        t_short_unchecked = per_call(lambda: dyn.actuator_forces(m, q, v, a, check_loops=False))
 
     # trajectory: a sinusoidal actuator motion, 10 000 samples
     t = np.linspace(0.0, 1.0, n_traj)
@@ -140,6 +152,8 @@ def bench(name: str, n_traj: int = 10_000) -> None:
         ("pin.rnea, one call (floor)", t_rnea, t_rnea),
         ("hand-written closed-chain ID", t_hand, t_rnea),
         ("pinleg inverse_dynamics (one sample)", t_pl, t_rnea),
+        ("pinleg actuator_forces (one sample, no reactions)", t_short, t_rnea),
+        ("  same, check_loops=False", t_short_unchecked, t_rnea),
         (f"pinleg inverse_dynamics_trajectory, per sample of {n_traj}", t_traj, t_rnea),
         ("  same, against pin.rnea in a Python loop", t_traj, t_rnea_loop),
         ("  same on 2 threads, against rneaInParallel on 2 threads", t_traj_2, t_rnea_2),
@@ -200,8 +214,56 @@ def bench_blocks(n: int = 2000, rounds: int = 5) -> None:
           f"({split_t / rnea_t:.0f}x / {dense_t / rnea_t:.0f}x a bare rnea)")
 
 
+def bench_memory(n: int = 100_000) -> None:
+    """Peak memory of the trajectory inverse dynamics of ``n`` hybrid_quadruped samples.
+
+    tracemalloc sees numpy's buffers (Pinocchio's C++ allocations for its own data are fixed
+    per model, not per sample). The working memory beyond the inputs and the result is bounded
+    by a chunk of ``_Chunks.SIZE`` samples, whatever ``n``.
+    """
+    m = pinleg.load("hybrid_quadruped")
+    t = np.linspace(0.0, 1.0, n)
+    amp = 0.05 * np.minimum(*(np.abs(b) for b in m.actuator_limits))
+    w = 2 * np.pi
+    qa = m.q0[m.actuated_q] + amp * np.sin(w * t)[:, None]
+    motion = dyn.motion_from_actuators(m, qa, amp * w * np.cos(w * t)[:, None],
+                                       -amp * w**2 * np.sin(w * t)[:, None])
+    inputs = motion.q.nbytes + motion.v.nbytes + motion.a.nbytes
+    print(f"\ntrajectory inverse dynamics memory, hybrid_quadruped, {n:,} samples "
+          f"(inputs {inputs / 2**20:.0f} MiB)")
+    for size in (n // 10, n):
+        tracemalloc.start()
+        result = dyn.inverse_dynamics_trajectory(m, (motion.q[:size], motion.v[:size],
+                                                     motion.a[:size]))
+        _, peak = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+        out = sum(x.nbytes for x in (result.tau_act, result.loop_forces, result.unbalanced,
+                                     result.tau_tree))
+        print(f"  {size:>7,} samples: peak {peak / 2**20:7.1f} MiB traced, of which the result "
+              f"{out / 2**20:6.1f} MiB; working memory {(peak - out) / 2**20:6.1f} MiB")
+
+
+def bench_mimic_forward() -> None:
+    """Cassie's forward step (mimic joints: pinleg's KKT on CRBA's mass matrix, as
+    ``constraintDynamics`` refuses mimic joints) against its floor's parts."""
+    m = pinleg.load("cassie")
+    q, v = m.q0, np.zeros(m.nv)
+    c = dyn.forward_solver(m)
+    tau = np.zeros(m.n_act)
+    z = np.zeros(m.nv)
+    t_rnea = per_call(lambda: pin.rnea(m.model, m.data, q, z, z))
+    t_crba = per_call(lambda: pin.crba(m.model, m.data, q))
+    t_step = per_call(lambda: c.accelerations(q, v, tau))
+    print(f"\ncassie (nv = {m.nv}, {len(m.closures)} loops, mimic rotors): forward step "
+          f"{t_step * 1e6:.1f} µs = {t_step / t_rnea:.0f}x pin.rnea ({t_rnea * 1e6:.1f} µs), "
+          f"{t_step / t_crba:.0f}x pin.crba ({t_crba * 1e6:.1f} µs); constraintDynamics "
+          "refuses mimic joints")
+
+
 if __name__ == "__main__":
     for robot in sys.argv[1:] or ["ostrich_leg", "hybrid_quadruped_leg"]:
         bench(robot)
     if not sys.argv[1:]:
         bench_blocks()
+        bench_mimic_forward()
+        bench_memory()

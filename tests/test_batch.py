@@ -120,6 +120,11 @@ def test_blocks_and_per_sample_path_agree(name, rng, monkeypatch):
         ref = getattr(per_sample, field)
         got = getattr(batched, field)
         assert np.allclose(got, ref, rtol=1e-9, atol=1e-9), field
+    for k in (0, 4, 5, 22):  # across the chunks' edges: each sample's own RNEA
+        one = dyn.inverse_dynamics(m, motion.q[k], motion.v[k], motion.a[k],
+                                   {f: x[k] for f, x in forces.items()})
+        assert np.allclose(batched.tau_tree[k], one.tau_tree, rtol=1e-9, atol=1e-9)
+        assert np.allclose(batched.tau_act[k], one.tau_act, rtol=1e-9, atol=1e-9)
 
 
 def test_weld_closure_rows(rng):

@@ -124,6 +124,38 @@ def test_unbalanced_reports_an_inconsistent_motion():
     assert ident.unbalanced[1] == pytest.approx(total * 9.81)  # z of the base carries m g
 
 
+@pytest.mark.parametrize("name", [*bundled_robots(), "cassie"])
+def test_actuator_forces_are_inverse_dynamics_tau(name, rng):
+    """The short path gives inverse_dynamics' τ_act to 1e-12 relative on every robot, with
+    foot forces; on a motion nothing but the actuators drives (forward dynamics of τ)."""
+    m = mech(name)
+    for q in sample_actuators(m, rng, 3, 0.2):
+        v = kin.velocity_basis(m, q) @ rng.normal(size=len(m.independent_v))
+        tau = rng.normal(size=m.n_act)
+        feet = {f: rng.normal(scale=20.0, size=3) for f in m.feet}
+        a = dyn.forward_dynamics(m, q, v, tau, foot_forces_world=feet).a
+        ref = dyn.inverse_dynamics(m, q, v, a, feet)
+        short = dyn.actuator_forces(m, q, v, a, feet)
+        scale = max(1.0, np.abs(ref.tau_tree).max())
+        assert np.abs(short - ref.tau_act).max() <= 1e-12 * scale
+        assert np.abs(short - tau).max() <= 1e-7 * scale
+
+
+def test_actuator_forces_refuse_what_the_actuators_cannot_do():
+    """Holding a floating biped still in the air: the base's unbalanced force is named."""
+    m = mech("three_link_biped_floating")
+    z = np.zeros(m.nv)
+    with pytest.raises(InvalidInput, match="cannot produce it alone"):
+        dyn.actuator_forces(m, m.q0, z, z)
+    o = mech("ostrich_leg")
+    opened = o.q0.copy()
+    opened[o.dependent_v[0]] += 0.1
+    with pytest.raises(exceptions.LoopNotClosed):
+        dyn.actuator_forces(o, opened, np.zeros(o.nv), np.zeros(o.nv))
+    with pytest.raises(InvalidInput):
+        dyn.actuator_forces(o, o.q0, np.full(o.nv, np.nan), np.zeros(o.nv))
+
+
 @pytest.mark.parametrize("name", ["hybrid_quadruped_leg", "demirel_leg", "ostrich_leg"])
 def test_statics_is_virtual_work(name, rng):
     """Without gravity and motion, τ_act = −J_pᵀ F (the seed's τ = J_v⁻ᵀ(−Q))."""

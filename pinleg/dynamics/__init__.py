@@ -54,6 +54,7 @@ from pinleg.dynamics.integrate import project_onto_loops, rk4_step, torque_law
 from pinleg.dynamics.inverse import (
     InverseDynamics,
     PrescribedJump,
+    actuator_forces,
     inverse_dynamics,
     prescribed_jump,
 )
@@ -121,6 +122,7 @@ __all__ = [
     "forward_solver",
     "impact",
     "inverse_dynamics",
+    "actuator_forces",
     "inverse_dynamics_trajectory",
     "kinetic_energy",
     "mechanical_energy",

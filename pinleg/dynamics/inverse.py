@@ -32,13 +32,14 @@ from pinleg.dynamics._common import (
     mass_matrix,
     wrench_in_joint,
 )
-from pinleg.exceptions import UnknownName
+from pinleg.exceptions import InvalidInput, UnknownName
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.linalg import (
     REACTION_RCOND,
     SVD,
     condition_number,
+    dependent_svd,
     min_norm_reactions,
     velocity_basis_svd,
     warn_if_near_singular,
@@ -191,6 +192,82 @@ def inverse_dynamics(
         residual=residual,
         condition_number=cond,
     )
+
+
+#: :func:`actuator_forces` refuses a motion whose free passive coordinates carry more than this
+#: share of the largest tree force unbalanced (``inverse_dynamics`` reports it instead).
+BALANCE_RTOL = 1e-6
+
+
+def actuator_forces(
+    mech: Mechanism,
+    q: ArrayLike,
+    v: ArrayLike,
+    a: ArrayLike,
+    foot_forces_world: Mapping[str, ArrayLike] | ArrayLike | None = None,
+    check_loops: bool = True,
+) -> np.ndarray:
+    """What each actuator must push: :func:`inverse_dynamics`' ``tau_act`` on a short path.
+
+    No loop reactions, residual or result object: ``τ_act = (τ_ind − J_indᵀ μ)[actuators]``
+    with ``μ = J_dep⁺ᵀ τ_dep`` from the SVD of the dependent block (the same one, with its
+    condition check and warning), without forming the velocity basis.
+
+    Args:
+        mech: The mechanism.
+        q: Configuration with closed loops, shape ``(nq,)``.
+        v: Velocity with ``J_loop v = 0``, shape ``(nv,)`` [m/s, rad/s].
+        a: Acceleration with ``J_loop a + J̇_loop v = 0``, shape ``(nv,)``.
+        foot_forces_world: The ground's forces on the feet, as :func:`inverse_dynamics`
+            takes them.
+        check_loops: Refuse a state whose loops are open or whose velocity breaks them.
+
+    Returns:
+        ``τ_act`` [N or N·m], shape ``(n_act,)``, ordered as ``mech.actuators``.
+
+    Raises:
+        InvalidInput: Bad shapes, NaN or inf; or a motion the actuators cannot produce alone:
+            the free passive coordinates (``mech.free_columns``) carry an unbalanced force
+            above :data:`BALANCE_RTOL` of the largest tree force (:func:`inverse_dynamics`
+            returns it as ``unbalanced``).
+        SingularConfiguration: At a singular pose of the loops.
+        LoopNotClosed: ``q`` or ``v`` breaks the loops (see ``check_loops``).
+    """
+    q, v, a = check_state(mech, q, v, a)
+    forces = foot_forces(mech, foot_forces_world)
+    tau = _tree_forces(mech, q, v, a, forces)
+    dep, ind = mech.dependent_v, mech.independent_v
+    t_ind = tau[ind]
+    if mech.closures:
+        jac = _closures.jacobian(mech.model, mech.data, mech.closures, q)
+        if check_loops:
+            kin.check_closed(mech, q, v, jac)
+        if len(dep):
+            svd = dependent_svd(jac, dep, mech.dependent_blocks)
+            warn_if_near_singular(f"the inverse dynamics of {mech.name}",
+                                  condition_number(svd), mech.cond_warn)
+            u, s, vt = svd
+            t_ind = t_ind - jac[:, ind].T @ (u @ ((vt @ tau[dep]) / s))
+    free = mech.free_columns
+    if len(free):
+        worst = float(np.max(np.abs(t_ind[free])))
+        if worst > BALANCE_RTOL * max(1.0, float(np.max(np.abs(tau)))):
+            names = [_velocity_name(mech.model, int(ind[k])) for k in free]
+            raise InvalidInput(
+                "the motion", f"the actuators cannot produce it alone: {worst:.3g} N or N·m "
+                f"on the free coordinates {names} is unbalanced (foot forces missing?); "
+                "inverse_dynamics reports it as 'unbalanced'"
+            )
+    return t_ind[mech.actuator_columns]
+
+
+def _velocity_name(model: pin.Model, iv: int) -> str:
+    """The joint that velocity ``iv`` belongs to (``name[k]`` for its k-th of several dofs)."""
+    for j in range(1, model.njoints):
+        jm = model.joints[j]
+        if jm.nv and jm.idx_v <= iv < jm.idx_v + jm.nv:
+            return model.names[j] if jm.nv == 1 else f"{model.names[j]}[{iv - jm.idx_v}]"
+    return str(iv)
 
 
 def _joint_forces(

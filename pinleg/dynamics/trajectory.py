@@ -192,10 +192,16 @@ def inverse_dynamics_trajectory(
         raise InvalidInput("motion", f"shapes {q.shape}, {v.shape}, {a.shape}")
     if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v)) and np.all(np.isfinite(a))):
         raise InvalidInput("motion", "contains NaN or inf")
-    tau_batch = pin.rneaInParallel(threads, _pool(mech, threads), q.T, v.T, a.T)
-    tau = np.array(tau_batch).reshape(mech.nv, n).T.copy()
-    if mech.passive:
-        tau -= mech.passive.force(q, v)
+    # chunk by chunk, as the loops below: no transposed copy of the whole motion
+    tau = np.empty((n, mech.nv))
+    pool = _pool(mech, threads)
+    for lo in range(0, n, _Chunks.SIZE):
+        sl = slice(lo, min(n, lo + _Chunks.SIZE))
+        tau[sl] = np.asarray(
+            pin.rneaInParallel(threads, pool, q[sl].T, v[sl].T, a[sl].T)
+        ).reshape(mech.nv, -1).T
+        if mech.passive:
+            tau[sl] -= mech.passive.force(q[sl], v[sl])
     forces = []
     for name, f in (foot_forces_world or {}).items():
         (fid,) = foot_ids(mech, [name])
