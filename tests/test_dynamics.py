@@ -13,6 +13,7 @@ from helpers import sample_actuators, swap_legs
 from pinleg import dynamics as dyn
 from pinleg import exceptions
 from pinleg import kinematics as kin
+from pinleg.dynamics import inverse as inverse_module
 from pinleg.dynamics._common import mass_matrix
 from pinleg.exceptions import InvalidInput, NonFiniteResult, UnknownName
 from pinleg.model import closures as loops
@@ -139,6 +140,25 @@ def test_actuator_forces_are_inverse_dynamics_tau(name, rng):
         scale = max(1.0, np.abs(ref.tau_tree).max())
         assert np.abs(short - ref.tau_act).max() <= 1e-12 * scale
         assert np.abs(short - tau).max() <= 1e-7 * scale
+
+
+@pytest.mark.parametrize("name", ["ostrich", "hybrid_quadruped", "cassie"])
+def test_balanced_floating_reactions_are_the_least_squares_ones(name, rng, monkeypatch):
+    """A floating base carried by its foot forces: the cheap exact reactions equal the
+    least-squares ones (the rule of an unbalanced motion) to 1e-9 relative."""
+    m = mech(name)
+    for q in sample_actuators(m, rng, 2, 0.2):
+        v = kin.velocity_basis(m, q) @ rng.normal(size=len(m.independent_v))
+        feet = {f: rng.normal(scale=20.0, size=3) for f in m.feet}
+        a = dyn.forward_dynamics(m, q, v, rng.normal(size=m.n_act), foot_forces_world=feet).a
+        fast = dyn.inverse_dynamics(m, q, v, a, feet)
+        assert np.abs(fast.unbalanced).max() <= 1e-10 * np.abs(fast.tau_tree).max()
+        monkeypatch.setattr(inverse_module, "CONSISTENT_RTOL", -1.0)  # always least squares
+        slow = dyn.inverse_dynamics(m, q, v, a, feet)
+        monkeypatch.undo()
+        scale = max(1.0, np.abs(slow.loop_forces).max())
+        assert np.abs(fast.loop_forces - slow.loop_forces).max() <= 1e-9 * scale
+        assert fast.residual <= 1e-9 * max(1.0, np.abs(fast.tau_tree).max())
 
 
 def test_actuator_forces_refuse_what_the_actuators_cannot_do():

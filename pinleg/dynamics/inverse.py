@@ -45,6 +45,15 @@ from pinleg.numerics.linalg import (
     warn_if_near_singular,
 )
 
+#: The free coordinates' unbalanced force, relative to the largest tree force, up to which
+#: the loop reactions are solved as for a consistent system (their least-squares solution
+#: then differs from the exact one by rounding).
+CONSISTENT_RTOL = 1e-10
+
+#: :func:`actuator_forces` refuses a motion whose free passive coordinates carry more than this
+#: share of the largest tree force unbalanced (``inverse_dynamics`` reports it instead).
+BALANCE_RTOL = 1e-6
+
 
 @dataclass(frozen=True)
 class InverseDynamics:
@@ -175,7 +184,11 @@ def inverse_dynamics(
     rhs = tau_tree.copy()
     rhs[mech.actuated_v] -= tau_act
     if mech.closures:
-        lam = _reactions(jac, rhs, dep, svd, consistent=not len(free))
+        # balanced free coordinates (a floating base carried by its foot forces) make the
+        # system consistent to rounding: the cheap exact solution is the least-squares one
+        balanced = not len(free) or float(np.max(np.abs(t_ind[free]))) <= CONSISTENT_RTOL * max(
+            1.0, float(np.max(np.abs(tau_tree))))
+        lam = _reactions(jac, rhs, dep, svd, consistent=balanced)
         residual = float(np.max(np.abs(jac.T @ lam - rhs), initial=0.0))
     else:
         lam = np.zeros(0)
@@ -192,11 +205,6 @@ def inverse_dynamics(
         residual=residual,
         condition_number=cond,
     )
-
-
-#: :func:`actuator_forces` refuses a motion whose free passive coordinates carry more than this
-#: share of the largest tree force unbalanced (``inverse_dynamics`` reports it instead).
-BALANCE_RTOL = 1e-6
 
 
 def actuator_forces(
