@@ -64,6 +64,18 @@ def bench(name: str) -> None:
           f"({t_cd * 1e6:.1f} µs); largest residual a projection removed "
           f"{sim.position_drift.max():.1e} m, at {DURATION:g} s "
           f"{np.abs(kin.loop_residual(m, sim.q[-1])).max():.1e} m")
+    # sampled at 1 kHz: the integration across samples against a restart at every sample
+    simulation = sys.modules["pinleg.dynamics.simulation"]
+    walls = []
+    for by_sample in (False, True):
+        simulation.SAMPLE_BY_SAMPLE = by_sample
+        t0 = time.perf_counter()
+        fine = dyn.simulate(m, m.q0, v0, 1.0, 1e-3)
+        walls.append((time.perf_counter() - t0, fine.evaluations))
+    simulation.SAMPLE_BY_SAMPLE = False
+    print(f"  sampled at 1 kHz, 1 s: {walls[0][0] * 1e3:.0f} ms ({walls[0][1]} evaluations) "
+          f"integrating across samples, {walls[1][0] * 1e3:.0f} ms ({walls[1][1]}) restarting "
+          f"at every sample: {walls[1][0] / walls[0][0]:.1f}x")
     exported = to_mjcf(m, rods="tendons")
     for integrator in ("EULER", "RK4"):
         model = mujoco.MjModel.from_xml_string(exported.xml)

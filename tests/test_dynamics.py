@@ -14,6 +14,7 @@ from pinleg import dynamics as dyn
 from pinleg import exceptions
 from pinleg import kinematics as kin
 from pinleg.dynamics import inverse as inverse_module
+from pinleg.dynamics import simulation as simulation_module
 from pinleg.dynamics._common import mass_matrix
 from pinleg.exceptions import InvalidInput, NonFiniteResult, UnknownName
 from pinleg.model import closures as loops
@@ -708,6 +709,31 @@ def test_trajectory_and_one_sample_forms_agree(name, rng):
 
 
 # --- simulation: error control, energy, limits, failures (issue 11, item 8) ---------------
+
+
+@pytest.mark.parametrize("name", ["ostrich_leg", "demirel_leg", "parallel_ankle"])
+def test_integrating_across_samples_is_the_sample_by_sample_motion(name, rng, monkeypatch):
+    """The integration that runs on across samples gives the motion of the one restarted at
+    every sample (both error-controlled), with fewer evaluations, every sample on the loops."""
+    m = mech(name)
+    v0 = kin.velocity_basis(m, m.q0) @ rng.normal(size=len(m.independent_v)) * 0.5
+    ref = m.q0[m.actuated_q]
+
+    def law(t, q, v):
+        return -5.0 * (q[m.actuated_q] - ref) - 0.1 * v[m.actuated_v]
+
+    runs = {}
+    for by_sample in (False, True):
+        monkeypatch.setattr(simulation_module, "SAMPLE_BY_SAMPLE", by_sample)
+        runs[by_sample] = dyn.simulate(m, m.q0, v0, 0.5, 2e-3, tau_act=law,
+                                       joint_limits="ignore")
+    across, each = runs[False], runs[True]
+    assert np.abs(across.q - each.q).max() <= 1e-6
+    assert np.abs(across.v - each.v).max() <= 1e-5 * max(1.0, np.abs(each.v).max())
+    assert across.evaluations < each.evaluations
+    tol = max(simulation_module.ATOL, m.assembly_tol)
+    assert max(np.abs(kin.loop_residual(m, q)).max() for q in across.q) <= tol
+    assert np.abs(across.energy_error).max() <= 1e-6 * max(1.0, np.abs(across.work).max())
 
 
 def test_a_long_passive_simulation_keeps_its_energy():

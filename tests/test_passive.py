@@ -91,8 +91,9 @@ def test_spring_mass_oscillates_as_its_closed_form(damping):
         amp * np.cos(omega_d * t) + zeta * omega * amp / omega_d * np.sin(omega_d * t)
     )
     assert np.abs(sim.q[:, 0] - exact).max() < 1e-8
-    # the energy balance: kinetic + gravity + spring, less what the damper took
-    assert sim.energy_drift < 1e-8
+    # the energy balance: kinetic + gravity + spring, less what the damper took, to the
+    # integrator's tolerance (rtol 1e-9) accumulated over the run's steps
+    assert sim.energy_drift < 1e-7 * np.abs(sim.energy).max()
     if damping:
         assert sim.dissipated[-1] == pytest.approx(sim.energy[0] - sim.energy[-1], rel=1e-7)
         power = dyn.dissipated_power(m, sim.v[50])

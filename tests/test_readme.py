@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from pinleg import kinematics as kin
+from pinleg.dynamics import simulation as dyn_simulation
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 
@@ -42,7 +43,9 @@ def check_stated_relations(after: list[dict]) -> None:
     assert np.abs(jf @ ns["hit"].v_plus).max() < 1e-10  # the impact keeps the loops closed
     sim = ns["sim"]  # "loops projected, drift reported"
     assert len(sim.position_drift) == len(sim.t) and np.all(np.isfinite(sim.position_drift))
-    assert max(np.abs(kin.loop_residual(ns["leg"], qk)).max() for qk in sim.q) < 1e-11
+    # "each sample's loops hold to max(atol, assembly_tol)"
+    tol = max(dyn_simulation.ATOL, ns["leg"].assembly_tol)
+    assert max(np.abs(kin.loop_residual(ns["leg"], qk)).max() for qk in sim.q) <= tol
     ns = after[2]  # hybrid hopping
     names = {e.name for e in ns["sim"].events}
     assert {"touchdown", "liftoff"} <= names, names  # "each touchdown and lift-off"

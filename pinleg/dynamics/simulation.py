@@ -1,14 +1,22 @@
 """Simulation of the closed-chain dynamics: error-controlled integration, loops kept closed.
 
-:func:`simulate` samples the motion every ``dt``. Between two samples it integrates
-``q̇ = v``, ``v̇ = a(t, q, v)`` (the prepared forward dynamics, :class:`ForwardSolver`) with
-scipy's ``solve_ivp`` and its DOP853 method (an 8th-order Runge-Kutta pair with error
-control: the step is refined where the motion needs it, for example near a parallel
-singularity), in local coordinates on the configuration manifold: ``q(t) = q_k ⊕ δ(t)``
-with ``δ̇ = (∂(q_k ⊕ δ)/∂δ)⁻¹ v`` (Pinocchio's ``dIntegrate``; the identity for joints whose
-configuration is a vector). At each sample the state is projected back onto the loops with
-a tolerance matched to the integrator's, **without** enforcing joint limits (see below),
-and the projection's correction is reported.
+:func:`simulate` samples the motion every ``dt``. It integrates ``q̇ = v``,
+``v̇ = a(t, q, v)`` (the prepared forward dynamics, :class:`ForwardSolver`) with scipy's
+``solve_ivp`` and its DOP853 method (an 8th-order Runge-Kutta pair with error control: the
+step is refined where the motion needs it, for example near a parallel singularity), in
+local coordinates on the configuration manifold: ``q(t) = q_k ⊕ δ(t)`` with
+``δ̇ = (∂(q_k ⊕ δ)/∂δ)⁻¹ v`` (Pinocchio's ``dIntegrate``; the identity for joints whose
+configuration is a vector). The integration runs on across samples, which are read from its
+dense output (a sample the interpolant puts off the loops is integrated to from the step
+before it), and each sample is a copy of the state projected onto the loops. The integrator
+stops, its state is projected onto the loops (**without** enforcing joint limits, see below)
+and it restarts only when the loops drift beyond the projection's tolerance (an event on the
+loop residual and ``|J v|``), at a joint stop, or when its chart ``q_k ⊕ δ`` grows beyond
+:data:`CHART_SPAN`; while a stop holds a joint, and after a failure, it goes sample by sample
+(so a torque law that jumps at a sample leaves a stop cleanly, and a failure is placed after
+the last good sample). Restarting at every sample instead costs several times more at fine
+sampling, and nothing less where a stop holds a joint (``benchmarks/bench_simulation.py``
+prints both; :data:`SAMPLE_BY_SAMPLE` switches it back).
 
 Joint limits are hard stops by default (``joint_limits="stop"``): a one-dof joint that
 reaches a limit stops in an inelastic impact (the loops and contacts kept, as
@@ -50,12 +58,27 @@ from pinleg.dynamics.forward import (
     forward_solver,
 )
 from pinleg.dynamics.integrate import TorqueFn, project_onto_loops, torque_law
-from pinleg.exceptions import InvalidInput, PinlegError, SimulationFailed
+from pinleg.exceptions import InvalidInput, LoopNotClosed, PinlegError, SimulationFailed
+from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
+from pinleg.numerics.linalg import max_abs
 
 #: Default relative and absolute tolerances of the integrator (per step, on q and v).
 RTOL = 1e-9
 ATOL = 1e-10
+#: A restart after loop drift projects to the projection tolerance over this factor.
+RESTART_MARGIN = 100.0
+#: A run fails after this many drift restarts in a row, each within ``STALL_TIME`` times
+#: ``max(1, duration)`` of the one before.
+STALL_RESTARTS = 20
+STALL_TIME = 1e-9
+#: Restart the integrator at every sample (the former scheme; for comparisons).
+SAMPLE_BY_SAMPLE = False
+#: Most ulps a release is moved forward in time to where the stop pulls (see ``simulate``).
+RELEASE_ULPS = 64
+#: Largest local coordinate ``max|δ|`` of ``q = q_k ⊕ δ`` before the chart is renewed
+#: (models whose configuration is not a vector: free flyers, spherical joints) [rad, m].
+CHART_SPAN = 0.5
 #: A hard stop releases its joint when its reaction pulls by more than this fraction of the
 #: robot's largest gravity load (``max |RNEA(q0, 0, 0)|``) [1].
 RELEASE_RTOL = 1e-9
@@ -263,9 +286,10 @@ def simulate(
             return base_contacts
         return (*base_contacts, HeldJoints(tuple(held[iv][0] for iv in sorted(held))))
 
-    def keep(t: float, qq: np.ndarray, vv: np.ndarray, dp: float, dv: float) -> None:
+    def keep(t: float, qq: np.ndarray, vv: np.ndarray, dp: float, dv: float, w: float,
+             d: float) -> None:
         tau = np.asarray(torque(t, qq, vv), dtype=float)
-        values = (t, qq, vv, tau, dp, dv, work, loss, dissipated)
+        values = (t, qq, vv, tau, dp, dv, w, loss, d)
         for key, value in zip(keys, values, strict=True):
             record[key].append(value)
         record["e"].append(mechanical_energy(mech, qq, vv))
@@ -299,11 +323,45 @@ def simulate(
         assert solver.multipliers is not None
         return solver.multipliers[len(solver.multipliers) - len(held) :]
 
-    keep(0.0, q, v, 0.0, 0.0)
-    for k in range(n):
-        t, t_end = k * dt, (k + 1) * dt
+    times = np.arange(n + 1) * dt
+    nxt = 1  # the next sample to record
+    t = 0.0
+    dp = dv = 0.0  # the largest drift projections removed since the last sample
+    # the integrator runs on across samples; it is stopped, its state projected onto the loops
+    # and restarted once the loop residual or |J v| / max(1, max|v|) exceeds the projection's
+    # tolerance: below it a sample's projection leaves the positions as they are (near a
+    # singular pose moving them would change J and so the velocity)
+    restart_tol = proj_tol
+    stalled = 0  # drift restarts in a row that made no progress
+    refine = False  # a sample at a time from now on (after a failure)
+    settle = False  # a sample at a time until the next sample (after a stop event)
+
+    def sample(ts: float, qq: np.ndarray, vv: np.ndarray, w: float, d: float) -> None:
+        """Record the projected copy of an integrated state (the integration goes on)."""
+        nonlocal dp, dv, nxt
+        qp, vp, dp_s, dv_s = project_onto_loops(mech, qq, vv, proj_tol)
+        keep(ts, qp, vp, max(dp, dp_s), max(dv, dv_s), w, d)
         dp = dv = 0.0
-        while t < t_end:
+        nxt += 1
+
+    def off_loops(qq: np.ndarray, vv: np.ndarray) -> bool:
+        """Whether a state leaves the loops by more than ``restart_tol``.
+
+        Position residual, or ``|J v| / max(1, max|v|)``.
+        """
+        if not mech.closures:
+            return False
+        pos = max_abs(_closures.residual(model, mech.data, mech.closures, qq))
+        jv = _closures.jacobian(model, mech.data, mech.closures, qq) @ vv
+        return max(pos, max_abs(jv) / max(1.0, max_abs(vv))) > restart_tol
+
+    keep(0.0, q, v, 0.0, 0.0, 0.0, 0.0)
+    while nxt <= n:
+        try:
+            while nxt <= n and times[nxt] <= t:  # a sample at the restart itself
+                sample(float(times[nxt]), q, v, work, dissipated)
+            if nxt > n:
+                break
             cs = current()
             solver = forward_solver(mech, cs)
             q_start = q
@@ -350,51 +408,129 @@ def simulate(
                 release.terminal, release.direction = True, -1  # type: ignore[attr-defined]
                 events.append(release)
                 meaning.append(("release", iv, held[iv][0], held[iv][1], held[iv][2]))
+            if mech.closures:
+
+                def drifted(tt: float, y: np.ndarray, q_start: np.ndarray = q_start) -> float:
+                    """Above 0 once the integrated state leaves the loops by ``restart_tol``."""
+                    qq = pin.integrate(model, q_start, y[:nv])
+                    vel = y[nv : 2 * nv]
+                    pos = max_abs(_closures.residual(model, mech.data, mech.closures, qq))
+                    jv = _closures.jacobian(model, mech.data, mech.closures, qq) @ vel
+                    scale = max(1.0, max_abs(vel))
+                    return max(pos, max_abs(jv) / scale) / restart_tol - 1.0
+
+                drifted.terminal, drifted.direction = True, 1  # type: ignore[attr-defined]
+                events.append(drifted)
+                meaning.append(("drift", -1, "", 0.0, 0.0))
+            if not euclidean:  # the chart q_start ⊕ δ is kept small
+
+                def far(tt: float, y: np.ndarray) -> float:
+                    return max_abs(y[:nv]) - CHART_SPAN
+
+                far.terminal, far.direction = True, 1  # type: ignore[attr-defined]
+                events.append(far)
+                meaning.append(("chart", -1, "", 0.0, 0.0))
+            # one sample at a time while a stop holds a joint (a torque law that jumps at a
+            # sample must not leave the stop chattering) or after a failure (to find the
+            # sample it happened after); otherwise on to the end
+            fine = bool(held) or refine or settle or SAMPLE_BY_SAMPLE
+            span = times[nxt : nxt + 1] if fine else times[nxt:]
             try:
                 sol = scipy.integrate.solve_ivp(
-                    rhs, (t, t_end), np.concatenate([np.zeros(nv), v, [work, dissipated]]),
-                    method="DOP853", rtol=rtol, atol=atol, events=events or None,
+                    rhs, (t, float(span[-1])),
+                    np.concatenate([np.zeros(nv), v, [work, dissipated]]), method="DOP853",
+                    rtol=rtol, atol=atol, events=events or None, t_eval=span,
+                    dense_output=bool(mech.closures),
                 )
-                evaluations += int(sol.nfev)
-                if sol.status < 0:
-                    raise SimulationFailed(t, f"the integrator stopped: {sol.message}", result())
-                fired = [
-                    (float(te[0]), i) for i, te in enumerate(sol.t_events or []) if len(te)
-                ]
-                if fired:
-                    t_e, i = min(fired)
-                    y = sol.y_events[i][0]
-                else:
-                    t_e, y = t_end, sol.y[:, -1]
-                q_new = pin.integrate(model, q_start, y[:nv])
-                q, v, dp_k, dv_k = project_onto_loops(mech, q_new, y[nv : 2 * nv], proj_tol)
-                dp, dv = max(dp, dp_k), max(dv, dv_k)
-                work, dissipated = float(y[-2]), float(y[-1])
-                if fired:
-                    kind, iv, name, bound, side = meaning[i]
-                    if kind == "hit":
-                        held[iv] = (name, bound, side)
-                        v_plus = _stop_impact(mech, q, v, current())
-                        lost = kinetic_energy(mech, q, v) - kinetic_energy(mech, q, v_plus)
-                        v, loss = v_plus, loss + lost
-                        stops.append(JointStop(t_e, name, bound, "hit", lost))
-                        # a stop that would have to pull at once does not hold the joint
-                        reaction = held_reactions(t_e, q, v, current())[sorted(held).index(iv)]
-                        if side * reaction < -release_tol:
-                            del held[iv]
-                            stops.append(JointStop(t_e, name, bound, "release", 0.0))
-                    else:
-                        del held[iv]
-                        stops.append(JointStop(t_e, name, bound, "release", 0.0))
-                    if len(stops) > max_stops:
-                        raise SimulationFailed(
-                            t_e, f"more than {max_stops} stop events (a joint chattering on "
-                            "its stop?); raise max_stops or use joint_limits='ignore'", result()
+            except PinlegError:
+                if fine:
+                    raise
+                refine = True  # again from the same state, a sample at a time
+                continue
+            evaluations += int(sol.nfev)
+            if sol.status < 0:
+                raise SimulationFailed(t, f"the integrator stopped: {sol.message}", result())
+            for j, ts in enumerate(sol.t):  # the samples on the way
+                y = sol.y[:, j]
+                qq = pin.integrate(model, q_start, y[:nv])
+                if off_loops(qq, y[nv : 2 * nv]):
+                    # the dense output between two steps is less exact than the steps (near
+                    # a singular pose it can leave the loops by 1e-6): from the step before,
+                    # integrate to the sample itself
+                    bounds = sol.sol.ts
+                    t_a = float(bounds[max(0, np.searchsorted(bounds, ts, side="right") - 1)])
+                    if t_a < ts:
+                        sub = scipy.integrate.solve_ivp(
+                            rhs, (t_a, float(ts)), sol.sol(t_a), method="DOP853", rtol=rtol,
+                            atol=atol, first_step=float(ts) - t_a,
                         )
-                t = t_e
-            except SimulationFailed:
-                raise
-            except PinlegError as err:
-                raise SimulationFailed(t, str(err), result()) from err
-        keep(t_end, q, v, dp, dv)
+                        evaluations += int(sub.nfev)
+                        y = sub.y[:, -1]
+                        qq = pin.integrate(model, q_start, y[:nv])
+                sample(float(ts), qq, y[nv : 2 * nv], float(y[-2]), float(y[-1]))
+            fired = [(float(te[0]), i) for i, te in enumerate(sol.t_events or []) if len(te)]
+            if not fired:
+                if not fine:
+                    break  # every sample recorded
+                y = sol.y[:, -1]  # on from the sample, as from a restart
+                q, v, _, _ = project_onto_loops(mech, pin.integrate(model, q_start, y[:nv]),
+                                                y[nv : 2 * nv], proj_tol)
+                work, dissipated, t = float(y[-2]), float(y[-1]), float(span[-1])
+                settle = False
+                continue
+            t_e, i = min(fired)
+            y = sol.y_events[i][0]
+            q_new = pin.integrate(model, q_start, y[:nv])
+            kind, iv, name, bound, side = meaning[i]
+            if kind == "drift":
+                stalled = stalled + 1 if t_e - t <= STALL_TIME * max(1.0, duration) else 0
+                if stalled >= STALL_RESTARTS:
+                    raise SimulationFailed(
+                        t_e, f"the loops drift off faster than the integrator can follow "
+                        f"({stalled} restarts without progress: a singular pose?)", result())
+            # after drift, well inside the drift event's tolerance (so that it does not fire
+            # at once) where rounding allows it
+            try:
+                q, v, dp_k, dv_k = project_onto_loops(
+                    mech, q_new, y[nv : 2 * nv],
+                    proj_tol / RESTART_MARGIN if kind == "drift" else proj_tol)
+            except LoopNotClosed:
+                if kind != "drift":
+                    raise
+                q, v, dp_k, dv_k = project_onto_loops(mech, q_new, y[nv : 2 * nv], proj_tol)
+            dp, dv = max(dp, dp_k), max(dv, dv_k)
+            work, dissipated = float(y[-2]), float(y[-1])
+            if kind in ("hit", "release"):
+                settle = True  # a sample at a time up to the next sample
+            if kind == "hit":
+                held[iv] = (name, bound, side)
+                v_plus = _stop_impact(mech, q, v, current())
+                lost = kinetic_energy(mech, q, v) - kinetic_energy(mech, q, v_plus)
+                v, loss = v_plus, loss + lost
+                stops.append(JointStop(t_e, name, bound, "hit", lost))
+                # a stop that would have to pull at once does not hold the joint
+                reaction = held_reactions(t_e, q, v, current())[sorted(held).index(iv)]
+                if side * reaction < -release_tol:
+                    del held[iv]
+                    stops.append(JointStop(t_e, name, bound, "release", 0.0))
+            elif kind == "release":
+                # the root of a torque law that jumps lands a few ulps before the jump, where
+                # the stop still pushes: the release is where it would pull
+                rank = sorted(held).index(iv)
+                for _ in range(RELEASE_ULPS):
+                    if side * held_reactions(t_e, q, v, current())[rank] < -release_tol:
+                        break
+                    t_e = float(np.nextafter(t_e, np.inf))
+                del held[iv]
+                stops.append(JointStop(t_e, name, bound, "release", 0.0))
+            if len(stops) > max_stops:
+                raise SimulationFailed(
+                    t_e, f"more than {max_stops} stop events (a joint chattering on "
+                    "its stop?); raise max_stops or use joint_limits='ignore'", result()
+                )
+            t = t_e
+        except SimulationFailed:
+            raise
+        except PinlegError as err:
+            raise SimulationFailed(t, str(err), result()) from err
     return result()
