@@ -372,15 +372,18 @@ def simulate(
             ) -> np.ndarray:
                 """``(δ̇, v̇, Ẇ, Ḋ)``: actuator power ``τ · q̇_act``, the dampers' dissipation."""
                 delta, vel = y[:nv], y[nv : 2 * nv]
-                qq = pin.integrate(model, q_start, delta)
-                tau = np.asarray(torque(tt, qq, vel), dtype=float)
-                acc = solver.accelerations(qq, vel, tau)
-                power = [float(tau @ vel[mech.actuated_v]),
-                         float(passive.dissipation(vel)) if dissipative else 0.0]
+                qq = q_start + delta if euclidean else pin.integrate(model, q_start, delta)
+                tau = torque(tt, qq, vel)
+                out = np.empty(2 * nv + 2)
+                out[nv : 2 * nv] = solver.accelerations(qq, vel, tau)
+                out[-2] = tau @ vel[mech.actuated_v]
+                out[-1] = passive.dissipation(vel) if dissipative else 0.0
                 if euclidean:
-                    return np.concatenate([vel, acc, power])
-                jac = pin.dIntegrate(model, q_start, delta, pin.ArgumentPosition.ARG1)
-                return np.concatenate([np.linalg.solve(jac, vel), acc, power])
+                    out[:nv] = vel
+                else:
+                    jac = pin.dIntegrate(model, q_start, delta, pin.ArgumentPosition.ARG1)
+                    out[:nv] = np.linalg.solve(jac, vel)
+                return out
 
             events: list[Callable[..., float]] = []
             meaning: list[tuple[str, int, str, float, float]] = []
