@@ -16,6 +16,7 @@ from pinleg import kinematics as kin
 from pinleg.dynamics import inverse as inverse_module
 from pinleg.dynamics import simulation as simulation_module
 from pinleg.dynamics._common import mass_matrix
+from pinleg.dynamics.forward import ForwardSolver, _kkt_forward
 from pinleg.exceptions import InvalidInput, NonFiniteResult, UnknownName
 from pinleg.model import closures as loops
 from pinleg.model.mechanism import build_mechanism
@@ -923,3 +924,35 @@ def test_a_tree_not_in_depth_first_order_is_refused():
     with pytest.raises(exceptions.DescriptionError, match="depth-first order.*'a'"):
         build_mechanism(name="bfs", source="test", model=model, closures=[],
                         actuators=["a", "b", "c"], actuator_joints=["a", "b", "c"], feet=[])
+
+
+@pytest.mark.parametrize(("name", "feet"), [("ostrich_leg", ()), ("hybrid_quadruped_leg", ()),
+                                            ("ostrich", ("left_foot_E",)), ("parallel_ankle", ())])
+def test_held_coordinates_on_pinocchio_equal_the_kkt_system(name, feet, rng):
+    """Held joints and actuators by a Schur complement on constraintDynamics give the KKT
+    system's accelerations and held forces to 1e-9 relative."""
+
+    m = mech(name)
+    passive = [lj.name for lj in m.limited_joints if lj.iv not in set(m.actuated_v.tolist())]
+    held = [dyn.HeldActuators((m.actuators[0],))]
+    if passive:
+        held.append(dyn.HeldJoints((passive[0],)))
+    contacts = (*feet, *held)
+    solver = ForwardSolver(m, contacts)
+    assert not solver.kkt
+    for q in sample_actuators(m, rng, 2, 0.2):
+        v = kin.velocity_basis(m, q) @ rng.normal(size=len(m.independent_v)) * 0.3
+        v[solver.held_v] = 0.0
+        v = kin.velocity_basis(m, q) @ v[m.independent_v]
+        tau_act = rng.normal(size=m.n_act)
+        a = solver.accelerations(q, v, tau_act)
+        tau = np.zeros(m.nv)
+        tau[m.actuated_v] = tau_act
+        tau += m.passive.force(q, v)
+        ref, lam = _kkt_forward(m, q, v, tau, contacts)
+        scale = max(1.0, np.abs(ref).max())
+        assert np.abs(a - ref).max() <= 1e-9 * scale
+        assert np.abs(a[solver.held_v]).max() <= 1e-9 * scale
+        held_ref = lam[len(lam) - len(solver.held_v):]
+        held_scale = max(1.0, np.abs(held_ref).max())
+        assert np.abs(solver.held_forces - held_ref).max() <= 1e-8 * held_scale

@@ -188,9 +188,11 @@ class ForwardSolver:
 
     Holds Pinocchio's constraint models and datas (loops, then one 3D point contact per foot
     in ``contacts``) and the proximal settings, so a step costs one ``constraintDynamics``
-    call and a few checks. Rolling contacts and held actuators, which Pinocchio's
-    constraint models do not express, and mimic joints, which its ``constraintDynamics``
-    refuses, are solved with pinleg's KKT system instead (:func:`constraint_rows`).
+    call and a few checks. Held actuators and joints (rows ``e_j``, which Pinocchio's
+    constraint models do not express) add one call per held coordinate and a Schur
+    complement on their rows: the accelerations are linear in ``τ``. Rolling and sliding
+    contacts, and mimic joints, which ``constraintDynamics`` refuses, are solved with
+    pinleg's KKT system instead (:func:`constraint_rows`).
     :func:`forward_solver` returns the cached solver of a mechanism and contact set;
     :func:`forward_dynamics` and :func:`pinleg.dynamics.simulate` use it.
     """
@@ -202,8 +204,14 @@ class ForwardSolver:
         feet = [c for c in self.contacts if isinstance(c, str)]
         self.contact_ids = foot_ids(mech, feet)
         self.mimic = has_mimic(mech.model)
-        self.kkt = self.mimic or len(feet) < len(self.contacts)
+        held = [c for c in self.contacts if isinstance(c, _HELD)]
+        #: The held coordinates' indices into ``v`` (held actuators and joints, in order).
+        self.held_v = [iv for c in held for iv in c.v_indices(mech)]
+        # held coordinates go on Pinocchio's path too (a Schur complement on their rows);
+        # rolling and sliding contacts, and mimic joints, on pinleg's KKT system
+        self.kkt = self.mimic or len(feet) + len(held) < len(self.contacts)
         self.constrained = bool(mech.closures or self.contacts)
+        self._rows = bool(mech.closures or feet)  # Pinocchio's constraint models
         self.models = pin.StdVec_RigidConstraintModel()
         for cm in mech.constraint_models:
             self.models.append(cm)
@@ -223,13 +231,17 @@ class ForwardSolver:
         self.datas = pin.StdVec_RigidConstraintData()
         for cm in self.models:
             self.datas.append(cm.createData())
-        if self.constrained and not self.kkt:  # Pinocchio 4.1 refuses mimic joints here
+        if self._rows and not self.kkt:  # Pinocchio 4.1 refuses mimic joints here
             pin.initConstraintDynamics(mech.model, self.data, self.models, self.datas)
         self.prox = pin.ProximalSettings(PROX_ACCURACY, PROX_ACCURACY, PROX_MU, PROX_MAX_ITER)
         self._tau = np.zeros(mech.nv)
         #: The KKT path's multipliers of the last call, one per constraint row (loops, then
         #: contacts), or None on Pinocchio's path.
         self.multipliers: np.ndarray | None = None
+        #: The generalized force on each held coordinate at the last call (``held_v`` order)
+        #: [N or N·m].
+        self.held_forces = np.zeros(len(self.held_v))
+        self._held_rows = _held_rows(mech, self.contacts) if self.kkt and self.held_v else None
 
     def accelerations(
         self,
@@ -279,11 +291,30 @@ class ForwardSolver:
         return a
 
     def _solve(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        model = self.mech.model
         if self.kkt:
             a, self.multipliers = _kkt_forward(self.mech, q, v, tau, self.contacts)
+            if self._held_rows is not None:
+                self.held_forces = self.multipliers[self._held_rows]
             return a
-        if not self.constrained:
+        a = self._free(q, v, tau)
+        if not self.held_v:
+            return a
+        # held rows e_j: the accelerations are linear in τ, a(τ + Σ e_j μ_j) = a(τ) + K μ with
+        # K's columns a(τ + e_j) − a(τ); μ (the held coordinates' generalized forces) makes
+        # their accelerations zero
+        cols = np.empty((len(a), len(self.held_v)))
+        for k, iv in enumerate(self.held_v):
+            pushed = tau.copy()
+            pushed[iv] += 1.0
+            cols[:, k] = self._free(q, v, pushed) - a
+        mu = np.linalg.solve(cols[self.held_v], -a[self.held_v])
+        self.held_forces = mu
+        return a + cols @ mu
+
+    def _free(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """Accelerations with the loops and feet (Pinocchio), not the held coordinates."""
+        model = self.mech.model
+        if not self._rows:
             return pin.aba(model, self.data, q, v, tau).copy()
         if self.contact_ids:
             pin.framesForwardKinematics(model, self.data, q)
@@ -293,6 +324,19 @@ class ForwardSolver:
         return pin.constraintDynamics(
             model, self.data, q, v, tau, self.models, self.datas, self.prox
         ).copy()
+
+
+def _held_rows(mech: Mechanism, contacts: Sequence[Contact]) -> np.ndarray:
+    """Indices of the held coordinates' rows among :func:`constraint_rows`' rows."""
+    row, out = _closures.n_rows(mech.closures), list[int]()
+    for c in contacts:
+        if isinstance(c, _HELD):
+            k = len(c.v_indices(mech))
+            out.extend(range(row, row + k))
+        else:
+            k = 1 if isinstance(c, SlidingFoot) else 3
+        row += k
+    return np.array(out, int)
 
 
 def forward_solver(mech: Mechanism, contacts: Sequence[Contact] = ()) -> ForwardSolver:

@@ -315,13 +315,12 @@ def simulate(
     def held_reactions(t: float, qq: np.ndarray, vv: np.ndarray, cs: tuple) -> np.ndarray:
         """The stops' generalized forces on the held joints, in sorted v-index order.
 
-        The multipliers of the held rows (the last rows) of the KKT solve that gives the
-        accelerations: with rows ``e_j`` they are the generalized forces on the joints.
+        The held rows' generalized forces (``ForwardSolver.held_forces``; the held joints
+        come last) of the solve that gives the accelerations.
         """
-        solver = forward_solver(mech, cs)  # held joints: always pinleg's KKT path
+        solver = forward_solver(mech, cs)
         solver.accelerations(qq, vv, torque(t, qq, vv))
-        assert solver.multipliers is not None
-        return solver.multipliers[len(solver.multipliers) - len(held) :]
+        return solver.held_forces[len(solver.held_forces) - len(held) :]
 
     times = np.arange(n + 1) * dt
     nxt = 1  # the next sample to record
