@@ -956,3 +956,19 @@ def test_held_coordinates_on_pinocchio_equal_the_kkt_system(name, feet, rng):
         held_ref = lam[len(lam) - len(solver.held_v):]
         held_scale = max(1.0, np.abs(held_ref).max())
         assert np.abs(solver.held_forces - held_ref).max() <= 1e-8 * held_scale
+
+
+def test_held_rows_the_loops_already_fix_fall_back_to_the_kkt_system(rng):
+    """Holding the five-bar's two cranks and a passive joint: the third row is implied by
+    the loop, the Schur block is singular (cond 7e15), and the minimum-norm KKT answer is
+    given."""
+    m = mech("ostrich_leg")
+    passive = [lj.name for lj in m.limited_joints if lj.iv not in set(m.actuated_v.tolist())]
+    cranks = [lj.name for lj in m.limited_joints if lj.iv in set(m.actuated_v.tolist())]
+    contacts = (dyn.HeldJoints((*cranks[:2], passive[0])),)
+    solver = ForwardSolver(m, contacts)
+    a = solver.accelerations(m.q0, np.zeros(m.nv), np.zeros(m.n_act))
+    ref, lam = _kkt_forward(m, m.q0, np.zeros(m.nv), m.passive.force(m.q0, np.zeros(m.nv)),
+                            contacts)
+    assert np.abs(a - ref).max() <= 1e-9 * max(1.0, np.abs(ref).max())
+    assert solver.held_forces == pytest.approx(lam[-3:], abs=1e-9)  # the minimum-norm ones

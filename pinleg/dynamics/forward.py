@@ -190,7 +190,7 @@ class ForwardSolver:
     in ``contacts``) and the proximal settings, so a step costs one ``constraintDynamics``
     call and a few checks. Held actuators and joints (rows ``e_j``, which Pinocchio's
     constraint models do not express) add one call per held coordinate and a Schur
-    complement on their rows: the accelerations are linear in ``τ``. Rolling and sliding
+    complement on their rows: the accelerations are affine in ``τ``. Rolling and sliding
     contacts, and mimic joints, which ``constraintDynamics`` refuses, are solved with
     pinleg's KKT system instead (:func:`constraint_rows`).
     :func:`forward_solver` returns the cached solver of a mechanism and contact set;
@@ -299,7 +299,7 @@ class ForwardSolver:
         a = self._free(q, v, tau)
         if not self.held_v:
             return a
-        # held rows e_j: the accelerations are linear in τ, a(τ + Σ e_j μ_j) = a(τ) + K μ with
+        # held rows e_j: the accelerations are affine in τ, a(τ + Σ e_j μ_j) = a(τ) + K μ with
         # K's columns a(τ + e_j) − a(τ); μ (the held coordinates' generalized forces) makes
         # their accelerations zero
         cols = np.empty((len(a), len(self.held_v)))
@@ -307,7 +307,13 @@ class ForwardSolver:
             pushed = tau.copy()
             pushed[iv] += 1.0
             cols[:, k] = self._free(q, v, pushed) - a
-        mu = np.linalg.solve(cols[self.held_v], -a[self.held_v])
+        block = cols[self.held_v]
+        if np.linalg.cond(block) > HELD_COND_MAX:  # held rows the loops already fix (or
+            # nearly): the KKT system's minimum-norm solution
+            a, lam = _kkt_forward(self.mech, q, v, tau, self.contacts)
+            self.held_forces = lam[_held_rows(self.mech, self.contacts)]
+            return a
+        mu = np.linalg.solve(block, -a[self.held_v])
         self.held_forces = mu
         return a + cols @ mu
 
@@ -324,6 +330,11 @@ class ForwardSolver:
         return pin.constraintDynamics(
             model, self.data, q, v, tau, self.models, self.datas, self.prox
         ).copy()
+
+
+#: Condition number of the held coordinates' Schur block above which their rows are taken
+#: as redundant with the loops, and pinleg's KKT system gives the minimum-norm held forces.
+HELD_COND_MAX = 1e10
 
 
 def _held_rows(mech: Mechanism, contacts: Sequence[Contact]) -> np.ndarray:
