@@ -12,6 +12,7 @@ from pinleg._cache import per_model
 from pinleg.exceptions import InvalidInput, UnknownName
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.checks import as_vector
+from pinleg.numerics.linalg import symmetric_from_upper
 
 
 def check_state(
@@ -116,5 +117,4 @@ def mass_matrix(mech: Mechanism, q: np.ndarray) -> np.ndarray:
     :func:`~pinleg.model.mechanism.build_mechanism` requires.
     """
     model, data = mech.model, mech.data
-    m = pin.crba(model, data, q)
-    return np.triu(m) + np.triu(m, 1).T
+    return symmetric_from_upper(pin.crba(model, data, q).copy())

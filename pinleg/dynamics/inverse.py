@@ -111,6 +111,26 @@ def _tree_forces(
     return tau
 
 
+def _prepare(
+    mech: Mechanism, q: ArrayLike, v: ArrayLike, a: ArrayLike,
+    foot_forces_world: Mapping[str, ArrayLike] | ArrayLike | None, check_loops: bool,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, list, np.ndarray, np.ndarray | None]:
+    """The checked state, the foot forces, ``τ_tree`` [N or N·m] and the loop Jacobian.
+
+    Returns ``(q, v, a, forces, τ_tree, J)``, ``J`` None without loops (the state checked
+    against them if ``check_loops``).
+    """
+    q, v, a = check_state(mech, q, v, a)
+    forces = foot_forces(mech, foot_forces_world)
+    tau_tree = _tree_forces(mech, q, v, a, forces)
+    if not mech.closures:
+        return q, v, a, forces, tau_tree, None
+    jac = _closures.jacobian(mech.model, mech.data, mech.closures, q)
+    if check_loops:
+        kin.check_closed(mech, q, v, jac)
+    return q, v, a, forces, tau_tree, jac
+
+
 def _reactions(
     jac: np.ndarray, rhs: np.ndarray, dep: np.ndarray, svd: SVD | None, consistent: bool
 ) -> np.ndarray:
@@ -164,14 +184,9 @@ def inverse_dynamics(
         SingularConfiguration: At a singular pose of the loops.
         LoopNotClosed: ``q`` or ``v`` breaks the loops (see ``check_loops``).
     """
-    q, v, a = check_state(mech, q, v, a)
-    forces = foot_forces(mech, foot_forces_world)
-    tau_tree = _tree_forces(mech, q, v, a, forces)
+    q, v, a, forces, tau_tree, jac = _prepare(mech, q, v, a, foot_forces_world, check_loops)
     dep, ind = mech.dependent_v, mech.independent_v
-    if mech.closures:
-        jac = _closures.jacobian(mech.model, mech.data, mech.closures, q)
-        if check_loops:
-            kin.check_closed(mech, q, v, jac)
+    if jac is not None:
         g, svd = velocity_basis_svd(jac, ind, dep, mech.dependent_blocks)
         cond = condition_number(svd)
         warn_if_near_singular(f"the inverse dynamics of {mech.name}", cond, mech.cond_warn)
@@ -183,7 +198,7 @@ def inverse_dynamics(
     tau_act = t_ind[act]
     rhs = tau_tree.copy()
     rhs[mech.actuated_v] -= tau_act
-    if mech.closures:
+    if jac is not None:
         # balanced free coordinates (a floating base carried by its foot forces) make the
         # system consistent to rounding: the cheap exact solution is the least-squares one
         balanced = not len(free) or float(np.max(np.abs(t_ind[free]))) <= CONSISTENT_RTOL * max(
@@ -241,15 +256,10 @@ def actuator_forces(
         SingularConfiguration: At a singular pose of the loops.
         LoopNotClosed: ``q`` or ``v`` breaks the loops (see ``check_loops``).
     """
-    q, v, a = check_state(mech, q, v, a)
-    forces = foot_forces(mech, foot_forces_world)
-    tau = _tree_forces(mech, q, v, a, forces)
+    *_, tau, jac = _prepare(mech, q, v, a, foot_forces_world, check_loops)
     dep, ind = mech.dependent_v, mech.independent_v
     t_ind = tau[ind]
-    if mech.closures:
-        jac = _closures.jacobian(mech.model, mech.data, mech.closures, q)
-        if check_loops:
-            kin.check_closed(mech, q, v, jac)
+    if jac is not None:
         if len(dep):
             svd = dependent_svd(jac, dep, mech.dependent_blocks)
             warn_if_near_singular(f"the inverse dynamics of {mech.name}",

@@ -58,7 +58,7 @@ from pinleg.exceptions import InvalidInput, SimulationFailed
 from pinleg.kinematics.batch import BatchKinematics
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
-from pinleg.numerics.linalg import independent_rows
+from pinleg.numerics.linalg import independent_rows, symmetric_from_upper
 
 #: ``(t, q (N, nq), v (N, nv)) -> τ_act (N, n_act)`` [N or N·m]: a torque law of all runs.
 BatchTorqueFn = Callable[[float, np.ndarray, np.ndarray], ArrayLike]
@@ -250,7 +250,6 @@ class _OneByOne(_Stepper):
     def __init__(self, mech: Mechanism, rows_at: np.ndarray):
         super().__init__(mech, rows_at)
         self.data = mech.model.createData()
-        self.lower = np.tril_indices(mech.nv, -1)
 
     @classmethod
     def of(cls, mech: Mechanism) -> _OneByOne:
@@ -291,8 +290,7 @@ class _OneByOne(_Stepper):
                 out[i] = a0
                 continue
             jac, gamma = self.rows_at(q[i], v[i])
-            minv = pin.computeMinverse(model, data, q[i])  # its upper triangle
-            minv[self.lower] = minv.T[self.lower]
+            minv = symmetric_from_upper(pin.computeMinverse(model, data, q[i]))
             minv_jt = minv @ jac.T
             try:
                 out[i] = a0 + minv_jt @ np.linalg.solve(jac @ minv_jt, -gamma - jac @ a0)

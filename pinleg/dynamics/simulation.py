@@ -335,24 +335,31 @@ def simulate(
     refine = False  # a sample at a time from now on (after a failure)
     settle = False  # a sample at a time until the next sample (after a stop event)
 
-    def sample(ts: float, qq: np.ndarray, vv: np.ndarray, w: float, d: float) -> None:
-        """Record the projected copy of an integrated state (the integration goes on)."""
+    def sample(
+        ts: float, qq: np.ndarray, vv: np.ndarray, w: float, d: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Record the projected copy ``(q, v)`` of an integrated state, and return it.
+
+        The integration goes on from the state itself.
+        """
         nonlocal dp, dv, nxt
         qp, vp, dp_s, dv_s = project_onto_loops(mech, qq, vv, proj_tol)
         keep(ts, qp, vp, max(dp, dp_s), max(dv, dv_s), w, d)
         dp = dv = 0.0
         nxt += 1
+        return qp, vp
 
-    def off_loops(qq: np.ndarray, vv: np.ndarray) -> bool:
-        """Whether a state leaves the loops by more than ``restart_tol``.
+    def drift(qq: np.ndarray, vv: np.ndarray) -> float:
+        """How far a state leaves the loops, in ``restart_tol`` (above 1: beyond it).
 
-        Position residual, or ``|J v| / max(1, max|v|)``.
+        The position residual or ``|J v| / max(1, max|v|)``, whichever is larger; 0 without
+        loops.
         """
         if not mech.closures:
-            return False
+            return 0.0
         pos = max_abs(_closures.residual(model, mech.data, mech.closures, qq))
         jv = _closures.jacobian(model, mech.data, mech.closures, qq) @ vv
-        return max(pos, max_abs(jv) / max(1.0, max_abs(vv))) > restart_tol
+        return max(pos, max_abs(jv) / max(1.0, max_abs(vv))) / restart_tol
 
     keep(0.0, q, v, 0.0, 0.0, 0.0, 0.0)
     while nxt <= n:
@@ -414,12 +421,7 @@ def simulate(
 
                 def drifted(tt: float, y: np.ndarray, q_start: np.ndarray = q_start) -> float:
                     """Above 0 once the integrated state leaves the loops by ``restart_tol``."""
-                    qq = pin.integrate(model, q_start, y[:nv])
-                    vel = y[nv : 2 * nv]
-                    pos = max_abs(_closures.residual(model, mech.data, mech.closures, qq))
-                    jv = _closures.jacobian(model, mech.data, mech.closures, qq) @ vel
-                    scale = max(1.0, max_abs(vel))
-                    return max(pos, max_abs(jv) / scale) / restart_tol - 1.0
+                    return drift(pin.integrate(model, q_start, y[:nv]), y[nv : 2 * nv]) - 1.0
 
                 drifted.terminal, drifted.direction = True, 1  # type: ignore[attr-defined]
                 events.append(drifted)
@@ -452,10 +454,11 @@ def simulate(
             evaluations += int(sol.nfev)
             if sol.status < 0:
                 raise SimulationFailed(t, f"the integrator stopped: {sol.message}", result())
+            last = None
             for j, ts in enumerate(sol.t):  # the samples on the way
                 y = sol.y[:, j]
                 qq = pin.integrate(model, q_start, y[:nv])
-                if off_loops(qq, y[nv : 2 * nv]):
+                if drift(qq, y[nv : 2 * nv]) > 1.0:
                     # the dense output between two steps is less exact than the steps (near
                     # a singular pose it can leave the loops by 1e-6): from the step before,
                     # integrate to the sample itself
@@ -469,15 +472,14 @@ def simulate(
                         evaluations += int(sub.nfev)
                         y = sub.y[:, -1]
                         qq = pin.integrate(model, q_start, y[:nv])
-                sample(float(ts), qq, y[nv : 2 * nv], float(y[-2]), float(y[-1]))
+                last = sample(float(ts), qq, y[nv : 2 * nv], float(y[-2]), float(y[-1]))
             fired = [(float(te[0]), i) for i, te in enumerate(sol.t_events or []) if len(te)]
             if not fired:
                 if not fine:
                     break  # every sample recorded
-                y = sol.y[:, -1]  # on from the sample, as from a restart
-                q, v, _, _ = project_onto_loops(mech, pin.integrate(model, q_start, y[:nv]),
-                                                y[nv : 2 * nv], proj_tol)
-                work, dissipated, t = float(y[-2]), float(y[-1]), float(span[-1])
+                # on from the sample's projected copy, as from a restart
+                assert last is not None  # the span ends at its one sample
+                (q, v), work, dissipated, t = last, float(y[-2]), float(y[-1]), float(span[-1])
                 settle = False
                 continue
             t_e, i = min(fired)

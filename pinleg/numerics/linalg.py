@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Sequence
+from functools import lru_cache
 
 import numpy as np
 import scipy.linalg
@@ -183,6 +184,21 @@ def min_norm_reactions(jac: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     report the same reactions.
     """
     return np.linalg.lstsq(jac.T, rhs, rcond=REACTION_RCOND)[0]
+
+
+@lru_cache(maxsize=16)
+def _lower(n: int) -> tuple[np.ndarray, np.ndarray]:
+    return np.tril_indices(n, -1)
+
+
+def symmetric_from_upper(m: np.ndarray) -> np.ndarray:
+    """``m`` with its strict lower triangle copied from the upper one, in place; returns ``m``.
+
+    Pinocchio's CRBA and ``computeMinverse`` fill only the upper triangle.
+    """
+    lower = _lower(len(m))
+    m[lower] = m.T[lower]
+    return m
 
 
 def max_abs(x: np.ndarray) -> float:
