@@ -171,37 +171,64 @@ def bench(name: str, n_traj: int = 10_000) -> None:
     print(f"  trajectory inverse dynamics: {1 / t_traj:,.0f} samples/s")
 
 
+def bench_every_robot(n: int = 4000, rounds: int = 5) -> None:
+    """Trajectory inverse dynamics per sample on every bundled robot, against a bare rnea.
+
+    Issue 17's target: at most 2x one ``pin.rnea`` call per sample, one thread each. The
+    samples are the reference posture at rest (cost does not depend on the values).
+    """
+    from pinleg.model.registry import bundled_robots
+
+    print(f"\ntrajectory inverse dynamics per sample ({n} samples at rest, 1 thread), "
+          "every bundled robot")
+    print(f"  {'robot':<22} {'nv':>3} {'loops':>5} {'per sample':>11} {'pin.rnea':>9} "
+          f"{'x rnea':>7}")
+    for name in bundled_robots():
+        m = pinleg.load(name)
+        q, z = np.tile(m.q0, (n, 1)), np.zeros((n, m.nv))
+        best = np.inf
+        for _ in range(rounds):
+            t0 = time.perf_counter()
+            dyn.inverse_dynamics_trajectory(m, (q, z, z))
+            best = min(best, (time.perf_counter() - t0) / n)
+        t_rnea = per_call(lambda m=m, z=z[0]: pin.rnea(m.model, m.data, m.q0, z, z))
+        print(f"  {name:<22} {m.nv:>3} {len(m.closures):>5} {best * 1e6:>8.2f} µs "
+              f"{t_rnea * 1e6:>6.2f} µs {best / t_rnea:>7.2f}")
+
+
 def bench_blocks(n: int = 2000, rounds: int = 5) -> None:
-    """The quadruped's trajectory inverse dynamics: leg blocks apart, one dense block, a leg."""
-    from pinleg.dynamics import trajectory
+    """The quadruped's trajectory inverse dynamics: triangular blocks, one dense block, a leg."""
+    from pinleg.model.mechanism import LoopBlock
+    from pinleg.numerics.blocks import TriangularBlocks
+    from pinleg.numerics.linalg import independent_rows
 
     def motion(m: pinleg.Mechanism) -> tuple[np.ndarray, ...]:
         q = np.tile(m.q0, (n, 1))
         return q, np.zeros((n, m.nv)), np.zeros((n, m.nv))
 
     quad, leg = pinleg.load("hybrid_quadruped"), pinleg.load("hybrid_quadruped_leg")
+    whole = dataclasses.replace(quad)  # the loops as one block: a 72 x 66 Jacobian, dense J_dep
+    whole.__dict__["loop_pattern"] = np.ones_like(quad.loop_pattern)
+    whole.__dict__["loop_blocks"] = (LoopBlock(
+        np.arange(len(quad.loop_pattern)), np.arange(len(quad.dependent_v)),
+        np.arange(len(quad.independent_v))),)
     mq, ml = motion(quad), motion(leg)
-    split = trajectory.loop_blocks
-
-    def dense(mech, rows):
-        return [(np.arange(len(rows)), np.arange(len(mech.dependent_v)),
-                 np.arange(len(mech.independent_v)))]
-
     times: dict[str, list[float]] = {"blocks": [], "dense": [], "leg": []}
     for _ in range(rounds):  # interleaved, the minimum of each
-        for label, m, mo, blocks in (("blocks", quad, mq, split), ("dense", quad, mq, dense),
-                                     ("leg", leg, ml, split)):
-            trajectory.loop_blocks = blocks
+        for label, m, mo in (("blocks", quad, mq), ("dense", whole, mq), ("leg", leg, ml)):
             t0 = time.perf_counter()
             dyn.inverse_dynamics_trajectory(m, mo)
             times[label].append((time.perf_counter() - t0) / n)
-    trajectory.loop_blocks = split
     best = {k: min(v) for k, v in times.items()}
+    dep = quad.dependent_v
+    rows = independent_rows(kin.loop_jacobian(quad, quad.q0)[:, dep])
+    sizes = TriangularBlocks(quad.loop_pattern[np.ix_(rows, dep)]).sizes
     print(f"\nloop blocks, trajectory inverse dynamics per sample ({n} samples)")
-    print(f"  hybrid_quadruped, 4 leg blocks apart   {best['blocks'] * 1e6:8.2f} µs "
-          f"({best['blocks'] / best['leg']:.2f}x the leg's; target ≤ 5x)")
-    print(f"  hybrid_quadruped, one dense block      {best['dense'] * 1e6:8.2f} µs "
-          f"({best['dense'] / best['leg']:.2f}x the leg's)")
+    print(f"  hybrid_quadruped, {len(sizes)} triangular blocks of at most {max(sizes)}"
+          f" {best['blocks'] * 1e6:8.2f} µs ({best['blocks'] / best['leg']:.2f}x the leg's; "
+          "target ≤ 5x)")
+    print(f"  hybrid_quadruped, one dense block ({len(dep)} x {len(dep)})   "
+          f"{best['dense'] * 1e6:8.2f} µs ({best['dense'] / best['leg']:.2f}x the leg's)")
     print(f"  hybrid_quadruped_leg                   {best['leg'] * 1e6:8.2f} µs")
     # the one-sample form: the SVD of J_dep from the legs' blocks, or dense
     whole = dataclasses.replace(quad)
@@ -264,6 +291,7 @@ if __name__ == "__main__":
     for robot in sys.argv[1:] or ["ostrich_leg", "hybrid_quadruped_leg"]:
         bench(robot)
     if not sys.argv[1:]:
+        bench_every_robot()
         bench_blocks()
         bench_mimic_forward()
         bench_memory()

@@ -134,10 +134,14 @@ def test_weld_closure_rows(rng):
     mw = dataclasses.replace(m, closures=welded)
     motion = states(m, rng, 4)
     tau = np.zeros((4, m.nv))
-    jac, _ = trajectory._Chunks(mw).jacobians(motion.q, [], tau)
+    layout = trajectory._layout(mw)
+    jacs, _ = trajectory._Chunks(mw).jacobians(motion.q, [], tau, layout)
     for k, q in enumerate(motion.q):
         ref = loops.jacobian(m.model, m.model.createData(), welded, q)
-        assert np.abs(jac[:, :, k] - ref).max() <= 1e-12
+        for blk, jb in zip(layout, jacs, strict=True):  # the blocks' columns, zeros elsewhere
+            assert np.abs(jb[:, :, k] - ref[np.ix_(blk.rows, blk.cols)]).max() <= 1e-12
+            rest = np.setdiff1d(np.arange(m.nv), blk.cols)
+            assert np.abs(ref[np.ix_(blk.rows, rest)]).max(initial=0.0) <= 1e-12
 
 
 def count_one_sample_calls(monkeypatch, name):
@@ -259,7 +263,7 @@ def test_doubtful_samples_are_redone_by_the_one_sample_form(rng, monkeypatch):
     motion = states(m, rng, 6)
     forces = {m.feet[0]: rng.normal(size=(6, 3)) * 100}
     monkeypatch.setattr(
-        trajectory, "amplified", lambda jdt, mu, tau: np.arange(len(mu)) == 2
+        trajectory, "exceeds_amplification", lambda scale, mu, tau: np.arange(len(mu)) == 2
     )  # flag sample 2
     calls = []
     original = trajectory.inverse_dynamics

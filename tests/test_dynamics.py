@@ -17,7 +17,7 @@ from pinleg.dynamics import inverse as inverse_module
 from pinleg.dynamics import simulation as simulation_module
 from pinleg.dynamics._common import mass_matrix
 from pinleg.dynamics.forward import ForwardSolver, _kkt_forward
-from pinleg.exceptions import InvalidInput, NonFiniteResult, UnknownName
+from pinleg.exceptions import InvalidInput, NonFiniteResult, SingularConfiguration, UnknownName
 from pinleg.model import closures as loops
 from pinleg.model.mechanism import build_mechanism
 from pinleg.model.registry import bundled_robots, parameters
@@ -841,27 +841,62 @@ def test_a_foot_wrench_is_a_force_and_a_torque(rng):
         dyn.inverse_dynamics(m, q, v, a, {"foot": [1.0, 2.0, 3.0, 4.0]})
 
 
-def test_the_trajectory_form_solves_independent_loop_blocks_apart(monkeypatch, rng):
-    """Issue 17: the quadruped's 24 loops are four leg blocks, found from the tree's supports;
-    solving them apart gives what one dense solve gives, on random consistent states."""
+def dense_loops(m):
+    """A copy of ``m`` whose loops are one block with a dense pattern (the reference)."""
+    from pinleg.model.mechanism import LoopBlock
+
+    whole = dataclasses.replace(m)
+    whole.__dict__["loop_pattern"] = np.ones_like(m.loop_pattern)
+    whole.__dict__["loop_blocks"] = (LoopBlock(
+        np.arange(len(m.loop_pattern)), np.arange(len(m.dependent_v)),
+        np.arange(len(m.independent_v))),)
+    return whole
+
+
+def test_the_trajectory_form_solves_the_loop_blocks_in_triangular_order(rng):
+    """Issue 17: the quadruped's 24 loops are four leg blocks, found from the tree's supports,
+    and within a leg ``J_R,dep`` is block triangular (a row involves only the joints between
+    its closure frames): the 48 x 48 system is 24 solves of two unknowns. Block by block
+    gives what one dense LU gives, on random consistent states."""
     from pinleg.dynamics import trajectory
+    from pinleg.numerics.blocks import TriangularBlocks
     from pinleg.numerics.linalg import independent_rows
 
     m = mech("hybrid_quadruped")
+    dep = m.dependent_v
     jac = kin.loop_jacobian(m, m.q0)
-    blocks = trajectory.loop_blocks(m, independent_rows(jac[:, m.dependent_v]))
-    assert [(len(r), len(d)) for r, d, _ in blocks] == [(12, 12)] * 4
-    assert sorted(np.concatenate([d for _, d, _ in blocks])) == list(range(len(m.dependent_v)))
+    rows = independent_rows(jac[:, dep])
+    layout = trajectory._layout(m)  # per leg: 18 rows on 12 dependent velocities and few others
+    assert [(len(b.rows), len(b.dep)) for b in layout] == [(18, 12)] * 4
+    assert all(len(b.cols) < m.nv // 2 for b in layout)
+    assert sorted(np.concatenate([b.cols[b.dep] for b in layout])) == list(dep)
+    assert TriangularBlocks(m.loop_pattern[np.ix_(rows, dep)]).sizes == [2] * 24
     states = [random_state(m, rng) for _ in range(20)]
+    for q, _, _ in states:  # the pattern holds away from q0: outside it, Pinocchio's rows
+        jq = kin.loop_jacobian(m, q)  # (each end's own point) hold what the loops leave open
+        gap = np.abs(kin.loop_residual(m, q)).max()
+        assert np.abs(jq[~m.loop_pattern]).max() <= 1e-14 + 10 * gap
     motion = dyn.Motion(*(np.array(x) for x in zip(*states, strict=True)))
     split = dyn.inverse_dynamics_trajectory(m, motion)
-    monkeypatch.setattr(trajectory, "loop_blocks", lambda mech, rows: [
-        (np.arange(len(rows)), np.arange(len(mech.dependent_v)),
-         np.arange(len(mech.independent_v)))])
-    dense = dyn.inverse_dynamics_trajectory(m, motion)
+    whole = dense_loops(m)
+    dense = dyn.inverse_dynamics_trajectory(whole, motion)
+    assert len(trajectory._layout(whole)) == 1
+    assert TriangularBlocks(whole.loop_pattern[np.ix_(rows, dep)]).sizes == [48]
     assert np.abs(split.tau_act - dense.tau_act).max() <= 1e-12 * np.abs(dense.tau_act).max()
     assert np.abs(split.loop_forces - dense.loop_forces).max() <= 1e-9 * np.abs(
         dense.loop_forces).max()
+
+
+def test_a_trajectory_through_a_singular_pose_raises():
+    """The five-bar at A = C inside a trajectory: its block solve amplifies beyond the check,
+    the one-sample form redoes it and raises SingularConfiguration (no silent number)."""
+    from test_kinematics import singular_five_bar
+
+    m, q_sing = singular_five_bar()
+    q = np.array([m.q0, q_sing, m.q0])
+    z = np.zeros((3, m.nv))
+    with pytest.raises(SingularConfiguration):
+        dyn.inverse_dynamics_trajectory(m, (q, z, z))
 
 
 @pytest.mark.parametrize("name", ["hybrid_quadruped", "ostrich"])

@@ -77,3 +77,42 @@ def test_least_squares_stops_at_a_joint_limit():
     assert not res.converged and res.q[iq] == pytest.approx(hi, abs=1e-9)
     free = lsq.least_squares(m.model, fn, m.q0, np.array([k]), tol=1e-12, limits=False)
     assert free.converged and free.q[iq] == pytest.approx(target, abs=1e-12)
+
+
+def test_triangular_blocks_solve_a_permuted_block_triangular_system(rng):
+    """Issue 17: a block upper triangular system of blocks 1, 2, 3 and 2, rows and columns
+    shuffled, is found again from its pattern alone and solved (both ways) as LAPACK's dense
+    LU solves it, per sample; a sample whose diagonal block is singular comes out non-finite,
+    not as a number, and a pattern no matching covers is refused."""
+    from pinleg.numerics.blocks import TriangularBlocks
+
+    sizes, k = [1, 2, 3, 2], 40
+    n = sum(sizes)
+    ends = np.cumsum([0, *sizes])
+    upper = np.zeros((n, n), bool)
+    for b in range(len(sizes)):
+        upper[ends[b] : ends[b + 1], ends[b] :] = True
+        if b + 1 < len(sizes):  # sparse coupling: only to the next block
+            upper[ends[b] : ends[b + 1], ends[b + 2] :] = False
+    pr, pc = rng.permutation(n), rng.permutation(n)
+    pattern = upper[np.ix_(pr, pc)]
+    m = np.where(pattern[..., None], rng.normal(size=(n, n, k)), 0.0)
+    m += 5.0 * np.where(pattern[..., None] & np.eye(n, dtype=bool)[np.ix_(pr, pc)][..., None],
+                        1.0, 0.0)
+    tri = TriangularBlocks(pattern)
+    assert sorted(tri.sizes) == sorted(sizes)
+    b = rng.normal(size=(n, k))
+    mats = np.moveaxis(m, -1, 0)
+    x_ref = np.linalg.solve(mats, b.T[..., None])[..., 0].T
+    y_ref = np.linalg.solve(np.swapaxes(mats, 1, 2), b.T[..., None])[..., 0].T
+    assert np.abs(tri.solve(m, b) - x_ref).max() <= 1e-10 * np.abs(x_ref).max()
+    assert np.abs(tri.solve_transposed(m, b) - y_ref).max() <= 1e-10 * np.abs(y_ref).max()
+    assert TriangularBlocks.dense(n).sizes == [n]
+    # sample 0: the two-unknown block made exactly singular (equal rows)
+    rows, cols = next(blk for blk in tri.blocks if len(blk[0]) == 2)
+    m[rows[1], cols, 0] = m[rows[0], cols, 0]
+    x = tri.solve(m, b)
+    assert not np.isfinite(x[:, 0]).all() and np.isfinite(x[:, 1:]).all()
+    assert not np.isfinite(tri.solve_transposed(m, b)[:, 0]).all()
+    with pytest.raises(SingularConfiguration):
+        TriangularBlocks(np.array([[True, True], [False, False]]))

@@ -4,28 +4,36 @@ The same mathematics as :func:`pinleg.dynamics.inverse_dynamics`, organised for 
 
 * the tree forces ``RNEA(q_k, v_k, a_k)`` for all samples in one call (``rneaInParallel`` on a
   ``ModelPool``, both cores);
-* the loop and foot Jacobians of blocks of samples from :mod:`pinleg.kinematics.batch`
+* the loop and foot Jacobians of chunks of samples from :mod:`pinleg.kinematics.batch`
   (numpy over the samples, no Python loop per sample; Pinocchio per sample for models with
-  joints the batch does not cover, such as Cassie's mimic gearboxes);
-* one fixed partition of the loop rows: the independent rows ``R`` of the dependent block
-  ``J_dep`` are picked once (pivoted QR at the first sample), so each sample needs only the
-  square solve ``J_R,depᵀ μ = τ_dep`` instead of an SVD; the solves of a block are one batched
-  ``numpy.linalg.solve``;
-* the square system split into its independent blocks (:func:`loop_blocks`: loops that share
-  no dependent joint, such as the legs of a quadruped, from the tree's structure), each
-  gathered and solved on its own, so a robot of four legs costs four legs' solves, not one
-  solve four times the size (a cube of it);
+  joints the batch does not cover, such as Cassie's mimic gearboxes), stored per loop block
+  (:attr:`~pinleg.model.mechanism.Mechanism.loop_blocks`: loops that share no dependent
+  joint, such as the legs of a quadruped) on the velocities its rows involve
+  (:attr:`~pinleg.model.mechanism.Mechanism.loop_pattern`): a quadruped's loop Jacobian is
+  four 18 × 21 blocks per sample, not one 72 × 66 array mostly of zeros;
+* one fixed partition of each block's rows: its independent rows ``R`` of the dependent
+  block ``J_dep`` are picked once (pivoted QR at the first sample), so each sample needs only
+  the square solve ``J_R,depᵀ μ = τ_dep`` instead of an SVD;
+* that solve block by block in block triangular order
+  (:class:`~pinleg.numerics.blocks.TriangularBlocks`, from the tree's pattern: a loop row
+  involves only the joints between its closure frames): ``hybrid_quadruped_leg``'s 12 × 12
+  system is six solves of two unknowns in closed form, vectorised over the samples, not an
+  LU of the whole per sample;
 * ``τ_ind = τ_tree,ind − J_R,indᵀ μ``, of which the actuator entries are ``τ_act``;
 * a sample whose solve amplifies its right-hand side by more than
   :data:`AMPLIFICATION_CHECK` (near a singular pose, or where the rows ``R`` of the first
-  sample are a poor choice) is redone by the one-sample form, which returns its
-  minimum-norm reactions or raises :class:`~pinleg.exceptions.SingularConfiguration`.
+  sample are a poor choice), or is not finite (an exactly singular block), is redone by the
+  one-sample form, which returns its minimum-norm reactions or raises
+  :class:`~pinleg.exceptions.SingularConfiguration`.
 
-Where the first sample's dependent block is ill-conditioned (condition number above
-:data:`PARTITION_COND_MAX`, as Cassie's knee-spring loop), a fixed partition would show its
-choice of rows in the result: every sample is then solved as the one-sample form solves it,
-from a (batched) SVD of all loop rows. The two forms agree to 1e-9 relative on every bundled
+Where a block's dependent part is ill-conditioned at the first sample (condition number
+above :data:`PARTITION_COND_MAX`, as Cassie's knee-spring loop), a fixed partition would show
+its choice of rows in the result: that block is then solved as the one-sample form solves it,
+from a (batched) SVD of all its rows. The two forms agree to 1e-9 relative on every bundled
 robot and Cassie (``tests/test_dynamics.py``).
+
+Working memory is bounded by a chunk of :attr:`_Chunks.SIZE` samples, whatever the number of
+samples (``benchmarks/bench_dynamics.py`` prints it).
 
 With redundant constraints (four cables where two suffice) the loop reactions are statically
 indeterminate: this form reports the reactions carried by the rows ``R`` (the single-sample
@@ -46,11 +54,12 @@ from pinleg._cache import derived
 from pinleg.dynamics._common import foot_ids
 from pinleg.dynamics.inverse import inverse_dynamics
 from pinleg.dynamics.motion import Motion
-from pinleg.exceptions import InvalidInput, LoopNotClosed, SingularConfiguration
+from pinleg.exceptions import InvalidInput, LoopNotClosed
 from pinleg.kinematics.batch import BatchKinematics
 from pinleg.kinematics.loops import worst_loops
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
+from pinleg.numerics.blocks import TriangularBlocks
 from pinleg.numerics.linalg import LOOP_COND_MAX, independent_rows
 
 
@@ -92,40 +101,22 @@ AMPLIFICATION_CHECK = 1e6
 PARTITION_COND_MAX = 1e4
 
 
-def _svd_solve(jac_dep: np.ndarray, tau_dep: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _svd_solve(
+    jac_dep: np.ndarray, tau_dep: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``μ = U σ⁻¹ Vᵀ τ_dep`` per sample, from the SVD of ``J_dep (rows, n_dep, k)``.
 
     The one-sample form's rule (:func:`pinleg.numerics.linalg.velocity_basis_svd`), batched:
-    ``J_depᵀ μ = τ_dep`` with ``μ`` in the range of ``J_dep``. Returns ``μ (k, rows)`` and
-    which samples exceed :data:`LOOP_COND_MAX` (the one-sample form decides those).
+    ``J_depᵀ μ = τ_dep`` with ``μ`` in the range of ``J_dep``. ``tau_dep`` is ``(k, n_dep)``.
+    Returns ``μ (k, rows)`` and the largest and smallest singular values ``(k,)`` (whose
+    ratio above :data:`LOOP_COND_MAX`, over all blocks, leaves a sample to the one-sample
+    form).
     """
     jd = np.transpose(jac_dep, (2, 0, 1))  # (k, rows, n_dep)
     u, s, vt = np.linalg.svd(jd, full_matrices=False)
-    bad = ~(s[:, -1] > s[:, 0] / LOOP_COND_MAX)
     safe = np.where(s > 0, s, 1.0)
     mu = np.einsum("kmr,kr->km", u, np.einsum("krn,kn->kr", vt, tau_dep) / safe)
-    return mu, bad
-
-
-def loop_blocks(mech: Mechanism, rows: np.ndarray) -> list[tuple[np.ndarray, np.ndarray,
-                                                                   np.ndarray]]:
-    """The independent blocks of the square system ``J_R,depᵀ μ = τ_dep``.
-
-    :attr:`Mechanism.loop_blocks` restricted to the selected rows ``R``. Each block is
-    ``(rows, dep, ind)``: positions into ``rows``, into ``mech.dependent_v`` and into
-    ``mech.independent_v``. Returns one block with everything when a block would not be
-    square.
-    """
-    where = {int(r): i for i, r in enumerate(rows)}
-    blocks = []
-    for b in mech.loop_blocks:
-        mine = np.array(sorted(where[int(r)] for r in b.rows if int(r) in where), int)
-        blocks.append((mine, b.dependent, b.independent))
-    covered = sorted(i for blk in blocks for i in blk[0])
-    if any(len(r) != len(d) for r, d, _ in blocks) or covered != list(range(len(rows))):
-        return [(np.arange(len(rows)), np.arange(len(mech.dependent_v)),
-                 np.arange(len(mech.independent_v)))]
-    return blocks
+    return mu, s[:, 0], s[:, -1]
 
 
 def amplified(jdt: np.ndarray, mu: np.ndarray, tau_dep: np.ndarray) -> np.ndarray:
@@ -135,10 +126,14 @@ def amplified(jdt: np.ndarray, mu: np.ndarray, tau_dep: np.ndarray) -> np.ndarra
     rest of the trajectory): ``‖μ‖ ≤ κ ‖τ_dep‖ / ‖J‖``, so a large ratio means a large ``κ``.
     ``jdt (k, n, n)``, ``mu`` and ``tau_dep`` ``(k, n)``.
     """
-    scale = np.abs(jdt).max(axis=(1, 2))
-    num = np.abs(mu).max(axis=1) * scale
-    den = np.abs(tau_dep).max(axis=1)
-    return ~(num <= AMPLIFICATION_CHECK * den) & (num > 0)
+    return exceeds_amplification(np.abs(jdt).max(axis=(1, 2)), np.abs(mu).max(axis=1),
+                                 np.abs(tau_dep).max(axis=1))
+
+
+def exceeds_amplification(scale: np.ndarray, mu: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """:func:`amplified` from its three maxima per sample: ``max|J|``, ``max|μ|``, ``max|τ|``."""
+    num = mu * scale
+    return ~(num <= AMPLIFICATION_CHECK * rhs) & (num > 0)
 
 
 def inverse_dynamics_trajectory(
@@ -218,51 +213,50 @@ def inverse_dynamics_trajectory(
     t_ind = tau[:, ind].copy()
     doubtful: list[int] = []
     if mech.closures or forces:
-        rows = None
-        blocks = None
-        by_svd = False  # the dependent block too ill-conditioned for a fixed row partition
+        layout = _layout(mech)
+        solves: list[_Solve] | None = None  # chosen at the first sample
         chunks = _Chunks.of(mech)
         step = _Chunks.SIZE if chunks.batch is not None else n
         for lo in range(0, n, step):
             sl = slice(lo, min(n, lo + step))
             block_forces = [(fid, f[sl]) for fid, f in forces]
-            # (rows, nv, k); tau −= J_fᵀF; how open each loop is, (n_loops, k)
-            jac, open_by = chunks.jacobians(q[sl], block_forces, tau[sl])
+            # per loop block (rows, its cols, k); tau −= J_fᵀF; how open each loop is
+            jacs, open_by = chunks.jacobians(q[sl], block_forces, tau[sl], layout)
             if check_loops and mech.closures:
-                _check_samples(mech, open_by, jac, v[sl], lo)
-            if rows is None and mech.closures and len(dep):
-                s = np.linalg.svd(jac[:, dep, 0], compute_uv=False)
-                by_svd = not s[-1] > s[0] / PARTITION_COND_MAX
-                rows = np.arange(len(jac)) if by_svd else independent_rows(jac[:, dep, 0])
+                _check_closed(mech, open_by, lo)
+                scale = np.abs(v[sl]).max(axis=1, initial=0.0)
+                for blk, jb in zip(layout, jacs, strict=True):
+                    _check_velocity(mech, jb, v[sl][:, blk.cols], lo, blk.rows, scale)
             t_ind[sl] = tau[sl][:, ind]
-            if by_svd:
-                mu, bad = _svd_solve(jac[:, dep], tau[sl][:, dep])
-                t_ind[sl] -= np.einsum("rcn,nr->nc", jac[:, ind], mu)
-                lam[sl] = mu
-                doubtful.extend(lo + np.flatnonzero(bad))
-            elif mech.closures and len(dep):
-                assert rows is not None  # chosen at the first block
-                if blocks is None:
-                    blocks = loop_blocks(mech, rows)
-                bad = np.zeros(sl.stop - sl.start, bool)
-                for rb, db, ib in blocks:
-                    r_b, d_b, i_b = rows[rb], dep[db], ind[ib]
-                    jdt = np.ascontiguousarray(np.transpose(jac[np.ix_(r_b, d_b)], (2, 1, 0)))
-                    tau_dep = tau[sl][:, d_b]
-                    try:
-                        mu = np.linalg.solve(jdt, tau_dep[..., None])[..., 0]
-                    except np.linalg.LinAlgError:
-                        raise SingularConfiguration(
-                            "the loop Jacobian block of the dependent joints",
-                            float("inf"),
-                            LOOP_COND_MAX,
-                        ) from None
-                    # samples last in both operands: einsum then runs 3x faster
-                    t_ind[sl, ib] -= np.einsum("rcn,rn->cn", jac[np.ix_(r_b, i_b)],
-                                               np.ascontiguousarray(mu.T)).T
-                    lam[sl, r_b] = mu
-                    bad |= amplified(jdt, mu, tau_dep)
-                doubtful.extend(lo + np.flatnonzero(bad))
+            if not (mech.closures and len(dep)):
+                continue
+            if solves is None:
+                solves = _first_solves(mech, layout, jacs)
+            tau_blk = np.ascontiguousarray(tau[sl].T)  # (nv, k): samples last
+            scale = np.zeros(sl.stop - sl.start)
+            mu_max, tau_max = np.zeros_like(scale), np.zeros_like(scale)
+            s_max, s_min = np.zeros_like(scale), np.full_like(scale, np.inf)
+            for blk, jb, sv in zip(layout, jacs, solves, strict=True):
+                if not len(blk.dep):
+                    continue
+                tau_dep = tau_blk[blk.cols[blk.dep]]
+                if sv.tri is None:  # ill-conditioned at the first sample: SVD, all rows
+                    mu, big, small = _svd_solve(jb[:, blk.dep], tau_dep.T)
+                    mu = mu.T
+                    s_max, s_min = np.maximum(s_max, big), np.minimum(s_min, small)
+                else:
+                    jd = jb[np.ix_(sv.rows, blk.dep)]
+                    mu = sv.tri.solve_transposed(jd, tau_dep)
+                    scale = np.maximum(scale, np.abs(jd).max(axis=(0, 1)))
+                    mu_max = np.maximum(mu_max, np.abs(mu).max(axis=0))
+                    tau_max = np.maximum(tau_max, np.abs(tau_dep).max(axis=0))
+                t_ind[sl, blk.ind_v] -= np.einsum("rcn,rn->cn", jb[np.ix_(sv.rows, blk.ind)],
+                                                  mu).T
+                lam[sl, blk.rows[sv.rows]] = mu.T
+            bad = ~np.isfinite(lam[sl]).all(axis=1)
+            bad |= exceeds_amplification(scale, mu_max, tau_max)
+            bad |= ~(s_min > s_max / LOOP_COND_MAX) & np.isfinite(s_min)
+            doubtful.extend(lo + np.flatnonzero(bad))
     act, free = mech.actuator_columns, mech.free_columns
     for k in doubtful:  # near a singular pose: the one-sample form decides (and raises)
         one = inverse_dynamics(
@@ -283,6 +277,12 @@ def _check_samples(
     ``(rows, nv, k)``, ``v`` the velocities ``(k, nv)``; ``first`` the index of the block's
     first sample (for the message).
     """
+    _check_closed(mech, residuals, first)
+    _check_velocity(mech, jac, v, first)
+
+
+def _check_closed(mech: Mechanism, residuals: np.ndarray, first: int) -> None:
+    """Refuse samples whose loops are open: ``residuals (n_loops, k)`` [m or rad]."""
     worst = residuals.max(axis=0)
     bad = np.flatnonzero(worst > kin.STATE_LOOP_TOL)
     if len(bad):
@@ -293,16 +293,123 @@ def _check_samples(
             float(worst[k]), kin.STATE_LOOP_TOL, names,
             f"at sample {first + k}: assemble the configurations first (motion_from_actuators)",
         )
-    jv = np.abs(np.einsum("rvn,vn->nr", jac, np.ascontiguousarray(v.T)))  # (k, rows)
-    tol = kin.STATE_VELOCITY_TOL * np.maximum(1.0, np.abs(v).max(axis=1))
-    bad = np.flatnonzero(jv.max(axis=1) > tol)
+
+
+def _check_velocity(
+    mech: Mechanism, jac: np.ndarray, v: np.ndarray, first: int,
+    rows: np.ndarray | None = None, scale: np.ndarray | None = None,
+) -> None:
+    """Refuse samples whose velocity breaks the loops: ``J v`` beyond the state tolerance.
+
+    ``jac`` is ``(n, c, k)``: the loop rows ``rows`` (all by default) on ``c`` velocity
+    columns, ``v`` those columns' velocities ``(k, c)``; ``scale`` the samples' largest
+    velocity (of all columns; default: of ``v``), which the tolerance grows with.
+    """
+    jv = np.abs(np.einsum("rvn,vn->nr", jac, np.ascontiguousarray(v.T)))  # (k, n)
+    if scale is None:
+        scale = np.abs(v).max(axis=1, initial=0.0)
+    tol = kin.STATE_VELOCITY_TOL * np.maximum(1.0, scale)
+    bad = np.flatnonzero(jv.max(axis=1, initial=0.0) > tol)
     if len(bad):
         k = int(bad[0])
+        full = np.zeros(_closures.n_rows(mech.closures))
+        full[slice(None) if rows is None else rows] = jv[k]
         raise LoopNotClosed(
-            float(jv[k].max()), float(tol[k]), worst_loops(mech, jv[k], float(tol[k])),
+            float(jv[k].max()), float(tol[k]), worst_loops(mech, full, float(tol[k])),
             f"at sample {first + k}: build velocities as v = G v_ind (motion_from_actuators)",
             quantity="velocity",
         )
+
+
+@dataclass(frozen=True)
+class _LoopBlock:
+    """One loop block of the trajectory form: its loops, rows and the velocities they involve.
+
+    Attributes:
+        loops: Its closures, in the mechanism's order.
+        rows: Their rows in the stacked loop rows.
+        cols: The velocities those rows can involve (:attr:`Mechanism.loop_pattern`), sorted.
+        dep: Positions in ``cols`` of the dependent velocities.
+        ind: Positions in ``cols`` of the independent ones.
+        ind_v: The same as positions in ``mech.independent_v``.
+    """
+
+    loops: tuple
+    rows: np.ndarray
+    cols: np.ndarray
+    dep: np.ndarray
+    ind: np.ndarray
+    ind_v: np.ndarray
+
+
+def _layout(mech: Mechanism) -> tuple[_LoopBlock, ...]:
+    """The loop blocks (:attr:`Mechanism.loop_blocks`) as the trajectory form stores them.
+
+    A quadruped's Jacobian is four leg blocks of 18 rows on their legs' and the base's
+    velocities, not one 72 x 66 array of zeros mostly. Loops that involve no dependent
+    velocity (redundant ones) come last, in one block of their own (kept with the mechanism).
+    """
+
+    def make() -> tuple[_LoopBlock, ...]:
+        starts = np.cumsum([0] + [c.rows for c in mech.closures])
+        groups = [sorted({int(np.searchsorted(starts, r, side="right")) - 1 for r in b.rows})
+                  for b in mech.loop_blocks]
+        rest = sorted(set(range(len(mech.closures))) - {k for g in groups for k in g})
+        out = []
+        for loops in [*groups, *([rest] if rest else [])]:
+            rows = np.concatenate([np.arange(starts[k], starts[k + 1]) for k in loops])
+            involved = np.flatnonzero(mech.loop_pattern[rows].any(axis=0))
+            own_dep = [b.dependent for b in mech.loop_blocks if set(b.rows) & set(rows)]
+            cols = np.union1d(involved, mech.dependent_v[np.concatenate(own_dep)]
+                              if own_dep else np.zeros(0, int))
+            is_dep = np.isin(cols, mech.dependent_v)
+            out.append(_LoopBlock(
+                loops=tuple(mech.closures[k] for k in loops), rows=rows, cols=cols,
+                dep=np.flatnonzero(is_dep), ind=np.flatnonzero(~is_dep),
+                ind_v=np.searchsorted(mech.independent_v, cols[~is_dep]),
+            ))
+        return tuple(out)
+
+    return derived(mech, "trajectory layout", make)
+
+
+@dataclass(frozen=True)
+class _Solve:
+    """How one loop block's ``J_R,depᵀ μ = τ_dep`` is solved.
+
+    Attributes:
+        rows: The rows ``R`` used (positions in the block's rows).
+        tri: Their block triangular form, or None for the SVD of all the block's rows (the
+            first sample's dependent block worse conditioned than :data:`PARTITION_COND_MAX`).
+    """
+
+    rows: np.ndarray
+    tri: TriangularBlocks | None
+
+
+def _first_solves(
+    mech: Mechanism, layout: tuple[_LoopBlock, ...], jacs: list[np.ndarray]
+) -> list[_Solve]:
+    """Each block's rows and solve, chosen at the first sample (pivoted QR of ``J_dep``)."""
+    out = []
+    for blk, jb in zip(layout, jacs, strict=True):
+        jd0 = jb[:, blk.dep, 0]
+        if not len(blk.dep):
+            out.append(_Solve(np.zeros(0, int), TriangularBlocks(np.zeros((0, 0), bool))))
+            continue
+        s = np.linalg.svd(jd0, compute_uv=False)
+        if not s[-1] > s[0] / PARTITION_COND_MAX:
+            out.append(_Solve(np.arange(len(blk.rows)), None))
+            continue
+        sel = independent_rows(jd0)
+        pattern = mech.loop_pattern[np.ix_(blk.rows[sel], blk.cols[blk.dep])]
+
+        def make(p: np.ndarray = pattern) -> TriangularBlocks:
+            return TriangularBlocks(p)
+
+        key = ("triangular blocks", tuple(blk.rows[sel].tolist()))
+        out.append(_Solve(sel, derived(mech, key, make)))
+    return out
 
 
 class _Chunks:
@@ -323,19 +430,20 @@ class _Chunks:
         return derived(mech, "trajectory jacobians", lambda: cls(mech))
 
     def jacobians(
-        self, q: np.ndarray, forces: list, tau: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Loop Jacobians ``(n_rows, nv, k)`` of ``k`` closed samples; ``tau −= J_footᵀ F``.
+        self, q: np.ndarray, forces: list, tau: np.ndarray, layout: tuple[_LoopBlock, ...]
+    ) -> tuple[list[np.ndarray], np.ndarray]:
+        """Each loop block's Jacobian ``(rows, cols, k)`` of ``k`` closed samples.
 
-        Also returns how far each loop is open at each sample, ``(n_loops, k)`` [m or rad]
-        (the Jacobians are exact only where that is zero). The batched path is
-        :meth:`pinleg.kinematics.batch.BatchKinematics.closed_loop_jacobian`.
+        Also ``tau −= J_footᵀ F``, and returns how far each loop is open at each sample,
+        ``(n_loops, k)`` [m or rad] (the Jacobians are exact only where that is zero). The
+        batched path is :meth:`pinleg.kinematics.batch.BatchKinematics.closed_loop_jacobian`.
         """
         mech, bk = self.mech, self.batch
         if bk is None:
-            return self._per_sample(q, forces, tau)
+            dense, open_by = self._per_sample(q, forces, tau)
+            return [dense[np.ix_(blk.rows, blk.cols)] for blk in layout], open_by
         st = bk.forward(q)
-        out = bk.closed_loop_jacobian(st, mech.closures)
+        out = [bk.closed_loop_jacobian(st, blk.loops, blk.cols) for blk in layout]
         open_by = bk.closure_residuals(st, mech.closures)
         for fid, f in forces:
             frame = mech.model.frames[fid]

@@ -335,7 +335,9 @@ class BatchKinematics:
         mask = self._masks[joint][dofs][:, None, None]
         return self.dof_velocities(state, points, dofs) * mask
 
-    def closed_loop_jacobian(self, state: BatchState, loops: Sequence) -> np.ndarray:
+    def closed_loop_jacobian(
+        self, state: BatchState, loops: Sequence, cols: np.ndarray | None = None
+    ) -> np.ndarray:
         """Jacobians ``(n_rows, nv, N)`` of loop closures at closed configurations.
 
         At a closed loop both closure points are one point ``p``, so a point closure's rows
@@ -343,18 +345,27 @@ class BatchKinematics:
         that move only ``joint1``, −1 on those that move only ``joint2`` (common ancestors
         cancel). ``loops`` are :class:`pinleg.model.closures.LoopClosure` s (``joint1``, ``joint2``,
         ``point1``, ``rows``), stacked as :func:`pinleg.model.closures.jacobian` stacks them.
+        With ``cols`` (velocity indices that hold every dof the loops move), only those
+        columns, ``(n_rows, len(cols), N)``: a block of loops without the zeros around it.
         """
         n = state.w.shape[2]
-        out = np.zeros((sum(loop.rows for loop in loops), self.nv, n))
+        if cols is None:
+            cols = np.arange(self.nv)
+        where = np.full(self.nv, -1)
+        where[cols] = np.arange(len(cols))
+        out = np.zeros((sum(loop.rows for loop in loops), len(cols), n))
         row = 0
         for loop in loops:
-            cols, sign = self._path(loop.joint1, loop.joint2)
+            path, sign = self._path(loop.joint1, loop.joint2)
+            at = where[path]
+            if np.any(at < 0):
+                raise ValueError(f"cols miss velocities {path[at < 0]} of {loop.name}")
             p = self.points(state, loop.joint1, loop.point1)
-            out[row : row + 3, cols] = np.transpose(
-                self.dof_velocities(state, p, cols) * sign, (1, 0, 2)
+            out[row : row + 3, at] = np.transpose(
+                self.dof_velocities(state, p, path) * sign, (1, 0, 2)
             )
             if loop.rows == 6:
-                out[row + 3 : row + 6, cols] = np.transpose(state.w[cols] * sign, (1, 0, 2))
+                out[row + 3 : row + 6, at] = np.transpose(state.w[path] * sign, (1, 0, 2))
             row += loop.rows
         return out
 

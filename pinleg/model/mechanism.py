@@ -151,6 +151,24 @@ class Mechanism:
         return tuple((b.rows, b.dependent) for b in blocks) if len(blocks) > 1 else None
 
     @cached_property
+    def loop_pattern(self) -> np.ndarray:
+        """Which velocities each loop row can involve, boolean ``(n_rows, nv)`` (computed once).
+
+        A closure's rows ``J₁ − J₂`` involve the joints that support exactly one of its two
+        frames: a common ancestor moves both ends alike and cancels. The structure the
+        block triangular solves (:class:`pinleg.numerics.blocks.TriangularBlocks`) exploit.
+        """
+        model = self.model
+        out = np.zeros((_closures.n_rows(self.closures), self.nv), bool)
+        row = 0
+        for c in self.closures:
+            for k in set(model.supports[c.joint1]) ^ set(model.supports[c.joint2]):
+                jm = model.joints[k]
+                out[row : row + c.rows, jm.idx_v : jm.idx_v + jm.nv] = True
+            row += c.rows
+        return out
+
+    @cached_property
     def loop_blocks(self) -> tuple[LoopBlock, ...]:
         """The loop rows split into blocks that share no dependent velocity (computed once).
 
