@@ -116,3 +116,21 @@ def test_triangular_blocks_solve_a_permuted_block_triangular_system(rng):
     assert not np.isfinite(tri.solve_transposed(m, b)[:, 0]).all()
     with pytest.raises(SingularConfiguration):
         TriangularBlocks(np.array([[True, True], [False, False]]))
+
+
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_solve_small_is_numpys_solve_and_condition_number(k, rng):
+    """The closed forms for one and two unknowns (issue 17: a held-joint step calls this at
+    every evaluation) give numpy's solution and 2-norm condition number; singular is inf."""
+    for scale in (1.0, 1e-6, 1e5):
+        a = rng.normal(size=(k, k)) * scale
+        b = rng.normal(size=k)
+        x, cond = linalg.solve_small(a, b)
+        assert np.allclose(x, np.linalg.solve(a, b), rtol=1e-10, atol=0.0)
+        assert cond == pytest.approx(np.linalg.cond(a), rel=1e-9)
+    if k > 1:  # (a nonzero scalar has condition number 1)
+        nearly = np.eye(k)
+        nearly[-1, -1] = 1e-13
+        assert linalg.solve_small(nearly, np.ones(k))[1] == pytest.approx(1e13, rel=1e-6)
+    x, cond = linalg.solve_small(np.zeros((k, k)), np.ones(k))
+    assert cond == np.inf and not np.isfinite(x).all()

@@ -37,7 +37,7 @@ from pinleg.exceptions import InvalidInput, NonFiniteResult, UnknownName
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.checks import as_vector
-from pinleg.numerics.linalg import min_norm_reactions
+from pinleg.numerics.linalg import min_norm_reactions, solve_small
 
 #: Proximal settings of constraintDynamics: absolute/relative accuracy, mu, max iterations.
 #: With redundant rows (a planar loop closed by a 3D point) the multiplier's component along
@@ -307,13 +307,12 @@ class ForwardSolver:
             pushed = tau.copy()
             pushed[iv] += 1.0
             cols[:, k] = self._free(q, v, pushed) - a
-        block = cols[self.held_v]
-        if np.linalg.cond(block) > HELD_COND_MAX:  # held rows the loops already fix (or
-            # nearly): the KKT system's minimum-norm solution
+        mu, cond = solve_small(cols[self.held_v], -a[self.held_v])
+        if not cond <= HELD_COND_MAX:  # held rows the loops already fix (or nearly): the
+            # KKT system's minimum-norm solution
             a, lam = _kkt_forward(self.mech, q, v, tau, self.contacts)
             self.held_forces = lam[_held_rows(self.mech, self.contacts)]
             return a
-        mu = np.linalg.solve(block, -a[self.held_v])
         self.held_forces = mu
         return a + cols @ mu
 

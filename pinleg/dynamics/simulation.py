@@ -372,9 +372,14 @@ def simulate(
             solver = forward_solver(mech, cs)
             q_start = q
             order = sorted(held)
+            # the held forces of the last right-hand side, for the release events: scipy's
+            # Runge-Kutta steps end with an evaluation at the step's end, where the events are
+            # then evaluated (one solve per step instead of one per held joint)
+            last_held: list = [None, None, None]
 
             def rhs(
-                tt: float, y: np.ndarray, q_start: np.ndarray = q_start, solver: Any = solver
+                tt: float, y: np.ndarray, q_start: np.ndarray = q_start, solver: Any = solver,
+                last_held: list = last_held,
             ) -> np.ndarray:
                 """``(δ̇, v̇, Ẇ, Ḋ)``: actuator power ``τ · q̇_act``, the dampers' dissipation."""
                 delta, vel = y[:nv], y[nv : 2 * nv]
@@ -382,6 +387,9 @@ def simulate(
                 tau = torque(tt, qq, vel)
                 out = np.empty(2 * nv + 2)
                 out[nv : 2 * nv] = solver.accelerations(qq, vel, tau)
+                if held:
+                    last_held[:] = tt, y[: 2 * nv].copy(), solver.held_forces[
+                        len(solver.held_forces) - len(held) :].copy()
                 out[-2] = tau @ vel[mech.actuated_v]
                 out[-1] = passive.dissipation(vel) if dissipative else 0.0
                 if euclidean:
@@ -409,10 +417,14 @@ def simulate(
             for rank, iv in enumerate(order):
 
                 def release(tt: float, y: np.ndarray, rank: int = rank, iv: int = iv,
-                            q_start: np.ndarray = q_start, cs: tuple = cs) -> float:
-                    qq = pin.integrate(model, q_start, y[:nv])
-                    reaction = held_reactions(tt, qq, y[nv : 2 * nv], cs)[rank]
-                    return held[iv][2] * reaction + release_tol
+                            q_start: np.ndarray = q_start, cs: tuple = cs,
+                            last_held: list = last_held) -> float:
+                    at, y_at, forces = last_held
+                    if not (at == tt and np.array_equal(y_at, y[: 2 * nv])):
+                        qq = pin.integrate(model, q_start, y[:nv])
+                        forces = held_reactions(tt, qq, y[nv : 2 * nv], cs)
+                        last_held[:] = tt, y[: 2 * nv].copy(), forces.copy()
+                    return held[iv][2] * forces[rank] + release_tol
 
                 release.terminal, release.direction = True, -1  # type: ignore[attr-defined]
                 events.append(release)

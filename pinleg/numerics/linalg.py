@@ -6,6 +6,7 @@ once; the kinematics and dynamics layers import them rather than typing literals
 
 from __future__ import annotations
 
+import math
 import warnings
 from collections.abc import Sequence
 from functools import lru_cache
@@ -199,6 +200,34 @@ def symmetric_from_upper(m: np.ndarray) -> np.ndarray:
     lower = _lower(len(m))
     m[lower] = m.T[lower]
     return m
+
+
+def solve_small(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, float]:
+    """``(a⁻¹ b, κ₂(a))`` for a small square ``a``: closed forms for one and two unknowns.
+
+    The 2-norm condition number of a 2 × 2 matrix is ``σ₁² / |det|`` with
+    ``σ₁² = (‖a‖_F² + √(‖a‖_F⁴ − 4 det²)) / 2``; ``numpy.linalg.cond`` and ``solve`` would
+    cost about 20 µs per call together where the arithmetic is a dozen operations (a
+    simulation's held-joint step does this at every evaluation). A singular ``a`` gives
+    ``κ = inf`` and a non-finite ``x``, not an exception.
+    """
+    k = len(a)
+    if k == 1:
+        d = float(a[0, 0])
+        return (b / d if d else np.full(1, np.inf)), (1.0 if d else math.inf)
+    if k == 2:
+        p, q, r, s = float(a[0, 0]), float(a[0, 1]), float(a[1, 0]), float(a[1, 1])
+        det = p * s - q * r
+        if det == 0.0:
+            return np.full(2, np.inf), math.inf
+        f2 = p * p + q * q + r * r + s * s
+        top = 0.5 * (f2 + math.sqrt(max(f2 * f2 - 4.0 * det * det, 0.0)))
+        b0, b1 = float(b[0]), float(b[1])
+        return np.array([(s * b0 - q * b1) / det, (p * b1 - r * b0) / det]), top / abs(det)
+    sv = np.linalg.svd(a, compute_uv=False)
+    if not sv[-1] > 0.0:
+        return np.full(k, np.inf), math.inf
+    return np.linalg.solve(a, b), float(sv[0] / sv[-1])
 
 
 def max_abs(x: np.ndarray) -> float:
