@@ -12,13 +12,16 @@ pinleg with its joints' hard stops, MuJoCo with the exported joint ranges):
   0.5 ms, time per step and per simulated second, and its loop residual at 10 s (MuJoCo's
   loops are soft: the residual is what its equality constraints leave).
 
-Then batched rollouts (:func:`pinleg.dynamics.rollouts`, issue 17's target: 256 five-bar runs of
-1 s at 1 kHz within 10 s on 2 cores): ``ostrich_leg`` from 256 random loop-consistent
-velocities under a PD law, fixed-step RK4 at 1 ms, with 1 and 2 threads; the time per run and
-evaluation against a bare ``pin.constraintDynamics`` and a bare ``pin.aba`` call, the loop
-drift, the largest energy error, and the same runs one by one with ``simulate`` (a few of them,
-scaled to 256) as the baseline; and the cost per run and evaluation of the batched step and of
-the one-run-at-a-time step for 1 to 128 runs (where ``rollouts.BATCH_MIN`` should sit).
+Then the batched RK4 step per run on four looped legs against four bare
+``pin.constraintDynamics`` calls at the runs' states (issue 17's target for a simulation
+step: 1.5x), and batched rollouts (:func:`pinleg.dynamics.rollouts`, issue 17's target: 256
+five-bar runs of 1 s at 1 kHz within 10 s on 2 cores): ``ostrich_leg`` from 256 random
+loop-consistent velocities under a PD law, fixed-step RK4 at 1 ms, with 1 and 2 threads;
+the time per run and evaluation against a bare ``pin.constraintDynamics`` and a bare
+``pin.aba`` call, the loop drift, the largest energy error, and the same runs one by one
+with ``simulate`` (a few of them, scaled to 256) as the baseline; and the cost per run and
+evaluation of the batched step and of the one-run-at-a-time step for 1 to 128 runs (where
+``rollouts.BATCH_MIN`` should sit).
 
 The two do not integrate the same dynamics to the same accuracy: pinleg holds the loops to
 its assembly tolerance and the integration to its tolerances; MuJoCo steps at a fixed step
@@ -95,6 +98,39 @@ def bench(name: str) -> None:
               f"{np.abs(data.efc_pos[loops]).max(initial=0.0):.1e}")
 
 
+def bench_rollout_step(runs: int = 256, duration: float = 0.2, dt: float = 1e-3) -> None:
+    """The batched RK4 step per run against four bare ``constraintDynamics`` calls.
+
+    Issue 17's target for a simulation step: at most 1.5x its floor, the four accelerations
+    of an RK4 step from Pinocchio. Passive runs from random loop-consistent velocities; the
+    step includes the projection onto the loops and the energy bookkeeping.
+    """
+    print(f"\nbatched RK4 step per run ({runs} runs, {duration:g} s at {1 / dt:g} Hz, 1 thread) "
+          "against 4 pin.constraintDynamics")
+    for name in ("ostrich_leg", "parallel_ankle", "demirel_leg", "hybrid_quadruped_leg"):
+        m = pinleg.load(name)
+        rng = np.random.default_rng(3)
+        g = kin.velocity_basis(m, m.q0)
+        v0 = (g @ rng.normal(size=(g.shape[1], runs)) * 0.1).T
+        dyn.rollouts(m, m.q0, v0[:BATCH_WARMUP], dt, dt)  # the stepper and pools, once
+        t0 = time.perf_counter()
+        r = dyn.rollouts(m, m.q0, v0, duration, dt, on_failure="mark")
+        per_step = (time.perf_counter() - t0) / (runs * r.evaluations / 4)
+        c = dyn.forward_solver(m)
+        z = np.zeros(m.nv)
+        # the floor at the runs' own states (moving, its proximal solver iterates more
+        # than at rest)
+        t_cd = per_call(lambda m=m, c=c, z=z, vs=v0[:16]: [pin.constraintDynamics(
+            m.model, c.data, m.q0, vk, z, c.models, c.datas, c.prox) for vk in vs]) / 16
+        print(f"  {name:<22} {per_step * 1e6:7.2f} µs per run and step = "
+              f"{per_step / (4 * t_cd):.2f} x 4 constraintDynamics ({t_cd * 1e6:.2f} µs at "
+              f"the runs' initial states); {int(r.failed.sum())} failed")
+
+
+#: Runs of the warm-up call (at least rollouts.BATCH_MIN, so that it builds the batched step).
+BATCH_WARMUP = 32
+
+
 def bench_rollouts(runs: int = 256, duration: float = 1.0, dt: float = 1e-3) -> None:
     m = pinleg.load("ostrich_leg")
     rng = np.random.default_rng(17)
@@ -153,4 +189,5 @@ def bench_rollouts(runs: int = 256, duration: float = 1.0, dt: float = 1e-3) -> 
 if __name__ == "__main__":
     for robot in sys.argv[1:] or ["ostrich_leg", "hybrid_quadruped_leg", "parallel_ankle"]:
         bench(robot)
+    bench_rollout_step()
     bench_rollouts()

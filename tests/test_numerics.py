@@ -108,6 +108,12 @@ def test_triangular_blocks_solve_a_permuted_block_triangular_system(rng):
     assert np.abs(tri.solve(m, b) - x_ref).max() <= 1e-10 * np.abs(x_ref).max()
     assert np.abs(tri.solve_transposed(m, b) - y_ref).max() <= 1e-10 * np.abs(y_ref).max()
     assert TriangularBlocks.dense(n).sizes == [n]
+    several = rng.normal(size=(n, 3, k))  # right-hand sides side by side, (n, c, k)
+    for solve in (tri.solve, tri.solve_transposed):
+        both = solve(m, several)
+        for c in range(3):
+            assert np.abs(both[:, c] - solve(m, several[:, c])).max() <= 1e-12 * np.abs(
+                both).max()
     # sample 0: the two-unknown block made exactly singular (equal rows)
     rows, cols = next(blk for blk in tri.blocks if len(blk[0]) == 2)
     m[rows[1], cols, 0] = m[rows[0], cols, 0]

@@ -214,6 +214,10 @@ class _Rows:
         for j, local in zip(self.foot_joints, self.foot_local, strict=True):
             yield j, self.bk.points(st, j, local)
 
+    def residual(self, st) -> np.ndarray:
+        """The loop rows' residuals ``p1 − p2`` ``(m, N)`` [m] (no feet: ``Targets`` empty)."""
+        return np.concatenate([p1 - p2 for _, p1, p2 in self._loop_points(st)])
+
     def residual_jacobian(self, st, unknown, sl: slice) -> tuple[np.ndarray, np.ndarray]:
         """Residuals ``(m, k)`` of the samples ``sl`` and their Jacobian ``(m, |U|, k)``.
 

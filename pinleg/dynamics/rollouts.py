@@ -6,14 +6,17 @@ design sweep or a learning loop needs hundreds of runs, where its Python per ste
 Runge-Kutta method (RK4, on the configuration vector: models whose joints all have
 ``nq = nv``), and every operation of a step acts on all runs at once:
 
-* free accelerations ``a₀ = M⁻¹(τ − h)`` by Pinocchio's ``abaInParallel`` on a
-  ``ModelPool``, and ``M⁻¹ J_Rᵀ`` by the same call on the model without gravity at rest
-  (one batch of ``N · |R|`` columns);
-* the loop rows ``J`` and their bias ``γ = J̇ v`` from :mod:`pinleg.kinematics.batch`;
-* the loop forces from the Schur complement ``(J_R M⁻¹ J_Rᵀ) λ = −γ_R − J_R a₀`` on the
-  independent rows ``R`` (picked once, pivoted QR of the dependent block at the first run),
-  one batched ``numpy.linalg.solve``; ``a = a₀ + M⁻¹ J_Rᵀ λ`` is the constrained
-  acceleration, exactly the KKT system's;
+* the loop rows ``J`` and their bias ``γ = J̇ v`` from :mod:`pinleg.kinematics.batch`, on
+  the independent rows ``R`` (picked once, pivoted QR of the dependent block at the first
+  run);
+* the velocity basis ``G = [I; X]`` and the bias acceleration ``a_p`` from one batched
+  solve ``J_R,dep [X  a_p,dep] = −[J_R,ind  γ_R]``;
+* ``M a_p + h`` by Pinocchio's ``rneaInParallel`` on a ``ModelPool``, and ``M G`` by the
+  same call on the model without gravity at rest (one batch of ``N · n_ind`` columns);
+* the independent accelerations from ``(Gᵀ M G) ä = Gᵀ (τ − h − M a_p)``, one batched
+  ``numpy.linalg.solve``; ``a = G ä + a_p`` is the constrained acceleration, exactly the
+  KKT system's (``1 + n_ind`` RNEA per run: on ``hybrid_quadruped_leg`` 3 columns where
+  the Schur complement on its 12 loop rows needs 12);
 * after each step the loops are closed again by Newton's method on the dependent
   coordinates (usually no iteration: RK4 leaves a residual below the tolerance) and the
   velocity is put back on them, ``v_dep = −J_R,dep⁻¹ J_R,ind v_ind``; the residual and
@@ -53,11 +56,18 @@ from pinleg._cache import derived
 from pinleg.dynamics._batch_motion import Targets, _Rows, scalar_q_index
 from pinleg.dynamics.energy import mechanical_energy
 from pinleg.dynamics.simulation import _check_times
-from pinleg.dynamics.trajectory import AMPLIFICATION_CHECK, _check_samples, _pool, amplified
+from pinleg.dynamics.trajectory import (
+    AMPLIFICATION_CHECK,
+    _check_samples,
+    _pool,
+    amplified,
+    exceeds_amplification,
+)
 from pinleg.exceptions import InvalidInput, SimulationFailed
 from pinleg.kinematics.batch import BatchKinematics
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
+from pinleg.numerics.blocks import TriangularBlocks
 from pinleg.numerics.linalg import independent_rows, symmetric_from_upper
 
 #: ``(t, q (N, nq), v (N, nv)) -> τ_act (N, n_act)`` [N or N·m]: a torque law of all runs.
@@ -140,6 +150,8 @@ class _Stepper:
             independent_rows(self.rows.jacobian(st)[:, self.dep, 0]) if mech.closures
             else np.zeros(0, int)
         )
+        #: J_R,dep's block triangular form (its solves keep the runs last, no transposes)
+        self.tri = TriangularBlocks(mech.loop_pattern[np.ix_(self.r_sel, self.dep)])
         self.tol = mech.assembly_tol
 
     @classmethod
@@ -171,27 +183,45 @@ class _Stepper:
     def accelerations(
         self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, threads: int
     ) -> np.ndarray:
-        """Constrained accelerations ``(N, nv)`` (NaN for a run whose solve is singular)."""
-        mech, n = self.mech, len(q)
-        a0 = pin.abaInParallel(threads, _pool(mech, threads), q.T, v.T, tau.T)
-        a0 = np.asarray(a0).reshape(mech.nv, n)
+        """Constrained accelerations ``(N, nv)`` (NaN for a run whose solve is singular).
+
+        On the independent coordinates: ``a = G ä + a_p`` with ``G = [I; X]``,
+        ``J_R,dep X = −J_R,ind`` and ``J_R,dep a_p,dep = −γ_R``, and
+        ``(Gᵀ M G) ä = Gᵀ (τ − h − M a_p)``. RNEA gives ``M a_p + h`` in one call and
+        ``M G`` (the model without gravity, at rest) in one batch of ``N · n_ind`` columns:
+        ``1 + n_ind`` RNEA per run (cheaper than ABA) where the Schur complement on the loop
+        rows took ``1 + |R|`` ABA, six times fewer on ``hybrid_quadruped_leg`` (3 against 12
+        rows). The same solution: ``M a + h − τ`` lies in the range of ``J_Rᵀ`` and
+        ``J_R a = −γ_R``, off the loops too.
+        """
+        mech, n, nv = self.mech, len(q), self.mech.nv
         if not mech.closures:
-            return a0.T.copy()
+            a0 = pin.abaInParallel(threads, _pool(mech, threads), q.T, v.T, tau.T)
+            return np.asarray(a0).reshape(nv, n).T.copy()
         st = self.bk.forward(q)
         jac = self.rows.jacobian(st)[self.r_sel]  # (r, nv, N)
         gamma = self.rows.bias(self.bk, st, v)[self.r_sel]  # (r, N)
-        r = len(self.r_sel)
-        # M⁻¹ J_Rᵀ: ABA of the model without gravity, at rest, one batch of N·r columns
+        dep, ind = self.dep, self.ind
+        ni = len(ind)
+        # J_R,dep [X  a_p,dep] = −[J_R,ind  γ_R], all runs at once, block triangular
+        rhs = np.empty((len(dep), ni + 1, n))
+        rhs[:, :ni] = jac[:, ind]
+        rhs[:, ni] = gamma
+        sol = -self.tri.solve(jac[:, dep], rhs)  # (n_dep, n_ind + 1, N)
+        g = np.zeros((nv, ni, n))
+        g[ind, np.arange(ni)] = 1.0
+        g[dep] = sol[:, :ni]
+        a_p = np.zeros((nv, n))
+        a_p[dep] = sol[:, ni]
+        bias = np.asarray(pin.rneaInParallel(threads, _pool(mech, threads), q.T, v.T, a_p))
         pool = self.still_pool(threads)
-        qs = np.tile(q.T, (1, r))
-        cols = np.transpose(jac, (1, 0, 2)).reshape(mech.nv, r * n)  # column k·N + i
-        minv_jt = np.asarray(
-            pin.abaInParallel(threads, pool, qs, np.zeros_like(cols), cols)
-        ).reshape(mech.nv, r, n)
-        schur = np.einsum("kcn,cjn->nkj", jac, minv_jt)  # (N, r, r)
-        rhs = -gamma.T - np.einsum("kcn,cn->nk", jac, a0)  # (N, r)
-        lam = _solve(schur, rhs)
-        return (a0 + np.einsum("cjn,nj->cn", minv_jt, lam)).T
+        cols = g.reshape(nv, ni * n)  # column k·N + i
+        mg = np.asarray(pin.rneaInParallel(threads, pool, np.tile(q.T, (1, ni)),
+                                           np.zeros_like(cols), cols)).reshape(nv, ni, n)
+        m_red = np.einsum("cjn,ckn->njk", g, mg)  # (N, n_ind, n_ind)
+        b = np.einsum("cjn,cn->nj", g, tau.T - bias.reshape(nv, n))
+        acc = _solve(m_red, b)  # (N, n_ind)
+        return (a_p + np.einsum("cjn,nj->cn", g, acc)).T
 
     def project(
         self, q: np.ndarray, v: np.ndarray
@@ -211,25 +241,27 @@ class _Stepper:
         closed = np.zeros(n, bool)
         for _ in range(PROJECTION_ITER + 1):
             st = self.bk.forward(q)
-            res, jac_dep = self.rows.residual_jacobian(st, self.dep, slice(0, n))
+            res = self.rows.residual(st)  # (m, N); the Jacobian only if a run is open
             size = np.abs(res).max(axis=0)
             if drift_q is None:
                 drift_q = size
             closed = size <= self.tol
             if closed.all():
                 break
-            js = np.ascontiguousarray(np.transpose(jac_dep[self.r_sel], (2, 0, 1)))
-            step = _solve(js, -res[self.r_sel].T)
+            _, jac_dep = self.rows.residual_jacobian(st, self.dep, slice(0, n))
+            step = self.tri.solve(jac_dep[self.r_sel], -res[self.r_sel]).T
             step[closed] = 0.0
             q[:, self.dep_q] += step
         jac = self.rows.jacobian(st)  # (m, nv, N) at the closed loops
         drift_v = np.abs(np.einsum("rcn,nc->rn", jac, v)).max(axis=0)
         jr = jac[self.r_sel]
-        js = np.ascontiguousarray(np.transpose(jr[:, self.dep], (2, 0, 1)))
-        b = -np.einsum("rcn,nc->nr", jr[:, self.ind], v[:, self.ind])
+        jd = jr[:, self.dep]  # (r, n_dep, N)
+        b = -np.einsum("rcn,nc->rn", jr[:, self.ind], v[:, self.ind])
         v = v.copy()
-        v[:, self.dep] = _solve(js, b)
-        singular = ~np.isfinite(v).all(axis=1) | amplified(js, v[:, self.dep], b)
+        v_dep = self.tri.solve(jd, b)  # (n_dep, N)
+        v[:, self.dep] = v_dep.T
+        singular = ~np.isfinite(v).all(axis=1) | exceeds_amplification(
+            np.abs(jd).max(axis=(0, 1)), np.abs(v_dep).max(axis=0), np.abs(b).max(axis=0))
         assert drift_q is not None
         return q, v, drift_q, drift_v, ~closed, singular
 
@@ -332,17 +364,19 @@ class _OneByOne(_Stepper):
 
 
 def _solve(mat: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """``mat⁻¹ rhs`` per run (``(N, k, k)``, ``(N, k)``); NaN for the runs that are singular."""
+    """``mat⁻¹ rhs`` per run (``(N, k, k)``, ``(N, k)`` or ``(N, k, c)``); NaN where singular."""
+    one = rhs.ndim == 2
+    b = rhs[..., None] if one else rhs
     try:
-        return np.linalg.solve(mat, rhs[..., None])[..., 0]
+        out = np.linalg.solve(mat, b)
     except np.linalg.LinAlgError:
-        out = np.full(rhs.shape, np.nan)
+        out = np.full(b.shape, np.nan)
         for i in range(len(mat)):
             try:
-                out[i] = np.linalg.solve(mat[i], rhs[i])
+                out[i] = np.linalg.solve(mat[i], b[i])
             except np.linalg.LinAlgError:
                 pass
-        return out
+    return out[..., 0] if one else out
 
 
 def _states(mech: Mechanism, q0: ArrayLike, v0: ArrayLike) -> tuple[np.ndarray, np.ndarray]:

@@ -97,33 +97,39 @@ class TriangularBlocks:
     def solve(self, m: np.ndarray, b: np.ndarray) -> np.ndarray:
         """``x`` with ``M x = b`` per sample: ``m (n, n, k)``, ``b (n, k)`` -> ``(n, k)``.
 
-        A sample whose diagonal block is exactly singular gets non-finite entries (from that
-        block on), for the caller to check; no exception.
+        ``b`` may hold several right-hand sides, ``(n, c, k)`` -> ``(n, c, k)``. A sample
+        whose diagonal block is exactly singular gets non-finite entries (from that block
+        on), for the caller to check; no exception.
         """
-        x = np.empty_like(b, dtype=float)
+        one = b.ndim == 2
+        bb = b[:, None, :] if one else b
+        x = np.empty(bb.shape)
         for rows, cols, before in self._forward:
-            rhs = b[rows]
+            rhs = bb[rows]
             if len(before):
-                rhs = rhs - np.einsum("rcn,cn->rn", m[np.ix_(rows, before)], x[before])
+                rhs = rhs - np.einsum("rcn,cjn->rjn", m[np.ix_(rows, before)], x[before])
             x[cols] = _small_solve(m[np.ix_(rows, cols)], rhs)
-        return x
+        return x[:, 0, :] if one else x
 
     def solve_transposed(self, m: np.ndarray, c: np.ndarray) -> np.ndarray:
         """``y`` with ``Mᵀ y = c`` per sample: ``m (n, n, k)`` (``M``, not ``Mᵀ``), ``c (n, k)``.
 
-        As :meth:`solve`: a singular block gives non-finite entries.
+        As :meth:`solve`: ``c`` may be ``(n, c, k)``; a singular block gives non-finite
+        entries.
         """
-        y = np.empty_like(c, dtype=float)
+        one = c.ndim == 2
+        cc = c[:, None, :] if one else c
+        y = np.empty(cc.shape)
         for rows, cols, before in self._backward:
-            rhs = c[cols]
+            rhs = cc[cols]
             if len(before):
-                rhs = rhs - np.einsum("rcn,rn->cn", m[np.ix_(before, cols)], y[before])
+                rhs = rhs - np.einsum("rcn,rjn->cjn", m[np.ix_(before, cols)], y[before])
             y[rows] = _small_solve(np.swapaxes(m[np.ix_(rows, cols)], 0, 1), rhs)
-        return y
+        return y[:, 0, :] if one else y
 
 
 def _small_solve(a: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """``a⁻¹ rhs`` per sample, ``a (s, s, k)``, ``rhs (s, k)``; non-finite where singular."""
+    """``a⁻¹ rhs`` per sample, ``a (s, s, k)``, ``rhs (s, c, k)``; non-finite where singular."""
     s = len(a)
     with np.errstate(divide="ignore", invalid="ignore"):
         if s == 1:
@@ -132,14 +138,15 @@ def _small_solve(a: np.ndarray, rhs: np.ndarray) -> np.ndarray:
             det = a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0]
             return np.stack([(rhs[0] * a[1, 1] - a[0, 1] * rhs[1]) / det,
                              (a[0, 0] * rhs[1] - a[1, 0] * rhs[0]) / det])
-    mats = np.moveaxis(a, -1, 0)
+    mats = np.moveaxis(a, -1, 0)  # (k, s, s)
+    b = np.moveaxis(rhs, -1, 0)  # (k, s, c)
     try:
-        return np.linalg.solve(mats, rhs.T[..., None])[..., 0].T
+        return np.moveaxis(np.linalg.solve(mats, b), 0, -1)
     except np.linalg.LinAlgError:  # one sample exactly singular: the others solved alone
-        out = np.full((len(mats), s), np.nan)
+        out = np.full(b.shape, np.nan)
         for i, mat in enumerate(mats):
             try:
-                out[i] = np.linalg.solve(mat, rhs[:, i])
+                out[i] = np.linalg.solve(mat, b[i])
             except np.linalg.LinAlgError:
                 pass
-        return out.T
+        return np.moveaxis(out, 0, -1)
