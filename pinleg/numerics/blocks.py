@@ -75,13 +75,13 @@ class TriangularBlocks:
         self._forward = []  # M x = b: rows, cols, and the columns solved before that they use
         for rows, cols in self.blocks:
             used = np.flatnonzero(pattern[rows].any(axis=0))
-            self._forward.append((rows, cols, np.intersect1d(used, done_cols)))
+            self._forward.append((rows, cols, np.intersect1d(used, np.array(done_cols, int))))
             done_cols.extend(cols.tolist())
         done_rows: list[int] = []
         self._backward = []  # Mᵀ y = c: the rows solved before that its columns involve
         for rows, cols in reversed(self.blocks):
             used = np.flatnonzero(pattern[:, cols].any(axis=1))
-            self._backward.append((rows, cols, np.intersect1d(used, done_rows)))
+            self._backward.append((rows, cols, np.intersect1d(used, np.array(done_rows, int))))
             done_rows.extend(rows.tolist())
 
     @classmethod
@@ -101,15 +101,7 @@ class TriangularBlocks:
         whose diagonal block is exactly singular gets non-finite entries (from that block
         on), for the caller to check; no exception.
         """
-        one = b.ndim == 2
-        bb = b[:, None, :] if one else b
-        x = np.empty(bb.shape)
-        for rows, cols, before in self._forward:
-            rhs = bb[rows]
-            if len(before):
-                rhs = rhs - np.einsum("rcn,cjn->rjn", m[np.ix_(rows, before)], x[before])
-            x[cols] = _small_solve(m[np.ix_(rows, cols)], rhs)
-        return x[:, 0, :] if one else x
+        return self._substitute(m, b, transposed=False)
 
     def solve_transposed(self, m: np.ndarray, c: np.ndarray) -> np.ndarray:
         """``y`` with ``Mᵀ y = c`` per sample: ``m (n, n, k)`` (``M``, not ``Mᵀ``), ``c (n, k)``.
@@ -117,15 +109,26 @@ class TriangularBlocks:
         As :meth:`solve`: ``c`` may be ``(n, c, k)``; a singular block gives non-finite
         entries.
         """
-        one = c.ndim == 2
-        cc = c[:, None, :] if one else c
-        y = np.empty(cc.shape)
-        for rows, cols, before in self._backward:
-            rhs = cc[cols]
-            if len(before):
-                rhs = rhs - np.einsum("rcn,rjn->cjn", m[np.ix_(before, cols)], y[before])
-            y[rows] = _small_solve(np.swapaxes(m[np.ix_(rows, cols)], 0, 1), rhs)
-        return y[:, 0, :] if one else y
+        return self._substitute(m, c, transposed=True)
+
+    def _substitute(self, m: np.ndarray, b: np.ndarray, transposed: bool) -> np.ndarray:
+        """Block substitution: forward for ``M x = b``, backward for ``Mᵀ y = b``."""
+        one = b.ndim == 2
+        bb = b[:, None, :] if one else b
+        x = np.empty(bb.shape)
+        for rows, cols, before in self._backward if transposed else self._forward:
+            block = m[np.ix_(rows, cols)]
+            rhs = bb[cols if transposed else rows]
+            if len(before):  # what the unknowns solved before contribute
+                if transposed:
+                    rhs = rhs - np.einsum("rcn,rjn->cjn", m[np.ix_(before, cols)], x[before])
+                else:
+                    rhs = rhs - np.einsum("rcn,cjn->rjn", m[np.ix_(rows, before)], x[before])
+            if transposed:
+                x[rows] = _small_solve(block.swapaxes(0, 1), rhs)
+            else:
+                x[cols] = _small_solve(block, rhs)
+        return x[:, 0, :] if one else x
 
 
 def _small_solve(a: np.ndarray, rhs: np.ndarray) -> np.ndarray:
