@@ -171,12 +171,14 @@ def bench(name: str, n_traj: int = 10_000) -> None:
     print(f"  trajectory inverse dynamics: {1 / t_traj:,.0f} samples/s")
 
 
-def bench_every_robot(n: int = 4000, rounds: int = 5) -> None:
+def bench_every_robot(n: int = 4000, rounds: int = 5) -> dict[str, float]:
     """Trajectory inverse dynamics per sample on every bundled robot, against a bare rnea.
 
     Issue 17's target: at most 2x one ``pin.rnea`` call per sample, one thread each. The
-    samples are the reference posture at rest (cost does not depend on the values).
+    samples are the reference posture at rest (cost does not depend on the values). Returns
+    the ratio per robot.
     """
+    ratios = {}
     from pinleg.model.registry import bundled_robots
 
     print(f"\ntrajectory inverse dynamics per sample ({n} samples at rest, 1 thread), "
@@ -194,10 +196,44 @@ def bench_every_robot(n: int = 4000, rounds: int = 5) -> None:
         t_rnea = per_call(lambda m=m, z=z[0]: pin.rnea(m.model, m.data, m.q0, z, z))
         print(f"  {name:<22} {m.nv:>3} {len(m.closures):>5} {best * 1e6:>8.2f} µs "
               f"{t_rnea * 1e6:>6.2f} µs {best / t_rnea:>7.2f}")
+        ratios[name] = best / t_rnea
+    return ratios
 
 
-def bench_blocks(n: int = 2000, rounds: int = 5) -> None:
-    """The quadruped's trajectory inverse dynamics: triangular blocks, one dense block, a leg."""
+def bench_one_sample_every_robot() -> dict[str, float]:
+    """One-sample ``inverse_dynamics`` and ``actuator_forces`` on every bundled robot.
+
+    Issue 17's target: at most 10x one ``pin.rnea`` call. At the reference posture at rest
+    (a floating robot's base then carries an unbalanced force, which ``actuator_forces``
+    refuses: n/a). Returns ``inverse_dynamics``' ratio per robot.
+    """
+    from pinleg.exceptions import InvalidInput
+    from pinleg.model.registry import bundled_robots
+
+    print("\none-sample inverse dynamics at rest, every bundled robot")
+    print(f"  {'robot':<26} {'inverse_dynamics':>17} {'actuator_forces':>16} {'pin.rnea':>9}")
+    ratios = {}
+    for name in bundled_robots():
+        m = pinleg.load(name)
+        z = np.zeros(m.nv)
+        t_rnea = per_call(lambda m=m, z=z: pin.rnea(m.model, m.data, m.q0, z, z))
+        t_id = per_call(lambda m=m, z=z: dyn.inverse_dynamics(m, m.q0, z, z))
+        try:
+            t_af = per_call(lambda m=m, z=z: dyn.actuator_forces(m, m.q0, z, z))
+            short = f"{t_af * 1e6:7.1f} µs {t_af / t_rnea:4.0f}x"
+        except InvalidInput:
+            short = f"{'n/a':>15}"
+        print(f"  {name:<26} {t_id * 1e6:7.1f} µs {t_id / t_rnea:5.0f}x {short} "
+              f"{t_rnea * 1e6:6.2f} µs")
+        ratios[name] = t_id / t_rnea
+    return ratios
+
+
+def bench_blocks(n: int = 2000, rounds: int = 5) -> float:
+    """The quadruped's trajectory inverse dynamics: triangular blocks, one dense block, a leg.
+
+    Returns the quadruped's time per sample over the leg's.
+    """
     from pinleg.model.mechanism import LoopBlock
     from pinleg.numerics.blocks import TriangularBlocks
     from pinleg.numerics.linalg import independent_rows
@@ -239,14 +275,16 @@ def bench_blocks(n: int = 2000, rounds: int = 5) -> None:
     rnea_t = per_call(lambda: pin.rnea(quad.model, quad.data, quad.q0, z, z))
     print(f"  one sample, blocks apart / dense       {split_t * 1e6:8.1f} / {dense_t * 1e6:.1f} µs "
           f"({split_t / rnea_t:.0f}x / {dense_t / rnea_t:.0f}x a bare rnea)")
+    return best["blocks"] / best["leg"]
 
 
-def bench_memory(n: int = 100_000) -> None:
+def bench_memory(n: int = 100_000) -> tuple[float, float]:
     """Peak memory of the trajectory inverse dynamics of ``n`` hybrid_quadruped samples.
 
     tracemalloc sees numpy's buffers (Pinocchio's C++ allocations for its own data are fixed
     per model, not per sample). The working memory beyond the inputs and the result is bounded
-    by a chunk of ``_Chunks.SIZE`` samples, whatever ``n``.
+    by a chunk of ``_Chunks.SIZE`` samples, whatever ``n``. Returns the working memory and the
+    peak (result included) [MiB] at ``n``.
     """
     m = pinleg.load("hybrid_quadruped")
     t = np.linspace(0.0, 1.0, n)
@@ -268,9 +306,10 @@ def bench_memory(n: int = 100_000) -> None:
                                      result.tau_tree))
         print(f"  {size:>7,} samples: peak {peak / 2**20:7.1f} MiB traced, of which the result "
               f"{out / 2**20:6.1f} MiB; working memory {(peak - out) / 2**20:6.1f} MiB")
+    return (peak - out) / 2**20, peak / 2**20
 
 
-def bench_mimic_forward() -> None:
+def bench_mimic_forward() -> float:
     """Cassie's forward step (mimic joints: pinleg's KKT on CRBA's mass matrix, as
     ``constraintDynamics`` refuses mimic joints) against its floor's parts."""
     m = pinleg.load("cassie")
@@ -285,6 +324,7 @@ def bench_mimic_forward() -> None:
           f"{t_step * 1e6:.1f} µs = {t_step / t_rnea:.0f}x pin.rnea ({t_rnea * 1e6:.1f} µs), "
           f"{t_step / t_crba:.0f}x pin.crba ({t_crba * 1e6:.1f} µs); constraintDynamics "
           "refuses mimic joints")
+    return t_step / t_rnea
 
 
 if __name__ == "__main__":

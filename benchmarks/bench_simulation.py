@@ -47,14 +47,16 @@ from pinleg.model.formats.mjcf_writer import to_mjcf
 DURATION = 10.0
 
 
-def bench(name: str) -> None:
+def bench(name: str) -> float:
+    """10 s of passive motion (see the module docstring); returns simulate's time per
+    evaluation over a bare ``constraintDynamics`` call."""
     m = pinleg.load(name)
     v0 = np.zeros(m.nv)
     t0 = time.perf_counter()
     # the joints' hard stops on (the default): with them ignored the passive
     # hybrid_quadruped_leg collapses past its limits into a singular pose at 0.64 s
     sim = dyn.simulate(m, m.q0, v0, DURATION, 0.01)
-    wall = time.perf_counter() - t0
+    wall = wall_sim = time.perf_counter() - t0
     c = dyn.forward_solver(m)
     tau = np.zeros(m.nv)
     t_cd = per_call(lambda: pin.constraintDynamics(m.model, c.data, m.q0, v0, tau, c.models,
@@ -96,15 +98,20 @@ def bench(name: str) -> None:
               f"{wall / DURATION * 1e3:8.1f} ms per simulated s, {wall / n * 1e6:.1f} µs per "
               f"step; loop residual at {DURATION:g} s "
               f"{np.abs(data.efc_pos[loops]).max(initial=0.0):.1e}")
+    return wall_sim / sim.evaluations / t_cd
 
 
-def bench_rollout_step(runs: int = 256, duration: float = 0.2, dt: float = 1e-3) -> None:
+def bench_rollout_step(
+    runs: int = 256, duration: float = 0.2, dt: float = 1e-3
+) -> dict[str, float]:
     """The batched RK4 step per run against four bare ``constraintDynamics`` calls.
 
     Issue 17's target for a simulation step: at most 1.5x its floor, the four accelerations
     of an RK4 step from Pinocchio. Passive runs from random loop-consistent velocities; the
-    step includes the projection onto the loops and the energy bookkeeping.
+    step includes the projection onto the loops and the energy bookkeeping. Returns the
+    ratio per robot.
     """
+    ratios = {}
     print(f"\nbatched RK4 step per run ({runs} runs, {duration:g} s at {1 / dt:g} Hz, 1 thread) "
           "against 4 pin.constraintDynamics")
     for name in ("ostrich_leg", "parallel_ankle", "demirel_leg", "hybrid_quadruped_leg"):
@@ -125,13 +132,16 @@ def bench_rollout_step(runs: int = 256, duration: float = 0.2, dt: float = 1e-3)
         print(f"  {name:<22} {per_step * 1e6:7.2f} µs per run and step = "
               f"{per_step / (4 * t_cd):.2f} x 4 constraintDynamics ({t_cd * 1e6:.2f} µs at "
               f"the runs' initial states); {int(r.failed.sum())} failed")
+        ratios[name] = per_step / (4 * t_cd)
+    return ratios
 
 
 #: Runs of the warm-up call (at least rollouts.BATCH_MIN, so that it builds the batched step).
 BATCH_WARMUP = 32
 
 
-def bench_rollouts(runs: int = 256, duration: float = 1.0, dt: float = 1e-3) -> None:
+def bench_rollouts(runs: int = 256, duration: float = 1.0, dt: float = 1e-3) -> dict[int, float]:
+    """256 five-bar runs under a PD law; returns the wall time [s] per thread count."""
     m = pinleg.load("ostrich_leg")
     rng = np.random.default_rng(17)
     g = kin.velocity_basis(m, m.q0)
@@ -149,11 +159,12 @@ def bench_rollouts(runs: int = 256, duration: float = 1.0, dt: float = 1e-3) -> 
     t_aba = per_call(lambda: pin.aba(m.model, c.data, m.q0, np.zeros(m.nv), tau))
     print(f"\nbatched rollouts: {runs} ostrich_leg runs of {duration:g} s at {1 / dt:g} Hz "
           f"(RK4, PD law with per-run gains)")
+    thread_walls = {}
     for threads in (1, 2):
         t0 = time.perf_counter()
         r = dyn.rollouts(m, m.q0, v0, duration, dt, tau_act=law, threads=threads,
                          on_failure="mark")
-        wall = time.perf_counter() - t0
+        wall = thread_walls[threads] = time.perf_counter() - t0
         per = wall / (runs * r.evaluations)
         print(f"  {threads} thread(s): {wall:6.2f} s wall, {per * 1e6:.2f} µs per run and "
               f"evaluation = {per / t_cd:.2f} x pin.constraintDynamics ({t_cd * 1e6:.1f} µs), "
@@ -184,6 +195,7 @@ def bench_rollouts(runs: int = 256, duration: float = 1.0, dt: float = 1e-3) -> 
     one = (time.perf_counter() - t0) / few
     print(f"  simulate one run at a time (DOP853, hard stops): {one:.2f} s per run, "
           f"{one * runs:.0f} s for {runs} (scaled from {few})")
+    return thread_walls
 
 
 if __name__ == "__main__":
