@@ -54,8 +54,10 @@ def main() -> None:
                  f"{walls[2]:.2f} s wall", "<= 10 s", walls[2] <= 10.0))
     print("\nissue 17 targets, this run")
     width = max(len(r[0]) for r in rows)
+    measured_width = max(len(r[1]) for r in rows)
     for what, measured, bound, met in rows:
-        print(f"  {what:<{width}}  {measured:<34} {bound:<11} {'met' if met else 'NOT met'}")
+        print(f"  {what:<{width}}  {measured:<{measured_width}}  {bound:<11} "
+              f"{'met' if met else 'NOT met'}")
 
 
 if __name__ == "__main__":
