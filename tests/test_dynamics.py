@@ -1007,3 +1007,27 @@ def test_held_rows_the_loops_already_fix_fall_back_to_the_kkt_system(rng):
                             contacts)
     assert np.abs(a - ref).max() <= 1e-9 * max(1.0, np.abs(ref).max())
     assert solver.held_forces == pytest.approx(lam[-3:], abs=1e-9)  # the minimum-norm ones
+
+
+def test_the_velocity_projection_solves_on_fixed_rows_and_refuses_a_singular_pose(rng):
+    """Issue 17: a sample's velocity goes back on the loops by a square solve on rows picked
+    once (the SVD of all rows cost tens of µs a sample); it equals the velocity basis's
+    ``G v_ind`` to rounding, and at the five-bar's A = C pose the SVD decides: refused."""
+    from test_kinematics import singular_five_bar
+
+    from pinleg.dynamics.integrate import project_onto_loops
+    from pinleg.numerics.linalg import velocity_basis_from
+
+    for name in ("ostrich_leg", "hybrid_quadruped_leg", "demirel_leg", "parallel_ankle"):
+        m = mech(name)
+        q, v, _ = random_state(m, rng)
+        v_off = v + 1e-3 * rng.normal(size=m.nv)  # off the loops
+        _, vp, _, _ = project_onto_loops(m, q, v_off)
+        jac = kin.loop_jacobian(m, q)
+        g = velocity_basis_from(jac, m.independent_v, m.dependent_v)
+        assert np.abs(vp - g @ v_off[m.independent_v]).max() <= 1e-12 * max(
+            1.0, np.abs(vp).max())
+        assert np.abs(jac @ vp).max() <= 1e-12 * max(1.0, np.abs(vp).max())
+    m, q_sing = singular_five_bar()
+    with pytest.raises(SingularConfiguration):
+        project_onto_loops(m, q_sing, np.ones(m.nv))

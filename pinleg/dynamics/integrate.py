@@ -8,6 +8,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg import kinematics as kin
+from pinleg._cache import derived
 from pinleg.exceptions import LoopNotClosed
 from pinleg.kinematics.loops import worst_loops
 from pinleg.model import closures as _closures
@@ -56,7 +57,8 @@ def rk4_step(
 
 
 def project_onto_loops(
-    mech: Mechanism, q: np.ndarray, v: np.ndarray, tol: float | None = None
+    mech: Mechanism, q: np.ndarray, v: np.ndarray, tol: float | None = None,
+    at: tuple[float, np.ndarray] | None = None,
 ) -> tuple[np.ndarray, np.ndarray, float, float]:
     """Project a state back onto the loops after an integration step.
 
@@ -70,6 +72,7 @@ def project_onto_loops(
         q: Configuration after the step, shape ``(nq,)``.
         v: Velocity after the step, shape ``(nv,)``.
         tol: Loop tolerance [m] of the projection (default ``mech.assembly_tol``).
+        at: ``(max |φ(q)|, J(q))`` if the caller has them (saves computing them again).
 
     Returns:
         ``(q, v, position_drift [m], velocity_drift [m/s])``: the projected state and the
@@ -81,16 +84,52 @@ def project_onto_loops(
     if not mech.closures:
         return q, v, 0.0, 0.0
     tol = mech.assembly_tol if tol is None else tol
-    pos = float(np.max(np.abs(kin.loop_residual(mech, q))))
-    res = _closures.close(mech.model, mech.data, mech.closures, q, mech.dependent_v, tol, False)
-    if not res.converged:
-        worst = worst_loops(mech, res.residual, tol)
-        raise LoopNotClosed(res.norm, tol, worst, "the projection after a step failed")
-    qp = res.q
-    jac = kin.loop_jacobian(mech, qp)
+    if at is None:
+        pos, jac = float(np.max(np.abs(kin.loop_residual(mech, q)))), None
+    else:
+        pos, jac = at
+    if pos <= tol:  # closed already: Gauss-Newton would return q at its first test
+        qp = np.array(q, dtype=float)
+    else:
+        jac = None
+        res = _closures.close(mech.model, mech.data, mech.closures, q, mech.dependent_v, tol,
+                              False)
+        if not res.converged:
+            worst = worst_loops(mech, res.residual, tol)
+            raise LoopNotClosed(res.norm, tol, worst, "the projection after a step failed")
+        qp = res.q
+    if jac is None:
+        jac = kin.loop_jacobian(mech, qp)
     vel = float(np.max(np.abs(jac @ v)))
-    g = linalg.velocity_basis_from(jac, mech.independent_v, mech.dependent_v,
-                                   mech.dependent_blocks)
-    vp = g @ v[mech.independent_v]
-    return qp, vp, pos, vel
+    return qp, _on_loops(mech, jac, v), pos, vel
+
+
+def _on_loops(mech: Mechanism, jac: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``v`` with its dependent part solved from its independent one: ``J v = 0``.
+
+    The square solve ``J_R,dep v_dep = −J_R,ind v_ind`` on the independent rows ``R`` picked
+    once (pivoted QR at the reference configuration), a few µs where the SVD of all rows costs
+    tens; where it amplifies beyond :data:`~pinleg.numerics.linalg.AMPLIFICATION_CHECK` (near a
+    singular pose) or fails, the velocity basis from that SVD decides (and raises
+    :class:`~pinleg.exceptions.SingularConfiguration` at a singular pose).
+    """
+    dep, ind = mech.dependent_v, mech.independent_v
+    out = np.array(v, dtype=float)
+    if not len(dep):
+        return out
+    rows = derived(mech, "velocity rows", lambda: linalg.independent_rows(
+        kin.loop_jacobian(mech, mech.q0)[:, dep]))
+    jd = jac[np.ix_(rows, dep)]
+    b = -(jac[np.ix_(rows, ind)] @ v[ind])
+    try:
+        v_dep = np.linalg.solve(jd, b)
+        fine = not linalg.exceeds_amplification(
+            np.abs(jd).max(), np.abs(v_dep).max(), np.abs(b).max(initial=0.0))
+    except np.linalg.LinAlgError:
+        fine = False
+    if not (fine and np.isfinite(v_dep).all()):
+        g = linalg.velocity_basis_from(jac, ind, dep, mech.dependent_blocks)
+        return g @ v[ind]
+    out[dep] = v_dep
+    return out
 

@@ -36,7 +36,7 @@ Fewer than :data:`BATCH_MIN` runs are stepped one at a time instead (Pinocchio's
 kinematics' fixed cost per call would dominate.
 
 A run that meets a singular pose (the dependent block amplifies the velocity solve by more
-than :data:`~pinleg.dynamics.trajectory.AMPLIFICATION_CHECK`), whose loops the
+than :data:`~pinleg.numerics.linalg.AMPLIFICATION_CHECK`), whose loops the
 projection cannot close, or whose torques or accelerations are not finite, stops there: its
 samples from then on are NaN, ``failed_at`` gives the time and ``causes`` the reason. With
 ``on_failure="raise"`` (the default) any failure raises
@@ -56,19 +56,18 @@ from pinleg._cache import derived
 from pinleg.dynamics._batch_motion import Targets, _Rows, scalar_q_index
 from pinleg.dynamics.energy import mechanical_energy
 from pinleg.dynamics.simulation import _check_times
-from pinleg.dynamics.trajectory import (
-    AMPLIFICATION_CHECK,
-    _check_samples,
-    _pool,
-    amplified,
-    exceeds_amplification,
-)
+from pinleg.dynamics.trajectory import _check_samples, _pool, amplified
 from pinleg.exceptions import InvalidInput, SimulationFailed
 from pinleg.kinematics.batch import BatchKinematics
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.blocks import TriangularBlocks
-from pinleg.numerics.linalg import independent_rows, symmetric_from_upper
+from pinleg.numerics.linalg import (
+    AMPLIFICATION_CHECK,
+    exceeds_amplification,
+    independent_rows,
+    symmetric_from_upper,
+)
 
 #: ``(t, q (N, nq), v (N, nv)) -> τ_act (N, n_act)`` [N or N·m]: a torque law of all runs.
 BatchTorqueFn = Callable[[float, np.ndarray, np.ndarray], ArrayLike]
@@ -230,7 +229,7 @@ class _Stepper:
 
         Returns ``(q, v, drift_q, drift_v, unclosed, singular)``: ``singular`` marks runs
         whose dependent block amplifies the velocity solve beyond
-        :data:`~pinleg.dynamics.trajectory.AMPLIFICATION_CHECK` (near a singular pose).
+        :data:`~pinleg.numerics.linalg.AMPLIFICATION_CHECK` (near a singular pose).
         """
         n = len(q)
         zero = np.zeros(n)

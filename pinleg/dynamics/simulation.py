@@ -336,30 +336,38 @@ def simulate(
     settle = False  # a sample at a time until the next sample (after a stop event)
 
     def sample(
-        ts: float, qq: np.ndarray, vv: np.ndarray, w: float, d: float
+        ts: float, qq: np.ndarray, vv: np.ndarray, w: float, d: float,
+        at: tuple[float, np.ndarray] | None = None,
     ) -> tuple[np.ndarray, np.ndarray]:
         """Record the projected copy ``(q, v)`` of an integrated state, and return it.
 
-        The integration goes on from the state itself.
+        The integration goes on from the state itself. ``at``: the loop residual and
+        Jacobian at ``qq`` if measured already.
         """
         nonlocal dp, dv, nxt
-        qp, vp, dp_s, dv_s = project_onto_loops(mech, qq, vv, proj_tol)
+        qp, vp, dp_s, dv_s = project_onto_loops(mech, qq, vv, proj_tol, at)
         keep(ts, qp, vp, max(dp, dp_s), max(dv, dv_s), w, d)
         dp = dv = 0.0
         nxt += 1
         return qp, vp
 
-    def drift(qq: np.ndarray, vv: np.ndarray) -> float:
+    def measure(
+        qq: np.ndarray, vv: np.ndarray
+    ) -> tuple[float, tuple[float, np.ndarray] | None]:
         """How far a state leaves the loops, in ``restart_tol`` (above 1: beyond it).
 
         The position residual or ``|J v| / max(1, max|v|)``, whichever is larger; 0 without
-        loops.
+        loops. Also returns ``(max |φ|, J)`` at ``qq`` for its projection (None without loops).
         """
         if not mech.closures:
-            return 0.0
+            return 0.0, None
         pos = max_abs(_closures.residual(model, mech.data, mech.closures, qq))
-        jv = _closures.jacobian(model, mech.data, mech.closures, qq) @ vv
-        return max(pos, max_abs(jv) / max(1.0, max_abs(vv))) / restart_tol
+        jac = _closures.jacobian(model, mech.data, mech.closures, qq)
+        return max(pos, max_abs(jac @ vv) / max(1.0, max_abs(vv))) / restart_tol, (pos, jac)
+
+    def drift(qq: np.ndarray, vv: np.ndarray) -> float:
+        """:func:`measure`'s drift alone."""
+        return measure(qq, vv)[0]
 
     keep(0.0, q, v, 0.0, 0.0, 0.0, 0.0)
     while nxt <= n:
@@ -470,7 +478,8 @@ def simulate(
             for j, ts in enumerate(sol.t):  # the samples on the way
                 y = sol.y[:, j]
                 qq = pin.integrate(model, q_start, y[:nv])
-                if drift(qq, y[nv : 2 * nv]) > 1.0:
+                off, at = measure(qq, y[nv : 2 * nv])
+                if off > 1.0:
                     # the dense output between two steps is less exact than the steps (near
                     # a singular pose it can leave the loops by 1e-6): from the step before,
                     # integrate to the sample itself
@@ -484,7 +493,8 @@ def simulate(
                         evaluations += int(sub.nfev)
                         y = sub.y[:, -1]
                         qq = pin.integrate(model, q_start, y[:nv])
-                last = sample(float(ts), qq, y[nv : 2 * nv], float(y[-2]), float(y[-1]))
+                        at = None  # measured before this integration
+                last = sample(float(ts), qq, y[nv : 2 * nv], float(y[-2]), float(y[-1]), at)
             fired = [(float(te[0]), i) for i, te in enumerate(sol.t_events or []) if len(te)]
             if not fired:
                 if not fine:

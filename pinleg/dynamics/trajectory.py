@@ -21,10 +21,10 @@ The same mathematics as :func:`pinleg.dynamics.inverse_dynamics`, organised for 
   LU of the whole per sample;
 * ``τ_ind = τ_tree,ind − J_R,indᵀ μ``, of which the actuator entries are ``τ_act``;
 * a sample whose solve amplifies its right-hand side by more than
-  :data:`AMPLIFICATION_CHECK` (near a singular pose, or where the rows ``R`` of the first
-  sample are a poor choice), or is not finite (an exactly singular block), is redone by the
-  one-sample form, which returns its minimum-norm reactions or raises
-  :class:`~pinleg.exceptions.SingularConfiguration`.
+  :data:`~pinleg.numerics.linalg.AMPLIFICATION_CHECK` (near a singular pose, or where the
+  rows ``R`` of the first sample are a poor choice), or is not finite (an exactly singular
+  block), is redone by the one-sample form, which returns its minimum-norm reactions or
+  raises :class:`~pinleg.exceptions.SingularConfiguration`.
 
 Where a block's dependent part is ill-conditioned at the first sample (condition number
 above :data:`PARTITION_COND_MAX`, as Cassie's knee-spring loop), a fixed partition would show
@@ -60,7 +60,7 @@ from pinleg.kinematics.loops import worst_loops
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.blocks import TriangularBlocks
-from pinleg.numerics.linalg import LOOP_COND_MAX, independent_rows
+from pinleg.numerics.linalg import LOOP_COND_MAX, exceeds_amplification, independent_rows
 
 
 @dataclass(frozen=True)
@@ -85,12 +85,6 @@ class TrajectoryInverseDynamics:
 def _pool(mech: Mechanism, threads: int) -> pin.ModelPool:
     """The mechanism's ModelPool for ``threads`` threads (kept with the mechanism)."""
     return derived(mech, ("rnea pool", threads), lambda: pin.ModelPool(mech.model, threads))
-
-
-#: A sample whose loop reactions are this much larger than its dependent joints' forces
-#: allow, ``‖μ‖ max|J_R,dep| / ‖τ_dep‖``, is near a singular pose (the amplification is at
-#: most the block's condition number): the one-sample form redoes it.
-AMPLIFICATION_CHECK = 1e6
 
 
 #: Condition number of the first sample's dependent block above which the trajectory form
@@ -120,7 +114,9 @@ def _svd_solve(
 
 
 def amplified(jdt: np.ndarray, mu: np.ndarray, tau_dep: np.ndarray) -> np.ndarray:
-    """Which samples' solves ``J_R,depᵀ μ = τ_dep`` amplify beyond :data:`AMPLIFICATION_CHECK`.
+    """Which samples' solves ``J_R,depᵀ μ = τ_dep`` amplify too much.
+
+    Beyond :data:`~pinleg.numerics.linalg.AMPLIFICATION_CHECK`.
 
     A cheap stand-in for a condition number per sample (which would cost more than the
     rest of the trajectory): ``‖μ‖ ≤ κ ‖τ_dep‖ / ‖J‖``, so a large ratio means a large ``κ``.
@@ -128,12 +124,6 @@ def amplified(jdt: np.ndarray, mu: np.ndarray, tau_dep: np.ndarray) -> np.ndarra
     """
     return exceeds_amplification(np.abs(jdt).max(axis=(1, 2)), np.abs(mu).max(axis=1),
                                  np.abs(tau_dep).max(axis=1))
-
-
-def exceeds_amplification(scale: np.ndarray, mu: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """:func:`amplified` from its three maxima per sample: ``max|J|``, ``max|μ|``, ``max|τ|``."""
-    num = mu * scale
-    return ~(num <= AMPLIFICATION_CHECK * rhs) & (num > 0)
 
 
 def inverse_dynamics_trajectory(

@@ -30,6 +30,22 @@ REACTION_RCOND = 1e-10
 
 SVD = tuple[np.ndarray, np.ndarray, np.ndarray]
 
+#: A solve with the square block ``J_R,dep`` (fixed rows ``R``) whose solution is this much
+#: larger than its right-hand side allows, ``‖x‖ max|J_R,dep| / ‖b‖``, is near a singular pose
+#: (the amplification is at most the block's condition number): the SVD of all the rows
+#: decides it instead.
+AMPLIFICATION_CHECK = 1e6
+
+
+def exceeds_amplification(scale: np.ndarray, x: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Which solves amplify beyond :data:`AMPLIFICATION_CHECK`, from three maxima per sample.
+
+    ``scale = max|J_R,dep|``, ``x = max|solution|``, ``rhs = max|right-hand side|`` (arrays or
+    floats): ``‖x‖ ≤ κ ‖b‖ / ‖J‖``, so a large ratio means a large condition number ``κ``.
+    """
+    num = x * scale
+    return ~(num <= AMPLIFICATION_CHECK * rhs) & (num > 0)
+
 
 def rank_tolerance(a: np.ndarray) -> float:
     """Absolute tolerance of :func:`numerical_rank` for ``a``: ``RANK_RTOL · max(1, max|a|)``."""
