@@ -117,19 +117,28 @@ def _on_loops(mech: Mechanism, jac: np.ndarray, v: np.ndarray) -> np.ndarray:
     out = np.array(v, dtype=float)
     if not len(dep):
         return out
-    rows = derived(mech, "velocity rows", lambda: linalg.independent_rows(
-        kin.loop_jacobian(mech, mech.q0)[:, dep]))
-    jd = jac[np.ix_(rows, dep)]
-    b = -(jac[np.ix_(rows, ind)] @ v[ind])
+    at_dep, at_ind = derived(mech, "velocity rows", lambda: _velocity_rows(mech))
+    jd = jac[at_dep]
+    b = -(jac[at_ind] @ v[ind])
     try:
         v_dep = np.linalg.solve(jd, b)
-        fine = not linalg.exceeds_amplification(
-            np.abs(jd).max(), np.abs(v_dep).max(), np.abs(b).max(initial=0.0))
+        num = float(np.abs(v_dep).max()) * float(np.abs(jd).max())
+        fine = num <= linalg.AMPLIFICATION_CHECK * float(np.abs(b).max(initial=0.0))
     except np.linalg.LinAlgError:
         fine = False
-    if not (fine and np.isfinite(v_dep).all()):
+    if not fine:  # (a NaN fails the test too)
         g = linalg.velocity_basis_from(jac, ind, dep, mech.dependent_blocks)
         return g @ v[ind]
     out[dep] = v_dep
     return out
+
+
+def _velocity_rows(mech: Mechanism) -> tuple[tuple, tuple]:
+    """The independent loop rows (at ``q0``) with the dependent, and the independent, velocities.
+
+    As ``np.ix_`` index tuples into the loop Jacobian.
+    """
+    dep, ind = mech.dependent_v, mech.independent_v
+    rows = linalg.independent_rows(kin.loop_jacobian(mech, mech.q0)[:, dep])
+    return np.ix_(rows, dep), np.ix_(rows, ind)
 
