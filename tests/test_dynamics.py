@@ -1031,3 +1031,28 @@ def test_the_velocity_projection_solves_on_fixed_rows_and_refuses_a_singular_pos
     m, q_sing = singular_five_bar()
     with pytest.raises(SingularConfiguration):
         project_onto_loops(m, q_sing, np.ones(m.nv))
+
+
+@pytest.mark.parametrize("name", ["ostrich_leg", "parallel_ankle", "demirel_leg",
+                                  "hybrid_quadruped_leg", "ostrich", "cassie"])
+def test_the_loop_pattern_holds_and_the_block_solve_is_the_dense_one(name, rng):
+    """Issue 17: ``Mechanism.loop_pattern`` (a loop row involves the joints that support
+    exactly one of its frames) covers every nonzero of the loop Jacobian at random states, and
+    the trajectory form's block triangular solve gives the dense solve's actuator forces."""
+    m = mech(name)
+    free = len(m.free_columns)
+    lo, hi = m.actuator_limits
+    states = [dyn.state_from_actuators(  # near the reference posture, within every limit
+        m, np.clip(m.q0[m.actuated_q] + 0.01 * rng.uniform(-1, 1, m.n_act), lo, hi),
+        rng.normal(size=m.n_act),
+        rng.normal(size=m.n_act), v_free=0.3 * rng.normal(size=free),
+        a_free=rng.normal(size=free)) for _ in range(6)]
+    for q, _, _ in states:
+        jac = kin.loop_jacobian(m, q)
+        gap = np.abs(kin.loop_residual(m, q)).max()
+        assert np.abs(jac[~m.loop_pattern]).max(initial=0.0) <= 1e-14 + 10 * gap
+    motion = dyn.Motion(*(np.array(x) for x in zip(*states, strict=True)))
+    split = dyn.inverse_dynamics_trajectory(m, motion)
+    dense = dyn.inverse_dynamics_trajectory(dense_loops(m), motion)
+    scale = max(1.0, np.abs(dense.tau_act).max())
+    assert np.abs(split.tau_act - dense.tau_act).max() <= 1e-10 * scale
