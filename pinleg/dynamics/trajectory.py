@@ -223,9 +223,8 @@ def inverse_dynamics_trajectory(
             if solves is None:
                 solves = _first_solves(mech, layout, jacs)
             tau_blk = np.ascontiguousarray(tau[sl].T)  # (nv, k): samples last
-            scale = np.zeros(sl.stop - sl.start)
-            mu_max, tau_max = np.zeros_like(scale), np.zeros_like(scale)
-            s_max, s_min = np.zeros_like(scale), np.full_like(scale, np.inf)
+            bad = np.zeros(sl.stop - sl.start, bool)
+            s_max, s_min = np.zeros(len(bad)), np.full(len(bad), np.inf)
             for blk, jb, sv in zip(layout, jacs, solves, strict=True):
                 if not len(blk.dep):
                     continue
@@ -237,14 +236,15 @@ def inverse_dynamics_trajectory(
                 else:
                     jd = jb[np.ix_(sv.rows, blk.dep)]
                     mu = sv.tri.solve_transposed(jd, tau_dep)
-                    scale = np.maximum(scale, np.abs(jd).max(axis=(0, 1)))
-                    mu_max = np.maximum(mu_max, np.abs(mu).max(axis=0))
-                    tau_max = np.maximum(tau_max, np.abs(tau_dep).max(axis=0))
+                    # per block: a leg near its singular pose under light loads is not
+                    # hidden by another leg's larger forces
+                    bad |= exceeds_amplification(np.abs(jd).max(axis=(0, 1)),
+                                                 np.abs(mu).max(axis=0),
+                                                 np.abs(tau_dep).max(axis=0))
                 t_ind[sl, blk.ind_v] -= np.einsum("rcn,rn->cn", jb[np.ix_(sv.rows, blk.ind)],
                                                   mu).T
                 lam[sl, blk.rows[sv.rows]] = mu.T
-            bad = ~np.isfinite(lam[sl]).all(axis=1)
-            bad |= exceeds_amplification(scale, mu_max, tau_max)
+            bad |= ~np.isfinite(lam[sl]).all(axis=1)
             bad |= ~(s_min > s_max / LOOP_COND_MAX) & np.isfinite(s_min)
             doubtful.extend(lo + np.flatnonzero(bad))
     act, free = mech.actuator_columns, mech.free_columns
