@@ -69,7 +69,7 @@ def bench(name: str, n_traj: int = 10_000) -> None:
     )
     data = m.model.createData()
     jac = kin.loop_jacobian(m, q)
-    from pinleg.dynamics.trajectory import independent_rows
+    from pinleg.numerics.linalg import independent_rows
 
     rows = independent_rows(jac[:, m.dependent_v])
     act_cols, _ = (m.actuator_columns, m.free_columns)

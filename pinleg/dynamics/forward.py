@@ -241,7 +241,8 @@ class ForwardSolver:
         #: The generalized force on each held coordinate at the last call (``held_v`` order)
         #: [N or N·m].
         self.held_forces = np.zeros(len(self.held_v))
-        self._held_rows = _held_rows(mech, self.contacts) if self.kkt and self.held_v else None
+        #: The held coordinates' rows among the KKT system's (its multipliers are their forces).
+        self._held_rows = _held_rows(mech, self.contacts)
 
     def accelerations(
         self,
@@ -293,8 +294,7 @@ class ForwardSolver:
     def _solve(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
         if self.kkt:
             a, self.multipliers = _kkt_forward(self.mech, q, v, tau, self.contacts)
-            if self._held_rows is not None:
-                self.held_forces = self.multipliers[self._held_rows]
+            self.held_forces = self.multipliers[self._held_rows]
             return a
         a = self._free(q, v, tau)
         if not self.held_v:
@@ -311,7 +311,7 @@ class ForwardSolver:
         if not cond <= HELD_COND_MAX:  # held rows the loops already fix (or nearly): the
             # KKT system's minimum-norm solution
             a, lam = _kkt_forward(self.mech, q, v, tau, self.contacts)
-            self.held_forces = lam[_held_rows(self.mech, self.contacts)]
+            self.held_forces = lam[self._held_rows]
             return a
         self.held_forces = mu
         return a + cols @ mu

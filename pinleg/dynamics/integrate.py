@@ -134,11 +134,6 @@ def _on_loops(mech: Mechanism, jac: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 def _velocity_rows(mech: Mechanism) -> tuple[tuple, tuple]:
-    """The independent loop rows (at ``q0``) with the dependent, and the independent, velocities.
-
-    As ``np.ix_`` index tuples into the loop Jacobian.
-    """
-    dep, ind = mech.dependent_v, mech.independent_v
-    rows = linalg.independent_rows(kin.loop_jacobian(mech, mech.q0)[:, dep])
-    return np.ix_(rows, dep), np.ix_(rows, ind)
-
+    """``np.ix_`` of the independent loop rows with the dependent and the independent velocities."""
+    rows = mech.independent_loop_rows
+    return np.ix_(rows, mech.dependent_v), np.ix_(rows, mech.independent_v)

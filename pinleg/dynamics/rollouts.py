@@ -7,8 +7,9 @@ Runge-Kutta method (RK4, on the configuration vector: models whose joints all ha
 ``nq = nv``), and every operation of a step acts on all runs at once:
 
 * the loop rows ``J`` and their bias ``γ = J̇ v`` from :mod:`pinleg.kinematics.batch`, on
-  the independent rows ``R`` (picked once, pivoted QR of the dependent block at the first
-  run);
+  the independent rows ``R`` (picked once, pivoted QR of the dependent block at the
+  reference configuration: :attr:`Mechanism.independent_loop_rows
+  <pinleg.model.mechanism.Mechanism.independent_loop_rows>`);
 * the velocity basis ``G = [I; X]`` and the bias acceleration ``a_p`` from one batched
   solve ``J_R,dep [X  a_p,dep] = −[J_R,ind  γ_R]``;
 * ``M a_p + h`` by Pinocchio's ``rneaInParallel`` on a ``ModelPool``, and ``M G`` by the
@@ -65,7 +66,7 @@ from pinleg.numerics.blocks import TriangularBlocks
 from pinleg.numerics.linalg import (
     AMPLIFICATION_CHECK,
     exceeds_amplification,
-    independent_rows,
+    solve_each,
     symmetric_from_upper,
 )
 
@@ -133,7 +134,7 @@ class Rollouts:
 class _Stepper:
     """The batched right-hand side and loop projection of one mechanism (kept with it)."""
 
-    def __init__(self, mech: Mechanism, rows_at: np.ndarray):
+    def __init__(self, mech: Mechanism):
         self.mech = mech
         bk = BatchKinematics.of(mech.model)
         assert bk is not None  # checked by the caller (_covered)
@@ -144,11 +145,7 @@ class _Stepper:
         self.still = still
         self.dep, self.ind = mech.dependent_v, mech.independent_v
         self.dep_q = scalar_q_index(mech, self.dep)
-        st = self.bk.forward(rows_at[None, :])
-        self.r_sel = (
-            independent_rows(self.rows.jacobian(st)[:, self.dep, 0]) if mech.closures
-            else np.zeros(0, int)
-        )
+        self.r_sel = mech.independent_loop_rows
         #: J_R,dep's block triangular form (its solves keep the runs last, no transposes)
         self.tri = TriangularBlocks(mech.loop_pattern[np.ix_(self.r_sel, self.dep)])
         self.tol = mech.assembly_tol
@@ -156,7 +153,7 @@ class _Stepper:
     @classmethod
     def of(cls, mech: Mechanism) -> _Stepper:
         """The mechanism's stepper (kept with the mechanism)."""
-        return derived(mech, "rollout stepper", lambda: cls(mech, mech.q0))
+        return derived(mech, "rollout stepper", lambda: cls(mech))
 
     def still_pool(self, threads: int) -> pin.ModelPool:
         """A ModelPool of the model without gravity (``ABA(q, 0, f) = M⁻¹ f``)."""
@@ -219,7 +216,7 @@ class _Stepper:
                                            np.zeros_like(cols), cols)).reshape(nv, ni, n)
         m_red = np.einsum("cjn,ckn->njk", g, mg)  # (N, n_ind, n_ind)
         b = np.einsum("cjn,cn->nj", g, tau.T - bias.reshape(nv, n))
-        acc = _solve(m_red, b)  # (N, n_ind)
+        acc = solve_each(m_red, b)  # (N, n_ind)
         return (a_p + np.einsum("cjn,nj->cn", g, acc)).T
 
     def project(
@@ -278,14 +275,14 @@ class _OneByOne(_Stepper):
     on ``demirel_leg``, ``tests/test_rollouts.py``).
     """
 
-    def __init__(self, mech: Mechanism, rows_at: np.ndarray):
-        super().__init__(mech, rows_at)
+    def __init__(self, mech: Mechanism):
+        super().__init__(mech)
         self.data = mech.model.createData()
 
     @classmethod
     def of(cls, mech: Mechanism) -> _OneByOne:
         """The mechanism's one-run-at-a-time stepper (kept with the mechanism)."""
-        return derived(mech, "rollout stepper, one by one", lambda: cls(mech, mech.q0))
+        return derived(mech, "rollout stepper, one by one", lambda: cls(mech))
 
     def energy(self, q: np.ndarray, v: np.ndarray, threads: int) -> np.ndarray:
         """Mechanical energy of each run [J] (:func:`~pinleg.dynamics.mechanical_energy`)."""
@@ -351,31 +348,15 @@ class _OneByOne(_Stepper):
                 if not unclosed[i]:
                     break
                 jac = _closures.jacobian(model, data, loops, qi)
-                qi[self.dep_q] += _solve(jac[rows][:, dep][None], -res[rows][None])[0]
+                qi[self.dep_q] += solve_each(jac[rows][:, dep][None], -res[rows][None])[0]
             jac = _closures.jacobian(model, data, loops, qi)
             drift_v[i] = np.abs(jac @ v[i]).max()
             js = jac[rows][:, dep]
             b = -jac[rows][:, ind] @ v[i, ind]
-            v[i, dep] = _solve(js[None], b[None])[0]
+            v[i, dep] = solve_each(js[None], b[None])[0]
             singular[i] = (not np.isfinite(v[i]).all()) or bool(
                 amplified(js[None], v[i, dep][None], b[None])[0])
         return q, v, drift_q, drift_v, unclosed, singular
-
-
-def _solve(mat: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """``mat⁻¹ rhs`` per run (``(N, k, k)``, ``(N, k)`` or ``(N, k, c)``); NaN where singular."""
-    one = rhs.ndim == 2
-    b = rhs[..., None] if one else rhs
-    try:
-        out = np.linalg.solve(mat, b)
-    except np.linalg.LinAlgError:
-        out = np.full(b.shape, np.nan)
-        for i in range(len(mat)):
-            try:
-                out[i] = np.linalg.solve(mat[i], b[i])
-            except np.linalg.LinAlgError:
-                pass
-    return out[..., 0] if one else out
 
 
 def _states(mech: Mechanism, q0: ArrayLike, v0: ArrayLike) -> tuple[np.ndarray, np.ndarray]:

@@ -320,6 +320,10 @@ def simulate(
         """
         solver = forward_solver(mech, cs)
         solver.accelerations(qq, vv, torque(t, qq, vv))
+        return stops_forces(solver)
+
+    def stops_forces(solver: Any) -> np.ndarray:
+        """The held joints' part of ``solver.held_forces`` (they come last)."""
         return solver.held_forces[len(solver.held_forces) - len(held) :]
 
     times = np.arange(n + 1) * dt
@@ -365,10 +369,6 @@ def simulate(
         jac = _closures.jacobian(model, mech.data, mech.closures, qq)
         return max(pos, max_abs(jac @ vv) / max(1.0, max_abs(vv))) / restart_tol, (pos, jac)
 
-    def drift(qq: np.ndarray, vv: np.ndarray) -> float:
-        """:func:`measure`'s drift alone."""
-        return measure(qq, vv)[0]
-
     keep(0.0, q, v, 0.0, 0.0, 0.0, 0.0)
     while nxt <= n:
         try:
@@ -396,8 +396,7 @@ def simulate(
                 out = np.empty(2 * nv + 2)
                 out[nv : 2 * nv] = solver.accelerations(qq, vel, tau)
                 if held:
-                    last_held[:] = tt, y[: 2 * nv].copy(), solver.held_forces[
-                        len(solver.held_forces) - len(held) :].copy()
+                    last_held[:] = tt, y[: 2 * nv].copy(), stops_forces(solver).copy()
                 out[-2] = tau @ vel[mech.actuated_v]
                 out[-1] = passive.dissipation(vel) if dissipative else 0.0
                 if euclidean:
@@ -441,7 +440,7 @@ def simulate(
 
                 def drifted(tt: float, y: np.ndarray, q_start: np.ndarray = q_start) -> float:
                     """Above 0 once the integrated state leaves the loops by ``restart_tol``."""
-                    return drift(pin.integrate(model, q_start, y[:nv]), y[nv : 2 * nv]) - 1.0
+                    return measure(pin.integrate(model, q_start, y[:nv]), y[nv : 2 * nv])[0] - 1.0
 
                 drifted.terminal, drifted.direction = True, 1  # type: ignore[attr-defined]
                 events.append(drifted)

@@ -131,6 +131,17 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
+def _combine(cols: np.ndarray, rates: np.ndarray) -> np.ndarray:
+    """``Σ_c cols[c] rates[c]`` of ``(k, 3, N)`` columns and ``(k, N)`` rates, ``(3, N)``.
+
+    A product for one dof (the common joint), einsum above: einsum's fixed cost per call
+    dominates at a few hundred samples.
+    """
+    if len(cols) == 1:
+        return cols[0] * rates[0]
+    return np.einsum("cin,cn->in", cols, rates)
+
+
 @dataclass(frozen=True)
 class BatchState:
     """Kinematics of ``N`` configurations, component-major (samples last).
@@ -298,32 +309,17 @@ class BatchKinematics:
         zero = np.zeros((3, n))
         om, nu, al, be = [zero], [zero], [zero], [zero]
         for jt in self._joints:
-            if jt.nv == 1:  # the common case, without einsum's overhead per call
-                iv = jt.idx_v
-                w1, u1, v1 = state.w[iv], state.u[iv], vt[iv]
-                o = om[jt.parent] + w1 * v1
-                m = nu[jt.parent] + u1 * v1
-                alpha = al[jt.parent] + _cross(o, w1) * v1
-                beta = be[jt.parent] + (_cross(o, u1) + _cross(m, w1)) * v1
-                if at is not None:
-                    alpha = alpha + w1 * at[iv]
-                    beta = beta + u1 * at[iv]
-                om.append(o)
-                nu.append(m)
-                al.append(alpha)
-                be.append(beta)
-                continue
             dofs = slice(jt.idx_v, jt.idx_v + jt.nv)
             w, u, vj = state.w[dofs], state.u[dofs], vt[dofs]
-            o = om[jt.parent] + np.einsum("cin,cn->in", w, vj)
-            m = nu[jt.parent] + np.einsum("cin,cn->in", u, vj)
+            o = om[jt.parent] + _combine(w, vj)
+            m = nu[jt.parent] + _combine(u, vj)
             da = _cross(o, w)  # (nv_j, 3, N): ω × w_c
             db = _cross(o, u) + _cross(m, w)
-            alpha = al[jt.parent] + np.einsum("cin,cn->in", da, vj)
-            beta = be[jt.parent] + np.einsum("cin,cn->in", db, vj)
+            alpha = al[jt.parent] + _combine(da, vj)
+            beta = be[jt.parent] + _combine(db, vj)
             if at is not None:
-                alpha = alpha + np.einsum("cin,cn->in", w, at[dofs])
-                beta = beta + np.einsum("cin,cn->in", u, at[dofs])
+                alpha = alpha + _combine(w, at[dofs])
+                beta = beta + _combine(u, at[dofs])
             om.append(o)
             nu.append(m)
             al.append(alpha)

@@ -29,7 +29,13 @@ from pinleg.model import closures as _closures
 from pinleg.model.drives import Drive
 from pinleg.model.passive import JointElements, PassiveElements
 from pinleg.numerics.checks import as_vector
-from pinleg.numerics.linalg import LOOP_COND_WARN, RANK_RTOL, numerical_rank, velocity_basis_from
+from pinleg.numerics.linalg import (
+    LOOP_COND_WARN,
+    RANK_RTOL,
+    independent_rows,
+    numerical_rank,
+    velocity_basis_from,
+)
 
 #: Tolerance [m] on the loop residual of an assembled configuration.
 ASSEMBLY_TOL = 1e-12
@@ -149,6 +155,19 @@ class Mechanism:
         """
         blocks = self.loop_blocks
         return tuple((b.rows, b.dependent) for b in blocks) if len(blocks) > 1 else None
+
+    @cached_property
+    def independent_loop_rows(self) -> np.ndarray:
+        """Loop rows that determine the dependent velocities at ``q0`` (computed once).
+
+        Pivoted QR of ``J_dep`` at the reference configuration
+        (:func:`pinleg.numerics.linalg.independent_rows`): the square block ``J_R,dep`` that
+        the fixed-row solves (the batched rollouts, a simulation sample's velocity) use.
+        """
+        if not (self.closures and len(self.dependent_v)):
+            return np.zeros(0, int)
+        jac = _closures.jacobian(self.model, self.model.createData(), self.closures, self.q0)
+        return independent_rows(jac[:, self.dependent_v])
 
     @cached_property
     def loop_pattern(self) -> np.ndarray:

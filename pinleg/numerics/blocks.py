@@ -6,11 +6,12 @@ to block triangular form (the Dulmage-Mendelsohn fine decomposition: a maximum m
 structural nonzeros on the diagonal, the strongly connected components of the matched graph
 are the diagonal blocks), the system falls apart into small diagonal blocks solved one after
 the other, each with what the blocks before it have fixed. ``hybrid_quadruped_leg``'s 12 × 12
-block is eight blocks of one or two unknowns; the quadruped's 48 × 48, 32 of them.
+block is six blocks of two unknowns; the quadruped's 48 × 48, 24 of them
+(``tests/test_dynamics.py``).
 
-Solving block by block is Gaussian elimination in another order: the diagonal blocks of a
-block triangular matrix are the diagonal blocks of its inverse's inverse, so each is at most
-as ill-conditioned as the whole (``κ(A_bb) ≤ κ(A)``), and substitution between blocks is
+Solving block by block is Gaussian elimination in another order: the inverse of a block
+triangular matrix has the inverses of its diagonal blocks on its diagonal, so each block is
+at most as ill-conditioned as the whole (``κ(A_bb) ≤ κ(A)``), and substitution between blocks is
 the backward-stable triangular one. Blocks of one and two unknowns are solved in closed form
 (vectorised over the samples), larger ones by LAPACK.
 
@@ -27,6 +28,7 @@ import scipy.sparse
 from scipy.sparse.csgraph import connected_components, maximum_bipartite_matching
 
 from pinleg.exceptions import SingularConfiguration
+from pinleg.numerics.linalg import solve_each
 
 
 class TriangularBlocks:
@@ -65,8 +67,6 @@ class TriangularBlocks:
             if label[i] != label[j]:
                 needs[int(label[i])].add(int(label[j]))
         order = list(TopologicalSorter(needs).static_order())  # what a block needs first
-        self.n = n
-        self.pattern = pattern
         self.blocks: tuple[tuple[np.ndarray, np.ndarray], ...] = tuple(
             (rows, np.sort(match[rows])) for rows in
             (np.flatnonzero(label == b) for b in order)
@@ -141,15 +141,5 @@ def _small_solve(a: np.ndarray, rhs: np.ndarray) -> np.ndarray:
             det = a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0]
             return np.stack([(rhs[0] * a[1, 1] - a[0, 1] * rhs[1]) / det,
                              (a[0, 0] * rhs[1] - a[1, 0] * rhs[0]) / det])
-    mats = np.moveaxis(a, -1, 0)  # (k, s, s)
-    b = np.moveaxis(rhs, -1, 0)  # (k, s, c)
-    try:
-        return np.moveaxis(np.linalg.solve(mats, b), 0, -1)
-    except np.linalg.LinAlgError:  # one sample exactly singular: the others solved alone
-        out = np.full(b.shape, np.nan)
-        for i, mat in enumerate(mats):
-            try:
-                out[i] = np.linalg.solve(mat, b[i])
-            except np.linalg.LinAlgError:
-                pass
-        return np.moveaxis(out, 0, -1)
+    # samples first for LAPACK: (k, s, s) and (k, s, c)
+    return np.moveaxis(solve_each(np.moveaxis(a, -1, 0), np.moveaxis(rhs, -1, 0)), 0, -1)

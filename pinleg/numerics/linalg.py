@@ -218,6 +218,26 @@ def symmetric_from_upper(m: np.ndarray) -> np.ndarray:
     return m
 
 
+def solve_each(mats: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """``mats[i]⁻¹ rhs[i]`` per sample, ``(k, s, s)`` with ``(k, s)`` or ``(k, s, c)``.
+
+    One batched LAPACK call; if a sample is exactly singular the samples are solved one at a
+    time and the singular ones come out NaN (for the caller to check), not an exception.
+    """
+    one = rhs.ndim == 2
+    b = rhs[..., None] if one else rhs
+    try:
+        out = np.linalg.solve(mats, b)
+    except np.linalg.LinAlgError:
+        out = np.full(b.shape, np.nan)
+        for i, mat in enumerate(mats):
+            try:
+                out[i] = np.linalg.solve(mat, b[i])
+            except np.linalg.LinAlgError:
+                pass
+    return out[..., 0] if one else out
+
+
 def solve_small(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, float]:
     """``(a⁻¹ b, κ₂(a))`` for a small square ``a``: closed forms for one and two unknowns.
 
