@@ -30,6 +30,7 @@ impulse and a lifting trailing foot.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 
 import numpy as np
@@ -91,6 +92,10 @@ class ZeroDynamicsGait:
         self.rnea = InverseDynamics(pinned)
         self.s = np.linspace(0.0, 1.0, self.n + 1)
         self.basis = bernstein(self.m, self.s, 2)  # (3, N+1, M+1)
+        # ∂(basis @ α)/∂α per node: kron(b_d, I) for d = 0, 1, 2, shape (3, N+1, n_a, ·)
+        eye = np.eye(self.n_a)
+        self._dbasis = np.einsum("dnk,ij->dnikj", self.basis, eye).reshape(
+            3, len(self.s), self.n_a, (self.m + 1) * self.n_a)
         # the floating model's columns of the pinned joints, and its base columns
         names_f = list(floating.model.names)
         cols = []
@@ -109,10 +114,11 @@ class ZeroDynamicsGait:
         self.swing_f = Points(floating, self.swing_f.pairs, rows)
         self.plane = rows  # world axes of the motion (x, z for a walker in the x-z plane)
         self.fd = InverseDynamics(floating)
-        # centres of mass of the pinned model's bodies, for the ground reaction
+        # the ground reaction is the rate of the pinned model's linear momentum less gravity:
+        # Pinocchio's centroidal dynamics derivatives in one call (Σ mᵢ a_cᵢ body by body
+        # cost a hundred times more)
         model = pinned.model
-        self.coms = Points(pinned, [(Point(j, pin.SE3(np.eye(3), model.inertias[j].lever)),
-                                     world) for j in range(1, model.njoints)])
+        self._centroidal = model.createData()
         self.masses = np.array([model.inertias[j].mass for j in range(1, model.njoints)])
         self.gravity = model.gravity.linear.copy()
         self.problem = Problem()
@@ -127,9 +133,9 @@ class ZeroDynamicsGait:
     def node_state(self, j: int, thp, thm, alpha, thd, thdd):
         """``(q, q̇, q̈)`` at node ``j`` and their Jacobians w.r.t. ``(θ⁺, θ⁻, α, θ̇, θ̈)``."""
         b0, b1, b2 = self.basis[:, j]
+        k0, k1, k2 = self._dbasis[:, j]
         dlt = thm[0] - thp[0]
         s = self.s[j]
-        eye = np.eye(self.n_a)
         it, act = self.i_theta, self.act
         q = np.zeros(self.nv)
         q[it] = thp[0] + s * dlt
@@ -143,14 +149,14 @@ class ZeroDynamicsGait:
         ia = slice(2, 2 + (self.m + 1) * self.n_a)
         jq, jd1, jd2 = np.zeros((self.nv, nz)), np.zeros((self.nv, nz)), np.zeros((self.nv, nz))
         jq[it, 0], jq[it, 1] = 1.0 - s, s
-        jq[act, ia] = np.kron(b0, eye)
+        jq[act, ia] = k0
         # ∂(1/Δ)/∂θ⁺ = 1/Δ², ∂(1/Δ)/∂θ⁻ = −1/Δ²; ∂(1/Δ²)/∂θ⁺ = 2/Δ³
         jd1[act, 0] = (b1 @ alpha) / dlt**2
         jd1[act, 1] = -(b1 @ alpha) / dlt**2
-        jd1[act, ia] = np.kron(b1, eye) / dlt
+        jd1[act, ia] = k1 / dlt
         jd2[act, 0] = 2 * (b2 @ alpha) / dlt**3
         jd2[act, 1] = -2 * (b2 @ alpha) / dlt**3
-        jd2[act, ia] = np.kron(b2, eye) / dlt**2
+        jd2[act, ia] = k2 / dlt**2
         w, wd = thd[0], thdd[0]
         v = d1 * w
         a = d1 * wd + d2 * w**2
@@ -161,8 +167,13 @@ class ZeroDynamicsGait:
         ja[:, -2] += 2 * d2 * w
         return (q, v, a), (jq, jv, ja)
 
+    @functools.cached_property
+    def _z_slices(self) -> list[slice]:
+        ends = np.cumsum(self.z_sizes)
+        return [slice(int(e - n), int(e)) for e, n in zip(ends, self.z_sizes, strict=True)]
+
     def _split(self, jac: np.ndarray) -> list[np.ndarray]:
-        return np.split(jac, np.cumsum(self.z_sizes)[:-1], axis=1)
+        return [jac[:, sl] for sl in self._z_slices]
 
     # -- the program ----------------------------------------------------------------------
     def _build(self, min_rate: float) -> None:
@@ -423,10 +434,10 @@ class ZeroDynamicsGait:
         World axes, the motion's plane rows; with its Jacobian w.r.t. ``(θ⁺, θ⁻, α, θ̇, θ̈)``.
         """
         (q, v, a), (jq, jv, ja) = self.node_state(j, thp, thm, alpha, thd, thdd)
-        acc, dq, dv, da = self.coms.acceleration(q, v, a)
-        w = np.kron(self.masses, np.eye(3))
-        force = w @ acc - self.masses.sum() * self.gravity
-        jac = w @ (dq @ jq + dv @ jv + da @ ja)
+        model, data = self.pinned.model, self._centroidal
+        _, dq, dv, da = pin.computeCentroidalDynamicsDerivatives(model, data, q, v, a)
+        force = data.dhg.linear - self.masses.sum() * self.gravity  # ḣ linear = Σ mᵢ a_cᵢ
+        jac = dq[:3] @ jq + dv[:3] @ jv + da[:3] @ ja
         return force[self.plane], jac[self.plane]
 
     def friction(self, mu: float) -> None:

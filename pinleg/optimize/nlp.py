@@ -331,21 +331,26 @@ class Problem:
             if not len(cols):
                 continue
             xs = x[idx].copy()
+            ends = np.cumsum([b.size for b in term.blocks])
+            spans = [(int(e - b.size), int(e), b.shape)
+                     for b, e in zip(term.blocks, ends, strict=True)]
+            distinct = len(np.unique(idx)) == len(idx)
 
-            def local_grad(z, term=term, idx=idx):
-                xx = x.copy()
-                xx[idx] = z
-                args = self._args(xx, term.blocks)
+            def local_grad(z, term=term, idx=idx, spans=spans, distinct=distinct):
+                if distinct:  # the blocks' values straight from z (views, no copy of x)
+                    args = [z[a:b].reshape(shape) for a, b, shape in spans]
+                else:  # a block given twice: both copies move together
+                    xx = x.copy()
+                    xx[idx] = z
+                    args = self._args(xx, term.blocks)
                 if isinstance(term, Constraint):
                     _, jacs = term.fn(*args)
-                    jac = np.hstack(
-                        [
-                            np.broadcast_to(np.asarray(j, float), (term.size, b.size))
-                            for b, j in zip(term.blocks, jacs, strict=True)
-                        ]
-                    )
                     lam = multipliers[row0[id(term)] : row0[id(term)] + term.size]
-                    return lam @ jac
+                    # λᵀ J block by block (a block's Jacobian may be a broadcastable scalar)
+                    return np.concatenate([
+                        lam @ j if isinstance(j, np.ndarray) and j.shape == (term.size, b.size)
+                        else lam @ np.broadcast_to(np.asarray(j, float), (term.size, b.size))
+                        for b, j in zip(term.blocks, jacs, strict=True)])
                 _, grads = term.fn(*args)
                 return obj_factor * term.weight * np.concatenate([np.ravel(g) for g in grads])
 

@@ -345,25 +345,30 @@ def _fourier(c: np.ndarray, dur: Sequence[np.ndarray], s: float, phase: int):
     ``φ = (Σ_{p<phase} T_p + s T_phase) / T_g``.
     """
     n_t = len(dur)
-    total = sum(d[0] for d in dur)
-    phi = (sum(d[0] for d in dur[:phase]) + s * dur[phase][0]) / total
-    d_phi = np.array([(1.0 if m < phase else s if m == phase else 0.0) for m in range(n_t)])
+    d = np.concatenate(dur)
+    total = float(d.sum())
+    phi = (float(d[:phase].sum()) + s * d[phase]) / total
+    d_phi = np.zeros(n_t)
+    d_phi[:phase] = 1.0
+    d_phi[phase] = s
     d_phi = d_phi / total - phi / total
     w = 2 * np.pi * np.arange(1, len(c) + 1)
     sin, cos = np.sin(w * phi), np.cos(w * phi)
-    a, b = c[:, 0], c[:, 1]
-    # ∂ⁿu/∂φⁿ, n = 0..3, and their coefficient rows
-    basis = [np.column_stack([sin, cos]), w[:, None] * np.column_stack([cos, -sin]),
-             w[:, None] ** 2 * np.column_stack([-sin, -cos]),
-             w[:, None] ** 3 * np.column_stack([-cos, sin])]
-    u_n = [float(np.sum(bn[:, 0] * a + bn[:, 1] * b)) for bn in basis]
-    vals = np.array([u_n[0], u_n[1] / total, u_n[2] / total**2])
-    d_c = np.vstack([basis[0].ravel(), basis[1].ravel() / total, basis[2].ravel() / total**2])
-    d_t = np.vstack([
-        u_n[1] * d_phi,
-        u_n[2] * d_phi / total - u_n[1] / total**2,
-        u_n[3] * d_phi / total**2 - 2 * u_n[2] / total**3,
-    ])
+    # ∂ⁿu/∂φⁿ, n = 0..3: rows of the coefficients (a_i, b_i) pairs, row-major
+    basis = np.empty((4, len(c), 2))
+    basis[0, :, 0], basis[0, :, 1] = sin, cos
+    basis[1, :, 0], basis[1, :, 1] = w * cos, -w * sin
+    basis[2, :, 0], basis[2, :, 1] = -(w**2) * sin, -(w**2) * cos
+    basis[3, :, 0], basis[3, :, 1] = -(w**3) * cos, w**3 * sin
+    rows = basis.reshape(4, -1)
+    u_n = rows @ np.ravel(c)
+    scale = np.array([1.0, 1.0 / total, 1.0 / total**2])
+    vals = u_n[:3] * scale
+    d_c = rows[:3] * scale[:, None]
+    d_t = np.empty((3, n_t))
+    d_t[0] = u_n[1] * d_phi
+    d_t[1] = u_n[2] * d_phi / total - u_n[1] / total**2
+    d_t[2] = u_n[3] * d_phi / total**2 - 2 * u_n[2] / total**3
     return vals, d_c, d_t
 
 
