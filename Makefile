@@ -15,18 +15,24 @@ demo: $(BIN)/.installed        ## install, then run the main job: the report in 
 	$(BIN)/pinleg report --out report
 	$(BIN)/pinleg demo
 
+# the tests on every core (pytest-xdist; a module's fixtures stay in one worker). The
+# notebooks are executed once, by the docs build (myst-nb, errors fail it), not again by
+# pytest. Quick study results are computed once per change of the code (the results cache in
+# .pytest_cache/pinleg, keyed by a hash of pinleg's source). It prints its own wall time.
 test: $(BIN)/.installed        ## install, then lint, type-check, test, and build the docs (what CI runs)
-	$(BIN)/ruff check pinleg tests benchmarks docs/conf.py
-	$(BIN)/mypy
-	$(MAKE) docs
-	$(BIN)/python -m pytest -q -m "not slow" --durations=15 tests notebooks --nbmake
+	@start=$$(date +%s); \
+	$(BIN)/ruff check pinleg tests benchmarks docs/conf.py && \
+	$(BIN)/mypy && \
+	PINLEG_CACHE_DIR=$(CURDIR)/.pytest_cache/pinleg $(MAKE) --no-print-directory docs && \
+	PINLEG_CACHE_DIR=$(CURDIR)/.pytest_cache/pinleg $(BIN)/python -m pytest -q -m "not slow" -n auto --dist loadfile --durations=15 tests; \
+	rc=$$?; echo "make test: $$(( $$(date +%s) - start )) s wall, exit $$rc"; exit $$rc
 
 docs: $(BIN)/.installed        ## the documentation site in docs/_build/html (warnings are errors)
 	rm -rf docs/_api
 	$(BIN)/sphinx-build -W --keep-going -q -b html docs docs/_build/html
 
 test-slow: $(BIN)/.installed   ## the long studies
-	$(BIN)/python -m pytest -q -m slow
+	$(BIN)/python -m pytest -q -m slow -n auto --dist loadfile
 
 study: $(BIN)/.installed       ## the seed 000 study (figures, data, findings) into out/seed000
 	$(BIN)/pinleg study seed000 --out out/seed000

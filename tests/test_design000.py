@@ -7,13 +7,14 @@ import dataclasses
 import numpy as np
 import pytest
 
+from pinleg import studies
 from pinleg.analysis.design import DesignSpace, Evaluator, Variable
 from pinleg.studies import design000
 
 
 @pytest.fixture(scope="module")
 def quick():
-    return design000.run(design000.Settings.quick(), processes=1)
+    return studies.results("design000", quick=True, processes=1)
 
 
 def test_the_region_boundary_is_where_cylinder_8_takes_over(quick):

@@ -7,14 +7,14 @@ import re
 import numpy as np
 import pytest
 
-from pinleg import analysis, gait
+from pinleg import analysis, gait, studies
 from pinleg.app import cli
 from pinleg.studies import seed000
 
 
 @pytest.fixture(scope="module")
 def quick():
-    return seed000.run(seed000.Settings.quick(), processes=1)
+    return studies.results("seed000", quick=True, processes=1)
 
 
 def test_findings_cover_the_claims(quick):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from pinleg import studies
 from pinleg.app import cli
 from pinleg.model.registry import parameters
 from pinleg.studies import seed001
@@ -12,7 +13,7 @@ from pinleg.studies import seed001
 
 @pytest.fixture(scope="module")
 def quick():
-    return seed001.run(seed001.Settings.quick())
+    return studies.results("seed001", quick=True)
 
 
 def test_theta1_swing_is_arcsin_of_the_stroke(quick):

@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from pinleg import studies
 from pinleg.app import cli
 from pinleg.studies import seed002, wheeled
 
 
 @pytest.fixture(scope="module")
 def quick():
-    return seed002.run(seed002.Settings.quick())
+    return studies.results("seed002", quick=True)
 
 
 def test_lqr_is_stable_at_every_leg_height(quick):

@@ -7,12 +7,13 @@ import functools
 
 import numpy as np
 
+from pinleg import studies
 from pinleg.studies import seed003
 
 
 @functools.cache
 def results():
-    return seed003.run(seed003.Settings.quick())
+    return studies.results("seed003", quick=True, processes=1)
 
 
 def verdicts(r):

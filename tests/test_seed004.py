@@ -10,13 +10,14 @@ import pickle
 import numpy as np
 import pytest
 
+from pinleg import studies
 from pinleg.exceptions import InvalidInput, OptimizationFailed
 from pinleg.studies import seed004
 
 
 @functools.cache
 def results():
-    return seed004.run(seed004.Settings.quick(), processes=2)
+    return studies.results("seed004", quick=True, processes=1)
 
 
 def verdicts(r):

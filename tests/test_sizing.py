@@ -6,6 +6,7 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from conftest import mech
 
@@ -49,7 +50,11 @@ class _Leg:
         self.drives = {"act": drive}
         self.actuated_v = [0]
         self.actuators = ("act",)
-        self.model = SimpleNamespace(effortLimit=np.array([effort]))
+        # a cylinder's slide: one prismatic joint (its forces in N)
+        self.model = SimpleNamespace(effortLimit=np.array([effort]),
+                                     joints=[None, pin.JointModelPX()],
+                                     getJointId=lambda name: 1)
+        self.actuator_joints = ("act",)
         self.actuator_effort_limits = np.array([effort])
 
     def actuator_index(self, name: str) -> int:

@@ -73,12 +73,15 @@ def test_show_writes_a_page(tmp_path, capsys):
 
 
 def test_report_writes_an_index_that_opens_in_chromium(tmp_path, capsys):
+    """One quick study (the full report is the demo's job; every study's pieces are tested in
+    its own module)."""
     out = tmp_path / "report"
-    assert cli.main(["report", "--quick", "--out", str(out)]) == 0
+    assert cli.main(["report", "--quick", "--studies", "seed000", "--out", str(out)]) == 0
     index = out / "index.html"
     text = index.read_text()
     for piece in (
-        "seed000",
+        "<h2>Summary</h2>",
+        "<a href='#seed000'>seed000</a>",
         "<table>",
         "verdict",
         "<img src='seed000/forces_cycle.png'",
@@ -88,6 +91,7 @@ def test_report_writes_an_index_that_opens_in_chromium(tmp_path, capsys):
     ):
         assert piece in text
     assert (out / "seed000" / "walk.html").stat().st_size > 100_000
+    assert "seed000 done in" in capsys.readouterr().out
     if chromium() is None:
         pytest.skip("Chromium not installed (.ci/run installs it)")
     image, console = render(index)

@@ -175,12 +175,19 @@ def run_gait(
         stance_force: Ground force on the foot in stance [N], world axes: a constant
             ``(3,)`` vector, or a function of the sample times (from lift-off) [s] returning
             ``(N, 3)`` (for example from :func:`pinleg.gait.body_weight_loads`).
-        samples: Samples per cycle (split between swing and stance in time proportion).
+        samples: Samples per cycle (split between swing and stance in time proportion, at
+            least three each).
         foot: The foot (may be omitted for a one-foot leg).
 
     Returns:
         The :class:`GaitResult`.
+
+    Raises:
+        InvalidInput: ``samples`` not an integer of at least 6.
     """
+    if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or samples < 6:
+        raise InvalidInput("samples", f"an integer of at least 6 (three per phase), got "
+                                      f"{samples!r}")
     foot = foot or leg.feet[0]
     t_sw = (1.0 - gait.duty) * gait.period
     n_sw = max(3, int(round(samples * (1.0 - gait.duty))))

@@ -25,8 +25,10 @@ impulses no drive model here delivers; they are reported apart, not sized.
 
 from __future__ import annotations
 
+import csv
 import dataclasses
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from scipy.optimize import minimize_scalar
@@ -120,6 +122,8 @@ class Sizing:
         pump_mean_flow: Its cycle mean [m³/s].
         supply_pressure: The largest pressure any cylinder needs from the supply [Pa].
         supply_energy: ``p_s ∫ ΣQ dt`` per cycle at that pressure [J].
+        units: Per actuator, the unit of its force and speed: ``("N", "m/s")`` for a linear
+            actuator, ``("N·m", "rad/s")`` for a rotary one.
     """
 
     actuators: tuple[str, ...]
@@ -137,14 +141,27 @@ class Sizing:
     pump_mean_flow: float = 0.0
     supply_pressure: float = 0.0
     supply_energy: float = 0.0
+    units: tuple[tuple[str, str], ...] = ()
+
+    def _units(self, k: int) -> tuple[str, str]:
+        return self.units[k] if k < len(self.units) else ("", "")
 
     def table(self) -> str:
-        """The sizing as text: one line per actuator, then the hydraulic system."""
-        lines = [f"{'actuator':>12} {'peak F':>10} {'of limit':>8} {'RMS F':>10} "
-                 f"{'peak speed':>10} {'work + [J]':>10} {'net [J]':>9}"]
+        """The sizing as text: one line per actuator, then the hydraulic system.
+
+        Forces in N (linear actuators) or N·m (rotary), speeds in m/s or rad/s; a peak above
+        the actuator's force limit is marked ``OVER``.
+        """
+        lines = [f"{'actuator':>12} {'peak force':>14} {'of limit':>13} {'RMS force':>14} "
+                 f"{'peak speed':>16} {'work + [J]':>10} {'net [J]':>9}"]
         for k, name in enumerate(self.actuators):
-            lines.append(f"{name:>12} {self.peak_force[k]:10.4g} {self.limit_use[k]:8.0%} "
-                         f"{self.rms_force[k]:10.4g} {self.peak_speed[k]:10.4g} "
+            force, speed = self._units(k)
+            use = self.limit_use[k]
+            of_limit = "no limit" if not np.isfinite(use) else \
+                f"{use:.0%}" + (" OVER" if use > 1 else "")
+            lines.append(f"{name:>12} {self.peak_force[k]:9.4g} {force:<4} {of_limit:>13} "
+                         f"{self.rms_force[k]:9.4g} {force:<4} "
+                         f"{self.peak_speed[k]:9.4g} {speed:<6} "
                          f"{self.positive_work[k]:10.4g} {self.net_work[k]:9.4g}")
         for name, c in self.cylinders.items():
             lines.append(f"{name:>12}: bore {1e3 * c.cylinder.bore:.4g} mm, rod "
@@ -173,6 +190,33 @@ class Sizing:
             lines.append(f"  the gait's velocity jumps ask for impulses up to {worst:.3g} N·s "
                          "(not sized)")
         return "\n".join(lines)
+
+    def save_csv(self, path: str | Path) -> Path:
+        """One row per actuator: peak, RMS, speed, work and limit use, with units."""
+        path = Path(path)
+        with path.open("w", newline="") as f:
+            out = csv.writer(f)
+            out.writerow(["actuator", "force_unit", "peak_force", "limit_use", "rms_force",
+                          "speed_unit", "peak_speed", "positive_work_J", "net_work_J"])
+            for k, name in enumerate(self.actuators):
+                force, speed = self._units(k)
+                out.writerow([name, force, f"{self.peak_force[k]:.12g}",
+                              f"{self.limit_use[k]:.12g}", f"{self.rms_force[k]:.12g}", speed,
+                              f"{self.peak_speed[k]:.12g}", f"{self.positive_work[k]:.12g}",
+                              f"{self.net_work[k]:.12g}"])
+        return path
+
+
+def actuator_units(mech: Mechanism, actuators: tuple[str, ...]) -> tuple[tuple[str, str], ...]:
+    """``(force unit, speed unit)`` per actuator: N and m/s if prismatic, else N·m and rad/s."""
+    out = []
+    for name in actuators:
+        joint = mech.model.joints[mech.model.getJointId(mech.actuator_joints[
+            mech.actuator_index(name)])]
+        linear = "Prismatic" in joint.shortname() or joint.shortname() in (
+            "JointModelPX", "JointModelPY", "JointModelPZ")
+        out.append(("N", "m/s") if linear else ("N·m", "rad/s"))
+    return tuple(out)
 
 
 #: The gears searched: no-load speeds from the gait's peak speed to this many times it.
@@ -263,4 +307,5 @@ def size_actuators(mech: Mechanism, result: GaitResult) -> Sizing:
         pump_mean_flow=float(integral(total) / period) if cylinders else 0.0,
         supply_pressure=supply,
         supply_energy=float(supply * integral(total)),
+        units=actuator_units(mech, tuple(result.actuators)),
     )

@@ -12,16 +12,15 @@ sweep keeps what it computed.
 
 from __future__ import annotations
 
-import multiprocessing
-import os
 import pickle
 from collections.abc import Callable, Sequence
-from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
+from concurrent.futures import Executor, Future, as_completed
 from pathlib import Path
 from typing import Any, TypeVar
 
 from tqdm.auto import tqdm
 
+from pinleg._parallel import cores, process_pool
 from pinleg.exceptions import InvalidInput
 
 T = TypeVar("T")
@@ -93,17 +92,14 @@ def sweep(
         bar.update(1)
 
     try:
-        workers = min(processes or os.cpu_count() or 1, len(todo)) if todo else 1
+        workers = min(processes or cores(), len(todo)) if todo else 1
         if executor is None and workers <= 1:
             for k in todo:
                 keep(k, fn(points[k]))
         elif executor is not None:
             _run_on(executor, fn, points, todo, keep)
         else:
-            # spawn, not fork: Pinocchio's batched calls start OpenMP threads, and a forked
-            # child of a threaded process can deadlock
-            ctx = multiprocessing.get_context("spawn")
-            with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            with process_pool(workers) as pool:  # spawned, one BLAS thread each
                 _run_on(pool, fn, points, todo, keep)
     finally:
         bar.close()

@@ -27,9 +27,10 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import math
 import sys
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, NoReturn
 
 from pinleg._version import __version__
 from pinleg.exceptions import PinlegError
@@ -129,11 +130,16 @@ def _cmd_study(args: argparse.Namespace) -> int:
 
     if args.name not in STUDIES:
         raise UnknownName("study", args.name, STUDIES)
+    from pinleg.studies.cache import ResultsCache, compute
+
     study = STUDIES[args.name]
-    results = study.run(study.make_settings(args.quick))
+    entry = compute(study, args.quick, cache=ResultsCache(), refresh=args.no_cache)
+    results = entry.results
     files = study.write(results, Path(args.out))
     print(to_markdown(study.findings(results)))
     print("wrote " + ", ".join(str(f) for f in files))
+    origin = "read from the results cache" if entry.cached else "computed"
+    print(f"{args.name}: {entry.seconds:.1f} s of computation, {origin}")
     return 0
 
 
@@ -148,11 +154,7 @@ def _cmd_show(args: argparse.Namespace) -> int:
         path = view.save_html(args.html)
         print(f"wrote {path} (open it in a browser; no server needed)")
         return 0
-    import signal
-
-    # SIGTERM exits through Python, so the meshcat server (a child process, killed at exit)
-    # does not outlive the command holding its port
-    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(0))
+    _exit_on_sigterm(0)  # a viewer is stopped so; its server must not outlive the command
     print(f"viewer at {view.url}  (Ctrl-C to stop)", flush=True)
     try:
         while True:
@@ -161,15 +163,71 @@ def _cmd_show(args: argparse.Namespace) -> int:
         return 0
 
 
+def _exit_on_sigterm(code: int = 128 + 15) -> None:
+    """Make SIGTERM exit through Python.
+
+    The meshcat servers and worker processes the command started then end with it (their
+    ``atexit`` handlers and the pools' shutdown run).
+    """
+    import signal
+
+    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(code))
+
+
 def _cmd_report(args: argparse.Namespace) -> int:
     from pinleg.app.report import write_report
 
-    index = write_report(args.out, quick=args.quick)
-    print(f"wrote {index}")
+    _exit_on_sigterm()
+    studies = [n.strip() for n in args.studies.split(",")] if args.studies else None
+    write_report(args.out, quick=args.quick, studies=studies, jobs=args.jobs,
+                 cache=not args.no_cache)
     return 0
 
 
 _GAITS = ("straight", "lateral", "trot", "crawl")
+
+
+def _int_at_least(low: int):
+    """An argparse type: an integer ``>= low``."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"an integer expected, got {text!r}") from None
+        if value < low:
+            raise argparse.ArgumentTypeError(f"at least {low} expected, got {value}")
+        return value
+
+    parse.__name__ = f"integer >= {low}"
+    return parse
+
+
+_positive_int = _int_at_least(1)
+
+
+def _real(low: float = -math.inf, high: float = math.inf, *, open_low: bool = False):
+    """An argparse type: a finite number in ``[low, high]`` (``(low, high]`` with open_low)."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"a number expected, got {text!r}") from None
+        below = value <= low if open_low else value < low
+        if not math.isfinite(value) or below or value > high:
+            span = f"{'(' if open_low else '['}{low:g}, {high:g}]"
+            raise argparse.ArgumentTypeError(f"a finite number in {span} expected, got {text}")
+        return value
+
+    parse.__name__ = "number"
+    return parse
+
+
+_positive = _real(0.0, open_low=True)
+_nonnegative = _real(0.0)
+#: Samples of a gait cycle: at least three per phase (swing and stance).
+_SAMPLES = _int_at_least(6)
 
 
 def _robot_default(args: argparse.Namespace, option: str, key: str) -> float:
@@ -222,6 +280,7 @@ def _cmd_gait(args: argparse.Namespace) -> int:
     from pinleg import analysis
     from pinleg.model.loader import load
 
+    csv = _writable(args.csv, args.force) if args.csv else None
     leg = load(args.robot)
     load_n = _robot_default(args, "load", "stance_force")
     res = analysis.run_gait(leg, _leg_gait(args), (0.0, 0.0, load_n), args.samples)
@@ -235,8 +294,8 @@ def _cmd_gait(args: argparse.Namespace) -> int:
             f"  {name:>12}: peak {pk.value:10.1f} at phase {pk.phase:.3f}; work net "
             f"{work.net[k]:9.3f} J, positive {work.positive[k]:9.3f} J"
         )
-    if args.csv:
-        print(f"wrote {res.save_csv(args.csv)}")
+    if csv:
+        print(f"wrote {res.save_csv(csv)}")
     return 0
 
 
@@ -245,13 +304,36 @@ def _cmd_size(args: argparse.Namespace) -> int:
     from pinleg.analysis.sizing import size_actuators
     from pinleg.model.loader import load
 
+    csv = _writable(args.csv, args.force) if args.csv else None
     leg = load(args.robot)
     load_n = _robot_default(args, "load", "stance_force")
     res = analysis.run_gait(leg, _leg_gait(args), (0.0, 0.0, load_n), args.samples)
     print(f"{args.gait} gait on {args.robot}: step {args.step} m, lift {args.lift} m, "
           f"stance load {load_n} N, period {res.period:.3g} s")
-    print(size_actuators(leg, res).table())
+    sizing = size_actuators(leg, res)
+    print(sizing.table())
+    if csv:
+        print(f"wrote {sizing.save_csv(csv)}")
     return 0
+
+
+def _writable(path: str, force: bool) -> str:
+    """``path``, refused if it exists (without ``force``) or its folder cannot be written.
+
+    Checked before the work starts, so nothing is computed for a file that cannot be kept.
+    """
+    import os
+    from pathlib import Path
+
+    from pinleg.exceptions import InvalidInput
+
+    target = Path(path)
+    if target.exists() and not force:
+        raise InvalidInput("output", f"{target} exists (pass --force to overwrite it)")
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir() or not os.access(folder, os.W_OK):
+        raise InvalidInput("output", f"cannot write into {folder}")
+    return path
 
 
 @contextlib.contextmanager
@@ -271,10 +353,8 @@ def _cluster(address: str | None):
 
 
 def _cmd_design(args: argparse.Namespace) -> int:
-    from concurrent.futures import ProcessPoolExecutor
-    from multiprocessing import get_context
-
     from pinleg import gait
+    from pinleg._parallel import process_pool
     from pinleg.analysis.design import DesignSpace, GaitObjectives, Variable, optimise
     from pinleg.exceptions import InvalidInput
     from pinleg.model import registry
@@ -301,7 +381,7 @@ def _cmd_design(args: argparse.Namespace) -> int:
     minimise = tuple(args.minimise.split(","))
     with _cluster(args.scheduler) as executor:
         if executor is None and args.processes > 1:
-            with ProcessPoolExecutor(args.processes, mp_context=get_context("spawn")) as pool:
+            with process_pool(args.processes) as pool:
                 result = optimise(space, objectives, minimise, args.population,
                                   args.generations, args.seed, pool)
         else:
@@ -335,6 +415,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     from pinleg.exceptions import InvalidInput
     from pinleg.model.loader import load
 
+    csv = _writable(args.csv, args.force) if args.csv else None
     try:
         values = [float(v) for v in args.values.split(",")]
     except ValueError as err:
@@ -364,14 +445,14 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     for v, (peaks, eta) in zip(values, out, strict=True):
         rows.append([v, *peaks, eta])
         print(f"{v:8.4f} " + " ".join(f"{p:14.2f}" for p in peaks) + f" {eta:13.5f}")
-    if args.csv:
+    if csv:
         np.savetxt(
-            args.csv,
+            csv,
             np.array(rows),
             delimiter=",",
             header=",".join([args.param, *[f"peak {n}" for n in leg.actuators], "eta_positive"]),
         )
-        print(f"wrote {args.csv}")
+        print(f"wrote {csv}")
     return 0
 
 
@@ -381,22 +462,36 @@ def _gait_arguments(p: argparse.ArgumentParser, robot_first: bool = False) -> No
     else:
         p.add_argument("--robot", default="hybrid_quadruped_leg", help="a fixed-hip leg")
     p.add_argument("--gait", choices=_GAITS, default="straight")
-    p.add_argument("--step", type=float, default=0.2, help="step length [m]")
-    p.add_argument("--lift", type=float, default=0.06, help="swing height [m]")
+    p.add_argument("--step", type=_real(), default=0.2, help="step length [m]")
+    p.add_argument("--lift", type=_nonnegative, default=0.06, help="swing height [m]")
     p.add_argument(
-        "--height", type=float, help="stance height [m] (default: the robot's robot.toml)"
+        "--height", type=_positive, help="stance height [m] (default: the robot's robot.toml)"
     )
-    p.add_argument("--period", type=float, default=None, help="period [s]")
+    p.add_argument("--period", type=_positive, default=None, help="period [s]")
     p.add_argument(
-        "--load", type=float, help="vertical stance load [N] (default: the robot's robot.toml)"
+        "--load", type=_real(), help="vertical stance load [N] (default: the robot's robot.toml)"
     )
-    p.add_argument("--samples", type=int, default=200, help="samples per cycle")
-    p.add_argument("--csv", help="write the results as CSV")
+    p.add_argument("--samples", type=_SAMPLES, default=200,
+                   help="samples per cycle (at least 6: three per phase)")
+    p.add_argument("--csv", help="write the results as CSV (refuses to overwrite without "
+                   "--force)")
+    p.add_argument("--force", action="store_true", help="overwrite the --csv file")
+
+
+class _UsageError(Exception):
+    """A command line argparse refused (printed as one line by :func:`main`)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse whose errors reach :func:`main` (one line, status 2) instead of exiting."""
+
+    def error(self, message: str) -> NoReturn:
+        raise _UsageError(f"{self.prog}: {message}")
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``pinleg``."""
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="pinleg",
         description="Kinematics and dynamics of legged robots with closed-chain legs.",
         epilog=__doc__.split("Examples::", 1)[1] if __doc__ else None,
@@ -417,11 +512,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("name", help=f"the study ({listed})")
     p.add_argument("--out", default="out/study", help="output folder (default: out/study)")
     p.add_argument("--quick", action="store_true", help="coarse grids (seconds, for a check)")
+    p.add_argument("--no-cache", action="store_true",
+                   help="recompute even if the results cache holds this study's results")
     p.set_defaults(func=_cmd_study)
 
     p = sub.add_parser("report", help="run every study; write DIR/index.html (the main job)")
     p.add_argument("--out", default="report", help="output folder (default: report)")
     p.add_argument("--quick", action="store_true", help="coarse study grids")
+    p.add_argument("--studies", help="comma-separated studies (default: all)")
+    p.add_argument("--jobs", type=_positive_int, default=None,
+                   help="studies run at once in worker processes (default: the cores)")
+    p.add_argument("--no-cache", action="store_true",
+                   help="recompute every study instead of reading the results cache "
+                        "($PINLEG_CACHE_DIR, default ~/.cache/pinleg)")
     p.set_defaults(func=_cmd_report)
 
     p = sub.add_parser("gait", help="one gait cycle on a leg: peaks and work per actuator")
@@ -440,13 +543,14 @@ def build_parser() -> argparse.ArgumentParser:
                    help="objectives: peak_force, peak_force_use, positive_work (comma-separated;"
                    " two or more: the Pareto front)")
     p.add_argument("--gaits", default="straight,lateral", help="straight and/or lateral")
-    p.add_argument("--step", type=float, default=0.1, help="step length [m]")
-    p.add_argument("--lift", type=float, default=0.06, help="swing height [m]")
-    p.add_argument("--samples", type=int, default=60, help="samples per gait cycle")
-    p.add_argument("--population", type=int, default=16)
-    p.add_argument("--generations", type=int, default=10)
-    p.add_argument("--seed", type=int, default=0, help="random seed (reproduces the search)")
-    p.add_argument("--processes", type=int, default=2, help="local worker processes")
+    p.add_argument("--step", type=_real(), default=0.1, help="step length [m]")
+    p.add_argument("--lift", type=_nonnegative, default=0.06, help="swing height [m]")
+    p.add_argument("--samples", type=_SAMPLES, default=60, help="samples per gait cycle")
+    p.add_argument("--population", type=_int_at_least(4), default=16)
+    p.add_argument("--generations", type=_positive_int, default=10)
+    p.add_argument("--seed", type=_int_at_least(0), default=0,
+                   help="random seed (reproduces the search)")
+    p.add_argument("--processes", type=_positive_int, default=2, help="local worker processes")
     p.add_argument("--scheduler", help="a Dask scheduler address (tcp://host:8786) to run on")
     p.add_argument("--out", help="folder for designs.csv and the best designs' URDF files")
     p.add_argument("--force", action="store_true", help="overwrite the folder's files")
@@ -460,7 +564,7 @@ def build_parser() -> argparse.ArgumentParser:
         default="0.1,0.15,0.2,0.25",
         help="comma-separated values [m, or s for the period]",
     )
-    p.add_argument("--mass", type=float, default=220.0, help="robot mass for eta [kg]")
+    p.add_argument("--mass", type=_positive, default=220.0, help="robot mass for eta [kg]")
     p.add_argument("--checkpoint", help="a file keeping each result: run again to resume")
     p.add_argument("--scheduler", help="a Dask scheduler address (tcp://host:8786) to run on")
     p.set_defaults(func=_cmd_sweep)
@@ -475,7 +579,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("robot", help="bundled robot name or a file")
     p.add_argument("-o", "--output", required=True, help="the file to write")
     p.add_argument("--force", action="store_true", help="overwrite an existing file")
-    p.add_argument("--timestep", type=float, default=5e-4,
+    p.add_argument("--timestep", type=_positive, default=5e-4,
                    help="MJCF: MuJoCo's step [s]; the loops' time constant is two (5e-4)")
     p.add_argument("--rods", choices=("bodies", "tendons"), default="bodies",
                    help="MJCF: write light rods that close loops as tendons (stiff in MuJoCo)")
@@ -487,8 +591,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--foot", help="the foot (default: the robot's only one)")
     p.add_argument("--actuators", help="the foot's actuators to sweep, comma-separated "
                    "(default: all of them; two or three)")
-    p.add_argument("--grid", type=int, default=25, help="samples per actuator (default 25)")
-    p.add_argument("--spread", type=float, default=1.0,
+    p.add_argument("--grid", type=_int_at_least(2), default=25,
+                   help="samples per actuator (default 25)")
+    p.add_argument("--spread", type=_real(0.0, 1.0, open_low=True), default=1.0,
                    help="fraction of each stroke swept (default 1)")
     p.add_argument("--out", help="output folder (default: map_ROBOT)")
     p.add_argument("--force", action="store_true", help="overwrite the folder's map files")
@@ -521,7 +626,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     written) print one line ``pinleg: error: ...`` and return 2.
     """
     parser = build_parser()
-    args = parser.parse_args(_join_values(sys.argv[1:] if argv is None else argv))
+    try:
+        args = parser.parse_args(_join_values(sys.argv[1:] if argv is None else argv))
+    except _UsageError as err:
+        print(f"pinleg: error: {err} (see {str(err).split(':')[0]} --help)", file=sys.stderr)
+        return 2
     try:
         return int(args.func(args))
     except PinlegError as err:

@@ -355,8 +355,39 @@ def forward_solver(mech: Mechanism, contacts: Sequence[Contact] = ()) -> Forward
     Raises:
         UnknownName: A contact is not one of the mechanism's feet.
     """
-    key = tuple(contacts) if contacts else ()
+    key = as_contacts(contacts)
     return derived(mech, ("forward solver", key), lambda: ForwardSolver(mech, key))
+
+
+_CONTACT_TYPES = (str, RollingContact, SlidingFoot, HeldActuators, HeldJoints)
+
+
+def as_contacts(contacts: object) -> tuple[Contact, ...]:
+    """``contacts`` as a tuple of contacts, refusing what is not a sequence of contacts.
+
+    A dict of foot forces (what inverse dynamics takes after the state) would otherwise be
+    read as the feet it names held on the ground, and a foot name as its letters.
+
+    Raises:
+        InvalidInput: A mapping, an array, a string, or an element that is not a contact.
+    """
+    if contacts is None:
+        return ()
+    if isinstance(contacts, Mapping | np.ndarray | str | bytes) or not isinstance(
+            contacts, Sequence | tuple | list | set | frozenset):
+        got = (f"a dict with keys {list(contacts)}" if isinstance(contacts, Mapping) else
+               f"{type(contacts).__name__} {contacts!r}"[:120])
+        hint = (" (foot forces go in foot_forces_world=, by keyword)"
+                if isinstance(contacts, Mapping) else "")
+        raise InvalidInput("contacts", "a sequence of contacts: foot names, RollingContact, "
+                                       f"SlidingFoot, HeldActuators, HeldJoints; got {got}{hint}")
+    out = tuple(contacts)
+    for c in out:
+        if not isinstance(c, _CONTACT_TYPES):
+            raise InvalidInput("contacts", f"{c!r} is not a contact (a foot name, "
+                                           "RollingContact, SlidingFoot, HeldActuators or "
+                                           "HeldJoints)")
+    return out
 
 
 def forward_dynamics(

@@ -421,11 +421,12 @@ def _check_inertias(model: pin.Model, source: str, implausible: str = "raise") -
     Raises:
         DescriptionError: Names the joint, its links and what is wrong.
     """
-    for j in range(1, model.njoints):
+    for j in range(model.njoints):  # 0: the links fixed to the world (a fixed base's root)
         body = model.inertias[j]
         mass = float(body.mass)
         links = ", ".join(_links_of(model, j)) or "none"
-        where = f"the body moved by joint {model.names[j]!r} (links: {links})"
+        where = (f"the body moved by joint {model.names[j]!r} (links: {links})" if j else
+                 f"the links fixed to the world ({links})")
         if not np.isfinite(mass) or mass < 0:
             raise DescriptionError(source, f"{where} has mass {mass} kg; a mass must be >= 0")
         inertia = np.asarray(body.inertia, dtype=float)
@@ -448,6 +449,48 @@ def _check_inertias(model: pin.Model, source: str, implausible: str = "raise") -
             if implausible != "warn":
                 raise DescriptionError(source, message)
             warnings.warn(f"{source}: {message}; kept as the file gives it", stacklevel=3)
+
+
+#: Which frame keeps a name that several frames share (a body and its joint in a MuJoCo
+#: file, say): bodies first, then sites and other operational frames, fixed joints, joints.
+_NAME_PRIORITY = (pin.FrameType.BODY, pin.FrameType.OP_FRAME, pin.FrameType.SENSOR,
+                  pin.FrameType.FIXED_JOINT, pin.FrameType.JOINT)
+#: The suffix the other frames of a shared name get, by frame type.
+_NAME_SUFFIX = {pin.FrameType.OP_FRAME: "site", pin.FrameType.SENSOR: "sensor",
+                pin.FrameType.FIXED_JOINT: "fixed_joint", pin.FrameType.JOINT: "joint"}
+
+
+def resolve_frame_names(model: pin.Model) -> dict[str, str]:
+    """Give every frame its own name, in place; the renamed frames ``{new: old}``.
+
+    MuJoCo names bodies, joints and sites separately, so ``<body name="left-foot">`` with
+    ``<joint name="left-foot">`` is a valid file, and Pinocchio then has two frames called
+    ``left-foot`` (``getFrameId`` and ``buildReducedModel`` refuse the name). The rule: of the
+    frames sharing a name, a body keeps it (else a site, a fixed joint, a joint, in that
+    order); each other one is renamed ``NAME__joint`` (``__site``, ``__fixed_joint``,
+    ``__sensor``). Joint names (``model.names``) are not frames and are unchanged, so
+    ``actuators=["left-foot"]`` still names the joint.
+    """
+    by_name: dict[str, list[int]] = {}
+    for k, f in enumerate(model.frames):
+        by_name.setdefault(f.name, []).append(k)
+    taken = set(by_name)
+    renamed = {}
+    for name, ids in by_name.items():
+        if len(ids) < 2:
+            continue
+        ranked = sorted(ids, key=lambda k: _NAME_PRIORITY.index(model.frames[k].type)
+                        if model.frames[k].type in _NAME_PRIORITY else len(_NAME_PRIORITY))
+        for k in ranked[1:]:
+            frame = model.frames[k]
+            new = f"{name}__{_NAME_SUFFIX.get(frame.type, 'frame')}"
+            n = 2
+            while new in taken:
+                new, n = f"{name}__{_NAME_SUFFIX.get(frame.type, 'frame')}{n}", n + 1
+            frame.name = new
+            taken.add(new)
+            renamed[new] = name
+    return renamed
 
 
 def _spinning_rods(model: pin.Model, closures: Sequence[_closures.LoopClosure]) -> str:
@@ -571,6 +614,7 @@ def build_mechanism(
         if act not in actuators:
             raise UnknownName("actuator", act, list(actuators), f"drives of {source}")
     _check_depth_first(model, source)
+    resolve_frame_names(model)
     _check_inertias(model, source, implausible_inertia)
     elements = PassiveElements.of(model, dict(passive or {}), source)
     model.armature = elements.armature.copy()

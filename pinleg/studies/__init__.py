@@ -4,8 +4,12 @@
 (``pinleg study``) and the report run them through that protocol only.
 """
 
+from typing import Any
+
+from pinleg.exceptions import UnknownName
 from pinleg.studies import design000, seed000, seed001, seed002, seed003, seed004
 from pinleg.studies.base import Animation, Study
+from pinleg.studies.cache import ResultsCache, compute
 from pinleg.studies.findings import Finding
 
 #: Every study by name, in seed order.
@@ -14,4 +18,26 @@ STUDIES: dict[str, Study] = {
                     seed004.STUDY, design000.STUDY)
 }
 
-__all__ = ["STUDIES", "Animation", "Finding", "Study"]
+
+def results(name: str, quick: bool = False, *, cache: bool = True,
+            processes: int | None = None) -> Any:
+    """A registered study's results, from the results cache when it holds them.
+
+    ``pinleg.studies.results("seed000", quick=True)`` is what ``pinleg study seed000
+    --quick`` computes; a second call (in any process) reads it back.
+
+    Args:
+        name: The study (a key of :data:`pinleg.studies.STUDIES`).
+        quick: Its coarse settings.
+        cache: Read and keep results in the cache (False: compute, keep nothing).
+        processes: Worker processes the study may start (None: its own choice).
+
+    Raises:
+        UnknownName: No such study.
+    """
+    if name not in STUDIES:
+        raise UnknownName("study", name, STUDIES)
+    return compute(STUDIES[name], quick, processes, ResultsCache() if cache else None).results
+
+
+__all__ = ["STUDIES", "Animation", "Finding", "ResultsCache", "Study", "results"]

@@ -16,14 +16,14 @@ its ``params.xacro`` values as design variables (:mod:`pinleg.analysis.design`):
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
+import contextlib
 from dataclasses import dataclass, field
-from multiprocessing import get_context
 from pathlib import Path
 
 import numpy as np
 
 from pinleg import analysis, gait
+from pinleg._parallel import process_pool
 from pinleg.analysis.design import (
     DesignResult,
     DesignSpace,
@@ -174,7 +174,8 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Desig
     space = DesignSpace(ROBOT, (Variable("hq_a", *s.lever), Variable("hq_MP", *s.pin),
                                 Variable("hq_R_dy", *s.barrel)))
     objectives = GaitObjectives((straight, lateral), force, s.samples)
-    with ProcessPoolExecutor(processes or 2, mp_context=get_context("spawn")) as pool:
+    workers = processes or 2
+    with process_pool(workers) if workers > 1 else contextlib.nullcontext() as pool:
         front = optimise(space, objectives, ("peak_force", "supply_energy"), s.population,
                          s.generations, s.seed, pool)
     out = Design000Results(s, actuators, pins, barrels, peaks,

@@ -70,6 +70,7 @@ class Viewer:
         self, mech: Mechanism, visualizer: meshcat.Visualizer | None = None, prefix: str = "robot"
     ):
         self.mech = mech
+        self._owns_server = visualizer is None
         if visualizer is None:
             # meshcat prints its URL on start; a static export needs none, and the live
             # viewer's URL is :attr:`url` (``pinleg show`` prints it)
@@ -315,6 +316,25 @@ class Viewer:
         if paths:
             self.foot_paths(qs)
         self.vis.set_animation(anim, play=True, repetitions=1000)
+
+    def close(self) -> None:
+        """End the meshcat server this viewer started (a given ``visualizer`` is left alone).
+
+        A static page saved before stays valid; the live view's URL stops answering.
+        """
+        if not self._owns_server:
+            return
+        proc = getattr(getattr(self.vis, "window", None), "server_proc", None)
+        if proc is not None and proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        self._owns_server = False
+
+    def __enter__(self) -> Viewer:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
     def static_html(self) -> str:
         """A self-contained HTML page of the current scene and animation (no server)."""

@@ -17,10 +17,13 @@ constraint) and ``armature``; and for the limits, which Pinocchio 4.1 shifts by 
 
 from __future__ import annotations
 
+import contextlib
+import copy
 import dataclasses
+import tempfile
 import warnings
 import xml.etree.ElementTree as ET
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -162,6 +165,59 @@ def _refuse_what_is_not_read(root: ET.Element, source: str, own_actuators: bool)
                                        "joints with actuators=[...]")
 
 
+#: The body pinleg puts around several top-level bodies (see :func:`_one_tree`).
+WORLD_BODY = "__pinleg_world__"
+
+
+def _gravity(root: ET.Element, source: str) -> np.ndarray:
+    """``<option gravity>`` [m/s²] (MuJoCo's default ``0 0 -9.81``)."""
+    option = root.find("option")
+    text = None if option is None else option.get("gravity")
+    value = np.array([0.0, 0.0, -9.81]) if text is None else \
+        _numbers(text, 0.0, source, "<option gravity>")
+    if value.shape != (3,) or not np.all(np.isfinite(value)):
+        raise DescriptionError(source, f"<option gravity>: three numbers expected, got {text!r}")
+    return value
+
+
+@contextlib.contextmanager
+def _one_tree(root: ET.Element, path: Path) -> Iterator[Path]:
+    """The file as Pinocchio can read it whole: one top-level body.
+
+    Pinocchio 4.1's MJCF reader keeps only the first body under ``<worldbody>`` (a second
+    tree's mass and joints were silently lost). With several, the bodies go into one body
+    without a joint (:data:`WORLD_BODY`, fixed to the world where MuJoCo fixes them) in a
+    temporary copy whose relative asset and include paths point at the original's folder;
+    the user's file is not touched. With one, the file itself.
+    """
+    world = root.find("worldbody")
+    tops = [] if world is None else world.findall("body")
+    if len(tops) < 2:
+        yield path
+        return
+    wrapped = copy.deepcopy(root)
+    world = wrapped.find("worldbody")
+    assert world is not None
+    holder = ET.Element("body", {"name": WORLD_BODY})
+    for body in world.findall("body"):
+        world.remove(body)
+        holder.append(body)
+    world.append(holder)
+    folder = path.resolve().parent
+    compiler = wrapped.find("compiler")
+    if compiler is None:
+        compiler = ET.Element("compiler")
+        wrapped.insert(0, compiler)
+    for key in ("meshdir", "texturedir", "assetdir"):
+        compiler.set(key, str(folder / compiler.get(key, compiler.get("assetdir", "."))))
+    for include in wrapped.iter("include"):
+        include.set("file", str(folder / include.get("file", "")))
+    with tempfile.TemporaryDirectory(prefix="pinleg-mjcf-") as tmp:
+        copy_path = Path(tmp) / path.name
+        ET.ElementTree(wrapped).write(copy_path)
+        yield copy_path
+
+
 def load_mjcf(
     path: str | Path,
     actuators: Sequence[str] | None = None,
@@ -191,17 +247,27 @@ def load_mjcf(
     except ET.ParseError as err:
         raise DescriptionError(str(path), f"malformed XML: {err}") from err
     _refuse_what_is_not_read(root, str(path), actuators is None)
-    try:
-        model, constraints, frame_anchors = pin.buildModelAndConstraintsFromMJCF(str(path))
-    except Exception as err:  # Pinocchio raises ValueError/RuntimeError
-        raise DescriptionError(str(path), f"Pinocchio could not read the MJCF: {err}") from err
+    with _one_tree(root, path) as readable:
+        try:
+            model, constraints, frame_anchors = pin.buildModelAndConstraintsFromMJCF(
+                str(readable))
+        except Exception as err:  # Pinocchio raises ValueError/RuntimeError
+            raise DescriptionError(str(path), f"Pinocchio could not read the MJCF: {err}") \
+                from err
+    model.gravity.linear = _gravity(root, str(path))
 
     closures = []
     for kind, found in (("spherical", constraints), ("fixed", frame_anchors)):
+        tag = "connect" if kind == "spherical" else "weld"
+        # Pinocchio keeps the file's order but not the names: the file's names, where given
+        named = [el.get("name") for eq in root.iter("equality") for el in eq
+                 if el.tag == tag and el.get("active", "true") != "false"]
+        if len(named) != len(found):
+            named = [None] * len(found)
         for k, c in enumerate(found):  # <connect>: a point; <weld>: the frames welded
             closures.append(
                 LoopClosure(
-                    name=c.name or f"{'connect' if kind == 'spherical' else 'weld'}{k}",
+                    name=c.name or named[k] or f"{tag}{k}",
                     kind=kind,
                     link1=model.names[c.joint1_id],
                     link2=model.names[c.joint2_id],

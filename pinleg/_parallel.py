@@ -1,0 +1,55 @@
+"""Worker processes that share the machine's cores instead of multiplying their threads.
+
+Every process pool pinleg starts (sweeps, design searches, the report's studies) comes from
+:func:`process_pool`. Its workers are spawned (not forked: Pinocchio's batched calls start
+OpenMP threads, and a forked child of a threaded process can deadlock) and each runs
+:func:`limit_threads` first, so BLAS and OpenMP use one thread per worker: ``n`` workers on
+``n`` cores, not ``n`` workers times ``n`` BLAS threads. Oversubscribed, a 7 x 7 solve took
+3-7 ms instead of 16 µs, and a loaded machine doubled the CPU time of the whole report.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import signal
+import sys
+from concurrent.futures import ProcessPoolExecutor
+
+#: Environment variables the usual BLAS and OpenMP runtimes read for their thread count.
+THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
+                    "BLIS_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
+
+
+def _exit_on_sigterm(signum: int, frame: object) -> None:
+    # through Python's exit, so atexit handlers (meshcat's server processes) run
+    sys.exit(128 + signum)
+
+
+def limit_threads() -> None:
+    """Pin this process's BLAS and OpenMP pools to one thread (a worker's initializer).
+
+    Also makes SIGTERM exit through Python, so the worker's own children (a meshcat server)
+    are ended by their ``atexit`` handlers.
+    """
+    for var in THREAD_VARIABLES:
+        os.environ[var] = "1"  # runtimes loaded later, and this worker's own children
+    from threadpoolctl import threadpool_limits
+
+    threadpool_limits(1)  # runtimes already loaded (numpy's BLAS)
+    signal.signal(signal.SIGTERM, _exit_on_sigterm)
+
+
+def process_pool(workers: int) -> ProcessPoolExecutor:
+    """``workers`` spawned worker processes, one BLAS/OpenMP thread each."""
+    return ProcessPoolExecutor(max_workers=max(1, workers),
+                               mp_context=multiprocessing.get_context("spawn"),
+                               initializer=limit_threads)
+
+
+def cores() -> int:
+    """The cores this process may run on (its affinity mask where the OS has one)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - macOS, Windows
+        return max(1, os.cpu_count() or 1)

@@ -1,0 +1,153 @@
+"""The report's runner: the results cache, per-study progress, worker processes, signals."""
+
+from __future__ import annotations
+
+import os
+import pickle
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import psutil
+import pytest
+
+from pinleg.app import report
+from pinleg.exceptions import InvalidInput, UnknownName
+from pinleg.studies import STUDIES, Finding, ResultsCache, Study
+from pinleg.studies.base import describe
+from pinleg.studies.cache import compute, source_hash
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@dataclass(frozen=True)
+class _Settings:
+    n: int = 3
+
+    @classmethod
+    def quick(cls) -> _Settings:
+        return cls(n=2)
+
+
+calls: list[int] = []
+
+
+def _run(settings: _Settings, processes: int | None = None) -> dict:
+    calls.append(settings.n)
+    return {"value": settings.n}
+
+
+def _toy() -> Study:
+    return Study("toy", "999", "ostrich_leg", *describe("A toy study.\n\nIt checks the cache."),
+                 settings=_Settings, run=_run,
+                 write=lambda r, out: (out.mkdir(parents=True, exist_ok=True), [])[1],
+                 findings=lambda r: [Finding("c", f"v {r['value']}", "agree", "computed"),
+                                     Finding("d", "x", "disagree", "computed")])
+
+
+def test_a_study_is_computed_once_then_read_back(tmp_path):
+    cache, toy = ResultsCache(tmp_path), _toy()
+    calls.clear()
+    first = compute(toy, True, cache=cache)
+    again = compute(toy, True, cache=cache)
+    assert (first.cached, again.cached) == (False, True) and calls == [2]
+    assert again.results == first.results and again.seconds == pytest.approx(first.seconds)
+    full = compute(toy, False, cache=cache)  # other settings: another key
+    assert not full.cached and calls == [2, 3]
+    fresh = compute(toy, True, cache=cache, refresh=True)
+    assert not fresh.cached and calls == [2, 3, 2]
+    # one entry per study and mode; the last run's time is kept for the estimates
+    assert len(list((tmp_path / "studies").glob("toy-quick-*.pkl"))) == 1
+    assert cache.last_time(toy, True) == pytest.approx(fresh.seconds, abs=1e-3)
+
+
+def test_a_damaged_entry_is_recomputed(tmp_path):
+    cache, toy = ResultsCache(tmp_path), _toy()
+    compute(toy, True, cache=cache)
+    (entry,) = (tmp_path / "studies").glob("toy-quick-*.pkl")
+    entry.write_bytes(b"not a pickle")
+    calls.clear()
+    assert not compute(toy, True, cache=cache).cached and calls == [2]
+    with entry.open("rb") as f:
+        assert pickle.load(f)[1] == {"value": 2}
+
+
+def test_the_key_follows_settings_version_and_source(tmp_path, monkeypatch):
+    cache, toy = ResultsCache(tmp_path), _toy()
+    key = cache.key(toy, _Settings())
+    assert key == cache.key(toy, _Settings()) != cache.key(toy, _Settings(n=4))
+    assert len(source_hash()) == 64
+    monkeypatch.setattr("pinleg.studies.cache.source_hash", lambda: "edited")
+    assert cache.key(toy, _Settings()) != key
+
+
+def test_the_report_says_per_study_what_it_runs_and_sums_it_up(tmp_path, monkeypatch):
+    monkeypatch.setitem(STUDIES, "toy", _toy())
+    lines: list[str] = []
+    out = tmp_path / "r"
+    report.write_report(out, quick=True, studies=["toy"], jobs=1, cache_dir=tmp_path / "c",
+                        progress=lines.append)
+    assert lines[1] == "  toy started" and lines[2].startswith("  toy done in ")
+    assert "(computed): 1 agree, 1 disagree" in lines[2]
+    page = (out / "index.html").read_text()
+    assert "<h2>Summary</h2>" in page and "<a href='#toy'>toy</a>" in page and "computed" in page
+    lines.clear()
+    report.write_report(out, quick=True, studies=["toy"], jobs=1, cache_dir=tmp_path / "c",
+                        progress=lines.append)
+    assert lines[1].startswith("  toy started (last run ") and "(read from the cache)" in lines[2]
+    assert "read from the results cache" in (out / "index.html").read_text()
+    with pytest.raises(UnknownName):
+        report.write_report(out, studies=["nope"])
+    with pytest.raises(InvalidInput):
+        report.write_report(out, studies=["toy"], jobs=0)
+
+
+def _report_command(out: Path, cache: Path, *extra: str) -> list[str]:
+    return [sys.executable, "-m", "pinleg.app.cli", "report", "--quick", "--out", str(out),
+            "--studies", "seed001,seed000", *extra]
+
+
+def test_two_workers_run_the_studies_and_a_rerun_reads_the_cache(tmp_path):
+    env = {**os.environ, "PINLEG_CACHE_DIR": str(tmp_path / "cache")}
+    out = tmp_path / "r"
+    first = subprocess.run(_report_command(out, tmp_path, "--jobs", "2"), env=env, cwd=ROOT,
+                           capture_output=True, text=True, timeout=600)
+    assert first.returncode == 0, first.stderr
+    assert "on 2 worker processes" in first.stdout
+    for name in ("seed000", "seed001"):
+        assert f"  {name} started" in first.stdout and f"  {name} done in " in first.stdout
+    again = subprocess.run(_report_command(out, tmp_path, "--jobs", "2"), env=env, cwd=ROOT,
+                           capture_output=True, text=True, timeout=600)
+    assert again.returncode == 0 and again.stdout.count("(read from the cache)") == 2
+    assert "started (last run " in again.stdout
+    fresh = subprocess.run(_report_command(out, tmp_path, "--jobs", "1", "--no-cache"), env=env,
+                           cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert fresh.returncode == 0 and fresh.stdout.count("(computed)") == 2
+
+
+def test_sigterm_leaves_no_process_behind(tmp_path):
+    """Workers and the meshcat servers they start end with the report (issue: one server
+    per finished study was left running)."""
+    env = {**os.environ, "PINLEG_CACHE_DIR": str(tmp_path / "cache")}
+    proc = subprocess.Popen(_report_command(tmp_path / "r", tmp_path, "--jobs", "2",
+                                            "--no-cache"),
+                            env=env, cwd=ROOT, stdout=subprocess.PIPE, text=True)
+    assert proc.stdout is not None
+    seen: set[int] = set()
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:  # until a study has finished (a viewer was made)
+        line = proc.stdout.readline()
+        seen |= {c.pid for c in psutil.Process(proc.pid).children(recursive=True)}
+        if " done in " in line or not line:
+            break
+    seen |= {c.pid for c in psutil.Process(proc.pid).children(recursive=True)}
+    assert seen, "the report started no worker"
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=60)
+    time.sleep(1.0)
+    alive = [p for p in seen if psutil.pid_exists(p) and
+             psutil.Process(p).status() != psutil.STATUS_ZOMBIE]
+    assert alive == []

@@ -1,0 +1,158 @@
+"""Robot files as their own tools mean them: MJCF options and trees, shared names, masses."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import mech
+
+import pinleg
+from pinleg import dynamics as dyn
+from pinleg.exceptions import DescriptionError, InvalidInput
+
+mujoco = pytest.importorskip("mujoco")
+
+_PENDULUM = """<mujoco model="pend">
+  <compiler angle="degree"/>
+  {option}
+  <worldbody>
+    <body name="a" pos="0 0 1">
+      <joint name="ja" type="hinge" axis="0 1 0" stiffness="2" springref="30" damping="0.1"/>
+      <inertial pos="0.1 0 -0.5" mass="1" diaginertia="0.01 0.01 0.01"/>
+    </body>
+  </worldbody>
+</mujoco>"""
+
+
+@pytest.mark.parametrize("option", ['<option gravity="0 0 0"/>', '<option gravity="0 0 -3"/>',
+                                    "", '<option timestep="0.001"/>'])
+def test_mjcf_gravity_is_the_files(tmp_path, option):
+    """``<option gravity>`` (MuJoCo's default 0 0 -9.81): the pendulum accelerates as MuJoCo
+    computes it (zero gravity: +5.96 rad/s² where MuJoCo gives -12.42, before the fix)."""
+    path = tmp_path / "pend.xml"
+    path.write_text(_PENDULUM.format(option=option))
+    m = pinleg.load(path)
+    mm = mujoco.MjModel.from_xml_path(str(path))
+    np.testing.assert_allclose(m.model.gravity.linear, mm.opt.gravity, atol=0)
+    d = mujoco.MjData(mm)
+    for q, v in ((0.0, 0.0), (0.7, -1.3)):
+        d.qpos[:], d.qvel[:] = q, v
+        mujoco.mj_forward(mm, d)
+        a = dyn.forward_dynamics(m, np.array([q]), np.array([v]), np.zeros(0)).a
+        np.testing.assert_allclose(a, d.qacc, rtol=1e-9, atol=1e-12)
+
+
+def test_mjcf_gravity_that_is_not_three_numbers_is_refused(tmp_path):
+    path = tmp_path / "pend.xml"
+    path.write_text(_PENDULUM.format(option='<option gravity="0 -9.81"/>'))
+    with pytest.raises(DescriptionError, match="gravity.*pend.xml|pend.xml.*gravity"):
+        pinleg.load(path)
+
+
+_TWO_TREES = """<mujoco model="two">
+  <worldbody>
+    <body name="a" pos="0 0 1">
+      <joint name="ja" type="hinge" axis="0 1 0"/>
+      <inertial pos="0 0 -0.5" mass="1" diaginertia="0.01 0.01 0.01"/>
+      <site name="sa" pos="0 0 -1"/>
+    </body>
+    <body name="b" pos="1 0 1">
+      <joint name="jb" type="hinge" axis="0 1 0"/>
+      <inertial pos="0 0 -0.5" mass="1" diaginertia="0.01 0.01 0.01"/>
+      <body name="c" pos="0 0 -1">
+        <joint name="jc" type="hinge" axis="0 1 0"/>
+        <inertial pos="0 0 -0.5" mass="1" diaginertia="0.01 0.01 0.01"/>
+      </body>
+    </body>
+  </worldbody>
+  {equality}
+</mujoco>"""
+
+
+def test_every_top_level_body_of_an_mjcf_is_read(tmp_path):
+    """Pinocchio keeps the first body tree only (nq 1 and 1 kg instead of 3 and 3 kg)."""
+    path = tmp_path / "two.xml"
+    path.write_text(_TWO_TREES.format(equality=""))
+    before = path.read_text()
+    m = pinleg.load(path)
+    assert (m.nq, pin.computeTotalMass(m.model)) == (3, pytest.approx(3.0))
+    assert path.read_text() == before  # the user's file is untouched
+    mm = mujoco.MjModel.from_xml_path(str(path))
+    d = mujoco.MjData(mm)
+    q = np.array([0.3, -0.4, 0.9])
+    d.qpos[:] = q
+    mujoco.mj_forward(mm, d)
+    full = np.zeros((mm.nv, mm.nv))
+    mujoco.mj_fullM(mm, d, full)
+    np.testing.assert_allclose(pin.crba(m.model, m.model.createData(), q), full, atol=1e-12)
+
+
+def test_a_connect_to_a_second_top_level_body_closes_a_loop(tmp_path):
+    """Before: "Model does not have any body named c", though it is in the file."""
+    path = tmp_path / "loop.xml"
+    path.write_text(_TWO_TREES.format(
+        equality='<equality><connect name="tie" body1="a" body2="c" anchor="0 0 -1"/>'
+                 '</equality>'))
+    m = pinleg.load(path, actuators=["ja"], choose_free=True)
+    assert [c.name for c in m.closures] == ["tie"] and m.nv == 3
+
+
+_SHARED_NAMES = """<mujoco model="shared">
+  <worldbody>
+    <body name="thigh" pos="0 0 1">
+      <joint name="thigh" type="hinge" axis="0 1 0"/>
+      <inertial pos="0 0 -0.25" mass="1" diaginertia="0.01 0.01 0.01"/>
+      <body name="left-foot" pos="0 0 -0.5">
+        <joint name="left-foot" type="hinge" axis="0 1 0"/>
+        <inertial pos="0 0 -0.1" mass="0.5" diaginertia="0.001 0.001 0.001"/>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>"""
+
+
+def test_a_body_and_a_joint_may_share_a_name(tmp_path):
+    """MuJoCo names bodies and joints apart (Menagerie's Cassie: 'left-foot' is both); the
+    body keeps the frame name, the joint's frame is NAME__joint, the joint keeps its name."""
+    path = tmp_path / "shared.xml"
+    path.write_text(_SHARED_NAMES)
+    m = pinleg.load(path, actuators=["thigh", "left-foot"])
+    assert m.feet == ("left-foot",)
+    fid = m.model.getFrameId("left-foot")
+    assert m.model.frames[fid].type == pin.FrameType.BODY
+    assert m.model.existFrame("left-foot__joint") and m.model.existFrame("thigh__joint")
+    assert m.actuators == ("thigh", "left-foot")
+    x = pinleg.kinematics.foot_positions(m, np.zeros(2))["left-foot"]
+    np.testing.assert_allclose(x, [0, 0, 0.5], atol=1e-12)
+
+
+def test_a_negative_mass_on_the_root_link_is_refused(tmp_path):
+    """The check skipped the link on the universe."""
+    path = tmp_path / "neg.urdf"
+    path.write_text(
+        '<robot name="neg"><link name="base"><inertial><mass value="-1.0"/>'
+        '<inertia ixx="1e-3" iyy="1e-3" izz="1e-3" ixy="0" ixz="0" iyz="0"/></inertial></link>'
+        '<link name="b"><inertial><origin xyz="0 0 -0.2"/><mass value="1"/>'
+        '<inertia ixx="1e-3" iyy="1e-3" izz="1e-3" ixy="0" ixz="0" iyz="0"/></inertial></link>'
+        '<joint name="j" type="revolute"><parent link="base"/><child link="b"/>'
+        '<axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+        '<transmission name="t"><joint name="j"/><actuator name="j"/></transmission></robot>')
+    with pytest.raises(DescriptionError, match=r"neg\.urdf.*fixed to the world \(base\).*-1"):
+        pinleg.load(path)
+
+
+def test_foot_forces_given_as_contacts_are_refused():
+    """``forward_dynamics(leg, q, v, tau, F)`` as one writes inverse dynamics solved a held-
+    foot problem, 1.3 off the accelerations; a dict is not a sequence of contacts."""
+    leg = mech("ostrich_leg")
+    forces = {leg.feet[0]: np.array([0.0, 0.0, 100.0])}
+    tau = np.zeros(leg.n_act)
+    with pytest.raises(InvalidInput, match="foot_forces_world"):
+        dyn.forward_dynamics(leg, leg.q0, np.zeros(leg.nv), tau, forces)
+    with pytest.raises(InvalidInput, match="contacts"):
+        dyn.forward_dynamics(leg, leg.q0, np.zeros(leg.nv), tau, leg.feet[0])
+    with pytest.raises(InvalidInput, match="not a contact"):
+        dyn.forward_dynamics(leg, leg.q0, np.zeros(leg.nv), tau, [np.zeros(3)])
+    held = dyn.forward_dynamics(leg, leg.q0, np.zeros(leg.nv), tau, [leg.feet[0]])
+    assert np.all(np.isfinite(held.a))
