@@ -101,6 +101,11 @@ class Mechanism:
         passive: The joints' springs, dampers, friction and armature
             (:class:`~pinleg.model.passive.PassiveElements`; empty when the description
             gives none). Every dynamics function honours them.
+        keyframes: Named postures the description gives (MJCF ``<keyframe>``), as written
+            (not projected onto the loops: :func:`pinleg.kinematics.assemble` does that).
+        gears: Transmission ratio of each actuator whose description states one (MJCF
+            ``<motor gear>``): its joint force is ``gear · u`` with ``u`` in the file's
+            control units. pinleg's actuator forces are always the joint's.
     """
 
     name: str
@@ -122,6 +127,8 @@ class Mechanism:
     visual_model: pin.GeometryModel | None = field(default=None, repr=False)
     drives: dict[str, Drive] = field(default_factory=dict)
     passive: PassiveElements = field(default=None)  # type: ignore[assignment]
+    keyframes: dict[str, np.ndarray] = field(default_factory=dict, repr=False)
+    gears: dict[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.passive is None:

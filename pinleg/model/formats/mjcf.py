@@ -169,6 +169,30 @@ def _refuse_what_is_not_read(root: ET.Element, source: str, own_actuators: bool)
 WORLD_BODY = "__pinleg_world__"
 
 
+def _check_inertials(root: ET.Element, source: str) -> None:
+    """Every body's ``<inertial>`` is numbers, with a mass ``>= 0``.
+
+    Pinocchio 4.1 reads ``mass="-1"`` as 0 without a word; MuJoCo refuses it.
+
+    Raises:
+        DescriptionError: Names the body and the attribute.
+    """
+    for body in root.iter("body"):
+        inertial = body.find("inertial")
+        if inertial is None:
+            continue
+        name = body.get("name", "?")
+        for key in ("mass", "pos", "diaginertia", "fullinertia", "quat"):
+            if inertial.get(key) is None:
+                continue
+            values = _numbers(inertial.get(key), 0.0, source, f"body {name!r} inertial {key}")
+            if not np.all(np.isfinite(values)):
+                raise DescriptionError(source, f"body {name!r} inertial {key}: not finite")
+            if key == "mass" and values[0] < 0:
+                raise DescriptionError(source, f"body {name!r} has mass {values[0]} kg; a "
+                                               "mass must be >= 0")
+
+
 def _gravity(root: ET.Element, source: str) -> np.ndarray:
     """``<option gravity>`` [m/s²] (MuJoCo's default ``0 0 -9.81``)."""
     option = root.find("option")
@@ -218,6 +242,110 @@ def _one_tree(root: ET.Element, path: Path) -> Iterator[Path]:
         yield copy_path
 
 
+def _equality_names(root: ET.Element, model: pin.Model, tag: str) -> dict[tuple[int, int], str]:
+    """The file's names of its ``tag`` equalities, by the joints moving their two bodies.
+
+    Pinocchio drops the names and does not keep the file's order; a pair of bodies that two
+    named equalities share is left unnamed (ambiguous).
+    """
+    def joint_of(body: str | None) -> int | None:
+        if body is None:
+            return 0  # the world
+        for f in model.frames:
+            if f.name == body and f.type == pin.FrameType.BODY:
+                return int(f.parentJoint)
+        return None
+
+    out: dict[tuple[int, int], str] = {}
+    seen: set[tuple[int, int]] = set()
+    for eq in root.iter("equality"):
+        for el in eq:
+            if el.tag != tag or not el.get("name"):
+                continue
+            j1, j2 = joint_of(el.get("body1")), joint_of(el.get("body2"))
+            if j1 is None or j2 is None:
+                continue
+            key = (j1, j2)
+            if key in seen or key[::-1] in seen:
+                out.pop(key, None)
+                out.pop(key[::-1], None)
+            else:
+                out[key] = el.get("name", "")
+            seen.add(key)
+    return out
+
+
+def qpos_to_q(model: pin.Model, qpos: np.ndarray, source: str = "MJCF") -> np.ndarray:
+    """MuJoCo's ``qpos`` as Pinocchio's ``q`` of the same model.
+
+    The joints come in the same (depth-first, file) order; hinges and slides are the same
+    numbers (Pinocchio places them at ``ref`` as MuJoCo does); free and ball joints write
+    their quaternions ``w x y z`` in MuJoCo and ``x y z w`` in Pinocchio.
+
+    Raises:
+        DescriptionError: ``qpos`` of another size than the model's ``nq``.
+    """
+    qpos = np.asarray(qpos, dtype=float)
+    if qpos.shape != (model.nq,):
+        raise DescriptionError(source, f"a qpos of {qpos.size} numbers for a model with "
+                                       f"nq = {model.nq}")
+    q = qpos.copy()
+    for joint in model.joints[1:]:
+        kind = joint.shortname()
+        i = joint.idx_q
+        if "FreeFlyer" in kind:
+            q[i + 3:i + 7] = np.roll(qpos[i + 3:i + 7], -1)
+        elif "Spherical" in kind and "ZYX" not in kind:
+            q[i:i + 4] = np.roll(qpos[i:i + 4], -1)
+    return q
+
+
+def _motors(root: ET.Element, model: pin.Model, source: str) -> dict[str, float]:
+    """The ``<actuator>`` transmissions: ``{joint: gear}``; sets the joints' effort limits.
+
+    A MuJoCo motor applies ``gear · ctrl`` to its joint; pinleg's actuator forces are the
+    joint's (``τ = gear · u``). Its limit is ``gear · max|ctrlrange|`` where the control is
+    limited, tightened by ``forcerange`` (the joint's side of the gear).
+    """
+    gears: dict[str, float] = {}
+    for act in root.iter("actuator"):
+        for el in act:
+            joint = el.get("joint")
+            if joint is None or not model.existJointName(joint):
+                continue
+            what = f"actuator {el.get('name') or joint!r}"
+            gear = _numbers(el.get("gear"), 1.0, source, f"{what} gear")
+            if not np.all(np.isfinite(gear)):
+                raise DescriptionError(source, f"{what} gear: not finite")
+            gears[joint] = float(gear[0])
+            limit = np.inf
+            if el.get("ctrlrange") is not None and el.get("ctrllimited", "auto") != "false":
+                lo, hi = _numbers(el.get("ctrlrange"), 0.0, source, f"{what} ctrlrange")[:2]
+                limit = abs(gears[joint]) * max(abs(lo), abs(hi))
+            if el.get("forcerange") is not None and el.get("forcelimited", "auto") != "false":
+                lo, hi = _numbers(el.get("forcerange"), 0.0, source, f"{what} forcerange")[:2]
+                limit = min(limit, max(abs(lo), abs(hi)))
+            jm = model.joints[model.getJointId(joint)]
+            if np.isfinite(limit) and jm.nv == 1:
+                model.effortLimit[jm.idx_v] = limit
+    return gears
+
+
+def _keyframes(root: ET.Element, model: pin.Model, source: str) -> dict[str, np.ndarray]:
+    """The file's ``<keyframe><key qpos>`` postures as Pinocchio configurations, by name."""
+    out = {}
+    for k, key in enumerate(root.iter("key")):
+        if key.get("qpos") is None:
+            continue
+        name = key.get("name") or f"key{k}"
+        qpos = _numbers(key.get("qpos"), 0.0, source, f"<key name={name!r}> qpos")
+        try:
+            out[name] = qpos_to_q(model, qpos, source)
+        except DescriptionError as err:
+            raise DescriptionError(source, f"<key name={name!r}>: {err.args[-1]}") from err
+    return out
+
+
 def load_mjcf(
     path: str | Path,
     actuators: Sequence[str] | None = None,
@@ -231,8 +359,13 @@ def load_mjcf(
         actuators: Actuated joints, instead of the file's ``<actuator>`` entries.
         free: Joints to make free passive coordinates where the loops leave the choice
             (see :func:`~pinleg.model.mechanism.build_mechanism`).
-        choose_free: Choose the remaining ones by the loop Jacobian (default: only without
-            actuators).
+        choose_free: Choose the remaining ones by the loop Jacobian. Default: yes, as MuJoCo
+            simulates every degree of freedom the file's joints and equalities leave (an
+            achilles rod's idle spin about its own axis between a ball joint and a
+            ``<connect>``, a spring no actuator drives): the coordinates no actuator drives
+            become free passive ones by
+            :func:`~pinleg.model.mechanism.choose_free_coordinates`. False refuses a file
+            whose loops leave more than ``actuators`` and ``free``.
 
     Raises:
         DescriptionError: Malformed file, or Pinocchio could not read it.
@@ -247,6 +380,7 @@ def load_mjcf(
     except ET.ParseError as err:
         raise DescriptionError(str(path), f"malformed XML: {err}") from err
     _refuse_what_is_not_read(root, str(path), actuators is None)
+    _check_inertials(root, str(path))
     with _one_tree(root, path) as readable:
         try:
             model, constraints, frame_anchors = pin.buildModelAndConstraintsFromMJCF(
@@ -259,15 +393,13 @@ def load_mjcf(
     closures = []
     for kind, found in (("spherical", constraints), ("fixed", frame_anchors)):
         tag = "connect" if kind == "spherical" else "weld"
-        # Pinocchio keeps the file's order but not the names: the file's names, where given
-        named = [el.get("name") for eq in root.iter("equality") for el in eq
-                 if el.tag == tag and el.get("active", "true") != "false"]
-        if len(named) != len(found):
-            named = [None] * len(found)
+        names = _equality_names(root, model, tag)
         for k, c in enumerate(found):  # <connect>: a point; <weld>: the frames welded
+            pair = (int(c.joint1_id), int(c.joint2_id))
+            named = names.get(pair) or names.get(pair[::-1])
             closures.append(
                 LoopClosure(
-                    name=c.name or named[k] or f"{tag}{k}",
+                    name=c.name or named or f"{tag}{k}",
                     kind=kind,
                     link1=model.names[c.joint1_id],
                     link2=model.names[c.joint2_id],
@@ -279,6 +411,10 @@ def load_mjcf(
                 )
             )
     passive = _passive_and_limits(root, model, str(path))
+    keyframes = _keyframes(root, model, str(path))
+    gears = _motors(root, model, str(path))
+    # the loops are closed from the file's own posture: "home", else its first keyframe
+    start = keyframes.get("home", next(iter(keyframes.values()), None))
     if actuators is None:
         act = root.find("actuator")
         actuators = [] if act is None else [joint for el in act if (joint := el.get("joint"))]
@@ -298,9 +434,11 @@ def load_mjcf(
         feet=feet,
         passive=passive,
         free=free,
-        choose_free=choose_free,
+        choose_free=True if choose_free is None else choose_free,
+        q_guess=start,
     )
-    return dataclasses.replace(mech, visual_model=_visuals(model, path))
+    return dataclasses.replace(mech, visual_model=_visuals(model, path), keyframes=keyframes,
+                               gears={a: gears[a] for a in actuators if a in gears})
 
 
 def _visuals(model: pin.Model, path: Path) -> pin.GeometryModel | None:

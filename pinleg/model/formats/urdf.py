@@ -27,6 +27,8 @@ for Pinocchio, yourdfpy and ``check_urdf``):
 
 from __future__ import annotations
 
+import math
+import warnings
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -88,6 +90,58 @@ def xacro_to_urdf(path: str | Path, mappings: dict[str, str] | None = None) -> s
     return doc.toprettyxml(indent="  ")
 
 
+#: The ``pinleg:`` elements the reader knows (anything else in the namespace is a typo).
+PINLEG_ELEMENTS = ("base", "foot", "gravity", "reference", "spring", "armature",
+                   "series_elastic", "dc_motor", "hydraulic_cylinder")
+
+
+def _warn_unknown_elements(root: ET.Element, source: str) -> None:
+    """Warn about a ``pinleg:`` element the reader does not know (``<pinleg:fot>``).
+
+    It would otherwise be skipped without a word (a leg without feet).
+    """
+    for el in root.iter():
+        if isinstance(el.tag, str) and el.tag.startswith(f"{{{NS}}}"):
+            tag = el.tag[len(NS) + 2:]
+            if tag not in PINLEG_ELEMENTS:
+                warnings.warn(f"{source}: unknown element <pinleg:{tag}> ignored; pinleg "
+                              f"knows {', '.join(f'<pinleg:{t}>' for t in PINLEG_ELEMENTS)}",
+                              stacklevel=4)
+
+
+def _check_inertials(root: ET.Element, source: str) -> None:
+    """Every ``<inertial>``'s mass and inertia are finite numbers, the mass ``>= 0``.
+
+    urdfdom (Pinocchio's URDF parser) prints an error for ``mass value="one"`` or ``"nan"``
+    and drops the whole ``<inertial>``: the link would load massless without a word.
+
+    Raises:
+        DescriptionError: Names the link, the attribute and the text.
+    """
+    for link in root.findall("link"):
+        inertial = link.find("inertial")
+        if inertial is None:
+            continue
+        name = link.get("name", "?")
+        mass_el = inertial.find("mass")
+        checks = [] if mass_el is None else [("mass value", mass_el.get("value"))]
+        inertia = inertial.find("inertia")
+        if inertia is not None:
+            checks += [(f"inertia {k}", inertia.get(k))
+                       for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")]
+        for what, text in checks:
+            try:
+                value = float(text) if text is not None else 0.0
+            except ValueError:
+                raise DescriptionError(source, f"link {name!r}: {what}={text!r} is not a "
+                                               "number") from None
+            if not math.isfinite(value):
+                raise DescriptionError(source, f"link {name!r}: {what}={text!r} is not finite")
+            if what == "mass value" and value < 0:
+                raise DescriptionError(source, f"link {name!r} has mass {value} kg; a mass "
+                                               "must be >= 0")
+
+
 def load_urdf_text(
     text: str,
     source: str,
@@ -131,6 +185,8 @@ def load_urdf_text(
     if root.tag != "robot":
         raise DescriptionError(source, f"root element is <{root.tag}>, expected <robot>")
 
+    _check_inertials(root, source)  # urdfdom drops an unreadable <inertial> (mass 0)
+    _warn_unknown_elements(root, source)
     passive = _passive(root, source)  # before Pinocchio, whose errors name less
     if robot_yaml is not None and lock_joints(root, robot_yaml):
         text = ET.tostring(root, encoding="unicode")
