@@ -266,12 +266,16 @@ SPINNING_ROD = """<mujoco model="slider_crank">
 
 
 def test_a_rod_with_two_ball_ends_is_named_as_the_likely_cause(tmp_path):
-    """A slider-crank whose rod has a ball joint at each end has one degree of freedom too
-    many, the rod's idle spin: the message says so and how to fix it (issue 11, item 17)."""
+    """A slider-crank whose rod has a ball joint at each end has one degree of freedom more
+    than its actuator, the rod's idle spin. MuJoCo simulates it, and so does pinleg by default
+    for an MJCF file (a free passive coordinate); refusing it (choose_free=False) says what
+    it is and how to remove it (issue 11, item 17)."""
     path = tmp_path / "slider_crank.xml"
     path.write_text(SPINNING_ROD)
+    m = pinleg.load(path)
+    assert len(m.independent_v) == m.n_act + 1  # the spin
     with pytest.raises(DescriptionError, match="spins freely about its own axis.*universal"):
-        pinleg.load(path)
+        pinleg.load(path, choose_free=False)
 
 
 def _fourbar_urdf_with(closure: str) -> str:
