@@ -131,14 +131,19 @@ class NearSingular(UserWarning):
     Warned (not raised) when the loop Jacobian's dependent block has a condition number
     above :data:`pinleg.numerics.linalg.LOOP_COND_WARN` (but below the refusal threshold
     :data:`~pinleg.numerics.linalg.LOOP_COND_MAX`): forces there grow like the condition
-    number. For a strict mode, make it an error with Python's warning filters:
+    number; or when the actuator forces exceed
+    :data:`~pinleg.numerics.linalg.FORCE_AMPLIFICATION_WARN` times the largest joint-space
+    load (``measure`` says which). For a strict mode, make it an error with Python's
+    warning filters:
     ``warnings.simplefilter("error", pinleg.exceptions.NearSingular)``.
     """
 
-    def __init__(self, what: str, cond: float, warn_above: float):
+    def __init__(self, what: str, cond: float, warn_above: float,
+                 measure: str = "condition number"):
         self.what, self.cond, self.warn_above = what, float(cond), float(warn_above)
+        self.measure = measure
         super().__init__(
-            f"{what} is near a singular pose: condition number {self.cond:.3g} "
+            f"{what} is near a singular pose: {measure} {self.cond:.3g} "
             f"(warned above {self.warn_above:.0e}); its forces may be large and inaccurate"
         )
 

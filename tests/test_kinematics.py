@@ -322,3 +322,31 @@ def test_inverse_kinematics_meets_an_orientation_target(rng):
         kin.inverse_kinematics(m, orientation={"foot": yaw})
     with pytest.raises(pinleg.exceptions.InvalidInput, match="rotation matrix"):
         kin.inverse_kinematics(m, orientation={"foot": 2 * np.eye(3)})
+
+
+def test_a_dead_point_warns_by_its_force_amplification():
+    """1e-5 rad from the five-bar's dead point the loop block's condition number is 4e5, under
+    its 1e6 threshold, while a crank pushes 5e5 N·m for 100 N on the foot: the warning follows
+    the force amplification (issue 31, item 2); 1e-2 rad away (57x) it is silent."""
+    import warnings
+
+    from pinleg import dynamics as dyn
+    from pinleg.exceptions import NearSingular
+
+    m, q_sing = singular_five_bar()
+    knee_c = m.model.joints[m.model.getJointId("knee_C")].idx_q
+    guess = q_sing.copy()
+    guess[knee_c] += 0.01
+    z = np.zeros(m.nv)
+    load = {"foot_E": [0.0, 0.0, 100.0]}
+    for delta, warns in ((1e-2, False), (1e-5, True)):
+        q = kin.assemble(m, q_act=q_sing[m.actuated_q] + [0.0, delta, 0.0], q_guess=guess)
+        for solve in (dyn.inverse_dynamics, dyn.actuator_forces):
+            with warnings.catch_warnings(record=True) as seen:
+                warnings.simplefilter("always")
+                solve(m, q, z, z, load)
+            near = [w for w in seen if issubclass(w.category, NearSingular)]
+            assert bool(near) == warns, (delta, solve.__name__)
+            if warns:
+                assert "force amplification" in str(near[0].message)
+        assert dyn.inverse_dynamics(m, q, z, z, load).condition_number < 1e6

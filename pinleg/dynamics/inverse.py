@@ -42,6 +42,7 @@ from pinleg.numerics.linalg import (
     dependent_svd,
     min_norm_reactions,
     velocity_basis_svd,
+    warn_if_amplified,
     warn_if_near_singular,
 )
 
@@ -189,13 +190,16 @@ def inverse_dynamics(
     if jac is not None:
         g, svd = velocity_basis_svd(jac, ind, dep, mech.dependent_blocks)
         cond = condition_number(svd)
-        warn_if_near_singular(f"the inverse dynamics of {mech.name}", cond, mech.cond_warn)
+        warned = warn_if_near_singular(f"the inverse dynamics of {mech.name}", cond,
+                                       mech.cond_warn)
     else:
-        cond = 1.0
+        cond, warned = 1.0, True
         g, svd = np.eye(mech.nv)[:, ind], None
     t_ind = g.T @ tau_tree
     act, free = mech.actuator_columns, mech.free_columns
     tau_act = t_ind[act]
+    if not warned:
+        warn_if_amplified(f"the inverse dynamics of {mech.name}", tau_act, tau_tree)
     rhs = tau_tree.copy()
     rhs[mech.actuated_v] -= tau_act
     if jac is not None:
@@ -262,10 +266,13 @@ def actuator_forces(
     if jac is not None:
         if len(dep):
             svd = dependent_svd(jac, dep, mech.dependent_blocks)
-            warn_if_near_singular(f"the inverse dynamics of {mech.name}",
-                                  condition_number(svd), mech.cond_warn)
+            warned = warn_if_near_singular(f"the inverse dynamics of {mech.name}",
+                                           condition_number(svd), mech.cond_warn)
             u, s, vt = svd
             t_ind = t_ind - jac[:, ind].T @ (u @ ((vt @ tau[dep]) / s))
+            if not warned:
+                warn_if_amplified(f"the inverse dynamics of {mech.name}",
+                                  t_ind[mech.actuator_columns], tau)
     free = mech.free_columns
     if len(free):
         worst = float(np.max(np.abs(t_ind[free])))

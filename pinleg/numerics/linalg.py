@@ -119,10 +119,44 @@ def condition_number(svd: SVD | None) -> float:
     return float(s[0] / s[-1]) if s[-1] > 0 else float("inf")
 
 
-def warn_if_near_singular(what: str, cond: float, warn_above: float = LOOP_COND_WARN) -> None:
-    """Warn :class:`~pinleg.exceptions.NearSingular` if ``cond`` exceeds ``warn_above``."""
+#: Largest actuator force per unit of the largest joint-space load ``max|τ_act| / max|τ_tree|``
+#: [1/m for a linear actuator under torques] above which results warn (NearSingular): an
+#: effective lever of 0.1 mm. Near a dead point the condition number alone can stay under
+#: :data:`LOOP_COND_WARN` while the forces do not (the five-bar 1e-5 rad from its dead point:
+#: condition 4e5, 5e5 N·m at a crank for 100 N on the foot).
+FORCE_AMPLIFICATION_WARN = 1e4
+
+
+def warn_if_near_singular(what: str, cond: float, warn_above: float = LOOP_COND_WARN) -> bool:
+    """Warn :class:`~pinleg.exceptions.NearSingular` if ``cond`` exceeds ``warn_above``.
+
+    Returns:
+        Whether it warned.
+    """
     if cond > warn_above:
         warnings.warn(NearSingular(what, cond, warn_above), stacklevel=3)
+        return True
+    return False
+
+
+def warn_if_amplified(what: str, forces: np.ndarray, loads: np.ndarray,
+                      warn_above: float = FORCE_AMPLIFICATION_WARN) -> bool:
+    """Warn :class:`~pinleg.exceptions.NearSingular` if the forces amplify the loads.
+
+    That is, if ``max|forces|`` exceeds ``warn_above`` times ``max|loads|`` (never for zero
+    loads).
+
+    Returns:
+        Whether it warned.
+    """
+    load = float(np.max(np.abs(loads), initial=0.0))
+    force = float(np.max(np.abs(forces), initial=0.0))
+    if load > 0 and force > warn_above * load:
+        warnings.warn(NearSingular(what, force / load, warn_above,
+                                   measure="force amplification (largest actuator force per "
+                                           "largest joint load)"), stacklevel=3)
+        return True
+    return False
 
 
 def velocity_basis_svd(
