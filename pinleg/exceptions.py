@@ -169,6 +169,7 @@ class LoopNotClosed(PinlegError):
         self.tol = float(tol)
         self.loops = list(loops)
         self.quantity = quantity
+        self.hint = hint
         which = f" (worst: {', '.join(self.loops)})" if self.loops else ""
         extra = f"; {hint}" if hint else ""
         what, unit = ("velocity residual", "m/s") if quantity == "velocity" else ("residual", "m")

@@ -91,7 +91,8 @@ def test_the_singular_locus_and_the_distance_to_it():
     singular = dm.singular
     assert singular.any() and (~singular & dm.closes).sum() > 100
     assert np.all(dm.singularity_distance[singular] == 0)
-    assert np.all(dm.singularity_distance[~singular] > 0)
+    assert np.all(dm.singularity_distance[~singular & dm.closes] > 0)
+    assert np.all(dm.singularity_distance[dm.unreachable] == 0)  # blocked, not singular
     step = 1 / 16
     ill = dm.closes & (dm.isotropy > 30)
     assert ill.any()

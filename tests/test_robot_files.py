@@ -138,7 +138,7 @@ def test_a_negative_mass_on_the_root_link_is_refused(tmp_path):
         '<joint name="j" type="revolute"><parent link="base"/><child link="b"/>'
         '<axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
         '<transmission name="t"><joint name="j"/><actuator name="j"/></transmission></robot>')
-    with pytest.raises(DescriptionError, match=r"neg\.urdf.*fixed to the world \(base\).*-1"):
+    with pytest.raises(DescriptionError, match=r"neg\.urdf.*'base'.*-1"):
         pinleg.load(path)
 
 
@@ -156,3 +156,47 @@ def test_foot_forces_given_as_contacts_are_refused():
         dyn.forward_dynamics(leg, leg.q0, np.zeros(leg.nv), tau, [np.zeros(3)])
     held = dyn.forward_dynamics(leg, leg.q0, np.zeros(leg.nv), tau, [leg.feet[0]])
     assert np.all(np.isfinite(held.a))
+
+
+def _slider_crank(tmp_path):
+    """A slider driving a crank through a rod; declared stroke [-0.06, 0.06] m, but the rod
+    (0.1364 m, crank 0.05 m, slider 0.1 m from the crank's pivot) closes only for s >= -0.0136.
+    """
+    inertia = '<inertia ixx="1e-4" iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/>'
+
+    def link(name, x):
+        return (f'<link name="{name}"><inertial><origin xyz="{x} 0 0"/><mass value="0.1"/>'
+                f'{inertia}</inertial></link>')
+
+    text = (
+        '<robot name="slider_crank">' + link("base", 0) + link("slider", 0) + link("rod", 0.06)
+        + link("crank", 0.025)
+        + '<joint name="s" type="prismatic"><parent link="base"/><child link="slider"/>'
+          '<origin xyz="0.1 0 0"/><axis xyz="1 0 0"/>'
+          '<limit lower="-0.06" upper="0.06" effort="100" velocity="1"/></joint>'
+          '<joint name="r" type="continuous"><parent link="slider"/><child link="rod"/>'
+          '<origin rpy="0 0 2.0"/><axis xyz="0 0 1"/></joint>'
+          '<joint name="c" type="continuous"><parent link="base"/><child link="crank"/>'
+          '<origin rpy="0 0 1.0"/><axis xyz="0 0 1"/></joint>'
+          '<loop_joint name="tip" type="revolute"><link1 link="rod" xyz="0.1364 0 0"/>'
+          '<link2 link="crank" xyz="0.05 0 0"/><axis xyz="0 0 1"/></loop_joint>'
+          '<transmission name="t"><joint name="s"/><actuator name="s"/></transmission>'
+        + '</robot>')
+    path = tmp_path / "slider_crank.urdf"
+    path.write_text(text)
+    return pinleg.load(path)
+
+
+def test_an_input_the_linkage_cannot_reach_is_named_with_the_reachable_stroke(tmp_path):
+    """``assemble`` said "is the actuator input reachable from q_guess?" for an input 16 mm
+    outside the reachable stroke (issue 31, item 7): it now names the interval."""
+    from pinleg.exceptions import LoopNotClosed
+    from pinleg.kinematics.assembly import reachable_stroke
+
+    m = _slider_crank(tmp_path)
+    lo, hi = reachable_stroke(m, "s")
+    assert lo == pytest.approx(0.1364 - 0.05 - 0.1, abs=1e-5) and hi == pytest.approx(0.06)
+    pinleg.kinematics.assemble(m, q_act=[lo + 1e-4])
+    with pytest.raises(LoopNotClosed, match=r"'s' at -0.03 is outside its reachable stroke "
+                                            r"\[-0.0136|\[-0.0135"):
+        pinleg.kinematics.assemble(m, q_act=[-0.03])

@@ -100,8 +100,19 @@ class DesignMap:
 
     @property
     def singular(self) -> np.ndarray:
-        """The samples the singularity distance is measured to (distance 0)."""
-        return self.singularity_distance == 0
+        """The closed samples at a singularity (distance 0).
+
+        Samples whose loops do not close are :attr:`unreachable`, not singular.
+        """
+        return (self.singularity_distance == 0) & self.closes
+
+    @property
+    def unreachable(self) -> np.ndarray:
+        """Samples whose loops do not close on the working branch.
+
+        Out of the linkage's reach: the strokes ask for more than the rods allow.
+        """
+        return ~self.closes
 
     def summary(self) -> str:
         """A few lines: how much of the stroke box works, and what the leg can do there."""
@@ -110,8 +121,9 @@ class DesignMap:
         lines = [
             f"{self.mech.name}, foot {self.foot}, over {', '.join(self.actuators)} "
             f"({' x '.join(str(len(v)) for v in self.values)} samples of the strokes)",
-            f"  closes on the working branch: {self.closes.sum() / n:.0%}; within the joint "
-            f"limits: {self.reachable.sum() / n:.0%}; singular: {self.singular.sum() / n:.0%}",
+            f"  closes on the working branch: {self.closes.sum() / n:.0%} (unreachable: "
+            f"{self.unreachable.sum() / n:.0%}); within the joint limits: "
+            f"{self.reachable.sum() / n:.0%}; singular: {self.singular.sum() / n:.0%}",
         ]
         if not ok.any():
             return "\n".join([*lines, "  no reachable sample away from a singularity"])

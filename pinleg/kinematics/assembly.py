@@ -116,6 +116,78 @@ def assemble(
     return _assemble_actuators(mech, qa, q, tol)
 
 
+#: Steps from the start to each end of a stroke, and bisections of the last step, by which
+#: :func:`reachable_stroke` finds where the loops stop closing.
+STROKE_STEPS, STROKE_BISECTIONS = 16, 12
+
+
+def reachable_stroke(mech: Mechanism, actuator: str, q_start: ArrayLike | None = None,
+                     ) -> tuple[float, float]:
+    """The interval of one actuator's coordinate over which the loops close.
+
+    The actuator is moved from its value in ``q_start`` (default ``mech.q0``) towards each of
+    its limits, the other actuators held, the loops closed at every step (continuation, so
+    on ``q_start``'s branch); where a step fails, bisection finds the end to
+    ``span / (16 · 2¹²)``. A stroke a linkage cannot follow to its declared limits (a
+    slider whose rod cannot reach) ends short of them.
+
+    Returns:
+        ``(low, high)`` [m or rad], within the actuator's limits (infinite limits: ±π
+        around the start for a revolute actuator, ±1 m for a prismatic one).
+
+    Raises:
+        UnknownName: Not one of the mechanism's actuators.
+    """
+    k = mech.actuator_index(actuator)
+    q0 = mech.q0.copy() if q_start is None else as_configuration(mech, q_start).copy()
+    iq = int(mech.actuated_q[k])
+    lo, hi = mech.model.lowerPositionLimit[iq], mech.model.upperPositionLimit[iq]
+    start = float(q0[iq])
+    if not mech.closures:
+        return float(lo), float(hi)
+    ends = []
+    for bound in (lo, hi):
+        if not np.isfinite(bound):
+            bound = start + np.sign(bound) * np.pi
+        good, qk = start, q0
+        done = True
+        for s in np.linspace(0.0, 1.0, STROKE_STEPS + 1)[1:]:
+            value = start + s * (bound - start)
+            trial = qk.copy()
+            trial[iq] = value
+            try:
+                qk = _close(mech, trial, mech.dependent_v, mech.assembly_tol)
+                good = value
+            except LoopNotClosed:
+                done = False
+                bad = value
+                for _ in range(STROKE_BISECTIONS):
+                    mid = 0.5 * (good + bad)
+                    trial = qk.copy()
+                    trial[iq] = mid
+                    try:
+                        qk = _close(mech, trial, mech.dependent_v, mech.assembly_tol)
+                        good = mid
+                    except LoopNotClosed:
+                        bad = mid
+                break
+        ends.append(float(bound) if done else float(good))
+    return ends[0], ends[1]
+
+
+def _stroke_hint(mech: Mechanism, qa: np.ndarray, q: np.ndarray) -> str:
+    """Which actuator input lies outside its reachable stroke from ``q``, as a phrase."""
+    out = []
+    for k, name in enumerate(mech.actuators):
+        if abs(qa[k] - q[mech.actuated_q[k]]) <= 1e-12:
+            continue
+        lo, hi = reachable_stroke(mech, name, q)
+        if not lo - 1e-9 <= qa[k] <= hi + 1e-9:
+            out.append(f"actuator {name!r} at {qa[k]:.6g} is outside its reachable stroke "
+                       f"[{lo:.6g}, {hi:.6g}] (m or rad; the loops do not close beyond it)")
+    return "; ".join(out)
+
+
 def _assemble_actuators(mech: Mechanism, qa: np.ndarray, q: np.ndarray, tol: float) -> np.ndarray:
     """Close the loops at ``qa``; if a direct solve fails, follow the actuator path from ``q``.
 
@@ -138,6 +210,10 @@ def _assemble_actuators(mech: Mechanism, qa: np.ndarray, q: np.ndarray, tol: flo
             return qk
         except LoopNotClosed as err:
             failure = err
+    stroke = _stroke_hint(mech, qa, q)
+    if stroke:  # the cause, said first
+        hint = f"{stroke}; {failure.hint}" if failure.hint else stroke
+        raise LoopNotClosed(failure.residual, failure.tol, failure.loops, hint) from failure
     raise failure
 
 
