@@ -12,7 +12,7 @@ $(BIN)/.installed: pyproject.toml
 	touch $@
 
 demo: $(BIN)/.installed        ## install, then run the main job: the report in report/index.html
-	$(BIN)/pinleg report --out report
+	$(BIN)/pinleg report --out report --force
 	$(BIN)/pinleg demo
 
 # the tests on every core (pytest-xdist; a module's fixtures stay in one worker). The
@@ -35,7 +35,7 @@ test-slow: $(BIN)/.installed   ## the long studies
 	$(BIN)/python -m pytest -q -m slow -n auto --dist loadfile
 
 study: $(BIN)/.installed       ## the seed 000 study (figures, data, findings) into out/seed000
-	$(BIN)/pinleg study seed000 --out out/seed000
+	$(BIN)/pinleg study seed000 --out out/seed000 --force
 
 urdf: $(BIN)/.installed        ## regenerate urdf/ from robots/
 	$(BIN)/pinleg urdf

@@ -64,3 +64,22 @@ def test_an_unwritable_output_is_refused_before_the_work(tmp_path, capsys):
     """Checked first: the run would otherwise compute the cycle and then fail."""
     assert cli.main(["gait", "--samples", "40", "--csv", str(tmp_path / "no" / "c.csv")]) == 2
     assert "cannot write into" in capsys.readouterr().err
+
+
+def test_one_overwrite_policy(tmp_path, capsys):
+    """study, show --html and the CSV options refuse to replace what is there without
+    --force (map and export did; study, report, show --html and gait --csv overwrote)."""
+    folder = tmp_path / "s"
+    folder.mkdir()
+    (folder / "mine.txt").write_text("keep")
+    assert cli.main(["study", "seed001", "--quick", "--out", str(folder)]) == 2
+    assert "holds files already (pass --force" in capsys.readouterr().err
+    assert cli.main(["study", "seed001", "--quick", "--out", str(folder), "--force"]) == 0
+    assert (folder / "mine.txt").read_text() == "keep"  # --force replaces only its own files
+    page = tmp_path / "p.html"
+    page.write_text("mine")
+    assert cli.main(["show", "ostrich_leg", "--html", str(page)]) == 2
+    assert page.read_text() == "mine"
+    capsys.readouterr()
+    assert cli.main(["report", "--out", str(folder), "--studies", "seed001"]) == 2
+    assert "pass --force" in capsys.readouterr().err

@@ -119,11 +119,16 @@ def test_two_workers_run_the_studies_and_a_rerun_reads_the_cache(tmp_path):
     assert "on 2 worker processes" in first.stdout
     for name in ("seed000", "seed001"):
         assert f"  {name} started" in first.stdout and f"  {name} done in " in first.stdout
-    again = subprocess.run(_report_command(out, tmp_path, "--jobs", "2"), env=env, cwd=ROOT,
-                           capture_output=True, text=True, timeout=600)
+    refused = subprocess.run(_report_command(out, tmp_path), env=env, cwd=ROOT,
+                             capture_output=True, text=True, timeout=600)
+    assert refused.returncode == 2 and "pass --force" in refused.stderr  # before any work
+    assert "started" not in refused.stdout
+    again = subprocess.run(_report_command(out, tmp_path, "--jobs", "2", "--force"), env=env,
+                           cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert again.returncode == 0 and again.stdout.count("(read from the cache)") == 2
     assert "started (last run " in again.stdout
-    fresh = subprocess.run(_report_command(out, tmp_path, "--jobs", "1", "--no-cache"), env=env,
+    fresh = subprocess.run(_report_command(out, tmp_path, "--jobs", "1", "--no-cache",
+                                           "--force"), env=env,
                            cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert fresh.returncode == 0 and fresh.stdout.count("(computed)") == 2
 

@@ -47,12 +47,16 @@ def _cmd_urdf(args: argparse.Namespace) -> int:
             return 1
         print(f"urdf/ is up to date ({len(names or robots.BUNDLED)} robots)")
         return 0
+    names = names or list(robots.BUNDLED)
     written = robots.generate(names)
     for name in written:
         path = robots.bundled(name).urdf
         print(
             f"wrote {path.relative_to(robots.ROOT) if path.is_relative_to(robots.ROOT) else path}"
         )
+    unchanged = len(names) - len(written)
+    if unchanged:
+        print(f"{unchanged} URDF{'s' if unchanged > 1 else ''} already up to date, left alone")
     return 0
 
 
@@ -85,6 +89,9 @@ def _cmd_export(args: argparse.Namespace) -> int:
               f"acceleration at the reference posture ({', '.join(soft.equalities)})")
         if soft.leak > SOFT_LOOPS and not exported.rods and args.rods == "bodies":
             print("  that is soft: a light rod on a heavy body? try --rods tendons")
+    elif exported.mech.closures:
+        print("  how soft MuJoCo's loops are was not measured: it needs MuJoCo "
+              "(pip install mujoco)")
     for joint, inertia in exported.balanced_inertia.items():
         print(f"  {joint}: {inertia:.3g} kg·m² added to its two smaller principal moments "
               "(they broke the triangle inequality, which MuJoCo refuses)")
@@ -133,9 +140,10 @@ def _cmd_study(args: argparse.Namespace) -> int:
     from pinleg.studies.cache import ResultsCache, compute
 
     study = STUDIES[args.name]
+    out = _output_folder(args.out, args.force)
     entry = compute(study, args.quick, cache=ResultsCache(), refresh=args.no_cache)
     results = entry.results
-    files = study.write(results, Path(args.out))
+    files = study.write(results, Path(out))
     print(to_markdown(study.findings(results)))
     print("wrote " + ", ".join(str(f) for f in files))
     origin = "read from the results cache" if entry.cached else "computed"
@@ -149,9 +157,11 @@ def _cmd_show(args: argparse.Namespace) -> int:
     from pinleg.model.loader import load
     from pinleg.viz import Viewer
 
+    html = _writable(args.html, args.force) if args.html else None
     view = Viewer(load(args.robot))
-    if args.html:
-        path = view.save_html(args.html)
+    if html:
+        path = view.save_html(html)
+        view.close()
         print(f"wrote {path} (open it in a browser; no server needed)")
         return 0
     _exit_on_sigterm(0)  # a viewer is stopped so; its server must not outlive the command
@@ -179,6 +189,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
     _exit_on_sigterm()
     studies = [n.strip() for n in args.studies.split(",")] if args.studies else None
+    _output_folder(args.out, args.force)
     write_report(args.out, quick=args.quick, studies=studies, jobs=args.jobs,
                  cache=not args.no_cache)
     return 0
@@ -315,6 +326,32 @@ def _cmd_size(args: argparse.Namespace) -> int:
     if csv:
         print(f"wrote {sizing.save_csv(csv)}")
     return 0
+
+
+def _output_folder(path: str, force: bool) -> str:
+    """``path`` as an output folder: created, writable, and empty unless ``force``.
+
+    One rule for every command that writes: nothing the user has is replaced without
+    ``--force``, and a folder that cannot be written is said before the work starts.
+    """
+    import os
+    from pathlib import Path
+
+    from pinleg.exceptions import InvalidInput
+
+    folder = Path(path)
+    if folder.exists() and not folder.is_dir():
+        raise InvalidInput("output", f"{folder} is a file, not a folder")
+    if folder.is_dir() and any(folder.iterdir()) and not force:
+        raise InvalidInput("output", f"{folder} holds files already (pass --force to replace "
+                                     "what this command writes there)")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise InvalidInput("output", f"cannot create {folder}: {err.strerror}") from None
+    if not os.access(folder, os.W_OK):
+        raise InvalidInput("output", f"cannot write into {folder}")
+    return path
 
 
 def _writable(path: str, force: bool) -> str:
@@ -514,6 +551,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true", help="coarse grids (seconds, for a check)")
     p.add_argument("--no-cache", action="store_true",
                    help="recompute even if the results cache holds this study's results")
+    p.add_argument("--force", action="store_true",
+                   help="write into an --out folder that holds files already")
     p.set_defaults(func=_cmd_study)
 
     p = sub.add_parser("report", help="run every study; write DIR/index.html (the main job)")
@@ -525,6 +564,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-cache", action="store_true",
                    help="recompute every study instead of reading the results cache "
                         "($PINLEG_CACHE_DIR, default ~/.cache/pinleg)")
+    p.add_argument("--force", action="store_true",
+                   help="write into an --out folder that holds files already (a previous "
+                        "report)")
     p.set_defaults(func=_cmd_report)
 
     p = sub.add_parser("gait", help="one gait cycle on a leg: peaks and work per actuator")
@@ -572,6 +614,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("show", help="view a robot in the browser (meshcat), or export a page")
     p.add_argument("robot", help="bundled robot name, cassie, or a file")
     p.add_argument("--html", help="write a self-contained HTML page instead of serving")
+    p.add_argument("--force", action="store_true", help="overwrite the --html file")
     p.set_defaults(func=_cmd_show)
 
     p = sub.add_parser("export", help="write a robot as MJCF (MuJoCo) or URDF (<loop_joint>s)")

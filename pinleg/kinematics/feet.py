@@ -22,8 +22,12 @@ def foot_frame(mech: Mechanism, foot: str | None) -> tuple[str, int]:
         UnknownName: Not one of ``mech.feet`` (the message lists them).
     """
     if foot is None:
+        if not mech.feet:
+            raise InvalidInput("foot", f"{mech.name} has no feet: name its foot links when "
+                                       "loading it (feet=[...], or <pinleg:foot link> in the "
+                                       "description)")
         if len(mech.feet) != 1:
-            raise InvalidInput("foot", f"{mech.name} has feet {mech.feet}: name one")
+            raise InvalidInput("foot", f"{mech.name} has feet {', '.join(mech.feet)}: name one")
         foot = mech.feet[0]
     if foot not in mech.feet:
         raise UnknownName("foot", foot, mech.feet, mech.name)

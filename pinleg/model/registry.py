@@ -171,7 +171,8 @@ def generate(names: list[str] | None = None, check: bool = False) -> list[str]:
         check: Write nothing; return the names whose committed URDF differs from the source.
 
     Returns:
-        With ``check``, the stale robots; otherwise the robots written.
+        With ``check``, the stale robots; otherwise the robots written (a URDF already equal
+        to its source is left alone and not listed).
     """
     names = list(bundled_robots()) if names is None else names
     out = []
@@ -184,8 +185,6 @@ def generate(names: list[str] | None = None, check: bool = False) -> list[str]:
             out.append(name)
             if not check:
                 path.write_text(text)
-        elif not check:
-            out.append(name)
     return out
 
 
