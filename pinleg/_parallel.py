@@ -10,10 +10,10 @@ OpenMP threads, and a forked child of a threaded process can deadlock) and each 
 
 from __future__ import annotations
 
+import atexit
 import multiprocessing
 import os
 import signal
-import sys
 from concurrent.futures import ProcessPoolExecutor
 
 #: Environment variables the usual BLAS and OpenMP runtimes read for their thread count.
@@ -22,8 +22,18 @@ THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"
 
 
 def _exit_on_sigterm(signum: int, frame: object) -> None:
-    # through Python's exit, so atexit handlers (meshcat's server processes) run
-    sys.exit(128 + signum)
+    """End this worker now, and what it started.
+
+    That is its own pool's workers (which do the same with theirs) and, through the
+    ``atexit`` handlers, meshcat's server processes.
+
+    Not ``sys.exit``: a pool worker would catch the ``SystemExit`` as its task's failure and
+    go on, and a study waiting on its own pool's long task would keep the report alive.
+    """
+    for child in multiprocessing.active_children():
+        child.terminate()
+    atexit._run_exitfuncs()
+    os._exit(128 + signum)
 
 
 def limit_threads() -> None:
@@ -45,6 +55,18 @@ def process_pool(workers: int) -> ProcessPoolExecutor:
     return ProcessPoolExecutor(max_workers=max(1, workers),
                                mp_context=multiprocessing.get_context("spawn"),
                                initializer=limit_threads)
+
+
+def stop(pool: ProcessPoolExecutor) -> None:
+    """End a pool's workers now, on an interruption.
+
+    Queued tasks are cancelled and running ones terminated, instead of ``shutdown`` waiting
+    for a long task to finish.
+    """
+    workers = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in workers:
+        proc.terminate()
 
 
 def cores() -> int:

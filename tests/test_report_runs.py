@@ -133,25 +133,32 @@ def test_two_workers_run_the_studies_and_a_rerun_reads_the_cache(tmp_path):
     assert fresh.returncode == 0 and fresh.stdout.count("(computed)") == 2
 
 
-def test_sigterm_leaves_no_process_behind(tmp_path):
-    """Workers and the meshcat servers they start end with the report (issue: one server
-    per finished study was left running)."""
+def test_sigterm_ends_the_report_its_workers_their_pools_and_servers_at_once(tmp_path):
+    """SIGTERM in the middle of a long study whose own pool is busy: the report exits within
+    seconds and leaves no worker, pool process or meshcat server behind (a finished study's
+    server was left running; a study waiting on its pool's long task kept the report alive)."""
     env = {**os.environ, "PINLEG_CACHE_DIR": str(tmp_path / "cache")}
-    proc = subprocess.Popen(_report_command(tmp_path / "r", tmp_path, "--jobs", "2",
-                                            "--no-cache"),
-                            env=env, cwd=ROOT, stdout=subprocess.PIPE, text=True)
+    command = [sys.executable, "-m", "pinleg.app.cli", "report", "--quick", "--out",
+               str(tmp_path / "r"), "--studies", "seed004,seed001", "--jobs", "2", "--no-cache"]
+    proc = subprocess.Popen(command, env=env, cwd=ROOT, stdout=subprocess.PIPE, text=True)
     assert proc.stdout is not None
     seen: set[int] = set()
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:  # until a study has finished (a viewer was made)
-        line = proc.stdout.readline()
-        seen |= {c.pid for c in psutil.Process(proc.pid).children(recursive=True)}
-        if " done in " in line or not line:
+    finished = False
+    deadline = time.monotonic() + 180
+    while time.monotonic() < deadline:
+        tree = psutil.Process(proc.pid).children(recursive=True)
+        seen |= {c.pid for c in tree}
+        # seed004's own pool: grandchildren of the report
+        pool = [c for c in tree if c.ppid() != proc.pid]
+        if finished and len(pool) >= 2:
             break
-    seen |= {c.pid for c in psutil.Process(proc.pid).children(recursive=True)}
-    assert seen, "the report started no worker"
+        line = proc.stdout.readline()
+        finished = finished or "seed001 done in" in line
+    assert finished and seen, "no study finished, or no pool started"
     proc.send_signal(signal.SIGTERM)
+    start = time.monotonic()
     proc.wait(timeout=60)
+    assert time.monotonic() - start < 30
     time.sleep(1.0)
     alive = [p for p in seen if psutil.pid_exists(p) and
              psutil.Process(p).status() != psutil.STATUS_ZOMBIE]

@@ -20,7 +20,7 @@ from typing import Any, TypeVar
 
 from tqdm.auto import tqdm
 
-from pinleg._parallel import cores, process_pool
+from pinleg._parallel import cores, process_pool, stop
 from pinleg.exceptions import InvalidInput
 
 T = TypeVar("T")
@@ -100,7 +100,11 @@ def sweep(
             _run_on(executor, fn, points, todo, keep)
         else:
             with process_pool(workers) as pool:  # spawned, one BLAS thread each
-                _run_on(pool, fn, points, todo, keep)
+                try:
+                    _run_on(pool, fn, points, todo, keep)
+                except BaseException:  # an interruption: end the workers, do not wait
+                    stop(pool)
+                    raise
     finally:
         bar.close()
         if sink is not None:

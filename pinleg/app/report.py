@@ -7,10 +7,12 @@ or read from the results cache (:mod:`pinleg.studies.cache`), which holds only w
 current code and robot files compute. The page opens with a summary: per study its verdict
 counts, run time, and whether it was computed or read from the cache.
 
-Studies run in parallel worker processes (``jobs``, default: the machine's cores), each
-worker with one BLAS/OpenMP thread and the study's own pools sized so that the machine is
-not oversubscribed. A line per study says when it starts (with the last run's time as an
-estimate) and when it ends.
+Studies run in parallel worker processes (``jobs``, default: the machine's cores), longest
+first (by the last run's times), each worker with one BLAS/OpenMP thread; a study's own pool
+(the points of its sweeps) may use every core, its processes single-threaded too, so the
+machine runs a few single-threaded processes per core at most, never a multiple of the BLAS
+threads. A line per study says when it starts (with the last run's time as an estimate) and
+when it ends.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from pinleg._parallel import cores, process_pool
+from pinleg._parallel import cores, process_pool, stop
 from pinleg._version import __version__
 from pinleg.app.demo import run as demo_table
 from pinleg.exceptions import UnknownName
@@ -228,8 +230,12 @@ def write_report(
     store = ResultsCache(cache_dir)
     folder = str(store.folder)
     jobs = min(jobs or cores(), max(1, len(names)))
-    # each study's own pools share what the report's workers leave of the cores
-    processes = max(1, cores() // jobs)
+    # A study's own pool (its sweep's points) may use every core: the longest study (seed
+    # 004, whose points are independent optimisations) would otherwise run its points one by
+    # one on one core while the other workers, done with the short studies, sit idle. The
+    # processes are single-threaded (one BLAS/OpenMP thread each), so while another study
+    # runs the OS shares the cores between a few processes instead of multiplying threads.
+    processes = cores()
     # longest first (by the last run's times), so the last study to finish is a short one
     last = {n: store.last_time(STUDIES[n], quick) for n in names}
     order = sorted(names, key=lambda n: -(last.get(n) or float("inf")))
@@ -276,9 +282,7 @@ def write_report(
                         finished(section)
                 robots = robots_job.result()
             except BaseException:
-                pool.shutdown(wait=False, cancel_futures=True)
-                for proc in list(getattr(pool, "_processes", {}).values()):
-                    proc.terminate()  # a worker ends its meshcat servers on SIGTERM
+                stop(pool)  # a worker ends its own pool and meshcat servers on SIGTERM
                 raise
     sections = [done[n] for n in names]
     wall = time.perf_counter() - start
