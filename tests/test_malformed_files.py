@@ -135,3 +135,12 @@ def test_a_missing_file_is_named(tmp_path):
     for suffix in (".urdf", ".xml", ".sdf", ".urdf.xacro"):
         with pytest.raises(PinlegError, match="nowhere"):
             pinleg.load(tmp_path / f"nowhere{suffix}")
+
+
+def test_an_unknown_xacro_argument_warns_naming_the_declared_ones(recwarn):
+    """xacro ignores an argument the file does not declare: the default robot, silently."""
+    with pytest.warns(UserWarning, match=r"xacro argument dimz ignored.*declares: dims, units"):
+        pinleg.load("sea_hopper_1d", xacro_args={"dimz": "2"})
+    for name in pinleg.model.registry.bundled_robots():  # the variants' own arguments
+        pinleg.model.registry.render(name)
+    assert not [w for w in recwarn if "xacro argument" in str(w.message)]

@@ -17,6 +17,8 @@ def test_readme_examples_run(tmp_path, monkeypatch):
     blocks = re.findall(r"```python\n(.*?)```", README.read_text(), re.S)
     assert len(blocks) >= 5
     monkeypatch.chdir(tmp_path)
+    # the README's paths are the repository's (tests/data/...): as from its root
+    (tmp_path / "tests").symlink_to(README.parent / "tests")
     namespace: dict = {}
     after: list[dict] = []  # the namespace after each block
     for i, block in enumerate(blocks):

@@ -52,6 +52,7 @@ from pinleg.model.mechanism import Mechanism, build_mechanism
 from pinleg.model.passive import JointElements
 
 NS = "urn:pinleg"
+XACRO_NS = "http://www.ros.org/wiki/xacro"
 
 
 def _floats(text: str | None, n: int, default: float, source: str, what: str) -> np.ndarray:
@@ -87,7 +88,29 @@ def xacro_to_urdf(path: str | Path, mappings: dict[str, str] | None = None) -> s
         doc = xacro.process_file(str(path), mappings=mappings or {})
     except Exception as err:  # xacro raises XacroException, ExpatError, NameError, ...
         raise DescriptionError(str(path), f"xacro failed: {err}") from err
+    if mappings:
+        _warn_unknown_arguments(path, list(getattr(xacro, "all_includes", [])), mappings)
     return doc.toprettyxml(indent="  ")
+
+
+def _warn_unknown_arguments(path: Path, includes: list[str], mappings: dict[str, str]) -> None:
+    """Warn about ``xacro_args`` the file and its includes declare no ``<xacro:arg>`` for.
+
+    xacro ignores them: ``hq_lenght:=0.3`` would give the default leg without a word.
+    """
+    declared: set[str] = set()
+    for name in [str(path), *includes]:
+        try:
+            tree = ET.parse(name)
+        except (ET.ParseError, OSError):
+            continue
+        declared |= {el.get("name", "") for el in tree.getroot().iter(f"{{{XACRO_NS}}}arg")}
+    unknown = sorted(set(mappings) - declared)
+    if unknown:
+        known = ", ".join(sorted(declared)) or "none"
+        warnings.warn(f"{path}: xacro argument{'s' if len(unknown) > 1 else ''} "
+                      f"{', '.join(unknown)} ignored: the file declares no such <xacro:arg> "
+                      f"(it declares: {known})", stacklevel=3)
 
 
 #: The ``pinleg:`` elements the reader knows (anything else in the namespace is a typo).
