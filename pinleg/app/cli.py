@@ -548,7 +548,10 @@ def build_parser() -> argparse.ArgumentParser:
     listed = "; ".join(f"{n}: {s.summary}" for n, s in STUDIES.items())
     p.add_argument("name", help=f"the study ({listed})")
     p.add_argument("--out", default="out/study", help="output folder (default: out/study)")
-    p.add_argument("--quick", action="store_true", help="coarse grids (seconds, for a check)")
+    p.add_argument("--quick", action="store_true",
+                   help="coarse grids: a check that the study runs, not its results (seconds "
+                        "for most studies, about a minute for seed003 and a few for seed004 on "
+                        "one core)")
     p.add_argument("--no-cache", action="store_true",
                    help="recompute even if the results cache holds this study's results")
     p.add_argument("--force", action="store_true",
@@ -557,7 +560,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("report", help="run every study; write DIR/index.html (the main job)")
     p.add_argument("--out", default="report", help="output folder (default: report)")
-    p.add_argument("--quick", action="store_true", help="coarse study grids")
+    p.add_argument("--quick", action="store_true",
+                   help="coarse study grids: a check that everything runs (a few minutes; "
+                        "each study's time is printed)")
     p.add_argument("--studies", help="comma-separated studies (default: all)")
     p.add_argument("--jobs", type=_positive_int, default=None,
                    help="studies run at once in worker processes (default: the cores)")

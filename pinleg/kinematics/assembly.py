@@ -145,33 +145,34 @@ def reachable_stroke(mech: Mechanism, actuator: str, q_start: ArrayLike | None =
     start = float(q0[iq])
     if not mech.closures:
         return float(lo), float(hi)
+    def closed_at(q: np.ndarray, value: float) -> np.ndarray | None:
+        trial = q.copy()
+        trial[iq] = value
+        try:
+            return _close(mech, trial, mech.dependent_v, mech.assembly_tol)
+        except LoopNotClosed:
+            return None
+
     ends = []
     for bound in (lo, hi):
-        if not np.isfinite(bound):
-            bound = start + np.sign(bound) * np.pi
-        good, qk = start, q0
-        done = True
+        bound = bound if np.isfinite(bound) else start + np.sign(bound) * np.pi
+        good, qk, end = start, q0, float(bound)
         for s in np.linspace(0.0, 1.0, STROKE_STEPS + 1)[1:]:
             value = start + s * (bound - start)
-            trial = qk.copy()
-            trial[iq] = value
-            try:
-                qk = _close(mech, trial, mech.dependent_v, mech.assembly_tol)
-                good = value
-            except LoopNotClosed:
-                done = False
+            closed = closed_at(qk, value)
+            if closed is None:  # the end lies in (good, value]: bisect
                 bad = value
                 for _ in range(STROKE_BISECTIONS):
                     mid = 0.5 * (good + bad)
-                    trial = qk.copy()
-                    trial[iq] = mid
-                    try:
-                        qk = _close(mech, trial, mech.dependent_v, mech.assembly_tol)
-                        good = mid
-                    except LoopNotClosed:
+                    closed = closed_at(qk, mid)
+                    if closed is None:
                         bad = mid
+                    else:
+                        good, qk = mid, closed
+                end = float(good)
                 break
-        ends.append(float(bound) if done else float(good))
+            good, qk = value, closed
+        ends.append(end)
     return ends[0], ends[1]
 
 

@@ -26,7 +26,11 @@ class Settings(Protocol):
 
     @classmethod
     def quick(cls) -> Settings:
-        """The coarse variant (seconds, for tests and ``--quick``)."""
+        """The coarse variant, for tests and ``--quick``: a check that the study runs.
+
+        Seconds for most studies; the optimisation studies' coarse grids still take about a
+        minute (seed 003) and a few minutes (seed 004) on one core.
+        """
         ...
 
 

@@ -27,6 +27,7 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 from scipy.optimize import brentq
+from tqdm.auto import tqdm
 
 from pinleg.control.zero_dynamics import ZeroDynamics, walking_modes
 from pinleg.dynamics import (
@@ -328,9 +329,14 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
             sol = solve(g.problem)
         return g, dataclasses.replace(sol, wall_time=sol.wall_time + wall)
 
+    # progress (a terminal or a notebook): each cost's optimum, the other clearance, the
+    # full-order check, two walks and the return map
+    bar = tqdm(total=len(COSTS) + 5, desc="seed 003", disable=None, leave=False)
     optima, solver, designs = {}, {}, {}
     for key, spec in COSTS.items():
+        bar.set_postfix_str(key)
         g, sol = optimise(spec, s.scuff)
+        bar.update()
         solver[key] = (sol.iterations, sol.wall_time, sol.violation)
         res = g.gait(sol.values)
         designs[key] = (g, sol, res)
@@ -344,6 +350,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
     res = g.gait(sol.values)
     other = evaluate(zd, f"{key}, scuff {not s.scuff}", res["alpha"], res["theta_plus"],
                      res["theta_minus"])
+    bar.update()
 
     # the smooth cost's design again, by full-order collocation of the floating biped
     smooth = FULL_ORDER_COST
@@ -365,13 +372,18 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
     full_order = evaluate(zd, "full-order collocation", *vc.curves(fsol.values))
     full = FullOrder(full_order, fsol.objective, zsol.objective, fsol.iterations,
                      fsol.wall_time, fsol.violation)
+    bar.update()
 
     # closed-loop walking on the seed cost's optimum: perturbed, saturated, its return map
     main = optima[key]
     peak = s.saturation * main.max_torque
     free_walk = _walk(zd, main, s, None)
+    bar.update()
     saturated = _walk(zd, main, s, peak)
+    bar.update()
     eig = _return_map_eigenvalues(zd, main, s)
+    bar.update()
+    bar.close()
     return Seed003Results(s, seed_periodic, seed_flat, seed_alpha5, optima, solver, other,
                           full, free_walk, saturated, peak, eig)
 
