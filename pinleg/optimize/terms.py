@@ -336,6 +336,38 @@ def average_speed(t: Transcription, joint: str, speed: float) -> None:
     )
 
 
+@functools.lru_cache(maxsize=4096)
+def _fourier_basis(terms: int, durations: bytes, s: float, phase: int):
+    """What :func:`_fourier` needs of the durations alone, computed once per durations.
+
+    The Hessian's finite differences perturb the coefficients far more often than the
+    durations; the basis and the phase's derivatives do not change with the coefficients.
+    Returns ``(T_g, ∂φ/∂T, rows (4, 2·terms), scale (3,), d_c (3, 2·terms))``, read-only.
+    """
+    d = np.frombuffer(durations)
+    n_t = len(d)
+    total = float(d.sum())
+    phi = (float(d[:phase].sum()) + s * d[phase]) / total
+    d_phi = np.zeros(n_t)
+    d_phi[:phase] = 1.0
+    d_phi[phase] = s
+    d_phi = d_phi / total - phi / total
+    w = 2 * np.pi * np.arange(1, terms + 1)
+    sin, cos = np.sin(w * phi), np.cos(w * phi)
+    # ∂ⁿu/∂φⁿ, n = 0..3: rows of the coefficients (a_i, b_i) pairs, row-major
+    basis = np.empty((4, terms, 2))
+    basis[0, :, 0], basis[0, :, 1] = sin, cos
+    basis[1, :, 0], basis[1, :, 1] = w * cos, -w * sin
+    basis[2, :, 0], basis[2, :, 1] = -(w**2) * sin, -(w**2) * cos
+    basis[3, :, 0], basis[3, :, 1] = -(w**3) * cos, w**3 * sin
+    rows = basis.reshape(4, -1)
+    scale = np.array([1.0, 1.0 / total, 1.0 / total**2])
+    d_c = rows[:3] * scale[:, None]
+    for a in (d_phi, rows, scale, d_c):
+        a.setflags(write=False)
+    return total, d_phi, rows, scale, d_c
+
+
 def _fourier(c: np.ndarray, dur: Sequence[np.ndarray], s: float, phase: int):
     """A Fourier motor motion at a sample: ``(u, u̇, ü)`` and their derivatives.
 
@@ -344,28 +376,11 @@ def _fourier(c: np.ndarray, dur: Sequence[np.ndarray], s: float, phase: int):
     ``phase``; the motion's period is the gait's, ``T_g = Σ T_p``, and its phase
     ``φ = (Σ_{p<phase} T_p + s T_phase) / T_g``.
     """
-    n_t = len(dur)
     d = np.concatenate(dur)
-    total = float(d.sum())
-    phi = (float(d[:phase].sum()) + s * d[phase]) / total
-    d_phi = np.zeros(n_t)
-    d_phi[:phase] = 1.0
-    d_phi[phase] = s
-    d_phi = d_phi / total - phi / total
-    w = 2 * np.pi * np.arange(1, len(c) + 1)
-    sin, cos = np.sin(w * phi), np.cos(w * phi)
-    # ∂ⁿu/∂φⁿ, n = 0..3: rows of the coefficients (a_i, b_i) pairs, row-major
-    basis = np.empty((4, len(c), 2))
-    basis[0, :, 0], basis[0, :, 1] = sin, cos
-    basis[1, :, 0], basis[1, :, 1] = w * cos, -w * sin
-    basis[2, :, 0], basis[2, :, 1] = -(w**2) * sin, -(w**2) * cos
-    basis[3, :, 0], basis[3, :, 1] = -(w**3) * cos, w**3 * sin
-    rows = basis.reshape(4, -1)
+    total, d_phi, rows, scale, d_c = _fourier_basis(len(c), d.tobytes(), s, phase)
     u_n = rows @ np.ravel(c)
-    scale = np.array([1.0, 1.0 / total, 1.0 / total**2])
     vals = u_n[:3] * scale
-    d_c = rows[:3] * scale[:, None]
-    d_t = np.empty((3, n_t))
+    d_t = np.empty((3, len(d)))
     d_t[0] = u_n[1] * d_phi
     d_t[1] = u_n[2] * d_phi / total - u_n[1] / total**2
     d_t[2] = u_n[3] * d_phi / total**2 - 2 * u_n[2] / total**3
