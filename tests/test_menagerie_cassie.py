@@ -149,3 +149,12 @@ def test_a_passive_drop_keeps_its_loops_and_its_energy_balance():
     assert sim.dissipated[-1] > 0  # the dampers worked
     assert sim.energy_drift <= 1e-8 * abs(sim.energy[0])
     assert sim.q[-1, 2] < sim.q[0, 2] - 4.0  # it fell ~g/2 · 1 s²
+
+
+def test_the_demo_lists_its_springs_dampers_and_gears():
+    from pinleg.app.demo import run
+
+    text = run([str(FILE)])
+    assert "left-shin                    spring 1500 N·m/rad" in text
+    assert "left-achilles-rod            damping 0.01 N·m·s/rad" in text
+    assert "motor gears (τ = gear · ctrl)  left-hip-roll 25" in text and "right-foot 50" in text

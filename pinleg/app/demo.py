@@ -49,6 +49,7 @@ class RobotSummary:
     foot_positions: dict[str, np.ndarray]
     conditions: dict[str, float]
     passive: tuple[tuple[str, str], ...] = ()
+    gears: tuple[tuple[str, float], ...] = ()
 
 
 def summarise(mech: Mechanism) -> RobotSummary:
@@ -78,6 +79,7 @@ def summarise(mech: Mechanism) -> RobotSummary:
         foot_positions=kin.foot_positions(mech, q),
         conditions=conds,
         passive=tuple(mech.passive.table()),
+        gears=tuple(mech.gears.items()),
     )
 
 
@@ -100,6 +102,9 @@ def format_summary(s: RobotSummary) -> str:
         )
     rows.append(("passive joint elements", f"{len(s.passive)} joints" if s.passive else "none"))
     rows.extend((f"  {joint}", text) for joint, text in s.passive)
+    if s.gears:  # MJCF motors: the joint's force is gear times the control
+        rows.append(("motor gears (τ = gear · ctrl)",
+                     ", ".join(f"{a} {g:g}" for a, g in s.gears)))
     width = max(len(k) for k, _ in rows)
     line = "-" * (width + 50)
     body = "\n".join(f"  {k:<{width}}  {v}" for k, v in rows)
@@ -107,7 +112,10 @@ def format_summary(s: RobotSummary) -> str:
 
 
 def run(names: Sequence[str] | None = None) -> str:
-    """The demo text for the given robots (default: every bundled robot and Cassie)."""
+    """The demo text for the given robots (default: every bundled robot and Cassie).
+
+    Names are bundled robots, ``cassie`` (example-robot-data's SDF) or files.
+    """
     from pinleg.model.registry import BUNDLED
 
     names = list(names) if names else [*BUNDLED, "cassie"]
