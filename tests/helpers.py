@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 
@@ -43,3 +45,21 @@ def swap_legs(m):
 
     spec = registry.bundled("three_link_biped").relabel
     return dyn.linear_relabel(m, spec["joints"], spec["matrix"])
+
+
+#: Each quick study's (claim, verdict) rows, written by the code of the speed round (issue 29)
+#: after its verdicts were compared with those of the code before it (commit a53464a) study by
+#: study and found equal. A deliberate change of a study's findings updates the file in the
+#: same commit and says why in the CHANGELOG.
+RECORDED_VERDICTS = Path(__file__).resolve().parent / "data" / "quick_verdicts.json"
+
+
+def assert_recorded_verdicts(name: str, results) -> None:
+    """The quick study ``name``'s findings rows are the recorded ones, row by row."""
+    import json
+
+    from pinleg.studies import STUDIES
+
+    recorded = json.loads(RECORDED_VERDICTS.read_text())[name]
+    rows = STUDIES[name].findings(results)
+    assert [(r.claim, r.verdict) for r in rows] == [tuple(x) for x in recorded]

@@ -61,3 +61,10 @@ def test_the_report_animates_the_lateral_walk(quick):
     anim = design000.STUDY.animation(quick)
     assert anim is not None and anim.robot == "hybrid_quadruped_leg"
     assert anim.q.shape == quick.walk.q.shape and anim.tau_act.shape[1] == 3
+
+
+def test_the_quick_verdicts_are_the_recorded_ones(quick):
+    """No verdict changed with the speed work (tests/data/quick_verdicts.json)."""
+    from helpers import assert_recorded_verdicts
+
+    assert_recorded_verdicts("design000", quick)

@@ -201,3 +201,10 @@ def test_every_split_row_can_flip(quick):
     eta[1:] = eta[1:, :, ::-1]
     assert verdict(dataclasses.replace(quick, eta_straight=eta),
                    "η increases with lift height") == "disagree"
+
+
+def test_the_quick_verdicts_are_the_recorded_ones(quick):
+    """No verdict changed with the speed work (tests/data/quick_verdicts.json)."""
+    from helpers import assert_recorded_verdicts
+
+    assert_recorded_verdicts("seed000", quick)

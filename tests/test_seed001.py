@@ -120,3 +120,10 @@ def test_the_phase_change_row_follows_tau1s_peak(quick):
     tau1 = np.zeros_like(quick.tau1)
     tau1[np.argmin(np.abs(quick.t - 0.5))] = 1.0  # a peak at C, mid-swing
     assert verdict(dataclasses.replace(quick, tau1=tau1)) == "disagree"
+
+
+def test_the_quick_verdicts_are_the_recorded_ones(quick):
+    """No verdict changed with the speed work (tests/data/quick_verdicts.json)."""
+    from helpers import assert_recorded_verdicts
+
+    assert_recorded_verdicts("seed001", quick)

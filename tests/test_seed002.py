@@ -207,3 +207,10 @@ def test_the_balance_row_follows_its_criterion(quick):
     fallen[-1, 1] = 0.3
     runs = {**quick.runs, "push recovery": (t, fallen)}
     assert verdict(dataclasses.replace(quick, runs=runs)) == "disagree"
+
+
+def test_the_quick_verdicts_are_the_recorded_ones(quick):
+    """No verdict changed with the speed work (tests/data/quick_verdicts.json)."""
+    from helpers import assert_recorded_verdicts
+
+    assert_recorded_verdicts("seed002", quick)

@@ -80,3 +80,10 @@ def test_the_study_writes_its_figures_and_table(tmp_path):
     assert {"phase_portrait.png", "gait.png", "walk_convergence.png", "walk.png",
             "findings.md"} <= names
     assert "| claim (paper) |" in (tmp_path / "findings.md").read_text()
+
+
+def test_the_quick_verdicts_are_the_recorded_ones():
+    """No verdict changed with the speed work (tests/data/quick_verdicts.json)."""
+    from helpers import assert_recorded_verdicts
+
+    assert_recorded_verdicts("seed003", results())

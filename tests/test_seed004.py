@@ -140,3 +140,10 @@ def test_a_running_stride_is_a_gait_of_the_rolling_hybrid_dynamics():
                             settings=dataclasses.replace(s, running=True))
     rows = seed004.running_findings(r)
     assert rows and all(f.verdict in ("agree", "partly", "disagree") for f in rows)
+
+
+def test_the_quick_verdicts_are_the_recorded_ones():
+    """No verdict changed with the speed work (tests/data/quick_verdicts.json)."""
+    from helpers import assert_recorded_verdicts
+
+    assert_recorded_verdicts("seed004", results())
