@@ -72,9 +72,12 @@ def test_motor_cost_derivatives_match_finite_differences(rng):
     p = t.problem
     p.set_guess("leg.fourier", rng.normal(size=(3, 2)) * 0.1)
     x = p.guess + 0.01 * rng.normal(size=p.n)
-    check = opt.check_derivatives(p, x)
+    check = opt.check_derivatives(p, x, hessian=True)
     assert check.jacobian_error <= 1e-6 * max(1.0, check.scale), check
     assert check.gradient_error <= 1e-6 * max(1.0, np.abs(p.gradient(x)).max()), check
+    # the Lagrangian's Hessian, whose finite differences skip the series elastic rows'
+    # (q, v, τ, coefficients) block as jointly affine: a wrong declaration is O(1) off
+    assert check.hessian_error <= 1e-4, check
     with pytest.raises(InvalidInput, match="kind"):
         opt.terms.motor_cost(t, "leg", "heat", motor)
     with pytest.raises(InvalidInput, match="motor model"):

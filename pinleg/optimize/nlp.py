@@ -136,7 +136,7 @@ class Problem:
         ``linear``: positions in ``blocks`` of blocks in which ``fn`` is jointly affine once
         the others are fixed (``rnea(q, v, a) − Sᵀτ − J(q)ᵀμ`` is affine in ``(a, τ, μ)``);
         the Hessian skips their pairs. A wrong declaration gives a wrong Hessian, which
-        :func:`check_derivatives` reports.
+        :func:`check_derivatives` reports with ``hessian=True``.
         """
         lo = np.broadcast_to(np.asarray(lower, dtype=float), (size,)).copy()
         hi = np.broadcast_to(np.asarray(upper, dtype=float), (size,)).copy()
@@ -335,8 +335,11 @@ class Problem:
             spans = [(int(e - b.size), int(e), b.shape)
                      for b, e in zip(term.blocks, ends, strict=True)]
             distinct = len(np.unique(idx)) == len(idx)
+            shapes = [(term.size, b.size) for b in term.blocks] if isinstance(
+                term, Constraint) else []
 
-            def local_grad(z, term=term, idx=idx, spans=spans, distinct=distinct):
+            def local_grad(z, term=term, idx=idx, spans=spans, distinct=distinct,
+                           shapes=shapes):
                 if distinct:  # the blocks' values straight from z (views, no copy of x)
                     args = [z[a:b].reshape(shape) for a, b, shape in spans]
                 else:  # a block given twice: both copies move together
@@ -348,9 +351,9 @@ class Problem:
                     lam = multipliers[row0[id(term)] : row0[id(term)] + term.size]
                     # λᵀ J block by block (a block's Jacobian may be a broadcastable scalar)
                     return np.concatenate([
-                        lam @ j if isinstance(j, np.ndarray) and j.shape == (term.size, b.size)
-                        else lam @ np.broadcast_to(np.asarray(j, float), (term.size, b.size))
-                        for b, j in zip(term.blocks, jacs, strict=True)])
+                        lam @ j if type(j) is np.ndarray and j.shape == shape
+                        else lam @ np.broadcast_to(np.asarray(j, float), shape)
+                        for shape, j in zip(shapes, jacs, strict=True)])
                 _, grads = term.fn(*args)
                 return obj_factor * term.weight * np.concatenate([np.ravel(g) for g in grads])
 
@@ -585,16 +588,45 @@ class DerivativeCheck:
         gradient_error: Largest ``|∇f − ∇f_fd|``.
         worst: Name of the constraint (or cost) with the largest error.
         scale: Largest ``|J|`` entry, for a relative reading.
+        hessian_error: With ``hessian=True``: largest ``|H − H_fd|`` of the Lagrangian's
+            Hessian (:meth:`Problem.hessian_values`, at random multipliers) against central
+            differences of its exact gradient, relative to ``max(1, max|H_fd|)``; it catches a
+            wrong ``linear=`` declaration. NaN when not checked.
     """
 
     jacobian_error: float
     gradient_error: float
     worst: str
     scale: float
+    hessian_error: float = float("nan")
 
 
-def check_derivatives(problem: Problem, x: np.ndarray, step: float = 1e-6) -> DerivativeCheck:
-    """Compare every analytical derivative with central differences at ``x``."""
+def _hessian_error(problem: Problem, x: np.ndarray, step: float, seed: int = 0) -> float:
+    """:meth:`Problem.hessian_values` against central differences of the exact gradient."""
+    lam = np.random.default_rng(seed).standard_normal(problem.m)
+    rows, cols = problem.hessian_structure()
+    dense = np.zeros((problem.n, problem.n))
+    np.add.at(dense, (rows, cols), problem.hessian_values(x, lam, 1.0))
+    dense = np.tril(dense) + np.tril(dense, -1).T
+
+    def grad(z: np.ndarray) -> np.ndarray:
+        return problem.gradient(z) + problem.jacobian(z).T @ lam
+
+    fd = np.zeros_like(dense)
+    for i in range(problem.n):
+        e = np.zeros(problem.n)
+        e[i] = step
+        fd[:, i] = (grad(x + e) - grad(x - e)) / (2 * step)
+    fd = 0.5 * (fd + fd.T)
+    return float(np.abs(dense - fd).max() / max(1.0, np.abs(fd).max()))
+
+
+def check_derivatives(problem: Problem, x: np.ndarray, step: float = 1e-6,
+                      hessian: bool = False) -> DerivativeCheck:
+    """Compare every analytical derivative with central differences at ``x``.
+
+    ``hessian``: also the Lagrangian's Hessian (``n`` Jacobian evaluations more).
+    """
     x = np.asarray(x, dtype=float)
     jac = problem.jacobian(x)
     grad = problem.gradient(x)
@@ -614,4 +646,5 @@ def check_derivatives(problem: Problem, x: np.ndarray, step: float = 1e-6) -> De
     jerr = float(err.max()) if err.size else 0.0
     if gerr > jerr and problem.costs:
         worst = "objective"
-    return DerivativeCheck(jerr, gerr, worst, float(np.abs(jac).max()) if jac.size else 0.0)
+    return DerivativeCheck(jerr, gerr, worst, float(np.abs(jac).max()) if jac.size else 0.0,
+                           _hessian_error(problem, x, step) if hessian else float("nan"))

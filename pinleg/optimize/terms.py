@@ -440,7 +440,10 @@ def series_elastic(t: Transcription, actuator: str, terms: int = 5) -> Var:
 
             t.problem.constrain(
                 f"{pv.label(k)}.series_elastic[{actuator}]",
-                [pv.q[k], pv.v[k], pv.tau[k], coeffs, *durations], 1, con, linear=(0, 1, 2),
+                # jointly affine in (q, v, τ, coefficients) once the durations are fixed: the
+                # motor motion u = Σ aᵢ sin + bᵢ cos is linear in its coefficients
+                [pv.q[k], pv.v[k], pv.tau[k], coeffs, *durations], 1, con,
+                linear=(0, 1, 2, 3),
             )
     return coeffs
 
