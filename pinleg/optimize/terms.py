@@ -336,6 +336,10 @@ def average_speed(t: Transcription, joint: str, speed: float) -> None:
     )
 
 
+_ONE = np.ones((1, 1))
+_ONE.setflags(write=False)
+
+
 @functools.lru_cache(maxsize=4096)
 def _fourier_basis(terms: int, durations: bytes, s: float, phase: int):
     """What :func:`_fourier` needs of the durations alone, computed once per durations.
@@ -551,10 +555,12 @@ def motor_cost(
 
             def above(p, *args, fn=fn):
                 val, g = fn(*args)
-                return p - val, [np.ones((1, 1)), *[-np.atleast_2d(np.ravel(x)) for x in g]]
+                return p - val, [_ONE, *[-np.reshape(x, (1, -1)) for x in g]]
 
+            # c_mech's P = F u̇ is linear in the coefficients once F and the durations are
+            # fixed (u̇ is linear in them): the Hessian's differences skip that block
             t.problem.constrain(f"{pv.label(k)}.{kind}[{actuator}]", [slack, *blocks], 1,
-                                above, 0.0, np.inf, linear=(0,))
+                                above, 0.0, np.inf, linear=(0, 2) if kind == "mech" else (0,))
 
             def integral(p, dur, w=w):
                 return w * dur[0] * p[0], [np.array([w * dur[0]]), np.array([w * p[0]])]
