@@ -45,6 +45,8 @@ def test_it_loads_with_its_loops_motors_springs_and_spinning_rods():
     assert k["left-shin"].stiffness == 1500 and k["left-heel-spring"].stiffness == 1250
     assert k["left-achilles-rod"].damping == 0.01 and k["left-foot"].armature == 0.01225
     assert list(m.keyframes) == ["home"]
+    q, moved = kin.keyframe(m, "home")  # MuJoCo's soft loops: the file's posture is off them
+    assert np.abs(kin.loop_residual(m, q)).max() < 1e-9 and 1e-4 < moved < 0.1
     # the motors' gears (τ = gear · ctrl) and their limits gear · max|ctrlrange|
     assert m.gears["left-hip-pitch"] == 16 and m.gears["left-foot"] == 50
     limits = dict(zip(m.actuators, m.actuator_effort_limits, strict=True))
@@ -158,3 +160,30 @@ def test_the_demo_lists_its_springs_dampers_and_gears():
     assert "left-shin                    spring 1500 N·m/rad" in text
     assert "left-achilles-rod            damping 0.01 N·m·s/rad" in text
     assert "motor gears (τ = gear · ctrl)  left-hip-roll 25" in text and "right-foot 50" in text
+
+
+def test_without_its_actuators_it_loads_as_a_passive_robot(tmp_path):
+    """As in Pinocchio's own unit tests: no <actuator> block. Before: a raw "Several frames
+    match the filter" ValueError (a body and a joint share the name 'left-foot')."""
+    text = FILE.read_text()
+    start, end = text.index("<actuator>"), text.index("</actuator>") + len("</actuator>")
+    path = tmp_path / "cassie_passive.xml"
+    path.write_text(text[:start] + text[end:])
+    m = pinleg.load(path)
+    assert m.n_act == 0 and len(m.independent_v) == 22 and len(m.closures) == 4
+
+
+def test_a_posture_where_the_motors_are_not_independent_is_named(tmp_path):
+    """Without its keyframe the loops close from the neutral posture, where the motors'
+    coordinates are not independent of the loops (choose_free counted 24 free coordinates
+    for 22 degrees of freedom): the message says so and what to give."""
+    from pinleg.exceptions import DescriptionError
+
+    text = FILE.read_text()
+    start, end = text.index("<keyframe>"), text.index("</keyframe>") + len("</keyframe>")
+    path = tmp_path / "cassie_no_key.xml"
+    path.write_text(text[:start] + text[end:])
+    with pytest.warns(UserWarning, match="away from the assembly guess"), \
+            pytest.raises(DescriptionError, match=r"are not independent at the reference "
+                                                  r"posture.*keyframe name='home'"):
+        pinleg.load(path)

@@ -12,7 +12,13 @@ Modules: :mod:`~pinleg.kinematics.loops` (residual, Jacobian, rank),
 once).
 """
 
-from pinleg.kinematics.assembly import IKSolution, assemble, inverse_kinematics
+from pinleg.kinematics.assembly import (
+    IKSolution,
+    assemble,
+    inverse_kinematics,
+    keyframe,
+    reachable_stroke,
+)
 from pinleg.kinematics.feet import foot_frame, foot_position, foot_positions, foot_rotation
 from pinleg.kinematics.loops import (
     STATE_LOOP_TOL,
@@ -43,6 +49,8 @@ __all__ = [
     "actuator_jacobian",
     "as_configuration",
     "assemble",
+    "keyframe",
+    "reachable_stroke",
     "check_closed",
     "foot_frame",
     "foot_jacobian",

@@ -15,6 +15,7 @@ from pinleg.exceptions import (
     OrientationOutOfReach,
     StrokeExceeded,
     TargetOutOfWorkspace,
+    UnknownName,
 )
 from pinleg.kinematics.feet import foot_frame, foot_positions
 from pinleg.kinematics.loops import as_configuration, worst_loops
@@ -114,6 +115,28 @@ def assemble(
         q[mech.actuated_q] = qa
         return q
     return _assemble_actuators(mech, qa, q, tol)
+
+
+def keyframe(mech: Mechanism, name: str) -> tuple[np.ndarray, float]:
+    """A named posture of the description (MJCF ``<keyframe>``) projected onto the loops.
+
+    The file's posture is rarely on the loops exactly (MuJoCo's equalities are soft): the
+    loops are closed from it, the independent coordinates kept.
+
+    Returns:
+        ``(q, moved)``: the closed configuration and how far the projection moved the file's
+        posture, ``max |q − q_file|`` [m or rad] (in the tangent space for quaternions).
+
+    Raises:
+        UnknownName: No such keyframe (the message lists them).
+        LoopNotClosed: The loops do not close from it.
+    """
+    if name not in mech.keyframes:
+        raise UnknownName("keyframe", name, list(mech.keyframes), mech.name)
+    start = mech.keyframes[name]
+    q = assemble(mech, q_guess=start)
+    moved = float(np.max(np.abs(pin.difference(mech.model, start, q)), initial=0.0))
+    return q, moved
 
 
 #: Steps from the start to each end of a stroke, and bisections of the last step, by which

@@ -658,7 +658,21 @@ def build_mechanism(
         rank = numerical_rank(jac)
         dof = model.nv - rank
         if dof > len(independent) and choose_free:
-            extra = choose_free_coordinates(jac, np.setdiff1d(np.arange(model.nv), independent))
+            cand = np.setdiff1d(np.arange(model.nv), independent)
+            short = rank - numerical_rank(jac[:, cand])
+            if short > 0:  # choose_free would count the held coordinates' rows as free
+                held = [model.names[j] for j in range(1, model.njoints)
+                        if set(range(model.joints[j].idx_v,
+                                     model.joints[j].idx_v + model.joints[j].nv)) & set(av)]
+                raise DescriptionError(
+                    source,
+                    f"with the actuated (and free=) coordinates held, the other coordinates "
+                    f"close only {rank - short} of the loops' {rank} independent rows: the "
+                    f"actuators ({', '.join(held)}) are not independent at the reference "
+                    "posture (a singular posture of the loops, or more actuators than the "
+                    "loops leave free); give the intended posture (reference={joint: value}, "
+                    "or an MJCF <keyframe name='home'>) or name fewer actuators")
+            extra = choose_free_coordinates(jac, cand)
             independent = sorted(set(independent) | set(extra.tolist()))
         if dof != len(independent):
             raise DescriptionError(
