@@ -305,3 +305,34 @@ def test_the_visuals_go_as_weightless_geoms(name):
     assert not model.geom_contype.any() and not model.geom_conaffinity.any()
     assert (model.nmesh > 0) == (name == "cassie")
 
+
+
+@pytest.mark.parametrize("name", [n for n in BUNDLED if mech(n).closures])
+def test_mujocos_equations_with_rigid_loops_give_pinlegs_accelerations(name, rng):
+    """MuJoCo's compiled model of every looped export, its equality rows held rigid (the
+    KKT system [M Jᵀ; J 0] from mj_fullM, qfrc_bias, qfrc_passive, qfrc_actuator and efc_J),
+    gives pinleg's accelerations under random actuation at rest on the loops, to the
+    exported file's own tolerance (rounding, or the mass MuJoCo needs that pinleg's massless
+    bodies lack): MuJoCo's soft-constraint error aside, the two models are the same. The
+    Demirel leg's light cables, soft in MuJoCo's solver, agree here too."""
+    m, exported, model, data = _compiled(name)
+    q, v = m.q0, np.zeros(m.nv)
+    tau = rng.normal(size=m.n_act) * np.minimum(10.0, m.actuator_effort_limits)
+    a = dyn.forward_dynamics(m, q, v, tau).a
+    model.actuator_ctrllimited[:] = 0
+    model.opt.jacobian = mujoco.mjtJacobian.mjJAC_DENSE  # efc_J as a dense (nefc, nv) array
+    data.qpos[:], data.qvel[:], data.ctrl[:] = exported.qpos(q), exported.qvel(q, v), tau
+    mujoco.mj_forward(model, data)
+    full = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, data, full)
+    rows = np.flatnonzero(data.efc_type == mujoco.mjtConstraint.mjCNSTR_EQUALITY)
+    jac = data.efc_J.reshape(data.nefc, model.nv)[rows]
+    _, sv, vt = np.linalg.svd(jac)
+    jac = vt[: int((sv > 1e-9 * sv[0]).sum())]  # the planar loops' redundant rows out
+    force = data.qfrc_actuator + data.qfrc_passive - data.qfrc_bias
+    kkt = np.block([[full, jac.T], [jac, np.zeros((len(jac), len(jac)))]])
+    a_mj = np.linalg.solve(kkt, np.concatenate([force, np.zeros(len(jac))]))[: model.nv]
+    expected = exported.embedding(q) @ a
+    tol = max(1e-9, 10 * _tolerance(m, exported))
+    err = np.abs(a_mj - expected).max() / np.abs(expected).max()
+    assert err <= tol
