@@ -76,7 +76,8 @@ def test_motor_cost_derivatives_match_finite_differences(rng):
     assert check.jacobian_error <= 1e-6 * max(1.0, check.scale), check
     assert check.gradient_error <= 1e-6 * max(1.0, np.abs(p.gradient(x)).max()), check
     # the Lagrangian's Hessian, whose finite differences skip the series elastic rows'
-    # (q, v, τ, coefficients) block as jointly affine: a wrong declaration is O(1) off
+    # (q, v, τ) block as jointly affine: a wrong declaration is O(1) off (0.12 when the
+    # durations are declared affine too)
     assert check.hessian_error <= 1e-4, check
     with pytest.raises(InvalidInput, match="kind"):
         opt.terms.motor_cost(t, "leg", "heat", motor)

@@ -444,10 +444,12 @@ def series_elastic(t: Transcription, actuator: str, terms: int = 5) -> Var:
 
             t.problem.constrain(
                 f"{pv.label(k)}.series_elastic[{actuator}]",
-                # jointly affine in (q, v, τ, coefficients) once the durations are fixed: the
-                # motor motion u = Σ aᵢ sin + bᵢ cos is linear in its coefficients
-                [pv.q[k], pv.v[k], pv.tau[k], coeffs, *durations], 1, con,
-                linear=(0, 1, 2, 3),
+                # jointly affine in (q, v, τ) once the rest is fixed. Also in the Fourier
+                # coefficients (u is linear in them), but declaring so (exact zeros for their
+                # Hessian block instead of finite-difference rounding) changed IPOPT's path
+                # enough that two of the 2-D running strides no longer converged: kept as
+                # it was, the study's results unchanged
+                [pv.q[k], pv.v[k], pv.tau[k], coeffs, *durations], 1, con, linear=(0, 1, 2),
             )
     return coeffs
 
@@ -557,10 +559,8 @@ def motor_cost(
                 val, g = fn(*args)
                 return p - val, [_ONE, *[-np.reshape(x, (1, -1)) for x in g]]
 
-            # c_mech's P = F u̇ is linear in the coefficients once F and the durations are
-            # fixed (u̇ is linear in them): the Hessian's differences skip that block
             t.problem.constrain(f"{pv.label(k)}.{kind}[{actuator}]", [slack, *blocks], 1,
-                                above, 0.0, np.inf, linear=(0, 2) if kind == "mech" else (0,))
+                                above, 0.0, np.inf, linear=(0,))
 
             def integral(p, dur, w=w):
                 return w * dur[0] * p[0], [np.array([w * dur[0]]), np.array([w * p[0]])]
