@@ -200,3 +200,39 @@ def test_an_input_the_linkage_cannot_reach_is_named_with_the_reachable_stroke(tm
     with pytest.raises(LoopNotClosed, match=r"'s' at -0.03 is outside its reachable stroke "
                                             r"\[-0.0136|\[-0.0135"):
         pinleg.kinematics.assemble(m, q_act=[-0.03])
+
+
+@pytest.mark.parametrize("seq", ["xyz", "zyx", "XYZ", "zYx", "ZYX"])
+def test_euler_angles_follow_the_files_eulerseq(tmp_path, seq):
+    """Pinocchio reads euler as intrinsic: with an extrinsic (upper-case) eulerseq a body
+    came out 0.42 off in its rotation matrix and the mass matrix 5e-3 off MuJoCo's."""
+    path = tmp_path / "euler.xml"
+    path.write_text(f"""<mujoco model="e">
+  <compiler angle="degree" eulerseq="{seq}"/>
+  <worldbody>
+    <body name="a" pos="0 0 1" euler="30 20 10">
+      <joint name="ja" type="hinge" axis="0 1 0"/>
+      <inertial pos="0.1 0.2 -0.5" mass="1" diaginertia="0.01 0.02 0.03"/>
+      <body name="b" pos="0.3 0 0" euler="10 40 -20">
+        <joint name="jb" type="hinge" axis="1 0 0"/>
+        <inertial pos="0 0 -0.2" mass="0.5" diaginertia="0.001 0.002 0.003"/>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>""")
+    mm = mujoco.MjModel.from_xml_path(str(path))
+    d = mujoco.MjData(mm)
+    q = np.array([0.3, -0.5])
+    d.qpos[:] = q
+    mujoco.mj_forward(mm, d)
+    m = pinleg.load(path, choose_free=False)
+    data = m.model.createData()
+    pin.forwardKinematics(m.model, data, q)
+    pin.updateFramePlacements(m.model, data)
+    frame = data.oMf[m.model.getFrameId("b", pin.FrameType.BODY)]
+    np.testing.assert_allclose(frame.rotation, d.xmat[2].reshape(3, 3), atol=1e-12)
+    np.testing.assert_allclose(frame.translation, d.xpos[2], atol=1e-12)
+    full = np.zeros((2, 2))
+    mujoco.mj_fullM(mm, d, full)
+    mass = pin.crba(m.model, data, q)
+    np.testing.assert_allclose(np.triu(mass), np.triu(full), atol=1e-12)

@@ -165,7 +165,7 @@ def _refuse_what_is_not_read(root: ET.Element, source: str, own_actuators: bool)
                                        "joints with actuators=[...]")
 
 
-#: The body pinleg puts around several top-level bodies (see :func:`_one_tree`).
+#: The body pinleg puts around several top-level bodies (see :func:`_readable`).
 WORLD_BODY = "__pinleg_world__"
 
 
@@ -204,29 +204,76 @@ def _gravity(root: ET.Element, source: str) -> np.ndarray:
     return value
 
 
+def _rotation_of_euler(angles: np.ndarray, seq: str) -> np.ndarray:
+    """MuJoCo's ``euler`` as a rotation, axis by axis in the order of ``eulerseq``.
+
+    A lower-case axis rotates with the frame (intrinsic, ``R = R · R_axis``), an upper-case
+    one stays fixed (extrinsic, ``R = R_axis · R``).
+    """
+    rot = np.eye(3)
+    for angle, axis in zip(angles, seq, strict=True):
+        r_axis = pin.utils.rotate(axis.lower(), float(angle))
+        rot = rot @ r_axis if axis.islower() else r_axis @ rot
+    return rot
+
+
+def _eulers_as_quaternions(root: ET.Element, source: str) -> None:
+    """Rewrite every ``euler`` of the file (in place) as the ``quat`` MuJoCo makes of it.
+
+    Pinocchio 4.1 reads ``euler`` as if ``eulerseq`` were lower case (intrinsic): with an
+    upper-case (extrinsic) sequence a body came out 0.42 off in its rotation matrix.
+    """
+    compiler = root.find("compiler")
+    seq = "xyz" if compiler is None else compiler.get("eulerseq", "xyz")
+    degrees = (compiler.get("angle", "degree") if compiler is not None else "degree") == "degree"
+    if len(seq) != 3 or any(a not in "xyzXYZ" for a in seq):
+        raise DescriptionError(source, f"<compiler eulerseq={seq!r}>: three of x, y, z, X, Y, Z")
+    for el in root.iter():
+        if el.get("euler") is None:
+            continue
+        angles = _numbers(el.get("euler"), 0.0, source, f"<{el.tag}> euler")
+        if angles.shape != (3,):
+            raise DescriptionError(source, f"<{el.tag} name={el.get('name')!r}> euler: three "
+                                           "angles expected")
+        quat = pin.Quaternion(_rotation_of_euler(np.radians(angles) if degrees else angles,
+                                                 seq))
+        del el.attrib["euler"]
+        el.set("quat", f"{quat.w!r} {quat.x!r} {quat.y!r} {quat.z!r}")
+    if compiler is not None and "eulerseq" in compiler.attrib:
+        del compiler.attrib["eulerseq"]
+
+
 @contextlib.contextmanager
-def _one_tree(root: ET.Element, path: Path) -> Iterator[Path]:
-    """The file as Pinocchio can read it whole: one top-level body.
+def _readable(root: ET.Element, path: Path) -> Iterator[Path]:
+    """The file as Pinocchio can read it as MuJoCo means it.
 
     Pinocchio 4.1's MJCF reader keeps only the first body under ``<worldbody>`` (a second
-    tree's mass and joints were silently lost). With several, the bodies go into one body
-    without a joint (:data:`WORLD_BODY`, fixed to the world where MuJoCo fixes them) in a
-    temporary copy whose relative asset and include paths point at the original's folder;
-    the user's file is not touched. With one, the file itself.
+    tree's mass and joints were silently lost), and reads ``euler`` as intrinsic whatever
+    ``eulerseq`` says. With several top-level bodies, the bodies go into one body without a
+    joint (:data:`WORLD_BODY`, fixed to the world where MuJoCo fixes them); with an
+    upper-case (extrinsic) ``eulerseq``, every ``euler`` becomes the ``quat`` MuJoCo makes of
+    it. Both in a temporary copy whose relative asset and include paths point at the
+    original's folder; the user's file is not touched. Otherwise the file itself.
     """
     world = root.find("worldbody")
     tops = [] if world is None else world.findall("body")
-    if len(tops) < 2:
+    compiler = root.find("compiler")
+    seq = "xyz" if compiler is None else compiler.get("eulerseq", "xyz")
+    extrinsic = any(a.isupper() for a in seq) and any(
+        el.get("euler") is not None for el in root.iter())
+    if len(tops) < 2 and not extrinsic:
         yield path
         return
     wrapped = copy.deepcopy(root)
+    if extrinsic:
+        _eulers_as_quaternions(wrapped, str(path))
     world = wrapped.find("worldbody")
-    assert world is not None
-    holder = ET.Element("body", {"name": WORLD_BODY})
-    for body in world.findall("body"):
-        world.remove(body)
-        holder.append(body)
-    world.append(holder)
+    if len(tops) >= 2 and world is not None:
+        holder = ET.Element("body", {"name": WORLD_BODY})
+        for body in world.findall("body"):
+            world.remove(body)
+            holder.append(body)
+        world.append(holder)
     folder = path.resolve().parent
     compiler = wrapped.find("compiler")
     if compiler is None:
@@ -381,7 +428,7 @@ def load_mjcf(
         raise DescriptionError(str(path), f"malformed XML: {err}") from err
     _refuse_what_is_not_read(root, str(path), actuators is None)
     _check_inertials(root, str(path))
-    with _one_tree(root, path) as readable:
+    with _readable(root, path) as readable:
         try:
             model, constraints, frame_anchors = pin.buildModelAndConstraintsFromMJCF(
                 str(readable))
