@@ -83,3 +83,43 @@ def test_one_overwrite_policy(tmp_path, capsys):
     capsys.readouterr()
     assert cli.main(["report", "--out", str(folder), "--studies", "seed001"]) == 2
     assert "pass --force" in capsys.readouterr().err
+
+
+def test_every_subcommand_reads_every_option_it_accepts():
+    """An accepted option that does nothing (``size --csv`` wrote nothing) is caught: every
+    option of every subcommand is read by its handler (``args.<dest>`` in its source, or in
+    the helpers it hands ``args`` to)."""
+    import argparse
+    import inspect
+
+    parser = cli.build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    helpers = inspect.getsource(cli._leg_gait) + inspect.getsource(cli._robot_default)
+    for name, p in sub.choices.items():
+        handler = p.get_default("func")
+        source = inspect.getsource(handler) + helpers
+        for action in p._actions:
+            if isinstance(action, argparse._HelpAction) or action.dest == "func":
+                continue
+            used = (f"args.{action.dest}" in source
+                    or f'"{action.dest}"' in source)  # read through getattr(args, option)
+            assert used, f"pinleg {name}: option {action.option_strings or action.dest} is " \
+                         "accepted but never read"
+
+
+def test_a_tutorial_runs_with_jupyter_nbconvert(tmp_path):
+    """The notebooks extra carries nbconvert: a tutorial runs as a user runs it."""
+    import shutil
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    notebook = Path(__file__).resolve().parent.parent / "notebooks" / \
+        "01_model_a_closed_chain_leg.ipynb"
+    shutil.copy(notebook, tmp_path)
+    done = subprocess.run([sys.executable, "-m", "jupyter", "nbconvert", "--to", "notebook",
+                           "--execute", "--output", "executed.ipynb",
+                           str(tmp_path / notebook.name)], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert (tmp_path / "executed.ipynb").stat().st_size > notebook.stat().st_size
