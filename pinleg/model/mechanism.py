@@ -518,6 +518,30 @@ def _spinning_rods(model: pin.Model, closures: Sequence[_closures.LoopClosure]) 
     )
 
 
+def _locked_loops(model: pin.Model, closures: Sequence[_closures.LoopClosure],
+                  jac: np.ndarray) -> str:
+    """A hint for loops that leave fewer degrees of freedom than the coordinates named.
+
+    A point closure of a loop whose revolute axes are not all parallel is spatial: its three
+    rows are independent, and a four-bar that moves in the plane locks (mobility
+    6·3 − 5·4 < 0 in space). Names the spatial point closures.
+    """
+    spatial = []
+    row = 0
+    for loop in closures:
+        rows = jac[row:row + loop.rows]
+        row += loop.rows
+        if loop.kind == "spherical" and numerical_rank(rows) == 3:
+            spatial.append(loop.name)
+    if not spatial:
+        return "the loops fix more than the named coordinates allow; "
+    return (f"the loops lock: {', '.join(repr(n) for n in spatial)} "
+            f"{'is a spatial point closure' if len(spatial) == 1 else 'are spatial point closures'}"
+            " (three independent rows: the revolute axes on the loop are not all parallel); "
+            "a loop of revolute joints moves in space only with parallel axes, so make them "
+            "parallel, or give the loop the ball or universal joints a spatial linkage needs; ")
+
+
 def _check_revolute_closures(
     model: pin.Model, data: pin.Data, closures: Sequence[_closures.LoopClosure], g: np.ndarray
 ) -> None:
@@ -679,7 +703,8 @@ def build_mechanism(
                 source,
                 f"the loops leave {dof} degrees of freedom but {len(independent)} coordinates are "
                 f"independent ({len(av)} actuated, {len(independent) - len(av)} free passive): "
-                + (_spinning_rods(model, closures) if dof > len(independent) else "")
+                + (_spinning_rods(model, closures) if dof > len(independent) else
+                   _locked_loops(model, closures, jac))
                 + "check the transmissions and loop joints"
                 + (", or name the actuated joints (pinleg.load(path, actuators=[...])) or "
                    "free passive ones (free=[...]), or let pinleg choose them "
