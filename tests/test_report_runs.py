@@ -8,11 +8,11 @@ import signal
 import subprocess
 import sys
 import time
-from dataclasses import dataclass
 from pathlib import Path
 
 import psutil
 import pytest
+from test_studies import _Settings  # the toy study's settings
 
 from pinleg.app import report
 from pinleg.exceptions import InvalidInput, UnknownName
@@ -21,15 +21,6 @@ from pinleg.studies.base import describe
 from pinleg.studies.cache import compute, source_hash
 
 ROOT = Path(__file__).resolve().parent.parent
-
-
-@dataclass(frozen=True)
-class _Settings:
-    n: int = 3
-
-    @classmethod
-    def quick(cls) -> _Settings:
-        return cls(n=2)
 
 
 calls: list[int] = []

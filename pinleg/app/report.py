@@ -33,7 +33,7 @@ import numpy as np
 from pinleg._parallel import cores, process_pool, stop
 from pinleg._version import __version__
 from pinleg.app.demo import run as demo_table
-from pinleg.exceptions import UnknownName
+from pinleg.exceptions import InvalidInput, UnknownName
 from pinleg.model.loader import load
 from pinleg.model.registry import bundled_robots
 from pinleg.studies import STUDIES, Study
@@ -216,8 +216,6 @@ def write_report(
         UnknownName: A study that is not registered.
         InvalidInput: ``jobs`` below 1.
     """
-    from pinleg.exceptions import InvalidInput
-
     names = list(studies or STUDIES)
     for name in names:
         if name not in STUDIES:

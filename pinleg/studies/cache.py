@@ -66,6 +66,21 @@ def source_hash() -> str:
     return h.hexdigest()
 
 
+def _write_atomically(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file and a rename.
+
+    A concurrent reader sees the old file or the new one, never half of one.
+    """
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+        os.replace(tmp, path)
+    finally:
+        Path(tmp).unlink(missing_ok=True)
+
+
 def _mode(quick: bool) -> str:
     return "quick" if quick else "full"
 
@@ -121,14 +136,8 @@ class ResultsCache:
               seconds: float) -> Path:
         """Keep ``results``; older entries of the same study and mode are removed."""
         path = self._path(study, quick, self.key(study, settings))
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-        try:
-            with os.fdopen(fd, "wb") as f:
-                pickle.dump((seconds, results), f, protocol=pickle.HIGHEST_PROTOCOL)
-            os.replace(tmp, path)
-        finally:
-            Path(tmp).unlink(missing_ok=True)
+        _write_atomically(path, pickle.dumps((seconds, results),
+                                             protocol=pickle.HIGHEST_PROTOCOL))
         for old in path.parent.glob(f"{study.name}-{_mode(quick)}-*.pkl"):
             if old != path:
                 old.unlink(missing_ok=True)
@@ -157,11 +166,7 @@ class ResultsCache:
             times = {}
         times[f"{study.name}-{_mode(quick)}"] = round(seconds, 3)
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-            with os.fdopen(fd, "w") as f:
-                json.dump(times, f, indent=1, sort_keys=True)
-            os.replace(tmp, path)
+            _write_atomically(path, json.dumps(times, indent=1, sort_keys=True).encode())
         except OSError:
             pass
 
