@@ -51,7 +51,7 @@ def swap_legs(m):
 
 #: Each quick study's (claim, verdict) rows, so that work on speed cannot move a verdict
 #: unseen. A deliberate change of a study's findings rewrites the file
-#: (``python tests/helpers.py --record``) in the same commit and says why in the CHANGELOG.
+#: (``python tests/helpers.py --record [study ...]``) in the same commit and says why in the CHANGELOG.
 RECORDED_VERDICTS = Path(__file__).resolve().parent / "data" / "quick_verdicts.json"
 
 
@@ -111,19 +111,22 @@ def build_wheel(dest: Path) -> Path:
     return wheel
 
 
-def record_verdicts() -> None:
-    """Rewrite :data:`RECORDED_VERDICTS` from the current code's quick studies."""
+def record_verdicts(names: list[str] | None = None) -> None:
+    """Rewrite :data:`RECORDED_VERDICTS` from the current code's quick studies (``names``:
+    only those studies', the others' kept)."""
     import json
 
     from pinleg import studies
     from pinleg.studies import STUDIES
 
-    out = {}
-    for name in sorted(STUDIES):
+    out = json.loads(RECORDED_VERDICTS.read_text()) if names else {}
+    for name in sorted(names or STUDIES):
         rows = STUDIES[name].findings(studies.results(name, quick=True))
         out[name] = [[r.claim, r.verdict] for r in rows]
-    RECORDED_VERDICTS.write_text(json.dumps(out, indent=1, ensure_ascii=False) + "\n")
+    RECORDED_VERDICTS.write_text(
+        json.dumps(dict(sorted(out.items())), indent=1, ensure_ascii=False) + "\n"
+    )
 
 
-if __name__ == "__main__" and sys.argv[1:] == ["--record"]:
-    record_verdicts()
+if __name__ == "__main__" and sys.argv[1:2] == ["--record"]:
+    record_verdicts(sys.argv[2:] or None)

@@ -27,7 +27,9 @@ FOUNDATION = {
 #: change: add it here, on purpose, and keep the graph acyclic (tested).
 DEPENDS: dict[str, set[str]] = {
     "pinleg.numerics": set(),
-    "pinleg.references": set(),
+    # closed forms from the papers, and the energy method (references/energy.py) on
+    # pinleg's kinematics: never its dynamics, which they are the references for
+    "pinleg.references": {"pinleg.kinematics", "pinleg.model", "pinleg.numerics"},
     "pinleg.model": {"pinleg.numerics"},
     "pinleg.kinematics": {"pinleg.model", "pinleg.numerics"},
     "pinleg.dynamics": {"pinleg.kinematics", "pinleg.model", "pinleg.numerics"},

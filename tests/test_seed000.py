@@ -269,6 +269,30 @@ def test_the_model_rows_check_the_seed_relations(quick):
     assert "test_pantograph_foot_matches_seed000_closed_form" in _row_why(quick, keys[0])
     assert "test_actuator_jacobian_matches_fd" in _row_why(quick, keys[1])
     assert "test_statics_is_virtual_work" in _row_why(quick, keys[2])
+    # the leg's own share is judged against the energy route, not called circular
+    assert "Lagrangian row" in _row_why(quick, keys[2])
+    assert "same relation" not in _row_why(quick, keys[2])
+
+
+def test_the_lagrangian_row_is_the_energy_route(quick):
+    """M, C v, G and τ by the seed's energy route against pinleg's, at poses of both
+    cycles; one term above the tolerance makes the row partly, all of them disagree."""
+    import dataclasses
+
+    m = quick.model
+    key = "Lagrangian dynamics in foot coordinates"
+    assert m.energy_poses == 2 * seed000.ENERGY_POSES
+    terms = ("energy_m", "energy_cv", "energy_gravity", "energy_tau", "energy_tau_cycle")
+    assert all(getattr(m, t) <= 1e-7 for t in terms)
+    assert m.energy_m <= 1e-12 and m.energy_gravity <= 1e-12
+    assert _verdict(quick, key) == "agree"
+    assert "tests/test_energy_method.py" in _row_why(quick, key)
+    for t in terms:
+        bad = dataclasses.replace(quick, model=dataclasses.replace(m, **{t: 1e-4}))
+        assert _verdict(bad, key) == "partly"
+    worse = dataclasses.replace(m, **dict.fromkeys(terms, 1e-4))
+    assert _verdict(dataclasses.replace(quick, model=worse), key) == "disagree"
+    assert _verdict(dataclasses.replace(quick, model=None), key) == "n/a"
 
 
 def test_the_amplification_row_is_the_straight_cycle(quick):

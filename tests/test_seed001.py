@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -100,16 +102,125 @@ def test_the_value_rows_follow_the_printed_precision(quick):
     for scale, verdict in ((0.611 / 0.6 * 1.02, "agree"), (0.611 / 0.6 * 1.05, "disagree")):
         kv = quick.knee_v * np.array([scale, 1.0, 1.0])
         assert row(dataclasses.replace(quick, knee_v=kv), "V_KX").verdict == verdict
-    # the reactions: one part per joint, 'about 6 N' to one digit (5.5-6.5 N)
-    assert row(quick, "reactions").verdict == "partly"  # hips 6.63, 6.52 N; knee 5.51 N
+    # the reactions (one part per joint) are judged on their range over the cable tensions,
+    # not on the minimum-norm split alone: scaling that split decides nothing
+    assert row(quick, "reactions").verdict == "agree"
 
-    def reactions(peak):  # each joint's reaction scaled to peak at ``peak`` N
+    def reactions(peak):  # each joint's minimum-norm reaction scaled to peak at ``peak`` N
         return {k: peak * v / np.linalg.norm(v, axis=1).max() for k, v in quick.reactions.items()}
 
-    for peak, verdict in ((6.4, "agree"), (6.6, "disagree"), (5.6, "agree"), (5.4, "disagree")):
+    for peak in (5.4, 6.6):
         got = row(dataclasses.replace(quick, reactions=reactions(peak)), "reactions").verdict
-        assert got == verdict, peak
+        assert got == "agree", peak
     assert row(quick, "Δθ1").verdict == "disagree"  # 45.6° against 42°
+
+
+def test_the_reaction_range_holds_the_minimum_norm_split(quick):
+    """pinleg's split is admissible (no cable pushes): its peaks are in the ranges."""
+    rr = quick.reaction_ranges
+    assert rr.modes == 2  # four cables, two redundant rows (rank 10 of 12)
+    assert len(rr.index) == len(quick.t)  # every sample of the cycle
+    assert rr.split_tension.min() >= seed001.TAUT
+    for name, v in quick.reactions.items():
+        lo, hi = rr.peak_range(name)
+        peak = float(np.linalg.norm(v, axis=1).max())
+        assert 0.5 < lo < peak - 0.5 and hi == np.inf, name  # a real range: 4.75-inf N...
+        # the cables just taut: the minimum-norm split, whose cables carry no tension
+        assert rr.at_least_tension[name].max() == pytest.approx(peak, abs=1e-6)
+    # hip A minus hip B: the hip's cross (12 g) at most, whatever the tensions
+    assert rr.least["hip A"] - rr.least["hip B"] == pytest.approx(0.0, abs=0.2)
+    assert np.all(rr.least["hip A"] >= rr.least["hip B"] - 1e-9)
+
+
+def test_the_reconstructed_split_satisfies_the_dynamics(quick):
+    """At the sample of hip A's largest least reaction, the split that gives it is taut and
+    produces the same actuator forces and accelerations as pinleg's split."""
+    import pinocchio as pin
+
+    from pinleg import dynamics, kinematics
+    from pinleg.model.loader import load
+
+    leg = load(seed001.ROBOT)
+    rr, res = quick.reaction_ranges, quick.cycle
+    i = int(rr.index[np.argmax(rr.least["hip A"])])
+    q, v, a = res.q[i], res.v[i], res.a[i]
+    sp = seed001.cable_splits(leg, q, v, a)
+    r0, d = sp.reactions["hip A"], sp.reaction_modes["hip A"]
+    least, alpha = seed001.least_reaction(r0, d, sp.tension, sp.tension_modes)
+    assert least == pytest.approx(rr.least["hip A"].max(), abs=1e-9)
+    assert least < np.linalg.norm(r0) - 1.0  # a different split: the cables pre-tensioned
+    lam = sp.loop_forces + sp.modes @ alpha
+    tension = sp.tension + sp.tension_modes @ alpha
+    assert tension.min() >= 1.5 * seed001.TAUT and tension.max() > 0.1  # taut, pulling
+    # the tensions from the forces directly: the knee's pull along each cable
+    data = leg.model.createData()
+    pin.forwardKinematics(leg.model, data, q)
+    for k, loop in enumerate(leg.closures):
+        end = (data.oMi[loop.joint1] * loop.placement1).translation
+        axis = end - data.oMi[loop.joint1].translation
+        assert lam[3 * k : 3 * k + 3] @ axis / np.linalg.norm(axis) == pytest.approx(tension[k])
+    # the same generalized forces: M a + h = S τ_act + Jᵀ λ with pinleg's τ_act
+    idy = dynamics.inverse_dynamics(leg, q, v, a, joint_forces=True)
+    jac = kinematics.loop_jacobian(leg, q)
+    tau = np.zeros(leg.nv)
+    tau[leg.actuated_v] = idy.tau_act
+    m = pin.crba(leg.model, data, q)
+    m = np.triu(m) + np.triu(m, 1).T
+    h = pin.nonLinearEffects(leg.model, data, q, v)
+    assert np.abs(jac.T @ lam - jac.T @ sp.loop_forces).max() < 1e-9
+    a_rec = np.linalg.solve(m, tau + jac.T @ lam - h)
+    assert np.abs(a_rec - a).max() < 1e-6 * max(1.0, np.abs(a).max())
+    # the reactions of the new split, by RNEA with its loop forces
+    tree = seed001._tree_reactions(leg, data, q, v, a, lam)
+    jid = leg.model.getJointId("theta1")
+    assert np.linalg.norm(tree[jid - 1]) == pytest.approx(least, abs=1e-9)
+    # ... which for pinleg's split are inverse_dynamics's joint forces
+    tree0 = seed001._tree_reactions(leg, data, q, v, a, sp.loop_forces)
+    pin.forwardKinematics(leg.model, data, q)
+    for j in range(1, leg.model.njoints):
+        jf = data.oMi[j].rotation @ idy.joint_forces[j - 1][:3]
+        assert np.allclose(tree0[j - 1], jf, atol=1e-9)
+
+
+def test_the_reaction_extremes_on_a_known_polytope():
+    """Bounded and unbounded admissible tensions, by hand: one mode, |r| = |1 + α|."""
+    r0, d = np.array([1.0, 0.0, 0.0]), np.array([[1.0], [0.0], [0.0]])
+    t0, c = np.array([0.0, 1.0]), np.array([[1.0], [-1.0]])  # 0 ≤ α ≤ 1
+    least, alpha = seed001.least_reaction(r0, d, t0, c)
+    assert least == pytest.approx(1.0, abs=1e-6) and alpha[0] == pytest.approx(0.0, abs=1e-6)
+    assert seed001.largest_reaction(r0, d, t0, c) == pytest.approx(2.0, abs=1e-6)
+    assert seed001.least_tension(t0, c)[0] == pytest.approx(0.0, abs=1e-9)  # sum: constant
+    assert seed001.largest_reaction(r0, d, t0[:1], c[:1]) == np.inf  # α ≥ 0 only
+    t_bad = np.array([-1.0, -1.0])  # α ≥ 1 and α ≤ -1: no cable taut split
+    assert seed001.least_tension(t_bad, c) is None
+    assert np.isnan(seed001.least_reaction(r0, d, t_bad, c)[0])
+    # with r0 = -2: the least |r| is inside the range, at α = 1 (the bound)
+    least, alpha = seed001.least_reaction(-2 * r0, d, t0, c)
+    assert least == pytest.approx(1.0, abs=1e-6) and alpha[0] == pytest.approx(1.0, abs=1e-6)
+
+
+def test_the_reaction_row_moves_with_the_paper_value(quick, monkeypatch):
+    """Each joint agrees while the paper's value is within its range (widened by the
+    tolerance), disagrees past its low end; a bounded range fails above its top too."""
+    rr = quick.reaction_ranges
+    lows = sorted(rr.peak_range(name)[0] for name in seed001.JOINTS)
+    tol = 0.5  # half the printed digit (above ACCEL_REL of these values)
+    for paper, verdict in (
+        (lows[0] - tol - 0.05, "disagree"),  # below every range
+        (lows[0] - tol + 0.05, "partly"),  # in the knee's range only
+        (lows[-1] - tol + 0.05, "agree"),
+        (50.0, "agree"),  # unbounded above
+    ):
+        monkeypatch.setitem(seed001.PAPER, "reaction_N", paper)
+        assert row(quick, "reactions").verdict == verdict, paper
+    monkeypatch.setitem(seed001.PAPER, "reaction_N", 6.0)
+    assert seed001._range_check("x", 5.0, 7.0).holds
+    assert not seed001._range_check("x", 4.0, 5.4).holds  # the top below 6 - 0.5 N
+    assert seed001._range_check("x", 4.0, 5.6).holds
+    assert not seed001._range_check("x", 6.6, np.inf).holds
+    assert not seed001._range_check("x", float("nan"), np.inf).holds  # no taut split
+    none = dataclasses.replace(quick, reaction_ranges=None)
+    assert row(none, "reactions").verdict == "n/a"
 
 
 def test_cli_study_seed001(tmp_path, capsys):

@@ -19,7 +19,9 @@ gives no dimensions, see ``robots/hybrid_quadruped_leg/params.xacro``):
    (no speed) to the swing's fastest descent, on every swept buffer;
 7. the seed's kinematic and static relations at the poses of the two cycles: the foot point
    in closed form, ``J_v`` against finite differences, ``τ = J_v⁻ᵀ F`` for the ground force;
-8. a findings table built from those numbers.
+8. the seed's Lagrangian foot-space dynamics by its own energy route
+   (:mod:`pinleg.references.energy`) against pinleg's, at a few poses of each cycle;
+9. a findings table built from those numbers.
 
 The hip is fixed and the body moves at constant velocity (the hip frame is inertial); the
 robot's mass for η is ``m_body + 4 × m_leg`` from the URDF.
@@ -42,7 +44,7 @@ from pinleg.analysis.touchdown import TouchdownCurve, buffer_curve, buffered_lan
 from pinleg.model.loader import load
 from pinleg.model.mechanism import Mechanism
 from pinleg.model.registry import parameters
-from pinleg.references import pantograph
+from pinleg.references import energy, pantograph
 from pinleg.studies.base import Animation, Study, describe, gait_animation
 from pinleg.studies.findings import Check, Finding, save_figure, save_results
 from pinleg.types import WorkMeasure
@@ -149,6 +151,17 @@ class ModelChecks:
         tau_residual: The largest ``|τ − τ_0 + J_v⁻ᵀ Q|`` [N] over them: ``τ`` the cycle's
             forces, ``τ_0`` the same motion's without the ground force ``Q``.
         tau_scale: The largest ``|τ|`` over the same samples [N].
+        energy_poses: How many poses the energy route is compared at (:data:`ENERGY_POSES`
+            evenly over each cycle, swing and stance).
+        energy_m: The largest difference of the energy route's ``M(p)`` from
+            ``foot_space_dynamics``' over those poses, relative to its largest entry [1].
+        energy_cv: The same for ``C(p, ṗ) ṗ`` at the cycle's ``ṗ`` [1].
+        energy_gravity: The same for ``G(p)`` [1].
+        energy_tau: The largest difference of ``τ = J_v⁻ᵀ (M p̈ + C ṗ + G − Q)`` by the energy
+            route from the same formula with ``foot_space_dynamics``' terms, relative to the
+            largest ``|τ|`` [1].
+        energy_tau_cycle: The same against the cycle's forces (pinleg's closed-chain inverse
+            dynamics) [1].
     """
 
     poses: int
@@ -157,6 +170,12 @@ class ModelChecks:
     stance_samples: int
     tau_residual: float
     tau_scale: float
+    energy_poses: int
+    energy_m: float
+    energy_cv: float
+    energy_gravity: float
+    energy_tau: float
+    energy_tau_cycle: float
 
 
 @dataclass(frozen=True)
@@ -344,7 +363,54 @@ def _model_checks(leg: Mechanism, cycles: tuple[analysis.GaitResult, ...]) -> Mo
                 load_part = -np.linalg.inv(jv).T @ c.foot_force[i]
                 tau_res = max(tau_res, float(np.abs(c.tau_act[i] - free - load_part).max()))
                 tau_scale = max(tau_scale, float(np.abs(c.tau_act[i]).max()))
-    return ModelChecks(poses, fk, jv_res, stance, tau_res, tau_scale)
+    return ModelChecks(poses, fk, jv_res, stance, tau_res, tau_scale, **_energy_route(leg, cycles))
+
+
+#: Poses per cycle at which the energy route is compared (evenly spaced: swing and stance).
+ENERGY_POSES = 6
+
+
+def _foot_state(leg: Mechanism, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> tuple:
+    """The foot's velocity and acceleration [m/s, m/s²] in world axes (the kinematics)."""
+    data = leg.model.createData()
+    pin.forwardKinematics(leg.model, data, q, v, a)
+    fid = leg.model.getFrameId(leg.feet[0])
+    pd = pin.getFrameVelocity(leg.model, data, fid, pin.LOCAL_WORLD_ALIGNED).linear
+    pdd = pin.getFrameClassicalAcceleration(leg.model, data, fid, pin.LOCAL_WORLD_ALIGNED).linear
+    return pd.copy(), pdd.copy()
+
+
+def _energy_route(leg: Mechanism, cycles: tuple[analysis.GaitResult, ...]) -> dict:
+    """The seed's energy route against ``foot_space_dynamics`` and the cycles' forces.
+
+    Largest differences over :data:`ENERGY_POSES` poses of each cycle, each relative to the
+    largest magnitude of the compared quantity over those poses.
+    """
+    coords = energy.foot_coordinates(leg)
+    diff = {k: 0.0 for k in ("m", "cv", "gravity", "tau", "tau_cycle")}
+    scale = dict.fromkeys(diff, 0.0)
+    poses = 0
+    for c in cycles:
+        if c.v is None or c.a is None:
+            continue
+        for i in np.unique(np.linspace(0, len(c.q) - 1, ENERGY_POSES).round().astype(int)):
+            poses += 1
+            pd, pdd = _foot_state(leg, c.q[i], c.v[i], c.a[i])
+            ref = energy.energy_dynamics(leg.model, coords, c.q[i], pd)
+            fs = dyn.foot_space_dynamics(leg, c.q[i], pd)
+            tau_ref = energy.actuator_forces(ref, leg.actuated_v, pdd, c.foot_force[i])
+            tau_fs = np.linalg.solve(fs.J_v.T, fs.M @ pdd + fs.Cv + fs.gravity - c.foot_force[i])
+            for key, mine, theirs in (
+                ("m", ref.M, fs.M),
+                ("cv", ref.Cv, fs.Cv),
+                ("gravity", ref.gravity, fs.gravity),
+                ("tau", tau_ref, tau_fs),
+                ("tau_cycle", tau_ref, c.tau_act[i]),
+            ):
+                diff[key] = max(diff[key], float(np.abs(mine - theirs).max()))
+                scale[key] = max(scale[key], float(np.abs(theirs).max()))
+    rel = {k: diff[k] / scale[k] if scale[k] > 0 else float("inf") for k in diff}
+    return {"energy_poses": poses, **{f"energy_{k}": v for k, v in rel.items()}}
 
 
 def _monotonic(x: np.ndarray) -> str:
@@ -384,6 +450,12 @@ FK_TOL = 1e-9
 #: ... ``J_v J_fd`` within this of the identity, and ``τ = J_v⁻ᵀ F`` within this fraction of
 #: the largest force (the seed's own ADAMS agreement, ±2 N, is 1e-3 of its kilonewtons).
 IDENTITY_TOL = 1e-6
+
+#: The energy route agrees with pinleg's dynamics to this fraction of each quantity's
+#: largest magnitude: its only approximation, ``∂M/∂p`` by central differences of 1e-5 m with
+#: the loops closed to 1e-14, is good to about 1e-8 (truncation ``(h/L)²``, round-off
+#: ``1e-14/h``); a wrong model is far above it (a 1 % heavier cylinder rod: 2e-4 in M).
+ENERGY_TOL = 1e-6
 
 #: The gaits the seed names and the cylinders (columns) each one loads. Straight walking's
 #: lateral cylinder is left out: the seed has its force zero there (its own row), so it has
@@ -511,11 +583,59 @@ def _virtual_work_row(r: Seed000Results) -> Finding:
             )
         ],
         note="The loads reach the cylinders through the loop-closure forces, J_v through the "
-        "kinematics: the two routes agree. The leg's own share, M v̇ + C v + G, pinleg "
-        "defines through the same relation (foot_space_dynamics), so only the ground "
-        "force's is an independent check; tests/test_dynamics.py::test_statics_is_virtual_work "
-        "(τ = −J_pᵀ F) and ::test_foot_space_dynamics_is_the_lagrangian_form (M p̈ + C v + "
-        "G = J_vᵀ τ, M symmetric positive definite) check both on random postures.",
+        "kinematics: the two routes agree. This row checks the ground force's share; the "
+        "leg's own share, M v̇ + C v + G, is held against the seed's energy route, "
+        "independent of pinleg's dynamics, in the Lagrangian row. "
+        "tests/test_dynamics.py::test_statics_is_virtual_work (τ = −J_pᵀ F) checks the "
+        "relation on random postures.",
+    )
+
+
+def _lagrangian_row(r: Seed000Results) -> Finding:
+    """The seed's energy-method dynamics against pinleg's, and the forces they give."""
+    claim = (
+        "The Lagrangian dynamics in foot coordinates, M(p) v̇ + C(p, v) v + G(p) from the "
+        "links' kinetic and potential energies, give the actuator forces "
+        "τ = J_v⁻ᵀ (M v̇ + C v + G − Q)"
+    )
+    m = r.model
+    if m is None:
+        return _model_not_judged(claim)
+    tol = f"{ENERGY_TOL:.0e}"
+
+    def ok(rel: float) -> bool:
+        return rel <= ENERGY_TOL
+
+    return Finding.judge(
+        claim,
+        f"at {m.energy_poses} poses of the two cycles (swing and stance), the seed's energy "
+        "route (the bodies' kinetic energies through the loops' velocity map, the potential "
+        "from their CoM heights, C from the Christoffel symbols of M) differs from pinleg's "
+        f"foot_space_dynamics by at most {m.energy_m:.0e} in M, {m.energy_cv:.0e} in C v and "
+        f"{m.energy_gravity:.0e} in G, and its τ = J_v⁻ᵀ (M p̈ + C ṗ + G − Q) from the cycle's "
+        f"forces (pinleg's closed-chain inverse dynamics, 1200 N in stance) by "
+        f"{m.energy_tau_cycle:.0e} (relative to each quantity's largest magnitude)",
+        [
+            Check(f"within {tol} of foot_space_dynamics': {m.energy_m:.0e}", ok(m.energy_m), "M"),
+            Check(f"within {tol}: {m.energy_cv:.0e}", ok(m.energy_cv), "C v"),
+            Check(f"within {tol}: {m.energy_gravity:.0e}", ok(m.energy_gravity), "G"),
+            Check(
+                f"within {tol} of τ from foot_space_dynamics' terms: {m.energy_tau:.0e}",
+                ok(m.energy_tau),
+                "τ",
+            ),
+            Check(
+                f"within {tol} of the cycle's forces: {m.energy_tau_cycle:.0e}",
+                ok(m.energy_tau_cycle),
+                "τ",
+            ),
+        ],
+        note="The energy route (pinleg/references/energy.py) shares with pinleg's dynamics "
+        "only the kinematics and the URDF's inertias; its one approximation is ∂M/∂p by "
+        f"central differences of {1e6 * energy.STEP:.0f} µm, good to about 1e-8, hence the "
+        f"tolerance {tol}. tests/test_energy_method.py checks it on random postures and "
+        "velocities of this leg and of the ostrich leg's closed chain, and that a heavier "
+        "body or a reversed gravity in the reference's model shows as a disagreement.",
     )
 
 
@@ -890,6 +1010,7 @@ def findings(r: Seed000Results) -> list[Finding]:
         _amplification_row(r),
         _jv_row(r),
         _virtual_work_row(r),
+        _lagrangian_row(r),
         _cycle_forces_row(r),
         _peak_at_touchdown_row(r),
         _lift_independence_row(r),

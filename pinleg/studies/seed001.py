@@ -10,7 +10,8 @@ Reproduces the paper's simulation on ``demirel_leg`` (Table 2 dimensions, Table 
    ``θ2(t) = 0``, ``s(t)``;
 3. inverse dynamics with the leg in the air, as the paper's "static walking" (its reactions of
    about 6 N against a 7.5 N leg mean no ground contact): ``τ1``, ``F_L``, the reactions of hip
-   joints A and B and knee joint U1, the velocities and accelerations of the knee and foot
+   joints A and B and knee joint U1 (pinleg's minimum-norm split, and their range over every
+   split with the four redundant cables taut: :func:`reaction_ranges`), the velocities and accelerations of the knee and foot
    platform centres;
 4. a variant: the same cycle with its corners at B and D blended (``LegGait.blend``: C²
    through both, over a swept blend time), whose accelerations are finite where the sharp
@@ -32,9 +33,11 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg import analysis, dynamics, gait
+from pinleg.kinematics import loop_jacobian
 from pinleg.model.loader import load
 from pinleg.model.mechanism import Mechanism
 from pinleg.model.registry import parameters
+from pinleg.numerics.linalg import REACTION_RCOND
 from pinleg.references import demirel
 from pinleg.studies.base import Animation, Study, describe, gait_animation
 from pinleg.studies.findings import Check, Finding, save_figure, save_results
@@ -153,6 +156,8 @@ class Seed001Results:
         foot_rotation: The largest rotation of the foot platform from its orientation at the
             first sample along the sharp cycle [rad].
         cycle: The sharp cycle's gait result (for the animation).
+        reaction_ranges: The reactions of A, B and U1 over the admissible cable tensions
+            along the sharp cycle (:func:`reaction_ranges`); None: not computed.
         findings: The findings table.
     """
 
@@ -178,6 +183,7 @@ class Seed001Results:
     foot: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     foot_rotation: float = float("nan")
     cycle: analysis.GaitResult | None = None
+    reaction_ranges: ReactionRanges | None = None
     findings: list[Finding] = field(default_factory=list)
 
 
@@ -239,6 +245,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         foot=res.foot,
         foot_rotation=_largest_rotation(leg, res),
         cycle=res,
+        reaction_ranges=reaction_ranges(leg, res),
     )
     return Seed001Results(**{**out.__dict__, "findings": findings(out)})
 
@@ -313,6 +320,246 @@ def _trace(
                 model, data, fid, pin.LOCAL_WORLD_ALIGNED
             ).linear
     return react, kv, ka, fv, fa
+
+
+#: The cables' tensions must be at least this [N] (zero up to rounding): cables only pull.
+TAUT = -1e-9
+
+
+@dataclass(frozen=True)
+class CableSplits:
+    """Every split of one sample's load between the thigh and the four cables.
+
+    The loop forces consistent with the motion are ``λ = λ₀ + N α``: pinleg's minimum-norm
+    split ``λ₀`` plus any self-stress ``N α`` (``N`` spans the null space of ``Jᵀ``, the
+    loop Jacobian's transpose: the redundant cables' pre-tension, which the thigh balances
+    in compression), all with the same actuator forces and accelerations. Each cable is a
+    rod with a U-joint at the hip and a spherical closure at the knee (``robots/demirel_leg``:
+    ``cable_*_u1``, ``cable_*_u2`` and the loop ``cable_*_knee_S``); its closure's force is
+    what the knee platform exerts on the cable's end, world axes, and the cable's tension is
+    its component along the cable, from the hip anchor to the knee anchor (positive: the knee
+    pulls). At the hip end the tension is the component along the cable, towards the hip,
+    of the force the hip exerts through ``cable_*_u1``; the two differ by the cable's own
+    weight and inertia (1 g). Tensions, reactions and ``α`` are affine: ``t₀ + C α``,
+    ``r₀ + D α``.
+
+    Attributes:
+        loop_forces: ``λ₀`` [N], shape ``(12,)``, the loop rows (as ``mech.closures``).
+        modes: ``N``, orthonormal self-stress modes, shape ``(12, m)`` (``m`` = 2 here).
+        tension: ``t₀``: each cable's tension at its knee end, then each at its hip end
+            [N], shape ``(8,)``, cables as ``mech.closures``.
+        tension_modes: ``C`` [N per unit ``α``], shape ``(8, m)``.
+        reactions: ``{joint: r₀}``, the reactions of hips A, B and knee U1 at ``λ₀`` [N],
+            world axes (what the parent exerts on the child), shape ``(3,)`` each.
+        reaction_modes: ``{joint: D}`` [N per unit ``α``], shape ``(3, m)`` each.
+    """
+
+    loop_forces: np.ndarray
+    modes: np.ndarray
+    tension: np.ndarray
+    tension_modes: np.ndarray
+    reactions: dict[str, np.ndarray]
+    reaction_modes: dict[str, np.ndarray]
+
+
+def _tree_reactions(
+    leg: Mechanism, data: pin.Data, q: np.ndarray, v: np.ndarray, a: np.ndarray, lam: np.ndarray
+) -> np.ndarray:
+    """Each tree joint's force [N] from its parent to its child, world axes, ``(njoints - 1, 3)``.
+
+    With the loop forces ``lam`` (pinleg's convention: what link2 exerts on link1).
+    """
+    model = leg.model
+    pin.framesForwardKinematics(model, data, q)
+    fext = [pin.Force.Zero() for _ in range(model.njoints)]
+    for k, loop in enumerate(leg.closures):  # the cables' spherical closures: 3 rows each
+        f = lam[3 * k : 3 * k + 3]
+        p = (data.oMi[loop.joint1] * loop.placement1).translation  # = the knee anchor
+        fext[loop.joint1] += data.oMi[loop.joint1].actInv(pin.Force(f, np.cross(p, f)))
+        fext[loop.joint2] += data.oMi[loop.joint2].actInv(pin.Force(-f, np.cross(p, -f)))
+    pin.rnea(model, data, q, v, a, fext)
+    return np.array([data.oMi[j].rotation @ data.f[j].linear for j in range(1, model.njoints)])
+
+
+def cable_splits(leg: Mechanism, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> CableSplits:
+    """The load splits of one sample ``(q, v, a)`` of a loop-consistent motion."""
+    model, data = leg.model, leg.model.createData()
+    lam0 = dynamics.inverse_dynamics(leg, q, v, a).loop_forces
+    jac = loop_jacobian(leg, q)
+    u, sv, _ = np.linalg.svd(jac)
+    rank = int(np.sum(sv > REACTION_RCOND * sv[0]))  # pinleg's rule for a redundant row
+    modes = u[:, rank:]
+    base = _tree_reactions(leg, data, q, v, a, lam0)
+    moved = [_tree_reactions(leg, data, q, v, a, lam0 + n) - base for n in modes.T]
+    pin.forwardKinematics(model, data, q)
+    axes, hips = [], []
+    for loop in leg.closures:  # the unit vector along each cable, hip anchor to knee anchor
+        end = (data.oMi[loop.joint1] * loop.placement1).translation
+        along = end - data.oMi[loop.joint1].translation
+        axes.append(along / np.linalg.norm(along))
+        hips.append(model.parents[loop.joint1] - 1)  # cable_*_u1: from the hip
+
+    def tensions(lam: np.ndarray, tree: np.ndarray) -> np.ndarray:
+        knee = [lam[3 * k : 3 * k + 3] @ e for k, e in enumerate(axes)]
+        return np.array(knee + [-tree[j] @ e for j, e in zip(hips, axes, strict=True)])
+
+    ids = {name: model.getJointId(joint) - 1 for name, joint in JOINTS.items()}
+    return CableSplits(
+        loop_forces=lam0,
+        modes=modes,
+        tension=tensions(lam0, base),
+        tension_modes=np.array([tensions(n, m) for n, m in zip(modes.T, moved, strict=True)])
+        .reshape(modes.shape[1], 2 * len(axes))
+        .T,
+        reactions={name: base[j] for name, j in ids.items()},
+        reaction_modes={
+            name: np.array([m[j] for m in moved]).reshape(modes.shape[1], 3).T
+            for name, j in ids.items()
+        },
+    )
+
+
+def least_tension(t0: np.ndarray, c: np.ndarray) -> np.ndarray | None:
+    """The self-stress ``α`` of the least total tension with every tension at least 0.
+
+    Linear programme (scipy's HiGHS): minimise the sum of the tensions ``t₀ + C α`` (both
+    ends of every cable) subject to ``t₀ + C α ≥ 0``; None if no ``α`` has every cable taut.
+    """
+    from scipy.optimize import linprog
+
+    m = c.shape[1]
+    if m == 0:
+        return np.zeros(0) if t0.min(initial=0.0) >= TAUT else None
+    out = linprog(c.sum(axis=0), A_ub=-c, b_ub=t0 - TAUT, bounds=[(None, None)] * m)
+    return np.asarray(out.x) if out.status == 0 else None
+
+
+def least_reaction(
+    r0: np.ndarray, d: np.ndarray, t0: np.ndarray, c: np.ndarray
+) -> tuple[float, np.ndarray]:
+    """The smallest ``|r₀ + D α|`` [N] with every tension ``t₀ + C α ≥ 0``, and its ``α``.
+
+    A convex QP in ``α`` (proxsuite's dense ProxQP): minimise ``|r₀ + D α|²``. NaN if its
+    solution leaves a cable pushing (beyond 1e-6 N): no admissible split.
+    """
+    import proxsuite
+
+    m = d.shape[1]
+    if m == 0:
+        return float(np.linalg.norm(r0)), np.zeros(0)
+    res = proxsuite.proxqp.dense.solve(
+        2 * d.T @ d,
+        2 * d.T @ r0,
+        None,
+        None,
+        c,
+        TAUT - t0,
+        np.full(len(t0), 1e20),
+        eps_abs=1e-12,
+        verbose=False,
+    )
+    alpha = np.asarray(res.x)
+    if not np.isfinite(alpha).all() or np.min(t0 + c @ alpha) < 1e3 * TAUT:
+        return float("nan"), alpha  # no taut split (or the solver failed): no value
+    return float(np.linalg.norm(r0 + d @ alpha)), alpha
+
+
+def largest_reaction(r0: np.ndarray, d: np.ndarray, t0: np.ndarray, c: np.ndarray) -> float:
+    """The largest ``|r₀ + D α|`` [N] with every tension ``t₀ + C α ≥ 0`` (inf: unbounded).
+
+    Unbounded if a direction ``δ`` that keeps every tension growing or constant
+    (``C δ ≥ 0``: a pre-tension) changes the reaction (``D δ ≠ 0``), found by six linear
+    programmes (scipy's HiGHS) on ``|δ| ≤ 1``; otherwise the norm, convex, is largest at a
+    vertex of the admissible tensions, which are enumerated.
+    """
+    from itertools import combinations
+
+    from scipy.optimize import linprog
+
+    m = d.shape[1]
+    if m == 0:
+        return float(np.linalg.norm(r0))
+    scale = max(1.0, float(np.abs(d).max()))
+    for row in (*d, *-d):
+        out = linprog(-row, A_ub=-c, b_ub=np.zeros(len(c)), bounds=[(-1.0, 1.0)] * m)
+        if out.status == 0 and -out.fun > 1e-9 * scale:
+            return float("inf")
+    best = float("nan")
+    for rows in combinations(range(len(c)), m):
+        sub = c[list(rows)]
+        if abs(np.linalg.det(sub)) <= 1e-12 * max(1.0, float(np.abs(sub).max())) ** m:
+            continue
+        alpha = np.linalg.solve(sub, TAUT - t0[list(rows)])
+        if np.min(t0 + c @ alpha) >= 2 * TAUT:
+            best = float(np.fmax(best, np.linalg.norm(r0 + d @ alpha)))
+    return best
+
+
+@dataclass(frozen=True)
+class ReactionRanges:
+    """The thigh's U-joint reactions over every admissible split, along the cycle.
+
+    Admissible: the motion's loop forces (:class:`CableSplits`) with every cable's tension,
+    at both of its ends, at least zero (cables only pull). The self-stress is chosen anew
+    at each sample and for each joint on its own (the cables' tension is set by their
+    compliance and pre-tension, which the rigid model does not fix).
+
+    Attributes:
+        index: The cycle's samples used, shape ``(K,)``.
+        least: ``{joint: (K,)}`` the smallest ``|reaction|`` at each sample [N] (NaN: no
+            admissible split).
+        most: ``{joint: largest}`` the largest ``|reaction|`` over the samples and the
+            admissible splits [N] (inf: unbounded, a pre-tension the thigh balances).
+        at_least_tension: ``{joint: (K,)}`` ``|reaction|`` with the cables at their least
+            total tension, every cable taut (the designer's slack-free zero pre-tension) [N].
+        least_total_tension: The least total tension, both ends of every cable [N], ``(K,)``.
+        split_tension: The smallest tension of pinleg's minimum-norm split [N], ``(K,)``.
+        modes: The number of self-stress modes (redundant loop rows).
+    """
+
+    index: np.ndarray
+    least: dict[str, np.ndarray]
+    most: dict[str, float]
+    at_least_tension: dict[str, np.ndarray]
+    least_total_tension: np.ndarray
+    split_tension: np.ndarray
+    modes: int
+
+    def peak_range(self, joint: str) -> tuple[float, float]:
+        """The smallest and the largest achievable peak ``|reaction|`` of ``joint`` [N]."""
+        return float(self.least[joint].max()), self.most[joint]
+
+
+#: At most this many samples of the cycle for the reaction ranges (every one up to it).
+RANGE_SAMPLES = 300
+
+
+def reaction_ranges(leg: Mechanism, res: analysis.GaitResult) -> ReactionRanges:
+    """The ranges of the reactions of hips A, B and knee U1 along the cycle ``res``."""
+    assert res.v is not None and res.a is not None  # run_gait records the motion
+    n = len(res.t)
+    index = np.unique(np.linspace(0, n - 1, min(n, RANGE_SAMPLES)).round().astype(int))
+    least = {name: np.full(len(index), np.nan) for name in JOINTS}
+    at_least = {name: np.full(len(index), np.nan) for name in JOINTS}
+    most = dict.fromkeys(JOINTS, 0.0)
+    total, split = np.full(len(index), np.nan), np.empty(len(index))
+    for k, i in enumerate(index):
+        sp = cable_splits(leg, res.q[i], res.v[i], res.a[i])
+        t0, c = sp.tension, sp.tension_modes
+        split[k] = float(t0.min())
+        alpha = least_tension(t0, c)
+        for name in JOINTS:
+            r0, d = sp.reactions[name], sp.reaction_modes[name]
+            if alpha is None:
+                most[name] = float("nan")
+                continue
+            at_least[name][k] = float(np.linalg.norm(r0 + d @ alpha))
+            least[name][k] = least_reaction(r0, d, t0, c)[0]
+            if np.isfinite(most[name]):  # once unbounded (or empty), it stays so
+                most[name] = max(most[name], largest_reaction(r0, d, t0, c))
+        if alpha is not None:
+            total[k] = float(np.sum(t0 + c @ alpha))
+    return ReactionRanges(index, least, most, at_least, total, split, sp.modes.shape[1])
 
 
 #: The paper's printed times of B and D (0.33 s, 0.66 s) are rounded to 0.005 s, so the
@@ -598,42 +845,106 @@ def _force_row(r: Seed001Results, p: dict) -> Finding:
     )
 
 
+def _range_check(name: str, lo: float, hi: float) -> Check:
+    """Whether the paper's reaction is within ``[lo, hi]`` [N], widened by its tolerance.
+
+    The tolerance of the value rows: half the last printed digit or :data:`ACCEL_REL` of it
+    (what the printed timing leaves the inertial loads uncertain by), the larger.
+    """
+    paper = PAPER["reaction_N"]
+    digit = 0.5 * DIGIT["reaction_N"]
+    tol = max(digit, ACCEL_REL * paper)
+    basis = (
+        f"the printed times of B and D leave inertial loads ±{100 * ACCEL_REL:.0f} %"
+        if ACCEL_REL * paper > digit
+        else "half the paper's last printed digit"
+    )
+    top = "unbounded" if np.isinf(hi) else f"{hi:.3g} N"
+    return Check(
+        f"the paper's {paper:g} N within {tol:.3g} N ({basis}) of the range of {name}'s "
+        f"achievable peak |reaction|, {lo:.3g} N to {top}",
+        bool(np.isfinite(lo) and lo - tol <= paper <= hi + tol),
+        part=name,
+    )
+
+
 def _reaction_row(r: Seed001Results, p: dict) -> Finding:
-    """The joint reactions against the leg's weight, one part per joint."""
+    """The joint reactions against the leg's weight, one part per joint.
+
+    Judged on the range of peaks over the admissible cable tensions
+    (:func:`reaction_ranges`), with pinleg's minimum-norm split reported beside.
+    """
+    claim = "joint reactions about 6 N (hips A, B, knee U1)"
     peaks = {name: float(np.linalg.norm(v, axis=1).max()) for name, v in r.reactions.items()}
     moving = 9.81 * pin.computeTotalMass(load(ROBOT).model)
     whole = moving + 9.81 * (p["dml_mH"] + 2 * p["dml_mA"])
-    checks = [
-        Check(c.text, c.holds, part=name)
-        for name, v in peaks.items()
-        for c in [
-            _value_check(
-                f"{name}'s largest |reaction|", v, "reaction_N", "N", ACCEL_REL, "inertial loads"
-            )
-        ]
-    ]
-    return Finding.judge(
-        "joint reactions about 6 N (hips A, B, knee U1)",
-        f"On {SHARP}, the finite part (the impulses at B and D aside): "
-        + ", ".join(f"{k} {v:.3g} N" for k, v in peaks.items())
-        + f"; the moving parts weigh {moving:.2f} N, the whole leg {whole:.2f} N",
-        checks,
-        note="'About 6 N' is printed to one digit. The four cables are redundant: how the "
-        "load splits between them and the thigh is statically indeterminate, so the thigh's "
-        "U-joint reactions (hips A and B, knee U1) are pinleg's minimum-norm split, one of "
-        "many admissible ones (the range over admissible tensions is not computed). Only "
-        "their sum with the cable forces is determinate: the parts are judged on that one "
-        "split: "
-        + (
-            ", ".join(
-                f"{k}'s (off by {abs(v - PAPER['reaction_N']):.3g} N)"
-                for k, v in peaks.items()
-                if abs(v - PAPER["reaction_N"]) > 0.5 * DIGIT["reaction_N"]
-            )
-            or "each part"
+    split = "pinleg's minimum-norm split peaks at " + ", ".join(
+        f"{k} {v:.3g} N" for k, v in peaks.items()
+    )
+    weights = f"the moving parts weigh {moving:.2f} N, the whole leg {whole:.2f} N"
+    rr = r.reaction_ranges
+    if rr is None:
+        return Finding.not_judged(
+            claim,
+            f"On {SHARP}, the finite part (the impulses at B and D aside): {split}; {weights}",
+            "Not judged: the reactions over the admissible cable tensions were not computed "
+            "(the minimum-norm split is one of many: the cables are redundant).",
         )
-        + ", could come out otherwise on another; the verdict is that of pinleg's split, not of "
-        "the mechanism.",
+    ranges = {name: rr.peak_range(name) for name in JOINTS}
+    slack = {name: float(rr.at_least_tension[name].max()) for name in JOINTS}
+    top = {n: "unbounded" if np.isinf(hi) else f"{hi:.3g} N" for n, (_, hi) in ranges.items()}
+    checks = [_range_check(name, lo, hi) for name, (lo, hi) in ranges.items()]
+    return Finding.judge(
+        claim,
+        f"On {SHARP}, the finite part (the impulses at B and D aside), {len(rr.index)} "
+        "samples: the achievable peak |reaction| over the admissible cable tensions is "
+        + ", ".join(f"{k} {lo:.3g} N to {top[k]}" for k, (lo, _) in ranges.items())
+        + "; with the cables taut at their least total tension (at most "
+        f"{np.nanmax(rr.least_total_tension):.2g} N, both ends of the four cables, which "
+        f"weigh {4 * 9.81 * p['dml_m_cable']:.2g} N) "
+        + ", ".join(f"{k} {v:.3g} N" for k, v in slack.items())
+        + f"; {split} (its least cable tension {rr.split_tension.min():.2g} N); {weights}",
+        checks,
+        note="The four cables are redundant (the loop Jacobian has "
+        f"{rr.modes} self-stress modes): the motion fixes the loop forces only up to a "
+        "self-stress, a pre-tension of the cables that the thigh balances in compression, "
+        "so the thigh's U-joint reactions (hips A and B, knee U1) are statically "
+        "indeterminate. The range is over every split of the motion's load with each "
+        "cable's tension (its axial force at both ends) at least zero, the cables only "
+        "pulling, chosen anew at each sample and for each joint on its own (rigid cables: "
+        "their compliance and pre-tension, which the paper does not give, would fix one "
+        "split). The least achievable peak is a convex QP per sample (proxsuite). The largest is "
+        + (
+            "unbounded: the reactions grow without limit with the cables' pre-tension, so "
+            "the check can only fail from below"
+            if all(np.isinf(hi) for _, hi in ranges.values())
+            else "the largest at a vertex of the admissible tensions"
+        )
+        + ". "
+        + _slack_text(slack, peaks, all(c.holds for c in checks))
+        + ".",
+    )
+
+
+def _slack_text(slack: dict[str, float], peaks: dict[str, float], within: bool) -> str:
+    """The least-tension split's peaks [N] against the minimum-norm split's and the paper's.
+
+    ``within``: the paper's value is in every joint's range.
+    """
+    paper = PAPER["reaction_N"]
+    tol = max(0.5 * DIGIT["reaction_N"], ACCEL_REL * paper)
+    gap = max(abs(slack[k] - peaks[k]) for k in slack)
+    same = (
+        f"those of pinleg's minimum-norm split to {gap:.1g} N"
+        if gap <= 1e-3
+        else f"up to {gap:.3g} N from pinleg's minimum-norm split's"
+    )
+    off = [f"{k}'s by {abs(v - paper):.3g} N" for k, v in slack.items() if abs(v - paper) > tol]
+    return (
+        "With the cables taut at their least tension (slack-free with no pre-tension, "
+        f"the designer's least loading) the peaks are {same}; against the paper's {paper:g} N "
+        + (("they are off, " + ", ".join(off)) if off else f"each is within {tol:.3g} N")
+        + (", and a pre-tension brings each to it (it is in every range)" if off and within else "")
     )
 
 
