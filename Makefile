@@ -42,7 +42,7 @@ urdf: $(BIN)/.installed        ## regenerate urdf/ from robots/
 	$(BIN)/pinleg urdf
 
 bench: $(BIN)/.installed       ## the benchmarks, ending with issue 17's targets (bench_targets.py runs bench_dynamics' and bench_simulation's sections)
-	cd benchmarks && ../$(BIN)/python bench_kinematics.py && ../$(BIN)/python bench_gait.py && ../$(BIN)/python bench_optimize.py && ../$(BIN)/python bench_hzd_slsqp.py && ../$(BIN)/python bench_design.py && ../$(BIN)/python bench_targets.py
+	cd benchmarks && ../$(BIN)/python bench_kinematics.py && ../$(BIN)/python bench_gait.py && ../$(BIN)/python bench_optimize.py && ../$(BIN)/python bench_hzd_slsqp.py && ../$(BIN)/python bench_derivatives.py && ../$(BIN)/python bench_design.py && ../$(BIN)/python bench_targets.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info docs/_build docs/_api docs/tutorials

@@ -5,6 +5,12 @@ Layouts: ``q (nq,)``, ``v, a (nv,)`` as Pinocchio's; actuator vectors ordered as
 """
 
 from pinleg.dynamics.actuation import FourierMotion, motor_power, series_elastic_law
+from pinleg.dynamics.derivatives import (
+    ForwardDynamicsDerivatives,
+    InverseDynamicsDerivatives,
+    forward_dynamics_derivatives,
+    inverse_dynamics_derivatives,
+)
 from pinleg.dynamics.energy import (
     Work,
     actuator_power,
@@ -98,6 +104,10 @@ __all__ = [
     "unilateral_impact",
     "FootSpaceDynamics",
     "ForwardDynamics",
+    "ForwardDynamicsDerivatives",
+    "InverseDynamicsDerivatives",
+    "forward_dynamics_derivatives",
+    "inverse_dynamics_derivatives",
     "ForwardSolve",
     "ForwardSolver",
     "HeldActuators",
