@@ -8,18 +8,20 @@
 * seed 003's gait design on the hybrid zero dynamics (20 intervals, goal < 10 s), the same
   design by full-order collocation warm-started from it, and the closed-loop walk's
   simulated steps per second (against real time);
-* seed 004's hops and running stride at the study's resolution (goals: 1-D < 60 s, 2-D
-  < 5 min per optimization), each with its re-simulation and evaluation; with ``--study``
-  the whole study.
+* seed 004's hops and running strides at the study's resolution (issue 29's goals: 1-D
+  ≤ 10 s, 2-D ≤ 60 s per optimization), with the terms' exact second derivatives against
+  their forward differences (the baseline, same process); with ``--study`` the whole study.
 
-Each is solved with pinleg's Hessian (forward differences of the exact first derivatives,
-per term) and, as the baseline in the same process, IPOPT's limited-memory quasi-Newton
-Hessian. Printed: wall time, iterations, the ratio, and the cost of one Jacobian evaluation.
+The others are solved with pinleg's Hessian (per term: exact second derivatives where the
+term gives them, forward differences of its exact first derivatives otherwise) and, as the
+baseline in the same process, IPOPT's limited-memory quasi-Newton Hessian. Printed: wall
+time, iterations, the ratio, and the cost of one Jacobian evaluation.
 Run ``python benchmarks/bench_optimize.py [--study]``. Figures, not tests.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 from pathlib import Path
@@ -165,29 +167,50 @@ def shooting() -> None:
     )
 
 
+def _differences(t: opt.Transcription) -> opt.Transcription:
+    """The same transcription with every term's Hessian by forward differences of its exact
+    gradient (pinleg's Hessian before the terms gave exact second derivatives)."""
+    p = t.problem
+    p.constraints[:] = [dataclasses.replace(c, hessian=None) for c in p.constraints]
+    p.costs[:] = [dataclasses.replace(c, hessian=None) for c in p.costs]
+    if hasattr(p, "_layout"):
+        del p._layout
+    return t
+
+
 def seed004(study: bool = False) -> None:
-    """Seed 004 at the study's resolution: each 1-D cost and the 2-D c_loss stride."""
+    """Seed 004 at the study's resolution: each 1-D cost and the three 2-D strides (issue
+    29's goals: 1-D ≤ 10 s, 2-D ≤ 60 s per optimization), each with the terms' exact second
+    derivatives and, as the baseline in the same process, their forward differences."""
     from pinleg.studies import seed004 as s4
 
     settings = s4.Settings()
     run("seed 004 hop, c_loss", lambda: s4.hop(settings, "loss").transcription)
-    goal = {1: 60.0, 2: 300.0}
+    goal = {1: 10.0, 2: 60.0}
     gaits = {}
+
+    def timed(cost: str, dims: int, base=None) -> None:
+        walls = []
+        for label, build in (("exact", lambda t: t), ("differences", _differences)):
+            h = s4.hop(settings, cost, settings.apex, dims, base)
+            build(h.transcription)
+            try:
+                sol = opt.solve(h.transcription.problem)
+            except pinleg.PinlegError as err:
+                sol = err.solution  # type: ignore[attr-defined]
+            walls.append(sol.wall_time)
+            print(
+                f"  {dims}-D {cost:5s} {label:11s}: {sol.wall_time:6.1f} s, "
+                f"{sol.iterations:4d} iterations, objective {sol.objective:.7g}"
+                + (f" = {sol.wall_time / goal[dims]:.2f} of the goal" if label == "exact" else "")
+            )
+        print(f"    differences / exact: {walls[1] / walls[0]:.2f}x")
+
     for cost in s4.COSTS:
-        t0 = time.perf_counter()
-        gaits[cost] = g = s4.optimize(settings, cost)
-        total = time.perf_counter() - t0
-        print(
-            f"  1-D {cost:5s}: solve {g.wall_time:5.1f} s ({g.iterations} iterations), "
-            f"with re-simulation {total:5.1f} s = {total / goal[1]:.2f} of the goal"
-        )
-    t0 = time.perf_counter()
-    g = s4.optimize(settings, "loss", dims=2, base=gaits["loss"])
-    total = time.perf_counter() - t0
-    print(
-        f"  2-D loss : solve {g.wall_time:5.1f} s ({g.iterations} iterations), with "
-        f"re-simulation {total:5.1f} s = {total / goal[2]:.2f} of the goal"
-    )
+        timed(cost, 1)
+        gaits[cost] = s4.optimize(settings, cost)
+    for cost in s4.RUNNING_COSTS:
+        timed(cost, 2, gaits[cost])
     if study:
         t0 = time.perf_counter()
         s4.run(settings)

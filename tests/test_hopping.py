@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -101,8 +103,78 @@ def test_motor_limit_derivatives_match_finite_differences(rng):
     p = t.problem
     p.set_guess("leg.fourier", rng.normal(size=(3, 2)) * 0.1)
     x = p.guess + 0.01 * rng.normal(size=p.n)
-    check = opt.check_derivatives(p, x)
+    check = opt.check_derivatives(p, x, hessian=True)
     assert check.jacobian_error <= 1e-6 * max(1.0, check.scale), check
+    assert check.hessian_error <= 1e-6, check  # exact, not differences (those: ~1e-4)
+    assert all(c.hessian is not None for c in p.constraints if "motor_limits" in c.name)
+
+
+def test_the_motor_terms_second_derivatives_are_exact(rng):
+    """The series elastic rows, the three motor costs (the transmission free in c_loss) and
+    the motor limits give their Hessians exactly (jets through the Fourier motion): against
+    central differences of the exact gradients to rounding, where IPOPT's forward
+    differences of the same gradients are off by ~1e-7 relative."""
+    motor = MotorScaling().normalized(5.0, 0.4, 0.6).motor(1.0, 2.0)
+    _, t = hop("hermite-simpson", 2)
+    p = t.problem
+    p.costs.clear()
+    vmax = p.variable("leg.max_speed", 1, 0.5, 10.0, 2.0)
+    opt.terms.motor_cost(t, "leg", "loss", motor, max_speed=vmax)
+    opt.terms.motor_cost(t, "leg", "mech", motor)
+    opt.terms.motor_cost(t, "leg", "el", motor, weight=0.5)
+    rho = p.variable("leg.rho", 1, 1e-3, 10.0, 1.0)
+    opt.terms.motor_limits(t, "leg", MotorScaling().normalized(5.0, 0.4, 0.6), rho, vmax)
+    p.set_guess("leg.fourier", rng.normal(size=(3, 2)) * 0.1)
+    x = p.guess + 0.01 * rng.normal(size=p.n)
+    motor_terms = [c for c in [*p.constraints, *p.costs] if "[leg]" in c.name]
+    assert motor_terms and all(c.hessian is not None for c in motor_terms)
+    exact = opt.check_derivatives(p, x, hessian=True).hessian_error
+    p.constraints[:] = [dataclasses.replace(c, hessian=None) for c in p.constraints]
+    p.costs[:] = [dataclasses.replace(c, hessian=None) for c in p.costs]
+    p.hessian_structure()
+    differences = opt.check_derivatives(p, x, hessian=True).hessian_error
+    assert exact <= 1e-8 < differences, (exact, differences)
+
+
+def test_a_guess_from_the_springs_satisfies_their_rows(rng):
+    """guess_motion recovers a motor motion the joint follows, guess_torques puts the
+    spring's force in the torques, guess_slacks the power in its slacks: their rows hold
+    at the guess."""
+    _, t = hop("hermite-simpson", 3)
+    p = t.problem
+    spring = t.mech.drives["leg"].spring
+    c_true = rng.normal(size=(3, 2)) * 0.05
+    p.set_guess("leg.fourier", c_true)
+    # the leg's joint at the spring's rest plus the motor motion, no torque: u follows q
+    for pv in t.vars.values():
+        for k in range(len(pv.q)):
+            p.set_guess(pv.tau[k], np.zeros(t.n_act))
+    opt.terms.guess_torques(t, "leg")  # τ = k (q0 + u − q) + b (u̇ − q̇)
+    rows = [c for c in p.constraints if "series_elastic" in c.name]
+    largest = max(np.abs(c.fn(*p._args(p.guess, c.blocks))[0]).max() for c in rows)
+    assert largest <= 1e-12
+    # guess_motion inverts the fit (which leaves the damper out): with the torques an
+    # undamped spring carries, it recovers the motion
+    drive = t.mech.drives["leg"]
+    t.mech.drives["leg"] = dataclasses.replace(
+        drive, spring=dataclasses.replace(spring, damping=0.0)
+    )
+    opt.terms.guess_torques(t, "leg")
+    p.set_guess("leg.fourier", np.zeros((3, 2)))
+    assert np.allclose(opt.terms.guess_motion(t, "leg"), c_true, atol=1e-10)
+    t.mech.drives["leg"] = drive
+    opt.terms.guess_torques(t, "leg")
+    with pytest.raises(InvalidInput, match="series_elastic first"):
+        opt.terms.guess_motion(t, "hip")
+    motor = MotorScaling().normalized(5.0, 0.4, 0.6).motor(1.0, 2.0)
+    opt.terms.motor_cost(t, "leg", "el", motor)
+    slack_rows = [con for _, con in t.slacks]
+    before = min(con.fn(*p._args(p.guess, con.blocks))[0].min() for con in slack_rows)
+    opt.terms.guess_slacks(t)
+    after = [float(con.fn(*p._args(p.guess, con.blocks))[0][0]) for con in slack_rows]
+    assert before < -1e-6  # zero slacks violate p ≥ P where the power is positive
+    assert min(after) >= -1e-12
+    assert min(p.value(p.guess, s)[0] for s, _ in t.slacks) >= 0.0
 
 
 def test_the_smallest_motor_that_hops_is_at_its_limits():

@@ -25,12 +25,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pinleg._api import keyword_only
-from pinleg.exceptions import InvalidInput, MissingDependency, OptimizationFailed
+from pinleg.exceptions import InvalidInput, MissingDependency, OptimizationFailed, UnknownName
 
 #: ``fn(*blocks) -> (value (m,), [∂value/∂block (m, n_block) for each block])``.
 BlockFn = Callable[..., tuple[np.ndarray, Sequence[np.ndarray]]]
 #: ``fn(*blocks) -> (value, [∂value/∂block (n_block,) for each block])``.
 ScalarFn = Callable[..., tuple[float, Sequence[np.ndarray]]]
+#: ``hessian(weights, *blocks) -> Σ_i weights_i ∇²value_i`` over the blocks' concatenated
+#: variables, dense ``(n, n)``: exact second derivatives a term may give instead of the
+#: finite differences of its first derivatives (``weights``: the constraint's multipliers,
+#: or the cost's factor).
+HessFn = Callable[..., np.ndarray]
 
 #: IPOPT statuses that count as converged: solved, solved to the acceptable level.
 CONVERGED = (0, 1)
@@ -69,6 +74,8 @@ class Constraint:
     #: Positions in ``blocks`` of the blocks the function is nonlinear in: once they are
     #: fixed it is affine, jointly, in all the others (the Hessian skips those pairs).
     nonlinear: tuple[int, ...] = ()
+    #: Its exact Hessian (:data:`HessFn`), or None for finite differences of ``fn``'s.
+    hessian: HessFn | None = None
 
 
 @dataclass(frozen=True)
@@ -79,6 +86,8 @@ class Cost:
     blocks: tuple[Var, ...]
     fn: ScalarFn
     weight: float = 1.0
+    #: Its exact Hessian (:data:`HessFn`), or None for finite differences of ``fn``'s.
+    hessian: HessFn | None = None
 
 
 @dataclass
@@ -92,6 +101,7 @@ class Problem:
     _upper: list[np.ndarray] = field(default_factory=list, repr=False)
     _guess: list[np.ndarray] = field(default_factory=list, repr=False)
     _n: int = 0
+    _order: dict[str, int] = field(default_factory=dict, repr=False)
     #: IPOPT options this problem wants over :data:`DEFAULT_OPTIONS` (a caller's override).
     options: dict[str, object] = field(default_factory=dict)
 
@@ -131,24 +141,35 @@ class Problem:
         lower: float | np.ndarray = 0.0,
         upper: float | np.ndarray = 0.0,
         linear: Sequence[int] = (),
+        *,
+        hessian: HessFn | None = None,
     ) -> Constraint:
         """Add ``lower ≤ fn(*blocks) ≤ upper`` (an equality by default).
 
         ``linear``: positions in ``blocks`` of blocks in which ``fn`` is jointly affine once
         the others are fixed (``rnea(q, v, a) − Sᵀτ − J(q)ᵀμ`` is affine in ``(a, τ, μ)``);
         the Hessian skips their pairs. A wrong declaration gives a wrong Hessian, which
-        :func:`check_derivatives` reports with ``hessian=True``.
+        :func:`check_derivatives` reports with ``hessian=True``. ``hessian``: the term's
+        exact second derivatives (:data:`HessFn`), checked the same way.
         """
         lo = np.broadcast_to(np.asarray(lower, dtype=float), (size,)).copy()
         hi = np.broadcast_to(np.asarray(upper, dtype=float), (size,)).copy()
         nonlinear = tuple(i for i in range(len(blocks)) if i not in set(linear))
-        con = Constraint(name, tuple(blocks), size, fn, lo, hi, nonlinear)
+        con = Constraint(name, tuple(blocks), size, fn, lo, hi, nonlinear, hessian)
         self.constraints.append(con)
         return con
 
-    def minimize(self, name: str, blocks: Sequence[Var], fn: ScalarFn, weight: float = 1.0) -> Cost:
-        """Add ``weight · fn(*blocks)`` to the objective."""
-        cost = Cost(name, tuple(blocks), fn, float(weight))
+    def minimize(
+        self,
+        name: str,
+        blocks: Sequence[Var],
+        fn: ScalarFn,
+        weight: float = 1.0,
+        *,
+        hessian: HessFn | None = None,
+    ) -> Cost:
+        """Add ``weight · fn(*blocks)`` to the objective (``hessian``: see :meth:`constrain`)."""
+        cost = Cost(name, tuple(blocks), fn, float(weight), hessian)
         self.costs.append(cost)
         return cost
 
@@ -173,12 +194,31 @@ class Problem:
         """The initial guess, shape ``(n,)``."""
         return np.concatenate(self._guess)
 
+    def _block(self, var: Var | str) -> tuple[Var, int]:
+        """A block and its position among the blocks (unknown names refused)."""
+        if isinstance(var, str):
+            if var not in self.variables:
+                raise UnknownName("variable", var, list(self.variables))
+            var = self.variables[var]
+        if len(self._order) != len(self.variables):
+            self._order = {name: k for k, name in enumerate(self.variables)}
+        return var, self._order[var.name]
+
+    @staticmethod
+    def _shaped(var: Var, value: float | np.ndarray, what: str) -> np.ndarray:
+        """``value`` broadcast to ``var``'s shape, flat (a wrong shape refused)."""
+        arr = np.asarray(value, dtype=float)
+        try:
+            return np.broadcast_to(arr, var.shape).ravel().copy()
+        except ValueError:
+            raise InvalidInput(
+                what, f"variable {var.name!r} has shape {var.shape}, got shape {arr.shape}"
+            ) from None
+
     def set_guess(self, var: Var | str, value: float | np.ndarray) -> None:
         """Replace a block's initial guess (clipped to its bounds)."""
-        var = self.variables[var] if isinstance(var, str) else var
-        k = list(self.variables).index(var.name)
-        value = np.broadcast_to(np.asarray(value, dtype=float), var.shape).ravel()
-        self._guess[k] = np.clip(value, self._lower[k], self._upper[k])
+        var, k = self._block(var)
+        self._guess[k] = np.clip(self._shaped(var, value, "guess"), self._lower[k], self._upper[k])
 
     def set_guesses(self, values: Mapping[str, np.ndarray]) -> None:
         """Guesses of the blocks named in ``values`` (a solution's ``values``).
@@ -191,10 +231,9 @@ class Problem:
 
     def set_bounds(self, var: Var | str, lower: float | np.ndarray, upper: float | np.ndarray):
         """Replace a block's bounds (fix a block with ``lower == upper``)."""
-        var = self.variables[var] if isinstance(var, str) else var
-        k = list(self.variables).index(var.name)
-        self._lower[k] = np.broadcast_to(np.asarray(lower, dtype=float), var.shape).ravel().copy()
-        self._upper[k] = np.broadcast_to(np.asarray(upper, dtype=float), var.shape).ravel().copy()
+        var, k = self._block(var)
+        self._lower[k] = self._shaped(var, lower, "bounds")
+        self._upper[k] = self._shaped(var, upper, "bounds")
         self._guess[k] = np.clip(self._guess[k], self._lower[k], self._upper[k])
 
     def value(self, x: np.ndarray, var: Var | str) -> np.ndarray:
@@ -317,9 +356,10 @@ class Problem:
     ) -> np.ndarray:
         """``obj_factor ∇²f + Σ λ_i ∇²c_i`` at the entries of :meth:`hessian_structure`.
 
-        Second derivatives by forward differences of the exact first derivatives, term by
-        term over its nonlinear variables only (a few per term: cheap, and accurate to about
-        ``step`` relative, which is all a Newton step needs).
+        A term's exact Hessian where it gives one (``hessian=`` of :meth:`constrain` and
+        :meth:`minimize`); otherwise forward differences of its exact first derivatives over
+        its nonlinear variables only (a few per term: cheap, and accurate to about ``step``
+        relative, which is all a Newton step needs).
         """
         if not hasattr(self, "_layout"):
             self.hessian_structure()
@@ -338,6 +378,14 @@ class Problem:
                 (int(e - b.size), int(e), b.shape) for b, e in zip(term.blocks, ends, strict=True)
             ]
             distinct = len(np.unique(idx)) == len(idx)
+            if term.hessian is not None and distinct:  # exact second derivatives
+                if isinstance(term, Constraint):
+                    w = multipliers[row0[id(term)] : row0[id(term)] + term.size]
+                else:
+                    w = obj_factor * term.weight
+                h = term.hessian(w, *[xs[a:b].reshape(shape) for a, b, shape in spans])
+                np.add.at(out, pos, h[li, lj])
+                continue
             shapes = (
                 [(term.size, b.size) for b in term.blocks] if isinstance(term, Constraint) else []
             )

@@ -23,6 +23,7 @@ import pinocchio as pin
 
 from pinleg.exceptions import InvalidInput, UnknownName
 from pinleg.model.drives import DCMotor, MotorScaling
+from pinleg.numerics.jets import Jet
 from pinleg.optimize.collocation import PhaseVars, Transcription
 from pinleg.optimize.derivatives import Point, Points, foot_point
 from pinleg.optimize.nlp import Var
@@ -166,7 +167,7 @@ def _power_slacks(t: Transcription, phases) -> list[tuple[PhaseVars, list[Var]]]
                     -tau[:, None] * sel,
                 ]
 
-            t.problem.constrain(
+            con = t.problem.constrain(
                 f"{pv.label(k)}.positive_power",
                 [p, pv.tau[k], pv.v[k]],
                 t.n_act,
@@ -175,6 +176,7 @@ def _power_slacks(t: Transcription, phases) -> list[tuple[PhaseVars, list[Var]]]
                 np.inf,
                 linear=(0, 2),
             )
+            t.slacks.append((p, con))
             slacks.append(p)
         out.append((pv, slacks))
     return out
@@ -344,9 +346,10 @@ _ONE.setflags(write=False)
 def _fourier_basis(terms: int, durations: bytes, s: float, phase: int):
     """What :func:`_fourier` needs of the durations alone, computed once per durations.
 
-    The Hessian's finite differences perturb the coefficients far more often than the
-    durations; the basis and the phase's derivatives do not change with the coefficients.
-    Returns ``(T_g, ∂φ/∂T, rows (4, 2·terms), scale (3,), d_c (3, 2·terms))``, read-only.
+    The Hessian's evaluations change the coefficients far more often than the durations;
+    the basis and the phase's derivatives do not change with the coefficients.
+    Returns ``(T_g, ∂φ/∂T, ∂²φ/∂T², rows (5, 2·terms), scale (3,), d_c (3, 2·terms))``,
+    read-only: ``rows[n] · c = ∂ⁿu/∂φⁿ``.
     """
     d = np.frombuffer(durations)
     n_t = len(d)
@@ -356,20 +359,22 @@ def _fourier_basis(terms: int, durations: bytes, s: float, phase: int):
     d_phi[:phase] = 1.0
     d_phi[phase] = s
     d_phi = d_phi / total - phi / total
+    ones = np.ones(n_t)
+    h_phi = -(np.outer(d_phi, ones) + np.outer(ones, d_phi)) / total
     w = 2 * np.pi * np.arange(1, terms + 1)
     sin, cos = np.sin(w * phi), np.cos(w * phi)
-    # ∂ⁿu/∂φⁿ, n = 0..3: rows of the coefficients (a_i, b_i) pairs, row-major
-    basis = np.empty((4, terms, 2))
-    basis[0, :, 0], basis[0, :, 1] = sin, cos
-    basis[1, :, 0], basis[1, :, 1] = w * cos, -w * sin
-    basis[2, :, 0], basis[2, :, 1] = -(w**2) * sin, -(w**2) * cos
-    basis[3, :, 0], basis[3, :, 1] = -(w**3) * cos, w**3 * sin
-    rows = basis.reshape(4, -1)
+    # ∂ⁿu/∂φⁿ, n = 0..4: rows of the coefficients (a_i, b_i) pairs, row-major
+    basis = np.empty((5, terms, 2))
+    for n in range(5):  # d/dφ (sin, cos) = w (cos, −sin): the pair turns a quarter per order
+        sign_s, sign_c = [(1, 1), (1, -1), (-1, -1), (-1, 1)][n % 4]
+        basis[n, :, 0] = sign_s * w**n * (sin if n % 2 == 0 else cos)
+        basis[n, :, 1] = sign_c * w**n * (cos if n % 2 == 0 else sin)
+    rows = basis.reshape(5, -1)
     scale = np.array([1.0, 1.0 / total, 1.0 / total**2])
     d_c = rows[:3] * scale[:, None]
-    for a in (d_phi, rows, scale, d_c):
+    for a in (d_phi, h_phi, rows, scale, d_c):
         a.setflags(write=False)
-    return total, d_phi, rows, scale, d_c
+    return total, d_phi, h_phi, rows, scale, d_c
 
 
 def _fourier(c: np.ndarray, dur: Sequence[np.ndarray], s: float, phase: int):
@@ -381,14 +386,67 @@ def _fourier(c: np.ndarray, dur: Sequence[np.ndarray], s: float, phase: int):
     ``φ = (Σ_{p<phase} T_p + s T_phase) / T_g``.
     """
     d = np.concatenate(dur)
-    total, d_phi, rows, scale, d_c = _fourier_basis(len(c), d.tobytes(), s, phase)
-    u_n = rows @ np.ravel(c)
+    total, d_phi, _, rows, scale, d_c = _fourier_basis(len(c), d.tobytes(), s, phase)
+    u_n = rows[:4] @ np.ravel(c)
     vals = u_n[:3] * scale
     d_t = np.empty((3, len(d)))
     d_t[0] = u_n[1] * d_phi
     d_t[1] = u_n[2] * d_phi / total - u_n[1] / total**2
     d_t[2] = u_n[3] * d_phi / total**2 - 2 * u_n[2] / total**3
     return vals, d_c, d_t
+
+
+def _fourier_jets(
+    c: np.ndarray,
+    dur: Sequence[np.ndarray],
+    s: float,
+    phase: int,
+    n: int,
+    offset: int,
+    hessian: bool,
+) -> tuple[Jet, Jet, Jet]:
+    """``(u, u̇, ü)`` at a sample as jets over a term's ``n`` local variables.
+
+    The coefficients and then the durations sit at ``offset`` in the term's variables.
+    With ``y_k = U_k(φ) T_g⁻ᵏ`` (``U_k = ∂ᵏu/∂φᵏ``, linear in the coefficients):
+    ``∂²y_k/∂c∂T = T_g⁻ᵏ R_{k+1} ∂φᵀ − k T_g⁻ᵏ⁻¹ R_k 1ᵀ`` and
+    ``∂²y_k/∂T² = T_g⁻ᵏ (U_{k+2} ∂φ ∂φᵀ + U_{k+1} ∂²φ) − k T_g⁻ᵏ⁻¹ U_{k+1} (∂φ 1ᵀ + 1 ∂φᵀ)
+    + k (k+1) T_g⁻ᵏ⁻² U_k 1 1ᵀ`` (the coefficient block is zero: ``u`` is linear in them).
+    """
+    d = np.concatenate(dur)
+    n_t = len(d)
+    total, d_phi, h_phi, rows, scale, d_c = _fourier_basis(len(c), d.tobytes(), s, phase)
+    u_n = rows @ np.ravel(c)
+    n_c = rows.shape[1]
+    a, b = offset, offset + n_c  # coefficients [a, b), durations [b, b + n_t)
+    ones = np.ones(n_t)
+    out = []
+    for k in range(3):
+        g = np.zeros(n)
+        g[a:b] = d_c[k]
+        g_t = scale[k] * (u_n[k + 1] * d_phi - k * u_n[k] / total * ones)
+        g[b : b + n_t] = g_t
+        h = None
+        if hessian:
+            h = np.zeros((n, n))
+            cross = scale[k] * (np.outer(rows[k + 1], d_phi) - k / total * np.outer(rows[k], ones))
+            h[a:b, b : b + n_t] = cross
+            h[b : b + n_t, a:b] = cross.T
+            sym = np.outer(d_phi, ones)
+            h[b : b + n_t, b : b + n_t] = scale[k] * (
+                u_n[k + 2] * np.outer(d_phi, d_phi)
+                + u_n[k + 1] * h_phi
+                - k / total * u_n[k + 1] * (sym + sym.T)
+                + k * (k + 1) / total**2 * u_n[k] * np.outer(ones, ones)
+            )
+        out.append(Jet(u_n[k] * scale[k], g, h))
+    return out[0], out[1], out[2]
+
+
+def _split(grad: np.ndarray, sizes: Sequence[int], rows: int = 0) -> list[np.ndarray]:
+    """A gradient over a term's variables cut into its blocks' (``rows``: as ``(1, n)``)."""
+    parts = np.split(grad, np.cumsum(sizes)[:-1])
+    return [p.reshape(1, -1) for p in parts] if rows else parts
 
 
 def series_elastic(t: Transcription, actuator: str, terms: int = 5) -> Var:
@@ -426,6 +484,8 @@ def series_elastic(t: Transcription, actuator: str, terms: int = 5) -> Var:
     t.motions[actuator] = coeffs
     durations = [t.vars[p.name].duration for p in t.phases]
     k_s, b_s, rest = spring.stiffness, spring.damping, spring.rest
+    offset = 2 * t.nv + t.n_act  # the coefficients' place in a sample's variables
+    n_local = offset + coeffs.size + len(durations)
     for p_index, pv in enumerate(_phases(t, None, inputs=True)):
         for k in range(len(pv.q)):
             s = float(pv.fractions[k])
@@ -449,19 +509,97 @@ def series_elastic(t: Transcription, actuator: str, terms: int = 5) -> Var:
                     *[np.array([[x]]) for x in d_dur],
                 ]
 
+            def hess(lam, q, v, tau, c, *dur, s=s, p_index=p_index):
+                # affine in (q, v, τ): only the motor's u and u̇ curve
+                u, ud, _ = _fourier_jets(c, dur, s, p_index, n_local, offset, True)
+                return -lam[0] * (k_s * u.hessian + b_s * ud.hessian)
+
             t.problem.constrain(
                 f"{pv.label(k)}.series_elastic[{actuator}]",
-                # jointly affine in (q, v, τ) once the rest is fixed. Also in the Fourier
-                # coefficients (u is linear in them), but declaring so (exact zeros for their
-                # Hessian block instead of finite-difference rounding) changed IPOPT's path
-                # enough that two of the 2-D running strides no longer converged: kept as
-                # it was, the study's results unchanged
+                # jointly affine in (q, v, τ) once the rest is fixed; the rest's exact
+                # second derivatives from the motor motion's jets
                 [pv.q[k], pv.v[k], pv.tau[k], coeffs, *durations],
                 1,
                 con,
                 linear=(0, 1, 2),
+                hessian=hess,
             )
     return coeffs
+
+
+def guess_motion(t: Transcription, actuator: str) -> np.ndarray:
+    """Guess ``actuator``'s Fourier coefficients from the guessed motion and torques.
+
+    The least-squares coefficients of the motor motion ``u`` that makes the spring carry the
+    guessed torque at every sample, ``k (q₀ + u − q) ≈ τ`` (the damper left out: the guess
+    has no motor speed yet). Sets the guess and returns it, ``(terms, 2)``; a guess of the
+    robot's motion alone (torques zero) gives the motor that follows the joint.
+
+    Raises:
+        InvalidInput: ``actuator`` has no Fourier motion (:func:`series_elastic` first).
+    """
+    coeffs = _motion(t, actuator, "guess_motion")
+    drive = t.mech.drives[actuator]
+    assert drive.spring is not None  # series_elastic refused it otherwise
+    spring = drive.spring
+    i_act = t.mech.actuator_index(actuator)
+    jq = int(t.mech.actuated_q[i_act])
+    p = t.problem
+    durations = [p.value(p.guess, t.vars[ph.name].duration) for ph in t.phases]
+    d = np.concatenate(durations)
+    rows, target = [], []
+    for p_index, pv in enumerate(_phases(t, None, inputs=True)):
+        for k in range(len(pv.q)):
+            _, _, _, basis, _, _ = _fourier_basis(
+                coeffs.shape[0], d.tobytes(), float(pv.fractions[k]), p_index
+            )
+            q = p.value(p.guess, pv.q[k])
+            tau = p.value(p.guess, pv.tau[k])
+            rows.append(basis[0])
+            target.append(q[jq] - spring.rest + tau[i_act] / spring.stiffness)
+    c = np.linalg.lstsq(np.array(rows), np.array(target), rcond=None)[0].reshape(coeffs.shape)
+    p.set_guess(coeffs, c)
+    return c
+
+
+def guess_torques(t: Transcription, actuator: str) -> None:
+    """Guess ``actuator``'s torque at every sample as its spring's at the guess.
+
+    ``τ = k (q₀ + u − q) + b (u̇ − q̇)`` from the guessed motion and motor coefficients
+    (after :func:`series_elastic`, and :func:`guess_motion` if the coefficients are not
+    guessed otherwise): the guess then satisfies the spring rows.
+    """
+    coeffs = _motion(t, actuator, "guess_torques")
+    drive = t.mech.drives[actuator]
+    assert drive.spring is not None
+    spring = drive.spring
+    i_act = t.mech.actuator_index(actuator)
+    jq, jv = int(t.mech.actuated_q[i_act]), int(t.mech.actuated_v[i_act])
+    p = t.problem
+    c = p.value(p.guess, coeffs).reshape(coeffs.shape)
+    durations = [p.value(p.guess, t.vars[ph.name].duration) for ph in t.phases]
+    for p_index, pv in enumerate(_phases(t, None, inputs=True)):
+        for k in range(len(pv.q)):
+            (u, ud, _), _, _ = _fourier(c, durations, float(pv.fractions[k]), p_index)
+            q, v = p.value(p.guess, pv.q[k]), p.value(p.guess, pv.v[k])
+            tau = p.value(p.guess, pv.tau[k]).copy()
+            tau[i_act] = spring.stiffness * (spring.rest + u - q[jq]) + spring.damping * (
+                ud - v[jv]
+            )
+            p.set_guess(pv.tau[k], tau)
+
+
+def guess_slacks(t: Transcription) -> None:
+    """Guess every positive-part slack ``p ≥ max(P, 0)`` at its lower edge, at the guess.
+
+    The slacks start at zero otherwise: wherever the guessed power is positive, the start
+    violates ``p ≥ P`` by the power itself (call after the other variables' guesses).
+    """
+    p = t.problem
+    for slack, con in t.slacks:
+        val = np.atleast_1d(con.fn(*p._args(p.guess, con.blocks))[0])
+        current = p.value(p.guess, slack)
+        p.set_guess(slack, np.maximum(current - val, 0.0))
 
 
 def _motion(t: Transcription, actuator: str, who: str) -> Var:
@@ -520,71 +658,108 @@ def motor_cost(
     n_t = len(durations)
     speed_blocks = [max_speed] if max_speed is not None else []
 
-    def power(tau, c, *rest, s, phase):
-        """The sample's integrand ``P`` and its gradients w.r.t. its blocks."""
-        dur = rest[:n_t]
-        (_, ud, udd), d_c, d_t = _fourier(c, dur, s, phase)
-        f_l = tau[i_act]
-        e = np.zeros(t.n_act)
-        e[i_act] = 1.0
-        if kind == "mech":
-            return f_l * ud, [e * ud, f_l * d_c[1], *(f_l * d_t[1])]
-        assert motor is not None
-        vmax = rest[n_t][0] if max_speed is not None else motor.max_speed
-        j = motor.inertia / vmax**2
-        f_m = f_l + udd * j
-        df_c, df_t = j * d_c[2], j * d_t[2]
-        df_v = -2 * udd * motor.inertia / vmax**3  # ∂F_mot/∂u̇_max
-        r = vmax**2 / motor.peak_power
-        loss = r * f_m**2
-        if kind == "loss":
-            grads = [2 * r * f_m * e, 2 * r * f_m * df_c, *(2 * r * f_m * df_t)]
-            d_v = 2 * vmax / motor.peak_power * f_m**2 + 2 * r * f_m * df_v
-        else:
-            p_el = f_m * ud + loss
-            g_f = ud + 2 * r * f_m  # ∂P/∂F_mot
-            grads = [g_f * e, g_f * df_c + f_m * d_c[1], *(g_f * df_t + f_m * d_t[1])]
-            d_v = g_f * df_v + 2 * vmax / motor.peak_power * f_m**2
-            loss = p_el
-        return loss, grads + ([np.array([d_v])] if max_speed is not None else [])
+    n_c = coeffs.size
+    sizes = [t.n_act, n_c, *[1] * n_t, *([1] if max_speed is not None else [])]
+    n_p = sum(sizes)
 
+    def power(tau, c, *rest, s, phase, offset, second) -> Jet:
+        """The sample's integrand ``P`` as a jet over the term's variables.
+
+        The power's blocks sit at ``offset`` in them (after a slack); ``second``: with the
+        Hessian.
+        """
+        n = offset + n_p
+        _, ud, udd = _fourier_jets(c, rest[:n_t], s, phase, n, offset + t.n_act, second)
+        f_l = Jet.variable(tau[i_act], offset + i_act, n, second)
+        if kind == "mech":
+            return f_l * ud
+        assert motor is not None
+        vmax: Jet | float = motor.max_speed
+        if max_speed is not None:
+            vmax = Jet.variable(rest[n_t][0], n - 1, n, second)
+        f_m = f_l + udd * (motor.inertia / vmax**2)
+        loss = f_m * f_m * (vmax**2 / motor.peak_power)
+        return loss if kind == "loss" else f_m * ud + loss
+
+    _motor_samples(
+        t,
+        f"{kind}[{actuator}]",
+        kind == "loss",
+        [coeffs, *durations, *speed_blocks],
+        sizes,
+        power,
+        weight,
+    )
+
+
+def _motor_samples(
+    t: Transcription,
+    label: str,
+    integrand: bool,
+    shared: list[Var],
+    sizes: list[int],
+    power: Callable[..., Jet],
+    weight: float,
+) -> None:
+    """Each sample's share of a motor cost: ``∫ P dt`` (``integrand``) or ``∫ max(P, 0) dt``.
+
+    ``power(tau, *shared, s=, phase=, offset=, second=)`` is the sample's ``P`` as a jet;
+    ``shared`` the blocks after the sample's torques (the coefficients, the durations, the
+    transmission if free); ``sizes`` every block's size, the torques' first.
+    """
+    n_p, n_c = sum(sizes), sizes[1]
     for p_index, pv in enumerate(_phases(t, None, inputs=True)):
         for k in range(len(pv.q)):
-            s = float(pv.fractions[k])
             w = float(pv.weights[k])
-            blocks = [pv.tau[k], coeffs, *durations, *speed_blocks]
-            fn = functools.partial(power, s=s, phase=p_index)
-            if kind == "loss":
+            blocks = [pv.tau[k], *shared]
+            fn = functools.partial(power, s=float(pv.fractions[k]), phase=p_index)
+            if integrand:
 
-                def cost(*args, fn=fn, w=w, p_index=p_index):
-                    val, g = fn(*args)
-                    dur = args[2 + p_index][0]
-                    grads = [w * dur * np.ravel(x) for x in g]
-                    grads[2 + p_index] = grads[2 + p_index] + w * val
-                    return w * dur * val, grads
+                def energy(args, second, fn=fn, w=w, p_index=p_index) -> Jet:
+                    """``w T_phase P``: the sample's share of the phase's integral."""
+                    dur = Jet.variable(args[2 + p_index][0], t.n_act + n_c + p_index, n_p, second)
+                    return fn(*args, offset=0, second=second) * dur * w
 
-                t.problem.minimize(f"{pv.label(k)}.{kind}[{actuator}]", blocks, cost, weight)
+                def cost(*args, energy=energy):
+                    e = energy(args, False)
+                    return e.value, _split(e.grad, sizes)
+
+                def cost_hessian(factor, *args, energy=energy):
+                    return factor * energy(args, True).hessian
+
+                t.problem.minimize(
+                    f"{pv.label(k)}.{label}", blocks, cost, weight, hessian=cost_hessian
+                )
                 continue
-            slack = t.problem.variable(f"{pv.label(k)}.{kind}[{actuator}]", 1, 0.0)
+            slack = t.problem.variable(f"{pv.label(k)}.{label}", 1, 0.0)
 
             def above(p, *args, fn=fn):
-                val, g = fn(*args)
-                return p - val, [_ONE, *[-np.reshape(x, (1, -1)) for x in g]]
+                power_ = fn(*args, offset=1, second=False)
+                grad = -power_.grad
+                grad[0] = 1.0
+                return p - power_.value, _split(grad, [1, *sizes], rows=1)
 
-            t.problem.constrain(
-                f"{pv.label(k)}.{kind}[{actuator}]",
+            def above_hessian(lam, p, *args, fn=fn):
+                return -lam[0] * fn(*args, offset=1, second=True).hessian
+
+            con = t.problem.constrain(
+                f"{pv.label(k)}.{label}",
                 [slack, *blocks],
                 1,
                 above,
                 0.0,
                 np.inf,
                 linear=(0,),
+                hessian=above_hessian,
             )
+            t.slacks.append((slack, con))
 
             def integral(p, dur, w=w):
                 return w * dur[0] * p[0], [np.array([w * dur[0]]), np.array([w * p[0]])]
 
-            t.problem.minimize(f"{pv.label(k)}.{kind}", [slack, pv.duration], integral, weight)
+            t.problem.minimize(
+                f"{pv.label(k)}.{label.split('[')[0]}", [slack, pv.duration], integral, weight
+            )
 
 
 def motor_limits(
@@ -611,39 +786,40 @@ def motor_limits(
     n_t = len(durations)
     (ap, ep), (aj, ej), (ac, ec) = scaling.power, scaling.inertia, scaling.loss_limit
 
-    def limits(tau, c, *rest, s, phase):
-        dur, rho, vmax = rest[:n_t], rest[n_t][0], rest[n_t + 1][0]
-        (_, ud, udd), d_c, d_t = _fourier(c, dur, s, phase)
-        c_lim = ac * rho**ec
-        j = aj * rho**ej
+    n_c = coeffs.size
+    sizes = [t.n_act, n_c, *[1] * n_t, 1, 1]
+    n = sum(sizes)
+
+    def rows(tau, c, *rest, s, phase, second) -> list[Jet]:
+        """The four rows ``f_lim ∓ F_mot, s_lim ∓ u̇`` as jets over the term's variables."""
+        _, ud, udd = _fourier_jets(c, rest[:n_t], s, phase, n, t.n_act, second)
+        rho = Jet.variable(rest[n_t][0], n - 2, n, second)
+        vmax = Jet.variable(rest[n_t + 1][0], n - 1, n, second)
+        c_lim = rho**ec * ac
         f_lim = c_lim * ap * rho**ep / vmax
         s_lim = vmax * (1.0 - c_lim)
-        f_m = tau[i_act] + udd * j / vmax**2
-        e = np.zeros(t.n_act)
-        e[i_act] = 1.0
-        # rows: f_lim ∓ F_mot, s_lim ∓ u̇
-        val = np.array([f_lim - f_m, f_lim + f_m, s_lim - ud, s_lim + ud])
-        df_c, df_t = (j / vmax**2) * d_c[2], (j / vmax**2) * d_t[2]
-        df_rho, df_v = udd * ej * j / rho / vmax**2, -2 * udd * j / vmax**3
-        dfl_rho, dfl_v = (ec + ep) * f_lim / rho, -f_lim / vmax
-        ds_rho, ds_v = -vmax * ec * c_lim / rho, 1.0 - c_lim
-        sign = np.array([-1.0, 1.0])
-        d_tau = np.vstack([sign[0] * e, sign[1] * e, 0 * e, 0 * e])
-        d_co = np.vstack([sign[0] * df_c, sign[1] * df_c, -d_c[1], d_c[1]])
-        d_du = np.vstack([sign[0] * df_t, sign[1] * df_t, -d_t[1], d_t[1]])  # (4, n_t)
-        d_rho = np.array([[dfl_rho - df_rho], [dfl_rho + df_rho], [ds_rho], [ds_rho]])
-        d_v = np.array([[dfl_v - df_v], [dfl_v + df_v], [ds_v], [ds_v]])
-        return val, [d_tau, d_co, *[d_du[:, [m]] for m in range(n_t)], d_rho, d_v]
+        f_m = Jet.variable(tau[i_act], i_act, n, second) + udd * (rho**ej * aj) / vmax**2
+        return [f_lim - f_m, f_lim + f_m, s_lim - ud, s_lim + ud]
+
+    def limits(*args, s, phase):
+        r = rows(*args, s=s, phase=phase, second=False)
+        jac = np.vstack([x.grad for x in r])
+        return np.array([x.value for x in r]), np.split(jac, np.cumsum(sizes)[:-1], axis=1)
+
+    def hessian(lam, *args, s, phase):
+        r = rows(*args, s=s, phase=phase, second=True)
+        return sum(m * x.hessian for m, x in zip(lam, r, strict=True))
 
     for p_index, pv in enumerate(_phases(t, None, inputs=True)):
         for k in range(len(pv.q)):
-            fn = functools.partial(limits, s=float(pv.fractions[k]), phase=p_index)
+            at = {"s": float(pv.fractions[k]), "phase": p_index}
             t.problem.constrain(
                 f"{pv.label(k)}.motor_limits[{actuator}]",
                 [pv.tau[k], coeffs, *durations, scale, max_speed],
                 4,
-                fn,
+                functools.partial(limits, **at),
                 0.0,
                 np.inf,
                 linear=(0,),
+                hessian=functools.partial(hessian, **at),
             )
