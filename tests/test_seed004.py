@@ -96,24 +96,122 @@ def test_a_number_agrees_where_it_rounds_to_the_seeds():
     assert not hasattr(seed004, "relative_verdict")
 
 
+def test_c_f2_is_the_best_of_its_starts_on_the_seeds_problem():
+    """c_F2 without the bounds pinleg adds elsewhere (extension 0.1 l0, phases ≥ 0.05), from the
+    drop and from every other cost's optimum: the lowest optimum is kept, every start's
+    recorded, and the momentum row reports the start its share comes from."""
+    r = results()
+    f2 = r.gaits["F2"]
+    starts = [x.start for x in f2.restarts]
+    others = [f"c_{c} optimum" for c in ("loss", "mech", "el", "peak")]
+    assert starts == ["drop", *others, seed004.FREE_START]
+    solved = [x.objective for x in f2.restarts if np.isfinite(x.objective)]
+    low = min(solved) * (1 + seed004.SAME_OPTIMUM)  # a start within it: the same optimum
+    assert len(solved) >= 2 and f2.objective <= low
+    assert f2.start == next(x.start for x in f2.restarts if x.objective <= low)
+    assert not f2.at_bounds  # the paper's problem: no bound left decides the optimum
+    paper = seed004.paper_problem(r.settings)
+    assert (paper.extension, paper.shortest) == (seed004.FREE_EXTENSION, seed004.PAPER_SHORTEST)
+    f = row(r, "c_F2 transfers")
+    assert f"reached from {seed004._start(f2)}" in f.measured
+    assert f"{100 * f2.momentum_share:.1f} % on the best of 6 starts" in f.measured
+    assert "distinct local optima" in f.measured and "pinleg's bounds" in f.measured
+    assert f"from {seed004._start(f2)})" in f.why  # the judged share names its start
+    # the second round restarts c_F2 on the paper's problem from each other cost's optimum
+    jobs = seed004._second_round(r.settings, r.gaits, r.variants)
+    f2_jobs = [j for j in jobs if j[0] != "chain" and j[1] == "F2"]
+    assert [j[5] for j in f2_jobs] == starts[1:]
+    assert all(j[0] == paper for j in f2_jobs)
+    assert [j[4] for j in jobs if j[0] == "chain"] == [1.3]  # the top height: also the drop
+
+
+def test_keep_best_keeps_the_lowest_optimum_and_records_every_start():
+    """The selection of the restarts, on stand-in gaits: the lowest objective wins, the
+    first start of a tie (the same optimum) is kept, failures are recorded as NaN."""
+    g = results().gaits["loss"]
+
+    def fake(objective: float, start: str):
+        return dataclasses.replace(g, objective=objective, start=start)
+
+    fail = ("loss", 1.2, "OptimizationFailed: no convergence")
+    best = seed004.keep_best([("drop", fake(2.0, "drop")), ("a", fake(1.0, "a")), ("b", fail)])
+    assert best is not None and best.start == "a" and best.objective == 1.0
+    assert [x.start for x in best.restarts] == ["drop", "a", "b"]
+    assert np.isnan(best.restarts[2].objective)
+    tie = seed004.keep_best([("drop", fake(1.0 + 1e-7, "drop")), ("a", fake(1.0, "a"))])
+    assert tie is not None and tie.start == "drop"  # the same optimum: the first start
+    apart = seed004.keep_best([("drop", fake(1.001, "drop")), ("a", fake(1.0, "a"))])
+    assert apart is not None and apart.start == "a"
+    assert len(seed004.local_optima(apart)) == 2 and len(seed004.local_optima(tie)) == 1
+    assert seed004.keep_best([("drop", fail)]) is None
+    assert seed004.keep_best([("drop", fake(1.0, "drop"))]).restarts == ()
+
+
+def test_the_top_height_is_restarted_from_the_drop(monkeypatch):
+    """The sweep's highest point starts from the neighbouring height's optimum, the same
+    height's c_loss optimum and the drop (only there); the height row reports whether
+    continuation's optimum was the best, from the quick study's 1.3 and on stand-ins."""
+    r = results()
+    top = max(r.settings.heights)
+    for c, g in r.sweep[top].items():
+        starts = [x.start for x in g.restarts]
+        assert starts == ["the 1.2 optimum", *(["c_loss optimum"] if c != "loss" else []), "drop"]
+        low = min(x.objective for x in g.restarts if np.isfinite(x.objective))
+        assert g.objective <= low * (1 + seed004.SAME_OPTIMUM)
+        x = seed004.restarted(g)
+        assert x is not None and x.continuation_best == (g.start != "drop")
+    f = row(r, "The ratio of electrical")
+    assert f"At {top:g}, restarted from the drop: c_loss continuation" in f.why
+    # stand-ins: the drop lower for c_el (another local optimum), continuation best elsewhere
+    here = {}
+    for c, g in r.sweep[top].items():
+        cont = seed004.Start("the 1.25 optimum", 1.0)
+        drop = seed004.Start("drop", 0.9 if c == "el" else 1.0)
+        here[c] = dataclasses.replace(
+            g, restarts=(cont, drop), start="drop" if c == "el" else cont.start
+        )
+    note, done = seed004._restart_note({1.25: r.sweep[r.settings.apex], top: here})
+    assert done == [top] and "the drop's optimum is lower for c_el (by 10.00 %)" in note
+    assert "c_mech continuation 1 (from the 1.25 optimum), the drop 1 (the same optimum)" in note
+    g12 = r.sweep[r.settings.apex]
+    jump = {h: g12 for h in (1.1, 1.15, 1.2, 1.25)}
+    jump[top] = {**here, "el": dataclasses.replace(here["el"], objective=2 * g12["el"].objective)}
+    f = seed004._height_ratio_row(jump)
+    assert "jumps from 1.25 to 1.3" in f.why and "that point is the best of its restarts" in f.why
+    assert "restarts from other guesses are not run" not in f.why
+    # _continue's starts: the drop only at the top height
+    calls = []
+
+    def attempt(job):
+        calls.append((job[2], job[1], job[5]))
+        return dataclasses.replace(r.gaits[job[1]], apex=job[2], start=job[5])
+
+    monkeypatch.setattr(seed004, "_attempt", attempt)
+    out = seed004._continue(r.settings, [1.25, 1.3], dict(r.sweep[r.settings.apex]), top=1.3)
+    assert len(out) == 6 and all(isinstance(x, seed004.Gait) for x in out)
+    assert {(h, c) for h, c, s in calls if s == "drop"} == {(1.3, c) for c in seed004.SWEEP_COSTS}
+
+
 def test_the_verdicts_follow_the_measurements(monkeypatch):
     """Rows decided by their criteria: moved data moves the verdict, both ways."""
     r = results()
     base = verdicts(r)
-    # c_F2: judged on the free-stroke optimum, which must press on none of pinleg's bounds
+    # c_F2: judged on the best of its starts on the seed's problem, where it presses on none
+    # of the bounds left; pinleg's bounded variant is reported beside it
     claim = row(r, "c_F2 transfers").claim
-    free = r.variants[seed004.FREE_STROKE]["F2"]
+    f2 = r.gaits["F2"]
 
-    def with_free(**changes) -> str:
-        moved = {**r.variants, seed004.FREE_STROKE: {"F2": dataclasses.replace(free, **changes)}}
-        return verdicts(dataclasses.replace(r, variants=moved))[claim]
+    def with_f2(**changes) -> str:
+        moved = {**r.gaits, "F2": dataclasses.replace(f2, **changes)}
+        return verdicts(dataclasses.replace(r, gaits=moved))[claim]
 
-    # judged only on a free-stroke optimum that presses on none of pinleg's bounds
-    assert base[claim] == ("n/a" if free.at_bounds else "disagree")  # quick: 74 %, free
-    assert with_free(momentum_share=0.83, at_bounds=()) == "agree"
-    assert with_free(momentum_share=0.84, at_bounds=()) == "disagree"
-    assert with_free(momentum_share=0.83, at_bounds=("stance duration ≥ 0.05",)) == "n/a"
-    assert "set by leg stroke" in row(r, "c_F2 transfers").why  # the limit is active
+    assert base[claim] == ("n/a" if f2.at_bounds else "disagree")  # quick: 74 %, no bound
+    assert with_f2(momentum_share=0.83, at_bounds=()) == "agree"
+    assert with_f2(momentum_share=0.84, at_bounds=()) == "disagree"
+    assert with_f2(momentum_share=0.83, at_bounds=("stance duration ≥ 0.001",)) == "n/a"
+    bounded = r.variants[seed004.PINLEG_BOUNDS]["F2"]
+    assert any(b.startswith("leg stroke") for b in bounded.at_bounds)  # the 0.1 l0 limit
+    assert "under pinleg's bounds on leg stroke" in row(r, "c_F2 transfers").why
     # thermal losses: two parts, about 15 % and below the mechanical work
     claim = row(r, "Thermal losses").claim
 
@@ -259,7 +357,8 @@ def test_rows_not_judged_say_why():
     assert all("quick settings leave the 2-D runner out" in f.why for f in running)
     conv = row(r, "pinleg's conventions")
     assert conv.verdict == "n/a"
-    for text in ("without a constant term", "on the hip", "10 m0 g", "0.05 and 3", "24.27"):
+    texts = ("without a constant term", "on the hip", "10 m0 g", "0.05 (c_F2's 0.001) and 3")
+    for text in (*texts, "24.27"):
         assert text in conv.measured, text
     assert row(r, "Eq. 10").verdict == "agree"
 
@@ -373,6 +472,31 @@ def test_a_running_stride_is_a_gait_of_the_rolling_hybrid_dynamics():
     )
     rows = seed004.running_findings(r)
     assert rows and all(f.verdict in ("agree", "partly", "disagree") for f in rows)
+
+
+def test_the_running_guess_is_continuous_and_consistent():
+    """The 2-D stride's guess from a 1-D hop: the hip swings at a constant rate within each
+    phase and its angle joins across the phases (+half at touchdown, −half at lift-off), the
+    velocities are the motion's (the base at the asked speed, the rest the hop's), so the
+    guess violates the stride's rows by a few units, not by 6e4 as when the velocities came
+    from differences across the located touchdown (a 1e-13 s step)."""
+    s = seed004.Settings.quick()
+    g = results().gaits["mech"]
+    m = seed004.load("sea_hopper")
+    i_x, i_hip = (m.model.joints[m.model.getJointId(j)].idx_q for j in ("base_x", "hip"))
+    phases = seed004.running_guess(m, g, s.speed)
+    for t, q, v in phases:
+        assert np.allclose(v[:, i_x], s.speed) and np.ptp(v[:, i_hip]) == 0.0
+        assert np.allclose(np.diff(q[:, i_hip]), v[0, i_hip] * np.diff(t), atol=1e-12)
+    (_, fall, vf), (_, stance, vs), (_, rise, _) = phases
+    # the phases join where the re-simulation's events fall, which are the optimizer's phase
+    # ends to its event error
+    gap = 2 * max(abs(vf[0, i_hip]), abs(vs[0, i_hip])) * g.event_error + 1e-9
+    assert abs(fall[-1, i_hip] - stance[0, i_hip]) <= gap
+    assert abs(stance[-1, i_hip] - rise[0, i_hip]) <= gap
+    assert abs(stance[0, i_hip] + stance[-1, i_hip]) <= gap  # ±half
+    p = seed004.hop(s, "mech", dims=2, base=g).transcription.problem
+    assert p.violation(p.guess) <= 20.0
 
 
 def test_the_quick_verdicts_are_the_recorded_ones():

@@ -9,7 +9,8 @@ collocation with exact derivatives (IPOPT), the leg spring's force from the Four
 every sample, the touchdown a perfectly inelastic impact, lift-off where the normal force
 reaches zero, each solve started from the seed's guess (the robot dropped from the apex with
 its motor at rest, simulated), the costs that need more than the spring also from the c_loss
-optimum (the costs are not convex: the better optimum is kept).
+optimum and c_F2 from every other cost's and from its own optimum with the shortest phase
+kept (the costs are not convex: the best optimum is kept, every start's recorded).
 
 Then the planar runner (sea_hopper) at ẋ = 1 under c_loss, c_mech and c_el, as the seed
 does: both joints behind their springs, the round foot rolling without slip in stance (Eq. 2),
@@ -24,7 +25,9 @@ of motors, Eq. 10) at ρ_mot = 1.
 Readings of the seed: the hopping height is the hip's height over the ground at the apex; in
 1-D the rolling foot is the contact point r_foot below the foot centre. The leg spring's
 damping ratio refers to the lower leg it is attached to (the study also runs the whole-robot
-reading), and c_F2 also without the leg's stroke limit (the seed states none).
+reading). c_F2 is solved without the extension limit and the shortest phase pinleg adds
+elsewhere, which its optimum presses on and the seed does not state (``paper_problem``), and
+also under them (the variant "pinleg's bounds").
 """
 
 from __future__ import annotations
@@ -101,6 +104,8 @@ class Settings:
             description's joint limit; the seed states none).
         damping: The leg spring's damping b [m0 √(g/l0)] (None: the description's, ζ = 0.2
             referred to the lower leg; the seed does not say which mass).
+        shortest: The shortest phase [√(l0/g)] (the seed states none; c_F2 is solved with
+            :data:`PAPER_SHORTEST`, see :func:`paper_problem`).
         method: The collocation rule (:data:`pinleg.optimize.METHODS`).
     """
 
@@ -115,6 +120,7 @@ class Settings:
     running: bool = True
     extension: float | None = None
     damping: float | None = None
+    shortest: float = DURATION[0]
     method: CollocationMethod = "hermite-simpson"
 
     @classmethod
@@ -263,18 +269,18 @@ def running_guess(mech: Mechanism, hop1d: Gait, speed: float):
         q[:, i_x] = speed * t
         q[:, i_z] = sim.q[idx, 0] + lift
         q[:, i_leg] = sim.q[idx, 1]
+        v = np.zeros_like(q)
+        v[:, i_x] = speed
+        v[:, i_z], v[:, i_leg] = sim.v[idx, 0], sim.v[idx, 1]
         if k == 1:
-            s = (t - td) / (lo - td)
-            angle = half * (1 - 2 * s)
+            rate = -2 * half / (lo - td)
+            angle = half + rate * (t - td)
         else:  # flight: from −half at lift-off through 0 at the apex to +half at touchdown
-            s = np.where(
-                t <= td,
-                (t + hop1d.period - lo) / (hop1d.period - lo + td),
-                (t - lo) / (hop1d.period - lo + td),
-            )
-            angle = half * (2 * s - 1)
+            rate = 2 * half / (hop1d.period - lo + td)
+            # the fall runs from the apex to touchdown, the rise from lift-off to the apex
+            angle = rate * (t + hop1d.period - lo) - half if k == 0 else rate * (t - lo) - half
         q[:, i_hip] = angle
-        v = np.gradient(q, t, axis=0) if len(t) > 1 else np.zeros_like(q)
+        v[:, i_hip] = rate
         out.append((t - t[0], q, v))
     return out
 
@@ -292,11 +298,11 @@ def _mechanism(settings: Settings, dims: int) -> Mechanism:
 
 def _transcription(settings: Settings, mech: Mechanism, rolling: bool) -> Transcription:
     """The fall, stance and rise phases (continuous cycle), every actuator behind its spring."""
-    n = settings.nodes
+    n, duration = settings.nodes, (settings.shortest, DURATION[1])
     phases = [
-        Phase("fall", (), n, DURATION),
-        Phase("stance", ("foot",), n, DURATION),
-        Phase("rise", (), n, DURATION),
+        Phase("fall", (), n, duration),
+        Phase("stance", ("foot",), n, duration),
+        Phase("rise", (), n, duration),
     ]
     t = Transcription(
         mech,
@@ -413,10 +419,31 @@ def hop(
         _bound_stroke(t, settings.extension)
     out = Hop(mech, t, cost, dims)
     _set_cost(out, settings, base)
+    if base is not None:  # the 2-D guess: slacks at the power
+        terms.guess_slacks(t)
+        t.problem.options["mu_max"] = RUNNING_MU_MAX
     return out
 
 
 # -- an optimized gait, re-simulated and evaluated ----------------------------------------
+@dataclass(frozen=True)
+class Start:
+    """One start of a problem solved from several, and the local optimum it reached.
+
+    Attributes:
+        start: Where the solve started (a :attr:`Gait.start`).
+        objective: The optimum's cost (NaN: IPOPT did not converge, or the re-simulation
+            was not this hop).
+        momentum_share: Its touchdown impulse over m0 g T (NaN where it failed).
+        at_bounds: The bounds it presses on.
+    """
+
+    start: str
+    objective: float
+    momentum_share: float = float("nan")
+    at_bounds: tuple[str, ...] = ()
+
+
 @dataclass(frozen=True)
 class Gait:
     """One optimized hop or running stride, its re-simulation and its costs.
@@ -451,6 +478,8 @@ class Gait:
         variant: ``""`` for the study's main set-up, else the variant's name.
         start: Where the solve started: ``"drop"`` (the seed's guess) or the optimum it was
             warm-started from.
+        restarts: Every start of the problem and what it reached, where the study solved it
+            from several and kept the best (:func:`keep_best`); ``()``: one start only.
     """
 
     cost: str
@@ -480,6 +509,7 @@ class Gait:
     at_bounds: tuple[str, ...] = ()
     variant: str = ""
     start: str = "drop"
+    restarts: tuple[Start, ...] = ()
 
     @property
     def period(self) -> float:
@@ -568,6 +598,8 @@ def optimize(
     t, mech = h.transcription, h.mech
     if guess is not None:
         t.problem.set_guesses(guess)
+        if dims == 2:  # another cost's stride: its slacks (if any) are not this cost's
+            terms.guess_slacks(t)
     sol: Solution = solve(t.problem)
     vals = sol.values
     durations = np.array([float(vals[f"{n}.T"][0]) for n in t.vars])
@@ -686,15 +718,19 @@ class Seed004Results:
 
     Attributes:
         settings: Its settings.
-        gaits: The optimum of each cost at the apex height, by cost.
+        gaits: The optimum of each cost at the apex height, by cost; c_F2's on the seed's
+            problem (:func:`paper_problem`), the best of the drop and the other costs' optima.
         sweep: The optima of ``loss``, ``mech`` and ``el`` at each height of the sweep
             (the apex height's are the ``gaits``), ``{height: {cost: Gait}}``.
         variants: The same problems on other readings of the seed, ``{variant: {cost:
-            Gait}}``: :data:`FREE_STROKE` (c_F2 without the leg's extension limit) and
-            :data:`ROBOT_DAMPING` (the leg's damping ratio referred to the whole robot).
+            Gait}}``: :data:`PINLEG_BOUNDS` (c_F2 with the leg's extension limit and the
+            shortest phase pinleg adds elsewhere), :data:`FREE_STROKE` (c_F2 with the
+            shortest phase only) and :data:`ROBOT_DAMPING` (the leg's damping ratio referred
+            to the whole robot).
         running: The 2-D runner's optimum of each of :data:`RUNNING_COSTS` (started from the
             1-D optimum of the same cost), by cost.
-        failures: ``(cost, height, message)`` of the solves that did not converge.
+        failures: ``(cost, height, message)`` of the solves that did not converge; a restart's
+            cost reads ``"<cost> from <start>"``.
     """
 
     settings: Settings
@@ -707,11 +743,58 @@ class Seed004Results:
 
 #: The costs of the height sweep.
 SWEEP_COSTS = ("loss", "mech", "el")
-#: The variants: c_F2 with the leg free to extend (1 l0), and the damping ratio referred to
-#: the whole robot instead of the lower leg.
-FREE_STROKE, ROBOT_DAMPING = "leg free to extend", "damping ratio of the whole robot"
+#: IPOPT's largest barrier parameter on the 2-D stride (its default, 1e5, let the adaptive
+#: barrier rise to 1e2 within ten iterations and carry the stride far from its guess: c_mech
+#: took 534 iterations from the 1-D optimum, 57 with the barrier held at 10, to the same
+#: optimum; c_loss 100 against 36, c_el 331 against 132).
+RUNNING_MU_MAX = 10.0
+#: The 2-D strides c_loss is restarted from: its cost has two local optima on the stride
+#: (0.0550 and 0.0577 in m0 g l0 at the study's settings) and which one the start from the
+#: 1-D optimum reaches depends on the solver's path; from these strides it takes 10-20
+#: iterations. c_mech and c_el restarted from the c_loss stride reach their own optima again
+#: in 300-400 iterations (measured), so they are not restarted.
+RUNNING_RESTARTS = {"loss": ("mech", "el")}
+#: The variants: c_F2 under the bounds pinleg adds to the other costs' problems (the
+#: description's extension limit, the shortest phase :data:`DURATION`), c_F2 with the leg
+#: free to extend but the shortest phase kept (a start of the seed's problem: continuation
+#: in the shortest phase), and the damping ratio referred to the whole robot instead of the
+#: lower leg.
+PINLEG_BOUNDS, FREE_STROKE = "pinleg's bounds", "leg free to extend"
+ROBOT_DAMPING = "damping ratio of the whole robot"
+#: The start of c_F2's problem from the :data:`FREE_STROKE` optimum.
+FREE_START = "free-stroke optimum"
 #: Table I's damping ratio of the leg spring.
 TABLE_I_ZETA = 0.2
+#: The leg's extension limit of c_F2's problem (:func:`paper_problem`) [l0].
+FREE_EXTENSION = 1.0
+#: The shortest phase of c_F2's problem (:func:`paper_problem`) [√(l0/g)].
+PAPER_SHORTEST = 1e-3
+#: Two starts reached the same local optimum when their objectives are this close
+#: (relative): a thousand times IPOPT's tolerance, far below the minima's own spread.
+SAME_OPTIMUM = 1e-5
+
+
+def paper_problem(settings: Settings) -> Settings:
+    """c_F2's problem as the seed poses it: without the bounds pinleg adds that it presses on.
+
+    With the description's extension limit (0.1 l0) c_F2's optimum presses on it, and with
+    the leg free to extend on the shortest phase :data:`DURATION` (0.05 √(l0/g)); the seed
+    states neither. Both are relaxed to what the physics allows, and every remaining bound is
+    physical (:func:`at_bounds` reports any the optimum presses on):
+
+    - the extension at most :data:`FREE_EXTENSION` (1 l0): the lower leg, l0 from the hip to
+      the foot at rest, slid out by its whole length is the longest the telescoping leg can
+      be (and c_F2's optima stay within 0.2 l0 of the rest length);
+    - the compression at most the description's stroke (0.5 l0, the foot halfway to the
+      hip) and the force at most its limit (10 m0 g): c_F2 spreads the force over the stride
+      and stays clear of both;
+    - every phase at least :data:`PAPER_SHORTEST` (10⁻³ √(l0/g), a six-hundredth of the
+      stride): a phase of zero length is a touchdown that is at once a lift-off, which the
+      fall-stance-rise sequence cannot express, and a shorter stance than the re-simulation's
+      step could not be checked; at most :data:`DURATION`'s 3 √(l0/g), which the apex's
+      height (the flight) and the spring's half-period (the stance) keep far off.
+    """
+    return dataclasses.replace(settings, extension=FREE_EXTENSION, shortest=PAPER_SHORTEST)
 
 
 def robot_damping(mech: Mechanism) -> float:
@@ -722,11 +805,33 @@ def robot_damping(mech: Mechanism) -> float:
     return SeriesElastic.from_damping_ratio(spring.stiffness, TABLE_I_ZETA, mass).damping
 
 
+def keep_best(tried: list[tuple[str, Gait | tuple]]) -> Gait | None:
+    """The best optimum of a problem solved from several starts, every start recorded.
+
+    ``tried`` holds ``(start, result)`` in order of preference, a result a :class:`Gait` or a
+    failure ``(cost, apex, message)``. The lowest objective wins; a start within
+    :data:`SAME_OPTIMUM` of it reached the same optimum, and the first such is kept. The kept
+    gait's :attr:`Gait.restarts` lists every start. ``None``: no start converged.
+    """
+    solved = [g for _, g in tried if isinstance(g, Gait)]
+    if not solved:
+        return None
+    low = min(g.objective for g in solved)
+    best = next(g for g in solved if g.objective <= low + SAME_OPTIMUM * abs(low))
+    starts = tuple(
+        Start(start, g.objective, g.momentum_share, g.at_bounds)
+        if isinstance(g, Gait)
+        else Start(start, float("nan"))
+        for start, g in tried
+    )
+    return dataclasses.replace(best, restarts=starts) if len(tried) > 1 else best
+
+
 def _attempt(job: tuple):
     """:func:`optimize` of a job's arguments, or its failure ``(cost, apex, message)``.
 
     A job is ``(settings, cost, apex, guess, variant, start[, dims, base])``, or
-    ``("chain", settings, heights, optima)`` for :func:`_continue`.
+    ``("chain", settings, heights, optima, top)`` for :func:`_continue`.
     """
     if job[0] == "chain":
         return _continue(*job[1:])
@@ -736,73 +841,150 @@ def _attempt(job: tuple):
         return (job[1], job[2], f"{type(exc).__name__}: {exc}")
 
 
-def _continue(settings: Settings, heights: list[float], optima: dict[str, Gait]) -> list:
+def _continue(
+    settings: Settings, heights: list[float], optima: dict[str, Gait], top: float | None = None
+) -> list:
     """The sweep's optima, height after height, each from the previous height's.
 
-    c_mech and c_el also start from the same height's c_loss optimum (the better kept).
-    Failures come back as ``(cost, apex, message)``.
+    c_mech and c_el also start from the same height's c_loss optimum, and at the height
+    ``top`` every cost also from the drop (the apex height's start): the best is kept
+    (:func:`keep_best`, continuation's start first). Failures come back as ``(cost, apex,
+    message)``, a restart's as ``("<cost> from <start>", apex, message)``.
     """
     out: list = []
     for h in heights:
         here: dict[str, Gait] = {}
         for c in SWEEP_COSTS:
-            tries = [(optima[c].values, f"the {optima[c].apex:g} optimum")] if c in optima else []
+            tries: list[tuple[Mapping[str, np.ndarray] | None, str]] = []
+            if c in optima:
+                tries.append((optima[c].values, f"the {optima[c].apex:g} optimum"))
             if c != "loss" and "loss" in here:
                 tries.append((here["loss"].values, "c_loss optimum"))
-            results = [_attempt((settings, c, h, guess, "", start)) for guess, start in tries]
-            solved = [x for x in results if isinstance(x, Gait)]
-            if solved:
-                here[c] = min(solved, key=lambda x: x.objective)
-                out.append(here[c])
-            else:
-                out.extend(results)
+            if top is not None and abs(h - top) < 1e-9:
+                tries.append((None, "drop"))
+            tried = [
+                (start, _attempt((settings, c, h, guess, "", start))) for guess, start in tries
+            ]
+            best = keep_best(tried)
+            if best is not None:
+                here[c] = best
+                out.append(best)
+            for k, (start, x) in enumerate(tried):
+                if not isinstance(x, Gait):
+                    out.append(x if k == 0 else (f"{c} from {start}", *x[1:]))
         optima = {**optima, **here}
     return out
 
 
-def run(settings: Settings | None = None, processes: int | None = None) -> Seed004Results:
-    """Optimize each cost and the variants, then sweep the heights.
+def _second_round(
+    s: Settings, first: dict[str, Gait], variants: Mapping[str, Mapping[str, Gait]]
+) -> list[tuple]:
+    """The second round's jobs, from the first round's optima ``first`` (from the drop).
 
-    The heights are continued from the apex height's optima (see :func:`_continue`); c_mech,
-    c_el and c_peak start again from the c_loss optimum, the better optimum kept.
+    Second starts (the costs are not convex; the best local optimum is kept): c_F2 from
+    every other cost's optimum and from the :data:`FREE_STROKE` optimum (``variants``: the
+    shortest phase relaxed by continuation), the costs that need more than the spring from
+    the c_loss optimum; the 2-D runner from the 1-D optima; and the height sweep by
+    continuation, up and down from the apex height, its highest point also from the drop.
+    """
+    paper = paper_problem(s)
+    jobs: list[tuple] = []
+    if s.running:
+        jobs += [
+            (s, c, s.apex, None, "", "1-D optimum", 2, first[c])
+            for c in RUNNING_COSTS
+            if c in first
+        ]
+    jobs += [
+        (paper, "F2", s.apex, first[c].values, "", f"{LABELS[c]} optimum")
+        for c in COSTS
+        if c != "F2" and c in first
+    ]
+    if "F2" in variants.get(FREE_STROKE, {}):
+        jobs += [(paper, "F2", s.apex, variants[FREE_STROKE]["F2"].values, "", FREE_START)]
+    if "loss" in first:
+        jobs += [
+            (s, c, s.apex, first["loss"].values, "", "c_loss optimum")
+            for c in ("mech", "el", "peak")
+        ]
+    up = sorted(h for h in s.heights if h > s.apex + 1e-9)
+    chains = [(up, up[-1] if up else None)]
+    chains += [(sorted((h for h in s.heights if h < s.apex - 1e-9), reverse=True), None)]
+    base = {c: first[c] for c in SWEEP_COSTS if c in first}
+    jobs += [("chain", s, chain, base, top) for chain, top in chains if chain]
+    return jobs
+
+
+def _restart_strides(
+    s: Settings,
+    first: Mapping[str, Gait],
+    running: dict[str, Gait],
+    failures: list[tuple[str, float, str]],
+    processes: int | None,
+) -> dict[str, Gait]:
+    """The 2-D strides of :data:`RUNNING_RESTARTS` restarted from the other costs' strides.
+
+    The best of each cost's starts is kept (:func:`keep_best`, every start recorded);
+    failures are added to ``failures``.
+    """
+    jobs = [
+        (s, c, s.apex, running[d].values, "", f"the 2-D {LABELS[d]} optimum", 2, first[c])
+        for c, others in RUNNING_RESTARTS.items()
+        if c in running
+        for d in others
+        if d in running
+    ]
+    if not jobs:
+        return running
+    tried: dict[str, list[tuple[str, Gait | tuple]]] = {
+        c: [("1-D optimum", g)] for c, g in running.items()
+    }
+    for r, job in zip(
+        analysis.sweep(_attempt, jobs, processes=processes, label="seed 004 strides"),
+        jobs,
+        strict=True,
+    ):
+        tried[job[1]].append((job[5], r))
+        if not isinstance(r, Gait):
+            failures.append((f"{r[0]} (2-D) from {job[5]}", r[1], r[2]))
+    kept = {c: keep_best(x) for c, x in tried.items()}
+    return {c: g for c, g in kept.items() if g is not None}
+
+
+def run(settings: Settings | None = None, processes: int | None = None) -> Seed004Results:
+    """Optimize each cost and the variants, then restart them and sweep the heights.
+
+    c_F2 is solved on the seed's problem (:func:`paper_problem`), from the drop and again
+    from each other cost's optimum and the :data:`FREE_STROKE` one (its local optima
+    differ); c_mech, c_el and c_peak start
+    again from the c_loss optimum; the best optimum of each is kept (:func:`keep_best`). The
+    heights are continued from the apex height's optima (see :func:`_continue`), the highest
+    also restarted from the drop. The 2-D strides start from the 1-D optima, c_loss's again
+    from the other strides (:data:`RUNNING_RESTARTS`).
     """
     s = settings or Settings()
     failures: list[tuple[str, float, str]] = []
-    free = dataclasses.replace(s, extension=FREE_EXTENSION)
     damped = dataclasses.replace(s, damping=robot_damping(load("sea_hopper_1d")))
-    jobs: list[tuple] = [(s, c, s.apex, None, "") for c in COSTS]
+    jobs: list[tuple] = [(paper_problem(s) if c == "F2" else s, c, s.apex, None, "") for c in COSTS]
+    jobs += [(s, "F2", s.apex, None, PINLEG_BOUNDS)]
+    free = dataclasses.replace(s, extension=FREE_EXTENSION)
     jobs += [(free, "F2", s.apex, None, FREE_STROKE)]
     jobs += [(damped, c, s.apex, None, ROBOT_DAMPING) for c in ("loss", "mech", "el", "peak")]
-    gaits: dict[str, Gait] = {}
+    tried: dict[str, list[tuple[str, Gait | tuple]]] = {}
     variants: dict[str, dict[str, Gait]] = {}
-    for r in analysis.sweep(_attempt, jobs, processes=processes, label="seed 004"):
-        if not isinstance(r, Gait):
-            failures.append(r)
-        elif r.variant:
-            variants.setdefault(r.variant, {})[r.cost] = r
+    results = analysis.sweep(_attempt, jobs, processes=processes, label="seed 004")
+    for r, job in zip(results, jobs, strict=True):
+        if job[4]:
+            if isinstance(r, Gait):
+                variants.setdefault(r.variant, {})[r.cost] = r
+            else:
+                failures.append(r)
         else:
-            gaits[r.cost] = r
-    # second starts (the costs are not convex; the better local optimum is kept): the costs
-    # that need more than the spring from the c_loss optimum; the 2-D runner from the 1-D
-    # optima; and the height sweep by continuation, up and down from the apex height
-    jobs = []
-    if s.running:
-        jobs += [
-            (s, c, s.apex, None, "", "1-D optimum", 2, gaits[c])
-            for c in RUNNING_COSTS
-            if c in gaits
-        ]
-    if "loss" in gaits:
-        jobs += [
-            (s, c, s.apex, gaits["loss"].values, "", "c_loss optimum")
-            for c in ("mech", "el", "peak")
-        ]
-    chains = [
-        sorted(h for h in s.heights if h > s.apex + 1e-9),
-        sorted((h for h in s.heights if h < s.apex - 1e-9), reverse=True),
-    ]
-    base = {c: gaits[c] for c in SWEEP_COSTS if c in gaits}
-    jobs += [("chain", s, chain, base) for chain in chains if chain]
+            tried[job[1]] = [("drop", r)]
+            if not isinstance(r, Gait):
+                failures.append(r)
+    first = {c: x[0][1] for c, x in tried.items() if isinstance(x[0][1], Gait)}
+    jobs = _second_round(s, first, variants)
     running: dict[str, Gait] = {}
     by_height: dict[float, dict[str, Gait]] = {}
     for r, job in zip(
@@ -821,11 +1003,16 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
                 running[r.cost] = r
             else:
                 failures.append((f"{r[0]} (2-D)", r[1], r[2]))
-        elif isinstance(r, Gait):
-            if r.objective < gaits[r.cost].objective:
-                gaits[r.cost] = r
         else:
-            failures.append(r)
+            tried[job[1]].append((job[5], r))
+            if not isinstance(r, Gait):
+                failures.append((f"{r[0]} from {job[5]}", r[1], r[2]))
+    running = _restart_strides(s, first, running, failures, processes)
+    gaits: dict[str, Gait] = {}
+    for c, x in tried.items():
+        best = keep_best(x)
+        if best is not None:
+            gaits[c] = best
     by_height[s.apex] = {c: gaits[c] for c in SWEEP_COSTS if c in gaits}
     return Seed004Results(s, gaits, dict(sorted(by_height.items())), variants, failures, running)
 
@@ -1092,9 +1279,14 @@ def _rounds(
     )
 
 
+def _start_name(start: str) -> str:
+    """A start as text ("the drop", "the c_loss optimum", ...)."""
+    return start if start.startswith("the ") else f"the {start}"
+
+
 def _start(g: Gait) -> str:
     """Where a gait's solve started, as text ("the drop", "the c_loss optimum", ...)."""
-    return g.start if g.start.startswith("the ") else f"the {g.start}"
+    return _start_name(g.start)
 
 
 def _by_cost(r: Seed004Results, fn, fmt: str = ".3g") -> str:
@@ -1144,7 +1336,8 @@ def _collocation_row(r: Seed004Results) -> Finding:
                     f"IPOPT converged from the drop (status {x.status})"
                     if x.start == "drop"
                     else f"IPOPT converged (status {x.status}) from {_start(x)}, the "
-                    "optimum kept (the better of that start and the drop)"
+                    f"optimum kept (the best of {len(x.restarts) or 1} starts, the drop's "
+                    "among them)"
                 ),
                 x.status == 0 and c not in failed,
                 part,
@@ -1207,19 +1400,22 @@ def _conventions_row(r: Seed004Results) -> Finding:
         "the spring's rest); the apex height "
         f"{s.apex:g} l0 measured on the hip, over the ground (the 1-D foot's contact point "
         f"r_foot = {FOOT_RADIUS:g} l0 below its centre); the leg's stroke from {lower:g} l0 "
-        f"to an extension of {extension}; c_F2 also with {FREE_EXTENSION:g} l0) and its force "
-        f"limit {force:g} m0 g; every phase between {DURATION[0]:g} and {DURATION[1]:g} "
+        f"to an extension of {extension}; c_F2's {FREE_EXTENSION:g} l0) and its force "
+        f"limit {force:g} m0 g; every phase between {s.shortest:g} (c_F2's "
+        f"{PAPER_SHORTEST:g}) and {DURATION[1]:g} "
         f"√(l0/g); the mesh: {s.nodes} {s.method} intervals per phase, re-simulated by "
         f"RK4 at dt = {s.dt:g}; Eq. 10 unrounded, P_max = {a_p:.4g} ρ^{e_p:g}, j_unsc = "
         f"{a_j:.4g} ρ^{e_j:g}, c_lim = {a_c:.4g} ρ^{e_c:g} (the seed prints 24, 0.6, 0.07); "
         f"u̇_max in {SPEED_BOUNDS} √(g l0), ρ_mot in {RHO_BOUNDS}; ζ_l = {TABLE_I_ZETA:g} "
         f"referred to the lower leg (b = {spring.damping:.4g} m0 √(g/l0)); friction μ = "
-        f"{s.mu:g}; c_mech, c_el and c_peak also solved from the c_loss optimum (the better "
-        "kept), the height sweep continued from height to height.",
+        f"{s.mu:g}; c_mech, c_el and c_peak also solved from the c_loss optimum and c_F2 "
+        "from each other cost's and its free-stroke optimum (the best kept), the height "
+        "sweep continued from height to "
+        "height, its highest point also solved from the drop.",
         "Not judged: these are pinleg's choices where the seed states nothing. The rows "
         "that hinge on them say so: the stroke and the shortest phase bound c_F2's "
-        "strategy, Eq. 10's rounding moves ρ_mot, the damping's reading every energy "
-        "number, the mesh every value.",
+        "strategy under pinleg's bounds (its variants), Eq. 10's rounding moves ρ_mot, the "
+        "damping's reading every energy number, the mesh every value.",
     )
 
 
@@ -1257,85 +1453,122 @@ _MOMENTUM_CLAIM = (
     "c_F2 transfers 83 % of the momentum gravity induces to the foot, where "
     "the touchdown collision eliminates it."
 )
-#: The leg's extension limit of the c_F2 variant :data:`FREE_STROKE` [l0].
-FREE_EXTENSION = 1.0
+
+
+def local_optima(g: Gait) -> list[Start]:
+    """The distinct local optima a gait's starts reached, lowest first (failures left out).
+
+    Starts within :data:`SAME_OPTIMUM` of each other reached the same optimum: the first
+    start that reached it names it.
+    """
+    starts = g.restarts or (Start(g.start, g.objective, g.momentum_share, g.at_bounds),)
+    out: list[Start] = []
+    for x in sorted((x for x in starts if np.isfinite(x.objective)), key=lambda x: x.objective):
+        if not out or x.objective > out[-1].objective + SAME_OPTIMUM * abs(out[-1].objective):
+            out.append(x)
+    return out
+
+
+def _starts_text(g: Gait, share: bool = False) -> str:
+    """Each start of a gait and the optimum it reached (objective, and share if asked)."""
+    starts = g.restarts or (Start(g.start, g.objective, g.momentum_share, g.at_bounds),)
+
+    def one(x: Start) -> str:
+        if not np.isfinite(x.objective):
+            return f"{_start_name(x.start)} no convergence"
+        extra = f", {100 * x.momentum_share:.1f} %" if share else ""
+        return f"{_start_name(x.start)} {x.objective:.4g}{extra}"
+
+    return "; ".join(one(x) for x in starts)
 
 
 def _momentum_row(r: Seed004Results) -> Finding:
-    """c_F2's share of the gravity impulse through the foot (judged with the leg free)."""
-    g = r.gaits
-    main = g["F2"]
+    """c_F2's share of the gravity impulse through the foot, on the seed's problem.
+
+    Judged on the best of c_F2's starts (the drop, every other cost's optimum and the
+    :data:`FREE_STROKE` one) on the problem without the bounds pinleg adds
+    (:func:`paper_problem`), where that optimum presses on none of the bounds left; the
+    variants under pinleg's bounds are reported beside it.
+    """
+    main = r.gaits["F2"]
+    bounded = r.variants.get(PINLEG_BOUNDS, {}).get("F2")
     free = r.variants.get(FREE_STROKE, {}).get("F2")
-    judged = free or main
-    _, upper, force = _leg_limits(_mechanism(r.settings, 1))
-    reading = (
-        f"with the leg free to extend ({FREE_EXTENSION:g} l0)"
-        if free
-        else f"with the description's extension limit ({upper:g} l0)"
+    upper = _leg_limits(_mechanism(r.settings, 1))[1]
+    optima = local_optima(main)
+    drop = next((x for x in main.restarts if x.start == "drop"), None)
+    problem = (
+        f"the seed's problem (extension ≤ {FREE_EXTENSION:g} l0, phases ≥ "
+        f"{PAPER_SHORTEST:g} √(l0/g))"
     )
-    set_by = [
-        f"{name}: {'set by ' + '; '.join(x.at_bounds) if x.at_bounds else 'no bound active'}"
-        for name, x in (
-            (f"with the extension limit {upper:g} l0", main),
-            (f"free to extend ({FREE_EXTENSION:g} l0)", free),
+    measured = (
+        f"Touchdown impulse over m0 g T: {_by_cost(r, lambda x: 100 * x.momentum_share, '.1f')}"
+        f" (%). c_F2 on {problem}: {100 * main.momentum_share:.1f} % on the best of "
+        f"{len(main.restarts) or 1} starts, reached from {_start(main)} (c_F2 "
+        f"{main.objective:.4g}), pressing on: {'; '.join(main.at_bounds) or 'none'}. "
+        f"{len(optima)} distinct local optima (c_F2 apart by more than {SAME_OPTIMUM:g}); "
+        f"each start's c_F2 and share: {_starts_text(main, share=True)}."
+        + (
+            f" Under pinleg's bounds (extension ≤ {upper:g} l0, phases ≥ {DURATION[0]:g} "
+            f"√(l0/g)), from the drop: {100 * bounded.momentum_share:.1f} %, c_F2 "
+            f"{bounded.objective:.4g}, pressing on: {'; '.join(bounded.at_bounds) or 'none'}."
+            if bounded
+            else ""
         )
-        if x is not None
+        + (
+            f" Free to extend but phases ≥ {DURATION[0]:g} √(l0/g) (the {FREE_START}'s "
+            f"problem): {100 * free.momentum_share:.1f} %, c_F2 {free.objective:.4g}, pressing "
+            f"on: {'; '.join(free.at_bounds) or 'none'}."
+            if free
+            else ""
+        )
+    )
+    pressed = [
+        f"{name} on {'; '.join(x.at_bounds)}"
+        for name, x in (("under pinleg's bounds", bounded), ("free to extend", free))
+        if x is not None and x.at_bounds
     ]
-    note = (
-        "Judged on the free-stroke optimum where it was found (the seed bounds the stroke "
-        f"nowhere). Which of pinleg's added bounds set its shares: {'; '.join(set_by)}. The "
-        f"seed states neither the extension limit ({upper:g} l0, the description's) nor the "
-        f"shortest phase ({DURATION[0]:g} √(l0/g)) that bound c_F2's strategy; its own "
-        "problem, c_F2 without them restarted from the other costs' optima, is not solved. "
-        "The impulse is pinleg's impact map at the re-simulated touchdown."
+    bounds_note = (
+        f"The variants' optima press, {', '.join(pressed)}: those bounds, which the seed "
+        "does not state, set their shares."
+        if pressed
+        else ""
+    )
+    if main.at_bounds:
+        return Finding.not_judged(
+            _MOMENTUM_CLAIM,
+            measured + " (the seed: 83 %).",
+            "Not judged: the best c_F2 optimum on the seed's problem still presses on "
+            f"{'; '.join(main.at_bounds)}, a bound the physics sets (see paper_problem), so "
+            "that bound, not the cost, decides the share; the seed states none. "
+            + (bounds_note + " " if bounds_note else "")
+            + "The impulse is pinleg's impact map at the re-simulated touchdown.",
+        )
+    from_drop = (
+        f", whose optimum here has {100 * drop.momentum_share:.1f} % (c_F2 {drop.objective:.4g})"
+        if drop is not None and np.isfinite(drop.objective)
+        else ""
+    )
+    note = " ".join(
+        x
+        for x in (
+            f"Judged on the best of c_F2's local optima on the seed's problem, reached from "
+            f"{_start(main)}: the seed states no stroke limit and no shortest phase, and "
+            f"starts from the drop{from_drop}.",
+            bounds_note,
+            "The impulse is pinleg's impact map at the re-simulated touchdown.",
+        )
+        if x
     )
     checks = [
         _rounds(
-            f"the share of the c_F2 optimum {reading}",
-            100 * judged.momentum_share,
+            f"the share of the best c_F2 optimum (from {_start(main)})",
+            100 * main.momentum_share,
             83.0,
             1.0,
             ".1f",
         ),
     ]
-    if judged.at_bounds:  # pinleg's bounds decide the share: the seed's problem is unsolved
-        return Finding.not_judged(
-            _MOMENTUM_CLAIM,
-            f"Touchdown impulse over m0 g T: "
-            f"{_by_cost(r, lambda x: 100 * x.momentum_share, '.1f')} (%). c_F2 with the "
-            f"extension limit {upper:g} l0: {100 * main.momentum_share:.1f} %, pressing on: "
-            f"{'; '.join(main.at_bounds) or 'none'}"
-            + (
-                f"; with the leg free to extend ({FREE_EXTENSION:g} l0): "
-                f"{100 * free.momentum_share:.1f} %, pressing on: "
-                f"{'; '.join(free.at_bounds) or 'none'}"
-                if free
-                else ""
-            )
-            + " (the seed: 83 %).",
-            "Not judged: every c_F2 optimum pinleg found presses on a bound pinleg added "
-            f"(phase durations {DURATION[0]:g} to {DURATION[1]:g} √(l0/g), the leg's stroke, "
-            f"its force limit {force:g} m0 g), so pinleg's bounds, not the seed's problem, "
-            "decide the share. Solving c_F2 without them (no shortest phase, a free stroke, "
-            "restarted from the other costs' optima) is remaining work. "
-            f"Which bounds set the shares: {'; '.join(set_by)}. The impulse is pinleg's "
-            "impact map at the re-simulated touchdown.",
-        )
-    return Finding.judge(
-        _MOMENTUM_CLAIM,
-        f"Touchdown impulse over m0 g T: {_by_cost(r, lambda x: 100 * x.momentum_share, '.1f')}"
-        f" (%). c_F2 with the extension limit {upper:g} l0: {100 * main.momentum_share:.1f} %,"
-        f" c_F2 {main.objective:.3g}, pressing on: {'; '.join(main.at_bounds) or 'none'}."
-        + (
-            f" With the leg free to extend ({FREE_EXTENSION:g} l0): "
-            f"{100 * free.momentum_share:.1f} %, c_F2 {free.objective:.3g}, pressing on: "
-            f"{'; '.join(free.at_bounds) or 'none'}."
-            if free
-            else ""
-        ),
-        checks,
-        note,
-    )
+    return Finding.judge(_MOMENTUM_CLAIM, measured, checks, note)
 
 
 def _f2_accelerations_row(r: Seed004Results) -> Finding:
@@ -1348,8 +1581,9 @@ def _f2_accelerations_row(r: Seed004Results) -> Finding:
     return Finding.judge(
         "c_F2 produces very large actuator accelerations and high collision losses.",
         f"The optima with the description's extension limit "
-        f"({_leg_limits(_mechanism(r.settings, 1))[1]:g} l0; c_F2's, not its free-stroke "
-        f"variant). Peak |ü|: {_by_cost(r, lambda x: np.abs(x.duty().acceleration).max())}; "
+        f"({_leg_limits(_mechanism(r.settings, 1))[1]:g} l0; c_F2's on the seed's problem, "
+        f"extension ≤ {FREE_EXTENSION:g} l0). Peak |ü|: "
+        f"{_by_cost(r, lambda x: np.abs(x.duty().acceleration).max())}; "
         f"kinetic energy lost at touchdown: {_by_cost(r, lambda x: x.collision_loss)}.",
         [
             Check(
@@ -1932,25 +2166,107 @@ def _transmission_row(speeds: Mapping[str, float]) -> Finding:
     )
 
 
+@dataclass(frozen=True)
+class Restarted:
+    """A sweep point solved by continuation and again from other starts (one cost).
+
+    Attributes:
+        continued: The optimum of the continuation's starts (the neighbouring height's
+            optimum and, for c_mech and c_el, the same height's c_loss optimum): the kept one,
+            or the lowest where the drop's was kept.
+        drop: The drop's optimum (NaN: no convergence).
+        kept: The start of the optimum kept.
+    """
+
+    continued: Start
+    drop: Start
+    kept: str
+
+    @property
+    def continuation_best(self) -> bool:
+        """Whether continuation reached the best optimum (the drop none lower)."""
+        return self.kept != "drop"
+
+
+def restarted(g: Gait) -> Restarted | None:
+    """A sweep optimum's continuation against its restart from the drop.
+
+    None where the drop was not a restart of a continued point (no start from a
+    neighbouring height's optimum, as at the apex height, where the drop is the first start).
+    """
+    drop = next((x for x in g.restarts if x.start == "drop"), None)
+    continued = [x for x in g.restarts if x.start != "drop" and np.isfinite(x.objective)]
+    if drop is None or not any(x.start.startswith("the ") for x in g.restarts):
+        return None
+    if not continued:
+        return None
+    kept = [x for x in continued if x.start == g.start]  # continuation's, where it was kept
+    return Restarted(kept[0] if kept else min(continued, key=lambda x: x.objective), drop, g.start)
+
+
+def _restart_note(heights: Mapping[float, Mapping[str, Gait]]) -> tuple[str, list[float]]:
+    """What the sweep's restarts from the drop found, and the heights restarted."""
+    parts, done = [], []
+    for h in sorted(heights):
+        found = {c: restarted(g) for c, g in heights[h].items()}
+        here = {c: x for c, x in found.items() if x is not None}
+        if not here:
+            continue
+        done.append(h)
+        each = "; ".join(
+            f"{LABELS[c]} continuation {x.continued.objective:.4g} (from "
+            f"{_start_name(x.continued.start)}), the drop "
+            + (f"{x.drop.objective:.4g}" if np.isfinite(x.drop.objective) else "no convergence")
+            + (
+                " (the same optimum)"
+                if x.continuation_best
+                and np.isfinite(x.drop.objective)
+                and x.drop.objective <= x.continued.objective * (1 + SAME_OPTIMUM) + SAME_OPTIMUM
+                else ""
+            )
+            for c, x in here.items()
+        )
+        lower = [c for c, x in here.items() if not x.continuation_best]
+        verdict = (
+            "continuation's optimum is the best for every cost"
+            if not lower
+            else "the drop's optimum is lower for "
+            + ", ".join(
+                f"{LABELS[c]} (by "
+                f"{100 * (1 - here[c].drop.objective / here[c].continued.objective):.2f} %)"
+                for c in lower
+            )
+            + ": continuation had reached another local optimum there, and the row is "
+            "judged on the best"
+        )
+        parts.append(f"At {h:g}, restarted from the drop: {each}; {verdict}.")
+    return " ".join(parts), done
+
+
 def _height_ratio_row(heights: Mapping[float, Mapping[str, Gait]]) -> Finding:
     """c_el / c_mech over the swept heights (``{height: {cost: Gait}}``)."""
     hs = sorted(heights)
     excess = {h: 100 * (heights[h]["el"].objective / heights[h]["mech"].objective - 1) for h in hs}
     lo, hi = min(excess.values()), max(excess.values())
     steps = np.diff([excess[h] for h in hs])
-    jumps = []
+    jumps, ends = [], []
     for k, step in enumerate(steps):
         others = np.abs(np.delete(steps, k))
         if len(others) and abs(step) > 2 * float(np.median(others)) and abs(step) > 1.0:
             jumps.append(f"{hs[k]:g} to {hs[k + 1]:g} ({step:+.1f} points)")
+            ends.append(hs[k + 1])
     starts = "; ".join(
         f"{h:g}: c_el from {_start(heights[h]['el'])}, c_mech from {_start(heights[h]['mech'])}"
         for h in hs
     )
+    restarts, done = _restart_note(heights)
     if jumps:
-        note = (
-            f"The ratio jumps from {', '.join(jumps)}: the point there may be another local "
-            "optimum, reached by continuation; restarts from other guesses are not run."
+        unchecked = [h for h in ends if h not in done]
+        note = f"The ratio jumps from {', '.join(jumps)}" + (
+            f": the point at {', '.join(f'{h:g}' for h in unchecked)} may be another local "
+            "optimum, reached by continuation; restarts from other guesses are not run there."
+            if unchecked
+            else ": that point is the best of its restarts (below)."
         )
     elif len(steps) < 2:
         note = "One step only: the sweep cannot show whether a point jumps."
@@ -1982,7 +2298,7 @@ def _height_ratio_row(heights: Mapping[float, Mapping[str, Gait]]) -> Finding:
         ],
         f"{INDEPENDENT:g}: 'nearly constant' as for the losses' independence of the motor "
         "size (INDEPENDENT): the ratio moves by at most a tenth as much, in logarithm, as "
-        "the costs it is the quotient of. " + note,
+        "the costs it is the quotient of. " + note + (" " + restarts if restarts else ""),
     )
 
 
@@ -2128,7 +2444,16 @@ def _running_cost_row(
             )
         ],
         f"The seed's '2.5fold' read to its last printed digit ({RISE_STEP:g}); 'equally' as "
-        "the rises differing by no more than that step.",
+        "the rises differing by no more than that step. Each stride starts from its cost's "
+        "1-D optimum"
+        + "".join(
+            f"; {LABELS[c]}'s again from "
+            + ", ".join(f"{x.start} ({x.objective:.4g})" for x in run[c].restarts[1:])
+            + f", the best kept ({run[c].start})"
+            for c in costs
+            if len(run[c].restarts) > 1
+        )
+        + ".",
     )
 
 
