@@ -23,6 +23,13 @@ with ``simulate`` (a few of them, scaled to 256) as the baseline; and the cost p
 evaluation of the batched step and of the one-run-at-a-time step for 1 to 128 runs (where
 ``rollouts.BATCH_MIN`` should sit).
 
+Then one hybrid case, seed 004's drop (``sea_hopper_1d`` from the 1.3 m apex, motor at rest
+behind its spring: touchdown, stance, lift-off, touchdown in 3 s) by ``simulate_hybrid``:
+RK4 at the study's dt (1 ms) against DOP853 (``method="dop853"``) at tolerances from 1e-6
+to 1e-12, the wall time and the event-time and final-state errors against RK4 at 0.1 ms
+(and its distance to DOP853 at rtol 1e-13: the reference's own uncertainty), and the
+loosest DOP853 that matches RK4's accuracy.
+
 The two do not integrate the same dynamics to the same accuracy: pinleg holds the loops to
 its assembly tolerance and the integration to its tolerances; MuJoCo steps at a fixed step
 with soft loops. Run ``python benchmarks/bench_simulation.py`` (needs mujoco). Figures, not
@@ -236,8 +243,79 @@ def bench_rollouts(runs: int = 256, duration: float = 1.0, dt: float = 1e-3) -> 
     return thread_walls
 
 
+def bench_hybrid(duration: float = 3.0, dt: float = 1e-3) -> dict[str, float]:
+    """Seed 004's drop by simulate_hybrid: RK4 at the study's dt against DOP853.
+
+    Returns the wall times [s] of RK4 and of the loosest DOP853 at least as accurate
+    (``"rk4"``, ``"dop853"``; NaN when none is).
+    """
+    from pinleg.studies import seed004
+
+    m = pinleg.load("sea_hopper_1d")
+    law = dyn.series_elastic_law(m, {seed004.LEG: dyn.FourierMotion.rest(1.0, 3)})
+    q0, v0 = np.array([seed004.base_height(m, 1.3), 0.0]), np.zeros(m.nv)
+
+    def run(**kw):
+        t0 = time.perf_counter()
+        sim = dyn.simulate_hybrid(
+            m,
+            seed004.modes(m, law),
+            "flight",
+            q0,
+            v0,
+            duration=duration,
+            law=law,
+            max_events=50,
+            **kw,
+        )
+        return sim, time.perf_counter() - t0
+
+    def error(sim, ref) -> tuple[float, float]:
+        if [e.name for e in sim.events] != [e.name for e in ref.events]:
+            return float("inf"), float("inf")
+        events = max(
+            (abs(a.t - b.t) for a, b in zip(sim.events, ref.events, strict=True)), default=0.0
+        )
+        state = np.abs(np.concatenate([sim.q[-1] - ref.q[-1], sim.v[-1] - ref.v[-1]])).max()
+        return float(events), float(state)
+
+    ref, wall_ref = run(dt=1e-4)
+    check, _ = run(dt=dt, method="dop853", rtol=1e-13, atol=1e-14)
+    print(
+        f"\nsimulate_hybrid, seed 004's drop ({duration:g} s, events "
+        f"{', '.join(e.name for e in ref.events)}): reference RK4 at 0.1 ms "
+        f"({wall_ref:.2f} s), its distance to DOP853 at rtol 1e-13: events "
+        "{:.1e} s, final state {:.1e}".format(*error(check, ref))
+    )
+    rk4, wall_rk4 = run(dt=dt)
+    err_rk4 = error(rk4, ref)
+    print(
+        f"  RK4 at dt {dt * 1e3:g} ms:          {wall_rk4 * 1e3:7.1f} ms, "
+        f"{4 * (len(rk4.t) - len(rk4.events) - 1)} evaluations (4 a step; Brent's not counted), "
+        f"events {err_rk4[0]:.1e} s, final state {err_rk4[1]:.1e}"
+    )
+    matching = float("nan")
+    for rtol in (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12):
+        sim, wall = run(dt=dt, method="dop853", rtol=rtol, atol=rtol / 10)
+        err = error(sim, ref)
+        as_good = err[0] <= err_rk4[0] and err[1] <= err_rk4[1]
+        if as_good and not np.isfinite(matching):
+            matching = wall
+        print(
+            f"  DOP853 rtol {rtol:.0e} (atol rtol/10): {wall * 1e3:7.1f} ms, "
+            f"{sim.evaluations} evaluations, events {err[0]:.1e} s, final state "
+            f"{err[1]:.1e}{'  <- as accurate as RK4' if as_good else ''}"
+        )
+    print(
+        f"  the loosest DOP853 as accurate as RK4 at {dt * 1e3:g} ms: "
+        + (f"{wall_rk4 / matching:.1f}x faster" if np.isfinite(matching) else "none")
+    )
+    return {"rk4": wall_rk4, "dop853": matching}
+
+
 if __name__ == "__main__":
     for robot in sys.argv[1:] or ["ostrich_leg", "hybrid_quadruped_leg", "parallel_ankle"]:
         bench(robot)
     bench_rollout_step()
     bench_rollouts()
+    bench_hybrid()

@@ -13,6 +13,10 @@ from pinleg.exceptions import InvalidInput
 #: What :func:`~pinleg.dynamics.simulate` does at a joint's position limit: ``"stop"`` (an
 #: inelastic stop holds the joint until the motion leaves it) or ``"ignore"``.
 JointLimits = Literal["stop", "ignore"]
+#: The integrator of :func:`~pinleg.dynamics.simulate_hybrid`: ``"rk4"`` (fixed steps,
+#: guards located inside a step) or ``"dop853"`` (error-controlled, as
+#: :func:`~pinleg.dynamics.simulate`).
+HybridMethod = Literal["rk4", "dop853"]
 #: What :func:`~pinleg.dynamics.rollouts` does with a run that fails: ``"raise"``
 #: (``SimulationFailed``) or ``"mark"`` (NaN from there on, the cause recorded).
 OnFailure = Literal["raise", "mark"]

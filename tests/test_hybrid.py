@@ -373,3 +373,211 @@ def test_a_round_foot_lands_rolls_and_lifts_off():
     centre = np.array([kin.foot_position(m, q, "foot") for q in sim.q[stance]])
     assert np.abs(centre[:, 2] - r).max() <= 1e-6
     assert np.ptp(centre[:, 0]) > 0.01  # it rolled forward
+
+
+# -- method="dop853": simulate's error-controlled integrator, the guards its events ---------
+
+
+def hop(m, duration, **kw):
+    """The drop of test_hopper_hops: touchdown, lift-off, touchdown in 3 s."""
+    q, v = drop(m)
+    return hy.simulate_hybrid(
+        m, hopper_modes(m, hopper_tau), "flight", q, v, duration=duration, law=hopper_tau, **kw
+    )
+
+
+def errors(sim, ref):
+    """Largest event-time difference [s] and final-state difference (normalized units)."""
+    assert [e.name for e in sim.events] == [e.name for e in ref.events]
+    dt_events = max(abs(a.t - b.t) for a, b in zip(sim.events, ref.events, strict=True))
+    dx = np.abs(np.concatenate([sim.q[-1] - ref.q[-1], sim.v[-1] - ref.v[-1]])).max()
+    return dt_events, float(dx)
+
+
+def test_dop853_hop_agrees_with_a_fine_rk4_reference():
+    """The sea hopper's hop (3 s: touchdown, lift-off, touchdown) by DOP853 at three
+    tolerances against RK4 at 0.25 ms (its own error about 1e-14: RK4 at 0.5 ms is within
+    1e-12 of it): events at the same times and the final state within 100 rtol, the error
+    falling at least tenfold for each hundredfold tighter rtol (the state after an event
+    found on the dense output alone: 2e-10 at rtol 1e-11, worse than at 1e-9), and large
+    enough at the loosest rtol for the comparison to see it."""
+    m = mech("sea_hopper")
+    ref = hop(m, 3.0, dt=2.5e-4)
+    assert [e.name for e in ref.events] == ["touchdown", "liftoff", "touchdown"]
+    errs = []
+    for rtol in (1e-7, 1e-9, 1e-11):
+        sim = hop(m, 3.0, dt=2e-3, method="dop853", rtol=rtol, atol=rtol / 10)
+        de, dx = errors(sim, ref)
+        assert de <= 100 * rtol and dx <= 100 * rtol, (rtol, de, dx)
+        assert sim.evaluations > 0 and max(abs(e.guard) for e in sim.events) <= 1e-12
+        td = sim.events[0]
+        assert abs(kin.foot_position(m, td.q_minus, "foot")[2]) <= 1e-12
+        # the samples: every dt from the phase's start, two at each event
+        first = sim.t[: np.flatnonzero(sim.t == td.t)[0]]
+        assert np.allclose(np.diff(first[:-1]), 2e-3, rtol=0, atol=1e-12)
+        assert [p[0] for p in sim.phases()] == ["flight", "stance", "flight", "stance"]
+        errs.append(max(de, dx))
+    assert errs[0] > 1e-10  # the reference tells the loosest run apart
+    assert errs[1] <= errs[0] / 10 and errs[2] <= errs[1] / 10, errs
+
+
+def biped_step():
+    """Seed 003's step of test_biped_step_matches_the_seed_impact_map: mech, modes, q, v, law."""
+    m = mech("three_link_biped_floating")
+    q = np.array([0.0, 0.0, -0.05, 0.3, 0.05])
+    q[1] -= kin.foot_position(m, q, "stance_foot")[2]
+    jf = kin.foot_jacobian(m, q, "stance_foot")[[0, 2]]
+    v = np.zeros(5)
+    v[2:] = [-0.8, 0.8, 0.8]
+    v[:2] = -np.linalg.solve(jf[:, :2], jf[:, 2:] @ v[2:])
+
+    def pd(t, q, v):
+        err = np.array([0.25 - q[2] - q[3], -q[2] - q[4]])
+        return 400 * err - 40 * np.array([v[2] + v[3], v[2] + v[4]])
+
+    height = hy.foot_height(m, "swing_foot")
+
+    def touchdown(t, q, v):
+        p = kin.foot_positions(m, q)
+        return max(height(t, q, v), p["stance_foot"][0] - p["swing_foot"][0])
+
+    reset = hy.impact_reset(m, ["swing_foot"], relabel=swap_legs(m))
+    modes = {
+        "single": hy.Mode(
+            ("stance_foot",), (hy.Transition("touchdown", touchdown, "single", reset),)
+        )
+    }
+    return m, modes, q, v, pd
+
+
+def test_dop853_biped_step_agrees_with_a_fine_rk4_reference():
+    """The biped's step at the default tolerances (rtol 1e-9) against RK4 at 0.2 ms (RK4 at
+    0.5 ms within 1e-10 of RK4 at 0.1 ms): touchdown within 1e-10 s, the state after it
+    and at the end within 1e-8, the stance foot held to 1e-9."""
+    m, modes, q, v, pd = biped_step()
+    ref = hy.simulate_hybrid(m, modes, "single", q, v, duration=0.5, dt=2e-4, law=pd)
+    sim = hy.simulate_hybrid(
+        m, modes, "single", q, v, duration=0.5, dt=1e-3, law=pd, method="dop853"
+    )
+    de, dx = errors(sim, ref)
+    assert de <= 1e-10 and dx <= 1e-8, (de, dx)
+    assert np.abs(sim.events[0].v_plus - ref.events[0].v_plus).max() <= 1e-8
+    assert abs(kin.foot_position(m, sim.events[0].q_minus, "swing_foot")[2]) <= 1e-12
+    assert sim.contact_drift.max() <= 1e-9
+    assert [p[0] for p in sim.phases()] == ["single", "single"]
+
+
+def test_dop853_keeps_the_entry_rule():
+    """Guards that start on zero (within ENTRY_TOL): one that falls below -ENTRY_TOL in the
+    first sample interval fires at the entry, one that rises first fires where it comes
+    down, one that falls slowly (within ENTRY_TOL after the first interval) never fires;
+    RK4 and DOP853 agree on all three (solve_ivp's own events would miss the first and fire
+    the third at once)."""
+    m = mech("sea_hopper")
+    q = m.q0.copy()
+    q[1] = 1.0
+    cases = {
+        "falls": (lambda t, q, v: -5e-10 - t, 0.0),
+        "rises": (lambda t, q, v: t * (0.1 - t), 0.1),
+        "stays": (lambda t, q, v: -1e-9 * t, None),
+    }
+    for name, (guard, when) in cases.items():
+        modes = {"a": hy.Mode((), (hy.Transition(name, guard, None),))}
+        for method in ("rk4", "dop853"):
+            sim = hy.simulate_hybrid(
+                m, modes, "a", q, np.zeros(m.nv), duration=0.2, dt=1e-2, method=method
+            )
+            if when is None:
+                assert not sim.events and sim.t[-1] == 0.2, (name, method)
+            else:
+                (e,) = sim.events
+                assert abs(e.t - when) <= 1e-12, (name, method, e.t)
+                assert sim.t[-1] == e.t
+    # a state past the guard at the entry: the stance lasts no time
+    q = m.q0.copy()
+    q[1] = -kin.foot_position(m, q, "foot")[2]
+
+    def pull(t, q, v):
+        return np.array([0.0, -2.0])
+
+    sim = hy.simulate_hybrid(
+        m,
+        hopper_modes(m, pull),
+        "stance",
+        q,
+        np.zeros(m.nv),
+        duration=0.2,
+        dt=2e-3,
+        law=pull,
+        method="dop853",
+    )
+    assert (sim.events[0].name, sim.events[0].t) == ("liftoff", 0.0)
+    assert kin.foot_position(m, sim.q[-1], "foot")[2] > 1e-3
+
+
+def test_dop853_with_loops_lands_as_rk4():
+    """The looped quadruped's pitched drop (loops projected when they drift, the floating
+    base's chart renewed): the same two touchdowns as RK4, within 1e-8 s, feet held."""
+    m = mech("hybrid_quadruped")
+    args = (m, hy.contact_modes(m), "flight", dropped(m, 0.03, pitch=0.05), np.zeros(m.nv))
+    rk4 = hy.simulate_hybrid(*args, duration=0.15, dt=2e-3)
+    sim = hy.simulate_hybrid(*args, duration=0.15, dt=2e-3, method="dop853")
+    assert [e.target for e in sim.events] == [e.target for e in rk4.events]
+    assert max(abs(a.t - b.t) for a, b in zip(sim.events, rk4.events, strict=True)) <= 1e-8
+    assert sim.contact_drift.max() <= 1e-8
+    assert np.abs(kin.loop_residual(m, sim.q[-1])).max() <= m.assembly_tol
+
+
+def weak_leg(t, q, v):
+    """hopper_tau with a leg spring ten times softer: the stance compresses the leg past its
+    lower limit (-0.5)."""
+    return np.array([-5.0 * q[3] - 1.0 * v[3], -3.0 * q[4] - 0.5 * v[4]])
+
+
+def test_dop853_hard_stops():
+    """With joint_limits="stop" the soft leg meets its stop in stance (an inelastic hit,
+    energy lost) and stays within 1e-9 of the limit; ignored, it passes it by 5 cm."""
+    m = mech("sea_hopper")
+    q, v = drop(m)
+    runs = {
+        jl: hy.simulate_hybrid(
+            m,
+            hopper_modes(m, weak_leg),
+            "flight",
+            q,
+            v,
+            duration=1.5,
+            dt=2e-3,
+            law=weak_leg,
+            method="dop853",
+            joint_limits=jl,
+        )
+        for jl in ("ignore", "stop")
+    }
+    assert runs["ignore"].q[:, 4].min() < -0.5 - 0.04 and not runs["ignore"].stops
+    stopped = runs["stop"]
+    hit = stopped.stops[0]
+    assert (hit.kind, hit.joint, hit.bound) == ("hit", "leg", -0.5) and hit.loss > 0
+    assert stopped.mode[np.searchsorted(stopped.t, hit.t)] == "stance"
+    assert stopped.q[:, 4].min() >= -0.5 - 1e-9
+
+
+def test_dop853_input_errors():
+    m = mech("sea_hopper")
+    modes = hopper_modes(m, hopper_tau)
+    q, v = drop(m)
+    bad = [
+        (dict(method="euler"), "method"),
+        (dict(method="dop853", rtol=0.0), "rtol"),
+        (dict(method="dop853", rtol=1.5), "rtol"),
+        (dict(method="dop853", rtol=float("nan")), "rtol"),
+        (dict(method="dop853", atol=-1e-9), "atol"),
+        (dict(method="dop853", atol=float("inf")), "atol"),
+        (dict(method="dop853", joint_limits="bounce"), "joint_limits"),
+        (dict(joint_limits="stop"), "needs method='dop853'"),  # RK4 has no stops
+    ]
+    for kw, match in bad:
+        with pytest.raises(InvalidInput, match=match):
+            hy.simulate_hybrid(m, modes, "flight", q, v, duration=0.1, dt=1e-3, **kw)
+    # accepted: the same tolerances as simulate's
+    hy.simulate_hybrid(m, modes, "flight", q, v, duration=0.01, dt=1e-3, method="dop853", rtol=1e-3)

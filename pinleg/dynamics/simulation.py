@@ -31,6 +31,10 @@ integration's energy error; zero for an exact solution, since loops and held con
 work; the stops' impacts dissipate what ``losses`` records), the stop events, and every
 sample where a one-dof joint lies beyond its limits.
 
+The same integrator runs each phase of :func:`~pinleg.dynamics.simulate_hybrid` with
+``method="dop853"``: the phase's guards are its terminal events, each crossing located on
+the integration itself (not only on its dense output, see ``_Integrator.locate_guard``).
+
 A run that fails (a singular pose the projection cannot close, non-finite accelerations)
 raises :class:`~pinleg.exceptions.SimulationFailed` carrying everything computed up to the
 failure and the cause.
@@ -46,6 +50,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 import scipy.integrate
+import scipy.optimize
 from numpy.typing import ArrayLike
 
 from pinleg import kinematics as kin
@@ -84,6 +89,12 @@ CHART_SPAN = 0.5
 #: A hard stop releases its joint when its reaction pulls by more than this fraction of the
 #: robot's largest gravity load (``max |RNEA(q0, 0, 0)|``) [1].
 RELEASE_RTOL = 1e-9
+#: Guard crossings are located to this tolerance on their time [s]
+#: (:meth:`_Integrator.locate_guard`).
+EVENT_TIME_TOL = 1e-13
+#: A run that starts within this of a joint's limit, not moving away, starts on its stop
+#: (:meth:`_Integrator.stops_at_entry`) [rad or m].
+ENTRY_STOP_TOL = 1e-9
 
 
 @dataclass(frozen=True)
@@ -262,9 +273,12 @@ class _Held:
 
 @dataclass(frozen=True)
 class _Event:
-    """What an integrator event means: its kind, the joint's v index, name, limit and side."""
+    """What an integrator event means: its kind, the joint's v index, name, limit and side.
 
-    kind: str  # "hit", "release", "drift" or "chart"
+    A ``"guard"`` event's ``iv`` is the guard's index.
+    """
+
+    kind: str  # "hit", "release", "drift", "chart" or "guard"
     iv: int = -1
     joint: str = ""
     bound: float = 0.0
@@ -356,11 +370,25 @@ class _Segment:
         """Above 0 once the chart ``q_start ⊕ δ`` grows beyond :data:`CHART_SPAN`."""
         return max_abs(y[: self.run.nv]) - CHART_SPAN
 
+    def guard(self, i: int) -> Callable:
+        """The event of guard ``i`` crossing zero from above (at the integrated state)."""
+        guard, nv = self.run.guards[i], self.run.nv
+
+        def fn(tt: float, y: np.ndarray) -> float:
+            return guard(tt, self.configuration(y), y[nv : 2 * nv])
+
+        return _event(fn, -1)
+
     def events(self) -> tuple[list[Callable], list[_Event]]:
         """The segment's terminal events and what each means."""
         run = self.run
         events: list[Callable] = []
         meaning: list[_Event] = []
+        # guards first: one that fires at the same time as another event wins
+        for i, armed in enumerate(run.armed):
+            if armed:
+                events.append(self.guard(i))
+                meaning.append(_Event("guard", i))
         for name, iq, iv, lo, hi in run.bounded:
             if iv in run.held:
                 continue
@@ -386,6 +414,12 @@ class _Integrator:
     :meth:`run` integrates segment after segment (:class:`_Segment`); a segment ends at the
     last sample or at an event, handled by one method per kind (:meth:`on_drift`,
     :meth:`on_hit`, :meth:`on_release`; a chart renewal is only a restart).
+
+    The samples are at ``times`` (the first one the start). ``guards`` (``(t, q, v) ->
+    float``, for :func:`~pinleg.dynamics.simulate_hybrid`) end the run where one of them
+    crosses zero from above (a terminal event, located by the integrator; :attr:`fired` is
+    its index, and the last sample the state there, on the loops); only the ``armed`` ones
+    are watched (all by default; sample by sample while some are not).
     """
 
     def __init__(
@@ -394,8 +428,7 @@ class _Integrator:
         q: np.ndarray,
         v: np.ndarray,
         *,
-        n: int,
-        dt: float,
+        times: np.ndarray,
         duration: float,
         law: TorqueFn | None,
         contacts: Sequence[Contact],
@@ -403,8 +436,12 @@ class _Integrator:
         atol: float,
         joint_limits: JointLimits,
         max_stops: int,
+        guards: Sequence[Callable[[float, np.ndarray, np.ndarray], float]] = (),
     ) -> None:
         self.mech, self.model, self.nv = mech, mech.model, mech.nv
+        self.guards = tuple(guards)
+        self.armed = [True] * len(self.guards)
+        self.fired: int | None = None  # the guard that ended the run
         self.euclidean = mech.nq == mech.nv
         self.torque = torque_law(mech, law)
         self.base_contacts = tuple(contacts)
@@ -429,12 +466,12 @@ class _Integrator:
                 ).max()
             ),
         )
-        self.times = np.arange(n + 1) * dt
-        self.n = n
+        self.times = np.asarray(times, dtype=float)
+        self.n = len(self.times) - 1
         self.samples = _Samples()
         self.held: dict[int, _Held] = {}  # by v index
         self.evaluations = 0
-        self.t, self.q, self.v = 0.0, q, v
+        self.t, self.q, self.v = float(self.times[0]), q, v
         self.work = self.loss = self.dissipated = 0.0
         self.nxt = 1  # the next sample to record
         self.dp = self.dv = 0.0  # the largest drift projections removed since the last sample
@@ -554,10 +591,12 @@ class _Integrator:
         return last, y
 
     # -- the run -----------------------------------------------------------------------------
-    def run(self) -> Simulation:
-        """Integrate to the last sample."""
-        self.keep(0.0, self.q, self.v, 0.0, 0.0, 0.0, 0.0)
-        while self.nxt <= self.n:
+    def run(self, until: int | None = None) -> Simulation:
+        """Integrate to the last sample (or to sample ``until``; again to go on), or a guard."""
+        if not self.samples.t:
+            self.keep(self.t, self.q, self.v, 0.0, 0.0, 0.0, 0.0)
+        last = self.n if until is None else min(until, self.n)
+        while self.nxt <= last and self.fired is None:
             try:
                 if self.segment():
                     break
@@ -583,7 +622,9 @@ class _Integrator:
         # one sample at a time while a stop holds a joint (a torque law that jumps at a
         # sample must not leave the stop chattering) or after a failure (to find the
         # sample it happened after); otherwise on to the end
-        fine = bool(self.held) or self.refine or self.settle or SAMPLE_BY_SAMPLE
+        fine = (
+            bool(self.held) or self.refine or self.settle or SAMPLE_BY_SAMPLE or not all(self.armed)
+        )
         span = times[self.nxt : self.nxt + 1] if fine else times[self.nxt :]
         try:
             sol = scipy.integrate.solve_ivp(
@@ -595,7 +636,7 @@ class _Integrator:
                 atol=self.atol,
                 events=events or None,
                 t_eval=span,
-                dense_output=bool(self.mech.closures),
+                dense_output=bool(self.mech.closures or self.guards),
             )
         except PinlegError:
             if fine:
@@ -617,14 +658,64 @@ class _Integrator:
             self.settle = False
             return False
         t_e, i = min(fired)
-        self.on_event(t_e, sol.y_events[i][0], meaning[i], seg)
+        y_e = sol.y_events[i][0]
+        if meaning[i].kind == "guard":
+            t_e, y_e = self.locate_guard(sol, seg, meaning[i].iv, t_e, y_e)
+        self.on_event(t_e, y_e, meaning[i], seg)
         return False
+
+    def locate_guard(
+        self, sol: Any, seg: _Segment, i: int, t_e: float, y_e: np.ndarray
+    ) -> tuple[float, np.ndarray]:
+        """Guard ``i``'s crossing located on the integration itself, to :data:`EVENT_TIME_TOL`.
+
+        ``solve_ivp`` finds it on its dense output, less exact than its steps where a step is
+        long (1e-11 s and m on a free fall at ``rtol = 1e-11``, steps exact to 1e-13); the
+        state after the event starts the next phase. Brent's method on the step's length
+        from the start of the step in which the guard crossed (each try one integration
+        there); ``(t_e, y_e)`` as found where the step's ends do not bracket the crossing.
+        """
+        nv, guard = self.nv, self.guards[i]
+        step = sol.sol.interpolants[-1]
+        t_a, t_b = float(step.t_old), float(step.t)
+        y_a = step(t_a)
+
+        def state(tt: float) -> np.ndarray:
+            if tt <= t_a:
+                return y_a
+            sub = scipy.integrate.solve_ivp(
+                seg.rhs,
+                (t_a, tt),
+                y_a,
+                method="DOP853",
+                rtol=self.rtol,
+                atol=self.atol,
+                first_step=tt - t_a,
+            )
+            self.evaluations += int(sub.nfev)
+            return sub.y[:, -1]
+
+        def g(tt: float) -> float:
+            y = state(tt)
+            return float(guard(tt, seg.configuration(y), y[nv : 2 * nv]))
+
+        g_b = g(t_b)
+        if not (g(t_a) > 0 >= g_b):
+            return t_e, y_e
+        t_root = t_b if g_b == 0 else scipy.optimize.brentq(g, t_a, t_b, xtol=EVENT_TIME_TOL)
+        return float(t_root), state(float(t_root))
 
     # -- the events --------------------------------------------------------------------------
     def on_event(self, t_e: float, y: np.ndarray, event: _Event, seg: _Segment) -> None:
         """Restart at an event: project the state onto the loops, then the event's own step."""
         nv = self.nv
         q_new = seg.configuration(y)
+        # the guards before the restart moves the state (a guard the projection or a stop's
+        # impact takes past zero fires there)
+        before = [
+            g(t_e, q_new, y[nv : 2 * nv]) if armed and event.kind != "guard" else 0.0
+            for g, armed in self.on_guards()
+        ]
         if event.kind == "drift":
             self.on_drift(t_e)
         # after drift, well inside the drift event's tolerance (so that it does not fire
@@ -645,12 +736,19 @@ class _Integrator:
         self.q, self.v = q, v
         self.dp, self.dv = max(self.dp, dp_k), max(self.dv, dv_k)
         self.work, self.dissipated = float(y[-2]), float(y[-1])
+        if event.kind == "guard":
+            self.on_guard(t_e, event.iv)
+            return
         if event.kind in ("hit", "release"):
             self.settle = True  # a sample at a time up to the next sample
         if event.kind == "hit":
             self.on_hit(t_e, event)
         elif event.kind == "release":
             t_e = self.on_release(t_e, event)
+        for i, ((g, armed), b) in enumerate(zip(self.on_guards(), before, strict=True)):
+            if armed and b > 0 >= g(t_e, self.q, self.v):
+                self.on_guard(t_e, i)
+                return
         if len(self.samples.stops) > self.max_stops:
             raise SimulationFailed(
                 t_e,
@@ -659,6 +757,37 @@ class _Integrator:
                 self.result(),
             )
         self.t = t_e
+
+    def stops_at_entry(self) -> None:
+        """Joints that start on a limit (or past it), not moving away, meet their stop now.
+
+        For a run that starts where another ended (a hybrid phase after a reset): the event
+        of a joint reaching its limit would not be seen from there.
+        """
+        for name, iq, iv, lo, hi in self.bounded:
+            for bound, side in ((lo, 1.0), (hi, -1.0)):
+                past = side * (self.q[iq] - bound) <= ENTRY_STOP_TOL
+                if iv not in self.held and past and side * self.v[iv] <= 0:
+                    self.settle = True
+                    self.on_hit(self.t, _Event("hit", iv, name, bound, side))
+
+    def on_guards(self) -> list[tuple[Callable, bool]]:
+        """The guards and whether each is watched."""
+        return list(zip(self.guards, self.armed, strict=True))
+
+    def on_guard(self, t_e: float, i: int) -> None:
+        """Guard ``i`` crossed zero: the run ends with a sample of the state there."""
+        s = self.samples
+        while len(s.t) > 1 and s.t[-1] >= t_e:  # samples at the event or after: the event's
+            at = s.t[-1]
+            for values in (s.t, s.q, s.v, s.tau_act, s.position_drift, s.velocity_drift):
+                values.pop()
+            for values in (s.work, s.losses, s.dissipated, s.energy):
+                values.pop()
+            s.limit_contacts[:] = [c for c in s.limit_contacts if c.t != at]
+        self.keep(t_e, self.q, self.v, self.dp, self.dv, self.work, self.dissipated)
+        self.dp = self.dv = 0.0
+        self.t, self.fired = t_e, i
 
     def on_drift(self, t_e: float) -> None:
         """Count restarts that make no progress: a run that only restarts fails."""
@@ -752,8 +881,7 @@ def simulate(
         mech,
         q,
         v,
-        n=n,
-        dt=dt,
+        times=np.arange(n + 1) * dt,
         duration=duration,
         law=law,
         contacts=contacts,

@@ -8,8 +8,10 @@ map turns the state just before the event into the state just after (an impact, 
 relabelling of the legs, or nothing), and the motion continues in the target mode.
 
 :func:`simulate_hybrid` integrates each phase with RK4 (loops projected after every step, as
-:func:`pinleg.dynamics.simulate`), locates each guard crossing inside its step by Brent's
-method on the step length, and records every event with the states on both sides. Guards and
+:func:`pinleg.dynamics.simulate`) or, with ``method="dop853"``, with ``simulate``'s
+error-controlled integrator and joint stops; it locates each guard crossing by Brent's
+method (on the RK4 step, or on the error-controlled integration), and records every event
+with the states on both sides. Guards and
 resets for the usual cases: :func:`foot_height`, :func:`normal_force`,
 :func:`friction_margin`, :func:`impact_reset`. The three-link report's walking biped is
 ``single support → (swing foot reaches the ground: impact, legs swapped) → single support``;

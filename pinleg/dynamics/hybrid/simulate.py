@@ -1,14 +1,20 @@
 """The event-locating integrator of hybrid motion: :func:`simulate_hybrid`.
 
-Each phase is integrated with RK4 (loops projected after every step, as
-:func:`pinleg.dynamics.simulate`); each guard crossing is located inside its step by Brent's
+Each phase is integrated with RK4 (``method="rk4"``, the default: fixed steps, loops
+projected after every step); each guard crossing is located inside its step by Brent's
 method on the step length, and every event is recorded with the states on both sides.
+``method="dop853"`` integrates each phase as :func:`pinleg.dynamics.simulate` does (its
+integrator: DOP853 with error control, the loops projected when they drift, hard joint
+stops on request), the guards its terminal events located by ``solve_ivp``, ``dt`` only
+the sampling interval.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 import pinocchio as pin
@@ -27,12 +33,17 @@ from pinleg.dynamics.integrate import (
     rk4_step,
     torque_law,
 )
+from pinleg.dynamics.simulation import (
+    ATOL,
+    EVENT_TIME_TOL,  # events are located to this on their time [s] (both methods)
+    RTOL,
+    JointStop,
+    Simulation,
+    _Integrator,
+)
 from pinleg.exceptions import InvalidInput, NonFiniteResult, TooManyEvents, UnknownName
 from pinleg.model.mechanism import Mechanism
-
-#: Events are located to this tolerance on the time of the crossing [s].
-EVENT_TIME_TOL = 1e-13
-
+from pinleg.types import HybridMethod, JointLimits, check_choice
 
 #: A guard below ``-ENTRY_TOL`` (in its own units) when its mode is entered, or that starts
 #: within ``ENTRY_TOL`` of zero and is below ``-ENTRY_TOL`` after the first step, fires at
@@ -80,8 +91,11 @@ class HybridSimulation:
         tau_act: Actuator forces applied [N or N·m], shape ``(N, n_act)``.
         mode: Mode of each sample, shape ``(N,)``.
         events: The events, in time order.
-        position_drift: Loop residual removed by the projection after each step [m].
+        position_drift: Loop residual removed by the projection after each step [m]
+            (``"dop853"``: the largest removed since the sample before).
         contact_drift: Largest displacement of a held foot from where its phase began [m].
+        stops: The hard-stop events (``method="dop853"``, ``joint_limits="stop"``).
+        evaluations: Accelerations the error-controlled integrator computed (0 for RK4).
     """
 
     t: np.ndarray
@@ -92,6 +106,8 @@ class HybridSimulation:
     events: tuple[Event, ...]
     position_drift: np.ndarray
     contact_drift: np.ndarray
+    stops: tuple[JointStop, ...] = ()
+    evaluations: int = 0
 
     def at(self, times: np.ndarray) -> np.ndarray:
         """Indices of the samples that hold at ``times`` (the last sample at or before each).
@@ -144,6 +160,8 @@ class _HybridSamples:
         self.position_drift: list[float] = []
         self.contact_drift: list[float] = []
         self.events: list[Event] = []
+        self.stops: list[JointStop] = []
+        self.evaluations = 0
 
     def enter(self, mode: Mode) -> None:
         """Take a mode's own torque law, or the simulation's."""
@@ -169,15 +187,26 @@ class _HybridSamples:
         self.tau.append(self.torque(tt, qq, vv))
         self.modes.append(mode)
         self.position_drift.append(dp)
-        self.contact_drift.append(
-            max(
-                (
-                    float(np.linalg.norm(kin.foot_position(self.mech, qq, f) - p0))
-                    for f, p0 in anchors
-                ),
-                default=0.0,
-            )
+        self.contact_drift.append(self.moved(qq, anchors))
+
+    def moved(self, qq: np.ndarray, anchors: Sequence[tuple[str, np.ndarray]]) -> float:
+        """How far the held feet moved from where they landed [m]."""
+        return max(
+            (float(np.linalg.norm(kin.foot_position(self.mech, qq, f) - p0)) for f, p0 in anchors),
+            default=0.0,
         )
+
+    def extend(self, sim: Simulation, mode: str, anchors: Sequence[tuple[str, np.ndarray]]) -> None:
+        """The samples of a phase :func:`~pinleg.dynamics.simulate`'s integrator ran."""
+        self.t.extend(float(tt) for tt in sim.t)
+        self.q.extend(sim.q)
+        self.v.extend(sim.v)
+        self.tau.extend(sim.tau_act)
+        self.modes.extend([mode] * len(sim.t))
+        self.position_drift.extend(float(d) for d in sim.position_drift)
+        self.contact_drift.extend(self.moved(qq, anchors) for qq in sim.q)
+        self.stops.extend(sim.stops)
+        self.evaluations += sim.evaluations
 
     def result(self) -> HybridSimulation:
         """The samples as a :class:`HybridSimulation`."""
@@ -190,6 +219,8 @@ class _HybridSamples:
             events=tuple(self.events),
             position_drift=np.array(self.position_drift),
             contact_drift=np.array(self.contact_drift),
+            stops=tuple(self.stops),
+            evaluations=self.evaluations,
         )
 
 
@@ -229,12 +260,18 @@ def simulate_hybrid(
     dt: float,
     law: TorqueFn | None = None,
     max_events: int = 1000,
+    method: HybridMethod = "rk4",
+    rtol: float = RTOL,
+    atol: float = ATOL,
+    joint_limits: JointLimits = "ignore",
+    max_stops: int = 1000,
 ) -> HybridSimulation:
     """Integrate a hybrid system of modes, guards and resets.
 
     A transition fires when its guard crosses zero from above inside a step, or at the entry
-    of its mode when the state comes in already past the guard (see :data:`ENTRY_TOL`):
-    that phase then lasts no time.
+    of its mode when the state comes in already past the guard (see :data:`ENTRY_TOL`; the
+    first step is the first sample interval with ``"dop853"``): that phase then lasts no
+    time.
 
     Args:
         mech: The mechanism.
@@ -243,64 +280,62 @@ def simulate_hybrid(
         q0: Initial configuration (closed loops), shape ``(nq,)``.
         v0: Initial velocity, consistent with the loops and the start mode's contacts.
         duration: Simulated time [s].
-        dt: RK4 step [s]; a step that crosses a guard is cut at the crossing.
+        dt: RK4 step [s]; a step that crosses a guard is cut at the crossing. With
+            ``"dop853"`` the sampling interval of each phase (from its start; the
+            integrator chooses its own steps).
         law: ``(t, q, v) -> τ_act`` [N or N·m] for the modes without their own
             (default zero).
         max_events: Raise :class:`TooManyEvents` beyond this many events.
+        method: ``"rk4"`` (fixed steps, loops projected after each; the default) or
+            ``"dop853"`` (:func:`~pinleg.dynamics.simulate`'s error-controlled integration,
+            guards as its terminal events).
+        rtol: Relative tolerance of ``"dop853"``, in ``(0, 1)``.
+        atol: Absolute tolerance of ``"dop853"``, ``> 0`` [m, rad, m/s, rad/s].
+        joint_limits: ``"ignore"`` (joints pass their limits, as RK4 lets them; the default)
+            or ``"stop"`` (``"dop853"`` only: :func:`~pinleg.dynamics.simulate`'s hard stops,
+            reported in ``stops``; a phase that starts on a limit starts on its stop).
+        max_stops: Most stop events allowed in a phase (``"stop"``).
 
     Returns:
         The :class:`HybridSimulation`.
 
     Raises:
         UnknownName: A mode, target mode or foot that does not exist.
+        InvalidInput: Bad times, an unknown ``method`` or ``joint_limits``, bad tolerances,
+            ``joint_limits="stop"`` with RK4.
         TooManyEvents: Guards kept firing.
         NonFiniteResult: A guard or the dynamics gave NaN or inf.
+        SimulationFailed: (``"dop853"``) a phase's integration failed; its ``partial``
+            holds that phase's samples.
     """
     _check_modes(mech, modes, start)
     q, v = check_state(mech, q0, v0)
     if not (dt > 0 and duration >= 0):
         raise InvalidInput("dt, duration", f"need dt > 0 and duration ≥ 0, got {dt}, {duration}")
+    check_choice("method", method, HybridMethod)
+    check_choice("joint_limits", joint_limits, JointLimits)
+    if not (math.isfinite(rtol) and 0 < rtol < 1):
+        raise InvalidInput("rtol", f"a relative tolerance in (0, 1), got {rtol}")
+    if not (math.isfinite(atol) and atol > 0):
+        raise InvalidInput("atol", f"an absolute tolerance > 0, got {atol}")
+    if method == "rk4" and joint_limits == "stop":
+        raise InvalidInput("joint_limits", "'stop' needs method='dop853' (RK4 ignores limits)")
+    options = dict(rtol=rtol, atol=atol, joint_limits=joint_limits, max_stops=max_stops)
     out = _HybridSamples(mech, law)
-    torque = out.torque
-    model = mech.model
     name, t = start, 0.0
-
     while True:
         mode = modes[name]
         out.enter(mode)
-        solver = forward_solver(mech, contacts=mode.contacts)
         # held feet stay where they landed; rolling ones move on by design
         anchors = [(f, kin.foot_position(mech, q, f)) for f in mode.contacts if isinstance(f, str)]
-
-        def accel(tt: float, qq: np.ndarray, vv: np.ndarray, solver=solver) -> np.ndarray:
-            return solver.accelerations(qq, vv, torque(tt, qq, vv))
-
-        out.record(t, q, v, name, 0.0, anchors)
         g_now = [_guard_value(tr, t, q, v) for tr in mode.transitions]
         # a state that enters a mode already past one of its guards leaves it at once
         fired = next((i for i, g in enumerate(g_now) if g < -ENTRY_TOL), None)
-        first = True
-        while t < duration - 1e-15 and fired is None:
-            h = min(dt, duration - t)
-            q1, v1 = rk4_step(model, accel, t, q, v, h)
-            g_next = [_guard_value(tr, t + h, q1, v1) for tr in mode.transitions]
-            pairs = list(zip(g_now, g_next, strict=True))
-            crossing = [i for i, (a, b) in enumerate(pairs) if a > 0 >= b]
-            if first and not crossing:  # entered on a guard (≈ 0) and moving past it
-                fired = next(
-                    (i for i, (a, b) in enumerate(pairs) if a <= 0 and b < -ENTRY_TOL), None
-                )
-                if fired is not None:
-                    break
-            first = False
-            if crossing:
-                fired, s = _locate(mode, crossing, accel, model, t, q, v, h, g_now)
-                q1, v1 = rk4_step(model, accel, t, q, v, s) if s < h else (q1, v1)
-                h = s
-            q1, v1, dp, _ = project_onto_loops(mech, q1, v1)
-            t, q, v = t + h, q1, v1
-            out.record(t, q, v, name, dp, anchors)
-            g_now = g_next
+        if fired is None and t < duration - 1e-15:
+            phase = _rk4_phase if method == "rk4" else partial(_dop853_phase, options=options)
+            fired, t, q, v = phase(mech, mode, name, anchors, t, q, v, g_now, duration, dt, out)
+        else:
+            out.record(t, q, v, name, 0.0, anchors)
         if fired is None:
             break
         target, q_plus, v_plus = _transition(
@@ -308,8 +343,115 @@ def simulate_hybrid(
         )
         if target is None:
             break
-        name, q, v = target, q_plus, v_plus  # recorded at the top of the next phase
+        name, q, v = target, q_plus, v_plus  # recorded at the start of the next phase
     return out.result()
+
+
+def _rk4_phase(
+    mech: Mechanism,
+    mode: Mode,
+    name: str,
+    anchors: Sequence[tuple[str, np.ndarray]],
+    t: float,
+    q: np.ndarray,
+    v: np.ndarray,
+    g_now: Sequence[float],
+    duration: float,
+    dt: float,
+    out: _HybridSamples,
+) -> tuple[int | None, float, np.ndarray, np.ndarray]:
+    """One phase by RK4 steps from its entry, recorded in ``out``.
+
+    No guard is below ``-ENTRY_TOL`` at the entry. Returns the transition that fired (None:
+    the phase ran to ``duration``) and the time and state where the phase ended.
+    """
+    solver = forward_solver(mech, contacts=mode.contacts)
+    torque, model = out.torque, mech.model
+
+    def accel(tt: float, qq: np.ndarray, vv: np.ndarray) -> np.ndarray:
+        return solver.accelerations(qq, vv, torque(tt, qq, vv))
+
+    out.record(t, q, v, name, 0.0, anchors)
+    fired: int | None = None
+    first = True
+    while t < duration - 1e-15 and fired is None:
+        h = min(dt, duration - t)
+        q1, v1 = rk4_step(model, accel, t, q, v, h)
+        g_next = [_guard_value(tr, t + h, q1, v1) for tr in mode.transitions]
+        pairs = list(zip(g_now, g_next, strict=True))
+        crossing = [i for i, (a, b) in enumerate(pairs) if a > 0 >= b]
+        if first and not crossing:  # entered on a guard (≈ 0) and moving past it
+            fired = next((i for i, (a, b) in enumerate(pairs) if a <= 0 and b < -ENTRY_TOL), None)
+            if fired is not None:
+                break
+        first = False
+        if crossing:
+            fired, s = _locate(mode, crossing, accel, model, t, q, v, h, g_now)
+            q1, v1 = rk4_step(model, accel, t, q, v, s) if s < h else (q1, v1)
+            h = s
+        q1, v1, dp, _ = project_onto_loops(mech, q1, v1)
+        t, q, v = t + h, q1, v1
+        out.record(t, q, v, name, dp, anchors)
+        g_now = g_next
+    return fired, t, q, v
+
+
+def _phase_times(t: float, duration: float, dt: float) -> np.ndarray:
+    """A phase's sample times from ``t``: every ``dt`` (as RK4 steps), the last at the end."""
+    times = [t]
+    while times[-1] < duration - 1e-15:
+        times.append(times[-1] + min(dt, duration - times[-1]))
+    return np.array(times)
+
+
+def _dop853_phase(
+    mech: Mechanism,
+    mode: Mode,
+    name: str,
+    anchors: Sequence[tuple[str, np.ndarray]],
+    t: float,
+    q: np.ndarray,
+    v: np.ndarray,
+    g_now: Sequence[float],
+    duration: float,
+    dt: float,
+    out: _HybridSamples,
+    *,
+    options: dict,
+) -> tuple[int | None, float, np.ndarray, np.ndarray]:
+    """One phase by :func:`~pinleg.dynamics.simulate`'s integrator, as :func:`_rk4_phase`.
+
+    The guards are the integrator's terminal events. A guard that starts on zero (within
+    ``ENTRY_TOL``) is watched from the first sample on: below ``-ENTRY_TOL`` there, it
+    fires at the entry (as after RK4's first step), and the phase lasts no time.
+    """
+    run = _Integrator(
+        mech,
+        q,
+        v,
+        times=_phase_times(t, duration, dt),
+        duration=duration,
+        law=mode.law if mode.law is not None else out.law,
+        contacts=mode.contacts,
+        guards=[partial(_guard_value, tr) for tr in mode.transitions],
+        **options,
+    )
+    run.stops_at_entry()
+    on_zero = [g <= 0 for g in g_now]
+    if any(on_zero):
+        run.armed = [not z for z in on_zero]
+        run.run(until=1)
+        if run.fired is None:
+            g_first = [_guard_value(tr, run.t, run.q, run.v) for tr in mode.transitions]
+            pairs = zip(on_zero, g_first, strict=True)
+            entry = next((i for i, (z, b) in enumerate(pairs) if z and b < -ENTRY_TOL), None)
+            if entry is not None:
+                out.record(t, q, v, name, 0.0, anchors)
+                return entry, t, q, v
+        run.armed = [True] * len(on_zero)
+    run.run()
+    out.extend(run.result(), name, anchors)
+    return run.fired, run.t, run.q, run.v
 
 
 def _locate(
