@@ -50,8 +50,8 @@ def swap_legs(m):
 
 
 #: Each quick study's (claim, verdict) rows, so that work on speed cannot move a verdict
-#: unseen. A deliberate change of a study's findings rewrites the file
-#: (``python tests/helpers.py --record [study ...]``) in the same commit and says why in the CHANGELOG.
+#: unseen. A deliberate change of a study's findings rewrites the file (``python
+#: tests/helpers.py --record [study ...]``) in the same commit and says why in the CHANGELOG.
 RECORDED_VERDICTS = Path(__file__).resolve().parent / "data" / "quick_verdicts.json"
 
 
