@@ -33,7 +33,7 @@ sample where a one-dof joint lies beyond its limits.
 
 The same integrator runs each phase of :func:`~pinleg.dynamics.simulate_hybrid` with
 ``method="dop853"``: the phase's guards are its terminal events, each crossing located on
-the integration itself (not only on its dense output, see ``_Integrator.locate_guard``).
+the integration itself (not only on its dense output, see ``Integrator.locate_guard``).
 
 A run that fails (a singular pose the projection cannot close, non-finite accelerations)
 raises :class:`~pinleg.exceptions.SimulationFailed` carrying everything computed up to the
@@ -90,10 +90,10 @@ CHART_SPAN = 0.5
 #: robot's largest gravity load (``max |RNEA(q0, 0, 0)|``) [1].
 RELEASE_RTOL = 1e-9
 #: Guard crossings are located to this tolerance on their time [s]
-#: (:meth:`_Integrator.locate_guard`).
+#: (:meth:`Integrator.locate_guard`).
 EVENT_TIME_TOL = 1e-13
 #: A run that starts within this of a joint's limit, not moving away, starts on its stop
-#: (:meth:`_Integrator.stops_at_entry`) [rad or m].
+#: (:meth:`Integrator.stops_at_entry`) [rad or m].
 ENTRY_STOP_TOL = 1e-9
 
 
@@ -302,7 +302,7 @@ class _Segment:
     dampers' dissipation since the start.
     """
 
-    def __init__(self, run: _Integrator) -> None:
+    def __init__(self, run: Integrator) -> None:
         self.run = run
         self.q_start = run.q
         self.contacts = run.contacts()
@@ -408,7 +408,7 @@ class _Segment:
         return events, meaning
 
 
-class _Integrator:
+class Integrator:
     """The state of one :func:`simulate` run: where it is, what holds, what it recorded.
 
     :meth:`run` integrates segment after segment (:class:`_Segment`); a segment ends at the
@@ -877,7 +877,7 @@ def simulate(
     check_choice("joint_limits", joint_limits, JointLimits)
     q, v = check_state(mech, q0, v0)
     kin.check_closed(mech, q, v)
-    return _Integrator(
+    return Integrator(
         mech,
         q,
         v,

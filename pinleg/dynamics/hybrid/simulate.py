@@ -37,9 +37,9 @@ from pinleg.dynamics.simulation import (
     ATOL,
     EVENT_TIME_TOL,  # events are located to this on their time [s] (both methods)
     RTOL,
+    Integrator,
     JointStop,
     Simulation,
-    _Integrator,
 )
 from pinleg.exceptions import InvalidInput, NonFiniteResult, TooManyEvents, UnknownName
 from pinleg.model.mechanism import Mechanism
@@ -425,7 +425,7 @@ def _dop853_phase(
     ``ENTRY_TOL``) is watched from the first sample on: below ``-ENTRY_TOL`` there, it
     fires at the entry (as after RK4's first step), and the phase lasts no time.
     """
-    run = _Integrator(
+    run = Integrator(
         mech,
         q,
         v,
