@@ -77,10 +77,13 @@ def test_motor_cost_derivatives_match_finite_differences(rng):
     check = opt.check_derivatives(p, x, hessian=True)
     assert check.jacobian_error <= 1e-6 * max(1.0, check.scale), check
     assert check.gradient_error <= 1e-6 * max(1.0, np.abs(p.gradient(x)).max()), check
-    # the Lagrangian's Hessian, whose finite differences skip the series elastic rows'
-    # (q, v, τ) block as jointly affine: a wrong declaration is O(1) off (0.12 when the
-    # durations are declared affine too)
-    assert check.hessian_error <= 1e-4, check
+    # the Lagrangian's Hessian: the series elastic rows and the motor costs give theirs
+    # exactly (jets through the Fourier motion), checked against central differences of the
+    # exact gradient to rounding (their forward differences were ~1e-4 off here); a wrong
+    # linearity declaration or jet rule is O(1) off
+    motor_terms = [c for c in [*p.constraints, *p.costs] if "[leg]" in c.name]
+    assert motor_terms and all(c.hessian is not None for c in motor_terms)
+    assert check.hessian_error <= 1e-8, check
     with pytest.raises(InvalidInput, match="kind"):
         opt.terms.motor_cost(t, "leg", "heat", motor)
     with pytest.raises(InvalidInput, match="motor model"):
@@ -107,33 +110,6 @@ def test_motor_limit_derivatives_match_finite_differences(rng):
     assert check.jacobian_error <= 1e-6 * max(1.0, check.scale), check
     assert check.hessian_error <= 1e-6, check  # exact, not differences (those: ~1e-4)
     assert all(c.hessian is not None for c in p.constraints if "motor_limits" in c.name)
-
-
-def test_the_motor_terms_second_derivatives_are_exact(rng):
-    """The series elastic rows, the three motor costs (the transmission free in c_loss) and
-    the motor limits give their Hessians exactly (jets through the Fourier motion): against
-    central differences of the exact gradients to rounding, where IPOPT's forward
-    differences of the same gradients are off by ~1e-7 relative."""
-    motor = MotorScaling().normalized(5.0, 0.4, 0.6).motor(1.0, 2.0)
-    _, t = hop("hermite-simpson", 2)
-    p = t.problem
-    p.costs.clear()
-    vmax = p.variable("leg.max_speed", 1, 0.5, 10.0, 2.0)
-    opt.terms.motor_cost(t, "leg", "loss", motor, max_speed=vmax)
-    opt.terms.motor_cost(t, "leg", "mech", motor)
-    opt.terms.motor_cost(t, "leg", "el", motor, weight=0.5)
-    rho = p.variable("leg.rho", 1, 1e-3, 10.0, 1.0)
-    opt.terms.motor_limits(t, "leg", MotorScaling().normalized(5.0, 0.4, 0.6), rho, vmax)
-    p.set_guess("leg.fourier", rng.normal(size=(3, 2)) * 0.1)
-    x = p.guess + 0.01 * rng.normal(size=p.n)
-    motor_terms = [c for c in [*p.constraints, *p.costs] if "[leg]" in c.name]
-    assert motor_terms and all(c.hessian is not None for c in motor_terms)
-    exact = opt.check_derivatives(p, x, hessian=True).hessian_error
-    p.constraints[:] = [dataclasses.replace(c, hessian=None) for c in p.constraints]
-    p.costs[:] = [dataclasses.replace(c, hessian=None) for c in p.costs]
-    p.hessian_structure()
-    differences = opt.check_derivatives(p, x, hessian=True).hessian_error
-    assert exact <= 1e-8 < differences, (exact, differences)
 
 
 def test_a_guess_from_the_springs_satisfies_their_rows(rng):
