@@ -136,21 +136,6 @@ def within(value: float, target: float, rel: float) -> bool:
     return math.isfinite(value) and abs(value - target) <= rel * abs(target)
 
 
-def share_verdict(share: float, agree: float = 0.9, partly: float = 0.5) -> str:
-    """A claim about every case, by the share of cases where it holds."""
-    return "agree" if share >= agree else "partly" if share >= partly else "disagree"
-
-
-def spread_verdict(spread: float, agree: float = 0.05, partly: float = 0.15) -> str:
-    """'Largely independent': the relative spread within ``agree`` (or ``partly``)."""
-    return "agree" if spread <= agree else "partly" if spread <= partly else "disagree"
-
-
-def count_verdict(holds: list[bool]) -> str:
-    """A claim made of several parts (or cases): all hold, some (partly) or none."""
-    return "agree" if all(holds) else "partly" if any(holds) else "disagree"
-
-
 def to_markdown(rows: list[Finding]) -> str:
     """The table as GitHub-flavoured Markdown."""
 
