@@ -309,6 +309,38 @@ def _setup():
     return pinned, floating, relabel, zd
 
 
+def _no_orbit(name: str, alpha, theta_plus, theta_minus, rate: float, step) -> Gait:
+    """A gait whose curves have no orbit (no fixed point, or a rate vanishing in the step).
+
+    Its step's map, and NaN for everything the orbit would give.
+    """
+    nan, empty = float("nan"), np.zeros(0)
+    return Gait(
+        name=name,
+        alpha=alpha,
+        theta_plus=theta_plus,
+        theta_minus=theta_minus,
+        rate_minus=rate,
+        eigenvalue=step.eigenvalue,
+        costs=dict.fromkeys(COSTS, nan),
+        step_length=nan,
+        duration=nan,
+        min_normal=nan,
+        max_friction=nan,
+        max_torque=nan,
+        min_height=nan,
+        ahead_height=nan,
+        impulse_normal=nan,
+        trailing_lift=nan,
+        s=step.s,
+        theta=step.theta,
+        theta_dot=empty,
+        q=empty,
+        u=empty,
+        t=empty,
+    )
+
+
 def evaluate(
     zd: ZeroDynamics, name: str, alpha, theta_plus, theta_minus, samples: int = 201
 ) -> Gait:
@@ -322,33 +354,8 @@ def evaluate(
         else step
     )
     zeta = orbit.zeta
-    nan = float("nan")
     if not (zeta_minus > 0 and np.all(zeta > 0)):
-        empty = np.zeros(0)
-        return Gait(
-            name,
-            alpha,
-            theta_plus,
-            theta_minus,
-            rate,
-            step.eigenvalue,
-            dict.fromkeys(COSTS, nan),
-            nan,
-            nan,
-            nan,
-            nan,
-            nan,
-            nan,
-            nan,
-            nan,
-            nan,
-            step.s,
-            step.theta,
-            empty,
-            empty,
-            empty,
-            empty,
-        )
+        return _no_orbit(name, alpha, theta_plus, theta_minus, rate, step)
     rates = -np.sqrt(2 * zeta)
     model = zd.pinned.model
     data = model.createData()
@@ -386,28 +393,28 @@ def evaluate(
         val = float(np.trapezoid(norm**spec.power, t))
         costs[key] = val / length if spec.per_length else val
     return Gait(
-        name,
-        alpha,
-        theta_plus,
-        theta_minus,
-        rate,
-        step.eigenvalue,
-        costs,
-        length,
-        float(t[-1]),
-        float(f[:, 2].min()),
-        float(np.max(np.abs(f[:, 0]) / f[:, 2])),
-        float(np.abs(u).max()),
-        height,
-        ahead_height,
-        impulse_normal,
-        trailing_lift,
-        orbit.s,
-        orbit.theta,
-        rates,
-        q,
-        u,
-        t,
+        name=name,
+        alpha=alpha,
+        theta_plus=theta_plus,
+        theta_minus=theta_minus,
+        rate_minus=rate,
+        eigenvalue=step.eigenvalue,
+        costs=costs,
+        step_length=length,
+        duration=float(t[-1]),
+        min_normal=float(f[:, 2].min()),
+        max_friction=float(np.max(np.abs(f[:, 0]) / f[:, 2])),
+        max_torque=float(np.abs(u).max()),
+        min_height=height,
+        ahead_height=ahead_height,
+        impulse_normal=impulse_normal,
+        trailing_lift=trailing_lift,
+        s=orbit.s,
+        theta=orbit.theta,
+        theta_dot=rates,
+        q=q,
+        u=u,
+        t=t,
     )
 
 
