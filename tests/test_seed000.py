@@ -153,20 +153,23 @@ def test_the_touchdown_peak_row_has_a_part_per_gait_and_cylinder(quick):
 
 
 def test_the_lift_and_linear_rows_follow_their_tolerances(quick):
-    """5 % over the lifts; increasing with R² ≥ 0.95: a single tolerance each, no band."""
+    """The lift row is not judged (it holds by construction: the peaks are in stance);
+    increasing with R² ≥ 0.95: a single tolerance, no band."""
     import dataclasses
 
-    assert _verdict(quick, "independent of the swing height") == "agree"
+    row = next(f for f in quick.findings if "independent of the swing height" in f.claim)
+    assert row.verdict == "n/a" and row.why.startswith("Not judged")
+    assert "by construction" in row.why and "lands at rest" in row.why
+    # its numbers come from the results: a lateral cyl8 peak 10 % higher at one lift
     p = quick.peaks_lateral.copy()
-    p[:, 0, 2] *= 1.04  # 4 %: still largely independent
-    assert _verdict(dataclasses.replace(quick, peaks_lateral=p), "swing height") == "agree"
-    p[:, 0, 2] *= 1.1 / 1.04  # 10 %: lateral cyl8 depends on the lift
-    assert _verdict(dataclasses.replace(quick, peaks_lateral=p), "swing height") == "partly"
-    q = quick.peaks_straight.copy()
-    q[:, 0, :] *= 1.1
-    p[:, 0, :] *= 1.1
-    both = dataclasses.replace(quick, peaks_lateral=p, peaks_straight=q)
-    assert _verdict(both, "swing height") == "disagree"
+    p[:, 0, 2] *= 1.1
+    moved = next(
+        f
+        for f in seed000.findings(dataclasses.replace(quick, peaks_lateral=p))
+        if "swing height" in f.claim
+    )
+    assert moved.verdict == "n/a" and moved.measured != row.measured
+    assert "lateral cyl8 9.1 %" in moved.measured
 
     key = "τ8 increases about linearly"
     assert _verdict(quick, key) == "agree"
@@ -177,7 +180,7 @@ def test_the_lift_and_linear_rows_follow_their_tolerances(quick):
     r2 = seed000._r2(steps, p[:, k, 2])
     assert r2 < seed000.LINEAR_R2
     assert _verdict(dataclasses.replace(quick, peaks_lateral=p), key) == "disagree"
-    p[:, k, 2] = 1e3 * (steps / steps[-1]) ** 2  # convex but close to a line
+    p[:, k, 2] = 1e3 * (steps / steps[-1]) ** 1.5  # convex but close to a line
     assert seed000._r2(steps, p[:, k, 2]) >= seed000.LINEAR_R2
     assert _verdict(dataclasses.replace(quick, peaks_lateral=p), key) == "agree"
     p[:, k, 2] = p[::-1, k, 2]  # a line, falling
@@ -189,7 +192,8 @@ def test_the_optimum_rows_judge_existence_and_leave_the_location(quick):
     not, but the row states it against 'around 100' (50-150 mm)."""
     import dataclasses
 
-    steps = tuple(np.round(np.linspace(0.025, 0.25, 10), 4))  # the full settings' grid
+    steps = seed000.Settings().lateral_steps  # the full settings' grid, from 5 mm
+    assert steps[0] <= 0.005
     s = dataclasses.replace(quick.settings, lateral_steps=steps)
     x = np.array(steps)
 
@@ -282,11 +286,16 @@ def test_the_lagrangian_row_is_the_energy_route(quick):
     m = quick.model
     key = "Lagrangian dynamics in foot coordinates"
     assert m.energy_poses == 2 * seed000.ENERGY_POSES
-    terms = ("energy_m", "energy_cv", "energy_gravity", "energy_tau", "energy_tau_cycle")
+    terms = ("energy_m", "energy_cv", "energy_gravity", "energy_tau_cycle")
     assert all(getattr(m, t) <= 1e-7 for t in terms)
     assert m.energy_m <= 1e-12 and m.energy_gravity <= 1e-12
     assert _verdict(quick, key) == "agree"
     assert "tests/test_energy_method.py" in _row_why(quick, key)
+    # one τ part, judged against the cycle's forces (no duplicate from the same terms)
+    row = next(f for f in quick.findings if key in f.claim)
+    assert [c.part for c in row.checks] == ["M", "C v", "G", "τ"]
+    assert "cycle's forces" in row.checks[-1].text
+    assert "independent of pinleg's dynamics solver" in row.why
     for t in terms:
         bad = dataclasses.replace(quick, model=dataclasses.replace(m, **{t: 1e-4}))
         assert _verdict(bad, key) == "partly"
@@ -336,6 +345,9 @@ def test_the_touchdown_rows_follow_the_buffer_curve(quick):
     assert lateral.stiffness.tolist() == list(quick.settings.buffer_stiffness)
     row = next(f for f in quick.findings if "foot impact" in f.claim)
     assert f"{abs(lateral.impulse[0]):.3g} N·s" in row.measured
+    # the seed's wording as the claim; the scenario said to be pinleg's
+    assert "decelerate the leg's mass" in row.claim
+    assert "pinleg's landing model (a variant" in row.measured
     assert sorted({c.part for c in row.checks}) == PARTS
     # judged at the nonzero speeds only: speed 0 is the nominal touchdown, not an impact
     assert _verdict(quick, "foot impact") == "agree"

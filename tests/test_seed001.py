@@ -79,13 +79,16 @@ def test_findings_cover_the_papers_numbers(quick):
 def test_the_weight_the_kinematics_and_theta2_rows_can_fail(quick):
     import dataclasses
 
-    # judged on the paper's own data: Table 3's 0.743 kg against its 0.75 kg (±0.005 kg)
-    assert row(quick, "Weight").verdict == "disagree"
+    # one-sided (Table 3 lacks m_L): its parts and pinleg's cables, 0.747 kg, at most
+    # the paper's 0.75 kg + 0.005 kg
+    assert row(quick, "Weight").verdict == "agree"
     assert "0.747 kg" in row(quick, "Weight").measured
-    assert "the sum of Table 3's parts 0.743 kg" in row(quick, "Weight").why
+    assert "a lower bound: no m_L" in row(quick, "Weight").why
     p = dict(parameters(seed001.ROBOT))
-    p["dml_mH"] += 0.007  # Table 3 summing to 0.75 kg agrees
+    p["dml_mH"] += 0.007  # 0.754 kg: still at most 0.755 kg
     assert seed001._weight_row(p).verdict == "agree"
+    p["dml_mH"] += 0.002  # 0.756 kg: more than Table 1's total
+    assert seed001._weight_row(p).verdict == "disagree"
     assert row(quick, "Eq. 2-3").verdict == "agree"
     assert row(dataclasses.replace(quick, eq23_error=1e-6), "Eq. 2-3").verdict == "disagree"
     assert row(quick, "θ2 = 0").verdict == "agree"
@@ -102,16 +105,17 @@ def test_the_value_rows_follow_the_printed_precision(quick):
     for scale, verdict in ((0.611 / 0.6 * 1.02, "agree"), (0.611 / 0.6 * 1.05, "disagree")):
         kv = quick.knee_v * np.array([scale, 1.0, 1.0])
         assert row(dataclasses.replace(quick, knee_v=kv), "V_KX").verdict == verdict
-    # the reactions (one part per joint) are judged on their range over the cable tensions,
-    # not on the minimum-norm split alone: scaling that split decides nothing
-    assert row(quick, "reactions").verdict == "agree"
+    # the reactions (one part per joint) are judged on the split with the cables taut at
+    # their least tension (hips A and B off by more than 0.5 N, the knee within): the
+    # minimum-norm split is reported, so scaling it decides nothing
+    assert row(quick, "reactions").verdict == "partly"
 
     def reactions(peak):  # each joint's minimum-norm reaction scaled to peak at ``peak`` N
         return {k: peak * v / np.linalg.norm(v, axis=1).max() for k, v in quick.reactions.items()}
 
-    for peak in (5.4, 6.6):
+    for peak in (5.4, 6.0, 6.6):
         got = row(dataclasses.replace(quick, reactions=reactions(peak)), "reactions").verdict
-        assert got == "agree", peak
+        assert got == "partly", peak
     assert row(quick, "Δθ1").verdict == "disagree"  # 45.6° against 42°
 
 
@@ -199,26 +203,34 @@ def test_the_reaction_extremes_on_a_known_polytope():
     assert least == pytest.approx(1.0, abs=1e-6) and alpha[0] == pytest.approx(1.0, abs=1e-6)
 
 
-def test_the_reaction_row_moves_with_the_paper_value(quick, monkeypatch):
-    """Each joint agrees while the paper's value is within its range (widened by the
-    tolerance), disagrees past its low end; a bounded range fails above its top too."""
+def test_the_reaction_row_moves_with_the_taut_split(quick, monkeypatch):
+    """Each joint agrees while its peak with the cables taut at their least tension is
+    within 0.5 N of the paper's 6 N, disagrees past it; the admissible range (no upper end)
+    is context: a paper value far above every taut peak disagrees though it is in it."""
     rr = quick.reaction_ranges
-    lows = sorted(rr.peak_range(name)[0] for name in seed001.JOINTS)
-    tol = 0.5  # half the printed digit (above ACCEL_REL of these values)
-    for paper, verdict in (
-        (lows[0] - tol - 0.05, "disagree"),  # below every range
-        (lows[0] - tol + 0.05, "partly"),  # in the knee's range only
-        (lows[-1] - tol + 0.05, "agree"),
-        (50.0, "agree"),  # unbounded above
-    ):
-        monkeypatch.setitem(seed001.PAPER, "reaction_N", paper)
-        assert row(quick, "reactions").verdict == verdict, paper
+    slack = {name: float(rr.at_least_tension[name].max()) for name in seed001.JOINTS}
+    assert slack["hip A"] - 6.0 > 0.5 and slack["hip B"] - 6.0 > 0.5
+    assert abs(slack["knee U1"] - 6.0) <= 0.5
+    r = row(quick, "reactions")
+    assert {c.part: c.holds for c in r.checks} == {"hip A": False, "hip B": False, "knee U1": True}
+    assert "Context, not the criterion" in r.measured and "to unbounded" in r.measured
+
+    def scaled(peaks):  # each joint's taut-split reaction scaled to peak at peaks[joint] N
+        at = {k: peaks[k] * v / v.max() for k, v in rr.at_least_tension.items()}
+        return dataclasses.replace(
+            quick, reaction_ranges=dataclasses.replace(rr, at_least_tension=at)
+        )
+
+    every = dict.fromkeys(seed001.JOINTS, 6.0)
+    assert row(scaled(every), "reactions").verdict == "agree"
+    assert row(scaled({**every, "hip A": 6.45}), "reactions").verdict == "agree"
+    assert row(scaled({**every, "hip A": 6.55}), "reactions").verdict == "partly"
+    assert row(scaled(dict.fromkeys(seed001.JOINTS, 7.0)), "reactions").verdict == "disagree"
+    nan = {**every, "knee U1": float("nan")}  # no taut split: that part fails
+    assert row(scaled(nan), "reactions").verdict == "partly"
+    monkeypatch.setitem(seed001.PAPER, "reaction_N", 50.0)  # in every range, far off
+    assert row(quick, "reactions").verdict == "disagree"
     monkeypatch.setitem(seed001.PAPER, "reaction_N", 6.0)
-    assert seed001._range_check("x", 5.0, 7.0).holds
-    assert not seed001._range_check("x", 4.0, 5.4).holds  # the top below 6 - 0.5 N
-    assert seed001._range_check("x", 4.0, 5.6).holds
-    assert not seed001._range_check("x", 6.6, np.inf).holds
-    assert not seed001._range_check("x", float("nan"), np.inf).holds  # no taut split
     none = dataclasses.replace(quick, reaction_ranges=None)
     assert row(none, "reactions").verdict == "n/a"
 
@@ -319,10 +331,9 @@ def test_the_phase_change_row_is_judged_on_every_swept_blend(quick):
     assert row(dataclasses.replace(quick, F_L=0 * quick.F_L + 1.0), key).verdict == "agree"
 
 
-def test_one_blend_fitted_to_a_kx_predicts_the_rest(quick):
-    """The blend fitted to the printed a_KX (2 Δv / b) predicts τ1 and F_L within their
-    tolerances, the x-speeds too; the vertical values fail: partly. Moving a prediction
-    across its tolerance moves its part."""
+def test_the_blend_fitted_to_a_kx_is_a_variant_not_judged(quick):
+    """The blend fitted to the printed a_KX (2 Δv / b) is pinleg's construct, and it
+    shrinks the cycle: not judged, its numbers in the measured text, from the results."""
     import dataclasses
 
     fit = quick.fitted
@@ -330,17 +341,13 @@ def test_one_blend_fitted_to_a_kx_predicts_the_rest(quick):
     assert fit["blend"] == pytest.approx(0.27, abs=0.005)
     key = "One rounded cycle fitted"
     r = row(quick, key)
-    assert r.verdict == "partly"
-    parts = {c.part: c.holds for c in r.checks}
-    assert parts["τ1,max"] and parts["F_L,max"] and parts["V_KX"] and not parts["V_KZ"]
-    assert "step shrinks to 167 mm" in r.measured
-    # τ1 predicted 10 % high fails its part; every prediction at the paper's value agrees
+    assert r.verdict == "n/a" and r.why.startswith("Not judged") and not r.checks
+    assert "pinleg's variant" in r.claim and "pinleg's variant" in r.measured
+    assert "step shrinks to 167 mm" in r.measured and "167 × 45 mm" in r.why
+    assert "τ1,max 0.2" in r.measured
     high = dataclasses.replace(quick, fitted={**fit, "tau1": 1.1 * 0.271})
-    assert not {c.part: c.holds for c in row(high, key).checks}["τ1,max"]
-    exact = dict(fit)
-    for paper_key, peak, _, scale, *_ in seed001.PREDICTED:
-        exact[peak] = seed001.PAPER[paper_key] / scale
-    assert row(dataclasses.replace(quick, fitted=exact), key).verdict == "agree"
+    moved = row(high, key)
+    assert moved.verdict == "n/a" and f"τ1,max {1.1 * 0.271:.4g} N·m" in moved.measured
     assert row(dataclasses.replace(quick, fitted={}), key).verdict == "n/a"
 
 

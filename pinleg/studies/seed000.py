@@ -66,7 +66,9 @@ class Settings:
         lateral_step: Lateral step length of the single-cycle plots [m].
         lift: Swing height of the single-cycle plots [m].
         steps: Straight step lengths of the sweep [m].
-        lateral_steps: Lateral step lengths of the sweep [m].
+        lateral_steps: Lateral step lengths of the sweep [m] (down to 5 mm, so that
+            whether lateral η has an interior optimum is judged on a grid that reaches
+            small steps).
         lifts: Lift heights of the sweep [m].
         mixed: Steps ``(dx, dy)`` of the mixed (diagonal) gaits the dominance claim covers
             ("all hybrid motions involving lateral stepping") [m], at the lift ``lift``.
@@ -87,7 +89,9 @@ class Settings:
     lateral_step: float = 0.10
     lift: float = 0.06
     steps: tuple[float, ...] = tuple(np.round(np.linspace(0.05, 0.30, 10), 4))
-    lateral_steps: tuple[float, ...] = tuple(np.round(np.linspace(0.025, 0.25, 10), 4))
+    lateral_steps: tuple[float, ...] = (0.005, 0.01, 0.015, 0.02) + tuple(
+        np.round(np.linspace(0.025, 0.25, 10), 4)
+    )
     lifts: tuple[float, ...] = (0.02, 0.04, 0.06, 0.08, 0.10)
     mixed: tuple[tuple[float, float], ...] = (
         (0.1, 0.05),
@@ -104,10 +108,10 @@ class Settings:
 
     @classmethod
     def quick(cls) -> Settings:
-        """A coarse version for tests (4 × 3 grids, 60 samples)."""
+        """A coarse version for tests (4 or 5 × 3 grids, 60 samples)."""
         return cls(
             steps=(0.05, 0.13, 0.21, 0.29),
-            lateral_steps=(0.04, 0.1, 0.16, 0.22),
+            lateral_steps=(0.01, 0.04, 0.1, 0.16, 0.22),
             lifts=(0.03, 0.06, 0.09),
             mixed=((0.1, 0.05), (0.05, 0.15)),
             samples=60,
@@ -157,11 +161,9 @@ class ModelChecks:
             ``foot_space_dynamics``' over those poses, relative to its largest entry [1].
         energy_cv: The same for ``C(p, ṗ) ṗ`` at the cycle's ``ṗ`` [1].
         energy_gravity: The same for ``G(p)`` [1].
-        energy_tau: The largest difference of ``τ = J_v⁻ᵀ (M p̈ + C ṗ + G − Q)`` by the energy
-            route from the same formula with ``foot_space_dynamics``' terms, relative to the
-            largest ``|τ|`` [1].
-        energy_tau_cycle: The same against the cycle's forces (pinleg's closed-chain inverse
-            dynamics) [1].
+        energy_tau_cycle: The largest difference of ``τ = J_v⁻ᵀ (M p̈ + C ṗ + G − Q)`` by the
+            energy route from the cycle's forces (pinleg's closed-chain inverse dynamics),
+            relative to the largest ``|τ|`` [1].
     """
 
     poses: int
@@ -174,7 +176,6 @@ class ModelChecks:
     energy_m: float
     energy_cv: float
     energy_gravity: float
-    energy_tau: float
     energy_tau_cycle: float
 
 
@@ -387,7 +388,7 @@ def _energy_route(leg: Mechanism, cycles: tuple[analysis.GaitResult, ...]) -> di
     largest magnitude of the compared quantity over those poses.
     """
     coords = energy.foot_coordinates(leg)
-    diff = {k: 0.0 for k in ("m", "cv", "gravity", "tau", "tau_cycle")}
+    diff = {k: 0.0 for k in ("m", "cv", "gravity", "tau_cycle")}
     scale = dict.fromkeys(diff, 0.0)
     poses = 0
     for c in cycles:
@@ -399,12 +400,10 @@ def _energy_route(leg: Mechanism, cycles: tuple[analysis.GaitResult, ...]) -> di
             ref = energy.energy_dynamics(leg.model, coords, c.q[i], pd)
             fs = dyn.foot_space_dynamics(leg, c.q[i], pd)
             tau_ref = energy.actuator_forces(ref, leg.actuated_v, pdd, c.foot_force[i])
-            tau_fs = np.linalg.solve(fs.J_v.T, fs.M @ pdd + fs.Cv + fs.gravity - c.foot_force[i])
             for key, mine, theirs in (
                 ("m", ref.M, fs.M),
                 ("cv", ref.Cv, fs.Cv),
                 ("gravity", ref.gravity, fs.gravity),
-                ("tau", tau_ref, tau_fs),
                 ("tau_cycle", tau_ref, c.tau_act[i]),
             ):
                 diff[key] = max(diff[key], float(np.abs(mine - theirs).max()))
@@ -433,9 +432,6 @@ def _r2(x: np.ndarray, y: np.ndarray) -> float:
 OPTIMUM_STEP = 0.1
 #: ... printed to one significant figure ("around 100"): half a unit of its leading digit.
 ABOUT = 0.5
-#: "Largely independent of the swing height": a peak that changes by at most this fraction
-#: over the swept lifts.
-LARGELY = 0.05
 #: "Increases about linearly": a straight line explains at least this share of the variance.
 LINEAR_R2 = 0.95
 #: "Zero": at most the seed's own force precision, its ADAMS agreement of about ±2 N [N].
@@ -584,8 +580,10 @@ def _virtual_work_row(r: Seed000Results) -> Finding:
         ],
         note="The loads reach the cylinders through the loop-closure forces, J_v through the "
         "kinematics: the two routes agree. This row checks the ground force's share; the "
-        "leg's own share, M v̇ + C v + G, is held against the seed's energy route, "
-        "independent of pinleg's dynamics, in the Lagrangian row. "
+        "leg's own share, M v̇ + C v + G, is held against the seed's energy route in the "
+        "Lagrangian row: independent of pinleg's dynamics solver, it shares pinleg's "
+        "kinematics (loop Jacobians, assembly) and the model's masses and inertias, which "
+        "the foot-point and J_v rows check. "
         "tests/test_dynamics.py::test_statics_is_virtual_work (τ = −J_pᵀ F) checks the "
         "relation on random postures.",
     )
@@ -620,18 +618,18 @@ def _lagrangian_row(r: Seed000Results) -> Finding:
             Check(f"within {tol}: {m.energy_cv:.0e}", ok(m.energy_cv), "C v"),
             Check(f"within {tol}: {m.energy_gravity:.0e}", ok(m.energy_gravity), "G"),
             Check(
-                f"within {tol} of τ from foot_space_dynamics' terms: {m.energy_tau:.0e}",
-                ok(m.energy_tau),
-                "τ",
-            ),
-            Check(
                 f"within {tol} of the cycle's forces: {m.energy_tau_cycle:.0e}",
                 ok(m.energy_tau_cycle),
                 "τ",
             ),
         ],
-        note="The energy route (pinleg/references/energy.py) shares with pinleg's dynamics "
-        "only the kinematics and the URDF's inertias; its one approximation is ∂M/∂p by "
+        note="The energy route (pinleg/references/energy.py) is independent of pinleg's "
+        "dynamics solver but shares its kinematics (the loop Jacobians, the assembly) and "
+        "the model's masses and inertias, which the foot-point and J_v rows check (the "
+        "masses are pinleg's own, not the seed's). τ is checked once, against the cycle's "
+        "forces: τ follows from M, C v, G and J_v, and foot_space_dynamics is an exact "
+        "decomposition of inverse_dynamics, so a τ from its terms would be no second test. "
+        "Its one approximation is ∂M/∂p by "
         f"central differences of {1e6 * energy.STEP:.0f} µm, good to about 1e-8, hence the "
         f"tolerance {tol}. tests/test_energy_method.py checks it on random postures and "
         "velocities of this leg and of the ostrich leg's closed chain, and that a heavier "
@@ -714,33 +712,28 @@ def _peak_at_touchdown_row(r: Seed000Results) -> Finding:
 
 
 def _lift_independence_row(r: Seed000Results) -> Finding:
-    """Whether every cylinder's peak is independent of the swing height, in both gaits."""
+    """The peak against the swing height: not judged (it holds by construction here)."""
     s = r.settings
     names = r.straight.actuators
     peaks = {"straight": r.peaks_straight, "lateral": r.peaks_lateral}
-    checks = []
+    parts = []
     for g, cols in GAIT_CYLINDERS.items():
         for k in cols:
             p = np.abs(peaks[g][:, :, k])
             change = float((np.ptp(p, axis=1) / p.max(axis=1)).max())
-            checks.append(
-                Check(
-                    f"the peak changes by at most {100 * LARGELY:.0f} % over the lifts at "
-                    f"every step: {100 * change:.2g} %",
-                    change <= LARGELY,
-                    part=f"{g} {names[k]}",
-                )
-            )
-    return Finding.judge(
+            parts.append(f"{g} {names[k]} {100 * change:.2g} %")
+    return Finding.not_judged(
         "The maximum force is largely independent of the swing height",
-        f"over lift heights {1e3 * s.lifts[0]:.0f}-{1e3 * s.lifts[-1]:.0f} mm, at each of "
-        "the sweep's steps, straight and lateral walking",
-        checks,
-        note=f"'Largely' read as within {100 * LARGELY:.0f} %. This holds by construction of "
-        "pinleg's gait: the peaks are in stance, whose foot path and 1200 N load do not depend "
-        "on the lift, and the swing's inertial forces stay below them; the row still states "
-        "what the seed claims, but it tests only that no swing force overtakes the stance "
-        "peak. Straight walking's cyl8 is left out (its force is zero in the seed).",
+        f"the largest change of each cylinder's cycle peak over lift heights "
+        f"{1e3 * s.lifts[0]:.0f}-{1e3 * s.lifts[-1]:.0f} mm, at any of the sweep's steps: "
+        + ", ".join(parts),
+        "Not judged: in pinleg's gait it holds by construction. The peaks fall in stance, "
+        "whose foot path and 1200 N load do not depend on the lift, so the change above only "
+        "shows that no swing force overtakes the stance peak. The seed's peak is the impact "
+        "at touchdown; what would test the claim is that impact peak with the touchdown "
+        "speed each lift gives, and pinleg's gait, like the seed's cycloid, lands at rest "
+        "at every lift (no touchdown speed to tie to the lift). Straight walking's cyl8 is "
+        "left out (its force is zero in the seed).",
     )
 
 
@@ -954,7 +947,11 @@ def _lateral_optimum_row(r: Seed000Results) -> Finding:
         ],
         note="η divides the cycle's work by the distance travelled: an optimum exists iff "
         "the work per cycle grows slower than the stride at short steps and faster at long "
-        "ones. Its location is the next row.",
+        "ones. At short steps the swing's lift work stays while the distance shrinks, so η "
+        "rises towards the smallest step; the grid reaches "
+        f"{1e3 * r.settings.lateral_steps[0]:.0f} mm so that a minimum at its short end "
+        "would be an edge, not an optimum missed below the grid. Its location is the next "
+        "row.",
     )
 
 
@@ -1043,8 +1040,8 @@ def _impact_row(r: Seed000Results) -> Finding:
     s = r.settings
     names = r.straight.actuators
     claim = (
-        "Each actuator's maximum force comes at foot impact, governed by decelerating "
-        "the leg and the mass it carries and by the impact impulse"
+        "Each actuator's maximum force comes at foot impact at the beginning of stance, "
+        "governed by the need to decelerate the leg's mass and manage the impact impulse"
     )
     cycles, gait_peak = _touchdown_gait_peaks(r)
     curve = r.touchdown[1]  # the seed's validation gait
@@ -1091,8 +1088,9 @@ def _impact_row(r: Seed000Results) -> Finding:
     gain = float(np.abs(r.landing_peaks[1, -1, -1, 0])) / base if base > 0 else float("inf")
     return Finding.judge(
         claim,
-        f"a held leg landing on a stiff foot ({stiff:.0e} N/m, damping ratio "
-        f"{s.buffer_damping:g}: no buffer) at its touchdown postures, carrying the "
+        "pinleg's landing model (a variant: every input of the scenario is pinleg's, "
+        "none is the seed's): a held leg landing at its touchdown postures on a stiff foot "
+        f"({stiff:.0e} N/m, damping ratio {s.buffer_damping:g}: no buffer), carrying the "
         f"{curve.carried_mass:.0f} kg whose weight is the stance load, at speeds from 0 (the "
         "cycloidal swing's nominal touchdown) to the swing's fastest descent (a touchdown "
         "early in it); each cylinder's landing peak: "
@@ -1107,11 +1105,14 @@ def _impact_row(r: Seed000Results) -> Finding:
         "peak iff that overshoot exceeds the cycle peak over the standing load at the "
         "touchdown posture (" + ", ".join(ratios) + "), so the slow end depends on ζ. "
         "The speed (the impulse) raises the peaks, on the stiff foot "
-        f"{gain:.3g} times at the fastest descent. The mass read: the seed says 'the leg's "
-        "mass'; pinleg lands the leg carrying the mass whose weight is the seed's 1200 N "
-        "stance load (the leg's own included), because in the seed's validation that load "
-        "arrives at touchdown; the literal reading, the leg's own mass alone landing, is "
-        "not swept (a mass several times smaller, with smaller impulses). "
+        f"{gain:.3g} times at the fastest descent. The seed gives no landing: its cycloid "
+        "touches down at rest, and it states no speed, foot stiffness, damping or mass, so "
+        "the landing speeds, the foot's stiffness and damping ratio and the carried mass "
+        "are pinleg's choices and the verdict is on this variant. The mass read: the seed "
+        "says 'the leg's mass'; pinleg lands the leg carrying the mass whose weight is the "
+        "seed's 1200 N stance load (the leg's own included), because in the seed's "
+        "validation that load arrives at touchdown; the literal reading, the leg's own mass "
+        "alone landing, is not swept (a mass several times smaller, with smaller impulses). "
         "A buffer lowers the peaks (next row). pinleg's gait "
         "itself has no impact (its swing meets the ground at rest); straight walking's cyl8 "
         "is left out (its force is zero in the seed).",

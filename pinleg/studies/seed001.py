@@ -18,10 +18,12 @@ Reproduces the paper's simulation on ``demirel_leg`` (Table 2 dimensions, Table 
    cycle's velocity jumps are impulses; the blend time is a free parameter the paper does
    not give, and the blend shortens the step and the lift;
 5. one more blended cycle, its blend time fitted to the paper's a_KX (which the blend alone
-   sets), at which the other printed values are predicted: a test without tuning;
+   sets), at which the other printed values are reported: pinleg's variant, not judged
+   (the blend shrinks the cycle, and the paper makes no such claim);
 6. a findings table against the numbers the paper prints: the value rows judged on the sharp
-   cycle (the swept blends reported beside, deciding none of them), the cross-prediction
-   row on the fitted blend, the phase-change row on every swept blend.
+   cycle (the swept blends reported beside, deciding none of them), the reactions on the
+   split with the cables taut at their least tension, the weight one-sided (Table 3 lacks
+   the linear actuator's mass), the phase-change row on every swept blend.
 """
 
 from __future__ import annotations
@@ -698,23 +700,51 @@ def velocity_jumps(r: Seed001Results, v: np.ndarray) -> np.ndarray:
 
 
 def _weight_row(p: dict) -> Finding:
-    """The leg's mass (Table 1) against pinleg's model of Table 3's parts."""
+    """The leg's mass (Table 1) against Table 3's parts: a one-sided check.
+
+    Table 3 gives no mass for the linear actuator (m_L, named in the text), so its sum is a
+    lower bound of the leg's mass: it may not exceed Table 1's 0.75 kg (beyond half the
+    printed digit); what is left is what m_L would weigh.
+    """
     model = load(ROBOT).model
-    total = float(sum(inertia.mass for inertia in model.inertias))  # the fixed hip included
-    table3 = (
-        p["dml_mH"] + p["dml_mK"] + p["dml_mF"] + 2 * p["dml_mU"] + p["dml_mL1"] + 2 * p["dml_mA"]
-    )
+    whole = float(sum(inertia.mass for inertia in model.inertias))  # the fixed hip included
+
+    def parts(q: dict) -> float:
+        return float(
+            q["dml_mH"]
+            + q["dml_mK"]
+            + q["dml_mF"]
+            + 2 * q["dml_mU"]
+            + q["dml_mL1"]
+            + 2 * q["dml_mA"]
+        )
+
+    table3 = parts(p)
+    cables = whole - parts(parameters(ROBOT))  # the model's mass beyond Table 3's: cables
+    total = table3 + cables
+    paper = PAPER["weight_kg"]
+    tol = 0.5 * DIGIT["weight_kg"]
+    left = paper - total
     return Finding.judge(
         "Weight 0.75 kg (Table 1; 'about 7.5 N' in Section 3)",
         f"pinleg's leg weighs {total:.4g} kg ({9.81 * total:.3g} N): {table3:.4g} kg of "
         f"Table 3's parts (m_H + m_K + m_F + 2 m_U + m_L1 + 2 m_A: two U-joints on the "
-        f"thigh, rotary actuators A and B) and {total - table3:.2g} kg of cables (pinleg's)",
-        [_value_check("the sum of Table 3's parts", table3, "weight_kg", "kg")],
-        note="Judged on the paper's own data (Table 3 against its Table 1), not on pinleg's "
-        f"model: pinleg's {total:.4g} kg comes within the tolerance only through the "
-        f"{total - table3:.2g} kg of cables pinleg adds. Table 3 gives no mass for the linear "
-        "actuator (m_L, named in the text), which could close the gap; the paper's 7.5 N is "
-        "0.75 kg at g ≈ 10 m/s² (7.36 N at 9.81 m/s²).",
+        f"thigh, rotary actuators A and B) and {cables:.2g} kg of cables (pinleg's); Table "
+        f"3 has no m_L, which the paper's {paper:g} kg leaves {1e3 * left:.2g} g for",
+        [
+            Check(
+                f"Table 3's parts and pinleg's cables, {total:.4g} kg (a lower bound: no m_L), "
+                f"at most the paper's {paper:g} kg + {tol:g} kg (half its last printed digit)",
+                bool(total <= paper + tol),
+            )
+        ],
+        note="One-sided, as the paper's data allow: the text lists the linear actuator's "
+        "mass m_L among the parts but Table 3 gives none, so Table 3's sum can only bound "
+        "the leg's mass from below; a sum above 0.75 kg would contradict Table 1, one below "
+        "it does not (m_L makes up the rest). The paper calls the cables' mass almost "
+        "negligible; pinleg's are counted. The check cannot confirm the total itself, only "
+        f"that the parts leave a non-negative {1e3 * left:.2g} g for m_L; the paper's 7.5 N "
+        "is 0.75 kg at g ≈ 10 m/s² (7.36 N at 9.81 m/s²).",
     )
 
 
@@ -845,8 +875,10 @@ def _force_row(r: Seed001Results, p: dict) -> Finding:
     )
 
 
-def _range_check(name: str, lo: float, hi: float) -> Check:
-    """Whether the paper's reaction is within ``[lo, hi]`` [N], widened by its tolerance.
+def _taut_check(name: str, peak: float) -> Check:
+    """Whether ``name``'s taut-split peak ``|reaction|`` ``peak`` [N] is the paper's.
+
+    The peak is with the cables taut at their least tension; one part per joint.
 
     The tolerance of the value rows: half the last printed digit or :data:`ACCEL_REL` of it
     (what the printed timing leaves the inertial loads uncertain by), the larger.
@@ -859,20 +891,20 @@ def _range_check(name: str, lo: float, hi: float) -> Check:
         if ACCEL_REL * paper > digit
         else "half the paper's last printed digit"
     )
-    top = "unbounded" if np.isinf(hi) else f"{hi:.3g} N"
     return Check(
-        f"the paper's {paper:g} N within {tol:.3g} N ({basis}) of the range of {name}'s "
-        f"achievable peak |reaction|, {lo:.3g} N to {top}",
-        bool(np.isfinite(lo) and lo - tol <= paper <= hi + tol),
+        f"{name}'s peak |reaction| with the cables taut at their least tension {peak:.3g} N "
+        f"within {tol:.3g} N ({basis}) of the paper's {paper:g} N",
+        bool(np.isfinite(peak) and abs(peak - paper) <= tol),
         part=name,
     )
 
 
 def _reaction_row(r: Seed001Results, p: dict) -> Finding:
-    """The joint reactions against the leg's weight, one part per joint.
+    """The joint reactions against the paper's 6 N, one part per joint.
 
-    Judged on the range of peaks over the admissible cable tensions
-    (:func:`reaction_ranges`), with pinleg's minimum-norm split reported beside.
+    Judged on the split with the cables taut at their least total tension
+    (:func:`reaction_ranges`), the physically defined one; the range of peaks over every
+    admissible tension is reported beside, as context.
     """
     claim = "joint reactions about 6 N (hips A, B, knee U1)"
     peaks = {name: float(np.linalg.norm(v, axis=1).max()) for name, v in r.reactions.items()}
@@ -887,64 +919,44 @@ def _reaction_row(r: Seed001Results, p: dict) -> Finding:
         return Finding.not_judged(
             claim,
             f"On {SHARP}, the finite part (the impulses at B and D aside): {split}; {weights}",
-            "Not judged: the reactions over the admissible cable tensions were not computed "
-            "(the minimum-norm split is one of many: the cables are redundant).",
+            "Not judged: the split with the cables taut at their least tension was not "
+            "computed (the minimum-norm split is one of many: the cables are redundant).",
         )
     ranges = {name: rr.peak_range(name) for name in JOINTS}
     slack = {name: float(rr.at_least_tension[name].max()) for name in JOINTS}
+    gap = max(abs(slack[k] - peaks[k]) for k in slack)
     top = {n: "unbounded" if np.isinf(hi) else f"{hi:.3g} N" for n, (_, hi) in ranges.items()}
-    checks = [_range_check(name, lo, hi) for name, (lo, hi) in ranges.items()]
+    checks = [_taut_check(name, v) for name, v in slack.items()]
     return Finding.judge(
         claim,
         f"On {SHARP}, the finite part (the impulses at B and D aside), {len(rr.index)} "
-        "samples: the achievable peak |reaction| over the admissible cable tensions is "
-        + ", ".join(f"{k} {lo:.3g} N to {top[k]}" for k, (lo, _) in ranges.items())
-        + "; with the cables taut at their least total tension (at most "
+        "samples: with the cables taut at their least total tension (at most "
         f"{np.nanmax(rr.least_total_tension):.2g} N, both ends of the four cables, which "
-        f"weigh {4 * 9.81 * p['dml_m_cable']:.2g} N) "
+        f"weigh {4 * 9.81 * p['dml_m_cable']:.2g} N) the peak |reaction| is "
         + ", ".join(f"{k} {v:.3g} N" for k, v in slack.items())
-        + f"; {split} (its least cable tension {rr.split_tension.min():.2g} N); {weights}",
+        + f"; {split} (its least cable tension {rr.split_tension.min():.2g} N), the same to "
+        f"{gap:.1g} N; {weights}. Context, not the criterion: the achievable peak over every "
+        "admissible cable tension is "
+        + ", ".join(f"{k} {lo:.3g} N to {top[k]}" for k, (lo, _) in ranges.items()),
         checks,
         note="The four cables are redundant (the loop Jacobian has "
         f"{rr.modes} self-stress modes): the motion fixes the loop forces only up to a "
         "self-stress, a pre-tension of the cables that the thigh balances in compression, "
         "so the thigh's U-joint reactions (hips A and B, knee U1) are statically "
-        "indeterminate. The range is over every split of the motion's load with each "
-        "cable's tension (its axial force at both ends) at least zero, the cables only "
-        "pulling, chosen anew at each sample and for each joint on its own (rigid cables: "
-        "their compliance and pre-tension, which the paper does not give, would fix one "
-        "split). The least achievable peak is a convex QP per sample (proxsuite). The largest is "
+        "indeterminate. The split judged is the physically defined one: every cable taut "
+        "(its axial force at both ends at least zero) at the least total tension, no "
+        "pre-tension (a linear programme per sample), which is pinleg's minimum-norm split "
+        f"to {gap:.1g} N. The range over every admissible split (each cable only pulling, "
+        "chosen anew at each sample and for each joint; its least peak a convex QP per "
+        "sample, proxsuite) is reported, not judged: "
         + (
-            "unbounded: the reactions grow without limit with the cables' pre-tension, so "
-            "the check can only fail from below"
+            "it has no upper end (the reactions grow without limit with the cables' "
+            "pre-tension, which the paper does not give), so any value above its least "
+            "peak would be in it"
             if all(np.isinf(hi) for _, hi in ranges.values())
-            else "the largest at a vertex of the admissible tensions"
+            else "its largest peaks are at vertices of the admissible tensions"
         )
-        + ". "
-        + _slack_text(slack, peaks, all(c.holds for c in checks))
         + ".",
-    )
-
-
-def _slack_text(slack: dict[str, float], peaks: dict[str, float], within: bool) -> str:
-    """The least-tension split's peaks [N] against the minimum-norm split's and the paper's.
-
-    ``within``: the paper's value is in every joint's range.
-    """
-    paper = PAPER["reaction_N"]
-    tol = max(0.5 * DIGIT["reaction_N"], ACCEL_REL * paper)
-    gap = max(abs(slack[k] - peaks[k]) for k in slack)
-    same = (
-        f"those of pinleg's minimum-norm split to {gap:.1g} N"
-        if gap <= 1e-3
-        else f"up to {gap:.3g} N from pinleg's minimum-norm split's"
-    )
-    off = [f"{k}'s by {abs(v - paper):.3g} N" for k, v in slack.items() if abs(v - paper) > tol]
-    return (
-        "With the cables taut at their least tension (slack-free with no pre-tension, "
-        f"the designer's least loading) the peaks are {same}; against the paper's {paper:g} N "
-        + (("they are off, " + ", ".join(off)) if off else f"each is within {tol:.3g} N")
-        + (", and a pre-tension brings each to it (it is in every range)" if off and within else "")
     )
 
 
@@ -1137,7 +1149,8 @@ def _see_fit(r: Seed001Results) -> str:
     """A pointer to the cross-prediction row."""
     return (
         "The row 'One rounded cycle fitted to the printed a_KX predicts the other printed "
-        "values' tests the printed values together without tuning."
+        "values' (pinleg's variant, not judged) reports what a cycle rounded to the printed "
+        "a_KX gives."
         if r.fitted
         else ""
     )
@@ -1157,41 +1170,55 @@ PREDICTED = (
 
 
 def _fit_row(r: Seed001Results) -> Finding:
-    """Fit the blend time to the printed a_KX, predict the other printed values there."""
-    claim = "One rounded cycle fitted to the printed a_KX predicts the other printed values"
+    """The blend fitted to the printed a_KX and what it predicts there (pinleg's variant).
+
+    Not judged: the construct is pinleg's, not the paper's, and its cycle is not the
+    paper's (the blend shrinks the step and the lift).
+    """
+    claim = (
+        "One rounded cycle fitted to the printed a_KX predicts the other printed values "
+        "(pinleg's variant, not a claim of the paper)"
+    )
     fit = r.fitted
     if not fit:
         return Finding.not_judged(
             claim,
             "No blended cycle fitted (no swept blend brackets the paper's a_KX)",
-            "Not judged: the swept blends do not reach the paper's a_KX; the full study fits "
-            "the blend time to it and predicts τ1, F_L and the speeds and accelerations.",
+            "Not judged: pinleg's variant, not a claim of the paper; and the swept blends do "
+            "not reach the paper's a_KX, so no cycle is fitted.",
         )
-    checks = [
-        Check(c.text, c.holds, part=label)
+    held = {
+        label: _value_check(f"the predicted {label}", scale * fit[peak], key, unit, rel, kind).holds
         for key, peak, label, scale, unit, rel, kind in PREDICTED
-        for c in [_value_check(f"the predicted {label}", scale * fit[peak], key, unit, rel, kind)]
-    ]
-    return Finding.judge(
+    }
+    inside = [k for k, ok in held.items() if ok]
+    outside = [k for k, ok in held.items() if not ok]
+    return Finding.not_judged(
         claim,
-        f"The ovoid cycle with its corners at B and D blended over b (C², LegGait.blend), b "
-        f"fitted to the paper's a_KX = {PAPER['a_KX']:g} mm/s²: b = {1e3 * fit['blend']:.0f} "
-        f"ms (its a_KX {1e3 * fit['a_KX']:.4g} mm/s²), a cycle whose step shrinks to "
-        f"{1e3 * fit['step']:.0f} mm and lift to {1e3 * fit['lift']:.0f} mm (the sharp "
-        f"cycle's {1e3 * r.settings.step_length:.0f} and {1e3 * r.settings.step_height:.0f}); "
-        "there it predicts "
+        f"pinleg's variant: the ovoid cycle with its corners at B and D blended over b (C², "
+        f"LegGait.blend), b fitted to the paper's a_KX = {PAPER['a_KX']:g} mm/s²: b = "
+        f"{1e3 * fit['blend']:.0f} ms (its a_KX {1e3 * fit['a_KX']:.4g} mm/s²), a cycle whose "
+        f"step shrinks to {1e3 * fit['step']:.0f} mm and lift to {1e3 * fit['lift']:.0f} mm "
+        f"(the sharp cycle's {1e3 * r.settings.step_length:.0f} and "
+        f"{1e3 * r.settings.step_height:.0f}); there it gives "
         + ", ".join(
             f"{label} {scale * fit[peak]:.4g} {unit}"
             for _, peak, label, scale, unit, _, _ in PREDICTED
-        ),
-        checks,
-        note="a_KX is the value fitted because the blend sets it alone (its peak is 2 Δv / b, "
-        "the x-speed's jump at B and D over the blend, with no masses), and it is printed to "
-        "four digits; a_FX equals it (see the identity row) and is not a prediction. Fitting "
-        "one printed value and predicting the others is a test without tuning; the "
-        "reactions are not computed on the blended cycle. V_FZ, a_FZ and a_KZ cannot agree "
-        "on any trajectory (the 'is possible on the paper's cycle' rows); V_KZ has no such "
-        "bound.",
+        )
+        + " (within the value rows' tolerance of the paper's: "
+        + (", ".join(inside) or "none")
+        + "; outside: "
+        + (", ".join(outside) or "none")
+        + ")",
+        "Not judged: the fit is pinleg's construct, not a claim of the paper (the paper "
+        "states one cycle, Table 1's 200 × 50 mm step, S_L = 200 mm and S_H = 50 mm), and "
+        f"the blend that reaches the printed a_KX shrinks that cycle to "
+        f"{1e3 * fit['step']:.0f} × {1e3 * fit['lift']:.0f} mm, so it is not the paper's "
+        "cycle; its numbers show what rounding the corners would do. a_KX is fitted "
+        "because the blend sets it alone (its peak is 2 Δv / b, the x-speed's jump at B "
+        "and D over the blend, with no masses); a_FX equals it (the identity row). V_FZ, "
+        "a_FZ and a_KZ cannot agree on any trajectory (the 'is possible on the paper's "
+        "cycle' rows).",
     )
 
 
