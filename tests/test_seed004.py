@@ -192,6 +192,147 @@ def test_the_top_height_is_restarted_from_the_drop(monkeypatch):
     assert {(h, c) for h, c, s in calls if s == "drop"} == {(1.3, c) for c in seed004.SWEEP_COSTS}
 
 
+def periodic(g, periodicity: float):
+    """A gait and each of its recorded starts closing to ``periodicity``, each start's
+    re-simulation meeting touchdown and lift-off only."""
+    starts = tuple(
+        dataclasses.replace(x, periodicity=periodicity, events=("touchdown", "liftoff"))
+        for x in g.restarts
+    )
+    return dataclasses.replace(g, periodicity=periodicity, restarts=starts)
+
+
+def test_the_collocation_row_judges_each_solve_from_the_drop():
+    """Each cost's part is its solve from the seed's guess: the kept gait where the drop's
+    optimum was kept, else the drop's start as recorded (its re-simulation, or only its
+    convergence in results that did not record it); the optimizer's cost against the
+    re-simulation's is the mesh's resolution, in the note, and moves no verdict; the rule is
+    named as pinleg's variant of the seed's trapezoidal law."""
+    r = results()
+    exact = {c: periodic(x, 1e-4) for c, x in r.gaits.items()}
+    f = seed004._collocation_row(dataclasses.replace(r, gaits=exact))
+    assert f.verdict == "agree"
+    # the optimizer's cost far from the re-simulation's: reported, the verdict unchanged
+    off = {c: dataclasses.replace(x, objective=2 * x.costs[c]) for c, x in exact.items()}
+    off_row = seed004._collocation_row(dataclasses.replace(r, gaits=off))
+    assert off_row.verdict == "agree" and "1.0e+00" in off_row.why
+    # c_F2 kept from another start; the drop's start recorded, closing badly: its part fails
+    f2 = exact["F2"]
+    drop = seed004.Start("drop", 2.0, 0.8, (), ("touchdown", "liftoff"), 1e-2)
+    other = seed004.Start(seed004.FREE_START, 1.0, 0.83, (), ("touchdown", "liftoff"), 1e-4)
+    kept = dataclasses.replace(f2, start=seed004.FREE_START, restarts=(drop, other))
+
+    def with_f2(g):
+        return seed004._collocation_row(dataclasses.replace(r, gaits={**exact, "F2": g}))
+
+    bad = with_f2(kept)
+    assert bad.verdict == "partly"
+    assert "c_F2's drop solve is judged on what its start records" in bad.measured
+    assert "the c_F2 gait kept and re-simulated here is the free-stroke optimum's" in bad.measured
+    ok = with_f2(
+        dataclasses.replace(kept, restarts=(dataclasses.replace(drop, periodicity=1e-4), other))
+    )
+    assert ok.verdict == "agree"
+    # results computed before the start recorded its re-simulation: its convergence only
+    old = with_f2(dataclasses.replace(kept, restarts=(seed004.Start("drop", 2.0, 0.8), other)))
+    assert old.verdict == "agree" and "its convergence only" in old.measured
+    checks = [c for c in old.checks if c.part == "c_F2"]
+    assert len(checks) == 1 and checks[0].text.startswith("IPOPT converged from the drop (c_F2 2")
+    # the drop did not converge: the part fails whatever the kept gait
+    nan = seed004.Start("drop", float("nan"))
+    assert with_f2(dataclasses.replace(kept, restarts=(nan, other))).verdict == "partly"
+
+
+def test_the_momentum_row_shows_its_dependence_on_the_start():
+    """The row judges the best optimum found (the paper reports the optimum); its measured
+    text states the drop's share and which starts reach which optimum, and the kept
+    optimum's phases against the shortest phase; the note says the verdict depends on the
+    start where the drop's optimum is not the one judged."""
+    r = results()
+    f2 = r.gaits["F2"]
+    drop = seed004.Start("drop", 1.547, 0.845)
+    starts = (
+        drop,
+        *(seed004.Start(f"c_{c} optimum", 1.547, 0.845) for c in ("loss", "mech", "el", "peak")),
+        seed004.Start(seed004.FREE_START, 1.492, 0.829),
+    )
+    moved = dataclasses.replace(
+        f2,
+        objective=1.492,
+        momentum_share=0.829,
+        at_bounds=(),
+        start=seed004.FREE_START,
+        restarts=starts,
+        durations=np.array([0.32, 0.0318, 0.0645]),
+    )
+    f = seed004._momentum_row(dataclasses.replace(r, gaits={**r.gaits, "F2": moved}))
+    assert f.verdict == "agree"
+    assert (
+        "The drop's optimum (the seed's own procedure; and 4 other starts) gives 84.5 %, which "
+        "fails" in f.measured
+    )
+    assert "only the free-stroke optimum reached the lower optimum, with 82.9 %" in f.measured
+    assert "fall 0.3200, stance 0.0318, rise 0.0645 √(l0/g)" in f.measured
+    assert "its stance 31.8× the 0.001 phase minimum, on no duration bound" in f.measured
+    assert "The verdict depends on the start" in f.why and "would fail (84.5 %)" in f.why
+    # the drop's optimum the best: no dependence to report
+    same = dataclasses.replace(moved, start="drop", objective=1.547, momentum_share=0.83)
+    f = seed004._momentum_row(dataclasses.replace(r, gaits={**r.gaits, "F2": same}))
+    assert "The drop's optimum is the one judged" in f.why and "the lower optimum" not in f.measured
+
+
+def test_the_size_row_is_not_judged_and_the_transmission_row_reads_each_reading():
+    """The losses' independence of the motor size is Eq. 10's identity (the slope is the
+    exponents' difference whatever the gait): reported, not judged. The factor of two's
+    readings (the 1-D leg with and without c_peak, the 2-D hip) are each reported."""
+    r = results()
+    f = row(r, "The electrical (thermal)")
+    sc = seed004.scaling()
+    assert f.verdict == "n/a" and "cannot fail" in f.why
+    assert f"ρ_mot^{sc.inertia[1] - sc.power[1]:.3f} (P_max" in f.measured
+    speeds = {"loss": 0.25, "el": 0.26, "peak": 0.06}
+    t = seed004._transmission_row(speeds, {"loss": 2.0, "el": 4.0})
+    assert t.verdict == "n/a" and "leaves c_peak out" not in t.why
+    assert "the 1-D leg, c_loss, c_el and c_peak 4.33× (does not round" in t.measured
+    assert "the 1-D leg without c_peak 1.04× (does not round" in t.measured
+    assert "the 2-D hip, c_el over c_loss 2.00× (rounds to the seed's 2)" in t.measured
+    assert "2-D hip not available" in seed004._transmission_row(speeds, {}).measured
+
+
+def test_the_energy_rows_report_every_reading():
+    """The c_el thermal share's three readings, each with its outcome (judged on the share of
+    c_el); the 2-D strides' readings of the 15 % and 55 % claims in the 1-D rows' notes,
+    moving no verdict."""
+    r = results()
+    f = row(r, "Under c_el the contribution")
+    for what in ("of c_el (", "of the c_mech optimum (", "own positive mechanical work ("):
+        assert what in f.measured, what
+    assert "The verdict depends on the reading" in f.why
+    el = r.gaits["el"]
+    loss, _ = seed004.el_thermal_share(el, r.settings.rho)
+    at15 = dataclasses.replace(el, costs={**el.costs, "mech": loss / 0.15})
+    g = dataclasses.replace(r, gaits={**r.gaits, "el": at15})
+    moved = seed004._el_thermal_row(g)
+    assert "positive mechanical work" in moved.measured and moved.verdict == f.verdict
+    assert "own positive mechanical work (" in moved.measured
+    assert "15.0 % (rounds to 15)" in moved.measured
+    # the 2-D readings: stand-in strides, c_loss 15 % and c_el +55 % of c_mech
+    mech = r.gaits["mech"]
+    run = {
+        "mech": mech,
+        "loss": dataclasses.replace(r.gaits["loss"], objective=0.15 * mech.objective),
+        "el": dataclasses.replace(r.gaits["el"], objective=1.7 * mech.objective),
+    }
+    s = dataclasses.replace(r.settings, running=True)
+    ran = dataclasses.replace(r, running=run, settings=s)
+    thermal, excess = seed004._thermal_row(ran), seed004._el_excess_row(ran)
+    assert "The 2-D runner's reading" in thermal.why and "15.0 %, which rounds" in thermal.why
+    assert "70.0 %, which does not round to the seed's 55" in excess.why
+    assert thermal.verdict == row(r, "Thermal losses").verdict
+    assert excess.verdict == row(r, "c_el exceeds").verdict
+    assert "quick settings leave it out" in row(r, "Thermal losses").why
+
+
 def test_the_verdicts_follow_the_measurements(monkeypatch):
     """Rows decided by their criteria: moved data moves the verdict, both ways."""
     r = results()
@@ -265,15 +406,12 @@ def test_the_verdicts_follow_the_measurements(monkeypatch):
     assert drift(0.09) == "agree" and drift(0.11) == "disagree"
     # collocation: each cost a part; it can agree, be partly and disagree
     claim = row(r, "Direct collocation").claim
-    exact = {
-        c: dataclasses.replace(x, objective=x.costs[c], periodicity=1e-4)
-        for c, x in r.gaits.items()
-    }
+    exact = {c: periodic(x, 1e-4) for c, x in r.gaits.items()}
     good = dataclasses.replace(r, gaits=exact)
     assert verdicts(good)[claim] == "agree"
     failed = dataclasses.replace(good, failures=[("el", r.settings.apex, "no convergence")])
     assert verdicts(failed)[claim] == "partly"
-    drift = {c: dataclasses.replace(x, periodicity=1e-2) for c, x in exact.items()}
+    drift = {c: periodic(x, 1e-2) for c, x in exact.items()}
     assert verdicts(dataclasses.replace(r, gaits=drift))[claim] == "disagree"
     # the motors: the seed's 0.145, 0.681 and 4.7 (Eq. 10's rounding moving nothing here)
     monkeypatch.setattr(seed004, "smallest_motor_printed", lambda g: g.costs["peak"])

@@ -436,12 +436,17 @@ class Start:
             was not this hop).
         momentum_share: Its touchdown impulse over m0 g T (NaN where it failed).
         at_bounds: The bounds it presses on.
+        events: Its re-simulation's events, in order (``None``: not recorded, as in results
+            computed before the field existed).
+        periodicity: Its re-simulation's :attr:`Gait.periodicity` (NaN: not recorded).
     """
 
     start: str
     objective: float
     momentum_share: float = float("nan")
     at_bounds: tuple[str, ...] = ()
+    events: tuple[str, ...] | None = None
+    periodicity: float = float("nan")
 
 
 @dataclass(frozen=True)
@@ -819,7 +824,14 @@ def keep_best(tried: list[tuple[str, Gait | tuple]]) -> Gait | None:
     low = min(g.objective for g in solved)
     best = next(g for g in solved if g.objective <= low + SAME_OPTIMUM * abs(low))
     starts = tuple(
-        Start(start, g.objective, g.momentum_share, g.at_bounds)
+        Start(
+            start,
+            g.objective,
+            g.momentum_share,
+            g.at_bounds,
+            tuple(e.name for e in g.sim.events),
+            g.periodicity,
+        )
         if isinstance(g, Gait)
         else Start(start, float("nan"))
         for start, g in tried
@@ -1317,69 +1329,138 @@ def _leg_limits(mech: Mechanism) -> tuple[float, float, float]:
     )
 
 
-def _collocation_row(r: Seed004Results) -> Finding:
-    """Whether every solve converges to a gait of the hybrid dynamics (re-simulated)."""
-    s, g = r.settings, r.gaits
-    failed = {f[0] for f in r.failures if isinstance(f[1], float) and f[1] == s.apex}
-    checks: list[Check] = []
-    for c in COSTS:
-        part = LABELS[c]
-        if c not in g:
-            checks.append(Check("an optimum found from the drop: none", False, part))
-            continue
-        x = g[c]
-        names = [e.name for e in x.sim.events]
-        own = abs(x.objective / x.costs[c] - 1)
-        checks += [
-            Check(
-                (
-                    f"IPOPT converged from the drop (status {x.status})"
-                    if x.start == "drop"
-                    else f"IPOPT converged (status {x.status}) from {_start(x)}, the "
-                    f"optimum kept (the best of {len(x.restarts) or 1} starts, the drop's "
-                    "among them)"
-                ),
-                x.status == 0 and c not in failed,
-                part,
-            ),
+#: The seed's "second-order numerical integration law" (its Sec. III), which pinleg offers as
+#: the "trapezoidal" method; its default is Hermite–Simpson (``Settings.method``).
+PAPER_METHOD = "trapezoidal"
+
+
+def drop_start(g: Gait) -> Start | None:
+    """The start from the seed's drop among a gait's starts (``None``: not solved from it)."""
+    if not g.restarts:
+        return (
+            Start(
+                g.start,
+                g.objective,
+                g.momentum_share,
+                g.at_bounds,
+                tuple(e.name for e in g.sim.events),
+                g.periodicity,
+            )
+            if g.start == "drop"
+            else None
+        )
+    return next((x for x in g.restarts if x.start == "drop"), None)
+
+
+def _drop_checks(c: str, x: Gait, failed: set[str]) -> tuple[list[Check], str]:
+    """One cost's checks of the collocation row, on its solve from the drop, and a remark.
+
+    The kept gait is that solve's where the drop's optimum was kept; else the drop's
+    :class:`Start` is judged, its re-simulation where the start recorded it, its convergence
+    (a finite objective) where it did not (the kept gait, another start's, is the one
+    re-simulated).
+    """
+    part = LABELS[c]
+    d = drop_start(x)
+    if d is None or not np.isfinite(d.objective) or c in failed:
+        return [Check("IPOPT converged from the drop: no", False, part)], ""
+    names: list[str] | None
+    if x.start == "drop":
+        names, periodicity = [e.name for e in x.sim.events], x.periodicity
+        converged = f"IPOPT converged from the drop (status {x.status})"
+        remark = ""
+    else:
+        names = list(d.events) if d.events is not None else None
+        periodicity = d.periodicity
+        converged = (
+            f"IPOPT converged from the drop ({part} {d.objective:.4g}; the kept optimum, "
+            f"{x.objective:.4g}, is {_start(x)}'s, the best of {len(x.restarts)} starts)"
+        )
+        remark = (
+            f"{part}'s drop solve is judged on what its start records"
+            + (
+                " (its convergence only: its re-simulation was not recorded)"
+                if names is None
+                else ""
+            )
+            + f"; the {part} gait kept and re-simulated here is {_start(x)}'s"
+        )
+    ok = x.status == 0 if x.start == "drop" else bool(np.isfinite(d.objective))
+    checks = [Check(converged, ok, part)]
+    if names is not None:
+        checks.append(
             Check(
                 f"its re-simulation meets touchdown and lift-off only: {', '.join(names)}",
                 names == ["touchdown", "liftoff"],
                 part,
-            ),
+            )
+        )
+    if np.isfinite(periodicity) or names is not None:
+        checks.append(
             Check(
-                f"the optimizer's cost and the re-simulation's agree to {RESIM_TOL:g}: {own:.1e}",
-                own <= RESIM_TOL,
+                f"the state after one period within {RESIM_TOL:g} of the start: {periodicity:.1e}",
+                bool(periodicity <= RESIM_TOL),
                 part,
-            ),
-            Check(
-                f"the state after one period within {RESIM_TOL:g} of the start: "
-                f"{x.periodicity:.1e}",
-                x.periodicity <= RESIM_TOL,
-                part,
-            ),
-        ]
+            )
+        )
+    return checks, remark
+
+
+def _collocation_row(r: Seed004Results) -> Finding:
+    """Whether each cost's solve from the drop converges to a periodic gait (re-simulated).
+
+    Judged on the solve from the seed's guess, the claim's; the optimizer's cost against the
+    re-simulation's (the mesh's resolution, not the gait's periodicity) is in the note.
+    """
+    s, g = r.settings, r.gaits
+    failed = {f[0] for f in r.failures if isinstance(f[1], float) and f[1] == s.apex}
+    checks: list[Check] = []
+    remarks: list[str] = []
+    for c in COSTS:
+        if c not in g:
+            checks.append(Check("an optimum found from the drop: none", False, LABELS[c]))
+            continue
+        more, remark = _drop_checks(c, g[c], failed)
+        checks += more
+        if remark:
+            remarks.append(remark)
+    own = {c: abs(x.objective / x.costs[c] - 1) for c, x in g.items()}
+    coarse = [LABELS[c] for c, v in own.items() if not v <= RESIM_TOL]
     elsewhere = [f for f in r.failures if f[0] not in failed]
+    rule = s.method.capitalize().replace("-s", "–S")
     return Finding.judge(
         "Direct collocation with a second-order integration law finds periodic hopping "
         "gaits for every cost from the seed's guess (the robot dropped from the apex, "
         "motor at rest).",
-        f"Hermite–Simpson, {s.nodes} intervals per phase, {s.terms} Fourier pairs: "
+        f"{rule} collocation (pinleg's variant: the seed's second-order law is the "
+        f"{PAPER_METHOD} rule, Settings.method = '{PAPER_METHOD}' in pinleg), {s.nodes} "
+        f"intervals per phase, {s.terms} Fourier pairs: "
         + "; ".join(
             f"{LABELS[c]} {x.iterations} iterations, {x.wall_time:.1f} s"
-            + (f" (best from {_start(x)})" if x.start != "drop" else "")
+            + (f" (the kept optimum, from {_start(x)})" if x.start != "drop" else "")
             for c, x in g.items()
         )
-        + f". Re-simulated by simulate_hybrid (RK4, dt = {s.dt}) from each apex under its "
-        "own motor motion; events within "
+        + f". Re-simulated by simulate_hybrid (RK4, dt = {s.dt}) from each kept optimum's "
+        "apex under its own motor motion: events within "
         + ", ".join(f"{LABELS[c]} {x.event_error:.1e}" for c, x in g.items())
-        + " of the phase ends"
+        + " of the phase ends, periodicity "
+        + ", ".join(f"{LABELS[c]} {x.periodicity:.1e}" for c, x in g.items())
+        + (f"; {'; '.join(remarks)}" if remarks else "")
         + (f"; not converged elsewhere (sweep, variants, 2-D): {elsewhere}" if elsewhere else "")
         + ".",
         checks,
         f"{RESIM_TOL:g}: the three digits the seed prints its results to (ρ_mot = 0.145). "
-        "The costs with positive parts (c_mech, c_el) and a maximum over the samples "
-        "(c_peak) are the ones the mesh resolves worst.",
+        "Not part of the criterion, since it measures the mesh's resolution, not whether a "
+        "periodic gait was found: the optimizer's cost against the re-simulation's, "
+        + ", ".join(f"{LABELS[c]} {v:.1e}" for c, v in own.items())
+        + (
+            f" ({', '.join(coarse)} beyond {RESIM_TOL:g}: the costs with positive parts and "
+            "a maximum over the samples are the ones the mesh resolves worst)"
+            if coarse
+            else f" (all within {RESIM_TOL:g})"
+        )
+        + f". The study solves by {s.method}, not the seed's {PAPER_METHOD} rule; the claim "
+        "is about direct collocation finding the gaits, which either rule tests.",
     )
 
 
@@ -1482,6 +1563,56 @@ def _starts_text(g: Gait, share: bool = False) -> str:
     return "; ".join(one(x) for x in starts)
 
 
+def _same_optimum(a: float, b: float) -> bool:
+    """Whether two objectives are the same local optimum (:data:`SAME_OPTIMUM`)."""
+    return bool(abs(a - b) <= SAME_OPTIMUM * max(abs(a), abs(b)))
+
+
+def _momentum_starts_text(main: Gait, drop: Start | None) -> str:
+    """Which starts reach the drop's optimum and the kept one, and the kept one's phases."""
+    out = ""
+    if drop is not None and np.isfinite(drop.objective):
+        with_drop = [
+            x
+            for x in main.restarts
+            if x.start != "drop"
+            and np.isfinite(x.objective)
+            and _same_optimum(x.objective, drop.objective)
+        ]
+        share = 100 * drop.momentum_share
+        out += (
+            " The drop's optimum (the seed's own procedure"
+            + (f"; and {len(with_drop)} other starts" if with_drop else "")
+            + f") gives {share:.1f} %, which "
+            + (
+                "rounds to the seed's 83 (±0.5)"
+                if rounds_to(share, 83.0, 1.0)
+                else "fails (it does not round to the seed's 83, ±0.5)"
+            )
+        )
+        if not _same_optimum(drop.objective, main.objective):
+            to_best = [
+                _start_name(x.start)
+                for x in main.restarts
+                if np.isfinite(x.objective) and _same_optimum(x.objective, main.objective)
+            ]
+            out += (
+                f"; only {' and '.join(to_best)} reached the lower optimum, with "
+                f"{100 * main.momentum_share:.1f} %"
+            )
+        out += "."
+    fall, stance, rise = (float(v) for v in main.durations)
+    pressed = [b for b in main.at_bounds if "duration" in b]
+    out += (
+        f" The kept optimum's phases: fall {fall:.4f}, stance {stance:.4f}, rise {rise:.4f} "
+        f"√(l0/g); its stance {stance / PAPER_SHORTEST:.3g}× the {PAPER_SHORTEST:g} phase "
+        "minimum, "
+        + (f"pressing on {'; '.join(pressed)}" if pressed else "on no duration bound")
+        + "."
+    )
+    return out
+
+
 def _momentum_row(r: Seed004Results) -> Finding:
     """c_F2's share of the gravity impulse through the foot, on the seed's problem.
 
@@ -1533,6 +1664,7 @@ def _momentum_row(r: Seed004Results) -> Finding:
         if pressed
         else ""
     )
+    measured += _momentum_starts_text(main, drop)
     if main.at_bounds:
         return Finding.not_judged(
             _MOMENTUM_CLAIM,
@@ -1548,12 +1680,25 @@ def _momentum_row(r: Seed004Results) -> Finding:
         if drop is not None and np.isfinite(drop.objective)
         else ""
     )
+    depends = ""
+    if drop is not None and np.isfinite(drop.objective):
+        on_drop = rounds_to(100 * drop.momentum_share, 83.0, 1.0)
+        on_best = rounds_to(100 * main.momentum_share, 83.0, 1.0)
+        depends = (
+            "The drop's optimum is the one judged: the verdict is the seed's procedure's."
+            if _same_optimum(drop.objective, main.objective)
+            else "The verdict depends on the start: judged on the drop's optimum alone (the "
+            f"seed's procedure) it would {'hold' if on_drop else 'fail'} "
+            f"({100 * drop.momentum_share:.1f} %), on the best one it "
+            f"{'holds' if on_best else 'fails'} ({100 * main.momentum_share:.1f} %)."
+        )
     note = " ".join(
         x
         for x in (
             f"Judged on the best of c_F2's local optima on the seed's problem, reached from "
-            f"{_start(main)}: the seed states no stroke limit and no shortest phase, and "
-            f"starts from the drop{from_drop}.",
+            f"{_start(main)}: the seed reports the optimum, states no stroke limit and no "
+            f"shortest phase, and starts from the drop{from_drop}.",
+            depends,
             bounds_note,
             "The impulse is pinleg's impact map at the re-simulated touchdown.",
         )
@@ -1649,31 +1794,29 @@ SIZES = (0.1, 1.0, 10.0)
 
 
 def _size_row(r: Seed004Results) -> Finding:
-    """Eq. 18's copper losses of the c_loss gait over two decades of motor size."""
+    """Eq. 18's copper losses of the c_loss gait over two decades of motor size (not judged).
+
+    With the transmission re-optimized for a fixed gait, Eq. 10 makes c_loss ∝ j_unsc/P_max,
+    so the slope over ρ_mot is j_unsc's exponent less P_max's whatever the gait: no
+    criterion on it can fail.
+    """
     duty = r.gaits["loss"].duty()
     loss = {rho: duty.copper_loss(duty.loss_optimal(scaling().motor(rho, 1.0))) for rho in SIZES}
     slope = float(np.log(loss[SIZES[-1]] / loss[SIZES[0]]) / np.log(SIZES[-1] / SIZES[0]))
-    e_p = scaling().power[1]
-    return Finding.judge(
+    e_p, e_j = scaling().power[1], scaling().inertia[1]
+    return Finding.not_judged(
         "The electrical (thermal) losses are rather independent of the size of the "
         "actuators: j_unsc and P_max scale very similarly with it (Eq. 18).",
         "c_loss of the c_loss gait on its best transmission: "
         + ", ".join(f"ρ_mot = {rho:g}: {v:.4g}" for rho, v in loss.items())
         + f"; over ρ_mot {SIZES[0]:g} to {SIZES[-1]:g} it goes as ρ_mot^{slope:.3f} "
-        f"(P_max as ρ_mot^{e_p:g}, j_unsc as ρ_mot^{scaling().inertia[1]:g}).",
-        [
-            Check(
-                f"|d ln c_loss / d ln ρ_mot| at most a tenth of P_max's exponent "
-                f"({INDEPENDENT * e_p:.3g}): {abs(slope):.3f}",
-                abs(slope) <= INDEPENDENT * e_p,
-            )
-        ],
-        "A tenth: the losses move by less than a tenth as much, in logarithm, as the power "
-        "and the inertia they are the quotient of. This is an identity of Eq. 10: for a "
-        "fixed gait with the transmission re-optimized, c_loss ∝ j_unsc/P_max, so the slope "
-        f"is j_unsc's exponent less P_max's ({scaling().inertia[1]:g} − {e_p:g}) by "
-        "arithmetic; the check confirms the claim's reading (Eq. 18's), it cannot test the "
-        "gaits.",
+        f"(P_max as ρ_mot^{e_p:g}, j_unsc as ρ_mot^{e_j:g}: Eq. 10's j_unsc/P_max goes as "
+        f"ρ_mot^{e_j - e_p:.3f}).",
+        "Not judged: the criterion cannot fail given Eq. 10's exponents. For a fixed gait "
+        "with the transmission free, c_loss ∝ j_unsc/P_max, so its slope over the motor size "
+        f"is j_unsc's exponent less P_max's ({e_j:g} − {e_p:g} = {e_j - e_p:.3f}) by "
+        "arithmetic, whatever the gait; the computed slope only confirms that identity "
+        "(Eq. 18's reading of the claim), it cannot test the gaits.",
     )
 
 
@@ -1901,6 +2044,31 @@ def _damping_order_row(r: Seed004Results) -> Finding:
     )
 
 
+def _running_reading(r: Seed004Results, cost: str, fn, target: float, what: str) -> str:
+    """The 2-D stride's reading of a hopping energy claim, for a 1-D row's note.
+
+    ``fn(c_cost, c_mech)`` of the running optima gives the percentage the seed's ``target``
+    is read against; not judged (the seed states the figures on hopping).
+    """
+    run = r.running
+    if cost not in run or "mech" not in run:
+        why = (
+            "the quick settings leave it out"
+            if not r.settings.running
+            else f"the 2-D optima of {LABELS[cost]} and c_mech were not both found"
+        )
+        return f"The 2-D runner's reading: not available ({why})."
+    v = fn(run[cost].objective, run["mech"].objective)
+    return (
+        f"The 2-D runner's reading (ẋ = {r.settings.speed:g}, each stride optimized): {what} "
+        f"on the strides ({LABELS[cost]} {run[cost].objective:.4g} against c_mech "
+        f"{run['mech'].objective:.4g}): {v:.1f} %, which "
+        + ("rounds" if rounds_to(v, target, PERCENT_STEP) else "does not round")
+        + f" to the seed's {target:g}; reported, not judged: the seed states the figure on "
+        "in-place hopping."
+    )
+
+
 def _thermal_row(r: Seed004Results) -> Finding:
     """The thermal losses' optimum over the positive mechanical work's."""
     g = r.gaits
@@ -1912,7 +2080,8 @@ def _thermal_row(r: Seed004Results) -> Finding:
         f"{g['mech'].objective:.4f}: {100 * ratio:.1f} %.",
         [_rounds("c_loss/c_mech [%]", 100 * ratio, 15.0, PERCENT_STEP, ".1f")],
         f"The seed's 'approximately 15 %' read to {PERCENT_STEP:g} points, the step of its "
-        "round percentages (PERCENT_STEP).",
+        "round percentages (PERCENT_STEP). "
+        + _running_reading(r, "loss", lambda lo, me: 100 * lo / me, 15.0, "c_loss/c_mech"),
     )
 
 
@@ -1924,16 +2093,43 @@ def el_thermal_share(g: Gait, rho: float) -> tuple[float, float]:
 
 
 def _el_thermal_row(r: Seed004Results) -> Finding:
-    """The thermal losses' share of the electrical work on the c_el optimum."""
+    """The thermal losses' share of the electrical work on the c_el optimum.
+
+    Judged on the share of c_el, the paper's reading ("contribution" to the energy spent,
+    which "do NOT dominate energy expenditure" is about); the readings over the c_mech
+    optimum and over the c_el gait's own positive mechanical work are reported beside it.
+    """
     g = r.gaits
-    loss, share = el_thermal_share(g["el"], r.settings.rho)
+    el = g["el"]
+    loss, share = el_thermal_share(el, r.settings.rho)
+    readings = (
+        ("of c_el", el.costs["el"], share),
+        ("of the c_mech optimum", g["mech"].objective, loss / g["mech"].objective),
+        (
+            "of the c_el gait's own positive mechanical work",
+            el.costs["mech"],
+            loss / el.costs["mech"],
+        ),
+    )
+    off = [
+        f"{what} ({100 * v:.1f} %)"
+        for what, _, v in readings[1:]
+        if not rounds_to(100 * v, 15.0, PERCENT_STEP)
+    ]
+
+    def outcome(v: float) -> str:
+        return "rounds to 15" if rounds_to(100 * v, 15.0, PERCENT_STEP) else "does not round to 15"
+
     return Finding.judge(
         "Under c_el the contribution of thermal losses is only 15 %: they do NOT dominate "
         "energy expenditure.",
-        f"The c_el optimum on its c_el transmission (u̇_max {g['el'].speeds['el'][LEG]:.3f}, "
-        f"ρ_mot = {r.settings.rho:g}): copper losses {loss:.4f} of c_el {g['el'].costs['el']:.4f}, "
-        f"{100 * share:.1f} %; over c_mech's optimum {g['mech'].objective:.4f}: "
-        f"{100 * loss / g['mech'].objective:.1f} %.",
+        f"The c_el optimum on its c_el transmission (u̇_max {el.speeds['el'][LEG]:.3f}, "
+        f"ρ_mot = {r.settings.rho:g}): copper losses {loss:.4f}, c_el {el.costs['el']:.4f}. "
+        "Each reading of the share: "
+        + "; ".join(
+            f"{what} ({of:.4f}): {100 * v:.1f} % ({outcome(v)})" for what, of, v in readings
+        )
+        + ".",
         [
             _rounds("the losses over c_el [%]", 100 * share, 15.0, PERCENT_STEP, ".1f", "15 %"),
             Check(
@@ -1943,9 +2139,14 @@ def _el_thermal_row(r: Seed004Results) -> Finding:
             ),
         ],
         f"15 % read to {PERCENT_STEP:g} points (PERCENT_STEP); 'dominate' as more than half "
-        "of the energy spent. The seed's 'in this case' read as on the c_el optimum, the "
-        "share of its electrical work (the reading over c_mech's optimum is reported beside "
-        "it).",
+        "of the energy spent. The verdict depends on the reading: judged on the share of "
+        "c_el, the paper's, since its 'contribution' is to the electrical energy c_el "
+        "measures, which the same sentence says the losses do not dominate. "
+        + (
+            "The other readings round to 15 too."
+            if not off
+            else "Read as the share " + " or ".join(off) + ", the 15 % part would fail."
+        ),
     )
 
 
@@ -1959,7 +2160,8 @@ def _el_excess_row(r: Seed004Results) -> Finding:
         f"{g['mech'].objective:.4f}: +{100 * excess:.1f} %.",
         [_rounds("c_el/c_mech − 1 [%]", 100 * excess, 55.0, PERCENT_STEP, ".1f")],
         f"The seed's 'about 55 %' read to {PERCENT_STEP:g} points, the step of its round "
-        "percentages (PERCENT_STEP).",
+        "percentages (PERCENT_STEP). "
+        + _running_reading(r, "el", lambda el, me: 100 * (el / me - 1), 55.0, "c_el/c_mech − 1"),
     )
 
 
@@ -2151,18 +2353,44 @@ def _cross_evaluation_row(r: Seed004Results) -> Finding:
     )
 
 
-def _transmission_row(speeds: Mapping[str, float]) -> Finding:
-    """The leg's optimal transmissions ``{cost: u̇_max}``: reported, the claim is the hip's."""
-    spread = max(speeds.values()) / min(speeds.values())
+def _transmission_row(speeds: Mapping[str, float], hip: Mapping[str, float]) -> Finding:
+    """The leg's optimal transmissions ``{cost: u̇_max}`` and the hip's: reported.
+
+    The abstract does not say which transmissions differ by its factor of two; the hip's
+    reading is judged in the running table's last row.
+    """
+
+    def spread(x: Mapping[str, float]) -> float:
+        return max(x.values()) / min(x.values())
+
+    readings = [("the 1-D leg, c_loss, c_el and c_peak", spread(speeds))]
+    no_peak = {c: v for c, v in speeds.items() if c != "peak"}
+    if "peak" in speeds and len(no_peak) >= 2:
+        readings.append(("the 1-D leg without c_peak", spread(no_peak)))
+    if len(hip) >= 2:
+        readings.append(("the 2-D hip, c_el over c_loss", hip["el"] / hip["loss"]))
+
+    def outcome(v: float) -> str:
+        return "rounds" if rounds_to(v, 2.0, 1.0) else "does not round"
+
     return Finding.not_judged(
         "The optimal transmissions differ by a factor of two between cost functions.",
-        "1-D leg, each gait under its own cost: "
+        "Each gait under its own cost: 1-D leg "
         + ", ".join(f"{LABELS[c]} u̇_max {v:.3f}" for c, v in speeds.items())
-        + f": {spread:.2f}× from the slowest to the fastest.",
-        "Not judged here: the seed's factor of two is the 2-D runner's hip, judged in the "
-        "hip's transmission row (the running table's last); the 1-D leg's transmissions "
-        "are reported beside it. c_peak, which the seed leaves out of Fig. 7's gears, picks "
-        "the slowest.",
+        + (
+            "; 2-D hip " + ", ".join(f"{LABELS[c]} u̇_max {v:.3f}" for c, v in hip.items())
+            if hip
+            else "; 2-D hip not available (the runner was not run or not solved)"
+        )
+        + ". Fastest over slowest: "
+        + "; ".join(f"{what} {v:.2f}× ({outcome(v)} to the seed's 2)" for what, v in readings)
+        + ".",
+        "Not judged here: the abstract does not say which transmissions differ by its factor "
+        "of two. Fig. 7 optimizes u̇_max per gait and cost for c_loss, c_el and c_peak (as "
+        "the study does), and the body ties the difference in gear to the 2-D runner's hip "
+        "(a low gear under c_mech and c_el, a higher one under c_loss), which the running "
+        "table's last row judges; the 1-D leg's readings, with and without c_peak (whose "
+        "u̇_max sizes the smallest motor, not the copper losses), are reported above.",
     )
 
 
@@ -2338,8 +2566,11 @@ def findings(r: Seed004Results) -> list[Finding]:
     if len(g) >= 2:
         rows.append(_cross_evaluation_row(r))
     speeds: dict[str, float] = {c: g[c].speeds[c][LEG] for c in ("loss", "el", "peak") if c in g}
+    hip: dict[str, float] = {
+        c: r.running[c].speeds[c]["hip"] for c in ("loss", "el") if c in r.running
+    }
     if len(speeds) >= 2:
-        rows.append(_transmission_row(speeds))
+        rows.append(_transmission_row(speeds, hip))
     heights = {h: x for h, x in r.sweep.items() if "el" in x and "mech" in x}
     if len(heights) >= 2:
         rows.append(_height_ratio_row(heights))
