@@ -444,32 +444,12 @@ class Transcription:
             jacs[-1] = d_t[:, None]
             return val, jacs
 
-        starts = np.concatenate([[0], np.cumsum([b.size for b in blocks])])
-        at_, g_ = slice(starts[i_at], starts[i_at + 1]), slice(starts[-3], starts[-2])
-
-        def hessian(lam, *args):
-            """Exact but for ``γᵀ J(q) λ``'s curvature in ``q``: differences of its gradient."""
-            h = np.zeros((starts[-1], starts[-1]))
-            for p, (_, _, d) in zip(pos, terms, strict=True):  # the step h = T/n times x
-                h[starts[p] : starts[p + 1], -1] += d / n * lam
-            h[-1, :] = h[:, -1]
-            if n_c:
-                q_at, g = args[i_at], args[-2]
-                cross = -pts.d_jac_times(q_at, lam)  # ∂²/∂γ∂q of −λᵀ J(q)ᵀ γ
-                h[g_, at_] = cross
-                h[at_, g_] = cross.T
-                base = pts.d_jac_times(q_at, lam).T @ g
-                for j in range(nv):
-                    step = 1e-7 * max(1.0, abs(q_at[j]))
-                    z = q_at.copy()
-                    z[j] += step
-                    h[at_, starts[i_at] + j] = -(pts.d_jac_times(z, lam).T @ g - base) / step
-                h[at_, at_] = 0.5 * (h[at_, at_] + h[at_, at_].T)
-            return h
-
         nonlinear = {i_at, len(blocks) - 1}
         linear = tuple(i for i in range(len(blocks)) if i not in nonlinear)
-        self.problem.constrain(name, blocks, nv, fn, linear=linear, hessian=hessian)
+        # Hessian by differences of the exact Jacobian: a closed form here (checked to
+        # 1e-7 of it) moved IPOPT's path on seed 003's full-order design from 106 to 668
+        # iterations to the same optimum, so the differences are kept
+        self.problem.constrain(name, blocks, nv, fn, linear=linear)
 
     @staticmethod
     def _skipped_rows(pts, foot_rows, n_loop, entry, kept) -> tuple[np.ndarray, np.ndarray] | None:
