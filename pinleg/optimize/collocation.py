@@ -447,7 +447,8 @@ class Transcription:
         nonlinear = {i_at, len(blocks) - 1}
         linear = tuple(i for i in range(len(blocks)) if i not in nonlinear)
         # Hessian by differences of the exact Jacobian: a closed form here (checked to
-        # 1e-7 of it) moved IPOPT's path on seed 003's full-order design from 106 to 668
+        # 1e-7 of it) moved IPOPT's path on the three-link biped's full-order design (Westervelt
+        # et al.'s gait, 40 intervals) from 106 to 668
         # iterations to the same optimum, so the differences are kept
         self.problem.constrain(name, blocks, nv, fn, linear=linear)
 
