@@ -449,6 +449,14 @@ def _split(grad: np.ndarray, sizes: Sequence[int], rows: int = 0) -> list[np.nda
     return [p.reshape(1, -1) for p in parts] if rows else parts
 
 
+def _spring_row(spring, tau: float, u: float, ud: float, q: float, v: float) -> float:
+    """The series elastic row ``τ − k (q₀ + u − q) − b (u̇ − q̇)`` [N or N·m].
+
+    Zero when the spring carries the torque.
+    """
+    return tau - spring.stiffness * (spring.rest + u - q) - spring.damping * (ud - v)
+
+
 def series_elastic(t: Transcription, actuator: str, terms: int = 5) -> Var:
     """Drive ``actuator`` through its series elastic spring from a Fourier motor motion.
 
@@ -483,7 +491,7 @@ def series_elastic(t: Transcription, actuator: str, terms: int = 5) -> Var:
     coeffs = t.problem.variable(f"{actuator}.fourier", (terms, 2))
     t.motions[actuator] = coeffs
     durations = [t.vars[p.name].duration for p in t.phases]
-    k_s, b_s, rest = spring.stiffness, spring.damping, spring.rest
+    k_s, b_s = spring.stiffness, spring.damping
     offset = 2 * t.nv + t.n_act  # the coefficients' place in a sample's variables
     n_local = offset + coeffs.size + len(durations)
     for p_index, pv in enumerate(_phases(t, None, inputs=True)):
@@ -492,7 +500,7 @@ def series_elastic(t: Transcription, actuator: str, terms: int = 5) -> Var:
 
             def con(q, v, tau, c, *dur, s=s, p_index=p_index):
                 (u, ud, _), d_c, d_t = _fourier(c, dur, s, p_index)
-                val = tau[i_act] - k_s * (rest + u - q[jq]) - b_s * (ud - v[jv])
+                val = _spring_row(spring, tau[i_act], u, ud, q[jq], v[jv])
                 d_q = np.zeros((1, t.nv))
                 d_q[0, jq] = k_s
                 d_v = np.zeros((1, t.nv))
@@ -583,9 +591,7 @@ def guess_torques(t: Transcription, actuator: str) -> None:
             (u, ud, _), _, _ = _fourier(c, durations, float(pv.fractions[k]), p_index)
             q, v = p.value(p.guess, pv.q[k]), p.value(p.guess, pv.v[k])
             tau = p.value(p.guess, pv.tau[k]).copy()
-            tau[i_act] = spring.stiffness * (spring.rest + u - q[jq]) + spring.damping * (
-                ud - v[jv]
-            )
+            tau[i_act] = tau[i_act] - _spring_row(spring, tau[i_act], u, ud, q[jq], v[jv])
             p.set_guess(pv.tau[k], tau)
 
 
