@@ -148,6 +148,16 @@ class NearSingular(UserWarning):
         )
 
 
+class ShortStroke(UserWarning):
+    """An actuator's declared range is wider than the loops let it move.
+
+    Warned when a robot is loaded whose loops close, from the reference posture, over only
+    part of an actuator's declared stroke (the message names the file, the actuator, both
+    intervals and what stops it). A geometry search (:func:`pinleg.analysis.design.evaluate`)
+    records it on the candidate instead of printing it.
+    """
+
+
 class LoopNotClosed(PinlegError):
     """The loops are not closed to the tolerance.
 

@@ -63,6 +63,35 @@ def test_stronger_levers_lower_the_peak_force_and_infeasible_designs_are_reporte
     assert not bad.feasible and bad.objectives == {} and "TargetOutOfWorkspace" in bad.reason
 
 
+def _actuators(mech):
+    return {"actuators": float(mech.n_act)}
+
+
+def test_a_candidate_with_a_short_stroke_records_it_instead_of_printing_it():
+    """A geometry search meets hundreds of them (design 000's region: about 100 lines of
+    warnings in the demo's output); each evaluation keeps its own."""
+    import warnings
+
+    from pinleg.exceptions import ShortStroke
+
+    region = DesignSpace(
+        "hybrid_quadruped_leg", (Variable("hq_MP", 0.01, 0.1), Variable("hq_R_dy", 0.1, 0.3))
+    )
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        short = evaluate(region, _actuators, [0.0189343, 0.3])
+        base = evaluate(region, _actuators, region.baseline())
+    assert not [w for w in caught if issubclass(w.category, ShortStroke)]
+    assert short.feasible and short.objectives == {"actuators": 3.0}
+    assert (
+        len(short.short_strokes) == 1
+        and "actuator 'cyl8' is declared over" in (short.short_strokes[0])
+    )
+    assert base.short_strokes == ()
+    with pytest.warns(ShortStroke, match="cyl8"):  # outside a search it is still warned
+        region.mechanism([0.0189343, 0.3])
+
+
 def test_the_search_reproduces_with_its_seed_and_finds_a_front():
     one = optimize(
         SPACE, GAITS, ("peak_force", "positive_work"), population=6, generations=2, seed=3

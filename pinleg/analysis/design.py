@@ -23,6 +23,7 @@ from __future__ import annotations
 import re
 import shutil
 import tempfile
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import Executor
 from dataclasses import dataclass, field
@@ -35,7 +36,7 @@ from scipy.optimize import differential_evolution
 from pinleg._optional import missing
 from pinleg.analysis.run import run_gait
 from pinleg.analysis.sizing import size_actuators
-from pinleg.exceptions import InvalidInput, PinlegError, UnknownName
+from pinleg.exceptions import InvalidInput, PinlegError, ShortStroke, UnknownName
 from pinleg.gait.schedule import LegGait
 from pinleg.model import registry
 from pinleg.model.formats.urdf import load_urdf_text, xacro_to_urdf
@@ -214,12 +215,16 @@ class Evaluation:
         objectives: The objective values, empty when infeasible.
         violation: 0 for a feasible candidate, else 1.
         reason: Why it is infeasible ("" when feasible).
+        short_strokes: The :class:`~pinleg.exceptions.ShortStroke` warnings of building the
+            candidate (an actuator's declared stroke wider than its loops allow), kept here
+            instead of printed: a search meets hundreds of them.
     """
 
     x: np.ndarray
     objectives: dict[str, float] = field(default_factory=dict)
     violation: float = 0.0
     reason: str = ""
+    short_strokes: tuple[str, ...] = ()
 
     @property
     def feasible(self) -> bool:
@@ -231,13 +236,28 @@ Objectives = Callable[[Mechanism], Mapping[str, float]]
 
 
 def evaluate(space: DesignSpace, objectives: Objectives, x: ArrayLike) -> Evaluation:
-    """Build and evaluate one candidate; an infeasible one is reported, not raised."""
+    """Build and evaluate one candidate; an infeasible one is reported, not raised.
+
+    The :class:`~pinleg.exceptions.ShortStroke` warnings of building it are recorded on the
+    evaluation (``short_strokes``), not printed.
+    """
     x = np.asarray(x, dtype=float)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ShortStroke)
+        try:
+            mech = space.mechanism(x)
+        except PinlegError as err:
+            return Evaluation(x, {}, 1.0, f"{type(err).__name__}: {err}")
+        finally:  # every other warning goes on as it would have
+            for w in caught:
+                if not issubclass(w.category, ShortStroke):
+                    warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    strokes = tuple(str(w.message) for w in caught if issubclass(w.category, ShortStroke))
     try:
-        values = dict(objectives(space.mechanism(x)))
+        values = dict(objectives(mech))
     except PinlegError as err:
-        return Evaluation(x, {}, 1.0, f"{type(err).__name__}: {err}")
-    return Evaluation(x, {k: float(v) for k, v in values.items()})
+        return Evaluation(x, {}, 1.0, f"{type(err).__name__}: {err}", strokes)
+    return Evaluation(x, {k: float(v) for k, v in values.items()}, short_strokes=strokes)
 
 
 @dataclass(frozen=True)

@@ -26,7 +26,7 @@ import scipy.linalg
 from numpy.typing import ArrayLike
 
 from pinleg._api import keyword_only
-from pinleg.exceptions import DescriptionError, UnknownName, UnsupportedLoop
+from pinleg.exceptions import DescriptionError, ShortStroke, UnknownName, UnsupportedLoop
 from pinleg.model import closures as _closures
 from pinleg.model.drives import Drive
 from pinleg.model.passive import JointElements, PassiveElements
@@ -462,6 +462,7 @@ def _warn_if_stroke_short(
             f"but the loops close, from the reference posture, only over about "
             f"[{a:.6g}, {b:.6g}]: {cause}; pinleg.kinematics.reachable_stroke gives the "
             "interval exactly",
+            ShortStroke,
             stacklevel=4,
         )
 

@@ -111,6 +111,8 @@ class Design000Results:
         baseline_pins: pinleg's ``(hq_MP, hq_R_dy)``.
         front: The NSGA-II search.
         walk: pinleg's geometry on the lateral gait (the motion the report animates).
+        short_strokes: Region grid designs on which an actuator cannot move over its whole
+            declared stroke (:class:`~pinleg.exceptions.ShortStroke`, recorded per design).
         findings: The findings table.
     """
 
@@ -123,6 +125,7 @@ class Design000Results:
     baseline_pins: np.ndarray
     front: DesignResult
     walk: GaitResult | None = None
+    short_strokes: int = 0
     findings: list[Finding] = field(default_factory=list)
 
     @property
@@ -202,6 +205,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Desig
         region.baseline(),
         front,
         run_gait(load(ROBOT), lateral, stance_force=force, samples=s.samples),
+        short_strokes=sum(bool(e.short_strokes) for e in done),
     )
     return Design000Results(**{**out.__dict__, "findings": findings(out)})
 
@@ -263,6 +267,11 @@ def _region_row(r: Design000Results) -> Finding:
         f"{s.barrel[1]:.3g} m ({s.grid}x{s.barrel_grid} designs, {int(feasible.sum())} "
         f"feasible) cylinder 8 is the most loaded in {share:.0%} of the designs"
     )
+    if r.short_strokes:
+        measured += (
+            f" (on {r.short_strokes} of them an actuator cannot move over its whole declared "
+            "stroke: the loops stop it; recorded per design, Evaluation.short_strokes)"
+        )
     if cross is not None:
         j = int(np.argmin(np.abs(r.barrels - r.baseline_pins[1])))
         at = r.barrels[j]
