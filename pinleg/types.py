@@ -27,6 +27,9 @@ ImpactActuators = Literal["locked", "free"]
 ImplausibleInertia = Literal["raise", "warn"]
 #: The collocation scheme of :class:`~pinleg.optimize.Transcription`.
 CollocationMethod = Literal["trapezoidal", "hermite-simpson"]
+#: How a :class:`~pinleg.optimize.Transcription` gives IPOPT the collocation defects'
+#: second derivatives: in closed form, or by differences of their exact Jacobians.
+DefectHessian = Literal["exact", "differences"]
 #: The horizontal swing profile of a :class:`~pinleg.gait.LegGait`.
 SwingXY = Literal["parabolic", "cycloidal", "linear"]
 #: The vertical swing profile of a :class:`~pinleg.gait.LegGait`.

@@ -68,7 +68,7 @@ def test_kinematic_and_dynamic_derivatives_match_finite_differences(name, roll, 
     assert np.abs(dmx - fd(lambda x: rnea.mass_times(x, a)[0], q)).max() <= 1e-7 * scale
 
 
-def biped_problem(nodes=4, method="trapezoidal"):
+def biped_problem(nodes=4, method="trapezoidal", hessian="exact"):
     m = mech("three_link_biped_floating")
     spec = registry.bundled("three_link_biped").relabel
     relabel = dyn.relabel_matrix(m, spec["joints"], spec["matrix"])
@@ -77,6 +77,7 @@ def biped_problem(nodes=4, method="trapezoidal"):
         [opt.Phase("step", ("stance_foot",), nodes, (0.2, 1.5), guess=0.6)],
         cycle=opt.ImpactJoin(("swing_foot",), relabel=relabel),
         free=["base_x"],
+        hessian=hessian,
         method=method,
     )
     pv = t.vars["step"]
@@ -113,6 +114,29 @@ def test_every_transcription_derivative_matches_finite_differences(method, rng):
     assert check.jacobian_error <= 1e-6 * max(1.0, check.scale), check
     assert check.gradient_error <= 1e-6, check
     assert_hessian_matches(p, x, rng)
+
+
+SUFFIXES = (".q", ".v", ".q_mid", ".v_mid")  # an interval's defects: "step[0:1].q", ...
+
+
+@pytest.mark.parametrize("method", opt.METHODS)
+def test_the_defects_hessian_in_closed_form_is_their_differences(method, rng):
+    """``Transcription(hessian=)``: the collocation defects' second derivatives in closed
+    form (the default) and by differences of their exact Jacobians are one Hessian; any
+    other value is refused by name."""
+    values = []
+    for hessian in ("exact", "differences"):
+        _, t, _ = biped_problem(method=method, hessian=hessian)
+        every_cost(t)
+        p = t.problem
+        x = p.guess + 0.1 * np.random.default_rng(3).normal(size=p.n)
+        lam = np.random.default_rng(4).normal(size=p.m)
+        defects = [c for c in p.constraints if ":" in c.name and c.name.endswith(SUFFIXES)]
+        assert defects and all((c.hessian is not None) == (hessian == "exact") for c in defects)
+        values.append(p.hessian_values(x, lam, 0.7))
+    assert np.abs(values[0] - values[1]).max() <= 1e-5 * max(1.0, np.abs(values[1]).max())
+    with pytest.raises(InvalidInput, match="hessian"):
+        biped_problem(hessian="bfgs")
 
 
 def assert_hessian_matches(p, x, rng):

@@ -609,7 +609,26 @@ def test_a_running_stride_is_a_gait_of_the_rolling_hybrid_dynamics():
         results(), running={"loss": g2}, settings=dataclasses.replace(s, running=True)
     )
     rows = seed004.running_findings(r)
-    assert rows and all(f.verdict in ("agree", "partly", "disagree") for f in rows)
+    # the rows that compare costs are n/a with c_loss's stride alone; the others are judged
+    assert rows and any(f.verdict in ("agree", "partly", "disagree") for f in rows)
+    assert all(f.verdict != "n/a" or "not both found" in f.measured for f in rows)
+
+
+def test_a_neighbouring_height_starts_from_its_primal_and_dual_point():
+    """The height sweep's continuation (issue 29: warm starts across a sweep's neighbours):
+    the same optimum as from the neighbour's values alone, in fewer iterations; another
+    cost's optimum (another layout) is a primal start."""
+    r = results()
+    base = r.gaits["loss"]
+    assert base.x is not None and base.multipliers is not None
+    s = r.settings
+    warm = seed004.optimize(s, "loss", 1.25, base, "", "the 1.2 optimum")
+    cold = seed004.optimize(s, "loss", 1.25, base.values, "", "the 1.2 optimum")
+    assert abs(warm.objective / cold.objective - 1) <= 1e-6
+    assert warm.iterations < cold.iterations, (warm.iterations, cold.iterations)
+    other = seed004.hop(s, "mech", 1.25).transcription.problem
+    assert not seed004._same_layout(base, "mech", 1, other)
+    assert seed004._same_layout(base, "loss", 1, seed004.hop(s, "loss", 1.25).transcription.problem)
 
 
 def test_the_running_guess_is_continuous_and_consistent():

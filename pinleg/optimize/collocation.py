@@ -71,7 +71,7 @@ from pinleg.optimize.derivatives import (
     loop_points,
 )
 from pinleg.optimize.nlp import Constraint, Problem, Var
-from pinleg.types import CollocationMethod, check_choice
+from pinleg.types import CollocationMethod, DefectHessian, check_choice
 
 
 @dataclass(frozen=True)
@@ -226,6 +226,12 @@ class Transcription:
             foot's frame is the centre, held ``radius`` above the ground, and its x row is
             the contact point's (:class:`~pinleg.optimize.derivatives.Point`); forces are
             the ground's at the contact point, impacts stop that point (Eq. 4).
+        hessian: The collocation defects' second derivatives for IPOPT: ``"exact"`` (closed
+            form; the loop and contact rows' curvature in ``q`` by differences of their exact
+            Jacobian), or ``"differences"`` (forward differences of the defects' exact
+            Jacobians; several times the cost per iteration). Both agree to about 1e-7; on
+            a problem where IPOPT's path is that sensitive they may take different numbers
+            of iterations to the same optimum.
 
     Raises:
         UnknownName: A rolling foot the robot does not have.
@@ -243,6 +249,7 @@ class Transcription:
         free: Sequence[str] = (),
         method: CollocationMethod = "trapezoidal",
         rolling: Mapping[str, float] | None = None,
+        hessian: DefectHessian = "exact",
     ):
         check_model(mech)
         self.rolling = dict(rolling or {})
@@ -253,6 +260,8 @@ class Transcription:
                 raise InvalidInput("rolling", f"radius of {foot!r} must be > 0, got {radius}")
             _check_planar(mech, foot)
         check_choice("method", method, CollocationMethod)
+        check_choice("hessian", hessian, DefectHessian)
+        self.hessian: str = hessian
         self.method: str = method  # subclasses name their own scheme
         if not phases:
             raise InvalidInput("phases", "need at least one phase")
@@ -444,13 +453,33 @@ class Transcription:
             jacs[-1] = d_t[:, None]
             return val, jacs
 
+        starts = np.concatenate([[0], np.cumsum([b.size for b in blocks])])
+        at_, g_ = slice(starts[i_at], starts[i_at + 1]), slice(starts[-3], starts[-2])
+
+        def hessian(lam, *args):
+            """Exact but for ``γᵀ J(q) λ``'s curvature in ``q``: differences of its gradient."""
+            h = np.zeros((starts[-1], starts[-1]))
+            for p, (_, _, d) in zip(pos, terms, strict=True):  # the step h = T/n times x
+                h[starts[p] : starts[p + 1], -1] += d / n * lam
+            h[-1, :] = h[:, -1]
+            if n_c:
+                q_at, g = args[i_at], args[-2]
+                cross = -pts.d_jac_times(q_at, lam)  # ∂²/∂γ∂q of −λᵀ J(q)ᵀ γ
+                h[g_, at_] = cross
+                h[at_, g_] = cross.T
+                base = pts.d_jac_times(q_at, lam).T @ g
+                for j in range(nv):
+                    step = 1e-7 * max(1.0, abs(q_at[j]))
+                    z = q_at.copy()
+                    z[j] += step
+                    h[at_, starts[i_at] + j] = -(pts.d_jac_times(z, lam).T @ g - base) / step
+                h[at_, at_] = 0.5 * (h[at_, at_] + h[at_, at_].T)
+            return h
+
         nonlinear = {i_at, len(blocks) - 1}
         linear = tuple(i for i in range(len(blocks)) if i not in nonlinear)
-        # Hessian by differences of the exact Jacobian: a closed form here (checked to
-        # 1e-7 of it) moved IPOPT's path on the three-link biped's full-order design (Westervelt
-        # et al.'s gait, 40 intervals) from 106 to 668
-        # iterations to the same optimum, so the differences are kept
-        self.problem.constrain(name, blocks, nv, fn, linear=linear)
+        exact = hessian if self.hessian == "exact" else None
+        self.problem.constrain(name, blocks, nv, fn, linear=linear, hessian=exact)
 
     @staticmethod
     def _skipped_rows(pts, foot_rows, n_loop, entry, kept) -> tuple[np.ndarray, np.ndarray] | None:

@@ -703,6 +703,9 @@ def _full_order(m: _Models, s: Settings, zsol: Solution, zres: dict[str, np.ndar
         [Phase("step", ("stance_foot",), s.nodes, (0.1, 3.0))],
         cycle=ImpactJoin(("swing_foot",), relabel=_relabel(floating)),
         free=["base_x"],
+        # measured: with the defects' closed-form Hessian (equal to these differences to
+        # 1e-7) IPOPT took 668 iterations (274 s) to the same optimum as 106 (48 s) here
+        hessian="differences",
     )
     vc = VirtualConstraints(
         t, "step", "stance", ["swing_hip", "torso_hip"], degree=5, min_rate=s.min_rate

@@ -55,7 +55,7 @@ from pinleg.dynamics import (
     series_elastic_law,
     simulate_hybrid,
 )
-from pinleg.exceptions import InvalidInput, PinlegError
+from pinleg.exceptions import InvalidInput, OptimizationFailed, PinlegError
 from pinleg.model import load
 from pinleg.model.drives import MotorScaling, SeriesElastic
 from pinleg.model.mechanism import Mechanism
@@ -485,6 +485,8 @@ class Gait:
             warm-started from.
         restarts: Every start of the problem and what it reached, where the study solved it
             from several and kept the best (:func:`keep_best`); ``()``: one start only.
+        x, multipliers: IPOPT's solution vector and multipliers ``(λ_g, z_L, z_U)``: a
+            warm start of the same cost at a neighbouring height (:func:`optimize`).
     """
 
     cost: str
@@ -515,6 +517,8 @@ class Gait:
     variant: str = ""
     start: str = "drop"
     restarts: tuple[Start, ...] = ()
+    x: np.ndarray | None = field(default=None, repr=False)
+    multipliers: tuple[np.ndarray, np.ndarray, np.ndarray] | None = field(default=None, repr=False)
 
     @property
     def period(self) -> float:
@@ -582,7 +586,7 @@ def optimize(
     settings: Settings,
     cost: str,
     apex: float | None = None,
-    guess: Mapping[str, np.ndarray] | None = None,
+    guess: Mapping[str, np.ndarray] | Gait | None = None,
     variant: str = "",
     start: str = "drop",
     dims: int = 1,
@@ -593,6 +597,9 @@ def optimize(
     The 1-D hop starts from the seed's drop, or from ``guess`` (a neighbouring optimum's
     ``values``, named ``start``); the 2-D stride (``dims=2``) from ``base``, the 1-D
     optimum of the same cost. ``variant`` names a set-up other than the study's main one.
+    A ``guess`` given as the :class:`Gait` of the same cost (a neighbouring height's) is a
+    warm start from its primal and dual point (:data:`pinleg.optimize.WARM_START_OPTIONS`),
+    and from its values alone if IPOPT fails from there.
 
     Raises:
         OptimizationFailed: IPOPT did not converge (the last iterate in ``.solution``).
@@ -601,11 +608,24 @@ def optimize(
     apex = settings.apex if apex is None else apex
     h = hop(settings, cost, apex, dims, base)
     t, mech = h.transcription, h.mech
+    warm = None
+    if isinstance(guess, Gait):
+        if _same_layout(guess, cost, dims, t.problem):
+            assert guess.x is not None
+            warm = dataclasses.replace(_WARM, x=guess.x, multipliers=guess.multipliers)
+        guess = guess.values
     if guess is not None:
         t.problem.set_guesses(guess)
         if dims == 2:  # another cost's stride: its slacks (if any) are not this cost's
             terms.guess_slacks(t)
-    sol: Solution = solve(t.problem)
+    sol: Solution | None = None
+    if warm is not None:
+        try:
+            sol = solve(t.problem, warm=warm)
+        except OptimizationFailed:  # from the values alone (as pinleg.optimize.sweep does)
+            sol = None
+    if sol is None:
+        sol = solve(t.problem)
     vals = sol.values
     durations = np.array([float(vals[f"{n}.T"][0]) for n in t.vars])
     motions = {}
@@ -682,6 +702,24 @@ def optimize(
         at_bounds(h, sol),
         variant,
         start,
+        x=sol.x,
+        multipliers=sol.multipliers,
+    )
+
+
+#: A warm start's template (:func:`optimize` fills in ``x`` and the multipliers).
+_WARM = Solution(np.zeros(0), {}, np.nan, 0, "", 0, 0.0, 0.0)
+
+
+def _same_layout(g: Gait, cost: str, dims: int, problem) -> bool:
+    """Whether ``g``'s solution warm-starts ``problem`` (its cost's, the same blocks and rows)."""
+    return (
+        g.cost == cost
+        and g.dims == dims
+        and g.x is not None
+        and g.multipliers is not None
+        and g.x.shape == (problem.n,)
+        and len(g.multipliers[0]) == problem.m
     )
 
 
@@ -867,9 +905,9 @@ def _continue(
     for h in heights:
         here: dict[str, Gait] = {}
         for c in SWEEP_COSTS:
-            tries: list[tuple[Mapping[str, np.ndarray] | None, str]] = []
-            if c in optima:
-                tries.append((optima[c].values, f"the {optima[c].apex:g} optimum"))
+            tries: list[tuple[Mapping[str, np.ndarray] | Gait | None, str]] = []
+            if c in optima:  # a warm start: the neighbour's primal and dual point
+                tries.append((optima[c], f"the {optima[c].apex:g} optimum"))
             if c != "loss" and "loss" in here:
                 tries.append((here["loss"].values, "c_loss optimum"))
             if top is not None and abs(h - top) < 1e-9:
