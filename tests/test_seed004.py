@@ -631,6 +631,15 @@ def test_a_neighbouring_height_starts_from_its_primal_and_dual_point():
     assert seed004._same_layout(base, "loss", 1, seed004.hop(s, "loss", 1.25).transcription.problem)
 
 
+def test_the_compression_speed_is_the_legs_shortening_rate_only():
+    """Its extension later in stance is not a compression speed (the cold read of issue 34:
+    the running row read max |l̇|)."""
+    g = results().gaits["loss"]
+    v = g.sim.v[g.sim.mode == "stance", g.joints[seed004.LEG]]
+    assert v.min() < 0 < v.max()  # the leg compresses, then extends
+    assert seed004.compression_speed(g) == -v.min()
+
+
 def test_the_running_guess_is_continuous_and_consistent():
     """The 2-D stride's guess from a 1-D hop: the hip swings at a constant rate within each
     phase and its angle joins across the phases (+half at touchdown, −half at lift-off), the

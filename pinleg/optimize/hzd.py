@@ -137,29 +137,29 @@ class ZeroDynamicsGait:
     def node_state(self, j: int, thp, thm, alpha, thd, thdd):
         """``(q, q̇, q̈)`` at node ``j`` and their Jacobians w.r.t. ``(θ⁺, θ⁻, α, θ̇, θ̈)``."""
         b0, b1, b2 = self.basis[:, j]
-        k0, k1, k2 = self._dbasis[:, j]
+        _, k1, k2 = self._dbasis[:, j]
         dlt = thm[0] - thp[0]
         s = self.s[j]
         it, act = self.i_theta, self.act
+        p0, p1, p2 = b0 @ alpha, b1 @ alpha, b2 @ alpha
         q = np.zeros(self.nv)
         q[it] = thp[0] + s * dlt
-        q[act] = b0 @ alpha
+        q[act] = p0
         d1 = np.zeros(self.nv)  # Φ'
         d1[it] = 1.0
-        d1[act] = (b1 @ alpha) / dlt
+        d1[act] = p1 / dlt
         d2 = np.zeros(self.nv)  # Φ''
-        d2[act] = (b2 @ alpha) / dlt**2
-        nz = sum(self.z_sizes)
-        ia = slice(2, 2 + (self.m + 1) * self.n_a)
-        jq, jd1, jd2 = np.zeros((self.nv, nz)), np.zeros((self.nv, nz)), np.zeros((self.nv, nz))
-        jq[it, 0], jq[it, 1] = 1.0 - s, s
-        jq[act, ia] = k0
+        d2[act] = p2 / dlt**2
+        nz = self._nz
+        ia = self._ia
+        jq = self._jq[j]  # the same at every call (read-only)
+        jd1, jd2 = np.zeros((self.nv, nz)), np.zeros((self.nv, nz))
         # ∂(1/Δ)/∂θ⁺ = 1/Δ², ∂(1/Δ)/∂θ⁻ = −1/Δ²; ∂(1/Δ²)/∂θ⁺ = 2/Δ³
-        jd1[act, 0] = (b1 @ alpha) / dlt**2
-        jd1[act, 1] = -(b1 @ alpha) / dlt**2
+        jd1[act, 0] = p1 / dlt**2
+        jd1[act, 1] = -p1 / dlt**2
         jd1[act, ia] = k1 / dlt
-        jd2[act, 0] = 2 * (b2 @ alpha) / dlt**3
-        jd2[act, 1] = -2 * (b2 @ alpha) / dlt**3
+        jd2[act, 0] = 2 * p2 / dlt**3
+        jd2[act, 1] = -2 * p2 / dlt**3
         jd2[act, ia] = k2 / dlt**2
         w, wd = thd[0], thdd[0]
         v = d1 * w
@@ -170,6 +170,27 @@ class ZeroDynamicsGait:
         ja[:, -1] += d1
         ja[:, -2] += 2 * d2 * w
         return (q, v, a), (jq, jv, ja)
+
+    @functools.cached_property
+    def _nz(self) -> int:
+        return sum(self.z_sizes)
+
+    @functools.cached_property
+    def _ia(self) -> slice:
+        return slice(2, 2 + (self.m + 1) * self.n_a)
+
+    @functools.cached_property
+    def _jq(self) -> list[np.ndarray]:
+        """``∂q/∂z`` of each node: constant (``q`` is linear in ``θ⁺, θ⁻, α``), read-only."""
+        out = []
+        for j in range(self.n + 1):
+            jq = np.zeros((self.nv, self._nz))
+            s = self.s[j]
+            jq[self.i_theta, 0], jq[self.i_theta, 1] = 1.0 - s, s
+            jq[self.act, self._ia] = self._dbasis[0, j]
+            jq.setflags(write=False)
+            out.append(jq)
+        return out
 
     @functools.cached_property
     def _z_slices(self) -> list[slice]:

@@ -2643,9 +2643,13 @@ def pitch_amplitude(g: Gait) -> float:
 
 
 def compression_speed(g: Gait) -> float:
-    """The leg's fastest compression or extension in stance, ``max |l̇|`` [√(g l0)]."""
+    """The leg's fastest compression in stance, ``max(−l̇)`` [√(g l0)].
+
+    The leg joint is the leg's extension, so it compresses where ``l̇ < 0``; its extension
+    later in stance is not a compression speed.
+    """
     stance = g.sim.mode == "stance"
-    return float(np.abs(g.sim.v[stance, g.joints[LEG]]).max())
+    return float(max(0.0, -g.sim.v[stance, g.joints[LEG]].min()))
 
 
 def motor_amplitude(g: Gait, actuator: str = LEG) -> float:
@@ -2810,7 +2814,7 @@ def _running_damping_row(
     ]
     return Finding.judge(
         _RUNNING_CLAIMS[3],
-        "Running over hopping, peak |l̇| in stance: "
+        "Running over hopping, peak leg compression speed −l̇ in stance: "
         + ", ".join(f"{LABELS[c]} {speed[c]:.2f}×" for c in costs)
         + "; leg damping loss: "
         + ", ".join(f"{LABELS[c]} {damp[c]:.2f}×" for c in costs)
