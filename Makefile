@@ -17,16 +17,28 @@ demo: $(BIN)/.installed        ## install, then run the main job: the report in 
 
 # the tests on every core (pytest-xdist; a module's fixtures stay in one worker). The
 # notebooks are executed once, by the docs build (myst-nb, errors fail it), not again by
-# pytest. Quick study results are computed once per change of the code (the results cache in
-# .pytest_cache/pinleg, keyed by a hash of pinleg's source). It prints its own wall time.
+# pytest; the docs build runs beside the tests (it is one process: alone it leaves the other
+# cores idle), its output in docs/_build/make-docs.log, shown when it fails; the test of the
+# built site (tests/test_docs_math.py) runs once it is built. Quick study
+# results are computed once per change of the code (the results cache in
+# .pytest_cache/pinleg, keyed by a hash of pinleg's source, written atomically, so the docs
+# build and the tests share it). It prints its own wall time.
+CACHE := PINLEG_CACHE_DIR=$(CURDIR)/.pytest_cache/pinleg
 test: $(BIN)/.installed        ## install, then lint, type-check, test, and build the docs (what CI runs)
 	@start=$$(date +%s); \
 	$(BIN)/ruff check pinleg tests benchmarks docs/conf.py docs/figures && \
 	$(BIN)/ruff format --check pinleg tests benchmarks docs/conf.py docs/figures && \
-	$(BIN)/mypy && \
-	PINLEG_CACHE_DIR=$(CURDIR)/.pytest_cache/pinleg $(MAKE) --no-print-directory docs && \
-	PINLEG_CACHE_DIR=$(CURDIR)/.pytest_cache/pinleg $(BIN)/python -m pytest -q -m "not slow" -n auto --dist loadfile --durations=15 tests; \
-	rc=$$?; echo "make test: $$(( $$(date +%s) - start )) s wall, exit $$rc"; exit $$rc
+	$(BIN)/mypy || exit 1; \
+	mkdir -p docs/_build; \
+	( $(CACHE) $(MAKE) --no-print-directory docs > docs/_build/make-docs.log 2>&1 ) & docs=$$!; \
+	$(CACHE) $(BIN)/python -m pytest -q -m "not slow" -n auto --dist loadfile --durations=15 \
+	  --ignore tests/test_docs_math.py tests; \
+	rc=$$?; wait $$docs; drc=$$?; \
+	if [ $$drc -ne 0 ]; then cat docs/_build/make-docs.log; echo "make docs failed (exit $$drc)"; \
+	else echo "make docs: built (its output in docs/_build/make-docs.log)"; \
+	$(BIN)/python -m pytest -q tests/test_docs_math.py || drc=1; fi; \
+	[ $$rc -eq 0 ] && rc=$$drc; \
+	echo "make test: $$(( $$(date +%s) - start )) s wall, exit $$rc"; exit $$rc
 
 docs: $(BIN)/.installed        ## the documentation site in docs/_build/html (warnings are errors)
 	rm -rf docs/_api
