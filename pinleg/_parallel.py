@@ -15,6 +15,7 @@ import multiprocessing
 import os
 import signal
 from concurrent.futures import ProcessPoolExecutor
+from typing import Any
 
 #: Environment variables the usual BLAS and OpenMP runtimes read for their thread count.
 THREAD_VARIABLES = (
@@ -83,3 +84,41 @@ def cores() -> int:
         return max(1, len(os.sched_getaffinity(0)))
     except AttributeError:  # pragma: no cover - macOS, Windows
         return max(1, os.cpu_count() or 1)
+
+
+def progress_bar(**kwargs: Any) -> Any:
+    """A tqdm bar (terminal or notebook; off when stderr is not a terminal), or a stand-in.
+
+    ``kwargs`` go to ``tqdm`` (``total``, ``desc``, ...); ``disable=None`` and
+    ``leave=False`` unless given. A terminal that reports no size (a pseudo-terminal such as
+    ``script``'s, where tqdm hides every bar) gets 80 columns and 24 rows. Worker processes
+    share the parent's terminal, so their bars show too.
+    """
+    try:
+        from tqdm.auto import tqdm  # noqa: PLC0415 (optional: pinleg[studies])
+    except ImportError:
+        return _NoBar()
+    kwargs.setdefault("disable", None)
+    kwargs.setdefault("leave", False)
+    try:
+        size = os.get_terminal_size(2)
+    except OSError:  # not a terminal: tqdm turns itself off
+        size = None
+    if size is not None and size.columns == 0:  # tqdm would hide every bar
+        kwargs.setdefault("ncols", 80)
+    if size is not None and size.lines == 0:
+        kwargs.setdefault("nrows", 24)
+    return tqdm(**kwargs)
+
+
+class _NoBar:
+    """Stands in for a tqdm bar where tqdm is not installed (``pinleg[studies]`` has it)."""
+
+    def update(self, n: int = 1) -> None:
+        """Count nothing."""
+
+    def set_postfix_str(self, s: str = "") -> None:
+        """Show nothing."""
+
+    def close(self) -> None:
+        """Nothing to close."""

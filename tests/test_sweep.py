@@ -65,3 +65,47 @@ def test_a_record_cut_short_is_recomputed(tmp_path):
     last = _Flaky()  # the broken record was cut off, the new one kept
     assert sweep(last, [1.0, 2.0], processes=1, checkpoint=checkpoint) == [1.0, 4.0]
     assert last.calls == []
+
+
+def _captured(code: str, terminal: bool) -> bytes:
+    """What a Python process running ``code`` writes to its stderr: a fresh pseudo-terminal
+    (it reports no size, like ``script``'s) or a pipe."""
+    import os
+    import pty
+    import subprocess
+    import sys
+
+    if not terminal:
+        done = subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, check=True, timeout=120
+        )
+        return done.stderr
+    master, slave = pty.openpty()
+    try:
+        subprocess.run([sys.executable, "-c", code], stderr=slave, check=True, timeout=120)
+    finally:
+        os.close(slave)
+    out = b""
+    while True:
+        try:
+            chunk = os.read(master, 4096)
+        except OSError:  # the other end is closed: everything is read
+            break
+        if not chunk:
+            break
+        out += chunk
+    os.close(master)
+    return out
+
+
+def test_a_progress_bar_shows_on_a_terminal_of_no_size_and_not_on_a_pipe():
+    """tqdm hides every bar on a terminal that reports 0 x 0 (``script -q -c "make demo"``,
+    the issue's own check, showed no bar at all); pinleg's bars take 80 columns there."""
+    code = (
+        "from pinleg._parallel import progress_bar\n"
+        "b = progress_bar(total=2, desc='the bar')\n"
+        "b.update(2)\n"
+        "b.close()\n"
+    )
+    assert b"the bar" in _captured(code, terminal=True)
+    assert b"the bar" not in _captured(code, terminal=False)

@@ -34,6 +34,7 @@ from numpy.typing import ArrayLike
 from scipy.optimize import differential_evolution
 
 from pinleg._optional import missing
+from pinleg._parallel import progress_bar
 from pinleg.analysis.run import run_gait
 from pinleg.analysis.sizing import size_actuators
 from pinleg.exceptions import InvalidInput, PinlegError, ShortStroke, UnknownName
@@ -43,11 +44,11 @@ from pinleg.model.formats.urdf import load_urdf_text, xacro_to_urdf
 from pinleg.model.mechanism import Mechanism
 
 try:
+    import tqdm.auto  # noqa: F401 (required here, drawn by pinleg._parallel.progress_bar)
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.core.problem import Problem
     from pymoo.optimize import minimize as pymoo_minimize
     from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
-    from tqdm.auto import tqdm
 except ImportError as err:
     raise missing(err, "Geometry optimization (pinleg.analysis.design)") from err
 
@@ -385,7 +386,7 @@ def optimize(
             if k not in baseline.objectives:
                 raise UnknownName("objective", k, sorted(baseline.objectives), "objectives")
     evaluations: list[Evaluation] = []
-    bar = tqdm(desc=f"design {space.robot}", unit="design", disable=None, leave=False)
+    bar = progress_bar(desc=f"design {space.robot}", unit="design")
 
     def run(xs: np.ndarray) -> list[Evaluation]:
         xs = np.clip(np.atleast_2d(xs), *space.bounds.T)

@@ -19,8 +19,7 @@ from pathlib import Path
 from typing import Any, TypeVar
 
 from pinleg._api import keyword_only
-from pinleg._optional import available
-from pinleg._parallel import cores, process_pool, stop
+from pinleg._parallel import cores, process_pool, progress_bar, stop
 from pinleg.exceptions import InvalidInput
 
 T = TypeVar("T")
@@ -134,20 +133,6 @@ def _run_on(
             future.cancel()
 
 
-class _NoBar:
-    """Stands in for a tqdm bar where tqdm is not installed (``pinleg[studies]`` has it)."""
-
-    def update(self, n: int = 1) -> None:
-        """Count nothing."""
-
-    def close(self) -> None:
-        """Nothing to close."""
-
-
 def _bar(total: int, initial: int, label: str) -> Any:
-    """A tqdm progress bar (terminal or notebook; off when not a terminal), if installed."""
-    if not available("tqdm.auto"):
-        return _NoBar()
-    from tqdm.auto import tqdm
-
-    return tqdm(total=total, initial=initial, desc=label, disable=None, leave=False)
+    """A progress bar (terminal or notebook; off when not a terminal), if tqdm is installed."""
+    return progress_bar(total=total, initial=initial, desc=label)

@@ -32,8 +32,8 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 from scipy.optimize import brentq
-from tqdm.auto import tqdm
 
+from pinleg._parallel import progress_bar
 from pinleg.control.zero_dynamics import ZeroDynamics, walking_modes
 from pinleg.dynamics import (
     forward_dynamics,
@@ -738,7 +738,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
     zd = m.zd
     # progress (a terminal or a notebook): the paper's problem and its variants, each cost's
     # optimum, the other clearance, the full-order check, two walks and the return map
-    bar = tqdm(total=len(COSTS) + 6, desc="seed 003", disable=None, leave=False)
+    bar = progress_bar(total=len(COSTS) + 6, desc="seed 003")
     bar.set_postfix_str("the paper's problem")
     paper, paper_variants, manual, touchdown = _paper_designs(m, s)
     bar.update()
