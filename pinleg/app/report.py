@@ -20,6 +20,7 @@ from __future__ import annotations
 import dataclasses
 import html
 import resource
+import sys
 import time
 from collections import Counter
 from collections.abc import Callable
@@ -220,6 +221,13 @@ def _summary_html(sections: list[Section], jobs: int, wall: float, quick: bool) 
 
 
 def _say(line: str) -> None:
+    """Print a progress line, on a terminal first clearing the line of a worker's bar.
+
+    The bars write to stderr, the same terminal: the line would start inside a bar.
+    """
+    if sys.stdout.isatty() and sys.stderr.isatty():
+        sys.stderr.write("\r\033[K")
+        sys.stderr.flush()
     print(line, flush=True)
 
 
