@@ -270,6 +270,22 @@ class Problem:
             [np.ravel(c.fn(*self._args(x, c.blocks))[0]) for c in self.constraints]
         )
 
+    def constraints_and_jacobian(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`constraint_values` and :meth:`jacobian_values` from one pass over the terms.
+
+        A term computes its rows and their Jacobian together; IPOPT asks for the Jacobian at
+        the point whose rows it asked for last, so the solver keeps both.
+        """
+        if not self.constraints:
+            return np.zeros(0), np.zeros(0)
+        vals, out = [], []
+        for c in self.constraints:
+            val, jacs = c.fn(*self._args(x, c.blocks))
+            vals.append(np.ravel(val))
+            for b, jb in zip(c.blocks, jacs, strict=True):
+                out.append(_entries(jb, c.size, b.size))
+        return np.concatenate(vals), np.concatenate(out) if out else np.zeros(0)
+
     def structure(self) -> tuple[np.ndarray, np.ndarray]:
         """Row and column indices of the Jacobian's nonzero blocks (dense per block)."""
         rows, cols = [], []
@@ -291,7 +307,7 @@ class Problem:
         for c in self.constraints:
             _, jacs = c.fn(*self._args(x, c.blocks))
             for b, jb in zip(c.blocks, jacs, strict=True):
-                out.append(np.broadcast_to(np.asarray(jb, dtype=float), (c.size, b.size)).ravel())
+                out.append(_entries(jb, c.size, b.size))
         return np.concatenate(out) if out else np.zeros(0)
 
     def jacobian(self, x: np.ndarray) -> np.ndarray:
@@ -514,6 +530,13 @@ CLOSE_GUESS_OPTIONS: dict[str, object] = {
 }
 
 
+def _entries(jac: object, rows: int, cols: int) -> np.ndarray:
+    """A block's Jacobian entries row by row; a term may give a broadcastable scalar or row."""
+    if type(jac) is np.ndarray and jac.shape == (rows, cols) and jac.dtype == np.float64:
+        return jac.ravel()  # the common case, without broadcast_to's cost (16 ms a pass)
+    return np.broadcast_to(np.asarray(jac, dtype=float), (rows, cols)).ravel()
+
+
 class _Callbacks:
     """IPOPT's view of a :class:`Problem` (cyipopt's ``problem_obj``); counts iterations."""
 
@@ -522,6 +545,8 @@ class _Callbacks:
         self.structure = problem.structure()
         self.hessian_pattern = problem.hessian_structure()
         self.iterations = 0
+        # the Jacobian computed with the last rows asked for, and their point
+        self._jacobian_at: tuple[np.ndarray, np.ndarray] | None = None
 
     def objective(self, x: np.ndarray) -> float:
         return self.problem.objective(x)
@@ -530,9 +555,14 @@ class _Callbacks:
         return self.problem.gradient(x)
 
     def constraints(self, x: np.ndarray) -> np.ndarray:
-        return self.problem.constraint_values(x)
+        rows, jac = self.problem.constraints_and_jacobian(x)
+        self._jacobian_at = (x.copy(), jac)
+        return rows
 
     def jacobian(self, x: np.ndarray) -> np.ndarray:
+        kept = self._jacobian_at
+        if kept is not None and np.array_equal(kept[0], x):
+            return kept[1]
         return self.problem.jacobian_values(x)
 
     def jacobianstructure(self) -> tuple[np.ndarray, np.ndarray]:
