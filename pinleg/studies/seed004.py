@@ -881,7 +881,7 @@ def _attempt(job: tuple):
     """:func:`optimize` of a job's arguments, or its failure ``(cost, apex, message)``.
 
     A job is ``(settings, cost, apex, guess, variant, start[, dims, base])``, or
-    ``("chain", settings, heights, optima, top)`` for :func:`_continue`.
+    ``("chain", settings, heights, optima, top, costs, losses)`` for :func:`_continue`.
     """
     if job[0] == "chain":
         return _continue(*job[1:])
@@ -892,24 +892,33 @@ def _attempt(job: tuple):
 
 
 def _continue(
-    settings: Settings, heights: list[float], optima: dict[str, Gait], top: float | None = None
+    settings: Settings,
+    heights: list[float],
+    optima: dict[str, Gait],
+    top: float | None = None,
+    costs: tuple[str, ...] = SWEEP_COSTS,
+    losses: Mapping[float, Gait] | None = None,
 ) -> list:
-    """The sweep's optima, height after height, each from the previous height's.
+    """The sweep's optima of ``costs``, height after height, each from the previous height's.
 
-    c_mech and c_el also start from the same height's c_loss optimum, and at the height
-    ``top`` every cost also from the drop (the apex height's start): the best is kept
-    (:func:`keep_best`, continuation's start first). Failures come back as ``(cost, apex,
-    message)``, a restart's as ``("<cost> from <start>", apex, message)``.
+    c_mech and c_el also start from the same height's c_loss optimum (``losses``, by height,
+    when the c_loss chain ran before; else this chain's own), and at the height ``top`` every
+    cost also from the drop (the apex height's start): the best is kept (:func:`keep_best`,
+    continuation's start first). Failures come back as ``(cost, apex, message)``, a
+    restart's as ``("<cost> from <start>", apex, message)``.
     """
     out: list = []
     for h in heights:
         here: dict[str, Gait] = {}
-        for c in SWEEP_COSTS:
+        loss = here.get("loss") if losses is None else losses.get(h)
+        for c in costs:
             tries: list[tuple[Mapping[str, np.ndarray] | Gait | None, str]] = []
             if c in optima:  # a warm start: the neighbour's primal and dual point
                 tries.append((optima[c], f"the {optima[c].apex:g} optimum"))
-            if c != "loss" and "loss" in here:
-                tries.append((here["loss"].values, "c_loss optimum"))
+            if losses is None:
+                loss = here.get("loss")
+            if c != "loss" and loss is not None:
+                tries.append((loss.values, "c_loss optimum"))
             if top is not None and abs(h - top) < 1e-9:
                 tries.append((None, "drop"))
             tried = [
@@ -924,6 +933,17 @@ def _continue(
                     out.append(x if k == 0 else (f"{c} from {start}", *x[1:]))
         optima = {**optima, **here}
     return out
+
+
+def _chains(s: Settings) -> list[tuple[list[float], float | None]]:
+    """The height sweep's chains: up from the apex height, and down.
+
+    Each is ``(heights, top)``: the up chain's highest point is also solved from the drop.
+    """
+    up = sorted(h for h in s.heights if h > s.apex + 1e-9)
+    chains = [(up, up[-1] if up else None)]
+    chains += [(sorted((h for h in s.heights if h < s.apex - 1e-9), reverse=True), None)]
+    return [(chain, top) for chain, top in chains if chain]
 
 
 def _second_round(
@@ -957,12 +977,25 @@ def _second_round(
             (s, c, s.apex, first["loss"].values, "", "c_loss optimum")
             for c in ("mech", "el", "peak")
         ]
-    up = sorted(h for h in s.heights if h > s.apex + 1e-9)
-    chains = [(up, up[-1] if up else None)]
-    chains += [(sorted((h for h in s.heights if h < s.apex - 1e-9), reverse=True), None)]
+    # the sweep's c_loss chains here, c_mech's and c_el's after them (they also start from
+    # c_loss's optimum at each height): each cost's chain is a job of its own
     base = {c: first[c] for c in SWEEP_COSTS if c in first}
-    jobs += [("chain", s, chain, base, top) for chain, top in chains if chain]
+    jobs += [("chain", s, chain, base, top, ("loss",), None) for chain, top in _chains(s)]
     return jobs
+
+
+def _other_chains(
+    s: Settings, first: Mapping[str, Gait], by_height: Mapping[float, Mapping[str, Gait]]
+) -> list[tuple]:
+    """The sweep's c_mech and c_el chains, given the c_loss optima by height (``by_height``)."""
+    losses = {h: x["loss"] for h, x in by_height.items() if "loss" in x}
+    base = {c: first[c] for c in SWEEP_COSTS if c in first}
+    return [
+        ("chain", s, chain, base, top, (c,), losses)
+        for chain, top in _chains(s)
+        for c in SWEEP_COSTS
+        if c != "loss"
+    ]
 
 
 def _restart_strides(
@@ -999,6 +1032,17 @@ def _restart_strides(
             failures.append((f"{r[0]} (2-D) from {job[5]}", r[1], r[2]))
     kept = {c: keep_best(x) for c, x in tried.items()}
     return {c: g for c, g in kept.items() if g is not None}
+
+
+def _keep_chain(
+    r: list, by_height: dict[float, dict[str, Gait]], failures: list[tuple[str, float, str]]
+) -> None:
+    """A chain's optima into ``by_height``, its failures into ``failures``."""
+    for x in r:
+        if isinstance(x, Gait):
+            by_height.setdefault(x.apex, {})[x.cost] = x
+        else:
+            failures.append(x)
 
 
 def run(settings: Settings | None = None, processes: int | None = None) -> Seed004Results:
@@ -1043,11 +1087,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         strict=True,
     ):
         if job[0] == "chain":
-            for x in r:
-                if isinstance(x, Gait):
-                    by_height.setdefault(x.apex, {})[x.cost] = x
-                else:
-                    failures.append(x)
+            _keep_chain(r, by_height, failures)
         elif len(job) > 6:  # the 2-D runner
             if isinstance(r, Gait):
                 running[r.cost] = r
@@ -1057,6 +1097,9 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
             tried[job[1]].append((job[5], r))
             if not isinstance(r, Gait):
                 failures.append((f"{r[0]} from {job[5]}", r[1], r[2]))
+    chains = _other_chains(s, first, by_height)
+    for r in analysis.sweep(_attempt, chains, processes=processes, label="seed 004 heights"):
+        _keep_chain(r, by_height, failures)
     running = _restart_strides(s, first, running, failures, processes)
     gaits: dict[str, Gait] = {}
     for c, x in tried.items():
