@@ -92,6 +92,23 @@ def test_a_candidate_with_a_short_stroke_records_it_instead_of_printing_it():
         region.mechanism([0.0189343, 0.3])
 
 
+def test_other_warnings_of_a_candidate_go_on_once():
+    """Only ShortStroke is recorded; any other warning of building a candidate is warned as
+    it would have been, once (re-warned inside the recording, it looped for ever)."""
+    import warnings
+
+    class Warns:
+        def mechanism(self, x):
+            warnings.warn("another warning", UserWarning, stacklevel=1)
+            return "a mechanism"
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        e = evaluate(Warns(), lambda m: {"one": 1.0}, [0.0])
+    assert e.feasible and e.objectives == {"one": 1.0} and e.short_strokes == ()
+    assert [str(w.message) for w in caught] == ["another warning"]
+
+
 def test_the_search_reproduces_with_its_seed_and_finds_a_front():
     one = optimize(
         SPACE, GAITS, ("peak_force", "positive_work"), population=6, generations=2, seed=3

@@ -243,17 +243,19 @@ def evaluate(space: DesignSpace, objectives: Objectives, x: ArrayLike) -> Evalua
     evaluation (``short_strokes``), not printed.
     """
     x = np.asarray(x, dtype=float)
+    failed: PinlegError | None = None
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", ShortStroke)
         try:
             mech = space.mechanism(x)
         except PinlegError as err:
-            return Evaluation(x, {}, 1.0, f"{type(err).__name__}: {err}")
-        finally:  # every other warning goes on as it would have
-            for w in caught:
-                if not issubclass(w.category, ShortStroke):
-                    warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+            failed = err
     strokes = tuple(str(w.message) for w in caught if issubclass(w.category, ShortStroke))
+    for w in caught:  # every other warning goes on as it would have (outside the recording)
+        if not issubclass(w.category, ShortStroke):
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    if failed is not None:
+        return Evaluation(x, {}, 1.0, f"{type(failed).__name__}: {failed}", strokes)
     try:
         values = dict(objectives(mech))
     except PinlegError as err:
