@@ -44,7 +44,6 @@ from pinleg.model.formats.urdf import load_urdf_text, xacro_to_urdf
 from pinleg.model.mechanism import Mechanism
 
 try:
-    import tqdm.auto  # noqa: F401 (required here, drawn by pinleg._parallel.progress_bar)
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.core.problem import Problem
     from pymoo.optimize import minimize as pymoo_minimize
