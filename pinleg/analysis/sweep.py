@@ -85,7 +85,7 @@ def sweep(
     path = None if checkpoint is None else Path(checkpoint)
     done = {} if path is None else _read_checkpoint(path, keys)
     todo = [k for k in range(n) if k not in done]
-    bar = _bar(n, len(done), label)
+    bar = progress_bar(total=n, initial=len(done), desc=label)
     sink = None if path is None else path.open("ab")
 
     def keep(k: int, result: R) -> None:
@@ -131,8 +131,3 @@ def _run_on(
     finally:
         for future in futures:
             future.cancel()
-
-
-def _bar(total: int, initial: int, label: str) -> Any:
-    """A progress bar (terminal or notebook; off when not a terminal), if tqdm is installed."""
-    return progress_bar(total=total, initial=initial, desc=label)

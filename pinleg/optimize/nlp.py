@@ -303,12 +303,7 @@ class Problem:
 
     def jacobian_values(self, x: np.ndarray) -> np.ndarray:
         """The Jacobian's entries in the order of :meth:`structure`."""
-        out = []
-        for c in self.constraints:
-            _, jacs = c.fn(*self._args(x, c.blocks))
-            for b, jb in zip(c.blocks, jacs, strict=True):
-                out.append(_entries(jb, c.size, b.size))
-        return np.concatenate(out) if out else np.zeros(0)
+        return self.constraints_and_jacobian(x)[1]
 
     def jacobian(self, x: np.ndarray) -> np.ndarray:
         """The constraint Jacobian as a dense ``(m, n)`` array (for tests and small problems)."""

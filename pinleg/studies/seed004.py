@@ -910,13 +910,11 @@ def _continue(
     out: list = []
     for h in heights:
         here: dict[str, Gait] = {}
-        loss = here.get("loss") if losses is None else losses.get(h)
         for c in costs:
             tries: list[tuple[Mapping[str, np.ndarray] | Gait | None, str]] = []
             if c in optima:  # a warm start: the neighbour's primal and dual point
                 tries.append((optima[c], f"the {optima[c].apex:g} optimum"))
-            if losses is None:
-                loss = here.get("loss")
+            loss = here.get("loss") if losses is None else losses.get(h)
             if c != "loss" and loss is not None:
                 tries.append((loss.values, "c_loss optimum"))
             if top is not None and abs(h - top) < 1e-9:
