@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 from conftest import mech
@@ -239,6 +241,26 @@ def test_return_map_errors():
         short(np.array([-1.2]))
     with pytest.raises(exceptions.NoPeriodicOrbit):
         dyn.periodic_orbit(lambda z: (z + 1.0, None), np.zeros(2))
+
+
+def test_a_start_on_the_orbit_is_kept_and_only_the_jacobian_is_computed():
+    """A linear map with a known fixed point: started there, one step checks it and the
+    central differences (two steps per coordinate) give the exact eigenvalues; started
+    off it, the root search finds it."""
+    a = np.array([[0.5, 0.2], [-0.1, 0.3]])
+    fixed = np.array([1.0, -2.0])
+    calls = []
+
+    def step(z):
+        calls.append(z.copy())
+        return fixed + a @ (z - fixed), SimpleNamespace(t=np.array([0.0, 1.0]))
+
+    orbit = dyn.periodic_orbit(step, fixed.copy(), tol=1e-12)
+    assert len(calls) == 1 + 2 * 2 and np.array_equal(orbit.z, fixed)
+    assert np.allclose(np.sort(orbit.eigenvalues), np.sort(np.linalg.eigvals(a)), atol=1e-9)
+    calls.clear()
+    orbit = dyn.periodic_orbit(step, fixed + 0.3, tol=1e-12)
+    assert len(calls) > 1 + 2 * 2 and np.allclose(orbit.z, fixed, atol=1e-12)
 
 
 @pytest.mark.slow

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
+import multiprocessing
+import multiprocessing.queues
 import os
 import pickle
 import signal
@@ -62,6 +65,33 @@ def test_a_study_is_computed_once_then_read_back(tmp_path):
     # one entry per study and mode; the last run's time is kept for the estimates
     assert len(list((tmp_path / "studies").glob("toy-quick-*.pkl"))) == 1
     assert cache.last_time(toy, True) == pytest.approx(fresh.seconds, abs=1e-3)
+
+
+def _slow_run(settings: _Settings, processes: int | None = None) -> dict:
+    with open(os.environ["TOY_RUNS"], "a") as f:
+        f.write("run\n")
+    time.sleep(1.0)
+    return {"value": settings.n}
+
+
+def _compute_in_child(folder: str, out: multiprocessing.queues.Queue) -> None:
+    toy = dataclasses.replace(_toy(), run=_slow_run)
+    out.put(compute(toy, True, cache=ResultsCache(folder)).cached)
+
+
+def test_two_processes_asking_for_one_entry_compute_it_once(tmp_path, monkeypatch):
+    """The second waits on the first's lock and reads its entry (the docs build beside the
+    tests asks for the quick studies the tests compute)."""
+    monkeypatch.setenv("TOY_RUNS", str(tmp_path / "runs.txt"))
+    ctx = multiprocessing.get_context("fork")
+    out = ctx.Queue()
+    children = [ctx.Process(target=_compute_in_child, args=(str(tmp_path), out)) for _ in "ab"]
+    for c in children:
+        c.start()
+    for c in children:
+        c.join(30)
+    assert sorted(out.get(timeout=5) for _ in children) == [False, True]
+    assert (tmp_path / "runs.txt").read_text() == "run\n"
 
 
 def test_a_damaged_entry_is_recomputed(tmp_path):

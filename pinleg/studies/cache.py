@@ -5,8 +5,10 @@ version and a hash of pinleg's own source and robot files (:func:`source_hash`):
 the code or a robot makes a new key, so a cached result is always the one the current code
 would compute. Entries are pickled results with the time their computation took; writes go
 through a temporary file and a rename, so concurrent writers (the report's workers, pytest's
-workers) never leave half an entry. Each study keeps one entry per mode (full, quick): a new
-key replaces the old one.
+workers) never leave half an entry, and a computation holds a lock on its key, so a second
+process asking for the same entry meanwhile (the docs build beside the tests, two reports)
+waits for it instead of computing it again. Each study keeps one entry per mode (full,
+quick): a new key replaces the old one.
 
 The folder is ``$PINLEG_CACHE_DIR``, else ``$XDG_CACHE_HOME/pinleg``, else
 ``~/.cache/pinleg``. Removing it loses nothing but time.
@@ -14,6 +16,7 @@ The folder is ``$PINLEG_CACHE_DIR``, else ``$XDG_CACHE_HOME/pinleg``, else
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import json
@@ -125,6 +128,29 @@ class ResultsCache:
     def _path(self, study: Study, quick: bool, key: str) -> Path:
         return self.folder / "studies" / f"{study.name}-{_mode(quick)}-{key}.pkl"
 
+    @contextlib.contextmanager
+    def lock(self, study: Study, quick: bool, settings: Any) -> Iterator[None]:
+        """Hold the entry's lock (an advisory ``flock``, released when the process ends).
+
+        Best effort: where the folder cannot be written or the platform has no ``flock``,
+        nothing is locked (two processes may then compute the same entry).
+        """
+        path = self._path(study, quick, self.key(study, settings)).with_suffix(".lock")
+        try:
+            import fcntl
+
+            path.parent.mkdir(parents=True, exist_ok=True)
+            f = path.open("a")
+        except (ImportError, OSError):
+            yield
+            return
+        with f:
+            try:
+                fcntl.flock(f, fcntl.LOCK_EX)
+            except OSError:
+                pass
+            yield
+
     def load(self, study: Study, quick: bool, settings: Any) -> Entry | None:
         """The cached entry, or None (absent, or unreadable: then it is removed)."""
         path = self._path(study, quick, self.key(study, settings))
@@ -142,8 +168,8 @@ class ResultsCache:
         """Keep ``results``; older entries of the same study and mode are removed."""
         path = self._path(study, quick, self.key(study, settings))
         _write_atomically(path, pickle.dumps((seconds, results), protocol=pickle.HIGHEST_PROTOCOL))
-        for old in path.parent.glob(f"{study.name}-{_mode(quick)}-*.pkl"):
-            if old != path:
+        for old in path.parent.glob(f"{study.name}-{_mode(quick)}-*.*"):
+            if old.suffix in (".pkl", ".lock") and old.stem != path.stem:
                 old.unlink(missing_ok=True)
         self.remember_time(study, quick, seconds)
         return path
@@ -192,14 +218,18 @@ def compute(
         refresh: Compute even when the cache holds them (and replace the entry).
     """
     settings = study.make_settings(quick)
-    if cache is not None and not refresh:
-        entry = cache.load(study, quick, settings)
-        if entry is not None:
-            return entry
-    start = time.perf_counter()
-    results = study.run(settings, processes)
-    seconds = time.perf_counter() - start
-    if cache is not None:
+    if cache is None:
+        start = time.perf_counter()
+        results = study.run(settings, processes)
+        return Entry(results, time.perf_counter() - start, False)
+    with cache.lock(study, quick, settings):  # another process computing it: wait for it
+        if not refresh:
+            entry = cache.load(study, quick, settings)
+            if entry is not None:
+                return entry
+        start = time.perf_counter()
+        results = study.run(settings, processes)
+        seconds = time.perf_counter() - start
         try:
             cache.store(study, quick, settings, results, seconds)
         except (OSError, pickle.PicklingError, TypeError, AttributeError):

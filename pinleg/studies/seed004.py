@@ -100,6 +100,8 @@ class Settings:
         mu: Friction coefficient (1-D: only unilaterality matters).
         speed: The runner's average forward speed [√(g l0)] (the seed: 1).
         running: Also run the 2-D runner (minutes per cost; the quick variant does not).
+        readings: Also solve c_loss, c_mech, c_el and c_peak with the damping ratio referred
+            to the whole robot (:data:`ROBOT_DAMPING`; the quick variant does not).
         extension: The leg's largest extension beyond its rest length [l0] (None: the
             description's joint limit; the seed states none).
         damping: The leg spring's damping b [m0 √(g/l0)] (None: the description's, ζ = 0.2
@@ -118,6 +120,7 @@ class Settings:
     mu: float = 1.0
     speed: float = 1.0
     running: bool = True
+    readings: bool = True
     extension: float | None = None
     damping: float | None = None
     shortest: float = DURATION[0]
@@ -125,8 +128,11 @@ class Settings:
 
     @classmethod
     def quick(cls) -> Settings:
-        """A coarse variant: 6 intervals per phase, 3 Fourier pairs, one more height, 1-D."""
-        return cls(nodes=6, terms=3, heights=(1.3,), dt=2e-3, running=False)
+        """Coarse: 6 intervals per phase, 3 Fourier pairs, one more height, 1-D, one reading.
+
+        The damping ratio is read as the description's only (``readings=False``).
+        """
+        return cls(nodes=6, terms=3, heights=(1.3,), dt=2e-3, running=False, readings=False)
 
 
 def scaling() -> MotorScaling:
@@ -1061,7 +1067,8 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
     jobs += [(s, "F2", s.apex, None, PINLEG_BOUNDS)]
     free = dataclasses.replace(s, extension=FREE_EXTENSION)
     jobs += [(free, "F2", s.apex, None, FREE_STROKE)]
-    jobs += [(damped, c, s.apex, None, ROBOT_DAMPING) for c in ("loss", "mech", "el", "peak")]
+    if s.readings:
+        jobs += [(damped, c, s.apex, None, ROBOT_DAMPING) for c in ("loss", "mech", "el", "peak")]
     tried: dict[str, list[tuple[str, Gait | tuple]]] = {}
     variants: dict[str, dict[str, Gait]] = {}
     results = analysis.sweep(_attempt, jobs, processes=processes, label="seed 004")
@@ -2333,13 +2340,18 @@ def _energy_ratios(x: Mapping[str, Gait]) -> tuple[float, float]:
     return (x["loss"].objective / x["mech"].objective, x["el"].objective / x["mech"].objective - 1)
 
 
+DAMPING_CLAIM = (
+    "Table I: the leg spring's damping ratio ζ_l = 0.2 (the seed does not say which mass it "
+    "refers to)."
+)
+
+
 def _damping_reading_row(r: Seed004Results, other: Mapping[str, Gait]) -> Finding:
     """The damping ratio's two readings (``other``: the whole robot's optima), not judged."""
     g = r.gaits
     here, there = _energy_ratios(g), _energy_ratios(other)
     return Finding.not_judged(
-        "Table I: the leg spring's damping ratio ζ_l = 0.2 (the seed does not say which "
-        "mass it refers to).",
+        DAMPING_CLAIM,
         f"Referred to the lower leg (b = {g['mech'].spring.damping:.3f}, pinleg's "
         f"description): c_loss/c_mech {100 * here[0]:.0f} %, c_el − c_mech "
         f"+{100 * here[1]:.0f} %"
@@ -2641,6 +2653,17 @@ def findings(r: Seed004Results) -> list[Finding]:
     other = r.variants.get(ROBOT_DAMPING, {})
     if not _missing(r, "loss", "mech", "el") and all(c in other for c in ("loss", "mech", "el")):
         rows.append(_damping_reading_row(r, other))
+    elif not r.settings.readings:
+        rows.append(
+            Finding.not_judged(
+                DAMPING_CLAIM,
+                "The whole robot's reading was not solved (quick settings: readings = False).",
+                "Not judged: the quick settings solve the description's reading only; the full "
+                "study solves c_loss, c_mech, c_el and c_peak again with ζ_l referred to the "
+                "whole robot and reports how every energy number moves (a convention the seed "
+                "leaves open, not judged there either).",
+            )
+        )
     # Fig. 7: the cross-evaluation
     if len(g) >= 2:
         rows.append(_cross_evaluation_row(r))

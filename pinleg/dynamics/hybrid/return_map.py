@@ -115,8 +115,13 @@ def periodic_orbit(
 ) -> PeriodicOrbit:
     """A fixed point ``P(z) = z`` of a return map, and its stability.
 
-    Root finding on ``P(z) − z`` (MINPACK's hybrid method with central-difference
-    Jacobians), then the eigenvalues of ``∂P/∂z`` at the fixed point.
+    Newton's method on ``P(z) − z`` with the central-difference Jacobian of the start
+    (a few steps, until ``max |P(z) − z| ≤ tol``); if that does not converge, MINPACK's
+    hybrid method from the best point. Then the eigenvalues of ``∂P/∂z`` at the fixed
+    point: the Jacobian is evaluated again unless the point moved less than a hundredth
+    of ``fd_step`` from where it was (a shift far below the differences' own resolution).
+    A start that is a fixed point to ``tol`` already (an orbit designed in the zero
+    dynamics, say) costs one step and one Jacobian.
 
     Args:
         step: A return map (:func:`return_map`).
@@ -128,6 +133,7 @@ def periodic_orbit(
         NoPeriodicOrbit: The search did not reach ``tol``.
     """
     z0 = np.asarray(z0, dtype=float)
+    eye = np.eye(len(z0))
 
     def jac(z: np.ndarray) -> np.ndarray:
         cols = []
@@ -137,15 +143,37 @@ def periodic_orbit(
             cols.append((step(z + e)[0] - step(z - e)[0]) / (2 * fd_step))
         return np.column_stack(cols)
 
-    sol = scipy.optimize.root(
-        lambda z: step(z)[0] - z, z0, jac=lambda z: jac(z) - np.eye(len(z)), tol=1e-14
-    )
-    z = sol.x
-    image, cycle = step(z)
-    residual = float(np.max(np.abs(image - z)))
+    def residual_at(z: np.ndarray) -> tuple[np.ndarray, float, HybridSimulation]:
+        image, cycle = step(z)
+        return image - z, float(np.max(np.abs(image - z))), cycle
+
+    z = z0
+    r, residual, cycle = residual_at(z)
+    dp, at = None, z0
+    for _ in range(8):  # Newton with the start's Jacobian (the chord method)
+        if residual <= tol:
+            break
+        if dp is None:
+            dp, at = jac(z), z.copy()
+        try:
+            z_new = z - np.linalg.solve(dp - eye, r)
+        except np.linalg.LinAlgError:
+            break
+        r_new, res_new, cycle_new = residual_at(z_new)
+        if not res_new < residual:  # no progress: leave it to MINPACK
+            break
+        z, r, residual, cycle = z_new, r_new, res_new, cycle_new
     if not residual <= tol:
-        raise NoPeriodicOrbit(residual, sol.message)
-    dp = jac(z)
+        sol = scipy.optimize.root(
+            lambda z: step(z)[0] - z, z, jac=lambda z: jac(z) - eye, tol=1e-14
+        )
+        z = sol.x
+        r, residual, cycle = residual_at(z)
+        if not residual <= tol:
+            raise NoPeriodicOrbit(residual, sol.message)
+        dp = None
+    if dp is None or np.max(np.abs(z - at)) > 1e-2 * fd_step:
+        dp = jac(z)
     eig = np.linalg.eigvals(dp)
     return PeriodicOrbit(
         z=z,
