@@ -125,24 +125,22 @@ def test_every_row_is_judged_by_its_checks(quick):
             assert f"{c.text} ({'holds' if c.holds else 'fails'})" in f.why
 
 
-def test_the_touchdown_peak_row_has_a_part_per_gait_and_cylinder(quick):
-    """Straight cyl2/cyl4 and lateral cyl2/cyl4/cyl8: each part holds iff its peaks sit at
-    touchdown in every gait of the sweep."""
+def test_the_touchdown_peak_row_is_judged_on_the_seeds_simulated_gait(quick):
+    """The seed's observation comes from its simulation, lateral walking: lateral cyl2, cyl4
+    and cyl8 are the parts, each holding iff its peaks sit at touchdown in every gait of
+    the sweep; straight walking (pinleg's extension) is reported, not judged."""
     import dataclasses
 
     key = "occurs at foot touchdown"
     row = next(f for f in quick.findings if key in f.claim)
-    assert sorted({c.part for c in row.checks}) == PARTS
+    assert sorted({c.part for c in row.checks}) == [p for p in PARTS if p.startswith("lateral")]
+    assert "Straight walking, pinleg's extension (not judged): cyl2:" in row.why
     td = quick.touchdown_phase
-    at = dataclasses.replace(
-        quick,
-        peak_phase_straight=np.full_like(quick.peak_phase_straight, td),
-        peak_phase_lateral=np.full_like(quick.peak_phase_lateral, td),
-    )
+    at = dataclasses.replace(quick, peak_phase_lateral=np.full_like(quick.peak_phase_lateral, td))
     assert _verdict(at, key) == "agree"
     off = dataclasses.replace(
-        quick,
-        peak_phase_straight=np.full_like(quick.peak_phase_straight, 0.9),
+        at,
+        peak_phase_straight=np.full_like(quick.peak_phase_straight, td),
         peak_phase_lateral=np.full_like(quick.peak_phase_lateral, 0.9),
     )
     assert _verdict(off, key) == "disagree"
@@ -369,10 +367,20 @@ def test_the_touchdown_rows_follow_the_buffer_curve(quick):
     none = dataclasses.replace(quick, landing_peaks=np.zeros((2, 0, 0, 3)))
     assert _verdict(none, "foot impact") == "n/a"
 
-    # the buffer is the seed's motivation, not its claim: pinleg's own finding, not judged
-    buf = next(f for f in quick.findings if "spring buffer" in f.claim)
-    assert buf.verdict == "n/a" and buf.why.startswith("Not judged")
+    # the buffer insight, judged on pinleg's landing variant: mitigate and protect
+    buf = next(f for f in quick.findings if "foot-mounted spring system" in f.claim)
+    assert {c.part for c in buf.checks} == {"mitigate", "protect"}
+    assert "pinleg's landing model (a variant" in buf.measured
     assert f"{lateral.stiffness[0]:.0e}" in buf.measured
+    assert buf.verdict == "agree"
+    flat = dataclasses.replace(
+        lateral, peak_actuator=np.repeat(lateral.peak_actuator[:1], len(lateral.stiffness), 0)
+    )
+    no_relief = dataclasses.replace(quick, touchdown=(quick.touchdown[0], flat))
+    assert _verdict(no_relief, "foot-mounted spring system") == "partly"
+    over = dataclasses.replace(lateral, peak_actuator=1e3 * lateral.peak_actuator)
+    no_buffer = dataclasses.replace(quick, touchdown=(quick.touchdown[0], over))
+    assert _verdict(no_buffer, "foot-mounted spring system") == "partly"
 
 
 def test_every_split_row_can_flip(quick):

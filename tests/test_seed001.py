@@ -281,10 +281,14 @@ def test_the_rows_are_judged_on_the_sharp_cycle_and_the_blends_are_a_variant(qui
     a_fx = row(quick, "a_FX =")
     assert a_fx.verdict == "disagree"
     assert "not agreement" in a_fx.why and "step shrinks to" in a_fx.why  # the variant
-    # the sharp cycle's vertical values are not judged: the trajectory-free bounds are
+    # the sharp cycle's vertical values are judged on it, as every value row is; the
+    # trajectory-free bounds judge them again with no chosen curve
     for key in ("a_FZ =", "a_KZ =", "V_FZ ="):
-        assert row(quick, key).verdict == "n/a"
+        assert row(quick, key).verdict == "disagree" and row(quick, key).checks
         assert "possible on the paper's cycle" in row(quick, key).why
+    fa = quick.foot_a.copy()
+    fa[:, 2] = np.clip(fa[:, 2], -2.044, 2.044)  # the paper's a_FZ as the finite peak
+    assert row(dataclasses.replace(quick, foot_a=fa), "a_FZ =").verdict == "agree"
     assert row(quick, "a_FZ = 2044 mm/s² is possible").verdict == "disagree"
     # a finite peak at the paper's value on the sharp cycle agrees, within 6 %
     for factor, verdict in ((1.03, "agree"), (1.10, "disagree")):
@@ -364,18 +368,25 @@ def test_the_geometry_rows_can_fail(quick):
     kv = quick.knee_v.copy()
     kv[3, 0] += 1e-3
     assert row(dataclasses.replace(quick, knee_v=kv), key).verdict == "partly"
+    # the phase times are pinleg's input: reported (the construction checked), not judged
     key = "Points A (t = 0 s)"
-    assert row(quick, key).verdict == "agree"
+    assert row(quick, key).verdict == "n/a" and "each within one printed digit" in row(
+        quick, key
+    ).measured.replace("\n", " ")
+    assert row(quick, key).measured.endswith("yes")
     late = dataclasses.replace(quick, t=(quick.t + 0.05) % 1.0)
-    assert row(late, key).verdict == "disagree"
+    assert row(late, key).verdict == "n/a" and not row(late, key).measured.endswith("yes")
     key = "H = 351 mm"
     assert row(quick, key).verdict == "agree"
     low = dataclasses.replace(quick, foot=quick.foot - np.array([0.0, 0.0, 0.002]))
     assert row(low, key).verdict == "partly"
-    assert row(quick, "d_UH = d_UK").verdict == "agree"
+    # d_UH = d_UK is Table 2's single d_u: the paper's data, not judged; the numbers are
+    # the model's construction (an l1 the cables do not match shows in them)
+    anchor = row(quick, "d_UH = d_UK")
+    assert anchor.verdict == "n/a" and "pure translation row" in anchor.why
     p = dict(parameters(seed001.ROBOT))
-    p["dml_l1"] += 0.001  # cables no longer as long as the thigh: no parallelogram
-    assert seed001._anchor_row(p).verdict == "disagree"
+    p["dml_l1"] += 0.001
+    assert "to 0.001 m)" in seed001._anchor_row(p).measured
 
 
 def test_the_quick_verdicts_are_the_recorded_ones(quick):

@@ -467,6 +467,28 @@ def test_the_energy_rows_follow_their_criteria(monkeypatch):
     monkeypatch.undo()
 
 
+def test_the_thermal_share_is_read_on_both_constants():
+    """c_loss moves with Eq. 10's constants exactly as j_unsc/P_max (the transmission free),
+    and the 15 % row's tolerance widens by that move, as the motor rows' do."""
+    r = results()
+    here, printed = seed004.loss_on_printed(r.gaits["loss"], r.settings.rho)
+    s = seed004.scaling()
+    p = seed004.PRINTED_EQ10
+    ratio = (p.inertia[0] / p.power[0]) / (s.inertia[0] / s.power[0])
+    assert printed / here == pytest.approx(ratio, rel=1e-9)
+    claim = row(r, "Thermal losses are about 15 %").claim
+    mech = r.gaits["mech"].objective
+    move = abs(ratio - 1)
+
+    def share(x: float) -> str:
+        loss = dataclasses.replace(r.gaits["loss"], objective=x * mech)
+        return verdicts(dataclasses.replace(r, gaits={**r.gaits, "loss": loss}))[claim]
+
+    assert share(0.15) == "agree" and share(0.11) == "disagree"
+    edge = 0.175 / (1 - move)  # |v − 15 %| ≤ half the 5-point step + the move × v
+    assert share(edge - 1e-4) == "agree" and share(edge + 1e-4) == "disagree"
+
+
 def test_the_motor_rows_read_both_transmissions():
     """The smallest motor on a fixed transmission is the re-optimized one's at its optimum
     and larger elsewhere; the c_el row reports both readings."""

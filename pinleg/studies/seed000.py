@@ -658,14 +658,19 @@ def _cycle_forces_row(r: Seed000Results) -> Finding:
 
 
 def _peak_at_touchdown_row(r: Seed000Results) -> Finding:
-    """Whether each force peaks at touchdown, in every gait the seed names."""
+    """Whether each force peaks at touchdown, judged on the seed's simulated gait.
+
+    The seed's observation is "from the simulation", its validation gait: lateral walking,
+    so its three cylinders are the parts. Straight walking is reported beside it, pinleg's
+    extension, not judged.
+    """
     s = r.settings
     names = r.straight.actuators
     tol = 2.0 / s.samples
     td = r.touchdown_phase
     phases = {"straight": r.peak_phase_straight, "lateral": r.peak_phase_lateral}
     single = {"straight": r.straight, "lateral": r.lateral}
-    checks, measured = [], []
+    checks, measured, extension = [], [], []
     for g, cols in GAIT_CYLINDERS.items():
         per = []
         c = single[g]
@@ -677,31 +682,35 @@ def _peak_at_touchdown_row(r: Seed000Results) -> Finding:
             top = abs(peak)
             ratio = float(c.tau_act[i_td, k]) / peak if top > 0 else float("nan")
             per.append(f"{names[k]} {_span(ph)}")
-            checks.append(
-                Check(
-                    f"the peak within two samples ({tol:.3f} of the cycle) of touchdown in "
-                    f"every {g} gait: in {int(at.sum())} of {at.size} (the single {g} "
-                    f"cycle's force at touchdown {ratio:+.3f} times its peak "
-                    f"{peak:.4g} N)",
-                    bool(at.all()),
-                    part=f"{g} {names[k]}",
-                )
+            text = (
+                f"the peak within two samples ({tol:.3f} of the cycle) of touchdown in "
+                f"every {g} gait: in {int(at.sum())} of {at.size} (the single {g} "
+                f"cycle's force at touchdown {ratio:+.3f} times its peak "
+                f"{peak:.4g} N)"
             )
+            if g == "lateral":
+                checks.append(Check(text, bool(at.all()), part=f"{g} {names[k]}"))
+            else:
+                extension.append(f"{names[k]}: {text} ({'holds' if at.all() else 'fails'})")
         measured.append(f"{g} walking: " + ", ".join(per))
     impulse = float(
         max(np.abs(r.straight.join_impulses[0]).max(), np.abs(r.lateral.join_impulses[0]).max())
     )
     return Finding.judge(
-        "Each actuator's maximum force occurs at foot touchdown (start of stance)",
-        f"phase of each peak over the sweep's {len(s.steps)} (straight) or "
-        f"{len(s.lateral_steps)} (lateral) steps × {len(s.lifts)} lifts (touchdown "
+        "Each actuator's maximum force occurs at foot touchdown (start of stance), a key "
+        "observation from the seed's simulation (its validation gait: lateral walking)",
+        f"phase of each peak over the sweep's {len(s.lateral_steps)} lateral (and "
+        f"{len(s.steps)} straight) steps × {len(s.lifts)} lifts (touchdown "
         f"{td:.2f}, lift-off 1.00): " + "; ".join(measured),
         checks,
-        note="pinleg's gait meets the ground at rest (touchdown impulses at most "
+        note="Judged on the gait the seed simulated, lateral walking, all three cylinders. "
+        "Straight walking, pinleg's extension (not judged): " + "; ".join(extension) + ". "
+        "pinleg's gait meets the ground at rest (touchdown impulses at most "
         f"{impulse:.1e} N·s) under a constant 1200 N, so each cylinder peaks where the "
         "lever geometry puts that load; straight stance runs fore-aft symmetric, so what "
         "one planar cylinder meets at touchdown the other meets at lift-off. The seed's "
-        "touchdown peak is its impact, which the gait leaves out (the impact row adds it). "
+        "touchdown peak is its impact, which the gait leaves out (the impact row adds it, "
+        "pinleg's landing variant). "
         "The verdict is on the peak's phase; the touchdown-to-peak ratios show how small the "
         "margins are (+1: the peak is at touchdown; near +1: a near-tie; negative: a force "
         "of the other sign at touchdown). "
@@ -1149,21 +1158,34 @@ def _buffer_row(r: Seed000Results) -> Finding:
         )
     soft_ok = bool(np.isfinite(rated["lateral"]))
     stiff_over = bool(np.any(np.abs(curve.peak_actuator[-1]) > np.abs(limits)))
-    return Finding.not_judged(
-        "A foot-mounted spring buffer, sized from the impact peak, keeps the actuator forces down",
-        f"landings at {s.touchdown_speed:g} m/s on buffers of {curve.stiffness[0]:.0e}-"
-        f"{k_top:.0e} N/m; the stiffest foot exceeds a limit: {stiff_over}; "
-        f"the planar peaks at the lateral touchdown grow with the stiffness: {grows}; "
-        + "; ".join(parts),
-        "Not judged: the seed motivates buffer design ('critical for designing buffer "
-        "mechanisms') but makes no claim about a buffer to test; this is pinleg's own "
-        "finding. The buffer spreads the impulse over its compression time, about "
+    return Finding.judge(
+        "Buffer mechanisms, such as a foot-mounted spring system, mitigate shock loads and "
+        "protect the actuation system (the seed's design insight from the touchdown peak)",
+        f"pinleg's landing model (a variant, as in the impact row): landings at "
+        f"{s.touchdown_speed:g} m/s on buffers of {curve.stiffness[0]:.0e}-"
+        f"{k_top:.0e} N/m; the stiffest foot exceeds a limit: {stiff_over}; " + "; ".join(parts),
+        [
+            Check(
+                "the planar cylinders' landing peaks at the lateral touchdown (the seed's "
+                "validation gait) fall at every step to a softer buffer: "
+                + ("they do" if grows else "they do not"),
+                grows,
+                "mitigate",
+            ),
+            Check(
+                "some swept buffer keeps every cylinder within its URDF force limit at the "
+                "lateral touchdown: "
+                + (f"up to {rated['lateral']:.3g} N/m" if soft_ok else "none of the swept"),
+                soft_ok,
+                "protect",
+            ),
+        ],
+        "Judged on pinleg's landing variant (the seed's gait lands at rest and it sizes no "
+        "buffer): the landing speed is the study's touchdown_speed setting, a scenario (a "
+        "terrain or timing error of the swing), not a number of the seed. The buffer "
+        "spreads the impulse over its compression time, about "
         f"π √(M/k)/2, so a softer buffer lowers the peak, down to {curve.sudden:.3g} times "
-        "the standing load (the whole weight arriving at once overshoots it); the stiffest "
-        "buffer within the URDF's force limits at the lateral touchdown is "
-        + (f"{rated['lateral']:.3g} N/m" if soft_ok else "none of the swept")
-        + ". The landing speed is the study's touchdown_speed setting, a scenario (a "
-        "terrain or timing error of the swing), not a number of the seed.",
+        "the standing load (the whole weight arriving at once overshoots it).",
     )
 
 

@@ -960,16 +960,12 @@ def _reaction_row(r: Seed001Results, p: dict) -> Finding:
     )
 
 
-def _duplicate_of_bound(key: str, unit: str, label: str, ours: float) -> Finding:
-    """A printed vertical value the trajectory-free bound row judges instead."""
-    paper = PAPER[key]
-    return Finding.not_judged(
-        f"{key} = {paper:g} {unit} ({label})",
-        f"On {SHARP}: {ours:.4g} {unit} at most (the paper prints {paper:g} {unit})",
-        f"Not judged here: the value depends on the trajectory pinleg chose (the paper gives "
-        f"no curve); the row '{key} = {paper:g} {unit} is possible on the paper's cycle' "
-        "judges the printed value against the least any trajectory of the paper's size and "
-        "timing can have, with no chosen curve.",
+def _bound_note(key: str, unit: str) -> str:
+    """Where the trajectory-free bound row judges the same printed value."""
+    return (
+        f" The row '{key} = {PAPER[key]:g} {unit} is possible on the paper's cycle' judges "
+        "the printed value against the least any trajectory of the paper's size and timing "
+        "can have, with no chosen curve."
     )
 
 
@@ -984,13 +980,12 @@ def _velocity_rows(r: Seed001Results) -> list[Finding]:
     ):
         ours = 1e3 * float(np.abs(arr[:, axis]).max())
         in_support = 1e3 * float(np.abs(arr[r.support, axis]).max())
-        if key == "V_FZ":
-            rows.append(_duplicate_of_bound(key, "mm/s", label, ours))
-            continue
         note = (
             "Support and swing run at constant x speed (S_L over each phase) and the lift is a "
             "half sine; the paper's exact curve is not given."
         )
+        if key == "V_FZ":
+            note += _bound_note(key, "mm/s")
         if key == "V_KZ":
             note += (
                 f" The paper prints V_KZ as a maximum, so the peak is judged; the support "
@@ -1021,9 +1016,6 @@ def _acceleration_rows(r: Seed001Results) -> list[Finding]:
     ):
         ax = "xz"[axis // 2]
         finite = 1e3 * float(np.abs(acc[:, axis]).max())
-        if key in ("a_KZ", "a_FZ"):
-            rows.append(_duplicate_of_bound(key, "mm/s²", f"{body} {ax}-acceleration", finite))
-            continue
         jumps = 1e3 * np.abs(velocity_jumps(r, vel)[:, axis])
         note = (
             "A velocity jump is an impulse, not a finite peak: the paper's finite value needs "
@@ -1031,8 +1023,10 @@ def _acceleration_rows(r: Seed001Results) -> list[Finding]:
             if jumps.max() > 1e-6
             else ""
         )
-        if key != "a_KZ":
+        if axis == 0:
             note += " " + _variant(r, key, 1e-3 * PAPER[key], "mm/s²", 1e3) + " " + _see_fit(r)
+        else:
+            note += _bound_note(key, "mm/s²")
         rows.append(
             Finding.judge(
                 f"{key} = {PAPER[key]:g} mm/s² ({body} {ax}-acceleration)",
@@ -1256,30 +1250,19 @@ def _anchor_row(p: dict) -> Finding:
         gaps.append(float(np.linalg.norm(u_h - u_k)))
         lengths.append(float(np.linalg.norm(end - root)))
     gap = max(gaps)
-    return Finding.judge(
+    long = max(abs(x - p["dml_l1"]) for x in lengths)
+    return Finding.not_judged(
         "d_UH = d_UK (cable anchors about the hip's and the knee's U-joints)",
         f"pinleg's model, {len(gaps)} cables: d_UH {1e3 * min(d_uh):.4g}-{1e3 * max(d_uh):.4g} "
         f"mm, d_UK {1e3 * min(d_uk):.4g}-{1e3 * max(d_uk):.4g} mm (Table 2's d_u = "
-        f"{1e3 * p['dml_du']:.4g} mm); cable lengths {1e3 * min(lengths):.4g}-"
-        f"{1e3 * max(lengths):.4g} mm (c_l = {1e3 * p['dml_cl']:.4g}, l1 = "
-        f"{1e3 * p['dml_l1']:.4g} mm)",
-        [
-            Check(
-                f"each cable's anchor offsets from the hip's and the knee's U-joint centres "
-                f"equal as vectors (a parallelogram): largest difference {gap:.2g} m at most "
-                f"{NUMERIC:g} m",
-                bool(gap <= NUMERIC),
-            ),
-            Check(
-                f"every cable's length ({1e3 * min(lengths):.4g}-{1e3 * max(lengths):.4g} mm) "
-                f"equals the thigh's l1 = {1e3 * p['dml_l1']:.4g} mm (the parallelogram's "
-                f"other sides) to {NUMERIC:g} m",
-                bool(max(abs(x - p["dml_l1"]) for x in lengths) <= NUMERIC),
-            ),
-        ],
-        note="Checked on pinleg's model of Table 2 (built so); the constant cable lengths "
-        "along the cycle are the model's closure constraints, and the pure translation row "
-        "checks what they give.",
+        f"{1e3 * p['dml_du']:.4g} mm), the offsets equal as vectors to {gap:.2g} m; cable "
+        f"lengths {1e3 * min(lengths):.4g}-{1e3 * max(lengths):.4g} mm (c_l = "
+        f"{1e3 * p['dml_cl']:.4g}, l1 = {1e3 * p['dml_l1']:.4g} mm, to {long:.2g} m)",
+        "Not judged: Table 2 prints one offset d_u for both ends, and pinleg's model is "
+        "built from it, so the equality is the paper's data, not a result (the numbers above "
+        "check the model's construction: a parallelogram whose other sides are the thigh). "
+        "What the equality is for, constant cable lengths and so a platform that only "
+        "translates, is judged in the pure translation row.",
     )
 
 
@@ -1371,14 +1354,21 @@ def _timing_row(r: Seed001Results) -> Finding:
             ("D", "touchdown", t_d, 0.66),
         )
     ]
-    return Finding.judge(
+    return Finding.not_judged(
         "Points A (t = 0 s), B (0.33 s), C (0.5 s), D (0.66 s) of the 1 s cycle",
         f"On {SHARP}, {n} samples: A at {t_a:.3g} s, B (lift-off) at {t_b:.3g} s, C (apex) "
-        f"at {t_c:.3g} s, D (touchdown) at {t_d:.3g} s",
-        checks,
-        note="The tolerance is one printed digit, 0.01 s: the paper's 0.33 and 0.66 s read "
-        "as thirds of its 1 s cycle (0.66 truncates 2/3), which is how pinleg builds the "
-        "cycle; the row checks that the computed cycle has its phases there.",
+        f"at {t_c:.3g} s, D (touchdown) at {t_d:.3g} s; each within one printed digit "
+        f"({tol:.3g} s) of the paper's: "
+        + (
+            "yes"
+            if all(c.holds for c in checks)
+            else "no, " + ", ".join(c.part for c in checks if not c.holds)
+        ),
+        "Not judged: the times are pinleg's input, not a result. pinleg builds the cycle "
+        "from them: B and D at thirds of the 1 s period (the paper's 0.33 and 0.66 s, 0.66 "
+        "truncating 2/3), C at the middle of the swing, and A read as mid-support with the "
+        "foot below the hip (pinleg's reading: the paper marks A on its figure only); the "
+        "numbers above confirm the construction, every value row is judged on this cycle.",
     )
 
 

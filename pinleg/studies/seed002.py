@@ -785,8 +785,10 @@ def _moment_formula_row(r: Seed002Results) -> Finding:
             f"at {100 * mag:.0f} %"
         )
     return Finding.judge(
-        claim="The foot force F at E loads the leg's driven ends O and D with "
-        "M_O = ((L3 + L6) cos θ + L1 cos α) F and M_D = ((L3 + L6) cos θ + L1 cos α − L5) F",
+        claim="'The constraint reaction force of the force acting at E (set as F) on the "
+        "robot leg end (O and D) can be expressed as' M_O = ((L3 + L6) cos θ + L1 cos α) F "
+        "and M_D = ((L3 + L6) cos θ + L1 cos α − L5) F (read as what the driven cranks at O "
+        "and D must supply: the seed's 'driving torque required by the crank')",
         measured=f"At the {int(regular.sum())} regular poses of the map (cond(J_p) < 100, "
         f"passive rates below 10 times the crank rates; F = {s.foot_force:g} N up at E, no "
         f"gravity), pinleg's crank torques (virtual work, τ = −J_pᵀ F) reach "
@@ -800,7 +802,9 @@ def _moment_formula_row(r: Seed002Results) -> Finding:
         "show the gap is no matter of tolerance or sign. The formulas are the moments of F "
         "about O and D (x_E F and (x_E − L5) F), what a serial hip at O or D would carry; in "
         "the closed chain the two cranks share F through the links, so neither carries its "
-        "moment.",
+        "moment. The other reading, the moments of F about the points O and D, is an "
+        "identity of the geometry (it holds to rounding above) and cannot fail; the row "
+        "judges the reading the seed uses the formulas for, the cranks' driving torques.",
     )
 
 

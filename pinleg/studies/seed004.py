@@ -1854,7 +1854,8 @@ def _eq17_row(r: Seed004Results, a: LossAnalysis) -> Finding:
         f"{100 * ANALYTIC_TOL:.0f} %: what an analytical estimate may miss by and still "
         "corroborate the numerical optimum, as the seed uses it. Eq. 17 treats ü_act as "
         "fixed while the transmission changes (ü_act holds (F_l − F̄) u̇_max²/j_unsc); the "
-        "exact optimum of a fixed motion is u̇_max⁴ = j_unsc² ∫ü² / ∫F_l².",
+        "exact optimum of a fixed motion is u̇_max⁴ = j_unsc² ∫ü² / ∫F_l². "
+        + _flat_optimum_note(r, a),
     )
 
 
@@ -1871,7 +1872,21 @@ def _eq18_row(r: Seed004Results, a: LossAnalysis) -> Finding:
                 within(a.loss, c_opt, ANALYTIC_TOL),
             )
         ],
-        f"{100 * ANALYTIC_TOL:.0f} %: as for Eq. 17.",
+        f"{100 * ANALYTIC_TOL:.0f} %: as for Eq. 17. " + _flat_optimum_note(r, a),
+    )
+
+
+def _flat_optimum_note(r: Seed004Results, a: LossAnalysis) -> str:
+    """Why Eq. 17 and Eq. 18 can be judged apart: c_loss is flat at its transmission."""
+    x = a.max_speed / (r.gaits["loss"].max_speed or float("nan"))
+    penalty = (x**2 + x**-2) / 2 - 1
+    return (
+        "Eq. 18 is Eq. 17's transmission put into the cost, and c_loss is flat at its "
+        "optimal transmission: for a fixed motion a transmission x times the optimal one "
+        "costs (x² + x⁻²)/2 − 1 more, so Eq. 17's "
+        f"{100 * (x - 1):+.1f} % in u̇_max costs {100 * penalty:.2f} %. The two rows are one "
+        "discrepancy seen through that flat optimum: the transmission is judged on where it "
+        "is, the cost on what it is."
     )
 
 
@@ -1902,7 +1917,11 @@ def _size_row(r: Seed004Results) -> Finding:
         "with the transmission free, c_loss ∝ j_unsc/P_max, so its slope over the motor size "
         f"is j_unsc's exponent less P_max's ({e_j:g} − {e_p:g} = {e_j - e_p:.3f}) by "
         "arithmetic, whatever the gait; the computed slope only confirms that identity "
-        "(Eq. 18's reading of the claim), it cannot test the gaits.",
+        "(Eq. 18's reading of the claim), it cannot test the gaits. Re-optimizing at "
+        "another size cannot either: the cost is j_unsc/P_max times a function of the gait "
+        "alone, so the c_loss optimum's gait is the same at every size. What would test "
+        "the claim is a motor family whose inertia and power do not scale alike, which "
+        "Eq. 10 is not.",
     )
 
 
@@ -2155,18 +2174,37 @@ def _running_reading(r: Seed004Results, cost: str, fn, target: float, what: str)
     )
 
 
+def loss_on_printed(g: Gait, rho: float) -> tuple[float, float]:
+    """A gait's copper losses on its best transmission: Eq. 10 unrounded, and printed.
+
+    c_loss depends on the motor constants only through j_unsc/P_max (the transmission
+    free), and the c_loss optimum's gait does not depend on them at all (its cost is that
+    ratio times a function of the gait), so the second is the c_loss optimum of the
+    printed constants' problem.
+    """
+    duty = g.duty()
+    return tuple(  # type: ignore[return-value]
+        duty.copper_loss(duty.loss_optimal(m.motor(rho, 1.0))) for m in (scaling(), PRINTED_EQ10)
+    )
+
+
 def _thermal_row(r: Seed004Results) -> Finding:
     """The thermal losses' optimum over the positive mechanical work's."""
     g = r.gaits
     ratio = g["loss"].objective / g["mech"].objective
+    here, printed = loss_on_printed(g["loss"], r.settings.rho)
+    move = _printed_move(ratio, printed, here)
     return Finding.judge(
         "Thermal losses are about 15 % of the positive mechanical work, each cost "
         "optimized separately.",
         f"c_loss of its optimum {g['loss'].objective:.4f}, c_mech of its optimum "
-        f"{g['mech'].objective:.4f}: {100 * ratio:.1f} %.",
-        [_rounds("c_loss/c_mech [%]", 100 * ratio, 15.0, PERCENT_STEP, ".1f")],
+        f"{g['mech'].objective:.4f}: {100 * ratio:.2f} %; on Eq. 10's printed constants "
+        f"(c_mech does not depend on them) {100 * ratio * printed / here:.2f} %.",
+        [_figure_check("c_loss/c_mech [%]", 100 * ratio, 15.0, PERCENT_STEP, move)],
         f"The seed's 'approximately 15 %' read to {PERCENT_STEP:g} points, the step of its "
-        "round percentages (PERCENT_STEP). "
+        "round percentages (PERCENT_STEP), widened as the motor rows are by how far the "
+        "number moves on Eq. 10's printed constants (the study computes them unrounded; "
+        "which the seed used, it does not say). "
         + _running_reading(r, "loss", lambda lo, me: 100 * lo / me, 15.0, "c_loss/c_mech"),
     )
 
