@@ -205,17 +205,19 @@ def test_the_optimum_rows_judge_existence_and_leave_the_location(quick):
     assert rows(0.05)[0].verdict == "agree"  # interior, wherever it lies
     assert rows(0.0)[0].verdict == "disagree"  # the minimum on the grid's edge
     assert rows(0.3)[0].verdict == "disagree"
-    assert rows(0.1)[1].verdict == "n/a"
-    assert "within 50-150 mm" in rows(0.1)[1].measured
-    assert f"{len(s.lifts)} of {len(s.lifts)}" in rows(0.1)[1].measured
-    assert f"0 of {len(s.lifts)}" in rows(0.2)[1].measured
+    # the location is judged on the location: a minimum at 100 mm agrees, at 200 mm not
+    assert rows(0.1)[1].verdict == "agree"
+    assert "within 50-150 mm" in rows(0.1)[1].why
+    assert f"{len(s.lifts)} of {len(s.lifts)}" in rows(0.1)[1].why
+    assert rows(0.2)[1].verdict == "disagree" and f"0 of {len(s.lifts)}" in rows(0.2)[1].why
+    assert rows(0.0)[1].verdict == "disagree"  # an edge is no optimum, wherever it lies
     # one lift with its minimum at the edge fails the existence
     eta = np.zeros((3, len(x), len(s.lifts)))
     eta[1] = ((x - 0.1) ** 2)[:, None] + 1.0
     eta[1, :, 0] = x
     one = dataclasses.replace(quick, settings=s, eta_lateral=eta)
     assert seed000._lateral_optimum_row(one).verdict == "disagree"
-    assert _verdict(quick, "around 100 mm") == "n/a"
+    assert _verdict(quick, "around 100 mm") in ("agree", "disagree")
 
 
 def _row_why(results, key):

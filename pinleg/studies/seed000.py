@@ -965,22 +965,28 @@ def _lateral_optimum_row(r: Seed000Results) -> Finding:
 
 
 def _lateral_optimum_location_row(r: Seed000Results) -> Finding:
-    """Where the lateral optimum lies: not judged (pinleg's geometry is its own)."""
+    """Where the lateral optimum lies, judged on the location (on pinleg's leg)."""
     at, interior, text = _lateral_minima(r)
     lo, hi = OPTIMUM_STEP * (1 - ABOUT), OPTIMUM_STEP * (1 + ABOUT)
-    near = sum(
+    near = [
         bool(inner and lo - 1e-12 <= x <= hi + 1e-12) for x, inner in zip(at, interior, strict=True)
-    )
-    return Finding.not_judged(
+    ]
+    return Finding.judge(
         "Lateral walking: the η optimum lies around 100 mm of lateral step (for the analyzed "
         "robot geometry)",
-        text + f"; interior minima within {1e3 * lo:.0f}-{1e3 * hi:.0f} mm ('around 100', one "
-        f"significant figure): {near} of {len(at)}",
-        "Not judged: the seed places the optimum 'for the analyzed robot geometry', and "
-        "where the work per cycle overtakes the stride depends on the leg's dimensions and "
-        "masses; pinleg's leg is its own (the seed gives none, as for the ADAMS row), so its "
-        "location says nothing about the seed's. The existence of an optimum is judged in "
-        "the row above.",
+        text,
+        [
+            Check(
+                f"an interior minimum within {1e3 * lo:.0f}-{1e3 * hi:.0f} mm ('around 100', "
+                f"one significant figure) at every lift: {sum(near)} of {len(near)}",
+                all(near),
+            )
+        ],
+        "A location claim, judged on the location, on pinleg's leg as the τ8 row is (the "
+        "seed's leg has no dimensions in the paper). Where the work per cycle overtakes the "
+        "stride depends on the leg's dimensions and masses, so the verdict says whether "
+        "this architecture puts the optimum there, not where the seed's own leg does. The "
+        "existence of an optimum is judged in the row above.",
     )
 
 
