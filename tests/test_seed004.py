@@ -467,6 +467,29 @@ def test_the_energy_rows_follow_their_criteria(monkeypatch):
     monkeypatch.undo()
 
 
+def test_the_seeds_integration_law_row_judges_its_own_solves():
+    """The quick settings leave the seed's law out and say so; given its solves, each cost
+    is a part judged on convergence, events and the re-simulation's periodicity."""
+    r = results()
+    claim = row(r, "Direct collocation with a second-order integration law finds").claim
+    assert "the seed's law (trapezoidal)" in claim
+    assert verdicts(r)[claim] == "n/a" and "quick settings" in row(r, claim).why
+    full = dataclasses.replace(r.settings, paper_rule=True)
+    closed = {c: dataclasses.replace(g, periodicity=1e-4, status=0) for c, g in r.gaits.items()}
+    solved = dataclasses.replace(
+        r, settings=full, variants={**r.variants, seed004.PAPER_RULE: closed}
+    )
+    assert verdicts(solved)[claim] == "agree"
+    assert {c.part for c in row(solved, claim).checks} == {seed004.LABELS[c] for c in seed004.COSTS}
+    drift = dataclasses.replace(closed["mech"], periodicity=0.05)
+    one_off = dataclasses.replace(
+        solved, variants={**r.variants, seed004.PAPER_RULE: {**closed, "mech": drift}}
+    )
+    assert verdicts(one_off)[claim] == "partly"
+    none = dataclasses.replace(solved, variants={**r.variants, seed004.PAPER_RULE: {}})
+    assert verdicts(none)[claim] == "disagree"
+
+
 def test_the_thermal_share_is_read_on_both_constants():
     """c_loss moves with Eq. 10's constants exactly as j_unsc/P_max (the transmission free),
     and the 15 % row's tolerance widens by that move, as the motor rows' do."""

@@ -102,6 +102,9 @@ class Settings:
         running: Also run the 2-D runner (minutes per cost; the quick variant does not).
         readings: Also solve c_loss, c_mech, c_el and c_peak with the damping ratio referred
             to the whole robot (:data:`ROBOT_DAMPING`; the quick variant does not).
+        paper_rule: Also solve every cost with the seed's own integration law,
+            :data:`PAPER_METHOD`, on the same mesh (:data:`PAPER_RULE`; the quick variant
+            does not).
         extension: The leg's largest extension beyond its rest length [l0] (None: the
             description's joint limit; the seed states none).
         damping: The leg spring's damping b [m0 √(g/l0)] (None: the description's, ζ = 0.2
@@ -121,6 +124,7 @@ class Settings:
     speed: float = 1.0
     running: bool = True
     readings: bool = True
+    paper_rule: bool = True
     extension: float | None = None
     damping: float | None = None
     shortest: float = DURATION[0]
@@ -130,9 +134,18 @@ class Settings:
     def quick(cls) -> Settings:
         """Coarse: 6 intervals per phase, 3 Fourier pairs, one more height, 1-D, one reading.
 
-        The damping ratio is read as the description's only (``readings=False``).
+        The damping ratio is read as the description's only (``readings=False``), and the
+        seed's own integration law is not solved (``paper_rule=False``).
         """
-        return cls(nodes=6, terms=3, heights=(1.3,), dt=2e-3, running=False, readings=False)
+        return cls(
+            nodes=6,
+            terms=3,
+            heights=(1.3,),
+            dt=2e-3,
+            running=False,
+            readings=False,
+            paper_rule=False,
+        )
 
 
 def scaling() -> MotorScaling:
@@ -810,6 +823,8 @@ RUNNING_RESTARTS = {"loss": ("mech", "el")}
 #: lower leg.
 PINLEG_BOUNDS, FREE_STROKE = "pinleg's bounds", "leg free to extend"
 ROBOT_DAMPING = "damping ratio of the whole robot"
+#: The variant solved with the seed's integration law (:data:`PAPER_METHOD`).
+PAPER_RULE = "the seed's integration law"
 #: The start of c_F2's problem from the :data:`FREE_STROKE` optimum.
 FREE_START = "free-stroke optimum"
 #: Table I's damping ratio of the leg spring.
@@ -1069,6 +1084,17 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
     jobs += [(free, "F2", s.apex, None, FREE_STROKE)]
     if s.readings:
         jobs += [(damped, c, s.apex, None, ROBOT_DAMPING) for c in ("loss", "mech", "el", "peak")]
+    if s.paper_rule and s.method != PAPER_METHOD:
+        jobs += [
+            (
+                dataclasses.replace(paper_problem(s) if c == "F2" else s, method=PAPER_METHOD),
+                c,
+                s.apex,
+                None,
+                PAPER_RULE,
+            )
+            for c in COSTS
+        ]
     tried: dict[str, list[tuple[str, Gait | tuple]]] = {}
     variants: dict[str, dict[str, Gait]] = {}
     results = analysis.sweep(_attempt, jobs, processes=processes, label="seed 004")
@@ -1417,7 +1443,7 @@ def _leg_limits(mech: Mechanism) -> tuple[float, float, float]:
 
 #: The seed's "second-order numerical integration law" (its Sec. III), which pinleg offers as
 #: the "trapezoidal" method; its default is Hermite–Simpson (``Settings.method``).
-PAPER_METHOD = "trapezoidal"
+PAPER_METHOD: CollocationMethod = "trapezoidal"
 
 
 def drop_start(g: Gait) -> Start | None:
@@ -1545,9 +1571,79 @@ def _collocation_row(r: Seed004Results) -> Finding:
             if coarse
             else f" (all within {RESIM_TOL:g})"
         )
-        + f". The study solves by {s.method}, not the seed's {PAPER_METHOD} rule; the claim "
-        "is about direct collocation finding the gaits, which either rule tests.",
+        + f". The study solves by {s.method}, not the seed's {PAPER_METHOD} rule (the row "
+        "above judges the seed's law on the same mesh); the claim is about direct "
+        "collocation finding the gaits, which either rule tests.",
     )
+
+
+def _paper_rule_row(r: Seed004Results) -> Finding:
+    """The collocation claim on the seed's own integration law, the same mesh and starts."""
+    s = r.settings
+    claim = (
+        "Direct collocation with a second-order integration law finds periodic hopping "
+        f"gaits for every cost from the seed's guess: the seed's law ({PAPER_METHOD}), on "
+        "the study's mesh."
+    )
+    if not s.paper_rule or s.method == PAPER_METHOD:
+        return Finding.not_judged(
+            claim,
+            f"Not solved (the settings: paper_rule = {s.paper_rule}, method = {s.method!r}).",
+            "Not judged: the quick settings leave the seed's law out"
+            if not s.paper_rule
+            else f"Not judged here: the study itself solves by {PAPER_METHOD} (the next row).",
+        )
+    x = r.variants.get(PAPER_RULE, {})
+    checks: list[Check] = []
+    for c in COSTS:
+        part = LABELS[c]
+        if c not in x:
+            checks.append(Check("IPOPT converged from the drop: no", False, part))
+            continue
+        g = x[c]
+        names = [e.name for e in g.sim.events]
+        checks += [
+            Check(f"IPOPT converged from the drop (status {g.status})", g.status == 0, part),
+            Check(
+                f"its re-simulation meets touchdown and lift-off only: {', '.join(names)}",
+                names == ["touchdown", "liftoff"],
+                part,
+            ),
+            Check(
+                f"the state after one period within {RESIM_TOL:g} of the start: "
+                f"{g.periodicity:.1e}",
+                bool(g.periodicity <= RESIM_TOL),
+                part,
+            ),
+        ]
+    hs = r.gaits
+    return Finding.judge(
+        claim,
+        f"The {PAPER_METHOD} rule (second order), {s.nodes} intervals per phase, "
+        f"{s.terms} Fourier pairs, each cost from the drop: "
+        + "; ".join(
+            f"{LABELS[c]} {g.iterations} iterations, {g.wall_time:.1f} s, cost {g.objective:.4g}"
+            + (f" (Hermite–Simpson's from the drop {drop_objective(hs[c]):.4g})" if c in hs else "")
+            + f", periodicity of its re-simulation {g.periodicity:.1e}"
+            for c, g in x.items()
+        )
+        + ".",
+        checks,
+        f"The same criterion as the next row (pinleg's Hermite–Simpson variant, the rule "
+        f"every other row uses), {RESIM_TOL:g} the three digits the seed prints. The seed "
+        "states no mesh: this is its law on the study's. The trapezoidal rule's defects are "
+        "O(h²), Hermite–Simpson's O(h⁴): on the same intervals the trapezoidal optima are "
+        "gaits of the discretized dynamics that the re-simulation (RK4, the true dynamics to "
+        "its step) does not close, which is why the study uses Hermite–Simpson; a verdict "
+        "against the claim here says the mesh is too coarse for the seed's law, not that "
+        "collocation fails.",
+    )
+
+
+def drop_objective(g: Gait) -> float:
+    """The objective of a gait's solve from the drop (its own if kept from the drop)."""
+    d = drop_start(g)
+    return float(d.objective) if d is not None else float("nan")
 
 
 def _conventions_row(r: Seed004Results) -> Finding:
@@ -1578,11 +1674,16 @@ def _conventions_row(r: Seed004Results) -> Finding:
         f"{s.mu:g}; c_mech, c_el and c_peak also solved from the c_loss optimum and c_F2 "
         "from each other cost's and its free-stroke optimum (the best kept), the height "
         "sweep continued from height to "
-        "height, its highest point also solved from the drop.",
+        "height, its highest point also solved from the drop. The 2-D runner: its forward "
+        f"speed fixed as the stride's average, ẋ = {s.speed:g} √(g l0) (the seed fixes it "
+        "'at least for the air phase'); each of its two actuators (leg and hip) driven by "
+        "Eq. 10's motor at ρ_mot, the whole prototype's 0.6 kg scaling (the seed scales "
+        "the motors' total mass and does not say how two actuators share it).",
         "Not judged: these are pinleg's choices where the seed states nothing. The rows "
         "that hinge on them say so: the stroke and the shortest phase bound c_F2's "
         "strategy under pinleg's bounds (its variants), Eq. 10's rounding moves ρ_mot, the "
-        "damping's reading every energy number, the mesh every value.",
+        "damping's reading every energy number, the mesh every value; the runner's speed "
+        "and motors every 2-D number.",
     )
 
 
@@ -2016,7 +2117,9 @@ _NONE_NOTE = (
     f"{100 * NONE:.1f} %: none, half the {PERCENT_STEP:g}-point step the seed's energy "
     "shares are printed to (PERCENT_STEP). Judged in stance: the seed's argument (the motor "
     "must not retract, u̇ ≥ 0, during stance while the spring pushes) and its Fig. 5 are "
-    "about stance; in flight the motor swings the unloaded lower leg."
+    "about stance (its caption: energy 'injected early in the stance phase', power "
+    "'spread out more evenly over the stance phase'); in flight the motor swings the "
+    "unloaded lower leg."
 )
 
 
@@ -2665,7 +2768,7 @@ def findings(r: Seed004Results) -> list[Finding]:
     mech = load("sea_hopper_1d")
     rows: list[Finding] = []
     if g:
-        rows.append(_collocation_row(r))
+        rows += [_paper_rule_row(r), _collocation_row(r)]
     rows += [_conventions_row(r), _eq10_row()]
     # c_F2: momentum through the foot
     if "F2" in g:
