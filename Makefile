@@ -53,8 +53,8 @@ study: $(BIN)/.installed       ## the seed 000 study (figures, data, findings) i
 urdf: $(BIN)/.installed        ## regenerate urdf/ from robots/
 	$(BIN)/pinleg urdf
 
-bench: $(BIN)/.installed       ## the benchmarks, ending with issue 17's targets (bench_targets.py runs bench_dynamics' and bench_simulation's sections)
-	cd benchmarks && ../$(BIN)/python bench_kinematics.py && ../$(BIN)/python bench_gait.py && ../$(BIN)/python bench_optimize.py && ../$(BIN)/python bench_hzd_slsqp.py && ../$(BIN)/python bench_derivatives.py && ../$(BIN)/python bench_design.py && ../$(BIN)/python bench_targets.py
+bench: $(BIN)/.installed       ## the benchmarks: issue 17's targets (bench_targets.py runs bench_dynamics' and bench_simulation's sections), then the report fresh and cached and the test suite (bench_report.py)
+	cd benchmarks && ../$(BIN)/python bench_kinematics.py && ../$(BIN)/python bench_gait.py && ../$(BIN)/python bench_optimize.py && ../$(BIN)/python bench_hzd_slsqp.py && ../$(BIN)/python bench_derivatives.py && ../$(BIN)/python bench_design.py && ../$(BIN)/python bench_targets.py && ../$(BIN)/python bench_report.py
 
 clean:
 	rm -rf $(VENV) build *.egg-info docs/_build docs/_api docs/tutorials
