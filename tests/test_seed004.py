@@ -353,7 +353,8 @@ def test_the_verdicts_follow_the_measurements(monkeypatch):
     bounded = r.variants[seed004.PINLEG_BOUNDS]["F2"]
     assert any(b.startswith("leg stroke") for b in bounded.at_bounds)  # the 0.1 l0 limit
     assert "under pinleg's bounds on leg stroke" in row(r, "c_F2 transfers").why
-    # thermal losses: two parts, about 15 % and below the mechanical work
+    # thermal losses: about 15 %, within half the 5-point step widened by Eq. 10's rounding
+    # (the edge itself: test_the_thermal_share_is_read_on_both_constants)
     claim = row(r, "Thermal losses").claim
 
     def thermal(ratio: float) -> str:
@@ -361,7 +362,7 @@ def test_the_verdicts_follow_the_measurements(monkeypatch):
         return verdicts(dataclasses.replace(r, gaits={**r.gaits, "mech": mech}))[claim]
 
     assert thermal(0.15) == "agree" and thermal(0.174) == "agree"
-    assert thermal(0.176) == "disagree" and thermal(0.2) == "disagree"
+    assert thermal(0.19) == "disagree" and thermal(0.2) == "disagree"
     # the height sweep: the ratio's log moves by at most a tenth of the costs' own
     flat = {
         h: {**x, "el": dataclasses.replace(x["el"], objective=1.55 * x["mech"].objective)}
@@ -405,7 +406,7 @@ def test_the_verdicts_follow_the_measurements(monkeypatch):
 
     assert drift(0.09) == "agree" and drift(0.11) == "disagree"
     # collocation: each cost a part; it can agree, be partly and disagree
-    claim = row(r, "Direct collocation").claim
+    claim = seed004._collocation_row(r).claim  # pinleg's Hermite–Simpson row
     exact = {c: periodic(x, 1e-4) for c, x in r.gaits.items()}
     good = dataclasses.replace(r, gaits=exact)
     assert verdicts(good)[claim] == "agree"
