@@ -436,3 +436,23 @@ def test_the_quick_verdicts_are_the_recorded_ones(quick):
     from helpers import assert_recorded_verdicts
 
     assert_recorded_verdicts("seed000", quick)
+
+
+def test_the_energy_index_row_states_the_literal_formula_and_the_reading(quick):
+    """The seed's P_E taken literally is the cycle's net work, zero to rounding on every
+    gait (a rigid, conservative leg); the row reports it from the results, not judged."""
+    import dataclasses
+
+    key = "The energy consumption index η = P_E"
+    row = next(f for f in quick.findings if key in f.claim)
+    assert row.verdict == "n/a" and row.why.startswith("Not judged: a definition")
+    net, pos = seed000.VARIANTS.index("net"), seed000.VARIANTS.index("positive")
+    top = max(quick.eta_straight[pos].max(), quick.eta_lateral[pos].max())
+    assert np.abs(quick.eta_straight[net]).max() < 1e-5 * top
+    assert np.abs(quick.eta_lateral[net]).max() < 1e-5 * top
+    eta = quick.eta_lateral.copy()
+    eta[net, 0, 0] = 0.25
+    moved = next(
+        f for f in seed000.findings(dataclasses.replace(quick, eta_lateral=eta)) if key in f.claim
+    )
+    assert "|η| ≤ 2.5e-01" in moved.measured

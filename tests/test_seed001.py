@@ -394,3 +394,18 @@ def test_the_quick_verdicts_are_the_recorded_ones(quick):
     from helpers import assert_recorded_verdicts
 
     assert_recorded_verdicts("seed001", quick)
+
+
+def test_the_acceleration_phase_row_says_why_it_is_not_judged(quick):
+    """On the sharp cycle every velocity jumps at B and D, so the accelerations' peaks are
+    impulses there by construction: reported, not judged; a smooth velocity is read at its
+    finite peak."""
+    import dataclasses
+
+    key = "accelerations are largest at the step phase changes"
+    r = row(quick, key)
+    assert r.verdict == "n/a" and "cannot test the claim" in r.why
+    assert r.measured.count("impulses at B and D") == 4
+    smooth = dataclasses.replace(quick, foot_v=np.zeros_like(quick.foot_v))
+    moved = row(smooth, key)
+    assert "a_FZ: finite, its peak at t = " in moved.measured and "a_KX, a_KZ" in moved.why

@@ -894,6 +894,28 @@ def _straight_eta_row(r: Seed000Results, claim: str, axis: str, want: str, label
     )
 
 
+def _eta_formula_row(r: Seed000Results) -> Finding:
+    """The seed's energy index as it defines it (not judged: a definition)."""
+    net = VARIANTS.index("net")
+    pos = VARIANTS.index("positive")
+    literal = max(float(np.abs(r.eta_straight[net]).max()), float(np.abs(r.eta_lateral[net]).max()))
+    low = min(float(r.eta_straight[pos].min()), float(r.eta_lateral[pos].min()))
+    high = max(float(r.eta_straight[pos].max()), float(r.eta_lateral[pos].max()))
+    return Finding.not_judged(
+        "The energy consumption index η = P_E / (m g L₁), P_E = Σᵢ Σⱼ ∫₀ᵀ τᵢⱼ vᵢⱼ dt over "
+        "the four legs' three actuators and one gait cycle",
+        f"Taken literally (τ v signed, η_net): |η| ≤ {literal:.1e} on every straight and "
+        f"lateral gait of the sweeps ({literal / high:.0e} of the largest η_positive); with P_E the actuators' positive work (η_positive, "
+        f"the η rows' reading): {low:.4f} to {high:.4f}",
+        "Not judged: a definition, not a claim. Taken literally it is the cycle's net "
+        "work, which a rigid, conservative leg returns over a periodic cycle, so the literal "
+        "index is zero to the cycle's quadrature and ranks no gait: the seed's trends cannot come from "
+        "it. The η rows read P_E as the energy the actuators put out (their positive work, "
+        "negative work not recovered), pinleg's reading, which the seed's words 'total "
+        "mechanical energy output' support.",
+    )
+
+
 def _eta_step_row(r: Seed000Results) -> Finding:
     """Whether η of straight walking falls with the step length."""
     s = r.settings
@@ -1030,6 +1052,7 @@ def findings(r: Seed000Results) -> list[Finding]:
         _straight_monotonic_row(r),
         _lateral_linear_row(r),
         _lateral_dominance_row(r),
+        _eta_formula_row(r),
         _eta_step_row(r),
         _eta_lift_row(r),
         _lateral_optimum_row(r),

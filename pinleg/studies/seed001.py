@@ -1139,6 +1139,60 @@ def _phase_change_row(r: Seed001Results) -> Finding:
     )
 
 
+def _acceleration_phase_row(r: Seed001Results) -> Finding:
+    """Whether the accelerations peak at B and D: reported on the sharp cycle, not judged.
+
+    An axis whose velocity jumps at B and D has its largest acceleration there, as impulses,
+    by the cycle's construction; an axis without jumps would be judged by where its finite
+    peak falls.
+    """
+    n = len(r.support)
+    changes = np.flatnonzero(r.support != np.roll(r.support, -1))
+    t_bd = [float(r.t[(i + 1) % n]) for i in changes]
+    period = r.settings.period
+    tol = 2 * period / r.settings.samples
+    where, finite = [], []
+    for key, vel, acc, axis, body in (
+        ("a_KX", r.knee_v, r.knee_a, 0, "knee"),
+        ("a_KZ", r.knee_v, r.knee_a, 2, "knee"),
+        ("a_FX", r.foot_v, r.foot_a, 0, "foot"),
+        ("a_FZ", r.foot_v, r.foot_a, 2, "foot"),
+    ):
+        jumps = np.abs(velocity_jumps(r, vel)[:, axis]) if len(changes) else np.zeros(0)
+        if jumps.size and jumps.min() > 1e-6:
+            where.append(
+                f"{key}: the {body}'s velocity jumps by "
+                + " and ".join(f"{1e3 * j:.0f}" for j in jumps)
+                + " mm/s (impulses at B and D)"
+            )
+            continue
+        i = int(np.argmax(np.abs(acc[:, axis])))
+        t = float(r.t[i])
+        gap = min((abs((t - x + period / 2) % period - period / 2) for x in t_bd), default=np.inf)
+        finite.append(key)
+        where.append(
+            f"{key}: finite, its peak at t = {t:.3f} s, {gap:.3f} s from B or D (two samples: "
+            f"{tol:.3f} s)"
+        )
+    return Finding.not_judged(
+        "The knee's and the foot's accelerations are largest at the step phase changes B and "
+        "D ('Maximum values are occurring in step phase changes (point B and D) again', Fig. 8)",
+        f"On {SHARP}: " + "; ".join(where),
+        "Not judged: on the sharp cycle "
+        + (
+            "every velocity jumps at B and D (its corners), so every acceleration's largest "
+            "value is an impulse there by the cycle pinleg chose: it cannot test the claim. "
+            if not finite
+            else f"the velocities of {', '.join(sorted(set(['a_KX', 'a_KZ', 'a_FX', 'a_FZ']) - set(finite)))} "
+            "jump at B and D by the cycle pinleg chose, so their impulses there cannot test "
+            "the claim. "
+        )
+        + "What would test it is the paper's curve (it gives none) or a rounding of the "
+        "corners read at every blend, as the actuator row does; the blended variants' "
+        "acceleration peaks are in the a_KX and a_FX rows' notes.",
+    )
+
+
 def _see_fit(r: Seed001Results) -> str:
     """A pointer to the cross-prediction row."""
     return (
@@ -1400,6 +1454,7 @@ def findings(r: Seed001Results) -> list[Finding]:
         _identity_row(r),
         _fit_row(r),
         _phase_change_row(r),
+        _acceleration_phase_row(r),
     ]
 
 
