@@ -716,3 +716,21 @@ def test_the_quick_verdicts_are_the_recorded_ones():
     from helpers import assert_recorded_verdicts
 
     assert_recorded_verdicts("seed004", results())
+
+
+def test_the_damping_row_reads_the_second_half_of_stance(monkeypatch):
+    """'Especially in the second half of stance': c_mech's reduction larger there than over
+    the stride; a gait whose late-stance damping is c_mech's own share fails that part."""
+    r = results()
+    claim = row(r, "Damping losses are smallest").claim
+    assert {c.part for c in row(r, claim).checks} == {
+        "c_mech smallest",
+        "especially late in stance",
+        "c_el between",
+    }
+    late = {c: seed004.late_stance_damping(g) for c, g in r.gaits.items()}
+    assert all(0 < late[c] < g.damping_loss for c, g in r.gaits.items())
+    base = verdicts(r)[claim]
+    # late-stance losses proportional to the stride's: no extra reduction there
+    monkeypatch.setattr(seed004, "late_stance_damping", lambda g: 0.4 * g.damping_loss)
+    assert verdicts(r)[claim] == "partly" and base == "agree"

@@ -2229,14 +2229,37 @@ def _fig5_row(r: Seed004Results) -> Finding:
     )
 
 
+def late_stance_damping(g: Gait) -> float:
+    """The leg damper's dissipation in the second half of stance [m0 g l0].
+
+    The re-simulation's samples from mid-stance to lift-off, weighted as the stride's
+    trapezoidal rule weights them.
+    """
+    duty = g.duty()
+    power = g.spring.damping_loss(g.sim.v[:, g.joints[LEG]], duty.speed)
+    td, lo = np.cumsum(g.durations)[:2]
+    late = (g.sim.mode == "stance") & (g.sim.t >= 0.5 * (td + lo))
+    return float(duty.weights[late] @ power[late])
+
+
 def _damping_order_row(r: Seed004Results) -> Finding:
-    """The leg damper's losses under c_mech, c_el and c_loss, in order."""
+    """The leg damper's losses under c_mech, c_el and c_loss, in order, and in late stance."""
     g = r.gaits
     d = {c: x.damping_loss for c, x in g.items()}
+    late = {c: late_stance_damping(x) for c, x in g.items()}
     least = min(d, key=d.__getitem__)
+    others = [c for c in g if c != "mech"]
+    over_stride = d["mech"] / min(d[c] for c in others)
+    over_late = late["mech"] / min(late[c] for c in others)
     return Finding.judge(
-        "Damping losses are smallest under c_mech; c_el is a trade-off between c_loss and c_mech.",
-        "Leg damper's dissipation per stride: " + _by_cost(r, lambda x: x.damping_loss) + ".",
+        "Damping losses are smallest under c_mech ('greatly reduced in comparison to "
+        "optimizations with other cost functions, especially in the second half of "
+        "stance'); c_el is a trade-off between c_loss and c_mech.",
+        "Leg damper's dissipation per stride: "
+        + _by_cost(r, lambda x: x.damping_loss)
+        + "; in the second half of stance: "
+        + _by_cost(r, late_stance_damping)
+        + ".",
         [
             Check(
                 f"c_mech's the smallest of every gait's: {LABELS[least]}'s {d[least]:.4g}",
@@ -2244,11 +2267,20 @@ def _damping_order_row(r: Seed004Results) -> Finding:
                 "c_mech smallest",
             ),
             Check(
+                "c_mech's share of the next smallest smaller in the second half of stance "
+                f"than over the stride: {over_late:.2f} against {over_stride:.2f}",
+                bool(over_late < over_stride),
+                "especially late in stance",
+            ),
+            Check(
                 f"c_mech ≤ c_el ≤ c_loss: {d['mech']:.4g} ≤ {d['el']:.4g} ≤ {d['loss']:.4g}",
                 d["mech"] <= d["el"] <= d["loss"],
                 "c_el between",
             ),
         ],
+        "'Greatly' is left to the numbers (no tolerance would be the seed's); 'especially in "
+        "the second half of stance' is read as the reduction being larger there than over "
+        "the stride.",
     )
 
 
