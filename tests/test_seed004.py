@@ -734,3 +734,24 @@ def test_the_damping_row_reads_the_second_half_of_stance(monkeypatch):
     # late-stance losses proportional to the stride's: no extra reduction there
     monkeypatch.setattr(seed004, "late_stance_damping", lambda g: 0.4 * g.damping_loss)
     assert verdicts(r)[claim] == "partly" and base == "agree"
+
+
+def test_the_convergence_row_compares_the_solves_from_the_drop():
+    """c_loss fewest iterations of the motor-model costs, c_peak most of all: each a part;
+    a cost kept from another start is not counted, and without c_loss or c_peak from the
+    drop the row says why it is not judged."""
+    r = results()
+    claim = row(r, "With an actuator model c_loss").claim
+
+    def with_iterations(**its):
+        gaits = {
+            c: dataclasses.replace(g, start="drop", status=0, iterations=its.get(c, 50))
+            for c, g in r.gaits.items()
+        }
+        return verdicts(dataclasses.replace(r, gaits=gaits))[claim]
+
+    assert with_iterations(loss=20, peak=300) == "agree"
+    assert with_iterations(loss=20, peak=40, mech=100) == "partly"
+    assert with_iterations(loss=60, peak=40, mech=100) == "disagree"
+    other = {**r.gaits, "peak": dataclasses.replace(r.gaits["peak"], start="c_loss optimum")}
+    assert verdicts(dataclasses.replace(r, gaits=other))[claim] == "n/a"

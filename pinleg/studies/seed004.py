@@ -1646,6 +1646,64 @@ def drop_objective(g: Gait) -> float:
     return float(d.objective) if d is not None else float("nan")
 
 
+def _convergence_row(r: Seed004Results) -> Finding:
+    """c_loss converges best of the costs with a motor model, c_peak worst of all."""
+    g = r.gaits
+    drop = {c: x.iterations for c, x in g.items() if x.start == "drop" and x.status == 0}
+    law = r.variants.get(PAPER_RULE, {})
+    claim = (
+        "With an actuator model c_loss has the best convergence behavior; that of c_peak was "
+        "rather poor in comparison to the other cost functions."
+    )
+    measured = (
+        "IPOPT iterations of each cost's solve from the drop (Hermite–Simpson, the study's): "
+        + ", ".join(
+            f"{LABELS[c]} {drop[c]}"
+            if c in drop
+            else f"{LABELS[c]} (its kept optimum is another start's)"
+            for c in g
+        )
+        + (
+            "; on the seed's law: "
+            + ", ".join(f"{LABELS[c]} {x.iterations}" for c, x in law.items())
+            if law
+            else ""
+        )
+        + "."
+    )
+    motor = [c for c in ("loss", "el", "peak") if c in drop]
+    if "loss" not in drop or "peak" not in drop or len(motor) < 2:
+        return Finding.not_judged(
+            claim,
+            measured,
+            "Not judged: c_loss's or c_peak's optimum was not kept from the drop, so their "
+            "solves from the seed's guess cannot be compared.",
+        )
+    best = min(motor, key=drop.__getitem__)
+    worst = max(drop, key=drop.__getitem__)
+    return Finding.judge(
+        claim,
+        measured,
+        [
+            Check(
+                "c_loss the fewest iterations of c_loss, c_el and c_peak: "
+                f"{LABELS[best]}'s {drop[best]}",
+                best == "loss",
+                "c_loss best",
+            ),
+            Check(
+                f"c_peak the most of every cost solved from the drop: {LABELS[worst]}'s "
+                f"{drop[worst]}",
+                worst == "peak",
+                "c_peak poor",
+            ),
+        ],
+        "The iterations from the seed's guess are the measure of convergence the study has "
+        "(only converged solves are counted); the seed's 'erratic' c_peak over the design "
+        "parameters is not tested here.",
+    )
+
+
 def _conventions_row(r: Seed004Results) -> Finding:
     """What the study's numbers hinge on that the seed does not state (not judged)."""
     s = r.settings
@@ -2800,7 +2858,7 @@ def findings(r: Seed004Results) -> list[Finding]:
     mech = load("sea_hopper_1d")
     rows: list[Finding] = []
     if g:
-        rows += [_paper_rule_row(r), _collocation_row(r)]
+        rows += [_paper_rule_row(r), _collocation_row(r), _convergence_row(r)]
     rows += [_conventions_row(r), _eq10_row()]
     # c_F2: momentum through the foot
     if "F2" in g:
