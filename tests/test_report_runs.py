@@ -166,7 +166,11 @@ def _report_command(out: Path, cache: Path, *extra: str) -> list[str]:
 
 
 def test_two_workers_run_the_studies_and_a_rerun_reads_the_cache(tmp_path):
-    env = {**os.environ, "PINLEG_CACHE_DIR": str(tmp_path / "cache")}
+    """The session's results cache where ``make test`` gives one (the first run may read
+    the quick studies the other modules computed); the last run computes both on two
+    workers whatever the cache holds."""
+    cache = os.environ.get("PINLEG_CACHE_DIR") or str(tmp_path / "cache")
+    env = {**os.environ, "PINLEG_CACHE_DIR": cache}
     out = tmp_path / "r"
     first = subprocess.run(
         _report_command(out, tmp_path, "--jobs", "2"),
@@ -201,7 +205,7 @@ def test_two_workers_run_the_studies_and_a_rerun_reads_the_cache(tmp_path):
     assert again.returncode == 0 and again.stdout.count("(read from the cache)") == 2
     assert "started (last run " in again.stdout
     fresh = subprocess.run(
-        _report_command(out, tmp_path, "--jobs", "1", "--no-cache", "--force"),
+        _report_command(out, tmp_path, "--jobs", "2", "--no-cache", "--force"),
         env=env,
         cwd=ROOT,
         capture_output=True,
@@ -209,6 +213,7 @@ def test_two_workers_run_the_studies_and_a_rerun_reads_the_cache(tmp_path):
         timeout=600,
     )
     assert fresh.returncode == 0 and fresh.stdout.count("(computed)") == 2
+    assert "on 2 worker processes" in fresh.stdout
 
 
 def test_sigterm_ends_the_report_its_workers_their_pools_and_servers_at_once(tmp_path):
