@@ -158,3 +158,12 @@ def test_the_quick_verdicts_are_the_recorded_ones():
     from helpers import assert_recorded_verdicts
 
     assert_recorded_verdicts("seed003", results())
+
+
+def test_every_solve_reports_its_own_iterations_and_time():
+    """The other clearance's re-solve (from pinleg's optimum) too, in pinleg's row."""
+    r = results()
+    what, iterations, wall, violation = r.other_solve
+    assert iterations > 0 and wall > 0 and violation <= 1e-8
+    text = row(r, "pinleg's formulation (all five variants at once)").measured
+    assert f"IPOPT {iterations} iterations in {wall:.1f} s" in text

@@ -294,6 +294,8 @@ class Seed003Results:
     saturated: Walk  # the same, torques clipped
     torque_limit: float  # of the saturated walk [N·m]
     eigenvalues: np.ndarray  # of the full-order return map, largest first
+    # the other clearance's solve: (what, iterations, wall time [s], violation)
+    other_solve: tuple[str, int, float, float] = ("", 0, float("nan"), float("nan"))
 
 
 def _relabel(mech) -> np.ndarray:
@@ -681,15 +683,21 @@ def _solve_log(what: str, sol: Solution) -> tuple[str, int, float, float]:
     return what, sol.iterations, sol.wall_time, sol.violation
 
 
-def _other_clearance(m: _Models, s: Settings, key: str, values: dict[str, np.ndarray]) -> Gait:
-    """The cost ``key`` with the other scuff setting, warm-started from its optimum."""
+def _other_clearance(
+    m: _Models, s: Settings, key: str, values: dict[str, np.ndarray]
+) -> tuple[Gait, tuple[str, int, float, float]]:
+    """The cost ``key`` with the other scuff setting, warm-started from its optimum.
+
+    Returns the gait and its solve (what, iterations, wall time [s], violation).
+    """
     g = _design(m, s, s.nodes, COSTS[key], not s.scuff, pinleg_formulation(s))
     g.problem.set_guesses(values)
     sol = solve(g.problem)
     res = g.gait(sol.values)
-    return evaluate(
+    gait = evaluate(
         m.zd, f"{key}, scuff {not s.scuff}", res["alpha"], res["theta_plus"], res["theta_minus"]
     )
+    return gait, ("from this optimum", sol.iterations, sol.wall_time, sol.violation)
 
 
 def _full_order(m: _Models, s: Settings, zsol: Solution, zres: dict[str, np.ndarray]) -> FullOrder:
@@ -756,7 +764,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
     # the seed cost with the other clearance, warm-started from its optimum: from the coarse
     # start it ends in a local optimum several times as expensive
     key = next(iter(COSTS))
-    other = _other_clearance(m, s, key, designs[key][1].values)
+    other, other_solve = _other_clearance(m, s, key, designs[key][1].values)
     bar.update()
     _, zsol, zres = designs[FULL_ORDER_COST]
     full = _full_order(m, s, zsol, zres)
@@ -789,6 +797,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Seed0
         saturated,
         peak,
         eig,
+        other_solve,
     )
 
 
@@ -1097,6 +1106,12 @@ def _variant_row(r: Seed003Results, name: str) -> Finding:
     )
 
 
+def _other_solve_text(r: Seed003Results) -> str:
+    """The other clearance's IPOPT solve, its own iterations and time ("" if not recorded)."""
+    _, it, wall, _ = r.other_solve
+    return f": IPOPT {it} iterations in {wall:.1f} s" if np.isfinite(wall) else ""
+
+
 def _optimum_row(r: Seed003Results) -> Finding:
     """The optimum of the seed's cost in pinleg's formulation: the gait the walks use."""
     s = r.settings
@@ -1107,12 +1122,13 @@ def _optimum_row(r: Seed003Results) -> Finding:
     scuff = (
         f"the swing foot dips to {1e3 * best.min_height:.1f} mm at mid-step, where the "
         "kneeless legs cross (allowed: the compass-gait convention); held above the "
-        f"ground there too (solved from this optimum), the optimum costs {alt.costs[key]:.3g} "
-        f"({alt.costs[key] / best.costs[key]:.1f}×; held at the nodes, lowest between them "
-        f"{1e3 * alt.min_height:.1f} mm)"
+        f"ground there too (solved from this optimum{_other_solve_text(r)}), the optimum "
+        f"costs {alt.costs[key]:.3g} ({alt.costs[key] / best.costs[key]:.1f}×; held at the "
+        f"nodes, lowest between them {1e3 * alt.min_height:.1f} mm)"
         if s.scuff
         else f"the swing foot's lowest point inside the step {1e3 * best.min_height:.1f} mm; "
-        f"allowed through the ground at mid-step the optimum costs {alt.costs[key]:.3g}"
+        f"allowed through the ground at mid-step (solved from this optimum"
+        f"{_other_solve_text(r)}) the optimum costs {alt.costs[key]:.3g}"
     )
     return Finding.not_judged(
         "pinleg's formulation (all five variants at once): the ∫‖u‖dt gait the walks use.",
