@@ -1005,15 +1005,20 @@ def _velocity_rows(r: Seed001Results) -> list[Finding]:
     return rows
 
 
-def _acceleration_rows(r: Seed001Results) -> list[Finding]:
-    """The knee's and the foot's peak accelerations on the sharp cycle."""
-    rows = []
-    for key, vel, acc, axis, body in (
+def _accelerations(r: Seed001Results) -> list[tuple[str, np.ndarray, np.ndarray, int, str]]:
+    """The paper's four printed accelerations: (key, velocity, acceleration, axis, body)."""
+    return [
         ("a_KX", r.knee_v, r.knee_a, 0, "knee"),
         ("a_KZ", r.knee_v, r.knee_a, 2, "knee"),
         ("a_FX", r.foot_v, r.foot_a, 0, "foot"),
         ("a_FZ", r.foot_v, r.foot_a, 2, "foot"),
-    ):
+    ]
+
+
+def _acceleration_rows(r: Seed001Results) -> list[Finding]:
+    """The knee's and the foot's peak accelerations on the sharp cycle."""
+    rows = []
+    for key, vel, acc, axis, body in _accelerations(r):
         ax = "xz"[axis // 2]
         finite = 1e3 * float(np.abs(acc[:, axis]).max())
         jumps = 1e3 * np.abs(velocity_jumps(r, vel)[:, axis])
@@ -1151,13 +1156,8 @@ def _acceleration_phase_row(r: Seed001Results) -> Finding:
     t_bd = [float(r.t[(i + 1) % n]) for i in changes]
     period = r.settings.period
     tol = 2 * period / r.settings.samples
-    where, finite = [], []
-    for key, vel, acc, axis, body in (
-        ("a_KX", r.knee_v, r.knee_a, 0, "knee"),
-        ("a_KZ", r.knee_v, r.knee_a, 2, "knee"),
-        ("a_FX", r.foot_v, r.foot_a, 0, "foot"),
-        ("a_FZ", r.foot_v, r.foot_a, 2, "foot"),
-    ):
+    where, finite, jumping = [], [], []
+    for key, vel, acc, axis, body in _accelerations(r):
         jumps = np.abs(velocity_jumps(r, vel)[:, axis]) if len(changes) else np.zeros(0)
         if jumps.size and jumps.min() > 1e-6:
             where.append(
@@ -1165,6 +1165,7 @@ def _acceleration_phase_row(r: Seed001Results) -> Finding:
                 + " and ".join(f"{1e3 * j:.0f}" for j in jumps)
                 + " mm/s (impulses at B and D)"
             )
+            jumping.append(key)
             continue
         i = int(np.argmax(np.abs(acc[:, axis])))
         t = float(r.t[i])
@@ -1183,7 +1184,7 @@ def _acceleration_phase_row(r: Seed001Results) -> Finding:
             "every velocity jumps at B and D (its corners), so every acceleration's largest "
             "value is an impulse there by the cycle pinleg chose: it cannot test the claim. "
             if not finite
-            else f"the velocities of {', '.join(sorted(set(['a_KX', 'a_KZ', 'a_FX', 'a_FZ']) - set(finite)))} "
+            else f"the velocities of {', '.join(jumping)} "
             "jump at B and D by the cycle pinleg chose, so their impulses there cannot test "
             "the claim. "
         )

@@ -1500,22 +1500,28 @@ def _drop_checks(c: str, x: Gait, failed: set[str]) -> tuple[list[Check], str]:
     ok = x.status == 0 if x.start == "drop" else bool(np.isfinite(d.objective))
     checks = [Check(converged, ok, part)]
     if names is not None:
-        checks.append(
-            Check(
-                f"its re-simulation meets touchdown and lift-off only: {', '.join(names)}",
-                names == ["touchdown", "liftoff"],
-                part,
-            )
-        )
+        checks.append(_events_check(names, part))
     if np.isfinite(periodicity) or names is not None:
-        checks.append(
-            Check(
-                f"the state after one period within {RESIM_TOL:g} of the start: {periodicity:.1e}",
-                bool(periodicity <= RESIM_TOL),
-                part,
-            )
-        )
+        checks.append(_periodicity_check(periodicity, part))
     return checks, remark
+
+
+def _events_check(names: list[str], part: str) -> Check:
+    """A re-simulation meets touchdown and lift-off, and nothing else."""
+    return Check(
+        f"its re-simulation meets touchdown and lift-off only: {', '.join(names)}",
+        names == ["touchdown", "liftoff"],
+        part,
+    )
+
+
+def _periodicity_check(periodicity: float, part: str) -> Check:
+    """A re-simulation returns to its start within :data:`RESIM_TOL` after one period."""
+    return Check(
+        f"the state after one period within {RESIM_TOL:g} of the start: {periodicity:.1e}",
+        bool(periodicity <= RESIM_TOL),
+        part,
+    )
 
 
 def _collocation_row(r: Seed004Results) -> Finding:
@@ -1601,20 +1607,10 @@ def _paper_rule_row(r: Seed004Results) -> Finding:
             checks.append(Check("IPOPT converged from the drop: no", False, part))
             continue
         g = x[c]
-        names = [e.name for e in g.sim.events]
         checks += [
             Check(f"IPOPT converged from the drop (status {g.status})", g.status == 0, part),
-            Check(
-                f"its re-simulation meets touchdown and lift-off only: {', '.join(names)}",
-                names == ["touchdown", "liftoff"],
-                part,
-            ),
-            Check(
-                f"the state after one period within {RESIM_TOL:g} of the start: "
-                f"{g.periodicity:.1e}",
-                bool(g.periodicity <= RESIM_TOL),
-                part,
-            ),
+            _events_check([e.name for e in g.sim.events], part),
+            _periodicity_check(g.periodicity, part),
         ]
     hs = r.gaits
     return Finding.judge(
