@@ -1637,7 +1637,7 @@ def _paper_rule_row(r: Seed004Results) -> Finding:
 
 
 def drop_objective(g: Gait) -> float:
-    """The objective of a gait's solve from the drop (its own if kept from the drop)."""
+    """The objective of a gait's solve from the drop, in its cost's units (NaN: none)."""
     d = drop_start(g)
     return float(d.objective) if d is not None else float("nan")
 
@@ -2364,7 +2364,7 @@ def _running_reading(r: Seed004Results, cost: str, fn, target: float, what: str)
 
 
 def loss_on_printed(g: Gait, rho: float) -> tuple[float, float]:
-    """A gait's copper losses on its best transmission: Eq. 10 unrounded, and printed.
+    """A gait's copper losses on its best transmission [m0 g l0]: Eq. 10 unrounded, printed.
 
     c_loss depends on the motor constants only through j_unsc/P_max (the transmission
     free), and the c_loss optimum's gait does not depend on them at all (its cost is that
