@@ -261,8 +261,11 @@ def test_a_failed_solve_keeps_its_last_iterate():
 
 
 def test_optimization_input_errors():
-    with pytest.raises(UnsupportedModel, match="nq = 67"):
-        opt.Transcription(mech("hybrid_quadruped"), [opt.Phase("stand")])
+    with pytest.raises(UnsupportedModel, match="relabelling"):  # quaternions: no mirror yet
+        q4 = mech("hybrid_quadruped")
+        opt.Transcription(
+            q4, [opt.Phase("stand", q4.feet)], cycle=opt.ImpactJoin(q4.feet, np.eye(q4.nv))
+        )
     m = mech("ostrich_leg")
     with pytest.raises(InvalidInput, match="joins"):
         opt.Transcription(m, [opt.Phase("a"), opt.Phase("b")])

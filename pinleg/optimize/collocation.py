@@ -44,6 +44,17 @@ cost terms integrate with.
 Redundant constraint rows (a planar loop closed by a point, a planar robot's out-of-plane foot
 row) are dropped once per phase at the mechanism's reference posture by a pivoted QR of
 ``J_cᵀ``, so every multiplier is determined.
+
+**Configurations on the Lie group.** A model with a free-flyer or ball joint (a quaternion)
+or an unbounded revolute joint (a unit circle point) has ``nq > nv``. Its ``q`` variables are
+the raw coordinates (``nq`` per sample) with one unit-norm row per quaternion or circle; every
+function of ``q`` is evaluated at the normalized configuration and its tangent derivatives
+are chained to the raw coordinates (:class:`pinleg.optimize.manifold.Chart`); the rules'
+``q₊ − q`` become ``pin.difference(q, q₊)`` (the Hermite midpoint ``q_c − (q + q₊)/2`` becomes
+``(q ⊖ q_c) − ½ (q ⊖ q₊)``), and the joins compare configurations by the same difference,
+with a free-flyer's linear rows its world displacement (so ``free=["root_joint:x"]`` frees
+the base's world ``x``). The defects' second derivatives are then differences of their exact
+Jacobians. A relabelling of such a model is not transcribed yet (refused by name).
 """
 
 from __future__ import annotations
@@ -70,6 +81,7 @@ from pinleg.optimize.derivatives import (
     foot_point,
     loop_points,
 )
+from pinleg.optimize.manifold import Chart
 from pinleg.optimize.nlp import Constraint, Problem, Var
 from pinleg.types import CollocationMethod, DefectHessian, check_choice
 
@@ -116,7 +128,8 @@ class ImpactJoin:
             (the striking feet and any that stay down); after the relabelling they must be the
             feet the next phase holds.
         relabel: ``R`` (``(nv, nv)``, see :func:`pinleg.dynamics.relabel_matrix`): the next
-            phase starts at ``q = R q⁻``, ``v = R v⁺``; identity by default.
+            phase starts at ``q = R q⁻``, ``v = R v⁺``; identity by default (the only choice
+            for a model with quaternion or circle coordinates, for now).
     """
 
     feet: tuple[str, ...]
@@ -213,13 +226,15 @@ class Transcription:
     actuator efforts on ``τ``, joint limits on ``q``, velocity limits on ``v``.
 
     Args:
-        mech: The mechanism (flat coordinates: ``nq == nv``, no mimic joints).
+        mech: The mechanism (no mimic joints; a free-flyer, ball or unbounded joint's
+            coordinates on their group, see the module).
         phases: The phases in order.
         joins: What joins phase ``i`` to ``i + 1``: an :class:`ImpactJoin` or ``None`` (the
             state is continuous); ``len(phases) − 1`` entries.
         cycle: What joins the last phase to the first: an :class:`ImpactJoin`, ``"continuous"``
             or ``None`` (an open gait).
-        free: Coordinates the cycle does not repeat (``"base_x"``: the gait moves on).
+        free: Coordinates the cycle does not repeat (``"base_x"``: the gait moves on; a
+            free-flyer's world axis as ``"root_joint:x"``, ``":y"`` or ``":z"``).
         method: ``"trapezoidal"`` or ``"hermite-simpson"`` (see the module).
         rolling: Round feet ``{foot: radius}`` [m] that roll without slipping on the level
             ground about the world ``y`` axis (Remy et al.'s Eq. 2, planar models in x-z): the
@@ -231,11 +246,13 @@ class Transcription:
             Jacobian), or ``"differences"`` (forward differences of the defects' exact
             Jacobians; several times the cost per iteration). Both agree to about 1e-7; on
             a problem where IPOPT's path is that sensitive they may take different numbers
-            of iterations to the same optimum.
+            of iterations to the same optimum. A model with quaternion or circle coordinates
+            takes differences (its defects are not linear in ``q``).
 
     Raises:
         UnknownName: A rolling foot the robot does not have.
-        UnsupportedModel: A rolling foot that does not move in the x-z plane.
+        UnsupportedModel: A rolling foot that does not move in the x-z plane; mimic joints; a
+            relabelling of a model with quaternion or circle coordinates.
     """
 
     @keyword_only
@@ -251,7 +268,9 @@ class Transcription:
         rolling: Mapping[str, float] | None = None,
         hessian: DefectHessian = "exact",
     ):
-        check_model(mech)
+        check_model(mech, flat=False)
+        #: The raw-coordinate chart of the configuration (the identity for flat models).
+        self.chart = Chart(mech.model, mech.name)
         self.rolling = dict(rolling or {})
         for foot, radius in self.rolling.items():
             if foot not in mech.feet:
@@ -275,7 +294,7 @@ class Transcription:
         self.mech, self.phases = mech, list(phases)
         self.problem = Problem()
         self.dynamics = RneaDerivatives(mech)
-        self.nv, self.n_act = mech.nv, mech.n_act
+        self.nq, self.nv, self.n_act = mech.nq, mech.nv, mech.n_act
         self.selection = np.zeros((self.nv, self.n_act))
         self.selection[mech.actuated_v, np.arange(self.n_act)] = 1.0
         self._loops = loop_points(mech)
@@ -286,6 +305,7 @@ class Transcription:
         #: Positive-part slacks ``p ≥ P`` (:func:`~pinleg.optimize.terms.guess_slacks`).
         self.slacks: list[tuple[Var, Constraint]] = []
         self.vars: dict[str, PhaseVars] = {}
+        self._q_names: set[str] = set()  # the configuration blocks (raw coordinates)
         self._declare()
         self._free = self._coordinates(free)
         # how each phase is entered: None (the gait's start), "continuous" or an ImpactJoin
@@ -314,15 +334,74 @@ class Transcription:
     def _declare(self) -> None:
         """Blocks a subclass needs before its phases (none here)."""
 
+    def _joint(self, name: str) -> tuple[int, int | None]:
+        """``(joint id, world axis)`` of ``"joint"`` or a free-flyer's ``"joint:x|y|z"``."""
+        model = self.mech.model
+        joint, _, axis = name.partition(":")
+        if not model.existJointName(joint):
+            raise UnknownName("joint", joint, list(model.names)[1:], self.mech.name)
+        jid = model.getJointId(joint)
+        if not axis:
+            return jid, None
+        if "FreeFlyer" not in model.joints[jid].shortname() or axis not in ("x", "y", "z"):
+            raise InvalidInput(
+                "coordinate",
+                f"{name!r}: an axis ':x', ':y' or ':z' names a free-flyer's world translation",
+            )
+        return jid, "xyz".index(axis)
+
     def _coordinates(self, joints: Sequence[str]) -> list[int]:
+        """The tangent (join-row) indices of named joints or free-flyer world axes."""
         model = self.mech.model
         idx: list[int] = []
         for name in joints:
-            if not model.existJointName(name):
-                raise UnknownName("joint", name, list(model.names)[1:], self.mech.name)
-            j = model.joints[model.getJointId(name)]
-            idx.extend(range(j.idx_v, j.idx_v + j.nv))
+            jid, axis = self._joint(name)
+            j = model.joints[jid]
+            if axis is not None:
+                idx.append(self.chart.translation_index(jid, axis)[1])
+            else:
+                idx.extend(range(j.idx_v, j.idx_v + j.nv))
         return idx
+
+    def coordinate(self, name: str) -> int:
+        """The ``q`` index of a one-coordinate joint, or of a free-flyer's ``"joint:x|y|z"``.
+
+        Raises:
+            UnknownName: No such joint.
+            InvalidInput: A joint with several coordinates named without an axis.
+        """
+        jid, axis = self._joint(name)
+        if axis is not None:
+            return self.chart.translation_index(jid, axis)[0]
+        j = self.mech.model.joints[jid]
+        if j.nq != 1:
+            raise InvalidInput(
+                "coordinate", f"joint {name!r} has {j.nq} coordinates; name one as 'joint:x'"
+            )
+        return int(j.idx_q)
+
+    def on_chart(self, fn, at: Sequence[int] = (0,)):
+        """``fn`` with its configuration arguments ``at`` normalized and their Jacobians raw.
+
+        ``fn(*blocks) -> (value, jacobians)`` is written in the tangent space (Pinocchio's
+        derivatives); for a flat model it is returned unchanged.
+        """
+        if self.chart.flat:
+            return fn
+        chart = self.chart
+
+        def wrapped(*args):
+            args = list(args)
+            raw = {i: args[i] for i in at}
+            for i in at:
+                args[i] = chart.normalize(args[i])
+            val, jacs = fn(*args)
+            jacs = list(jacs)
+            for i in at:
+                jacs[i] = chart.chain(raw[i], jacs[i])
+            return val, jacs
+
+        return wrapped
 
     # -- constraint sets ------------------------------------------------------------------
     def points(
@@ -371,7 +450,10 @@ class Transcription:
         skip = self._skipped_rows(pts, pv.foot_rows, n_loop_rows, entry, kept)
         for k in range(len(pv.fractions)):
             tag = pv.label(k)
-            pv.q.append(prob.variable(f"{tag}.q", nv, q_lo, q_hi, q0))
+            pv.q.append(prob.variable(f"{tag}.q", self.nq, q_lo, q_hi, q0))
+            self._q_names.add(pv.q[-1].name)
+            if self.chart.units:
+                self._unit(f"{tag}.unit", pv.q[-1])
             pv.v.append(prob.variable(f"{tag}.v", nv, -v_max, v_max))
             pv.a.append(prob.variable(f"{tag}.a", nv))
             pv.tau.append(prob.variable(f"{tag}.tau", self.n_act, -effort, effort))
@@ -380,6 +462,18 @@ class Transcription:
         for k in range(ph.nodes):
             self._interval(f"{ph.name}[{k}:{k + 1}]", pv, k, pts)
         self.vars[ph.name] = pv
+
+    def _unit(self, name: str, q: Var) -> None:
+        """The unit-norm rows of a sample's quaternions and circles (exact Hessian: 2λ I)."""
+        chart = self.chart
+
+        def hessian(lam, x):
+            h = np.zeros((self.nq, self.nq))
+            for k, (start, n) in enumerate(chart.units):
+                h[range(start, start + n), range(start, start + n)] = 2.0 * lam[k]
+            return h
+
+        self.problem.constrain(name, [q], len(chart.units), chart.unit, hessian=hessian)
 
     def _begin_phase(
         self, ph: Phase, entry: ImpactJoin | str | None, prev: Phase | None
@@ -394,12 +488,14 @@ class Transcription:
         n_loop_rows = int(np.sum(pts.rows < 3 * len(self._loops)))
         # Anchors: one per held foot and phase, at ground height. A foot held across a
         # continuous join keeps the previous phase's anchor (the same contact). The gait's
-        # first phase holding feet fixes its horizontal position (anchors at x = y = 0).
+        # first phase holding feet fixes its horizontal position: its first foot's anchor at
+        # x = y = 0 (the other feet's horizontal anchors are free: a double support).
         kept = set(prev.contacts) if (entry == "continuous" and prev is not None) else set()
         if ph.contacts:
             first = not any(p.anchors is not None for p in self.vars.values())
             axes = np.concatenate([foot_rows[f][1] for f in ph.contacts])
-            fixed = (axes == 2) | first
+            lead = np.arange(len(axes)) < len(foot_rows[ph.contacts[0]][1])
+            fixed = (axes == 2) | (first & lead)
             pv.anchors = prob.variable(
                 f"{ph.name}.anchor",
                 len(axes),
@@ -422,7 +518,9 @@ class Transcription:
     ) -> None:
         """Add ``Σ (c + d h) x − J_c(at)ᵀ γ = 0`` over ``terms = [(x, c, d), ...]``, ``h = T/n``.
 
-        One form for every interpolation and update rule; ``at`` may be one of the ``x``.
+        One form for every interpolation and update rule; ``at`` may be one of the ``x``. On
+        a model with quaternion or circle coordinates the configurations' ``Σ c x`` (its
+        ``c`` sum to zero) is ``Σ c (x_ref ⊖ x)`` from the first with a negative ``c``.
         """
         nv, n_c = self.nv, pts.size
         blocks: list[Var] = []
@@ -434,21 +532,37 @@ class Transcription:
         blocks += [gamma, dur]
         pos = [names.index(x.name) for x, _, _ in terms]
         eye = np.eye(nv)
+        chart = self.chart
+        on_group = [
+            not chart.flat and x.name in self._q_names and c != 0.0 for x, c, _ in terms
+        ]
+        if any(on_group):
+            coeffs = [c for (_, c, _), g in zip(terms, on_group, strict=True) if g]
+            if abs(sum(coeffs)) > 1e-12:
+                raise AssertionError(f"{name}: configuration weights {coeffs} do not sum to 0")
+            i_ref = next(p for p, (_, c, _), g in zip(pos, terms, on_group, strict=True) if g and c < 0)
 
         def fn(*args):
             h = args[-1][0] / n
             val = np.zeros(nv)
             jacs = [np.zeros((nv, b.size)) for b in blocks]
             d_t = np.zeros(nv)
-            for p, (_, c, d) in zip(pos, terms, strict=True):
+            for p, (_, c, d), g in zip(pos, terms, on_group, strict=True):
+                if g:  # c (x_ref ⊖ x), exact on the group
+                    diff, d_ref, d_x = chart.difference(args[i_ref], args[p])
+                    val += c * diff
+                    jacs[p] = jacs[p] + c * d_x
+                    jacs[i_ref] = jacs[i_ref] + c * d_ref
+                    continue
                 val += (c + d * h) * args[p]
                 jacs[p] = jacs[p] + (c + d * h) * eye
                 d_t += d * args[p] / n
             if n_c:
-                q_at, g = args[i_at], args[-2]
+                q_raw, g = args[i_at], args[-2]
+                q_at = chart.normalize(q_raw)
                 jac = pts.jacobian(q_at)
                 val -= jac.T @ g
-                jacs[i_at] = jacs[i_at] - pts.d_jac_transpose_times(q_at, g)
+                jacs[i_at] = jacs[i_at] - chart.chain(q_raw, pts.d_jac_transpose_times(q_at, g))
                 jacs[-2] = -jac.T
             jacs[-1] = d_t[:, None]
             return val, jacs
@@ -477,8 +591,10 @@ class Transcription:
             return h
 
         nonlinear = {i_at, len(blocks) - 1}
+        if any(on_group):
+            nonlinear |= {p for p, g in zip(pos, on_group, strict=True) if g}
         linear = tuple(i for i in range(len(blocks)) if i not in nonlinear)
-        exact = hessian if self.hessian == "exact" else None
+        exact = hessian if self.hessian == "exact" and chart.flat else None
         self.problem.constrain(name, blocks, nv, fn, linear=linear, hessian=exact)
 
     @staticmethod
@@ -570,7 +686,7 @@ class Transcription:
                 f"{tag}.dynamics",
                 [q, v, a, pv.tau[k], pv.forces[k]],
                 nv,
-                dynamics,
+                self.on_chart(dynamics),
                 linear=(2, 3, 4),
             )
         if not n_c:
@@ -589,6 +705,8 @@ class Transcription:
         vel_rows = np.arange(n_c) if skip is None else np.setdiff1d(np.arange(n_c), skip[1])
 
         def rows_of(fn, rows):
+            fn = self.on_chart(fn)
+
             def sub(*args):
                 val, jacs = fn(*args)
                 return val[rows], [j[rows] for j in jacs]
@@ -615,7 +733,9 @@ class Transcription:
             return val, [dq, dv, da]
 
         if not kinematic_only:
-            prob.constrain(f"{tag}.acceleration", [q, v, a], n_c, acceleration, linear=(2,))
+            prob.constrain(
+                f"{tag}.acceleration", [q, v, a], n_c, self.on_chart(acceleration), linear=(2,)
+            )
 
     def _interval(self, tag: str, pv: PhaseVars, k: int, pts: Points) -> None:
         """Interval ``k``'s integration rule (trapezoidal, or Hermite–Simpson via its midpoint)."""
@@ -641,16 +761,30 @@ class Transcription:
         self._defect(f"{tag}.v", rule_v, q1, gv, T, n, pts)
 
     # -- joins ----------------------------------------------------------------------------
-    def _continuity(self, tag: str, a: PhaseVars, b: PhaseVars, free: Sequence[int]) -> None:
-        keep = np.setdiff1d(np.arange(self.nv), np.asarray(free, dtype=int))
-        sel = np.eye(self.nv)[keep]
+    def _join_q(self, name: str, before: Var, after: Var, keep: np.ndarray, r=None) -> None:
+        """``after = R before`` on the rows ``keep`` (on the group: their world difference)."""
+        if not self.chart.flat:
+            chart = self.chart
+
+            def on_group(e, s):
+                d, de, ds = chart.world_difference(e, s)
+                return d[keep], [de[keep], ds[keep]]
+
+            self.problem.constrain(name, [before, after], len(keep), on_group)
+            return
+        r = np.eye(self.nv) if r is None else r
+        rk, sel = r[keep], np.eye(self.nv)[keep]
         self.problem.constrain(
-            f"{tag}.q",
-            [a.q[-1], b.q[0]],
+            name,
+            [before, after],
             len(keep),
-            lambda e, s: (sel @ (s - e), [-sel, sel]),
+            lambda e, s: (sel @ s - rk @ e, [-rk, sel]),
             linear=(0, 1),
         )
+
+    def _continuity(self, tag: str, a: PhaseVars, b: PhaseVars, free: Sequence[int]) -> None:
+        keep = np.setdiff1d(np.arange(self.nv), np.asarray(free, dtype=int))
+        self._join_q(f"{tag}.q", a.q[-1], b.q[0], keep)
         eye = np.eye(self.nv)
         self.problem.constrain(
             f"{tag}.v", [a.v[-1], b.v[0]], self.nv, lambda e, s: (s - e, [-eye, eye]), linear=(0, 1)
@@ -666,6 +800,13 @@ class Transcription:
         feet at ground height) is the next phase's first-node position constraint.
         """
         prob, nv, rnea = self.problem, self.nv, self.dynamics
+        if imp.relabel is not None and not self.chart.flat:
+            raise UnsupportedModel(
+                self.mech.name,
+                "a relabelling impact",
+                "its configuration has quaternion or circle coordinates (a mirrored base "
+                "orientation is not transcribed yet)",
+            )
         r = np.eye(nv) if imp.relabel is None else np.asarray(imp.relabel, dtype=float)
         if r.shape != (nv, nv):
             raise InvalidInput("relabel", f"shape {r.shape}, expected ({nv}, {nv})")
@@ -680,23 +821,23 @@ class Transcription:
             m = rnea.mass(q)
             return mx - jac.T @ lam, [dmx - pts.d_jac_transpose_times(q, lam), -m, m, -jac.T]
 
-        prob.constrain(f"{tag}.momentum", [q_m, v_m, vp, impulse], nv, momentum, linear=(1, 2, 3))
+        prob.constrain(
+            f"{tag}.momentum",
+            [q_m, v_m, vp, impulse],
+            nv,
+            self.on_chart(momentum),
+            linear=(1, 2, 3),
+        )
 
         def stopped(q, vplus):
             jac = pts.jacobian(q)
             return jac @ vplus, [pts.d_jac_times(q, vplus), jac]
 
-        prob.constrain(f"{tag}.stopped", [q_m, vp], pts.size, stopped, linear=(1,))
-        keep = np.setdiff1d(np.arange(nv), np.asarray(free, dtype=int))
-        rk = r[keep]
-        eye = np.eye(nv)[keep]
         prob.constrain(
-            f"{tag}.q",
-            [q_m, b.q[0]],
-            len(keep),
-            lambda qm, qs: (eye @ qs - rk @ qm, [-rk, eye]),
-            linear=(0, 1),
+            f"{tag}.stopped", [q_m, vp], pts.size, self.on_chart(stopped), linear=(1,)
         )
+        keep = np.setdiff1d(np.arange(nv), np.asarray(free, dtype=int))
+        self._join_q(f"{tag}.q", q_m, b.q[0], keep, r)
         prob.constrain(
             f"{tag}.v",
             [vp, b.v[0]],
@@ -757,7 +898,8 @@ class Transcription:
         tn = t[0] + pv.fractions * dur
         for k, tk in enumerate(tn):
             self.problem.set_guess(
-                pv.q[k], np.array([np.interp(tk, t, q[:, i]) for i in range(self.nv)])
+                pv.q[k],
+                self.chart.normalize(np.array([np.interp(tk, t, q[:, i]) for i in range(self.nq)])),
             )
             self.problem.set_guess(
                 pv.v[k], np.array([np.interp(tk, t, v[:, i]) for i in range(self.nv)])

@@ -1,9 +1,11 @@
 """Exact first derivatives of the pieces a transcription needs, from Pinocchio's algorithms.
 
-Everything here is for models whose coordinates are flat (``nq == nv``: revolute, prismatic
-and planar-by-parts joints, no quaternion, no mimic joint), which is what the optimization
-layer transcribes; :func:`check_model` says so with
-:class:`~pinleg.exceptions.UnsupportedModel` otherwise.
+Every ``q``-derivative here is in the tangent space (``nv`` columns, Pinocchio's), taken at
+the configuration given: for flat coordinates (``nq == nv``) that is the ordinary partial
+derivative; a transcription of a model with quaternions or circle joints evaluates these at
+normalized configurations and chains them with :class:`pinleg.optimize.manifold.Chart`.
+Mimic joints are refused (:func:`check_model`, with
+:class:`~pinleg.exceptions.UnsupportedModel`): Pinocchio 4.1's RNEA derivatives refuse them.
 
 * :class:`Points`: pairs of points (a loop closure's two closure points, or a foot and a
   fixed world point) with the world position difference ``φ(q) = p₁ − p₂``, its Jacobian
@@ -33,10 +35,12 @@ from pinleg.model.mechanism import Mechanism
 LWA = pin.LOCAL_WORLD_ALIGNED
 
 
-def check_model(mech: Mechanism, feature: str = "the optimization layer") -> None:
-    """Raise :class:`UnsupportedModel` for models with ``nq ≠ nv`` or mimic joints."""
+def check_model(
+    mech: Mechanism, feature: str = "the optimization layer", *, flat: bool = True
+) -> None:
+    """Raise :class:`UnsupportedModel` for mimic joints, and (``flat``) for ``nq ≠ nv``."""
     model = mech.model
-    if model.nq != model.nv:
+    if flat and model.nq != model.nv:
         raise UnsupportedModel(
             mech.name,
             feature,
@@ -244,14 +248,14 @@ def foot_point(mech: Mechanism, foot: str) -> Point:
 
 
 class RneaDerivatives:
-    """``rnea(q, v, a) − τ_p(q, v)`` and ``M(q) x`` with exact derivatives (flat coordinates).
+    """``rnea(q, v, a) − τ_p(q, v)`` and ``M(q) x`` with exact derivatives (tangent space).
 
     ``τ_p`` is the joints' springs, dampers and friction (:mod:`pinleg.model.passive`); the
     armature is in ``M``.
     """
 
     def __init__(self, mech: Mechanism):
-        check_model(mech)
+        check_model(mech, flat=False)
         self.model = mech.model
         self.data = mech.model.createData()
         self.nv = mech.model.nv

@@ -34,7 +34,7 @@ from pinleg.exceptions import InvalidInput, UnknownName
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.bezier import bernstein
 from pinleg.optimize.collocation import Transcription
-from pinleg.optimize.derivatives import Point, Points, foot_point
+from pinleg.optimize.derivatives import Point, Points, check_model, foot_point
 from pinleg.optimize.hzd import clearance_profile
 from pinleg.optimize.nlp import Problem, Var
 
@@ -53,6 +53,7 @@ class BezierOutputs:
     def __init__(self, mech: Mechanism, theta: str, outputs: Sequence[str], *, degree: int = 5):
         if degree < 3:
             raise InvalidInput("virtual constraints", f"degree ≥ 3, got {degree}")
+        check_model(mech, "virtual constraints")  # outputs are coordinates: flat ones
         self.mech, self.m = mech, int(degree)
         self.i_theta = _coordinate(mech, theta)
         self.out = np.array([_coordinate(mech, j) for j in outputs])

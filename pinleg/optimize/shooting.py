@@ -39,7 +39,7 @@ from pinleg._api import keyword_only
 from pinleg.exceptions import InvalidInput
 from pinleg.model.mechanism import Mechanism
 from pinleg.optimize.collocation import ImpactJoin, Phase, PhaseVars, Transcription
-from pinleg.optimize.derivatives import ConstrainedDynamics, Points
+from pinleg.optimize.derivatives import ConstrainedDynamics, Points, check_model
 from pinleg.optimize.nlp import Var
 from pinleg.optimize.outputs import BezierOutputs
 from pinleg.optimize.terms import cone_rows, distance_term
@@ -262,6 +262,7 @@ class MultipleShooting(Transcription):
         self.law, self.steps = law, int(steps)
         self.flows: dict[str, _Flow] = {}
         self._points: dict[str, Points] = {}
+        check_model(mech, "multiple shooting")  # its RK4 steps add q + h v: flat coordinates
         super().__init__(mech, phases, joins=joins, cycle=cycle, free=free)
         self.method = "multiple-shooting"
         self.problem.options.update(SHOOTING_OPTIONS)

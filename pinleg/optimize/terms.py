@@ -47,10 +47,8 @@ def _phases(
 
 
 def _coordinate(t: Transcription, joint: str) -> int:
-    model = t.mech.model
-    if not model.existJointName(joint):
-        raise UnknownName("joint", joint, list(model.names)[1:], t.mech.name)
-    return int(model.joints[model.getJointId(joint)].idx_v)
+    """The ``q`` index of ``joint`` (or a free-flyer's ``"joint:x"``, its world ``x``)."""
+    return t.coordinate(joint)
 
 
 def distance_term(
@@ -59,7 +57,7 @@ def distance_term(
     """Blocks and ``(value, grads)`` of the distance covered by ``joint`` over the gait."""
     i = _coordinate(t, joint)
     first, last = t.vars[t.phases[0].name].q[0], t.vars[t.phases[-1].name].q[-1]
-    e = np.zeros(t.nv)
+    e = np.zeros(t.nq)
     e[i] = 1.0
 
     def fn(q0, q1):
@@ -292,7 +290,7 @@ def clearance(
             f"{pv.label(k)}.clearance[{foot}]",
             [pv.q[k]],
             1,
-            lambda q: (pts.position(q), [pts.jacobian(q)]),
+            t.on_chart(lambda q: (pts.position(q), [pts.jacobian(q)])),
             floor + height * 4 * s * (1 - s),
             np.inf,
         )
@@ -492,7 +490,7 @@ def series_elastic(t: Transcription, actuator: str, terms: int = 5) -> Var:
     t.motions[actuator] = coeffs
     durations = [t.vars[p.name].duration for p in t.phases]
     k_s, b_s = spring.stiffness, spring.damping
-    offset = 2 * t.nv + t.n_act  # the coefficients' place in a sample's variables
+    offset = t.nq + t.nv + t.n_act  # the coefficients' place in a sample's variables
     n_local = offset + coeffs.size + len(durations)
     for p_index, pv in enumerate(_phases(t, None, inputs=True)):
         for k in range(len(pv.q)):
@@ -501,7 +499,7 @@ def series_elastic(t: Transcription, actuator: str, terms: int = 5) -> Var:
             def con(q, v, tau, c, *dur, s=s, p_index=p_index):
                 (u, ud, _), d_c, d_t = _fourier(c, dur, s, p_index)
                 val = _spring_row(spring, tau[i_act], u, ud, q[jq], v[jv])
-                d_q = np.zeros((1, t.nv))
+                d_q = np.zeros((1, t.nq))
                 d_q[0, jq] = k_s
                 d_v = np.zeros((1, t.nv))
                 d_v[0, jv] = b_s

@@ -1,0 +1,192 @@
+"""The optimization layer on a configuration Lie group: quaternions and circle joints.
+
+The chart's tangent map against central differences of ``f(normalize(q))`` in the raw
+coordinates, on every kind of joint whose ``nq ≠ nv`` and on the bundled floating robots; a
+floating, loop-closed transcription's derivatives along random directions; and a collocated
+free flight of the ostrich (free-flyer, two five-bar loops) against pinleg's error-controlled
+simulation, converging at the rule's order.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import mech
+
+from pinleg import dynamics as dyn
+from pinleg import kinematics as kin
+from pinleg import optimize as opt
+from pinleg.exceptions import InvalidInput, UnsupportedModel
+from pinleg.optimize import derivatives as d
+from pinleg.optimize.manifold import Chart
+from pinleg.optimize.outputs import BezierOutputs
+
+
+def raw_fd(f, q, h=1e-6):
+    """Central differences in the raw coordinates, ``(len(f), nq)``."""
+    return np.array([(f(q + h * e) - f(q - h * e)) / (2 * h) for e in np.eye(len(q))]).T
+
+
+def every_kind() -> pin.Model:
+    """A chain of a planar, a spherical and an unbounded revolute joint (nq 10, nv 7)."""
+    rng = np.random.default_rng(7)
+    model = pin.Model()
+    parent = 0
+    for name, joint in (
+        ("planar", pin.JointModelPlanar()),
+        ("ball", pin.JointModelSpherical()),
+        ("wheel", pin.JointModelRUBX()),
+    ):
+        placement = pin.SE3(pin.rpy.rpyToMatrix(*rng.normal(size=3)), rng.normal(size=3))
+        parent = model.addJoint(parent, joint, placement, name)
+        model.appendBodyToJoint(parent, pin.Inertia.Random(), pin.SE3.Identity())
+    return model
+
+
+MODELS = {
+    "every kind": every_kind,
+    "humanoid (free-flyer)": pin.buildSampleModelHumanoidRandom,
+    "hybrid_quadruped": lambda: mech("hybrid_quadruped").model,
+    "ostrich": lambda: mech("ostrich").model,
+}
+
+
+@pytest.mark.parametrize("name", list(MODELS))
+def test_the_chart_is_the_raw_derivative_of_the_normalized_functions(name, rng):
+    """RNEA's tangent ``q``-derivative chained by the chart, and the differences' Jacobians,
+    against central differences in the raw coordinates off the group (|quat| ≠ 1)."""
+    model = MODELS[name]()
+    chart = Chart(model)
+    assert not chart.flat and len(chart.units) >= 1
+    data = model.createData()
+    q = pin.neutral(model) + 0.05 * rng.normal(size=model.nq)
+    q1 = q + 0.1 * rng.normal(size=model.nq)
+    v, a = rng.normal(size=model.nv), rng.normal(size=model.nv)
+    tau_q = pin.computeRNEADerivatives(model, data, chart.normalize(q), v, a)[0].copy()
+    ref = raw_fd(lambda x: pin.rnea(model, data, chart.normalize(x), v, a).copy(), q)
+    assert np.abs(chart.chain(q, tau_q) - ref).max() <= 1e-7 * max(1.0, np.abs(ref).max())
+    for fn in (chart.difference, chart.world_difference):
+        _, d0, d1 = fn(q, q1)
+        assert np.abs(d0 - raw_fd(lambda x, fn=fn: fn(x, q1)[0], q)).max() <= 1e-7
+        assert np.abs(d1 - raw_fd(lambda x, fn=fn: fn(q, x)[0], q1)).max() <= 1e-7
+    val, jac = chart.unit(q)
+    assert np.abs(jac - raw_fd(lambda x: chart.unit(x)[0], q)).max() <= 1e-8
+    assert np.all(np.abs(chart.unit(chart.normalize(q))[0]) <= 1e-12) and np.all(val != 0)
+
+
+def ostrich_gait(method: str = "trapezoidal") -> opt.Transcription:
+    """The ostrich (free-flyer, two loops): a stance on one wheel, then a flight, cycled
+    continuously with the base's world x free, every term that takes a configuration."""
+    m = mech("ostrich")
+    t = opt.Transcription(
+        m,
+        [opt.Phase("stance", (m.feet[0],), 1, (0.2, 0.5)), opt.Phase("flight", (), 1, (0.1, 0.3))],
+        joins=[None],
+        cycle="continuous",
+        free=["root_joint:x"],
+        method=method,
+    )
+    opt.terms.effort(t)
+    opt.terms.clearance(t, "flight", m.feet[1], 0.02, ends=True)
+    opt.terms.displacement(t, "root_joint:x", 0.3)
+    opt.terms.average_speed(t, "root_joint:x", 0.5)
+    opt.terms.friction_cone(t, 0.7)
+    return t
+
+
+@pytest.mark.parametrize("method", opt.METHODS)
+def test_a_floating_transcription_has_exact_derivatives(method, rng):
+    """Jacobian, gradient and Lagrangian Hessian along random directions (central
+    differences), off the group and off feasibility."""
+    t = ostrich_gait(method)
+    p = t.problem
+    x = p.guess + 0.05 * rng.normal(size=p.n)
+    lam = rng.normal(size=p.m)
+    jac = p.jacobian(x)
+    rows, cols = p.hessian_structure()
+    hess = np.zeros((p.n, p.n))
+    np.add.at(hess, (rows, cols), p.hessian_values(x, lam, 0.7))
+    hess += np.tril(hess, -1).T
+
+    def lagrangian_gradient(z):
+        return 0.7 * p.gradient(z) + p.jacobian(z).T @ lam
+
+    h = 1e-6
+    for _ in range(3):
+        e = rng.normal(size=p.n)
+        ref = (p.constraint_values(x + h * e) - p.constraint_values(x - h * e)) / (2 * h)
+        assert np.abs(jac @ e - ref).max() <= 1e-6 * max(1.0, np.abs(ref).max())
+        gref = (p.objective(x + h * e) - p.objective(x - h * e)) / (2 * h)
+        assert abs(p.gradient(x) @ e - gref) <= 1e-6 * max(1.0, abs(gref))
+        href = (lagrangian_gradient(x + 1e-5 * e) - lagrangian_gradient(x - 1e-5 * e)) / 2e-5
+        assert np.abs(hess @ e - href).max() <= 1e-4 * max(1.0, np.abs(href).max())
+
+
+def tumble(nodes: int) -> tuple[float, float]:
+    """A free flight of the ostrich, 0.2 s, motors off, from a rotating start: the
+    collocated motion's largest configuration and velocity error against the simulation."""
+    m = mech("ostrich")
+    q0 = m.q0.copy()
+    basis = kin.velocity_basis(m, q0)
+    v0 = basis @ (0.05 * np.random.default_rng(0).normal(size=basis.shape[1]))
+    v0[:6] = [0.3, 0.0, 1.0, 0.2, 0.4, 0.1]  # the base's local linear and angular velocity
+    v0 = basis @ np.linalg.lstsq(basis, v0, rcond=None)[0]
+    duration = 0.2
+    t = opt.Transcription(m, [opt.Phase("flight", (), nodes, duration)])
+    p, pv = t.problem, t.vars["flight"]
+    p.set_bounds(pv.q[0], q0, q0)
+    p.set_bounds(pv.v[0], v0, v0)
+    for tau in pv.tau:
+        p.set_bounds(tau, 0.0, 0.0)
+    p.minimize("feasibility", [], lambda: (0.0, []))
+    for x, v, s in zip(pv.q, pv.v, pv.fractions, strict=True):
+        p.set_guess(x, pin.integrate(m.model, q0, s * duration * v0))
+        p.set_guess(v, v0)
+    sol = opt.solve(p)
+    tr = t.trajectory(sol.values, "flight")
+    assert np.abs(np.linalg.norm(tr["q"][:, 3:7], axis=1) - 1.0).max() <= 1e-8
+    sim = dyn.simulate(m, q0, v0, duration=duration, dt=duration / nodes, rtol=1e-10, atol=1e-10)
+    err_q = max(
+        np.abs(pin.difference(m.model, a, b)).max() for a, b in zip(sim.q, tr["q"], strict=True)
+    )
+    return float(err_q), float(np.abs(np.asarray(sim.v) - tr["v"]).max())
+
+
+def test_a_collocated_tumble_is_the_simulated_one_at_second_order():
+    """Trapezoidal on the group: the flight's error against DOP853 falls 4× per halved
+    interval (measured 4.7e-4 → 1.2e-4 rad or m) and the quaternions stay unit."""
+    coarse, fine = tumble(4), tumble(8)
+    assert fine[0] <= 2e-4 and fine[1] <= 1e-4
+    assert 3.5 <= coarse[0] / fine[0] <= 4.5
+
+
+def test_what_the_group_does_not_support_yet_is_refused_by_name():
+    m = mech("ostrich")
+    relabel = np.eye(m.nv)
+    with pytest.raises(UnsupportedModel, match="relabelling"):
+        opt.Transcription(
+            m, [opt.Phase("s", (m.feet[0],))], cycle=opt.ImpactJoin((m.feet[1],), relabel)
+        )
+    with pytest.raises(UnsupportedModel, match="nq = 17"):
+        opt.MultipleShooting(m, [opt.Phase("s", (m.feet[0],))], law=None)
+    with pytest.raises(UnsupportedModel, match="nq = 17"):
+        BezierOutputs(m, "left_crank_D", ["right_crank_D"])
+    t = opt.Transcription(m, [opt.Phase("s", (m.feet[0],), 1)])
+    assert t.coordinate("root_joint:z") == 2 and t.coordinate("left_crank_D") == 7
+    for bad in ("root_joint", "root_joint:w", "left_crank_D:x"):
+        with pytest.raises(InvalidInput, match="coordinate"):
+            t.coordinate(bad)
+    with pytest.raises(UnsupportedModel, match="mimic"):
+        d.check_model(_mimic(), flat=False)
+
+
+def _mimic():
+    """The ostrich leg with a crank turned into a mimic of the other (Cassie's rotors)."""
+    m = mech("ostrich_leg")
+
+    class Fake:
+        name = "mimic"
+        model = pin.transformJointIntoMimic(m.model, 1, 3, 1.0, 0.0)
+
+    return Fake()
