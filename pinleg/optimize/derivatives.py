@@ -162,11 +162,29 @@ class Points:
         return out[self.rows]
 
     def d_jac_transpose_times(self, q: np.ndarray, f: np.ndarray) -> np.ndarray:
-        """``∂(J(q)ᵀ f)/∂q`` for row weights ``f (size,)``, shape ``(nv, nv)``."""
-        out = np.empty((self.nv, self.nv))
-        for i, e in enumerate(np.eye(self.nv)):
-            out[i] = f @ self.d_jac_times(q, e)
-        return out
+        """``∂(J(q)ᵀ f)/∂q`` for row weights ``f (size,)``, shape ``(nv, nv)``.
+
+        ``Jᵀ f`` is the generalized force of world-fixed forces ``±f`` at the pairs' points
+        (a rolling point's x row adds the torque ``−r f_x`` about world y), so two RNEA
+        derivative passes give it whatever ``nv`` (:func:`world_force_derivative`), not
+        one kinematics pass per coordinate.
+        """
+        full = np.zeros(3 * len(self.pairs))
+        full[self.rows] = f
+        frames, wrenches = [], []
+        for k, pair in enumerate(self.pairs):
+            for sign, p in zip((1.0, -1.0), pair, strict=True):
+                if p.joint == 0:
+                    continue
+                w = np.zeros(6)
+                w[:3] = sign * full[3 * k : 3 * k + 3]
+                if p.roll:
+                    w[4] = -p.roll * w[0]
+                frames.append(p)
+                wrenches.append(w)
+        if not frames:
+            return np.zeros((self.nv, self.nv))
+        return world_force_derivative(self.model, self.data, q, frames, np.array(wrenches))
 
     def acceleration(
         self, q: np.ndarray, v: np.ndarray, a: np.ndarray
@@ -218,6 +236,37 @@ class Points:
             dv.reshape(-1, self.nv)[r],
             da.reshape(-1, self.nv)[r],
         )
+
+
+def world_force_derivative(
+    model: pin.Model, data: pin.Data, q: np.ndarray, points: Sequence[Point], wrenches: np.ndarray
+) -> np.ndarray:
+    """``∂(Σ J_pᵀ W_p)/∂q`` of world-fixed wrenches ``W (k, 6)`` at points, ``(nv, nv)``.
+
+    With ``rnea(q, 0, 0, fext) = g(q) − Σ J_locᵀ W_loc``: the gravity derivatives minus
+    RNEA's with the wrenches as external forces (held in the joint frames), plus the
+    world-fixed directions' term ``Σ J_linᵀ [f]× J_ang + J_angᵀ [t]× J_ang``.
+    """
+    pin.forwardKinematics(model, data, q)
+    pin.computeJointJacobians(model, data, q)
+    fext = pin.StdVec_Force()
+    for _ in range(model.njoints):
+        fext.append(pin.Force.Zero())
+    jacs = np.empty((len(points), 6, model.nv))
+    for i, (p, w) in enumerate(zip(points, wrenches, strict=True)):
+        rot = data.oMi[p.joint].rotation
+        force = rot.T @ w[:3]
+        torque = np.cross(p.placement.translation, force) + rot.T @ w[3:]
+        fext[p.joint] = fext[p.joint] + pin.Force(force, torque)
+        jacs[i] = pin.getFrameJacobian(model, data, p.joint, p.placement, LWA)
+    grav = pin.computeGeneralizedGravityDerivatives(model, data, q).copy()
+    z = np.zeros(model.nv)
+    dq = pin.computeRNEADerivatives(model, data, q, z, z, fext)[0]
+    j_ang = jacs[:, 3:]
+    f_x = np.stack([np.cross(w[:3], j_ang[i].T).T for i, w in enumerate(wrenches)])
+    t_x = np.stack([np.cross(w[3:], j_ang[i].T).T for i, w in enumerate(wrenches)])
+    rotation = np.einsum("kai,kaj->ij", jacs[:, :3], f_x) + np.einsum("kai,kaj->ij", j_ang, t_x)
+    return grav - dq + rotation
 
 
 def loop_points(mech: Mechanism) -> list[tuple[Point, Point]]:
