@@ -261,7 +261,7 @@ def test_a_failed_solve_keeps_its_last_iterate():
 
 
 def test_optimization_input_errors():
-    with pytest.raises(UnsupportedModel, match="relabelling"):  # quaternions: no mirror yet
+    with pytest.raises(InvalidInput, match="the pair"):  # quaternions: R_q and R_v
         q4 = mech("hybrid_quadruped")
         opt.Transcription(
             q4, [opt.Phase("stand", q4.feet)], cycle=opt.ImpactJoin(q4.feet, np.eye(q4.nv))

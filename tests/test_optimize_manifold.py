@@ -75,15 +75,45 @@ def test_the_chart_is_the_raw_derivative_of_the_normalized_functions(name, rng):
     assert np.all(np.abs(chart.unit(chart.normalize(q))[0]) <= 1e-12) and np.all(val != 0)
 
 
-def ostrich_gait(method: str = "trapezoidal") -> opt.Transcription:
-    """The ostrich (free-flyer, two loops): a stance on one wheel, then a flight, cycled
-    continuously with the base's world x free, every term that takes a configuration."""
+def ostrich_mirror(m):
+    """The ostrich's left-right relabelling: every left joint onto its right twin."""
+    left = [n for n in list(m.model.names)[2:] if n.startswith("left")]
+    k = len(left)
+    swap = np.block([[np.zeros((k, k)), np.eye(k)], [np.eye(k), np.zeros((k, k))]])
+    return dyn.mirror_relabel(m, left + ["right" + n[4:] for n in left], swap)
+
+
+def test_the_mirror_relabelling_mirrors_the_robot(rng):
+    """``mirror_relabel``: the relabelled state's left foot is the mirror image of the right
+    foot, in position and velocity, at a random base orientation; twice is the identity."""
     m = mech("ostrich")
+    rq, rv = ostrich_mirror(m)
+    q = pin.randomConfiguration(m.model, -np.ones(m.nq), np.ones(m.nq))
+    q[7:] = m.q0[7:] + 0.1 * rng.normal(size=m.nq - 7)
+    v = rng.normal(size=m.nv)
+    flip = np.diag([1.0, -1.0, 1.0])
+    for a, b in (m.feet, m.feet[::-1]):
+        assert np.allclose(kin.foot_position(m, rq @ q, a), flip @ kin.foot_position(m, q, b))
+        assert np.allclose(
+            kin.foot_velocity(m, rq @ q, rv @ v, foot=a),
+            flip @ kin.foot_velocity(m, q, v, foot=b),
+        )
+    assert np.array_equal(rq @ rq, np.eye(m.nq)) and np.array_equal(rv @ rv, np.eye(m.nv))
+    with pytest.raises(InvalidInput, match="free-flyer"):
+        dyn.mirror_relabel(mech("ostrich_leg"), [], np.zeros((0, 0)))
+
+
+def ostrich_gait(method: str = "trapezoidal", mirror: bool = False) -> opt.Transcription:
+    """The ostrich (free-flyer, two loops): a stance on one wheel, then a flight, cycled
+    with the base's world x free (continuously, or through the other wheel's impact and the
+    mirror relabelling), every term that takes a configuration."""
+    m = mech("ostrich")
+    cycle = opt.ImpactJoin((m.feet[1],), ostrich_mirror(m)) if mirror else "continuous"
     t = opt.Transcription(
         m,
         [opt.Phase("stance", (m.feet[0],), 1, (0.2, 0.5)), opt.Phase("flight", (), 1, (0.1, 0.3))],
         joins=[None],
-        cycle="continuous",
+        cycle=cycle,
         free=["root_joint:x"],
         method=method,
     )
@@ -95,11 +125,13 @@ def ostrich_gait(method: str = "trapezoidal") -> opt.Transcription:
     return t
 
 
-@pytest.mark.parametrize("method", opt.METHODS)
-def test_a_floating_transcription_has_exact_derivatives(method, rng):
+@pytest.mark.parametrize(
+    ("method", "mirror"), [("trapezoidal", False), ("hermite-simpson", False), ("trapezoidal", True)]
+)
+def test_a_floating_transcription_has_exact_derivatives(method, mirror, rng):
     """Jacobian, gradient and Lagrangian Hessian along random directions (central
-    differences), off the group and off feasibility."""
-    t = ostrich_gait(method)
+    differences), off the group and off feasibility; with an impact and the mirror too."""
+    t = ostrich_gait(method, mirror)
     p = t.problem
     x = p.guess + 0.05 * rng.normal(size=p.n)
     lam = rng.normal(size=p.m)
@@ -163,10 +195,13 @@ def test_a_collocated_tumble_is_the_simulated_one_at_second_order():
 
 def test_what_the_group_does_not_support_yet_is_refused_by_name():
     m = mech("ostrich")
-    relabel = np.eye(m.nv)
-    with pytest.raises(UnsupportedModel, match="relabelling"):
+    with pytest.raises(InvalidInput, match="the pair"):
         opt.Transcription(
-            m, [opt.Phase("s", (m.feet[0],))], cycle=opt.ImpactJoin((m.feet[1],), relabel)
+            m, [opt.Phase("s", (m.feet[0],))], cycle=opt.ImpactJoin((m.feet[1],), np.eye(m.nv))
+        )
+    with pytest.raises(InvalidInput, match=r"\(17, 17\)"):
+        opt.Transcription(
+            m, [opt.Phase("s", (m.feet[0],))], cycle=opt.ImpactJoin((m.feet[1],), (1, np.eye(2)))
         )
     with pytest.raises(UnsupportedModel, match="nq = 17"):
         opt.MultipleShooting(m, [opt.Phase("s", (m.feet[0],))], law=None)

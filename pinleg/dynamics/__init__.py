@@ -54,6 +54,7 @@ from pinleg.dynamics.impact import (
     Impact,
     impact,
     linear_relabel,
+    mirror_relabel,
     relabel_matrix,
     unilateral_impact,
 )
@@ -153,6 +154,7 @@ __all__ = [
     "state_from_actuators",
     "state_from_feet",
     "linear_relabel",
+    "mirror_relabel",
     "relabel_matrix",
     "torque_law",
     "work",

@@ -221,6 +221,43 @@ def relabel_matrix(mech: Mechanism, joints: Sequence[str], matrix: ArrayLike) ->
     return out
 
 
+def mirror_relabel(
+    mech: Mechanism, joints: Sequence[str], matrix: ArrayLike, *, base: str | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """The left-right relabelling of a 3-D robot with a floating base: ``(R_q, R_v)``.
+
+    The one-dof ``joints`` map by ``matrix`` (a left joint onto its right twin, with the sign
+    their axes need), and the free-flyer ``base`` (the root free-flyer by default) is
+    mirrored across the world x-z plane: its position ``(x, y, z) → (x, −y, z)``, its
+    quaternion ``(q_x, q_y, q_z, q_w) → (−q_x, q_y, −q_z, q_w)`` (the rotation ``M R M``
+    with ``M = diag(1, −1, 1)``), its local velocity ``(v, ω) → (M v, −M ω)``. ``R_q`` acts
+    on the raw coordinates ``(nq, nq)``, ``R_v`` on velocities ``(nv, nv)``; a
+    :class:`~pinleg.optimize.collocation.ImpactJoin` takes the pair as its ``relabel``.
+
+    Raises:
+        UnknownName: A joint the model does not have.
+        InvalidInput: A joint that is not one-dof, ``matrix`` of the wrong shape, or no
+            free-flyer ``base``.
+    """
+    iq, iv, r = _relabel_indices(mech, joints, matrix)
+    model = mech.model
+    rq, rv = np.eye(mech.nq), np.eye(mech.nv)
+    rq[np.ix_(iq, iq)] = r
+    rv[np.ix_(iv, iv)] = r
+    flyers = [j for j in range(1, model.njoints) if "FreeFlyer" in model.joints[j].shortname()]
+    if base is not None:
+        if not model.existJointName(base):
+            raise UnknownName("joint", base, list(model.names)[1:], mech.name)
+        flyers = [j for j in flyers if j == model.getJointId(base)]
+    if not flyers:
+        raise InvalidInput("base", f"{mech.name} has no free-flyer {base or ''}".rstrip())
+    jm = model.joints[flyers[0]]
+    q0, v0 = jm.idx_q, jm.idx_v
+    rq[q0 : q0 + 7, q0 : q0 + 7] = np.diag([1.0, -1.0, 1.0, -1.0, 1.0, -1.0, 1.0])
+    rv[v0 : v0 + 6, v0 : v0 + 6] = np.diag([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
+    return rq, rv
+
+
 def linear_relabel(
     mech: Mechanism, joints: Sequence[str], matrix: ArrayLike
 ) -> Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:

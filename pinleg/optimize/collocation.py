@@ -54,7 +54,8 @@ are chained to the raw coordinates (:class:`pinleg.optimize.manifold.Chart`); th
 ``(q ⊖ q_c) − ½ (q ⊖ q₊)``), and the joins compare configurations by the same difference,
 with a free-flyer's linear rows its world displacement (so ``free=["root_joint:x"]`` frees
 the base's world ``x``). The defects' second derivatives are then differences of their exact
-Jacobians. A relabelling of such a model is not transcribed yet (refused by name).
+Jacobians. A relabelling is then a pair ``(R_q, R_v)`` on the raw coordinates and the
+velocities (:func:`pinleg.dynamics.mirror_relabel`: a left-right mirror of the base).
 """
 
 from __future__ import annotations
@@ -128,12 +129,13 @@ class ImpactJoin:
             (the striking feet and any that stay down); after the relabelling they must be the
             feet the next phase holds.
         relabel: ``R`` (``(nv, nv)``, see :func:`pinleg.dynamics.relabel_matrix`): the next
-            phase starts at ``q = R q⁻``, ``v = R v⁺``; identity by default (the only choice
-            for a model with quaternion or circle coordinates, for now).
+            phase starts at ``q = R q⁻``, ``v = R v⁺``; identity by default. A model with
+            quaternion or circle coordinates takes the pair ``(R_q, R_v)`` (raw coordinates
+            ``(nq, nq)``, velocities ``(nv, nv)``; :func:`pinleg.dynamics.mirror_relabel`).
     """
 
     feet: tuple[str, ...]
-    relabel: np.ndarray | None = None
+    relabel: np.ndarray | tuple[np.ndarray, np.ndarray] | None = None
 
 
 @dataclass
@@ -251,8 +253,8 @@ class Transcription:
 
     Raises:
         UnknownName: A rolling foot the robot does not have.
-        UnsupportedModel: A rolling foot that does not move in the x-z plane; mimic joints; a
-            relabelling of a model with quaternion or circle coordinates.
+        UnsupportedModel: A rolling foot that does not move in the x-z plane; mimic joints.
+        InvalidInput: A relabelling of the wrong shape (one matrix for ``nq ≠ nv``).
     """
 
     @keyword_only
@@ -761,14 +763,42 @@ class Transcription:
         self._defect(f"{tag}.v", rule_v, q1, gv, T, n, pts)
 
     # -- joins ----------------------------------------------------------------------------
+    def _relabel(self, relabel) -> tuple[np.ndarray, np.ndarray]:
+        """``(R_q, R_v)`` of an impact's relabelling: one ``(nv, nv)`` matrix (flat models)
+        or a pair ``((nq, nq), (nv, nv))`` (:func:`pinleg.dynamics.mirror_relabel`)."""
+        nq, nv = self.nq, self.nv
+        if relabel is None:
+            return np.eye(nq), np.eye(nv)
+        if isinstance(relabel, tuple | list) and len(relabel) == 2:
+            r_q, r_v = (np.asarray(x, dtype=float) for x in relabel)
+        else:
+            r_q = r_v = np.asarray(relabel, dtype=float)
+            if nq != nv:
+                raise InvalidInput(
+                    "relabel",
+                    f"{self.mech.name} has nq = {nq} ≠ nv = {nv}: give the pair (R_q, R_v) "
+                    "(pinleg.dynamics.mirror_relabel)",
+                )
+        if r_q.shape != (nq, nq) or r_v.shape != (nv, nv):
+            raise InvalidInput(
+                "relabel",
+                f"shapes {r_q.shape} and {r_v.shape}, expected ({nq}, {nq}) and ({nv}, {nv})",
+            )
+        return r_q, r_v
+
     def _join_q(self, name: str, before: Var, after: Var, keep: np.ndarray, r=None) -> None:
-        """``after = R before`` on the rows ``keep`` (on the group: their world difference)."""
+        """``after = R before`` on the rows ``keep`` (on the group: their world difference).
+
+        ``R`` acts on the raw coordinates (``(nq, nq)``; a mirror maps unit quaternions to
+        unit quaternions).
+        """
         if not self.chart.flat:
             chart = self.chart
+            r_q = np.eye(self.nq) if r is None else r
 
             def on_group(e, s):
-                d, de, ds = chart.world_difference(e, s)
-                return d[keep], [de[keep], ds[keep]]
+                d, de, ds = chart.world_difference(r_q @ e, s)
+                return d[keep], [de[keep] @ r_q, ds[keep]]
 
             self.problem.constrain(name, [before, after], len(keep), on_group)
             return
@@ -800,16 +830,7 @@ class Transcription:
         feet at ground height) is the next phase's first-node position constraint.
         """
         prob, nv, rnea = self.problem, self.nv, self.dynamics
-        if imp.relabel is not None and not self.chart.flat:
-            raise UnsupportedModel(
-                self.mech.name,
-                "a relabelling impact",
-                "its configuration has quaternion or circle coordinates (a mirrored base "
-                "orientation is not transcribed yet)",
-            )
-        r = np.eye(nv) if imp.relabel is None else np.asarray(imp.relabel, dtype=float)
-        if r.shape != (nv, nv):
-            raise InvalidInput("relabel", f"shape {r.shape}, expected ({nv}, {nv})")
+        r_q, r = self._relabel(imp.relabel)
         pts, foot_rows = self.points(imp.feet)
         vp = prob.variable(f"{tag}.v_plus", nv)
         impulse = prob.variable(f"{tag}.impulse", pts.size)
@@ -837,7 +858,7 @@ class Transcription:
             f"{tag}.stopped", [q_m, vp], pts.size, self.on_chart(stopped), linear=(1,)
         )
         keep = np.setdiff1d(np.arange(nv), np.asarray(free, dtype=int))
-        self._join_q(f"{tag}.q", q_m, b.q[0], keep, r)
+        self._join_q(f"{tag}.q", q_m, b.q[0], keep, r_q)
         prob.constrain(
             f"{tag}.v",
             [vp, b.v[0]],
