@@ -126,14 +126,20 @@ def ostrich_gait(method: str = "trapezoidal", mirror: bool = False) -> opt.Trans
 
 
 @pytest.mark.parametrize(
-    ("method", "mirror"), [("trapezoidal", False), ("hermite-simpson", False), ("trapezoidal", True)]
+    ("method", "mirror"),
+    [("trapezoidal", False), ("hermite-simpson", False), ("trapezoidal", True)],
 )
 def test_a_floating_transcription_has_exact_derivatives(method, mirror, rng):
     """Jacobian, gradient and Lagrangian Hessian along random directions (central
     differences), off the group and off feasibility; with an impact and the mirror too."""
     t = ostrich_gait(method, mirror)
     p = t.problem
-    x = p.guess + 0.05 * rng.normal(size=p.n)
+    assert_directional_derivatives(p, p.guess + 0.05 * rng.normal(size=p.n), rng)
+
+
+def assert_directional_derivatives(p, x, rng, directions=3):
+    """Jacobian, gradient and Lagrangian Hessian along random directions against central
+    differences (every column at once: cheap on a large problem)."""
     lam = rng.normal(size=p.m)
     jac = p.jacobian(x)
     rows, cols = p.hessian_structure()
@@ -145,7 +151,7 @@ def test_a_floating_transcription_has_exact_derivatives(method, mirror, rng):
         return 0.7 * p.gradient(z) + p.jacobian(z).T @ lam
 
     h = 1e-6
-    for _ in range(3):
+    for _ in range(directions):
         e = rng.normal(size=p.n)
         ref = (p.constraint_values(x + h * e) - p.constraint_values(x - h * e)) / (2 * h)
         assert np.abs(jac @ e - ref).max() <= 1e-6 * max(1.0, np.abs(ref).max())
@@ -212,8 +218,77 @@ def test_what_the_group_does_not_support_yet_is_refused_by_name():
     for bad in ("root_joint", "root_joint:w", "left_crank_D:x"):
         with pytest.raises(InvalidInput, match="coordinate"):
             t.coordinate(bad)
-    with pytest.raises(UnsupportedModel, match="mimic"):
-        d.check_model(_mimic(), flat=False)
+    with pytest.raises(UnsupportedModel, match="mimic"):  # hzd, shooting: flat, no mimic
+        d.check_model(_mimic())
+
+
+@pytest.fixture(scope="module")
+def cassie():
+    pytest.importorskip("example_robot_data")
+    from pinleg.model.registry import load_cassie
+
+    with pytest.warns(UserWarning):  # the SDF's dropped limits and odd inertias, named
+        return load_cassie()
+
+
+def tangent_fd(model, f, q, h=1e-6):
+    """Central differences along ``q ⊕ ±h eᵢ``, ``(len(f), nv)``."""
+    cols = [
+        (f(pin.integrate(model, q, h * e)) - f(pin.integrate(model, q, -h * e))) / (2 * h)
+        for e in np.eye(model.nv)
+    ]
+    return np.array(cols).T
+
+
+def test_cassie_through_its_mimic_expansion(cassie, rng):
+    """Cassie's geared rotors (ten mimic joints, which Pinocchio 4.1's derivatives refuse):
+    the expanded model reduced by G is Cassie's RNEA and mass matrix, and the optimization
+    layer's RNEA, loop and foot derivatives on it match central differences."""
+    from pinleg.model.mimic import Expansion
+
+    m = cassie.model
+    exp = Expansion.of(m)
+    assert exp.model.nv == m.nv + 10
+    q = pin.normalize(m, cassie.q0 + 0.1 * rng.normal(size=m.nq))
+    v, a = rng.normal(size=m.nv), rng.normal(size=m.nv)
+    data, data_e = m.createData(), exp.model.createData()
+    tau_e = exp.g.T @ pin.rnea(exp.model, data_e, exp.q(q), exp.g @ v, exp.g @ a)
+    assert np.abs(tau_e - pin.rnea(m, data, q, v, a)).max() <= 1e-10
+    m_e = pin.crba(exp.model, data_e, exp.q(q))
+    m_e = np.triu(m_e) + np.triu(m_e, 1).T
+    m_0 = pin.crba(m, data, q)
+    assert np.abs(exp.g.T @ m_e @ exp.g - (np.triu(m_0) + np.triu(m_0, 1).T)).max() <= 1e-12
+    rnea = d.RneaDerivatives(cassie)
+    _, tq, tv, _ = rnea(q, v, a)
+    scale = np.abs(tq).max()
+    assert np.abs(tq - tangent_fd(m, lambda x: rnea(x, v, a)[0], q)).max() <= 1e-7 * scale
+    vfd = np.array(
+        [(rnea(q, v + 1e-6 * e, a)[0] - rnea(q, v - 1e-6 * e, a)[0]) / 2e-6 for e in np.eye(m.nv)]
+    ).T
+    assert np.abs(tv - vfd).max() <= 1e-6 * max(1.0, np.abs(vfd).max())
+    foot = d.foot_point(cassie, cassie.feet[0])
+    pts = d.Points(cassie, d.loop_points(cassie) + [(foot, d.Point(0, pin.SE3.Identity()))])
+    f = rng.normal(size=pts.size)
+    assert np.abs(pts.jacobian(q) - tangent_fd(m, pts.position, q)).max() <= 1e-8
+    ref = tangent_fd(m, lambda x: pts.jacobian(x).T @ f, q)
+    assert np.abs(pts.d_jac_transpose_times(q, f) - ref).max() <= 1e-7
+    ref = tangent_fd(m, lambda x: pts.acceleration(x, v, a)[0], q)
+    assert np.abs(pts.acceleration(q, v, a)[1] - ref).max() <= 1e-6 * max(1.0, np.abs(ref).max())
+
+
+def test_a_cassie_transcription_has_exact_derivatives(cassie, rng):
+    """Cassie (free-flyer, two ball joints, four loops, leaf springs, mimic rotors): a stance
+    on one foot and a flight, every derivative along random directions."""
+    t = opt.Transcription(
+        cassie,
+        [opt.Phase("stance", (cassie.feet[0],), 1, (0.2, 0.5)), opt.Phase("flight", (), 1, 0.2)],
+        joins=[None],
+    )
+    opt.terms.effort(t)
+    opt.terms.friction_cone(t, 0.7)
+    p = t.problem
+    assert len(t.chart.units) == 3  # the base's quaternion and the two pitch rods' balls
+    assert_directional_derivatives(p, p.guess + 0.02 * rng.normal(size=p.n), rng)
 
 
 def _mimic():

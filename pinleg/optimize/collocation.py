@@ -78,7 +78,6 @@ from pinleg.optimize.derivatives import (
     Point,
     Points,
     RneaDerivatives,
-    check_model,
     foot_point,
     loop_points,
 )
@@ -228,8 +227,8 @@ class Transcription:
     actuator efforts on ``τ``, joint limits on ``q``, velocity limits on ``v``.
 
     Args:
-        mech: The mechanism (no mimic joints; a free-flyer, ball or unbounded joint's
-            coordinates on their group, see the module).
+        mech: The mechanism (a free-flyer, ball or unbounded joint's coordinates on their
+            group, mimic joints through the model's expansion; see the module).
         phases: The phases in order.
         joins: What joins phase ``i`` to ``i + 1``: an :class:`ImpactJoin` or ``None`` (the
             state is continuous); ``len(phases) − 1`` entries.
@@ -253,7 +252,7 @@ class Transcription:
 
     Raises:
         UnknownName: A rolling foot the robot does not have.
-        UnsupportedModel: A rolling foot that does not move in the x-z plane; mimic joints.
+        UnsupportedModel: A rolling foot that does not move in the x-z plane.
         InvalidInput: A relabelling of the wrong shape (one matrix for ``nq ≠ nv``).
     """
 
@@ -270,7 +269,6 @@ class Transcription:
         rolling: Mapping[str, float] | None = None,
         hessian: DefectHessian = "exact",
     ):
-        check_model(mech, flat=False)
         #: The raw-coordinate chart of the configuration (the identity for flat models).
         self.chart = Chart(mech.model, mech.name)
         self.rolling = dict(rolling or {})
@@ -392,8 +390,8 @@ class Transcription:
             return fn
         chart = self.chart
 
-        def wrapped(*args):
-            args = list(args)
+        def wrapped(*blocks):
+            args = list(blocks)
             raw = {i: args[i] for i in at}
             for i in at:
                 args[i] = chart.normalize(args[i])
@@ -475,7 +473,11 @@ class Transcription:
                 h[range(start, start + n), range(start, start + n)] = 2.0 * lam[k]
             return h
 
-        self.problem.constrain(name, [q], len(chart.units), chart.unit, hessian=hessian)
+        def unit(x):
+            val, jac = chart.unit(x)
+            return val, [jac]
+
+        self.problem.constrain(name, [q], len(chart.units), unit, hessian=hessian)
 
     def _begin_phase(
         self, ph: Phase, entry: ImpactJoin | str | None, prev: Phase | None
@@ -535,14 +537,7 @@ class Transcription:
         pos = [names.index(x.name) for x, _, _ in terms]
         eye = np.eye(nv)
         chart = self.chart
-        on_group = [
-            not chart.flat and x.name in self._q_names and c != 0.0 for x, c, _ in terms
-        ]
-        if any(on_group):
-            coeffs = [c for (_, c, _), g in zip(terms, on_group, strict=True) if g]
-            if abs(sum(coeffs)) > 1e-12:
-                raise AssertionError(f"{name}: configuration weights {coeffs} do not sum to 0")
-            i_ref = next(p for p, (_, c, _), g in zip(pos, terms, on_group, strict=True) if g and c < 0)
+        on_group, i_ref = self._on_group(name, terms, pos)
 
         def fn(*args):
             h = args[-1][0] / n
@@ -598,6 +593,25 @@ class Transcription:
         linear = tuple(i for i in range(len(blocks)) if i not in nonlinear)
         exact = hessian if self.hessian == "exact" and chart.flat else None
         self.problem.constrain(name, blocks, nv, fn, linear=linear, hessian=exact)
+
+    def _on_group(
+        self, name: str, terms: Sequence[tuple[Var, float, float]], pos: list[int]
+    ) -> tuple[list[bool], int]:
+        """Which terms of a rule are configurations on the group, and the reference block.
+
+        The configurations' weights sum to zero (a difference); the reference is the first
+        with a negative weight (the interval's start).
+        """
+        on_group = [
+            not self.chart.flat and x.name in self._q_names and c != 0.0 for x, c, _ in terms
+        ]
+        if not any(on_group):
+            return on_group, -1
+        coeffs = [c for (_, c, _), g in zip(terms, on_group, strict=True) if g]
+        if abs(sum(coeffs)) > 1e-12:
+            raise AssertionError(f"{name}: configuration weights {coeffs} do not sum to 0")
+        ref = next(p for p, (_, c, _), g in zip(pos, terms, on_group, strict=True) if g and c < 0)
+        return on_group, ref
 
     @staticmethod
     def _skipped_rows(pts, foot_rows, n_loop, entry, kept) -> tuple[np.ndarray, np.ndarray] | None:
@@ -764,8 +778,11 @@ class Transcription:
 
     # -- joins ----------------------------------------------------------------------------
     def _relabel(self, relabel) -> tuple[np.ndarray, np.ndarray]:
-        """``(R_q, R_v)`` of an impact's relabelling: one ``(nv, nv)`` matrix (flat models)
-        or a pair ``((nq, nq), (nv, nv))`` (:func:`pinleg.dynamics.mirror_relabel`)."""
+        """``(R_q, R_v)`` of an impact's relabelling.
+
+        One ``(nv, nv)`` matrix (flat models) or a pair ``((nq, nq), (nv, nv))``
+        (:func:`pinleg.dynamics.mirror_relabel`).
+        """
         nq, nv = self.nq, self.nv
         if relabel is None:
             return np.eye(nq), np.eye(nv)
@@ -854,9 +871,7 @@ class Transcription:
             jac = pts.jacobian(q)
             return jac @ vplus, [pts.d_jac_times(q, vplus), jac]
 
-        prob.constrain(
-            f"{tag}.stopped", [q_m, vp], pts.size, self.on_chart(stopped), linear=(1,)
-        )
+        prob.constrain(f"{tag}.stopped", [q_m, vp], pts.size, self.on_chart(stopped), linear=(1,))
         keep = np.setdiff1d(np.arange(nv), np.asarray(free, dtype=int))
         self._join_q(f"{tag}.q", q_m, b.q[0], keep, r_q)
         prob.constrain(

@@ -4,8 +4,8 @@ Every ``q``-derivative here is in the tangent space (``nv`` columns, Pinocchio's
 the configuration given: for flat coordinates (``nq == nv``) that is the ordinary partial
 derivative; a transcription of a model with quaternions or circle joints evaluates these at
 normalized configurations and chains them with :class:`pinleg.optimize.manifold.Chart`.
-Mimic joints are refused (:func:`check_model`, with
-:class:`~pinleg.exceptions.UnsupportedModel`): Pinocchio 4.1's RNEA derivatives refuse them.
+Mimic joints (which Pinocchio 4.1's RNEA and kinematics derivatives refuse) are evaluated on
+the model's :class:`~pinleg.model.mimic.Expansion` and reduced by its ``G``.
 
 * :class:`Points`: pairs of points (a loop closure's two closure points, or a foot and a
   fixed world point) with the world position difference ``φ(q) = p₁ − p₂``, its Jacobian
@@ -31,6 +31,7 @@ import pinocchio as pin
 
 from pinleg.exceptions import UnsupportedModel
 from pinleg.model.mechanism import Mechanism
+from pinleg.model.mimic import Expansion, has_mimic
 
 LWA = pin.LOCAL_WORLD_ALIGNED
 
@@ -38,9 +39,15 @@ LWA = pin.LOCAL_WORLD_ALIGNED
 def check_model(
     mech: Mechanism, feature: str = "the optimization layer", *, flat: bool = True
 ) -> None:
-    """Raise :class:`UnsupportedModel` for mimic joints, and (``flat``) for ``nq ≠ nv``."""
+    """Raise :class:`UnsupportedModel` for ``nq ≠ nv`` or mimic joints (``flat``).
+
+    ``flat=False`` (the collocation): both are transcribed (the Lie group's chart, the
+    mimic expansion); nothing is refused here.
+    """
     model = mech.model
-    if flat and model.nq != model.nv:
+    if not flat:
+        return
+    if model.nq != model.nv:
         raise UnsupportedModel(
             mech.name,
             feature,
@@ -86,11 +93,13 @@ class Points:
         pairs: Sequence[tuple[Point, Point]],
         rows: np.ndarray | None = None,
     ):
-        self.model = mech.model
-        self.data = mech.model.createData()
+        self._exp = Expansion.of(mech.model) if has_mimic(mech.model) else None
+        self.model = mech.model if self._exp is None else self._exp.model
+        self.data = self.model.createData()
         self.pairs = list(pairs)
         self.rows = np.arange(3 * len(self.pairs)) if rows is None else np.asarray(rows, int)
         self.nv = mech.model.nv
+        self._nv = self.model.nv  # the expanded model's (mimic joints as joints)
 
     @property
     def size(self) -> int:
@@ -100,8 +109,52 @@ class Points:
     def _points(self) -> list[Point]:
         return [p for pair in self.pairs for p in pair]
 
+    # -- public: the mechanism's coordinates (reduced by G when it has mimic joints) -------
     def position(self, q: np.ndarray) -> np.ndarray:
         """``φ(q)``, shape ``(size,)`` [m]."""
+        return self._position(self._q(q))
+
+    def jacobian(self, q: np.ndarray) -> np.ndarray:
+        """``J = ∂φ/∂q``, shape ``(size, nv)``."""
+        return self._reduce(self._jacobian(self._q(q)))
+
+    def d_jac_times(self, q: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """``∂(J(q) x)/∂q``, shape ``(size, nv)``."""
+        return self._reduce(self._d_jac_times(self._q(q), self._v(x)))
+
+    def d_jac_transpose_times(self, q: np.ndarray, f: np.ndarray) -> np.ndarray:
+        """``∂(J(q)ᵀ f)/∂q`` for row weights ``f (size,)``, shape ``(nv, nv)``.
+
+        ``Jᵀ f`` is the generalized force of world-fixed forces ``±f`` at the pairs' points
+        (a rolling point's x row adds the torque ``−r f_x`` about world y), so two RNEA
+        derivative passes give it whatever ``nv`` (:func:`world_force_derivative`), not
+        one kinematics pass per coordinate.
+        """
+        out = self._d_jac_transpose_times(self._q(q), f)
+        return out if self._exp is None else self._exp.g.T @ out @ self._exp.g
+
+    def acceleration(
+        self, q: np.ndarray, v: np.ndarray, a: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``φ̈ = J a + J̇ v`` and its derivatives ``(value, ∂/∂q, ∂/∂v, ∂/∂a = J)``.
+
+        Per point, the classical acceleration ``R c`` with ``c = a_loc + ω_loc × v_loc`` in
+        the point's local frame, differentiated from Pinocchio's ``LOCAL`` derivatives.
+        """
+        val, dq, dv, da = self._acceleration(self._q(q), self._v(v), self._v(a))
+        return val, self._reduce(dq), self._reduce(dv), self._reduce(da)
+
+    def _q(self, q: np.ndarray) -> np.ndarray:
+        return q if self._exp is None else self._exp.q(q)
+
+    def _v(self, v: np.ndarray) -> np.ndarray:
+        return v if self._exp is None else self._exp.g @ v
+
+    def _reduce(self, jac: np.ndarray) -> np.ndarray:
+        return jac if self._exp is None else jac @ self._exp.g
+
+    # -- on the (expanded) model ----------------------------------------------------------
+    def _position(self, q: np.ndarray) -> np.ndarray:
         pin.forwardKinematics(self.model, self.data, q)
         out = np.empty(3 * len(self.pairs))
         for k, (a, b) in enumerate(self.pairs):
@@ -119,17 +172,16 @@ class Points:
 
     def _jac(self, p: Point) -> np.ndarray:
         if p.joint == 0:
-            return np.zeros((3, self.nv))
+            return np.zeros((3, self._nv))
         jac = pin.getFrameJacobian(self.model, self.data, p.joint, p.placement, LWA)
         out = jac[:3].copy()
         if p.roll:
             out[0] -= p.roll * jac[4]  # the contact point: ẋ − r ω_y
         return out
 
-    def jacobian(self, q: np.ndarray) -> np.ndarray:
-        """``J = ∂φ/∂q``, shape ``(size, nv)``."""
+    def _jacobian(self, q: np.ndarray) -> np.ndarray:
         if not self.pairs:  # a flight phase of a robot without loops
-            return np.zeros((0, self.nv))
+            return np.zeros((0, self._nv))
         pin.computeJointJacobians(self.model, self.data, q)
         out = np.vstack([self._jac(a) - self._jac(b) for a, b in self.pairs])
         return out[self.rows]
@@ -142,7 +194,7 @@ class Points:
         ``v_lwa = R v_loc`` is differentiated here: ``R ∂v_loc/∂q − [v_lwa]× J_ω``.
         """
         if p.joint == 0:
-            return np.zeros((3, self.nv))
+            return np.zeros((3, self._nv))
         model, data = self.model, self.data
         dq, _ = pin.getFrameVelocityDerivatives(model, data, p.joint, p.placement, pin.LOCAL)
         rot = (data.oMi[p.joint] * p.placement).rotation
@@ -153,22 +205,14 @@ class Points:
             out[0] -= p.roll * (rot @ dq[3:] - _skew(rot @ vel.angular) @ j_ang)[1]
         return out
 
-    def d_jac_times(self, q: np.ndarray, x: np.ndarray) -> np.ndarray:
-        """``∂(J(q) x)/∂q``, shape ``(size, nv)``."""
-        z = np.zeros(self.nv)
+    def _d_jac_times(self, q: np.ndarray, x: np.ndarray) -> np.ndarray:
+        z = np.zeros(self._nv)
         pin.computeForwardKinematicsDerivatives(self.model, self.data, q, x, z)
         pin.computeJointJacobians(self.model, self.data, q)
         out = np.vstack([self._dvel_dq(a) - self._dvel_dq(b) for a, b in self.pairs])
         return out[self.rows]
 
-    def d_jac_transpose_times(self, q: np.ndarray, f: np.ndarray) -> np.ndarray:
-        """``∂(J(q)ᵀ f)/∂q`` for row weights ``f (size,)``, shape ``(nv, nv)``.
-
-        ``Jᵀ f`` is the generalized force of world-fixed forces ``±f`` at the pairs' points
-        (a rolling point's x row adds the torque ``−r f_x`` about world y), so two RNEA
-        derivative passes give it whatever ``nv`` (:func:`world_force_derivative`), not
-        one kinematics pass per coordinate.
-        """
+    def _d_jac_transpose_times(self, q: np.ndarray, f: np.ndarray) -> np.ndarray:
         full = np.zeros(3 * len(self.pairs))
         full[self.rows] = f
         frames, wrenches = [], []
@@ -183,22 +227,17 @@ class Points:
                 frames.append(p)
                 wrenches.append(w)
         if not frames:
-            return np.zeros((self.nv, self.nv))
+            return np.zeros((self._nv, self._nv))
         return world_force_derivative(self.model, self.data, q, frames, np.array(wrenches))
 
-    def acceleration(
+    def _acceleration(
         self, q: np.ndarray, v: np.ndarray, a: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """``φ̈ = J a + J̇ v`` and its derivatives ``(value, ∂/∂q, ∂/∂v, ∂/∂a = J)``.
-
-        Per point, the classical acceleration ``R c`` with ``c = a_loc + ω_loc × v_loc`` in
-        the point's local frame, differentiated from Pinocchio's ``LOCAL`` derivatives.
-        """
         model, data = self.model, self.data
         pin.computeForwardKinematicsDerivatives(model, data, q, v, a)
         pin.computeJointJacobians(model, data, q)
         val = np.zeros((len(self.pairs), 3))
-        dq = np.zeros((len(self.pairs), 3, self.nv))
+        dq = np.zeros((len(self.pairs), 3, self._nv))
         dv = np.zeros_like(dq)
         da = np.zeros_like(dq)
         loc = pin.LOCAL
@@ -232,9 +271,9 @@ class Points:
         r = self.rows
         return (
             val.ravel()[r],
-            dq.reshape(-1, self.nv)[r],
-            dv.reshape(-1, self.nv)[r],
-            da.reshape(-1, self.nv)[r],
+            dq.reshape(-1, self._nv)[r],
+            dv.reshape(-1, self._nv)[r],
+            da.reshape(-1, self._nv)[r],
         )
 
 
@@ -300,17 +339,19 @@ class RneaDerivatives:
     """``rnea(q, v, a) − τ_p(q, v)`` and ``M(q) x`` with exact derivatives (tangent space).
 
     ``τ_p`` is the joints' springs, dampers and friction (:mod:`pinleg.model.passive`); the
-    armature is in ``M``.
+    armature is in ``M``. A model with mimic joints (Cassie's rotors) is evaluated on its
+    :class:`~pinleg.model.mimic.Expansion` and reduced: ``τ = Gᵀ τ_e(q_e, G v, G a)``,
+    ``∂τ/∂q = Gᵀ ∂τ_e/∂q_e G``.
     """
 
     def __init__(self, mech: Mechanism):
-        check_model(mech, flat=False)
-        self.model = mech.model
-        self.data = mech.model.createData()
+        self._exp = Expansion.of(mech.model) if has_mimic(mech.model) else None
+        self.model = mech.model if self._exp is None else self._exp.model
+        self.data = self.model.createData()
         self.nv = mech.model.nv
-        self._zero = np.zeros(self.nv)
+        self._zero = np.zeros(self.model.nv)
         self.passive = mech.passive if mech.passive else None
-        self._lower = np.tril_indices(self.nv, -1)
+        self._lower = np.tril_indices(self.model.nv, -1)
 
     def _symmetric(self, m: np.ndarray) -> np.ndarray:
         """The symmetric matrix of Pinocchio's upper triangle (a copy).
@@ -322,14 +363,27 @@ class RneaDerivatives:
         out[self._lower] = m.T[self._lower]
         return out
 
+    def _state(self, q: np.ndarray, *vs: np.ndarray) -> list[np.ndarray]:
+        """The expanded model's ``q`` and velocities (the mechanism's without mimics)."""
+        if self._exp is None:
+            return [q, *vs]
+        return [self._exp.q(q), *(self._exp.g @ x for x in vs)]
+
+    def _force(self, tau: np.ndarray) -> np.ndarray:
+        return tau if self._exp is None else self._exp.g.T @ tau
+
+    def _square(self, m: np.ndarray) -> np.ndarray:
+        return m if self._exp is None else self._exp.g.T @ m @ self._exp.g
+
     def __call__(
         self, q: np.ndarray, v: np.ndarray, a: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """``(τ, ∂τ/∂q, ∂τ/∂v, ∂τ/∂a = M)`` of ``τ = M(q) a + b(q, v) − τ_p(q, v)``."""
-        tau = pin.rnea(self.model, self.data, q, v, a).copy()
-        dq, dv, da = pin.computeRNEADerivatives(self.model, self.data, q, v, a)
-        da = self._symmetric(da)
-        dq, dv = dq.copy(), dv.copy()
+        qe, ve, ae = self._state(q, v, a)
+        tau = self._force(pin.rnea(self.model, self.data, qe, ve, ae).copy())
+        dq, dv, da = pin.computeRNEADerivatives(self.model, self.data, qe, ve, ae)
+        da = self._square(self._symmetric(da))
+        dq, dv = self._square(dq.copy()), self._square(dv.copy())
         if self.passive is not None:
             tau -= self.passive.force(q, v)
             pq, pv = self.passive.force_derivatives(q, v)
@@ -339,22 +393,25 @@ class RneaDerivatives:
 
     def bias(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """``b(q, v) − τ_p(q, v)``: the forces at ``a = 0`` [N or N·m], shape ``(nv,)``."""
-        out = pin.rnea(self.model, self.data, q, v, self._zero).copy()
+        qe, ve = self._state(q, v)
+        out = self._force(pin.rnea(self.model, self.data, qe, ve, self._zero).copy())
         if self.passive is not None:
             out -= self.passive.force(q, v)
         return out
 
     def mass(self, q: np.ndarray) -> np.ndarray:
         """``M(q)`` (CRBA, symmetrised), shape ``(nv, nv)`` [kg, kg·m, kg·m²]."""
-        return self._symmetric(pin.crba(self.model, self.data, q))
+        (qe,) = self._state(q)
+        return self._square(self._symmetric(pin.crba(self.model, self.data, qe)))
 
     def mass_times(self, q: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(M(q) x, ∂(M(q) x)/∂q)``."""
+        qe, xe = self._state(q, x)
         z = self._zero
-        dq, _, m = pin.computeRNEADerivatives(self.model, self.data, q, z, x)
+        dq, _, m = pin.computeRNEADerivatives(self.model, self.data, qe, z, xe)
         m = self._symmetric(m)
-        dg = pin.computeGeneralizedGravityDerivatives(self.model, self.data, q)
-        return m @ x, dq - dg
+        dg = pin.computeGeneralizedGravityDerivatives(self.model, self.data, qe)
+        return self._force(m @ xe), self._square(dq - dg)
 
 
 class ConstrainedDynamics:

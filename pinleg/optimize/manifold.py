@@ -94,8 +94,7 @@ class Chart:
                 raise UnsupportedModel(
                     name,
                     "the optimization layer",
-                    f"joint {model.names[j]!r} is a {jm.shortname()} (nq = {jm.nq}, "
-                    f"nv = {jm.nv})",
+                    f"joint {model.names[j]!r} is a {jm.shortname()} (nq = {jm.nq}, nv = {jm.nv})",
                 )
             self.blocks.append(_Block(kind, jm.idx_q, jm.idx_v, jm.nq, jm.nv))
         #: Whether the coordinates are flat (``nq == nv``, every tangent map the identity).
@@ -108,12 +107,9 @@ class Chart:
             elif b.kind in ("planar", "circle"):
                 units.append((b.iq + (2 if b.kind == "planar" else 0), 2))
         self.units: list[tuple[int, int]] = units
-        self._flat_q = np.concatenate(
-            [np.arange(b.iq, b.iq + b.nq) for b in self.blocks if b.kind == "flat"] or [[]]
-        ).astype(int)
-        self._flat_v = np.concatenate(
-            [np.arange(b.iv, b.iv + b.nv) for b in self.blocks if b.kind == "flat"] or [[]]
-        ).astype(int)
+        flat = [b for b in self.blocks if b.kind == "flat"]
+        self._flat_q = np.array([b.iq + k for b in flat for k in range(b.nq)], dtype=int)
+        self._flat_v = np.array([b.iv + k for b in flat for k in range(b.nv)], dtype=int)
 
     # -- values -----------------------------------------------------------------------------
     def normalize(self, q: np.ndarray) -> np.ndarray:
