@@ -221,6 +221,7 @@ def relabel_matrix(mech: Mechanism, joints: Sequence[str], matrix: ArrayLike) ->
     return out
 
 
+@keyword_only
 def mirror_relabel(
     mech: Mechanism, joints: Sequence[str], matrix: ArrayLike, *, base: str | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
