@@ -10,6 +10,10 @@ for scale, ``hybrid_quadruped`` on its four feet:
   ``v``, ``τ_act``) against one forward-difference Jacobian of ``forward_dynamics``
   (``2 nv + n_act + 1`` calls, with its forces).
 
+Both sides skip the loop check (``check_loops=False``): the finite differences must (their
+steps open the loops), and the check is input validation, the same for both, not the
+derivatives' cost.
+
 Run ``python benchmarks/bench_derivatives.py``. Figures, not tests.
 """
 
@@ -90,9 +94,11 @@ def run(name: str, contacts: list[str]) -> tuple[float, float]:
         weight = sum(i.mass for i in m.model.inertias) * 9.81 / len(contacts)
         forces = {f: np.array([0.0, 0.0, weight]) for f in contacts}
     tau = dyn.inverse_dynamics(m, q, v, a, foot_forces_world=forces).tau_act
-    t_id = per_call(lambda: dyn.inverse_dynamics_derivatives(m, q, v, a))
+    t_id = per_call(lambda: dyn.inverse_dynamics_derivatives(m, q, v, a, check_loops=False))
     t_id_fd = per_call(lambda: fd_inverse(m, q, v, a))
-    t_fd = per_call(lambda: dyn.forward_dynamics_derivatives(m, q, v, tau, contacts=contacts))
+    t_fd = per_call(
+        lambda: dyn.forward_dynamics_derivatives(m, q, v, tau, contacts=contacts, check_loops=False)
+    )
     t_fd_fd = per_call(lambda: fd_forward(m, q, v, tau, contacts))
     print(f"{name} (nv = {m.nv}, {len(m.closures)} loops, contacts {contacts or 'none'}):")
     print(

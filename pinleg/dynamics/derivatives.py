@@ -24,6 +24,7 @@ test_dynamics_derivatives.py`` records where it is and is not).
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -33,6 +34,7 @@ from numpy.typing import ArrayLike
 
 from pinleg import kinematics as kin
 from pinleg._api import keyword_only
+from pinleg._cache import derived
 from pinleg.dynamics._common import check_state, foot_forces, foot_ids, has_mimic, mass_matrix
 from pinleg.dynamics.forward import (
     Contact,
@@ -135,6 +137,18 @@ def _cross(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     )
 
 
+def _cross_rows(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Row-wise ``x_k × y_k`` of ``(k, 3)`` arrays.
+
+    ``np.cross``'s axis handling costs more than the products on a few rows.
+    """
+    out = np.empty_like(x)
+    out[:, 0] = x[:, 1] * y[:, 2] - x[:, 2] * y[:, 1]
+    out[:, 1] = x[:, 2] * y[:, 0] - x[:, 0] * y[:, 2]
+    out[:, 2] = x[:, 0] * y[:, 1] - x[:, 1] * y[:, 0]
+    return out
+
+
 @dataclass(frozen=True)
 class _Frame:
     """A frame fixed in a joint (not the universe)."""
@@ -159,6 +173,26 @@ class _Rows:
 
     frames: tuple[_Frame, ...]
     combine: np.ndarray
+
+    @functools.cached_property
+    def linear(self) -> np.ndarray | None:
+        """``P`` on the frames' linear parts alone, or ``None``.
+
+        When no row reads an angular part (point loops and feet), the angular derivatives
+        need not be computed.
+        """
+        k = len(self.frames)
+        blocks = self.combine.reshape(len(self.combine), k, 6)
+        if np.any(blocks[:, :, 3:]):
+            return None
+        return np.ascontiguousarray(blocks[:, :, :3].reshape(len(self.combine), 3 * k))
+
+    @functools.cached_property
+    def placements(self) -> tuple[np.ndarray, np.ndarray]:
+        """The frames' placements in their joints: rotations ``(k, 3, 3)``, origins ``(k, 3)``."""
+        rot = np.array([f.placement.rotation for f in self.frames]).reshape(-1, 3, 3)
+        pos = np.array([f.placement.translation for f in self.frames]).reshape(-1, 3)
+        return rot, pos
 
 
 def _constraint_frames(mech: Mechanism, contacts: Sequence[Contact] = ()) -> _Rows:
@@ -197,6 +231,16 @@ def _constraint_frames(mech: Mechanism, contacts: Sequence[Contact] = ()) -> _Ro
     return _Rows(tuple(frames), combine)
 
 
+def _rows_of(mech: Mechanism, contacts: Sequence[Contact]) -> _Rows:
+    """:func:`_constraint_frames`, kept per mechanism and thread for hashable contacts."""
+    key = ("derivative rows", tuple(contacts))
+    try:
+        hash(key)
+    except TypeError:  # a contact holding an array: built each time
+        return _constraint_frames(mech, contacts)
+    return derived(mech, key, lambda: _constraint_frames(mech, contacts))
+
+
 def _frame_jacobians(mech: Mechanism, data: pin.Data, rows: _Rows) -> np.ndarray:
     """The frames' ``LOCAL_WORLD_ALIGNED`` Jacobians, ``(n_frames, 6, nv)``.
 
@@ -210,25 +254,53 @@ def _frame_jacobians(mech: Mechanism, data: pin.Data, rows: _Rows) -> np.ndarray
 
 def _cross_columns(w: np.ndarray, x: np.ndarray) -> np.ndarray:
     """``w_i × x_i[:, j]`` for ``w (k, 3)`` and ``x (k, 3, n)``: ``[w]× x`` per frame."""
-    w0, w1, w2 = (w[:, i, None] for i in range(3))
+    w0, w1, w2 = w[:, 0, None], w[:, 1, None], w[:, 2, None]
     x0, x1, x2 = x[:, 0], x[:, 1], x[:, 2]
-    return np.stack([w1 * x2 - w2 * x1, w2 * x0 - w0 * x2, w0 * x1 - w1 * x0], axis=1)
+    out = np.empty_like(x)
+    out[:, 0] = w1 * x2 - w2 * x1
+    out[:, 1] = w2 * x0 - w0 * x2
+    out[:, 2] = w0 * x1 - w1 * x0
+    return out
+
+
+class _Rotations(dict):
+    """The joints' world rotations at the configuration of one call, read once each.
+
+    Reading ``data.oMi[j].rotation`` costs more than what is done with it; one derivative
+    call reads a joint's several times (forces, velocities, accelerations).
+    """
+
+    def __init__(self, data: pin.Data):
+        super().__init__()
+        self.data = data
+
+    def __missing__(self, joint: int) -> np.ndarray:
+        rot = self[joint] = self.data.oMi[joint].rotation
+        return rot
 
 
 def _local_motions(
-    data: pin.Data, rows: _Rows, attr: str
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Per frame: rotation to world ``(k, 3, 3)``, ``LOCAL`` linear and angular parts ``(k, 3)``.
+    data: pin.Data, rows: _Rows, *attrs: str, rots: _Rotations | None = None
+) -> tuple[np.ndarray, list[tuple[np.ndarray, np.ndarray]]]:
+    """Per frame: rotation to world ``(k, 3, 3)``, and ``LOCAL`` motions at the frame.
 
-    Of ``data.v`` or ``data.a`` (``attr``), at the frame.
+    For each of ``data.v``/``data.a`` (``attrs``) its linear and angular parts ``(k, 3)``.
     """
     k = len(rows.frames)
-    rot, lin, ang = np.empty((k, 3, 3)), np.empty((k, 3)), np.empty((k, 3))
+    joint_rot = np.empty((k, 3, 3))
+    motions = [np.empty((k, 6)) for _ in attrs]
+    fields = [getattr(data, attr) for attr in attrs]
+    rots = _Rotations(data) if rots is None else rots
     for i, f in enumerate(rows.frames):
-        rot[i] = data.oMi[f.joint].rotation @ f.placement.rotation
-        m = f.placement.actInv(getattr(data, attr)[f.joint])
-        lin[i], ang[i] = m.linear, m.angular
-    return rot, lin, ang
+        joint_rot[i] = rots[f.joint]
+        for motion, field in zip(motions, fields, strict=True):
+            motion[i] = field[f.joint].vector
+    p_rot, p_pos = rows.placements
+    out = []
+    for motion in motions:  # the motion at the frame, in its axes: Rₚᵀ (v + ω × p), Rₚᵀ ω
+        lin = np.einsum("kba,kb->ka", p_rot, motion[:, :3] + _cross_rows(motion[:, 3:], p_pos))
+        out.append((lin, np.einsum("kba,kb->ka", p_rot, motion[:, 3:])))
+    return joint_rot @ p_rot, out
 
 
 def _world_derivative(
@@ -242,7 +314,9 @@ def _world_derivative(
     return rot @ d_local - _cross_columns(np.einsum("kab,kb->ka", rot, local), j_ang)
 
 
-def _velocity_dq(mech: Mechanism, data: pin.Data, rows: _Rows, jacs: np.ndarray) -> np.ndarray:
+def _velocity_dq(
+    mech: Mechanism, data: pin.Data, rows: _Rows, jacs: np.ndarray, rots: _Rotations | None = None
+) -> np.ndarray:
     """``∂(J x)/∂q`` of the rows, after ``computeForwardKinematicsDerivatives(q, x, 0)``."""
     k, nv = len(rows.frames), mech.nv
     if not k:
@@ -252,20 +326,17 @@ def _velocity_dq(mech: Mechanism, data: pin.Data, rows: _Rows, jacs: np.ndarray)
         dq[i] = pin.getFrameVelocityDerivatives(mech.model, data, f.joint, f.placement, pin.LOCAL)[
             0
         ]
-    rot, lin, ang = _local_motions(data, rows, "v")
+    rot, ((lin, ang),) = _local_motions(data, rows, "v", rots=rots)
     j_ang = jacs[:, 3:]
-    out = np.concatenate(
-        [
-            _world_derivative(rot, lin, dq[:, :3], j_ang),
-            _world_derivative(rot, ang, dq[:, 3:], j_ang),
-        ],
-        axis=1,
-    )
+    d_lin = _world_derivative(rot, lin, dq[:, :3], j_ang)
+    if rows.linear is not None:
+        return rows.linear @ d_lin.reshape(-1, nv)
+    out = np.concatenate([d_lin, _world_derivative(rot, ang, dq[:, 3:], j_ang)], axis=1)
     return rows.combine @ out.reshape(-1, nv)
 
 
 def _acceleration_derivatives(
-    mech: Mechanism, data: pin.Data, rows: _Rows, jacs: np.ndarray
+    mech: Mechanism, data: pin.Data, rows: _Rows, jacs: np.ndarray, rots: _Rotations | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
     """``(∂/∂q, ∂/∂v)`` of the rows' classical acceleration ``J a + J̇ v``.
 
@@ -282,17 +353,16 @@ def _acceleration_derivatives(
         vq[i], aq[i], av[i], aa[i] = pin.getFrameAccelerationDerivatives(
             mech.model, data, f.joint, f.placement, pin.LOCAL
         )
-    rot, vlin, vang = _local_motions(data, rows, "v")
-    _, alin, aang = _local_motions(data, rows, "a")
-    c = alin + np.cross(vang, vlin)
+    rot, ((vlin, vang), (alin, aang)) = _local_motions(data, rows, "v", "a", rots=rots)
+    c = alin + _cross_rows(vang, vlin)
     cq = aq[:, :3] + _cross_columns(vang, vq[:, :3]) - _cross_columns(vlin, vq[:, 3:])
     cv = av[:, :3] + _cross_columns(vang, aa[:, :3]) - _cross_columns(vlin, aa[:, 3:])
     j_ang = jacs[:, 3:]
-    d_q = np.concatenate(
-        [_world_derivative(rot, c, cq, j_ang), _world_derivative(rot, aang, aq[:, 3:], j_ang)],
-        axis=1,
-    )
-    d_v = np.concatenate([rot @ cv, rot @ av[:, 3:]], axis=1)
+    lin_q, lin_v = _world_derivative(rot, c, cq, j_ang), rot @ cv
+    if rows.linear is not None:
+        return rows.linear @ lin_q.reshape(-1, nv), rows.linear @ lin_v.reshape(-1, nv)
+    d_q = np.concatenate([lin_q, _world_derivative(rot, aang, aq[:, 3:], j_ang)], axis=1)
+    d_v = np.concatenate([lin_v, rot @ av[:, 3:]], axis=1)
     return rows.combine @ d_q.reshape(-1, nv), rows.combine @ d_v.reshape(-1, nv)
 
 
@@ -300,17 +370,34 @@ def _acceleration_derivatives(
 
 
 def _external(
-    data: pin.Data, frames: Sequence[_Frame], wrenches: np.ndarray, njoints: int
+    data: pin.Data,
+    frames: Sequence[_Frame],
+    wrenches: np.ndarray,
+    njoints: int,
+    rots: _Rotations | None = None,
 ) -> pin.StdVec_Force:
-    """Pinocchio's external forces (joint frames) of world wrenches ``(k, 6)`` on frames."""
+    """Pinocchio's external forces (joint frames) of world wrenches ``(k, 6)`` on frames.
+
+    The frames' forces in their joints' axes, ``Rᵀ f`` and ``p × Rᵀ f + Rᵀ t``, summed per
+    joint in one pass (a ``pin.Force`` per joint, not per frame).
+    """
+    k = len(frames)
+    joints = np.fromiter((f.joint for f in frames), dtype=int, count=k)
+    rot = np.empty((k, 3, 3))
+    pos = np.empty((k, 3))
+    rots = _Rotations(data) if rots is None else rots
+    for i, f in enumerate(frames):
+        rot[i] = rots[f.joint]
+        pos[i] = f.placement.translation
+    force = np.einsum("kba,kb->ka", rot, wrenches[:, :3])
+    torque = _cross_rows(pos, force) + np.einsum("kba,kb->ka", rot, wrenches[:, 3:])
+    total = np.zeros((njoints, 6))
+    np.add.at(total, joints, np.hstack([force, torque]))
     fext = pin.StdVec_Force()
-    for _ in range(njoints):
-        fext.append(pin.Force.Zero())
-    for f, w in zip(frames, wrenches, strict=True):
-        rot = data.oMi[f.joint].rotation
-        force = rot.T @ w[:3]
-        torque = _cross(f.placement.translation, force) + rot.T @ w[3:]
-        fext[f.joint] = fext[f.joint] + pin.Force(force, torque)
+    zero = pin.Force.Zero()
+    touched = set(joints.tolist())
+    for j in range(njoints):
+        fext.append(pin.Force(total[j]) if j in touched else zero)
     return fext
 
 
@@ -324,8 +411,10 @@ def _rotation_term(jacs: np.ndarray, wrenches: np.ndarray) -> np.ndarray:
     """
     j_ang = jacs[:, 3:]
     f_x = _cross_columns(wrenches[:, :3], j_ang)
-    t_x = _cross_columns(wrenches[:, 3:], j_ang)
-    return np.einsum("kai,kaj->ij", jacs[:, :3], f_x) + np.einsum("kai,kaj->ij", j_ang, t_x)
+    out = np.einsum("kai,kaj->ij", jacs[:, :3], f_x)
+    if np.any(wrenches[:, 3:]):  # point loops and feet carry forces only
+        out += np.einsum("kai,kaj->ij", j_ang, _cross_columns(wrenches[:, 3:], j_ang))
+    return out
 
 
 def _tree_derivatives(
@@ -335,6 +424,7 @@ def _tree_derivatives(
     frames: Sequence[_Frame],
     jacs: np.ndarray,
     wrenches: np.ndarray,
+    rots: _Rotations | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``∂/∂(q, v, a)`` of ``RNEA(q, v, a) − τ_p(q, v) − Σ Jᵀ W`` for world wrenches ``W``.
 
@@ -342,7 +432,7 @@ def _tree_derivatives(
     Jacobians are ``jacs``; after ``computeJointJacobians``.
     """
     q, v, a = state
-    fext = _external(data, frames, wrenches, mech.model.njoints)
+    fext = _external(data, frames, wrenches, mech.model.njoints, rots)
     dq, dv, da = pin.computeRNEADerivatives(mech.model, data, q, v, a, fext)
     dq = dq - _rotation_term(jacs, wrenches)
     dv = dv.copy()
@@ -444,7 +534,7 @@ def inverse_dynamics_derivatives(
         kin.check_closed(mech, q, v)
     model, data, nv = mech.model, mech.data, mech.nv
     pin.computeJointJacobians(model, data, q)
-    rows = _constraint_frames(mech)
+    rows = _rows_of(mech, ())
     jacs = _frame_jacobians(mech, data, rows)
     feet = _Feet.of(mech, data, forces)
     tau_tree = pin.rnea(model, data, q, v, a) - feet.columns @ feet.flat
@@ -559,7 +649,7 @@ def forward_dynamics_derivatives(
     q, v = check_state(mech, q, v)
     tau_act = as_vector(tau_act, mech.n_act, "tau_act")
     contacts = as_contacts(contacts)
-    rows = _constraint_frames(mech, contacts)
+    rows = _rows_of(mech, contacts)
     forces = foot_forces(mech, foot_forces_world)
     if check_loops and mech.closures:
         kin.check_closed(mech, q, v)
@@ -582,9 +672,10 @@ def forward_dynamics_derivatives(
     a, lam = sol[:nv], u @ sol[nv:]
     # ∂/∂(q, v) of F1 = RNEA(q, v, a) − τ_p − Sᵀτ_act − J_footᵀ F − Jᵀλ at fixed (a, λ)
     frames, all_jacs, wrenches = _all_wrenches(feet, rows, jacs, lam)
-    f1q, f1v, _ = _tree_derivatives(mech, data, (q, v, a), frames, all_jacs, wrenches)
+    rots = _Rotations(data)  # at q: constraint_rows placed the joints
+    f1q, f1v, _ = _tree_derivatives(mech, data, (q, v, a), frames, all_jacs, wrenches, rots)
     pin.computeForwardKinematicsDerivatives(model, data, q, v, a)
-    cq, cv = _acceleration_derivatives(mech, data, rows, jacs)
+    cq, cv = _acceleration_derivatives(mech, data, rows, jacs, rots)
     rhs = np.zeros((nv + len(s), 2 * nv + n_act + len(feet.flat)))
     rhs[:nv] = np.hstack([f1q, f1v, -sel, -feet.columns])
     rhs[nv:, : 2 * nv] = u.T @ np.hstack([cq, cv])
@@ -592,7 +683,7 @@ def forward_dynamics_derivatives(
     da, dlam = d[:nv], u @ d[nv:]
     if len(s) < len(jac):  # redundant rows: the minimum-norm forces turn with the range of J
         pin.computeForwardKinematicsDerivatives(model, data, q, vt.T @ (sol[nv:] / s), 0 * v)
-        turn = _velocity_dq(mech, data, rows, jacs)
+        turn = _velocity_dq(mech, data, rows, jacs, rots)
         dlam[:, :nv] += turn - u @ (u.T @ turn)
     cols = [slice(0, nv), slice(nv, 2 * nv), slice(2 * nv, 2 * nv + n_act)]
     cols.append(slice(2 * nv + n_act, None))
