@@ -55,6 +55,20 @@ def swap_legs(m):
 RECORDED_VERDICTS = Path(__file__).resolve().parent / "data" / "quick_verdicts.json"
 
 
+def lagrangian_hessian(p, x: np.ndarray, lam: np.ndarray, factor: float):
+    """A problem's Lagrangian Hessian, dense and symmetric, and a function giving its
+    gradient ``factor ∇f + Jᵀλ`` (to difference against)."""
+    rows, cols = p.hessian_structure()
+    hess = np.zeros((p.n, p.n))
+    np.add.at(hess, (rows, cols), p.hessian_values(x, lam, factor))
+    hess += np.tril(hess, -1).T
+
+    def gradient(z):
+        return factor * p.gradient(z) + p.jacobian(z).T @ lam
+
+    return hess, gradient
+
+
 def assert_recorded_verdicts(name: str, results) -> None:
     """The quick study ``name``'s findings rows are the recorded ones, row by row."""
     import json

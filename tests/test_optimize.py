@@ -6,6 +6,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from conftest import mech
+from helpers import lagrangian_hessian
 
 from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
@@ -141,15 +142,7 @@ def test_the_defects_hessian_in_closed_form_is_their_differences(method, rng):
 
 def assert_hessian_matches(p, x, rng):
     """The Lagrangian Hessian (upper triangle stored) against differences of its gradient."""
-    lam = rng.normal(size=p.m)
-    rows, cols = p.hessian_structure()
-    hess = np.zeros((p.n, p.n))
-    np.add.at(hess, (rows, cols), p.hessian_values(x, lam, 0.7))
-    hess += np.tril(hess, -1).T
-
-    def lagrangian_gradient(z):
-        return 0.7 * p.gradient(z) + p.jacobian(z).T @ lam
-
+    hess, lagrangian_gradient = lagrangian_hessian(p, x, rng.normal(size=p.m), 0.7)
     exact = fd(lagrangian_gradient, x, 1e-5)
     assert np.abs(hess - exact).max() <= 1e-4 * max(1.0, np.abs(exact).max())
 

@@ -13,6 +13,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from conftest import mech
+from helpers import lagrangian_hessian
 
 from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
@@ -140,16 +141,8 @@ def test_a_floating_transcription_has_exact_derivatives(method, mirror, rng):
 def assert_directional_derivatives(p, x, rng, directions=3):
     """Jacobian, gradient and Lagrangian Hessian along random directions against central
     differences (every column at once: cheap on a large problem)."""
-    lam = rng.normal(size=p.m)
     jac = p.jacobian(x)
-    rows, cols = p.hessian_structure()
-    hess = np.zeros((p.n, p.n))
-    np.add.at(hess, (rows, cols), p.hessian_values(x, lam, 0.7))
-    hess += np.tril(hess, -1).T
-
-    def lagrangian_gradient(z):
-        return 0.7 * p.gradient(z) + p.jacobian(z).T @ lam
-
+    hess, lagrangian_gradient = lagrangian_hessian(p, x, rng.normal(size=p.m), 0.7)
     h = 1e-6
     for _ in range(directions):
         e = rng.normal(size=p.n)

@@ -32,38 +32,45 @@ def has_mimic(model: pin.Model) -> bool:
     return any("Mimic" in j.shortname() for j in model.joints)
 
 
-def _followed(model: pin.Model, j: int) -> tuple[int, float, float]:
+def followed(model: pin.Model, j: int) -> tuple[int, float, float]:
     """``(followed joint id, scaling, offset)`` of mimic joint ``j``.
 
     The followed joint is the one sharing its velocity index (Pinocchio's mimic lists are
     each sorted, so they do not pair by position).
     """
     mimic = model.joints[j].extract()
-    followed = next(
+    joint = next(
         k
         for k in range(1, model.njoints)
         if model.joints[k].nv and model.joints[k].idx_v == mimic.idx_v
     )
-    return followed, float(mimic.scaling), float(mimic.offset)
+    return joint, float(mimic.scaling), float(mimic.offset)
 
 
-def _own_joint(model: pin.Model, j: int, followed: int, scaling: float) -> pin.JointModel:
-    """The mimic joint's own one-dof joint, measured.
+def motion_axis(model: pin.Model, j: int) -> tuple[np.ndarray, np.ndarray]:
+    """A mimic joint's own motion per unit of its coordinate, in its joint frame.
 
-    Its displacement for a step of the joint it follows: a revolute or prismatic joint about
-    a fixed axis in its frame.
+    ``(linear, angular)`` axes. Pinocchio does not expose the mimicking joint's own model:
+    its motion is measured, the joint's displacement for a step of the joint it follows (the
+    rotor turns < 0.1 rad).
     """
+    joint, scaling, _ = followed(model, j)
     data = model.createData()
 
     def local(step: float) -> pin.SE3:
         q = pin.neutral(model)
-        q[model.joints[followed].idx_q] += step
+        q[model.joints[joint].idx_q] += step
         pin.forwardKinematics(model, data, q)
         return (data.oMi[int(model.parents[j])] * model.jointPlacements[j]).inverse() * data.oMi[j]
 
     step = 0.1 / max(1.0, abs(scaling))
     twist = pin.log6(local(step) * local(0.0).inverse()).vector / (scaling * step)
-    linear, angular = twist[:3], twist[3:]
+    return twist[:3], twist[3:]
+
+
+def _own_joint(model: pin.Model, j: int) -> pin.JointModel:
+    """The mimic joint's own one-dof joint: revolute or prismatic about its measured axis."""
+    linear, angular = motion_axis(model, j)
     if np.linalg.norm(angular) > 1e-9 and np.linalg.norm(linear) < 1e-9:
         return pin.JointModelRevoluteUnaligned(angular / np.linalg.norm(angular))
     if np.linalg.norm(linear) > 1e-9 and np.linalg.norm(angular) < 1e-9:
@@ -103,9 +110,9 @@ class Expansion:
         for j in range(1, model.njoints):
             jm = model.joints[j]
             if "Mimic" in jm.shortname():
-                followed, scaling, shift = _followed(model, j)
-                joint = _own_joint(model, j, followed, scaling)
-                fj = model.joints[followed]
+                source, scaling, shift = followed(model, j)
+                joint = _own_joint(model, j)
+                fj = model.joints[source]
                 rows_q.append((fj.idx_q, scaling, shift))
                 rows_v.append((fj.idx_v, scaling))
                 mimic_rows.append(True)

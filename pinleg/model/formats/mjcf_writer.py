@@ -52,6 +52,7 @@ except ImportError:  # pragma: no cover - the test extra installs it
     mujoco = None
 
 from pinleg.exceptions import InvalidInput, UnsupportedModel
+from pinleg.model import mimic as _mimic_of
 from pinleg.model.formats.urdf import visual_geometry
 from pinleg.model.formats.urdf_writer import _fmt, _joint_axis, _num
 from pinleg.model.mechanism import Mechanism
@@ -309,46 +310,25 @@ def _geoms(mech: Mechanism, root: ET.Element, bodies: dict[int, ET.Element]) -> 
 
 
 def _followed(model: pin.Model, j: int) -> tuple[int, float, float]:
-    """``(joint id it follows, scaling, offset)`` of mimic joint ``j``.
-
-    The followed joint is the one whose velocity index the mimic shares: Pinocchio keeps
-    ``mimicking_joints`` and ``mimicked_joints`` each sorted, so they do not pair by position.
-    """
-    mimic = model.joints[j].extract()
-    followed = next(
-        k
-        for k in range(1, model.njoints)
-        if model.joints[k].nv and model.joints[k].idx_v == mimic.idx_v
-    )
-    return followed, float(mimic.scaling), float(mimic.offset)
+    """``(joint id it follows, scaling, offset)`` of mimic joint ``j``."""
+    return _mimic_of.followed(model, j)
 
 
 def _mimic_motion(model: pin.Model, j: int) -> tuple[str, np.ndarray, str, float, float]:
     """A mimic joint's kind, axis (joint frame), followed joint, scaling and offset.
 
-    Pinocchio does not expose the mimicking joint's own model: its motion is measured, the
-    joint's displacement for a step of the joint it follows.
+    The axis measured by :func:`pinleg.model.mimic.motion_axis`.
     """
-    followed, scaling, offset = _followed(model, j)
-    data = model.createData()
-
-    def local(step: float) -> pin.SE3:
-        q = pin.neutral(model)
-        q[model.joints[followed].idx_q] += step
-        pin.forwardKinematics(model, data, q)
-        return (data.oMi[int(model.parents[j])] * model.jointPlacements[j]).inverse() * data.oMi[j]
-
-    step = 0.1 / max(1.0, abs(scaling))  # the rotor turns < 0.1 rad: no wrap
-    twist = pin.log6(local(step) * local(0.0).inverse()).vector / (scaling * step)
-    angular, linear = twist[3:], twist[:3]
+    source, scaling, offset = _mimic_of.followed(model, j)
+    linear, angular = _mimic_of.motion_axis(model, j)
     kind, axis = ("hinge", angular) if np.linalg.norm(angular) > 1e-9 else ("slide", linear)
     if not np.linalg.norm(axis) > 1e-9:  # also NaN: never write an axis MuJoCo cannot use
         raise UnsupportedModel(
             model.name,
             "MJCF export",
-            f"mimic joint {model.names[j]!r} does not move when {model.names[followed]!r} does",
+            f"mimic joint {model.names[j]!r} does not move when {model.names[source]!r} does",
         )
-    return kind, axis / np.linalg.norm(axis), model.names[followed], scaling, offset
+    return kind, axis / np.linalg.norm(axis), model.names[source], scaling, offset
 
 
 def _joint_of_q(model: pin.Model, iq: int) -> int:
