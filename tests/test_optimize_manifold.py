@@ -269,6 +269,29 @@ def test_cassie_through_its_mimic_expansion(cassie, rng):
     assert np.abs(pts.acceleration(q, v, a)[1] - ref).max() <= 1e-6 * max(1.0, np.abs(ref).max())
 
 
+def test_a_quadruped_transcription_has_exact_jacobians(rng):
+    """hybrid_quadruped (free-flyer, 24 loops): a stance on all four feet, then a trot's
+    half cycle on a diagonal pair through the other pair's impact, its constraints' Jacobian
+    along random directions (its Hessian by differences costs ~20 s: not here)."""
+    m = mech("hybrid_quadruped")
+    fl, fr, hl, hr = m.feet
+    t = opt.Transcription(
+        m,
+        [opt.Phase("stand", m.feet, 1, 0.2), opt.Phase("trot", (fl, hr), 1, 0.2)],
+        joins=[None],
+        cycle=opt.ImpactJoin(m.feet),
+        free=["root_joint:x"],
+    )
+    opt.terms.effort(t)
+    p = t.problem
+    x = p.guess + 0.02 * rng.normal(size=p.n)
+    jac = p.jacobian(x)
+    for _ in range(2):
+        e = rng.normal(size=p.n)
+        ref = (p.constraint_values(x + 1e-6 * e) - p.constraint_values(x - 1e-6 * e)) / 2e-6
+        assert np.abs(jac @ e - ref).max() <= 1e-6 * max(1.0, np.abs(ref).max())
+
+
 def test_a_cassie_transcription_has_exact_derivatives(cassie, rng):
     """Cassie (free-flyer, two ball joints, four loops, leaf springs, mimic rotors): a stance
     on one foot and a flight, every derivative along random directions."""
