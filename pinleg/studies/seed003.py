@@ -967,13 +967,19 @@ def _walk_finding(r: Seed003Results, best: Gait) -> Finding:
             grip <= s.mu,
         ),
     ]
+    binds = (
+        f"{100 * r.saturated.saturated:.1f} % of samples at the limit"
+        if r.saturated.saturated > 0
+        else "no sample reaches the limit: the clip never binds, so this walk is the "
+        "unclipped one and tests nothing more"
+    )
     return Finding.judge(
         "Feedback linearization attracts the biped to the zero-dynamics manifold and walks.",
         f"On pinleg's formulation's ∫‖u‖dt optimum: {len(d)} steps from a start "
         f"{100 * s.perturbation:.0f} % fast and {s.offset} rad off the curves: |θ̇⁻ − θ̇*| from {d[0]:.3e} to {d[-1]:.3e} rad/s "
         f"(a tenth of the error takes {tenth:.0f} steps). With torques clipped at "
         f"{r.torque_limit:.1f} N·m ({r.settings.saturation}× the orbit's peak; "
-        f"{100 * r.saturated.saturated:.1f} % of samples at the limit): from {ds[0]:.3e} to "
+        f"{binds}): from {ds[0]:.3e} to "
         f"{ds[-1]:.3e} rad/s. Full-order return map (post-impact angles and rates) at the "
         f"orbit: |λ| = {', '.join(f'{abs(x):.3g}' for x in lam)}.",
         checks,
