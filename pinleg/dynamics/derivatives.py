@@ -24,7 +24,6 @@ test_dynamics_derivatives.py`` records where it is and is not).
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -44,6 +43,16 @@ from pinleg.dynamics.forward import (
     SlidingFoot,
     as_contacts,
     constraint_rows,
+)
+from pinleg.dynamics.frame_rows import (
+    Frame,
+    FrameRows,
+    Rotations,
+    acceleration_derivatives,
+    external_forces,
+    frame_jacobians,
+    rotation_term,
+    velocity_dq,
 )
 from pinleg.exceptions import UnsupportedModel
 from pinleg.model.mechanism import Mechanism
@@ -130,81 +139,16 @@ class ForwardDynamicsDerivatives:
 # -- kinematic pieces -------------------------------------------------------------------------
 
 
-def _cross(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """``x × y`` of 3-vectors (``np.cross`` costs microseconds of argument handling)."""
-    return np.array(
-        [x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]]
-    )
-
-
-def _cross_rows(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Row-wise ``x_k × y_k`` of ``(k, 3)`` arrays.
-
-    ``np.cross``'s axis handling costs more than the products on a few rows.
-    """
-    out = np.empty_like(x)
-    out[:, 0] = x[:, 1] * y[:, 2] - x[:, 2] * y[:, 1]
-    out[:, 1] = x[:, 2] * y[:, 0] - x[:, 0] * y[:, 2]
-    out[:, 2] = x[:, 0] * y[:, 1] - x[:, 1] * y[:, 0]
-    return out
-
-
-@dataclass(frozen=True)
-class _Frame:
-    """A frame fixed in a joint (not the universe)."""
-
-    joint: int
-    placement: pin.SE3
-
-
-@dataclass(frozen=True)
-class _Rows:
-    """Constraint rows as sums of their frames' ``LOCAL_WORLD_ALIGNED`` spatial quantities.
-
-    ``rows = P · stack_i(X_i)`` for the frames' velocities (Jacobians, accelerations, their
-    derivatives) ``X_i`` of shape ``(6, ·)``, linear then angular: a loop's rows are frame 1's
-    minus frame 2's, a foot's its frame's linear part, a sliding foot's its normal's
-    projection; a held coordinate's row (constant ``e_j``) is a zero row of ``P``.
-
-    Attributes:
-        frames: The frames.
-        combine: ``P``, shape ``(n_rows, 6 · len(frames))``.
-    """
-
-    frames: tuple[_Frame, ...]
-    combine: np.ndarray
-
-    @functools.cached_property
-    def linear(self) -> np.ndarray | None:
-        """``P`` on the frames' linear parts alone, or ``None``.
-
-        When no row reads an angular part (point loops and feet), the angular derivatives
-        need not be computed.
-        """
-        k = len(self.frames)
-        blocks = self.combine.reshape(len(self.combine), k, 6)
-        if np.any(blocks[:, :, 3:]):
-            return None
-        return np.ascontiguousarray(blocks[:, :, :3].reshape(len(self.combine), 3 * k))
-
-    @functools.cached_property
-    def placements(self) -> tuple[np.ndarray, np.ndarray]:
-        """The frames' placements in their joints: rotations ``(k, 3, 3)``, origins ``(k, 3)``."""
-        rot = np.array([f.placement.rotation for f in self.frames]).reshape(-1, 3, 3)
-        pos = np.array([f.placement.translation for f in self.frames]).reshape(-1, 3)
-        return rot, pos
-
-
-def _constraint_frames(mech: Mechanism, contacts: Sequence[Contact] = ()) -> _Rows:
+def _constraint_frames(mech: Mechanism, contacts: Sequence[Contact] = ()) -> FrameRows:
     """The loops' rows, then the contacts', in :func:`constraint_rows`' order.
 
     Raises:
         UnsupportedModel: A :class:`RollingContact` (not differentiated).
     """
-    frames: list[_Frame] = []
+    frames: list[Frame] = []
     blocks: list[tuple[list[tuple[int, float]], np.ndarray]] = []  # (frame, sign), select
     for loop in mech.closures:
-        frames += [_Frame(loop.joint1, loop.placement1), _Frame(loop.joint2, loop.placement2)]
+        frames += [Frame(loop.joint1, loop.placement1), Frame(loop.joint2, loop.placement2)]
         k = len(frames)
         blocks.append(([(k - 2, 1.0), (k - 1, -1.0)], np.eye(6)[: loop.rows]))
     for c in contacts:
@@ -217,7 +161,7 @@ def _constraint_frames(mech: Mechanism, contacts: Sequence[Contact] = ()) -> _Ro
             continue
         (fid,) = foot_ids(mech, [c.foot if isinstance(c, SlidingFoot) else c])
         frame = mech.model.frames[fid]
-        frames.append(_Frame(int(frame.parentJoint), pin.SE3(frame.placement)))
+        frames.append(Frame(int(frame.parentJoint), pin.SE3(frame.placement)))
         pick = np.eye(6)[:3]
         if isinstance(c, SlidingFoot):
             pick = np.atleast_2d(c.direction() @ pick)
@@ -228,10 +172,10 @@ def _constraint_frames(mech: Mechanism, contacts: Sequence[Contact] = ()) -> _Ro
         for i, sign in members:
             combine[row : row + len(select), 6 * i : 6 * i + 6] = sign * select
         row += len(select)
-    return _Rows(tuple(frames), combine)
+    return FrameRows(tuple(frames), combine)
 
 
-def _rows_of(mech: Mechanism, contacts: Sequence[Contact]) -> _Rows:
+def _rows_of(mech: Mechanism, contacts: Sequence[Contact]) -> FrameRows:
     """:func:`_constraint_frames`, kept per mechanism and thread for hashable contacts."""
     key = ("derivative rows", tuple(contacts))
     try:
@@ -241,190 +185,17 @@ def _rows_of(mech: Mechanism, contacts: Sequence[Contact]) -> _Rows:
     return derived(mech, key, lambda: _constraint_frames(mech, contacts))
 
 
-def _frame_jacobians(mech: Mechanism, data: pin.Data, rows: _Rows) -> np.ndarray:
-    """The frames' ``LOCAL_WORLD_ALIGNED`` Jacobians, ``(n_frames, 6, nv)``.
-
-    After ``computeJointJacobians``.
-    """
-    out = np.empty((len(rows.frames), 6, mech.nv))
-    for i, f in enumerate(rows.frames):
-        out[i] = pin.getFrameJacobian(mech.model, data, f.joint, f.placement, LWA)
-    return out
-
-
-def _cross_columns(w: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """``w_i × x_i[:, j]`` for ``w (k, 3)`` and ``x (k, 3, n)``: ``[w]× x`` per frame."""
-    w0, w1, w2 = w[:, 0, None], w[:, 1, None], w[:, 2, None]
-    x0, x1, x2 = x[:, 0], x[:, 1], x[:, 2]
-    out = np.empty_like(x)
-    out[:, 0] = w1 * x2 - w2 * x1
-    out[:, 1] = w2 * x0 - w0 * x2
-    out[:, 2] = w0 * x1 - w1 * x0
-    return out
-
-
-class _Rotations(dict):
-    """The joints' world rotations at the configuration of one call, read once each.
-
-    Reading ``data.oMi[j].rotation`` costs more than what is done with it; one derivative
-    call reads a joint's several times (forces, velocities, accelerations).
-    """
-
-    def __init__(self, data: pin.Data):
-        super().__init__()
-        self.data = data
-
-    def __missing__(self, joint: int) -> np.ndarray:
-        rot = self[joint] = self.data.oMi[joint].rotation
-        return rot
-
-
-def _local_motions(
-    data: pin.Data, rows: _Rows, *attrs: str, rots: _Rotations | None = None
-) -> tuple[np.ndarray, list[tuple[np.ndarray, np.ndarray]]]:
-    """Per frame: rotation to world ``(k, 3, 3)``, and ``LOCAL`` motions at the frame.
-
-    For each of ``data.v``/``data.a`` (``attrs``) its linear and angular parts ``(k, 3)``.
-    """
-    k = len(rows.frames)
-    joint_rot = np.empty((k, 3, 3))
-    motions = [np.empty((k, 6)) for _ in attrs]
-    fields = [getattr(data, attr) for attr in attrs]
-    rots = _Rotations(data) if rots is None else rots
-    for i, f in enumerate(rows.frames):
-        joint_rot[i] = rots[f.joint]
-        for motion, field in zip(motions, fields, strict=True):
-            motion[i] = field[f.joint].vector
-    p_rot, p_pos = rows.placements
-    out = []
-    for motion in motions:  # the motion at the frame, in its axes: Rₚᵀ (v + ω × p), Rₚᵀ ω
-        lin = np.einsum("kba,kb->ka", p_rot, motion[:, :3] + _cross_rows(motion[:, 3:], p_pos))
-        out.append((lin, np.einsum("kba,kb->ka", p_rot, motion[:, 3:])))
-    return joint_rot @ p_rot, out
-
-
-def _world_derivative(
-    rot: np.ndarray, local: np.ndarray, d_local: np.ndarray, j_ang: np.ndarray
-) -> np.ndarray:
-    """``∂(R x_loc)/∂q = R ∂x_loc/∂q − [R x_loc]× J_ang`` per frame, ``(k, 3, nv)``.
-
-    Pinocchio's ``LOCAL`` derivatives are true partial derivatives; its
-    ``LOCAL_WORLD_ALIGNED`` ones are not (they lack the frame's rotation).
-    """
-    return rot @ d_local - _cross_columns(np.einsum("kab,kb->ka", rot, local), j_ang)
-
-
-def _velocity_dq(
-    mech: Mechanism, data: pin.Data, rows: _Rows, jacs: np.ndarray, rots: _Rotations | None = None
-) -> np.ndarray:
-    """``∂(J x)/∂q`` of the rows, after ``computeForwardKinematicsDerivatives(q, x, 0)``."""
-    k, nv = len(rows.frames), mech.nv
-    if not k:
-        return np.zeros((len(rows.combine), nv))
-    dq = np.empty((k, 6, nv))
-    for i, f in enumerate(rows.frames):
-        dq[i] = pin.getFrameVelocityDerivatives(mech.model, data, f.joint, f.placement, pin.LOCAL)[
-            0
-        ]
-    rot, ((lin, ang),) = _local_motions(data, rows, "v", rots=rots)
-    j_ang = jacs[:, 3:]
-    d_lin = _world_derivative(rot, lin, dq[:, :3], j_ang)
-    if rows.linear is not None:
-        return rows.linear @ d_lin.reshape(-1, nv)
-    out = np.concatenate([d_lin, _world_derivative(rot, ang, dq[:, 3:], j_ang)], axis=1)
-    return rows.combine @ out.reshape(-1, nv)
-
-
-def _acceleration_derivatives(
-    mech: Mechanism, data: pin.Data, rows: _Rows, jacs: np.ndarray, rots: _Rotations | None = None
-) -> tuple[np.ndarray, np.ndarray]:
-    """``(∂/∂q, ∂/∂v)`` of the rows' classical acceleration ``J a + J̇ v``.
-
-    After ``computeForwardKinematicsDerivatives(q, v, a)``. Per frame, the classical
-    acceleration ``R c`` with ``c = a_loc + ω_loc × v_loc`` (linear) and ``R α_loc``
-    (angular), differentiated from Pinocchio's ``LOCAL`` derivatives
-    (``dc = da_loc + ω × dv_loc − v_loc × dω``).
-    """
-    k, nv = len(rows.frames), mech.nv
-    if not k:
-        return np.zeros((len(rows.combine), nv)), np.zeros((len(rows.combine), nv))
-    vq, aq, av, aa = (np.empty((k, 6, nv)) for _ in range(4))
-    for i, f in enumerate(rows.frames):
-        vq[i], aq[i], av[i], aa[i] = pin.getFrameAccelerationDerivatives(
-            mech.model, data, f.joint, f.placement, pin.LOCAL
-        )
-    rot, ((vlin, vang), (alin, aang)) = _local_motions(data, rows, "v", "a", rots=rots)
-    c = alin + _cross_rows(vang, vlin)
-    cq = aq[:, :3] + _cross_columns(vang, vq[:, :3]) - _cross_columns(vlin, vq[:, 3:])
-    cv = av[:, :3] + _cross_columns(vang, aa[:, :3]) - _cross_columns(vlin, aa[:, 3:])
-    j_ang = jacs[:, 3:]
-    lin_q, lin_v = _world_derivative(rot, c, cq, j_ang), rot @ cv
-    if rows.linear is not None:
-        return rows.linear @ lin_q.reshape(-1, nv), rows.linear @ lin_v.reshape(-1, nv)
-    d_q = np.concatenate([lin_q, _world_derivative(rot, aang, aq[:, 3:], j_ang)], axis=1)
-    d_v = np.concatenate([lin_v, rot @ av[:, 3:]], axis=1)
-    return rows.combine @ d_q.reshape(-1, nv), rows.combine @ d_v.reshape(-1, nv)
-
-
 # -- forces in world axes -----------------------------------------------------------------------
-
-
-def _external(
-    data: pin.Data,
-    frames: Sequence[_Frame],
-    wrenches: np.ndarray,
-    njoints: int,
-    rots: _Rotations | None = None,
-) -> pin.StdVec_Force:
-    """Pinocchio's external forces (joint frames) of world wrenches ``(k, 6)`` on frames.
-
-    The frames' forces in their joints' axes, ``Rᵀ f`` and ``p × Rᵀ f + Rᵀ t``, summed per
-    joint in one pass (a ``pin.Force`` per joint, not per frame).
-    """
-    k = len(frames)
-    joints = np.fromiter((f.joint for f in frames), dtype=int, count=k)
-    rot = np.empty((k, 3, 3))
-    pos = np.empty((k, 3))
-    rots = _Rotations(data) if rots is None else rots
-    for i, f in enumerate(frames):
-        rot[i] = rots[f.joint]
-        pos[i] = f.placement.translation
-    force = np.einsum("kba,kb->ka", rot, wrenches[:, :3])
-    torque = _cross_rows(pos, force) + np.einsum("kba,kb->ka", rot, wrenches[:, 3:])
-    total = np.zeros((njoints, 6))
-    np.add.at(total, joints, np.hstack([force, torque]))
-    fext = pin.StdVec_Force()
-    zero = pin.Force.Zero()
-    touched = set(joints.tolist())
-    for j in range(njoints):
-        fext.append(pin.Force(total[j]) if j in touched else zero)
-    return fext
-
-
-def _rotation_term(jacs: np.ndarray, wrenches: np.ndarray) -> np.ndarray:
-    """``Σ J_linᵀ [f]× J_ang + J_angᵀ [t]× J_ang`` over the frames, ``(nv, nv)``.
-
-    ``Jᵀ W`` with ``W`` fixed in world axes differs in its ``q``-derivative from the same
-    wrench fixed in the joint frame (which RNEA's derivatives hold) by this term
-    (``LOCAL_WORLD_ALIGNED`` Jacobians at the frame): the world-fixed force turns against
-    the frame as it rotates.
-    """
-    j_ang = jacs[:, 3:]
-    f_x = _cross_columns(wrenches[:, :3], j_ang)
-    out = np.einsum("kai,kaj->ij", jacs[:, :3], f_x)
-    if np.any(wrenches[:, 3:]):  # point loops and feet carry forces only
-        out += np.einsum("kai,kaj->ij", j_ang, _cross_columns(wrenches[:, 3:], j_ang))
-    return out
 
 
 def _tree_derivatives(
     mech: Mechanism,
     data: pin.Data,
     state: tuple[np.ndarray, np.ndarray, np.ndarray],
-    frames: Sequence[_Frame],
+    frames: Sequence[Frame],
     jacs: np.ndarray,
     wrenches: np.ndarray,
-    rots: _Rotations | None = None,
+    rots: Rotations | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``∂/∂(q, v, a)`` of ``RNEA(q, v, a) − τ_p(q, v) − Σ Jᵀ W`` for world wrenches ``W``.
 
@@ -432,9 +203,9 @@ def _tree_derivatives(
     Jacobians are ``jacs``; after ``computeJointJacobians``.
     """
     q, v, a = state
-    fext = _external(data, frames, wrenches, mech.model.njoints, rots)
+    fext = external_forces(data, frames, wrenches, mech.model.njoints, rots)
     dq, dv, da = pin.computeRNEADerivatives(mech.model, data, q, v, a, fext)
-    dq = dq - _rotation_term(jacs, wrenches)
+    dq = dq - rotation_term(jacs, wrenches)
     dv = dv.copy()
     if mech.passive:
         pq, pv = mech.passive.force_derivatives(q, v)
@@ -447,7 +218,7 @@ def _tree_derivatives(
 class _Feet:
     """External foot forces: frames, Jacobians, wrenches ``(k, 6)`` and ``J_footᵀ`` columns."""
 
-    frames: tuple[_Frame, ...]
+    frames: tuple[Frame, ...]
     jacs: np.ndarray
     wrenches: np.ndarray
     columns: np.ndarray
@@ -459,7 +230,7 @@ class _Feet:
         frames, jacs, wrenches, cols = [], [], [], []
         for fid, f in forces:
             frame = mech.model.frames[fid]
-            frames.append(_Frame(int(frame.parentJoint), pin.SE3(frame.placement)))
+            frames.append(Frame(int(frame.parentJoint), pin.SE3(frame.placement)))
             jacs.append(pin.getFrameJacobian(mech.model, data, fid, LWA))
             wrenches.append(np.concatenate([f[:3], f[3:] if len(f) == 6 else np.zeros(3)]))
             cols.append(jacs[-1][: len(f)].T)
@@ -474,8 +245,8 @@ class _Feet:
 
 
 def _all_wrenches(
-    feet: _Feet, rows: _Rows, jacs: np.ndarray, lam: np.ndarray
-) -> tuple[tuple[_Frame, ...], np.ndarray, np.ndarray]:
+    feet: _Feet, rows: FrameRows, jacs: np.ndarray, lam: np.ndarray
+) -> tuple[tuple[Frame, ...], np.ndarray, np.ndarray]:
     """The foot forces and the row forces ``λ`` (``Jᵀλ`` as wrenches on the rows' frames)."""
     on_rows = (rows.combine.T @ lam).reshape(-1, 6)
     return (
@@ -535,7 +306,7 @@ def inverse_dynamics_derivatives(
     model, data, nv = mech.model, mech.data, mech.nv
     pin.computeJointJacobians(model, data, q)
     rows = _rows_of(mech, ())
-    jacs = _frame_jacobians(mech, data, rows)
+    jacs = frame_jacobians(mech, data, rows)
     feet = _Feet.of(mech, data, forces)
     tau_tree = pin.rnea(model, data, q, v, a) - feet.columns @ feet.flat
     if mech.passive:
@@ -574,7 +345,7 @@ def _reaction_derivative(
     svd: tuple[np.ndarray, np.ndarray, np.ndarray],
     tau_dep: np.ndarray,
     x_dep: np.ndarray,
-    rows: _Rows,
+    rows: FrameRows,
     jacs: np.ndarray,
 ) -> np.ndarray:
     """``dμ`` of the minimum-norm ``μ`` with ``J_depᵀ μ = τ_dep``, from ``x_dep = ∂r_dep|_μ``.
@@ -590,7 +361,7 @@ def _reaction_derivative(
         w = np.zeros(nv)
         w[mech.dependent_v] = vt.T @ ((vt @ tau_dep) / s**2)
         pin.computeForwardKinematicsDerivatives(mech.model, mech.data, q, w, np.zeros(nv))
-        turn = _velocity_dq(mech, mech.data, rows, jacs)
+        turn = velocity_dq(mech, mech.data, rows, jacs)
         dmu[:, :nv] += turn - u @ (u.T @ turn)
     return dmu
 
@@ -655,7 +426,7 @@ def forward_dynamics_derivatives(
         kin.check_closed(mech, q, v)
     model, data, nv, n_act = mech.model, mech.data, mech.nv, mech.n_act
     jac, gamma = constraint_rows(mech, q, v, contacts=contacts)  # joint Jacobians at q
-    jacs = _frame_jacobians(mech, data, rows)
+    jacs = frame_jacobians(mech, data, rows)
     feet = _Feet.of(mech, data, forces)
     sel = np.zeros((nv, n_act))
     sel[mech.actuated_v, np.arange(n_act)] = 1.0
@@ -672,10 +443,10 @@ def forward_dynamics_derivatives(
     a, lam = sol[:nv], u @ sol[nv:]
     # ∂/∂(q, v) of F1 = RNEA(q, v, a) − τ_p − Sᵀτ_act − J_footᵀ F − Jᵀλ at fixed (a, λ)
     frames, all_jacs, wrenches = _all_wrenches(feet, rows, jacs, lam)
-    rots = _Rotations(data)  # at q: constraint_rows placed the joints
+    rots = Rotations(data)  # at q: constraint_rows placed the joints
     f1q, f1v, _ = _tree_derivatives(mech, data, (q, v, a), frames, all_jacs, wrenches, rots)
     pin.computeForwardKinematicsDerivatives(model, data, q, v, a)
-    cq, cv = _acceleration_derivatives(mech, data, rows, jacs, rots)
+    cq, cv = acceleration_derivatives(mech, data, rows, jacs, rots)
     rhs = np.zeros((nv + len(s), 2 * nv + n_act + len(feet.flat)))
     rhs[:nv] = np.hstack([f1q, f1v, -sel, -feet.columns])
     rhs[nv:, : 2 * nv] = u.T @ np.hstack([cq, cv])
@@ -683,7 +454,7 @@ def forward_dynamics_derivatives(
     da, dlam = d[:nv], u @ d[nv:]
     if len(s) < len(jac):  # redundant rows: the minimum-norm forces turn with the range of J
         pin.computeForwardKinematicsDerivatives(model, data, q, vt.T @ (sol[nv:] / s), 0 * v)
-        turn = _velocity_dq(mech, data, rows, jacs, rots)
+        turn = velocity_dq(mech, data, rows, jacs, rots)
         dlam[:, :nv] += turn - u @ (u.T @ turn)
     cols = [slice(0, nv), slice(nv, 2 * nv), slice(2 * nv, 2 * nv + n_act)]
     cols.append(slice(2 * nv + n_act, None))

@@ -704,6 +704,7 @@ class Transcription:
                 nv,
                 self.on_chart(dynamics),
                 linear=(2, 3, 4),
+                hessian=None if self.chart.flat else self._dynamics_hessian(pts),
             )
         if not n_c:
             return
@@ -752,6 +753,67 @@ class Transcription:
             prob.constrain(
                 f"{tag}.acceleration", [q, v, a], n_c, self.on_chart(acceleration), linear=(2,)
             )
+
+    def _dynamics_hessian(self, pts: Points):
+        """The dynamics rows' Hessian on the group, term by term (:data:`HessFn`).
+
+        ``λᵀ(rnea(q, v, a) − Sᵀτ − J(q)ᵀμ)``: differences of the RNEA part's exact gradient
+        over ``q`` and ``v`` (each an RNEA derivative pass), of the contact part's
+        ``−μᵀ ∂(J λ)/∂q`` over ``q`` (a kinematics pass each), and the cross term
+        ``−∂(J λ)/∂q`` exact; differencing the whole row's gradient would redo the contact
+        part for every velocity column (on a 3-D robot with many loops, most of the cost).
+        """
+        chart, rnea, nq, nv, n_act, n_c = (
+            self.chart,
+            self.dynamics,
+            self.nq,
+            self.nv,
+            self.n_act,
+            pts.size,
+        )
+        iq, iv, ia = slice(0, nq), slice(nq, nq + nv), slice(nq + nv, nq + 2 * nv)
+        im = slice(nq + 2 * nv + n_act, nq + 2 * nv + n_act + n_c)
+        size = nq + 2 * nv + n_act + n_c
+
+        def rnea_gradient(lam, q_raw, v, a):
+            _, dq, dv, da = rnea(chart.normalize(q_raw), v, a)
+            return np.concatenate([lam @ chart.chain(q_raw, dq), lam @ dv, lam @ da])
+
+        def contact_gradient(lam, mu, q_raw):
+            if not n_c:
+                return np.zeros(nq)
+            return -mu @ chart.chain(q_raw, pts.d_jac_times(chart.normalize(q_raw), lam))
+
+        def hessian(lam, q, v, a, tau, mu):
+            h = np.zeros((size, size))
+            base = rnea_gradient(lam, q, v, a)
+            rows = slice(0, nq + 2 * nv)
+            for j in range(nq + nv):
+                z_q, z_v = q.copy(), v.copy()
+                step = 1e-7 * max(1.0, abs(q[j] if j < nq else v[j - nq]))
+                if j < nq:
+                    z_q[j] += step
+                else:
+                    z_v[j - nq] += step
+                h[rows, j] = (rnea_gradient(lam, z_q, z_v, a) - base) / step
+            if n_c:
+                base_c = contact_gradient(lam, mu, q)
+                for j in range(nq):
+                    z_q = q.copy()
+                    step = 1e-7 * max(1.0, abs(q[j]))
+                    z_q[j] += step
+                    h[iq, j] += (contact_gradient(lam, mu, z_q) - base_c) / step
+                cross = -chart.chain(q, pts.d_jac_times(chart.normalize(q), lam))  # (n_c, nq)
+                h[im, iq] = cross
+                h[iq, im] = cross.T
+            # the a-rows of the q and v columns are the exact ∂²/∂a∂(q, v); mirror them
+            h[iq, ia] = h[ia, iq].T
+            h[iv, ia] = h[ia, iv].T
+            qv = slice(0, nq + nv)
+            h[qv, qv] = 0.5 * (h[qv, qv] + h[qv, qv].T)
+            return h
+
+        return hessian
 
     def _interval(self, tag: str, pv: PhaseVars, k: int, pts: Points) -> None:
         """Interval ``k``'s integration rule (trapezoidal, or Hermite–Simpson via its midpoint)."""

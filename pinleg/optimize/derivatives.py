@@ -23,17 +23,34 @@ differences in the tests (Pinocchio 4.1's constraint-dynamics derivatives are no
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
+from pinleg.dynamics.frame_rows import (
+    Frame,
+    FrameRows,
+    Rotations,
+    acceleration_derivatives,
+    external_forces,
+    frame_jacobians,
+    local_motions,
+    rotation_term,
+    velocity_dq,
+)
 from pinleg.exceptions import UnsupportedModel
 from pinleg.model.mechanism import Mechanism
 from pinleg.model.mimic import Expansion, has_mimic
 
 LWA = pin.LOCAL_WORLD_ALIGNED
+#: From this many points on, the kinematics derivatives are computed in one batch (the
+#: dynamics module's frame rows); below, point by point, which makes fewer numpy calls:
+#: measured, point by point is 4× faster on one foot and 3× slower on hybrid_quadruped's
+#: 52 points.
+BATCHED = 8
 
 
 def check_model(
@@ -60,6 +77,14 @@ def check_model(
 
 def _skew(w: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+
+
+@dataclass(frozen=True)
+class _Model:
+    """The (expanded) model the frame-row helpers work on, and its ``nv``."""
+
+    model: pin.Model
+    nv: int
 
 
 @dataclass(frozen=True)
@@ -126,9 +151,11 @@ class Points:
         """``∂(J(q)ᵀ f)/∂q`` for row weights ``f (size,)``, shape ``(nv, nv)``.
 
         ``Jᵀ f`` is the generalized force of world-fixed forces ``±f`` at the pairs' points
-        (a rolling point's x row adds the torque ``−r f_x`` about world y), so two RNEA
-        derivative passes give it whatever ``nv`` (:func:`world_force_derivative`), not
-        one kinematics pass per coordinate.
+        (a rolling point's x row adds the torque ``−r f_x`` about world y): with
+        ``rnea(q, 0, 0, fext) = g(q) − Σ J_locᵀ W_loc`` it is the gravity derivatives minus
+        RNEA's with the forces as external forces (held in the joint frames), plus the
+        world-fixed directions' term; two RNEA derivative passes whatever ``nv``, not one
+        kinematics pass per coordinate.
         """
         out = self._d_jac_transpose_times(self._q(q), f)
         return out if self._exp is None else self._exp.g.T @ out @ self._exp.g
@@ -186,6 +213,79 @@ class Points:
         out = np.vstack([self._jac(a) - self._jac(b) for a, b in self.pairs])
         return out[self.rows]
 
+    @functools.cached_property
+    def _frames(self) -> tuple[FrameRows, _Model]:
+        """The pairs' points as :mod:`pinleg.dynamics.derivatives`' frame rows (batched).
+
+        Rows ``P · stack(X_frame)``: a pair's three rows are point 1's linear part minus
+        point 2's; a rolling point's x row adds ``−r`` times its angular y part; a world
+        point has no frame (its motion is zero). ``self.rows`` keeps the selected rows.
+        """
+        frames: list[Frame] = []
+        entries: list[tuple[int, int, float]] = []  # (row, column in the 6-stack, value)
+        for k, pair in enumerate(self.pairs):
+            for sign, p in zip((1.0, -1.0), pair, strict=True):
+                if p.joint == 0:
+                    continue
+                i = len(frames)
+                frames.append(Frame(p.joint, p.placement))
+                entries += [(3 * k + ax, 6 * i + ax, sign) for ax in range(3)]
+                if p.roll:
+                    entries.append((3 * k, 6 * i + 4, -sign * p.roll))
+        combine = np.zeros((3 * len(self.pairs), 6 * len(frames)))
+        for row, col, val in entries:
+            combine[row, col] += val
+        rows = FrameRows(tuple(frames), combine[self.rows])
+        return rows, _Model(self.model, self._nv)
+
+    def _d_jac_times(self, q: np.ndarray, x: np.ndarray) -> np.ndarray:
+        rows, model = self._frames
+        if len(rows.frames) < BATCHED:
+            return self._d_jac_times_each(q, x)
+        if not rows.frames:
+            return np.zeros((self.size, self._nv))
+        pin.computeForwardKinematicsDerivatives(self.model, self.data, q, x, np.zeros(self._nv))
+        pin.computeJointJacobians(self.model, self.data, q)
+        jacs = frame_jacobians(model, self.data, rows)
+        return velocity_dq(model, self.data, rows, jacs)
+
+    def _d_jac_transpose_times(self, q: np.ndarray, f: np.ndarray) -> np.ndarray:
+        rows, model = self._frames
+        if not rows.frames:
+            return np.zeros((self._nv, self._nv))
+        pin.computeJointJacobians(self.model, self.data, q)  # places the joints at q
+        jacs = frame_jacobians(model, self.data, rows)
+        wrenches = (rows.combine.T @ f).reshape(-1, 6)
+        rots = Rotations(self.data)
+        fext = external_forces(self.data, rows.frames, wrenches, self.model.njoints, rots)
+        grav = pin.computeGeneralizedGravityDerivatives(self.model, self.data, q).copy()
+        z = np.zeros(self._nv)
+        dq = pin.computeRNEADerivatives(self.model, self.data, q, z, z, fext)[0]
+        return grav - dq + rotation_term(jacs, wrenches)
+
+    def _acceleration(
+        self, q: np.ndarray, v: np.ndarray, a: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        rows, model = self._frames
+        if len(rows.frames) < BATCHED:
+            return self._acceleration_each(q, v, a)
+        pin.computeForwardKinematicsDerivatives(self.model, self.data, q, v, a)
+        pin.computeJointJacobians(self.model, self.data, q)
+        jacs = frame_jacobians(model, self.data, rows)
+        rots = Rotations(self.data)
+        rot, ((vlin, vang), (alin, aang)) = local_motions(self.data, rows, "v", "a", rots=rots)
+        classical = np.concatenate(  # per frame: R (a + ω × v) and R α, world axes
+            [
+                np.einsum("kab,kb->ka", rot, alin + np.cross(vang, vlin)),
+                np.einsum("kab,kb->ka", rot, aang),
+            ],
+            axis=1,
+        )
+        dq, dv = acceleration_derivatives(model, self.data, rows, jacs, rots)
+        da = rows.combine @ jacs.reshape(-1, self._nv)
+        return rows.combine @ classical.ravel(), dq, dv, da
+
+    # -- one point at a time: fewer numpy calls on a few points --------------------------
     def _dvel_dq(self, p: Point) -> np.ndarray:
         """``∂(J_p x)/∂q`` after ``computeForwardKinematicsDerivatives(q, x, ·)``.
 
@@ -205,32 +305,14 @@ class Points:
             out[0] -= p.roll * (rot @ dq[3:] - _skew(rot @ vel.angular) @ j_ang)[1]
         return out
 
-    def _d_jac_times(self, q: np.ndarray, x: np.ndarray) -> np.ndarray:
+    def _d_jac_times_each(self, q: np.ndarray, x: np.ndarray) -> np.ndarray:
         z = np.zeros(self._nv)
         pin.computeForwardKinematicsDerivatives(self.model, self.data, q, x, z)
         pin.computeJointJacobians(self.model, self.data, q)
         out = np.vstack([self._dvel_dq(a) - self._dvel_dq(b) for a, b in self.pairs])
         return out[self.rows]
 
-    def _d_jac_transpose_times(self, q: np.ndarray, f: np.ndarray) -> np.ndarray:
-        full = np.zeros(3 * len(self.pairs))
-        full[self.rows] = f
-        frames, wrenches = [], []
-        for k, pair in enumerate(self.pairs):
-            for sign, p in zip((1.0, -1.0), pair, strict=True):
-                if p.joint == 0:
-                    continue
-                w = np.zeros(6)
-                w[:3] = sign * full[3 * k : 3 * k + 3]
-                if p.roll:
-                    w[4] = -p.roll * w[0]
-                frames.append(p)
-                wrenches.append(w)
-        if not frames:
-            return np.zeros((self._nv, self._nv))
-        return world_force_derivative(self.model, self.data, q, frames, np.array(wrenches))
-
-    def _acceleration(
+    def _acceleration_each(
         self, q: np.ndarray, v: np.ndarray, a: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         model, data = self.model, self.data
@@ -275,37 +357,6 @@ class Points:
             dv.reshape(-1, self._nv)[r],
             da.reshape(-1, self._nv)[r],
         )
-
-
-def world_force_derivative(
-    model: pin.Model, data: pin.Data, q: np.ndarray, points: Sequence[Point], wrenches: np.ndarray
-) -> np.ndarray:
-    """``∂(Σ J_pᵀ W_p)/∂q`` of world-fixed wrenches ``W (k, 6)`` at points, ``(nv, nv)``.
-
-    With ``rnea(q, 0, 0, fext) = g(q) − Σ J_locᵀ W_loc``: the gravity derivatives minus
-    RNEA's with the wrenches as external forces (held in the joint frames), plus the
-    world-fixed directions' term ``Σ J_linᵀ [f]× J_ang + J_angᵀ [t]× J_ang``.
-    """
-    pin.forwardKinematics(model, data, q)
-    pin.computeJointJacobians(model, data, q)
-    fext = pin.StdVec_Force()
-    for _ in range(model.njoints):
-        fext.append(pin.Force.Zero())
-    jacs = np.empty((len(points), 6, model.nv))
-    for i, (p, w) in enumerate(zip(points, wrenches, strict=True)):
-        rot = data.oMi[p.joint].rotation
-        force = rot.T @ w[:3]
-        torque = np.cross(p.placement.translation, force) + rot.T @ w[3:]
-        fext[p.joint] = fext[p.joint] + pin.Force(force, torque)
-        jacs[i] = pin.getFrameJacobian(model, data, p.joint, p.placement, LWA)
-    grav = pin.computeGeneralizedGravityDerivatives(model, data, q).copy()
-    z = np.zeros(model.nv)
-    dq = pin.computeRNEADerivatives(model, data, q, z, z, fext)[0]
-    j_ang = jacs[:, 3:]
-    f_x = np.stack([np.cross(w[:3], j_ang[i].T).T for i, w in enumerate(wrenches)])
-    t_x = np.stack([np.cross(w[3:], j_ang[i].T).T for i, w in enumerate(wrenches)])
-    rotation = np.einsum("kai,kaj->ij", jacs[:, :3], f_x) + np.einsum("kai,kaj->ij", j_ang, t_x)
-    return grav - dq + rotation
 
 
 def loop_points(mech: Mechanism) -> list[tuple[Point, Point]]:
