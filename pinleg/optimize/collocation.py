@@ -591,8 +591,81 @@ class Transcription:
         if any(on_group):
             nonlinear |= {p for p, g in zip(pos, on_group, strict=True) if g}
         linear = tuple(i for i in range(len(blocks)) if i not in nonlinear)
-        exact = hessian if self.hessian == "exact" and chart.flat else None
+        exact = (
+            (hessian if self.hessian == "exact" else None)
+            if chart.flat
+            else self._group_defect_hessian(terms, pos, on_group, i_ref, blocks, i_at, n, pts)
+        )
         self.problem.constrain(name, blocks, nv, fn, linear=linear, hessian=exact)
+
+    def _group_defect_hessian(self, terms, pos, on_group, i_ref, blocks, i_at, n, pts):
+        """A rule's Hessian on the group (:data:`~pinleg.optimize.nlp.HessFn`).
+
+        The difference part and the ``γ`` part differenced apart, each cheap on its own; the
+        step's ``T`` column and the ``γ``-``q`` cross term exact.
+        """
+        chart, n_c = self.chart, pts.size
+        starts = np.concatenate([[0], np.cumsum([b.size for b in blocks])])
+        at_ = slice(starts[i_at], starts[i_at + 1])
+        g_ = slice(starts[-3], starts[-2])
+
+        group_blocks = (
+            sorted({i_ref} | {p for p, g in zip(pos, on_group, strict=True) if g})
+            if any(on_group)
+            else []
+        )
+
+        def diff_gradient(lam, args) -> list[np.ndarray]:
+            """``∂/∂x`` of ``λᵀ Σ c (x_ref ⊖ x)`` for each group block (raw coordinates)."""
+            out = {b: np.zeros(blocks[b].size) for b in group_blocks}
+            for p, (_, c, _), g in zip(pos, terms, on_group, strict=True):
+                if g:
+                    _, d_ref, d_x = chart.difference(args[i_ref], args[p])
+                    out[p] += c * (lam @ d_x)
+                    out[i_ref] += c * (lam @ d_ref)
+            return [out[b] for b in group_blocks]
+
+        def contact_gradient(lam, q_raw, g):
+            return -g @ chart.chain(q_raw, pts.d_jac_times(chart.normalize(q_raw), lam))
+
+        def hessian_on_group(lam, *args):
+            h = np.zeros((starts[-1], starts[-1]))
+            for p, (_, _, d) in zip(pos, terms, strict=True):  # the step h = T/n times y
+                if d:
+                    h[starts[p] : starts[p + 1], -1] += d / n * lam
+            h[-1, :] = h[:, -1]
+            if group_blocks:
+                base = diff_gradient(lam, args)
+                for b in group_blocks:
+                    for j in range(blocks[b].size):
+                        moved = list(args)
+                        z = args[b].copy()
+                        step = 1e-7 * max(1.0, abs(z[j]))
+                        z[j] += step
+                        moved[b] = z
+                        for bb, g1, g0 in zip(
+                            group_blocks, diff_gradient(lam, moved), base, strict=True
+                        ):
+                            h[starts[bb] : starts[bb + 1], starts[b] + j] += (g1 - g0) / step
+            if n_c:
+                q_at, g = args[i_at], args[-2]
+                cross = -chart.chain(q_at, pts.d_jac_times(chart.normalize(q_at), lam))
+                h[g_, at_] = cross
+                h[at_, g_] = cross.T
+                base_c = contact_gradient(lam, q_at, g)
+                for j in range(q_at.size):
+                    z = q_at.copy()
+                    step = 1e-7 * max(1.0, abs(z[j]))
+                    z[j] += step
+                    h[at_, starts[i_at] + j] += (contact_gradient(lam, z, g) - base_c) / step
+            cfg = np.concatenate(  # symmetric in the configurations
+                [np.arange(starts[b], starts[b + 1]) for b in sorted({*group_blocks, i_at})]
+            )
+            block = h[np.ix_(cfg, cfg)]
+            h[np.ix_(cfg, cfg)] = 0.5 * (block + block.T)
+            return h
+
+        return hessian_on_group
 
     def _on_group(
         self, name: str, terms: Sequence[tuple[Var, float, float]], pos: list[int]
