@@ -53,9 +53,14 @@ are chained to the raw coordinates (:class:`pinleg.optimize.manifold.Chart`); th
 ``q₊ − q`` become ``pin.difference(q, q₊)`` (the Hermite midpoint ``q_c − (q + q₊)/2`` becomes
 ``(q ⊖ q_c) − ½ (q ⊖ q₊)``), and the joins compare configurations by the same difference,
 with a free-flyer's linear rows its world displacement (so ``free=["root_joint:x"]`` frees
-the base's world ``x``). The defects' second derivatives are then differences of their exact
-Jacobians. A relabelling is then a pair ``(R_q, R_v)`` on the raw coordinates and the
-velocities (:func:`pinleg.dynamics.mirror_relabel`: a left-right mirror of the base).
+the base's world ``x``). The rules' and the dynamics rows' second derivatives are then
+assembled term by term: each part (RNEA, the configurations' differences, the contact rows)
+by differences of its own exact gradient, the cross terms in closed form. A relabelling is
+then a pair ``(R_q, R_v)`` on the raw coordinates and the velocities
+(:func:`pinleg.dynamics.mirror_relabel`: a left-right mirror of the base). On a rotating
+base Hermite–Simpson's ``q`` is second order only: the rule adds the samples' body velocities
+in the tangent space, which do not commute. Mimic joints are evaluated on the model's
+:class:`~pinleg.model.mimic.Expansion`.
 """
 
 from __future__ import annotations
@@ -248,7 +253,8 @@ class Transcription:
             Jacobians; several times the cost per iteration). Both agree to about 1e-7; on
             a problem where IPOPT's path is that sensitive they may take different numbers
             of iterations to the same optimum. A model with quaternion or circle coordinates
-            takes differences (its defects are not linear in ``q``).
+            takes the term-wise Hessian of the module's last paragraph (its rules are not
+            linear in ``q``), whatever this option.
 
     Raises:
         UnknownName: A rolling foot the robot does not have.
