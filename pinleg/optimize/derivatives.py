@@ -30,17 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from pinleg.dynamics.frame_rows import (
-    Frame,
-    FrameRows,
-    Rotations,
-    acceleration_derivatives,
-    external_forces,
-    frame_jacobians,
-    local_motions,
-    rotation_term,
-    velocity_dq,
-)
+from pinleg.dynamics import frame_rows as fr
 from pinleg.exceptions import UnsupportedModel
 from pinleg.model.mechanism import Mechanism
 from pinleg.model.mimic import Expansion, has_mimic
@@ -214,28 +204,28 @@ class Points:
         return out[self.rows]
 
     @functools.cached_property
-    def _frames(self) -> tuple[FrameRows, _Model]:
+    def _frames(self) -> tuple[fr.FrameRows, _Model]:
         """The pairs' points as :mod:`pinleg.dynamics.derivatives`' frame rows (batched).
 
         Rows ``P · stack(X_frame)``: a pair's three rows are point 1's linear part minus
         point 2's; a rolling point's x row adds ``−r`` times its angular y part; a world
         point has no frame (its motion is zero). ``self.rows`` keeps the selected rows.
         """
-        frames: list[Frame] = []
+        frames: list[fr.Frame] = []
         entries: list[tuple[int, int, float]] = []  # (row, column in the 6-stack, value)
         for k, pair in enumerate(self.pairs):
             for sign, p in zip((1.0, -1.0), pair, strict=True):
                 if p.joint == 0:
                     continue
                 i = len(frames)
-                frames.append(Frame(p.joint, p.placement))
+                frames.append(fr.Frame(p.joint, p.placement))
                 entries += [(3 * k + ax, 6 * i + ax, sign) for ax in range(3)]
                 if p.roll:
                     entries.append((3 * k, 6 * i + 4, -sign * p.roll))
         combine = np.zeros((3 * len(self.pairs), 6 * len(frames)))
         for row, col, val in entries:
             combine[row, col] += val
-        rows = FrameRows(tuple(frames), combine[self.rows])
+        rows = fr.FrameRows(tuple(frames), combine[self.rows])
         return rows, _Model(self.model, self._nv)
 
     def _d_jac_times(self, q: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -246,22 +236,22 @@ class Points:
             return np.zeros((self.size, self._nv))
         pin.computeForwardKinematicsDerivatives(self.model, self.data, q, x, np.zeros(self._nv))
         pin.computeJointJacobians(self.model, self.data, q)
-        jacs = frame_jacobians(model, self.data, rows)
-        return velocity_dq(model, self.data, rows, jacs)
+        jacs = fr.frame_jacobians(model, self.data, rows)
+        return fr.velocity_dq(model, self.data, rows, jacs)
 
     def _d_jac_transpose_times(self, q: np.ndarray, f: np.ndarray) -> np.ndarray:
         rows, model = self._frames
         if not rows.frames:
             return np.zeros((self._nv, self._nv))
         pin.computeJointJacobians(self.model, self.data, q)  # places the joints at q
-        jacs = frame_jacobians(model, self.data, rows)
+        jacs = fr.frame_jacobians(model, self.data, rows)
         wrenches = (rows.combine.T @ f).reshape(-1, 6)
-        rots = Rotations(self.data)
-        fext = external_forces(self.data, rows.frames, wrenches, self.model.njoints, rots)
+        rots = fr.Rotations(self.data)
+        fext = fr.external_forces(self.data, rows.frames, wrenches, self.model.njoints, rots)
         grav = pin.computeGeneralizedGravityDerivatives(self.model, self.data, q).copy()
         z = np.zeros(self._nv)
         dq = pin.computeRNEADerivatives(self.model, self.data, q, z, z, fext)[0]
-        return grav - dq + rotation_term(jacs, wrenches)
+        return grav - dq + fr.rotation_term(jacs, wrenches)
 
     def _acceleration(
         self, q: np.ndarray, v: np.ndarray, a: np.ndarray
@@ -271,9 +261,9 @@ class Points:
             return self._acceleration_each(q, v, a)
         pin.computeForwardKinematicsDerivatives(self.model, self.data, q, v, a)
         pin.computeJointJacobians(self.model, self.data, q)
-        jacs = frame_jacobians(model, self.data, rows)
-        rots = Rotations(self.data)
-        rot, ((vlin, vang), (alin, aang)) = local_motions(self.data, rows, "v", "a", rots=rots)
+        jacs = fr.frame_jacobians(model, self.data, rows)
+        rots = fr.Rotations(self.data)
+        rot, ((vlin, vang), (alin, aang)) = fr.local_motions(self.data, rows, "v", "a", rots=rots)
         classical = np.concatenate(  # per frame: R (a + ω × v) and R α, world axes
             [
                 np.einsum("kab,kb->ka", rot, alin + np.cross(vang, vlin)),
@@ -281,7 +271,7 @@ class Points:
             ],
             axis=1,
         )
-        dq, dv = acceleration_derivatives(model, self.data, rows, jacs, rots)
+        dq, dv = fr.acceleration_derivatives(model, self.data, rows, jacs, rots)
         da = rows.combine @ jacs.reshape(-1, self._nv)
         return rows.combine @ classical.ravel(), dq, dv, da
 
