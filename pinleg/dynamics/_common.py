@@ -8,7 +8,6 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from pinleg._cache import per_model
 from pinleg.exceptions import InvalidInput, UnknownName
 from pinleg.model.mechanism import Mechanism
 from pinleg.numerics.checks import as_vector
@@ -99,13 +98,6 @@ def wrench_in_joint(
     """A world force [N] (and torque [N·m]) at a world point, as a Force in the joint frame."""
     tau = np.cross(point, force) + (np.zeros(3) if torque is None else torque)
     return data.oMi[joint].actInv(pin.Force(force, tau))
-
-
-def has_mimic(model: pin.Model) -> bool:
-    """Whether the model has mimic joints (Cassie's geared rotors); cached per live model."""
-    return per_model(
-        model, "has mimic", lambda: any("Mimic" in j.shortname() for j in model.joints)
-    )
 
 
 def mass_matrix(mech: Mechanism, q: np.ndarray) -> np.ndarray:

@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike
 from pinleg import kinematics as kin
 from pinleg._api import keyword_only
 from pinleg._cache import derived
-from pinleg.dynamics._common import check_state, foot_forces, foot_ids, has_mimic, mass_matrix
+from pinleg.dynamics._common import check_state, foot_forces, foot_ids, mass_matrix
 from pinleg.dynamics.forward import (
     Contact,
     HeldActuators,
@@ -56,6 +56,7 @@ from pinleg.dynamics.frame_rows import (
 )
 from pinleg.exceptions import UnsupportedModel
 from pinleg.model.mechanism import Mechanism
+from pinleg.model.mimic import has_mimic
 from pinleg.numerics.checks import as_vector
 from pinleg.numerics.linalg import dependent_svd, rank_tolerance, symmetric_from_upper
 

@@ -8,9 +8,10 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from pinleg.dynamics._common import check_state, has_mimic, mass_matrix
+from pinleg.dynamics._common import check_state, mass_matrix
 from pinleg.exceptions import InvalidInput, NoDriveModel
 from pinleg.model.mechanism import Mechanism
+from pinleg.model.mimic import has_mimic
 
 
 def kinetic_energy(mech: Mechanism, q: ArrayLike, v: ArrayLike) -> float:

@@ -31,12 +31,12 @@ from pinleg.dynamics._common import (
     foot_forces,
     foot_ids,
     generalized_foot_forces,
-    has_mimic,
     mass_matrix,
 )
 from pinleg.exceptions import InvalidInput, NonFiniteResult, UnknownName
 from pinleg.model import closures as _closures
 from pinleg.model.mechanism import Mechanism
+from pinleg.model.mimic import has_mimic
 from pinleg.numerics.checks import as_vector
 from pinleg.numerics.linalg import min_norm_reactions, solve_small
 

@@ -24,12 +24,20 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from pinleg._cache import per_model
 from pinleg.exceptions import UnsupportedModel
 
 
 def has_mimic(model: pin.Model) -> bool:
-    """Whether the model has mimic joints."""
-    return any("Mimic" in j.shortname() for j in model.joints)
+    """Whether the model has mimic joints (Cassie's geared rotors); cached per live model."""
+    return per_model(
+        model, "has mimic", lambda: any("Mimic" in j.shortname() for j in model.joints)
+    )
+
+
+def expansion(model: pin.Model) -> Expansion:
+    """:meth:`Expansion.of` the model, built once per live model (and thread)."""
+    return per_model(model, "mimic expansion", lambda: Expansion.of(model))
 
 
 def followed(model: pin.Model, j: int) -> tuple[int, float, float]:

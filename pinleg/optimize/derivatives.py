@@ -33,7 +33,7 @@ import pinocchio as pin
 from pinleg.dynamics import frame_rows as fr
 from pinleg.exceptions import UnsupportedModel
 from pinleg.model.mechanism import Mechanism
-from pinleg.model.mimic import Expansion, has_mimic
+from pinleg.model.mimic import expansion, has_mimic
 
 LWA = pin.LOCAL_WORLD_ALIGNED
 #: From this many points on, the kinematics derivatives are computed in one batch (the
@@ -61,7 +61,7 @@ def check_model(
             f"nq = {model.nq} ≠ nv = {model.nv} (a free-flyer, spherical "
             "or continuous joint); describe the base with prismatic and revolute joints",
         )
-    if any("Mimic" in j.shortname() for j in model.joints):
+    if has_mimic(model):
         raise UnsupportedModel(mech.name, feature, "it has mimic joints")
 
 
@@ -108,7 +108,7 @@ class Points:
         pairs: Sequence[tuple[Point, Point]],
         rows: np.ndarray | None = None,
     ):
-        self._exp = Expansion.of(mech.model) if has_mimic(mech.model) else None
+        self._exp = expansion(mech.model) if has_mimic(mech.model) else None
         self.model = mech.model if self._exp is None else self._exp.model
         self.data = self.model.createData()
         self.pairs = list(pairs)
@@ -386,7 +386,7 @@ class RneaDerivatives:
     """
 
     def __init__(self, mech: Mechanism):
-        self._exp = Expansion.of(mech.model) if has_mimic(mech.model) else None
+        self._exp = expansion(mech.model) if has_mimic(mech.model) else None
         self.model = mech.model if self._exp is None else self._exp.model
         self.data = self.model.createData()
         self.nv = mech.model.nv

@@ -199,7 +199,7 @@ class MjcfModel:
 
     def _mimic(self, jm: pin.JointModel) -> tuple[int, float, float]:
         """``(index of the followed coordinate in q, scaling, offset)`` of a mimic."""
-        followed, scaling, offset = _followed(self.mech.model, jm.id)
+        followed, scaling, offset = _mimic_of.followed(self.mech.model, jm.id)
         return self.mech.model.joints[followed].idx_q, scaling, offset
 
     def qpos(self, q: np.ndarray) -> np.ndarray:
@@ -307,11 +307,6 @@ def _geoms(mech: Mechanism, root: ET.Element, bodies: dict[int, ET.Element]) -> 
             continue
         geom = ET.SubElement(body, "geom", **attrs)
         _pose(geom, go.placement)
-
-
-def _followed(model: pin.Model, j: int) -> tuple[int, float, float]:
-    """``(joint id it follows, scaling, offset)`` of mimic joint ``j``."""
-    return _mimic_of.followed(model, j)
 
 
 def _mimic_motion(model: pin.Model, j: int) -> tuple[str, np.ndarray, str, float, float]:
