@@ -5,10 +5,17 @@ BIN    := $(VENV)/bin
 
 .PHONY: demo test test-slow study urdf bench docs clean
 
+# pip retries a broken connection and resumes a cut download (example-robot-data's wheel is
+# 133 MB; CI once failed on a download cut at 40 of 133 MB): then the whole install is tried
+# again, up to three times, before it fails.
+PIP := $(BIN)/python -m pip install -q --retries 10 --timeout 60
 $(BIN)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e ".[all,test,notebooks,docs]"
+	$(PIP) --upgrade pip
+	@for attempt in 1 2 3; do \
+	  $(PIP) --resume-retries 20 -e ".[all,test,notebooks,docs]" && exit 0; \
+	  echo "pip install failed (attempt $$attempt of 3)"; sleep 10; \
+	done; exit 1
 	touch $@
 
 demo: $(BIN)/.installed        ## install, then run the main job: the report in report/index.html
