@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -90,8 +91,12 @@ def assert_rows_follow_the_rule(name: str, rows) -> None:
     from pinleg.studies.findings import VERDICTS, criterion_text, verdict_of
 
     assert rows, name
+    placeholder = re.compile(r"\{[A-Za-z_][A-Za-z0-9_.]*(:[^{}]*)?\}")
     for r in rows:
         assert r.verdict in VERDICTS
+        for text in (r.claim, r.measured, r.why):
+            # an f-string's prefix forgotten: the name printed instead of its value
+            assert not placeholder.search(text), (name, r.claim, placeholder.search(text))
         assert r.verdict == verdict_of(r.checks), (name, r.claim)
         if r.checks:
             # the criterion text shows each condition with its computed outcome

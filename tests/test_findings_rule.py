@@ -61,3 +61,14 @@ def test_the_rule_check_refuses_a_row_without_a_reason():
     terse = Finding.not_judged("claim", "Not measured.", "not run")
     with pytest.raises(AssertionError):
         assert_rows_follow_the_rule("toy", [good, terse])
+
+
+def test_the_rule_check_refuses_an_unformatted_placeholder():
+    """A row whose text prints a name in braces (an f-string's prefix forgotten) is refused."""
+    from helpers import assert_rows_follow_the_rule
+
+    good = Finding.judge("claim", "|θ̇| ≥ 0.05 rad/s", [Check("x ≤ 1: 0.5", True)])
+    assert_rows_follow_the_rule("toy", [good])
+    bad = Finding.judge("claim", "|θ̇| ≥ {PAPER_MIN_RATE} rad/s", [Check("x ≤ 1: 0.5", True)])
+    with pytest.raises(AssertionError):
+        assert_rows_follow_the_rule("toy", [bad])

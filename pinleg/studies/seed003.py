@@ -1066,8 +1066,8 @@ def _paper_problem_row(r: Seed003Results) -> Finding:
         "periodic walking gait.",
         f"The paper's problem (degree 4, its box on all eight parameters, its Σ‖u‖ read as "
         f"∫‖u‖dt, smoothed in the solve as √(‖u‖² + ε²) − ε with ε = {r.settings.smoothing:g} "
-        "N·m, every cost printed the exact orbit's true norm; no friction cone, clearance or walking-rate bound; |θ̇| ≥ {PAPER_MIN_RATE} "
-        f"rad/s so that time is defined, slowest |θ̇| {slowest:.3f} rad/s): {_fmt(g)}; "
+        "N·m, every cost printed the exact orbit's true norm; no friction cone, clearance or "
+        f"walking-rate bound; |θ̇| ≥ {PAPER_MIN_RATE:g} rad/s so that time is defined, slowest |θ̇| {slowest:.3f} rad/s): {_fmt(g)}; "
         f"restricted map slope {g.eigenvalue:.3f} "
         f"({'stable' if 0 <= g.eigenvalue < 1 else 'unstable'}); q1⁻ = {g.theta_minus:.4f} "
         "rad; at the box: "
