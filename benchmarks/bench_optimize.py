@@ -10,7 +10,9 @@
   simulated steps per second (against real time);
 * seed 004's hops and running strides at the study's resolution (issue 29's goals: 1-D
   ≤ 10 s, 2-D ≤ 60 s per optimization), with the terms' exact second derivatives against
-  their forward differences (the baseline, same process); with ``--study`` the whole study.
+  their forward differences (the baseline, same process), and the 1-D hops of the costs the
+  study's variants solve that way with ``hessian_approximation="auto"`` (L-BFGS first);
+  with ``--study`` the whole study.
 
 The others are solved with pinleg's Hessian (per term: exact second derivatives where the
 term gives them, forward differences of its exact first derivatives otherwise) and, as the
@@ -189,9 +191,16 @@ def seed004(study: bool = False) -> None:
     goal = {1: 10.0, 2: 60.0}
     gaits = {}
 
+    def auto(t: opt.Transcription) -> opt.Transcription:
+        t.problem.options["hessian_approximation"] = "auto"
+        return t
+
     def timed(cost: str, dims: int, base=None) -> None:
         walls = []
-        for label, build in (("exact", lambda t: t), ("differences", _differences)):
+        ways = [("exact", lambda t: t), ("differences", _differences)]
+        if dims == 1 and cost not in s4.EXACT_HESSIAN:  # the study's variants' choice
+            ways.append(("auto", auto))
+        for label, build in ways:
             h = s4.hop(settings, cost, settings.apex, dims, base)
             build(h.transcription)
             try:
@@ -202,9 +211,17 @@ def seed004(study: bool = False) -> None:
             print(
                 f"  {dims}-D {cost:5s} {label:11s}: {sol.wall_time:6.1f} s, "
                 f"{sol.iterations:4d} iterations, objective {sol.objective:.7g}"
-                + (f" = {sol.wall_time / goal[dims]:.2f} of the goal" if label == "exact" else "")
+                + (
+                    f" = {sol.wall_time / goal[dims]:.2f} of the goal"
+                    if label != "differences"
+                    else ""
+                )
+                + (f" ({sol.method})" if label == "auto" else "")
             )
-        print(f"    differences / exact: {walls[1] / walls[0]:.2f}x")
+        print(
+            f"    differences / exact: {walls[1] / walls[0]:.2f}x"
+            + (f", exact / auto: {walls[0] / walls[2]:.2f}x" if len(walls) > 2 else "")
+        )
 
     for cost in s4.COSTS:
         timed(cost, 1)

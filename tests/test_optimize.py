@@ -569,6 +569,41 @@ def test_hzd_cost_of_transport_is_exact_positive_work():
     assert np.abs(slack - np.maximum(power, 0)).max() <= 1e-6 * np.abs(power).max()
 
 
+def test_the_auto_hessian_tries_l_bfgs_first_then_the_exact_one(monkeypatch):
+    """``hessian_approximation="auto"``: L-BFGS when it converges; when it stops (here at a
+    one-iteration cap) the exact Hessian from the same start, whose optimum it returns with
+    both runs' iterations and times."""
+    from pinleg.optimize import nlp
+
+    def problem():
+        _, t, _ = biped_problem(nodes=4)
+        opt.terms.effort(t)
+        return t.problem
+
+    exact = opt.solve(problem())
+    assert exact.hessian == "exact" and exact.method == "exact Hessian"
+    assert exact.stages == (("exact", exact.iterations, exact.wall_time, True),)
+    quasi = opt.solve(problem(), options={"hessian_approximation": "auto"})
+    assert quasi.hessian == "limited-memory" and quasi.method == "L-BFGS"
+    assert len(quasi.stages) == 1
+    assert quasi.objective == pytest.approx(exact.objective, rel=1e-6)
+    monkeypatch.setattr(nlp, "QUASI_NEWTON_ITERATIONS", 1)
+    p = problem()
+    p.options["hessian_approximation"] = "auto"  # the problem's own choice counts too
+    fell = opt.solve(p)
+    (h1, it1, _, ok1), (h2, it2, _, ok2) = fell.stages
+    assert (h1, it1, ok1, h2, ok2) == ("limited-memory", 1, False, "exact", True)
+    assert fell.iterations == 1 + it2 and it2 == exact.iterations
+    assert np.array_equal(fell.x, exact.x)  # the exact run from the same start
+    assert fell.method == "exact Hessian after 1 L-BFGS iterations"
+    # the caller's own cap holds over both runs' options, and a failure keeps both runs
+    with pytest.raises(OptimizationFailed) as err:
+        opt.solve(problem(), options={"hessian_approximation": "auto", "max_iter": 1})
+    assert [s[1] for s in err.value.solution.stages] == [1, 1]
+    with pytest.raises(InvalidInput, match="hessian_approximation"):
+        opt.solve(problem(), options={"hessian_approximation": "bfgs"})
+
+
 def test_a_solve_is_reproducible():
     """The same problem solved twice gives the same iterate, bit for bit (IPOPT and MUMPS
     are deterministic; pinleg's Hessian uses no random numbers)."""

@@ -102,7 +102,7 @@ def test_the_optima_are_feasible_orbits_and_each_is_cheapest_under_its_own_cost(
         assert g.min_normal > 0 and g.max_friction <= r.settings.mu + 1e-6
         assert g.costs[key] <= min(o.costs[key] for o in r.optima.values()) * 1.001
         assert r.solver[key][-1][3] <= 1e-8  # the last solve's violation
-        assert [what for what, *_ in r.solver[key]][0] == "smooth start"
+        assert [what for what, *_ in r.solver[key]][0].startswith("smooth start (")
         assert all(it > 0 and wall > 0 for _, it, wall, _ in r.solver[key])
     # holding the foot above the ground where the kneeless legs cross costs more
     key = next(iter(seed003.COSTS))

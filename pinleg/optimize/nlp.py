@@ -18,6 +18,7 @@ constraint violation; a run that does not converge raises
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -471,6 +472,12 @@ class Solution:
         violation: Largest constraint or bound violation at ``x``.
         multipliers: ``(λ_g, z_L, z_U)``: IPOPT's constraint and bound multipliers at ``x``
             (a warm start of a nearby problem reuses them).
+        hessian: The Hessian of the solve that gave ``x``: ``"exact"`` (Newton steps on the
+            Lagrangian's Hessian) or ``"limited-memory"`` (IPOPT's L-BFGS).
+        stages: Each IPOPT run of the solve, ``(hessian, iterations, wall time [s],
+            converged)``: one, or with ``hessian_approximation="auto"`` the quasi-Newton
+            run and, if it did not converge, the exact one after it; ``iterations`` and
+            ``wall_time`` are their sums.
     """
 
     x: np.ndarray
@@ -482,6 +489,22 @@ class Solution:
     wall_time: float
     violation: float
     multipliers: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+    hessian: str = "exact"
+    stages: tuple[tuple[str, int, float, bool], ...] = ()
+
+    @property
+    def method(self) -> str:
+        """How IPOPT's steps were made, for a report.
+
+        ``"L-BFGS"``, ``"exact Hessian"``, or ``"exact Hessian after 500 L-BFGS iterations"``
+        (``"auto"``'s fallback).
+        """
+        names = {"limited-memory": "L-BFGS", "exact": "exact Hessian"}
+        runs = self.stages or ((self.hessian, self.iterations, self.wall_time, self.success),)
+        out = names.get(runs[-1][0], runs[-1][0])
+        for hessian, iterations, _, _ in runs[:-1]:
+            out += f" after {iterations} {names.get(hessian, hessian)} iterations"
+        return out
 
     @property
     def success(self) -> bool:
@@ -489,7 +512,9 @@ class Solution:
         return self.status in CONVERGED
 
 
-#: IPOPT options pinleg sets unless the caller overrides them.
+#: IPOPT options pinleg sets unless the caller overrides them. ``hessian_approximation``
+#: takes IPOPT's ``"exact"`` and ``"limited-memory"``, and pinleg's ``"auto"`` (see
+#: :func:`solve`).
 DEFAULT_OPTIONS: dict[str, object] = {
     "hessian_approximation": "exact",
     "tol": 1e-6,
@@ -599,6 +624,14 @@ def _start(
     return x0, options
 
 
+#: ``hessian_approximation="auto"``: the quasi-Newton run's iteration cap before the exact
+#: Hessian takes over.
+QUASI_NEWTON_ITERATIONS = 500
+
+#: The values of ``hessian_approximation`` :func:`solve` takes.
+HESSIAN_APPROXIMATIONS = ("exact", "limited-memory", "auto")
+
+
 @keyword_only
 def solve(
     problem: Problem,
@@ -608,6 +641,15 @@ def solve(
     warm: Solution | None = None,
 ) -> Solution:
     """Solve the problem with IPOPT.
+
+    The option ``hessian_approximation`` chooses the Newton steps' Hessian: ``"exact"`` (the
+    default: the terms' second derivatives, exact or by differences of their exact
+    gradients; few iterations, each costly), IPOPT's ``"limited-memory"`` (L-BFGS: no
+    Hessian evaluated, cheap iterations, sometimes many more or no convergence), or
+    pinleg's ``"auto"``: L-BFGS for at most :data:`QUASI_NEWTON_ITERATIONS` iterations, and
+    if it stops without converging, the exact Hessian from the same start (the result is
+    then the exact solve's; :attr:`Solution.stages` lists both runs). Measured on the three-link
+    report's zero-dynamics designs: the same optima in a tenth of the time.
 
     Args:
         problem: The program.
@@ -619,14 +661,70 @@ def solve(
 
     Raises:
         MissingDependency: ``cyipopt`` is not installed.
+        InvalidInput: A ``hessian_approximation`` other than
+            :data:`HESSIAN_APPROXIMATIONS`, a guess or warm start of another layout.
         OptimizationFailed: IPOPT stopped without converging; ``error.solution`` holds the
             last iterate.
+    """
+    hessian = {**DEFAULT_OPTIONS, **problem.options, **(options or {})}["hessian_approximation"]
+    if hessian not in HESSIAN_APPROXIMATIONS:
+        raise InvalidInput(
+            "hessian_approximation", f"one of {HESSIAN_APPROXIMATIONS}, got {hessian!r}"
+        )
+    if hessian != "auto":
+        return _solve_once(problem, guess, options, warm, {})
+    try:
+        return _solve_once(
+            problem,
+            guess,
+            options,
+            warm,
+            {"hessian_approximation": "limited-memory", "max_iter": QUASI_NEWTON_ITERATIONS},
+        )
+    except OptimizationFailed as exc:
+        first = exc.solution
+        assert isinstance(first, Solution)
+    try:
+        sol = _solve_once(problem, guess, options, warm, {"hessian_approximation": "exact"})
+    except OptimizationFailed as exc:
+        last = exc.solution
+        assert isinstance(last, Solution)
+        raise OptimizationFailed(
+            last.status, last.message, last.iterations, last.violation, _after(first, last)
+        ) from exc
+    return _after(first, sol)
+
+
+def _after(first: Solution, second: Solution) -> Solution:
+    """``second``, its iterations, time and stages counting ``first``'s run before it."""
+    return dataclasses.replace(
+        second,
+        iterations=first.iterations + second.iterations,
+        wall_time=first.wall_time + second.wall_time,
+        stages=first.stages + second.stages,
+    )
+
+
+def _solve_once(
+    problem: Problem,
+    guess: np.ndarray | None,
+    options: Mapping[str, object] | None,
+    warm: Solution | None,
+    forced: Mapping[str, object],
+) -> Solution:
+    """One IPOPT run.
+
+    Its options: :data:`DEFAULT_OPTIONS`, the problem's, a warm start's, the call's, then
+    ``forced`` (``"auto"``'s stage: its Hessian and iteration cap).
     """
     try:
         import cyipopt  # noqa: PLC0415 (an optional, heavy dependency)
     except ImportError as exc:  # pragma: no cover - the package depends on it
         raise MissingDependency("cyipopt-wheels", "trajectory optimization", "optimize") from exc
     x0, options = _start(problem, guess, options, warm)
+    merged = {**DEFAULT_OPTIONS, **problem.options, **(options or {})}
+    cap = min(int(str(merged["max_iter"])), int(str(forced.get("max_iter", merged["max_iter"]))))
+    merged = {**merged, **forced, "max_iter": cap}  # a cap never raises the caller's own
     callbacks = _Callbacks(problem)
     xl, xu = problem.bounds
     empty = np.zeros(0)
@@ -635,7 +733,7 @@ def solve(
     nlp = cyipopt.Problem(
         n=problem.n, m=problem.m, problem_obj=callbacks, lb=xl, ub=xu, cl=cl, cu=cu
     )
-    for key, val in {**DEFAULT_OPTIONS, **problem.options, **(options or {})}.items():
+    for key, val in merged.items():
         nlp.add_option(key, val)
     start = time.perf_counter()
     if warm is not None and warm.multipliers is not None:
@@ -658,7 +756,9 @@ def solve(
             np.asarray(info["mult_x_L"]),
             np.asarray(info["mult_x_U"]),
         ),
+        hessian=str(merged["hessian_approximation"]),
     )
+    sol = dataclasses.replace(sol, stages=((sol.hessian, sol.iterations, wall, sol.success),))
     if not sol.success:
         raise OptimizationFailed(sol.status, sol.message, sol.iterations, sol.violation, sol)
     return sol

@@ -66,6 +66,13 @@ SEED_EPS = (15 * np.pi / 180, 75 * np.pi / 180)
 SEARCH_BOX = (SEED_GUESS["z"][0] - SEED_EPS[0], min(SEED_GUESS["z"][0] + SEED_EPS[0], -1e-2))
 #: Intervals of the coarse solve that warm-starts each design.
 COARSE_NODES = 12
+#: IPOPT's Hessian in every solve: L-BFGS first, the exact Hessian only where L-BFGS does
+#: not converge (:func:`pinleg.optimize.solve`'s ``"auto"``). Measured against the exact
+#: Hessian alone: the same optimum of every cost (to 1e-6), the paper's problem in 0.9 s
+#: instead of 10 s (its 12-interval solve 32 iterations instead of 134), the full-order
+#: collocation in 1.4 s instead of 60 s; the exact Hessian's differences of the
+#: zero-dynamics rows cost far more per iteration than L-BFGS saves in iterations.
+HESSIAN = "auto"
 #: Outputs on the manifold after the first impact [rad] (the start is ``Settings.offset`` off).
 OUTPUT_TOL = 1e-3
 #: Agreement of the full-order and zero-dynamics optima: the transcriptions' costs (relative),
@@ -515,6 +522,7 @@ def _design(
         nodes=nodes,
         min_rate=form.min_rate,
     )
+    g.problem.options["hessian_approximation"] = HESSIAN
     if form.box:
         for var, (lo, hi) in _box(g, form.min_rate).items():
             g.problem.set_bounds(var, lo, hi)
@@ -679,8 +687,11 @@ def _manual_f(m: _Models, g: ZeroDynamicsGait) -> tuple[Gait, float]:
 
 
 def _solve_log(what: str, sol: Solution) -> tuple[str, int, float, float]:
-    """One IPOPT solve as the findings report it: what, iterations, wall time, violation."""
-    return what, sol.iterations, sol.wall_time, sol.violation
+    """One IPOPT solve as the findings report it.
+
+    What (and how its steps were made), iterations, wall time, violation.
+    """
+    return f"{what} ({sol.method})", sol.iterations, sol.wall_time, sol.violation
 
 
 def _other_clearance(
@@ -691,6 +702,9 @@ def _other_clearance(
     Returns the gait and its solve (what, iterations, wall time [s], violation).
     """
     g = _design(m, s, s.nodes, COSTS[key], not s.scuff, pinleg_formulation(s))
+    # the exact Hessian: from this start L-BFGS ends in a local optimum 3.2 times as
+    # expensive (measured: 18.1 against 5.63 N·m·s)
+    g.problem.options["hessian_approximation"] = "exact"
     g.problem.set_guesses(values)
     sol = solve(g.problem)
     res = g.gait(sol.values)
@@ -712,9 +726,11 @@ def _full_order(m: _Models, s: Settings, zsol: Solution, zres: dict[str, np.ndar
         cycle=ImpactJoin(("swing_foot",), relabel=_relabel(floating)),
         free=["base_x"],
         # measured: with the defects' closed-form Hessian (equal to these differences to
-        # 1e-7) IPOPT took 668 iterations (274 s) to the same optimum as 106 (48 s) here
+        # 1e-7) IPOPT took 668 iterations (274 s) to the same optimum as 106 (48 s) here;
+        # L-BFGS first (HESSIAN) reaches it in 30 (1.4 s)
         hessian="differences",
     )
+    t.problem.options["hessian_approximation"] = HESSIAN
     vc = VirtualConstraints(
         t, "step", "stance", ["swing_hip", "torso_hip"], degree=5, min_rate=s.min_rate
     )

@@ -80,6 +80,9 @@ LEG = "leg"
 ROBOTS = {1: "sea_hopper_1d", 2: "sea_hopper"}
 #: The costs the seed runs in 2-D (c_peak converged too poorly, it says).
 RUNNING_COSTS = ("loss", "mech", "el")
+#: c_loss from the drop: 68 s (519 iterations) with L-BFGS against 4.4 s exact, and its 2-D
+#: stride did not converge in 3000 L-BFGS iterations (13.8 s exact).
+EXACT_HESSIAN = ("loss",)
 #: Bounds of each phase's duration [√(l0/g)].
 DURATION = (0.05, 3.0)
 #: Bounds of the optimized transmission u̇_max [√(g l0)] and motor scale ρ_mot.
@@ -644,6 +647,8 @@ def optimize(
         except OptimizationFailed:  # from the values alone (as pinleg.optimize.sweep does)
             sol = None
     if sol is None:
+        if guess is None and variant in QUASI_NEWTON_VARIANTS and cost not in EXACT_HESSIAN:
+            t.problem.options["hessian_approximation"] = "auto"
         sol = solve(t.problem)
     vals = sol.values
     durations = np.array([float(vals[f"{n}.T"][0]) for n in t.vars])
@@ -825,6 +830,15 @@ PINLEG_BOUNDS, FREE_STROKE = "pinleg's bounds", "leg free to extend"
 ROBOT_DAMPING = "damping ratio of the whole robot"
 #: The variant solved with the seed's integration law (:data:`PAPER_METHOD`).
 PAPER_RULE = "the seed's integration law"
+#: The variants' hops from the drop take IPOPT's L-BFGS first (:func:`pinleg.optimize.solve`'s
+#: ``"auto"``), but for the costs of :data:`EXACT_HESSIAN`; every other solve the exact
+#: Hessian: the main set's drops (the convergence row compares their Newton iterations),
+#: the seed's integration law (its iterations are compared too; measured, L-BFGS reaches
+#: other local optima of c_F2 and c_peak there), warm starts, restarts, the 2-D strides.
+#: Measured from the drop, the same optimum both ways: c_mech 3.6 s with L-BFGS against
+#: 17.2 s, c_el 3.2 against 11.7, c_F2 2.6 against 8.3, c_peak 2.1 against 4.2; the
+#: damping variant's and the F2 variants' optima the same too, in a fifth of the time.
+QUASI_NEWTON_VARIANTS = (ROBOT_DAMPING, PINLEG_BOUNDS, FREE_STROKE)
 #: The start of c_F2's problem from the :data:`FREE_STROKE` optimum.
 FREE_START = "free-stroke optimum"
 #: Table I's damping ratio of the leg spring.
