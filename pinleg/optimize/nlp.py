@@ -91,6 +91,17 @@ class Cost:
     hessian: HessFn | None = None
 
 
+@dataclass(frozen=True)
+class _TermPlan:
+    """What :meth:`Problem.hessian_values` needs of a term, computed once with the layout."""
+
+    spans: tuple[tuple[int, int, tuple[int, ...]], ...]  # each block's slice and shape
+    distinct: bool  # no variable given twice
+    rows: slice | None  # a constraint's rows among the multipliers (None: a cost)
+    shapes: tuple[tuple[int, int], ...]  # a constraint's Jacobian block shapes
+    colpos: np.ndarray  # each Hessian entry's column among the differenced columns
+
+
 @dataclass
 class Problem:
     """A nonlinear program of named variable blocks, constraints and cost terms."""
@@ -353,9 +364,24 @@ class Problem:
             terms.append((term, idx, cols, li[keep], lj[keep], key[keep]))
             keys.append(key[keep])
         allkeys = np.unique(np.concatenate(keys)) if keys else np.zeros(0, dtype=int)
-        layout = [
-            (t, idx, cols, li, lj, np.searchsorted(allkeys, k)) for t, idx, cols, li, lj, k in terms
-        ]
+        row0, r0 = {}, 0
+        for c in self.constraints:
+            row0[id(c)] = r0
+            r0 += c.size
+        layout = []
+        for t, idx, cols, li, lj, k in terms:
+            ends = np.cumsum([b.size for b in t.blocks])
+            spans = tuple(
+                (int(e - b.size), int(e), b.shape) for b, e in zip(t.blocks, ends, strict=True)
+            )
+            rows: slice | None = None
+            shapes: tuple[tuple[int, int], ...] = ()
+            if isinstance(t, Constraint):
+                rows = slice(row0[id(t)], row0[id(t)] + t.size)
+                shapes = tuple((t.size, b.size) for b in t.blocks)
+            colpos = np.searchsorted(cols, lj)  # lj's position among the differenced columns
+            plan = _TermPlan(spans, len(np.unique(idx)) == len(idx), rows, shapes, colpos)
+            layout.append((t, idx, cols, li, lj, np.searchsorted(allkeys, k), plan))
         return allkeys // self.n, allkeys % self.n, layout
 
     def hessian_structure(self) -> tuple[np.ndarray, np.ndarray]:
@@ -376,53 +402,38 @@ class Problem:
         if not hasattr(self, "_layout"):
             self.hessian_structure()
         out = np.zeros(int(max((ly[5].max(initial=-1) for ly in self._layout), default=-1)) + 1)
-        row0 = {}
-        r0 = 0
-        for c in self.constraints:
-            row0[id(c)] = r0
-            r0 += c.size
-        for term, idx, cols, li, lj, pos in self._layout:
+        for term, idx, cols, li, lj, pos, plan in self._layout:
             if not len(cols):
                 continue
             xs = x[idx].copy()
-            ends = np.cumsum([b.size for b in term.blocks])
-            spans = [
-                (int(e - b.size), int(e), b.shape) for b, e in zip(term.blocks, ends, strict=True)
-            ]
-            distinct = len(np.unique(idx)) == len(idx)
+            spans, distinct, rows = plan.spans, plan.distinct, plan.rows
+            w = multipliers[rows] if rows is not None else obj_factor * term.weight
             if term.hessian is not None and distinct:  # exact second derivatives
-                if isinstance(term, Constraint):
-                    w = multipliers[row0[id(term)] : row0[id(term)] + term.size]
-                else:
-                    w = obj_factor * term.weight
                 h = term.hessian(w, *[xs[a:b].reshape(shape) for a, b, shape in spans])
                 np.add.at(out, pos, h[li, lj])
                 continue
-            shapes = (
-                [(term.size, b.size) for b in term.blocks] if isinstance(term, Constraint) else []
-            )
 
-            def local_grad(z, term=term, idx=idx, spans=spans, distinct=distinct, shapes=shapes):
+            def local_grad(z, term=term, idx=idx, plan=plan, w=w):
+                spans, distinct, rows, shapes = plan.spans, plan.distinct, plan.rows, plan.shapes
                 if distinct:  # the blocks' values straight from z (views, no copy of x)
                     args = [z[a:b].reshape(shape) for a, b, shape in spans]
                 else:  # a block given twice: both copies move together
                     xx = x.copy()
                     xx[idx] = z
                     args = self._args(xx, term.blocks)
-                if isinstance(term, Constraint):
+                if rows is not None:
                     _, jacs = term.fn(*args)
-                    lam = multipliers[row0[id(term)] : row0[id(term)] + term.size]
                     # λᵀ J block by block (a block's Jacobian may be a broadcastable scalar)
                     return np.concatenate(
                         [
-                            lam @ j
+                            w @ j
                             if type(j) is np.ndarray and j.shape == shape
-                            else lam @ np.broadcast_to(np.asarray(j, float), shape)
+                            else w @ np.broadcast_to(np.asarray(j, float), shape)
                             for shape, j in zip(shapes, jacs, strict=True)
                         ]
                     )
                 _, grads = term.fn(*args)
-                return obj_factor * term.weight * np.concatenate([np.ravel(g) for g in grads])
+                return w * np.concatenate([np.ravel(g) for g in grads])
 
             base = local_grad(xs)
             h_cols = np.empty((len(idx), len(cols)))
@@ -431,9 +442,7 @@ class Problem:
                 z = xs.copy()
                 z[j] += hj
                 h_cols[:, k] = (local_grad(z) - base) / hj
-            colpos = {j: k for k, j in enumerate(cols)}
-            vals = h_cols[li, [colpos[j] for j in lj]]
-            np.add.at(out, pos, vals)
+            np.add.at(out, pos, h_cols[li, plan.colpos])
         return out
 
     def violation(self, x: np.ndarray) -> float:
