@@ -443,13 +443,19 @@ def test_the_energy_rows_follow_their_criteria(monkeypatch):
 
     assert el_thermal(0.15) == "agree" and el_thermal(0.3) == "partly"
     assert el_thermal(0.6) == "disagree"
-    # negative work: judged in stance, none within half the 5-point step (2.5 %)
-    claim = row(r, "c_mech avoids negative").claim
+    # negative work: none within half the 5-point step (2.5 %); c_mech's in stance (the
+    # seed's argument) and over the stride (its Fig. 5's span), c_el's in stance
+    claim = row(r, "Negative actuator power is fully avoided").claim
     claim_el = row(r, "Under c_el negative").claim
-    for stance, flight, verdict in ((0.024, 0.3, "agree"), (0.026, 0.0, "disagree")):
+    for stance, flight, verdict, el in (
+        (0.024, 0.0, "agree", "partly"),
+        (0.024, 0.3, "partly", "partly"),
+        (0.026, 0.0, "disagree", "disagree"),
+    ):
         monkeypatch.setattr(seed004, "negative_split", lambda g, x=(stance, flight): x)
+        monkeypatch.setattr(seed004, "negative_share", lambda g, x=stance + flight: x)
         assert verdicts(r)[claim] == verdict, (stance, flight)
-        assert verdicts(r)[claim_el] == ("partly" if verdict == "agree" else "disagree")
+        assert verdicts(r)[claim_el] == el
     monkeypatch.setattr(seed004, "retraction_in_stance", lambda g: -0.09)
     assert verdicts(r)[claim_el] == "partly"  # 2.6 % in stance, retracting slowly
     monkeypatch.setattr(seed004, "negative_split", lambda g: (0.024, 0.3))

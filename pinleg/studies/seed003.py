@@ -127,13 +127,16 @@ def variants(s: Settings) -> tuple[Formulation, ...]:
             "no box",
             box=False,
             why="the box is the paper's search window around its guess, not a property of "
-            "walking; without it the optimum shows what the cost itself prefers",
+            "walking; without it the optimum shows what the cost itself prefers (q1⁻ is "
+            f"still kept in [{SEARCH_BOX[0]:.4f}, {SEARCH_BOX[1]:.2f}] rad: a step forward, "
+            "the impact defined)",
         ),
         Formulation(
             f"|θ̇| ≥ {s.min_rate} rad/s",
             min_rate=s.min_rate,
-            why="a walk, not a crawl: without the box the cost drives the walk toward "
-            "standstill (pinleg's formulation presses on this bound)",
+            why="a walk, not a crawl: added to the paper's problem, box kept, the bound "
+            "tells whether its optimum walks that fast; pinleg's formulation, without the "
+            "box, presses on it (the cost there drives the walk toward standstill)",
         ),
         Formulation(
             f"clearance {100 * s.clearance:.0f} cm",
@@ -1185,13 +1188,14 @@ def _full_order_row(r: Seed003Results) -> Finding:
         f"collocation of the floating biped ({s.nodes} intervals uniform in t; equations of "
         "motion, held stance foot and impact in full, the curves held at every node; IPOPT "
         f"{fo.iterations} iterations, {fo.wall_time:.1f} s, violation {fo.violation:.1e}): "
-        f"θ⁻ {abs(fo.gait.theta_minus - ref_fo.theta_minus):.4f} rad apart; the curves' exact "
-        f"orbits: θ̇⁻* {fo.gait.rate_minus:.4f} and {ref_fo.rate_minus:.4f} rad/s, "
-        f"{FULL_ORDER_COST} {fo.gait.costs[FULL_ORDER_COST]:.4g} and "
-        f"{ref_fo.costs[FULL_ORDER_COST]:.4g}.",
+        f"θ⁻ {abs(fo.gait.theta_minus - ref_fo.theta_minus):.4f} rad apart; the exact orbits "
+        f"of their curves (full-order, zero-dynamics): θ̇⁻* {fo.gait.rate_minus:.4f} and "
+        f"{ref_fo.rate_minus:.4f} rad/s, {FULL_ORDER_COST} {fo.gait.costs[FULL_ORDER_COST]:.4g} "
+        f"and {ref_fo.costs[FULL_ORDER_COST]:.4g}.",
         [
             Check(
-                f"the two transcriptions' costs agree within {100 * FULL_ORDER_TOL[0]:.0f} %: "
+                f"the two transcriptions' own objectives (full-order, zero-dynamics; the "
+                f"judged pair) agree within {100 * FULL_ORDER_TOL[0]:.0f} %: "
                 f"{fo.objective:.4g} and {fo.zd_objective:.4g} ({100 * d_cost:.1f} %)",
                 d_cost <= FULL_ORDER_TOL[0],
             ),

@@ -2192,11 +2192,17 @@ _NONE_NOTE = (
 
 
 def _negative_work_row(r: Seed004Results) -> Finding:
-    """Whether c_mech avoids negative actuator work (in stance, where the seed argues it)."""
+    """Whether c_mech avoids negative actuator work.
+
+    In stance (the seed's argument) and over the stride (the span of its Fig. 5, whose
+    caption states it).
+    """
     neg = negative_share(r.gaits["mech"])
     stance, flight = negative_split(r.gaits["mech"])
     return Finding.judge(
-        "c_mech avoids negative actuator work entirely (Fig. 5: in stance).",
+        "Negative actuator power is fully avoided when trying to minimize the positive "
+        "mechanical work c_mech (Fig. 5's caption; the seed argues it for stance, its plots "
+        "span the full stride).",
         "Negative over positive work of F_l u̇ over the stride: "
         + _by_cost(r, negative_share, ".1e")
         + f"; c_mech's in stance {stance:.1e}, in flight {flight:.1e}.",
@@ -2205,11 +2211,17 @@ def _negative_work_row(r: Seed004Results) -> Finding:
                 f"c_mech's negative work in stance at most {100 * NONE:.1f} % of its positive "
                 f"work: {100 * stance:.2f} %",
                 stance <= NONE,
-            )
+                "in stance (the seed's argument)",
+            ),
+            Check(
+                f"over the whole stride at most {100 * NONE:.1f} %: {100 * neg:.2f} %"
+                + (", most of it in flight" if flight > stance else ""),
+                neg <= NONE,
+                "over the stride (Fig. 5's span)",
+            ),
         ],
-        _NONE_NOTE
-        + f" Over the whole stride c_mech's is {100 * neg:.2f} %"
-        + (", most of it in flight." if flight > stance else "."),
+        _NONE_NOTE + " The figure's caption, read over the stride it plots, is the second part; in "
+        "flight the motor swings the unloaded lower leg back to its start.",
     )
 
 
