@@ -2181,9 +2181,12 @@ def _idle_row(r: Seed004Results) -> Finding:
     )
 
 
-_NONE_NOTE = (
+_NONE_BAND = (
     f"{100 * NONE:.1f} %: none, half the {PERCENT_STEP:g}-point step the seed's energy "
-    "shares are printed to (PERCENT_STEP). Judged in stance: the seed's argument (the motor "
+    "shares are printed to (PERCENT_STEP)."
+)
+_NONE_NOTE = (
+    _NONE_BAND + " Judged in stance: the seed's argument (the motor "
     "must not retract, u̇ ≥ 0, during stance while the spring pushes) and its Fig. 5 are "
     "about stance (its caption: energy 'injected early in the stance phase', power "
     "'spread out more evenly over the stance phase'); in flight the motor swings the "
@@ -2220,8 +2223,10 @@ def _negative_work_row(r: Seed004Results) -> Finding:
                 "over the stride (Fig. 5's span)",
             ),
         ],
-        _NONE_NOTE + " The figure's caption, read over the stride it plots, is the second part; in "
-        "flight the motor swings the unloaded lower leg back to its start.",
+        _NONE_BAND + " The seed's argument is about stance (the motor must not retract, u̇ ≥ "
+        "0, during stance while the spring pushes); the caption's sentence, read over the "
+        "stride its plots span, is the second part. In flight the motor swings the unloaded "
+        "lower leg back to its start.",
     )
 
 
