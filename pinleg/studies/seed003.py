@@ -1351,5 +1351,5 @@ STUDY = Study(
     write=write,
     findings=findings,
     animation=animation,
-    typical=167,  # s, measured on the 2-core machine
+    typical=90,  # s, measured on the 2-core machine (in a report beside seed 004)
 )

@@ -3456,5 +3456,5 @@ STUDY = Study(
     write=write,
     findings=findings,
     animation=animation,
-    typical=480,  # s, measured on the 2-core machine
+    typical=270,  # s, measured on the 2-core machine (in a report beside the others)
 )
