@@ -737,8 +737,13 @@ def test_the_damping_row_reads_the_second_half_of_stance(monkeypatch):
     late = {c: seed004.late_stance_damping(g) for c, g in r.gaits.items()}
     assert all(0 < late[c] < g.damping_loss for c, g in r.gaits.items())
     base = verdicts(r)[claim]
-    # late-stance losses proportional to the stride's: no extra reduction there
-    monkeypatch.setattr(seed004, "late_stance_damping", lambda g: 0.4 * g.damping_loss)
+    # late-stance losses proportional to the stride's, c_mech's a little above: no extra
+    # reduction there (exactly proportional would leave the comparison to rounding)
+    monkeypatch.setattr(
+        seed004,
+        "late_stance_damping",
+        lambda g: 0.4 * g.damping_loss * (1.01 if g.cost == "mech" else 1.0),
+    )
     assert verdicts(r)[claim] == "partly" and base == "agree"
 
 

@@ -647,7 +647,13 @@ def optimize(
         except OptimizationFailed:  # from the values alone (as pinleg.optimize.sweep does)
             sol = None
     if sol is None:
-        if guess is None and variant in QUASI_NEWTON_VARIANTS and cost not in EXACT_HESSIAN:
+        restart = warm is None and (guess is not None or apex != settings.apex)
+        if (
+            dims == 1
+            and cost not in EXACT_HESSIAN
+            and variant != PAPER_RULE
+            and (restart or (guess is None and variant in QUASI_NEWTON_VARIANTS))
+        ):
             t.problem.options["hessian_approximation"] = "auto"
         sol = solve(t.problem)
     vals = sol.values
