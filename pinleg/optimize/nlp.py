@@ -22,6 +22,7 @@ import dataclasses
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
 
@@ -732,8 +733,10 @@ def _solve_once(
         raise MissingDependency("cyipopt-wheels", "trajectory optimization", "optimize") from exc
     x0, options = _start(problem, guess, options, warm)
     merged = {**DEFAULT_OPTIONS, **problem.options, **(options or {})}
-    cap = min(int(str(merged["max_iter"])), int(str(forced.get("max_iter", merged["max_iter"]))))
-    merged = {**merged, **forced, "max_iter": cap}  # a cap never raises the caller's own
+    if "max_iter" in forced:  # a cap never raises the caller's own
+        cap = min(cast(int, forced["max_iter"]), cast(int, merged["max_iter"]))
+        forced = {**forced, "max_iter": cap}
+    merged = {**merged, **forced}
     callbacks = _Callbacks(problem)
     xl, xu = problem.bounds
     empty = np.zeros(0)
@@ -751,11 +754,12 @@ def _solve_once(
         x, info = nlp.solve(np.clip(x0, xl, xu))
     wall = time.perf_counter() - start
     msg = info["status_msg"]
+    status, hessian = int(info["status"]), str(merged["hessian_approximation"])
     sol = Solution(
         x=x,
         values=problem.unpack(x),
         objective=float(info["obj_val"]),
-        status=int(info["status"]),
+        status=status,
         message=msg.decode() if isinstance(msg, bytes) else str(msg),
         iterations=callbacks.iterations,
         wall_time=wall,
@@ -765,9 +769,9 @@ def _solve_once(
             np.asarray(info["mult_x_L"]),
             np.asarray(info["mult_x_U"]),
         ),
-        hessian=str(merged["hessian_approximation"]),
+        hessian=hessian,
+        stages=((hessian, callbacks.iterations, wall, status in CONVERGED),),
     )
-    sol = dataclasses.replace(sol, stages=((sol.hessian, sol.iterations, wall, sol.success),))
     if not sol.success:
         raise OptimizationFailed(sol.status, sol.message, sol.iterations, sol.violation, sol)
     return sol
