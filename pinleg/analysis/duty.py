@@ -157,11 +157,25 @@ class MotorDuty:
             )
 
         rhos = np.linspace(lo, hi, 121)
+        # Eq. 10's laws on the whole grid of sizes at once: P_max, c_lim and j_unsc per ρ
+        (ap, ep), (aj, ej), (ac, ec) = scaling.power, scaling.inertia, scaling.loss_limit
+        masses = np.exp(rhos)
+        powers, limits = ap * masses**ep, np.minimum(ac * masses**ec, 1.0)
+        inertias = aj * masses**ej
+
+        def uses_of(log_v: float) -> np.ndarray:
+            # limit_use of every size on the grid (what use() gives one by one)
+            v = float(np.exp(log_v))
+            force = np.abs(self.load + np.outer(inertias / v**2, self.acceleration)).max(axis=1)
+            with np.errstate(divide="ignore"):
+                return np.log(
+                    np.maximum(force / (limits * powers / v), peak_speed / (v * (1.0 - limits)))
+                )
 
         def rho_of(log_v: float) -> float:
             # a bigger motor is stronger but its rotor heavier: the feasible sizes are an
             # interval, found on a grid, its lower end refined by bisection
-            uses = np.array([use(x, log_v) for x in rhos])
+            uses = uses_of(log_v)
             ok = np.flatnonzero(uses <= 0)
             if not len(ok):
                 return hi + float(uses.min())  # infeasible: above the bound, graded

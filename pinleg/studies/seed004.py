@@ -33,6 +33,7 @@ also under them (the variant "pinleg's bounds").
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -340,11 +341,26 @@ def _transcription(settings: Settings, mech: Mechanism, rolling: bool) -> Transc
     return t
 
 
+@functools.lru_cache(maxsize=16)
+def _drop_guess(damping: float | None, apex: float, terms_: int):
+    """:func:`drop` of the 1-D robot (``damping`` as :class:`Settings`), once per process.
+
+    A study's solves from the drop share a few (damping, apex, terms): the drop's simulation
+    is computed once for each, its arrays read-only.
+    """
+    mech = _mechanism(Settings(damping=damping, terms=terms_), 1)
+    phases = drop(mech, apex, terms_)
+    for arrays in phases:
+        for a in arrays:
+            a.flags.writeable = False
+    return phases
+
+
 def _set_guess(t: Transcription, settings: Settings, apex: float, base: Gait | None) -> None:
     """The guess: the seed's drop (1-D), or the running guess from ``base`` (2-D)."""
     mech, p = t.mech, t.problem
     if base is None:
-        guess = drop(mech, apex, settings.terms)
+        guess = _drop_guess(settings.damping, apex, settings.terms)
     else:
         guess = running_guess(mech, base, settings.speed)
         p.set_guess(f"{LEG}.fourier", base.values[f"{LEG}.fourier"])
