@@ -22,7 +22,8 @@ demo: $(BIN)/.installed        ## install, then run the main job: the report in 
 	$(BIN)/pinleg report --out report --force
 	$(BIN)/pinleg demo
 
-# the tests on every core (pytest-xdist; a module's fixtures stay in one worker). The
+# the tests on every core (pytest-xdist; a module's fixtures stay in one worker), the type
+# check beside them (its output printed once the tests end; it fails the target). The
 # notebooks are executed once, by the docs build (myst-nb, errors fail it), not again by
 # pytest; the docs build runs beside the tests (it is one process: alone it leaves the other
 # cores idle), its output in docs/_build/make-docs.log, shown when it fails; the test of the
@@ -34,13 +35,14 @@ CACHE := PINLEG_CACHE_DIR=$(CURDIR)/.pytest_cache/pinleg
 test: $(BIN)/.installed        ## install, then lint, type-check, test, and build the docs (what CI runs)
 	@start=$$(date +%s); \
 	$(BIN)/ruff check pinleg tests benchmarks docs/conf.py docs/figures && \
-	$(BIN)/ruff format --check pinleg tests benchmarks docs/conf.py docs/figures && \
-	$(BIN)/mypy || exit 1; \
+	$(BIN)/ruff format --check pinleg tests benchmarks docs/conf.py docs/figures || exit 1; \
 	mkdir -p docs/_build; \
+	( $(BIN)/mypy > docs/_build/mypy.log 2>&1 ) & types=$$!; \
 	( $(CACHE) $(MAKE) --no-print-directory docs > docs/_build/make-docs.log 2>&1 ) & docs=$$!; \
 	$(CACHE) $(BIN)/python -m pytest -q -m "not slow" -n auto --dist loadfile --durations=15 \
 	  --ignore tests/test_docs_math.py tests; \
-	rc=$$?; wait $$docs; drc=$$?; \
+	rc=$$?; wait $$types; trc=$$?; cat docs/_build/mypy.log; [ $$rc -eq 0 ] && rc=$$trc; \
+	wait $$docs; drc=$$?; \
 	if [ $$drc -ne 0 ]; then cat docs/_build/make-docs.log; echo "make docs failed (exit $$drc)"; \
 	else echo "make docs: built (its output in docs/_build/make-docs.log)"; \
 	$(BIN)/python -m pytest -q tests/test_docs_math.py || drc=1; fi; \

@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
-from multiprocessing import get_context
-
 import numpy as np
 import pytest
 
@@ -131,12 +128,10 @@ def test_the_search_reproduces_with_its_seed_and_finds_a_front():
     assert single.best[0].objectives["peak_force"] < single.baseline.objectives["peak_force"]
 
 
-def test_the_search_is_the_same_on_processes_and_on_a_dask_cluster():
+def test_the_search_is_the_same_on_a_dask_cluster():
+    """On two worker processes (dask pickles the evaluator as a spawned pool would: one
+    executor suffices, test_sweep covers the local pools)."""
     local = optimize(SPACE, GAITS, ("peak_force",), population=4, generations=1, seed=5)
-    with ProcessPoolExecutor(2, mp_context=get_context("spawn")) as pool:
-        pooled = optimize(
-            SPACE, GAITS, ("peak_force",), population=4, generations=1, seed=5, executor=pool
-        )
     distributed = pytest.importorskip("dask.distributed")
     with (
         distributed.LocalCluster(
@@ -157,13 +152,8 @@ def test_the_search_is_the_same_on_processes_and_on_a_dask_cluster():
         swept = sweep(Evaluator(SPACE, GAITS), points, executor=client.get_executor())
     here = sweep(Evaluator(SPACE, GAITS), points, processes=1)
     assert [e.objectives for e in swept] == [e.objectives for e in here]
-    for other in (pooled, on_dask):
-        assert [e.x.tolist() for e in other.evaluations] == [
-            e.x.tolist() for e in local.evaluations
-        ]
-        assert [e.objectives for e in other.evaluations] == [
-            e.objectives for e in local.evaluations
-        ]
+    assert [e.x.tolist() for e in on_dask.evaluations] == [e.x.tolist() for e in local.evaluations]
+    assert [e.objectives for e in on_dask.evaluations] == [e.objectives for e in local.evaluations]
 
 
 def test_bad_spaces_and_requests_are_named():

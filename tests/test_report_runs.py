@@ -166,54 +166,35 @@ def _report_command(out: Path, cache: Path, *extra: str) -> list[str]:
 
 
 def test_two_workers_run_the_studies_and_a_rerun_reads_the_cache(tmp_path):
-    """The session's results cache where ``make test`` gives one (the first run may read
-    the quick studies the other modules computed); the last run computes both on two
-    workers whatever the cache holds."""
+    """``--no-cache`` computes both studies on two workers whatever the session's results
+    cache (``make test``'s, where it gives one) holds, and stores them: a second report
+    into the same folder is refused without ``--force`` before any work, and with it reads
+    both from the cache."""
     cache = os.environ.get("PINLEG_CACHE_DIR") or str(tmp_path / "cache")
     env = {**os.environ, "PINLEG_CACHE_DIR": cache}
     out = tmp_path / "r"
-    first = subprocess.run(
-        _report_command(out, tmp_path, "--jobs", "2"),
-        env=env,
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert first.returncode == 0, first.stderr
-    assert "on 2 worker processes" in first.stdout
+
+    def report(*extra: str) -> subprocess.CompletedProcess:
+        return subprocess.run(
+            _report_command(out, tmp_path, *extra),
+            env=env,
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
+
+    fresh = report("--jobs", "2", "--no-cache")
+    assert fresh.returncode == 0, fresh.stderr
+    assert "on 2 worker processes" in fresh.stdout and fresh.stdout.count("(computed)") == 2
     for name in ("seed000", "seed001"):
-        assert f"  {name} started" in first.stdout and f"  {name} done in " in first.stdout
-    refused = subprocess.run(
-        _report_command(out, tmp_path),
-        env=env,
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
+        assert f"  {name} started" in fresh.stdout and f"  {name} done in " in fresh.stdout
+    refused = report()
     assert refused.returncode == 2 and "pass --force" in refused.stderr  # before any work
     assert "started" not in refused.stdout
-    again = subprocess.run(
-        _report_command(out, tmp_path, "--jobs", "2", "--force"),
-        env=env,
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
+    again = report("--jobs", "2", "--force")
     assert again.returncode == 0 and again.stdout.count("(read from the cache)") == 2
     assert "started (last run " in again.stdout
-    fresh = subprocess.run(
-        _report_command(out, tmp_path, "--jobs", "2", "--no-cache", "--force"),
-        env=env,
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert fresh.returncode == 0 and fresh.stdout.count("(computed)") == 2
-    assert "on 2 worker processes" in fresh.stdout
 
 
 def test_sigterm_ends_the_report_its_workers_their_pools_and_servers_at_once(tmp_path):
