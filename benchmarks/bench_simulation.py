@@ -279,7 +279,7 @@ def bench_hybrid(duration: float = 3.0, dt: float = 1e-3) -> dict[str, float]:
         state = np.abs(np.concatenate([sim.q[-1] - ref.q[-1], sim.v[-1] - ref.v[-1]])).max()
         return float(events), float(state)
 
-    ref, wall_ref = run(dt=1e-4)
+    ref, wall_ref = run(dt=1e-4, method="rk4")
     check, _ = run(dt=dt, method="dop853", rtol=1e-13, atol=1e-14)
     print(
         f"\nsimulate_hybrid, seed 004's drop ({duration:g} s, events "
@@ -287,7 +287,7 @@ def bench_hybrid(duration: float = 3.0, dt: float = 1e-3) -> dict[str, float]:
         f"({wall_ref:.2f} s), its distance to DOP853 at rtol 1e-13: events "
         "{:.1e} s, final state {:.1e}".format(*error(check, ref))
     )
-    rk4, wall_rk4 = run(dt=dt)
+    rk4, wall_rk4 = run(dt=dt, method="rk4")
     err_rk4 = error(rk4, ref)
     print(
         f"  RK4 at dt {dt * 1e3:g} ms:          {wall_rk4 * 1e3:7.1f} ms, "

@@ -196,8 +196,8 @@ def test_a_forward_leaning_walker_has_a_stable_periodic_gait():
     lam = np.max(np.abs(orbit.eigenvalues))
     assert 0.5 < lam < 1.0 and 0.25 < orbit.period < 0.5
     # independently of return_map: walk two steps from the fixed point, and from a perturbation
-    sim = dyn.simulate_hybrid(
-        w.m, w.modes, "single", *build(orbit.z), duration=2.5 * orbit.period, dt=dt
+    sim = dyn.simulate_hybrid(  # return_map's own integration: RK4 at dt
+        w.m, w.modes, "single", *build(orbit.z), duration=2.5 * orbit.period, dt=dt, method="rk4"
     )
     assert len(sim.events) == 2
     first, second = (np.abs(e.v_plus[2:] - orbit.z).max() for e in sim.events)

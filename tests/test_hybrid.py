@@ -402,7 +402,7 @@ def test_dop853_hop_agrees_with_a_fine_rk4_reference():
     found on the dense output alone: 2e-10 at rtol 1e-11, worse than at 1e-9), and large
     enough at the loosest rtol for the comparison to see it."""
     m = mech("sea_hopper")
-    ref = hop(m, 3.0, dt=2.5e-4)
+    ref = hop(m, 3.0, dt=2.5e-4, method="rk4")
     assert [e.name for e in ref.events] == ["touchdown", "liftoff", "touchdown"]
     errs = []
     for rtol in (1e-7, 1e-9, 1e-11):
@@ -455,7 +455,7 @@ def test_dop853_biped_step_agrees_with_a_fine_rk4_reference():
     0.5 ms within 1e-10 of RK4 at 0.1 ms): touchdown within 1e-10 s, the state after it
     and at the end within 1e-8, the stance foot held to 1e-9."""
     m, modes, q, v, pd = biped_step()
-    ref = hy.simulate_hybrid(m, modes, "single", q, v, duration=0.5, dt=2e-4, law=pd)
+    ref = hy.simulate_hybrid(m, modes, "single", q, v, duration=0.5, dt=2e-4, law=pd, method="rk4")
     sim = hy.simulate_hybrid(
         m, modes, "single", q, v, duration=0.5, dt=1e-3, law=pd, method="dop853"
     )
@@ -520,7 +520,7 @@ def test_dop853_with_loops_lands_as_rk4():
     base's chart renewed): the same two touchdowns as RK4, within 1e-8 s, feet held."""
     m = mech("hybrid_quadruped")
     args = (m, hy.contact_modes(m), "flight", dropped(m, 0.03, pitch=0.05), np.zeros(m.nv))
-    rk4 = hy.simulate_hybrid(*args, duration=0.15, dt=2e-3)
+    rk4 = hy.simulate_hybrid(*args, duration=0.15, dt=2e-3, method="rk4")
     sim = hy.simulate_hybrid(*args, duration=0.15, dt=2e-3, method="dop853")
     assert [e.target for e in sim.events] == [e.target for e in rk4.events]
     assert max(abs(a.t - b.t) for a, b in zip(sim.events, rk4.events, strict=True)) <= 1e-8
@@ -574,7 +574,7 @@ def test_dop853_input_errors():
         (dict(method="dop853", atol=-1e-9), "atol"),
         (dict(method="dop853", atol=float("inf")), "atol"),
         (dict(method="dop853", joint_limits="bounce"), "joint_limits"),
-        (dict(joint_limits="stop"), "needs method='dop853'"),  # RK4 has no stops
+        (dict(method="rk4", joint_limits="stop"), "needs method='dop853'"),  # no stops
     ]
     for kw, match in bad:
         with pytest.raises(InvalidInput, match=match):

@@ -253,6 +253,9 @@ def drop(mech: Mechanism, apex: float, terms_: int, dt: float = 1e-3):
         dt=dt,
         law=law,
         max_events=50,
+        # the recorded studies' guess: at the quick mesh a guess moved by RK4's error
+        # (~1e-6) takes c_loss's solve to a less periodic local optimum
+        method="rk4",
     )
     cuts = [*(np.flatnonzero(np.diff(sim.t) == 0) + 1), len(sim.t)]  # resets split phases
     cut, stop = int(cuts[0]), int(cuts[1])

@@ -44,7 +44,7 @@ def return_map(
         event: Name of the transition whose post-reset state is the section.
         build: ``z -> (q, v)``, a consistent state on the section.
         measure: ``(q⁺, v⁺) -> z``.
-        dt: RK4 step [s].
+        dt: RK4 step [s] (fixed steps keep ``P`` smooth for central differences).
         max_time: Longest cycle to simulate [s].
         law: The torque law of modes without their own [N or N·m].
 
@@ -72,7 +72,11 @@ def return_map(
 
     def step(z: np.ndarray) -> tuple[np.ndarray, HybridSimulation]:
         q, v = build(np.asarray(z, dtype=float))
-        sim = simulate_hybrid(mech, stopped, start, q, v, duration=max_time, dt=dt, law=law)
+        # fixed RK4 steps: P is then smooth in z, as find_periodic_orbit's central
+        # differences need (an adaptive step sequence would change between z ± h)
+        sim = simulate_hybrid(
+            mech, stopped, start, q, v, duration=max_time, dt=dt, law=law, method="rk4"
+        )
         last = sim.events[-1] if sim.events else None
         if last is None or last.name != event:
             why = f"none within {max_time} s" if last is None else f"{last.name!r} came first"

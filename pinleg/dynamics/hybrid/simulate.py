@@ -260,7 +260,7 @@ def simulate_hybrid(
     dt: float,
     law: TorqueFn | None = None,
     max_events: int = 1000,
-    method: HybridMethod = "rk4",
+    method: HybridMethod = "dop853",
     rtol: float = RTOL,
     atol: float = ATOL,
     joint_limits: JointLimits = "ignore",
@@ -280,15 +280,16 @@ def simulate_hybrid(
         q0: Initial configuration (closed loops), shape ``(nq,)``.
         v0: Initial velocity, consistent with the loops and the start mode's contacts.
         duration: Simulated time [s].
-        dt: RK4 step [s]; a step that crosses a guard is cut at the crossing. With
-            ``"dop853"`` the sampling interval of each phase (from its start; the
-            integrator chooses its own steps).
+        dt: With ``"dop853"`` (the default) the sampling interval of each phase, from its
+            start (the integrator chooses its own steps and locates guards as events);
+            with ``"rk4"`` the fixed step [s], cut at a guard's crossing.
         law: ``(t, q, v) -> τ_act`` [N or N·m] for the modes without their own
             (default zero).
         max_events: Raise :class:`TooManyEvents` beyond this many events.
-        method: ``"rk4"`` (fixed steps, loops projected after each; the default) or
-            ``"dop853"`` (:func:`~pinleg.dynamics.simulate`'s error-controlled integration,
-            guards as its terminal events).
+        method: ``"dop853"`` (:func:`~pinleg.dynamics.simulate`'s error-controlled
+            integration, guards as its terminal events; the default) or ``"rk4"`` (fixed
+            steps, loops projected after each: a map smooth in the initial state, as
+            finite-difference Jacobians of a return map need).
         rtol: Relative tolerance of ``"dop853"``, in ``(0, 1)``.
         atol: Absolute tolerance of ``"dop853"``, ``> 0`` [m, rad, m/s, rad/s].
         joint_limits: ``"ignore"`` (joints pass their limits, as RK4 lets them; the default)
