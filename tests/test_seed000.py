@@ -151,13 +151,13 @@ def test_the_touchdown_peak_row_is_judged_on_the_seeds_simulated_gait(quick):
 
 
 def test_the_lift_and_linear_rows_follow_their_tolerances(quick):
-    """The lift row is not judged (it holds by construction: the peaks are in stance);
-    increasing with R² ≥ 0.95: a single tolerance, no band."""
+    """The lift row: every cylinder's peak within the seed's 2 N over the lifts (a swing
+    force overtaking the stance peak fails it); increasing with R² ≥ 0.95: a single
+    tolerance, no band."""
     import dataclasses
 
     row = next(f for f in quick.findings if "independent of the swing height" in f.claim)
-    assert row.verdict == "n/a" and row.why.startswith("Not judged")
-    assert "by construction" in row.why and "lands at rest" in row.why
+    assert row.verdict == "agree" and "lands at rest" in row.why
     # its numbers come from the results: a lateral cyl8 peak 10 % higher at one lift
     p = quick.peaks_lateral.copy()
     p[:, 0, 2] *= 1.1
@@ -166,8 +166,18 @@ def test_the_lift_and_linear_rows_follow_their_tolerances(quick):
         for f in seed000.findings(dataclasses.replace(quick, peaks_lateral=p))
         if "swing height" in f.claim
     )
-    assert moved.verdict == "n/a" and moved.measured != row.measured
-    assert "lateral cyl8 9.1 %" in moved.measured
+    assert moved.verdict == "partly" and moved.measured != row.measured
+    assert "(9.1 %)" in moved.measured
+    # within 2 N: still independent
+    p = quick.peaks_lateral.copy()
+    p[:, 0, :] += 1.5 * np.sign(p[:, 0, :])
+    assert _verdict(dataclasses.replace(quick, peaks_lateral=p), "swing height") == "agree"
+    p[:, 0, :] += 1.0 * np.sign(p[:, 0, :])
+    assert _verdict(dataclasses.replace(quick, peaks_lateral=p), "swing height") == "partly"
+    q = quick.peaks_straight.copy()
+    q[:, 0, :] *= 1.1
+    both = dataclasses.replace(quick, peaks_lateral=p, peaks_straight=q)
+    assert _verdict(both, "swing height") == "disagree"
 
     key = "τ8 increases about linearly"
     assert _verdict(quick, key) == "agree"

@@ -443,13 +443,14 @@ def test_the_energy_rows_follow_their_criteria(monkeypatch):
 
     assert el_thermal(0.15) == "agree" and el_thermal(0.3) == "partly"
     assert el_thermal(0.6) == "disagree"
-    # negative work: none within half the 5-point step (2.5 %); c_mech's in stance (the
-    # seed's argument) and over the stride (its Fig. 5's span), c_el's in stance
+    # negative work: none within half the 5-point step (2.5 %); c_mech's over the stride
+    # (its Fig. 5's span), c_el's in stance
     claim = row(r, "Negative actuator power is fully avoided").claim
     claim_el = row(r, "Under c_el negative").claim
     for stance, flight, verdict, el in (
         (0.024, 0.0, "agree", "partly"),
-        (0.024, 0.3, "partly", "partly"),
+        (0.014, 0.01, "agree", "partly"),
+        (0.024, 0.3, "disagree", "partly"),
         (0.026, 0.0, "disagree", "disagree"),
     ):
         monkeypatch.setattr(seed004, "negative_split", lambda g, x=(stance, flight): x)

@@ -68,10 +68,11 @@ class Settings:
     lift: float = 0.06
     samples: int = 60
     lever: tuple[float, float] = (0.05, 0.12)
-    pin: tuple[float, float] = (0.015, 0.15)
+    # the region grid holds pinleg's leg (hq_MP 0.10, hq_R_dy 0.20 m) at steps of 1 and 5 cm
+    pin: tuple[float, float] = (0.01, 0.15)
     barrel: tuple[float, float] = (0.10, 0.30)
-    grid: int = 12
-    barrel_grid: int = 4
+    grid: int = 15
+    barrel_grid: int = 5
     population: int = 16
     generations: int = 8
     seed: int = 0

@@ -721,28 +721,35 @@ def _peak_at_touchdown_row(r: Seed000Results) -> Finding:
 
 
 def _lift_independence_row(r: Seed000Results) -> Finding:
-    """The peak against the swing height: not judged (it holds by construction here)."""
+    """Whether each cylinder's cycle peak stays put over the swing heights of the sweep."""
     s = r.settings
     names = r.straight.actuators
     peaks = {"straight": r.peaks_straight, "lateral": r.peaks_lateral}
-    parts = []
+    parts, checks = [], []
     for g, cols in GAIT_CYLINDERS.items():
         for k in cols:
             p = np.abs(peaks[g][:, :, k])
-            change = float((np.ptp(p, axis=1) / p.max(axis=1)).max())
-            parts.append(f"{g} {names[k]} {100 * change:.2g} %")
-    return Finding.not_judged(
+            change = float(np.ptp(p, axis=1).max())  # [N], the worst step
+            parts.append(f"{g} {names[k]} {change:.2g} N ({100 * change / p.max():.2g} %)")
+            checks.append(
+                Check(
+                    f"{g} {names[k]}: its peak moves at most {ZERO_FORCE:g} N: {change:.2g} N",
+                    change <= ZERO_FORCE,
+                    f"{g} {names[k]}",
+                )
+            )
+    return Finding.judge(
         "The maximum force is largely independent of the swing height",
         f"the largest change of each cylinder's cycle peak over lift heights "
-        f"{1e3 * s.lifts[0]:.0f}-{1e3 * s.lifts[-1]:.0f} mm, at any of the sweep's steps: "
-        + ", ".join(parts),
-        "Not judged: in pinleg's gait it holds by construction. The peaks fall in stance, "
-        "whose foot path and 1200 N load do not depend on the lift, so the change above only "
-        "shows that no swing force overtakes the stance peak. The seed's peak is the impact "
-        "at touchdown; what would test the claim is that impact peak with the touchdown "
-        "speed each lift gives, and pinleg's gait, like the seed's cycloid, lands at rest "
-        "at every lift (no touchdown speed to tie to the lift). Straight walking's cyl8 is "
-        "left out (its force is zero in the seed).",
+        f"{1e3 * s.lifts[0]:.0f}-{1e3 * s.lifts[-1]:.0f} mm, at the worst of the sweep's "
+        "steps: " + ", ".join(parts),
+        checks,
+        f"{ZERO_FORCE:g} N: the seed's own force precision (its ADAMS agreement). Judged on "
+        "the seed's gait, whose swing (a cycloid, as pinleg's) lands at rest at every lift: "
+        "the stance peak does not depend on the lift, so the claim fails only if a swing "
+        "force, which grows with the lift, overtakes it. What a lift's touchdown speed "
+        "would add at an impact is the landing rows' (pinleg's variant, below). Straight "
+        "walking's cyl8 is left out (its force is zero in the seed).",
     )
 
 

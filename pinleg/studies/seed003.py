@@ -243,7 +243,7 @@ class Gait:
     max_friction: float  # largest |F_x| / F_z
     max_torque: float
     min_height: float  # lowest swing foot inside the step, 201 samples of the orbit [m]
-    ahead_height: float  # lowest swing foot from mid-step (s ≥ 0.5) to touchdown [m]
+    ahead_height: float  # lowest swing foot with it and the hip ahead of the stance foot [m]
     impulse_normal: float  # the ground's impulse on the landing foot, vertical [N·s]
     trailing_lift: float  # the trailing foot's vertical speed just after the impact [m/s]
     s: np.ndarray
@@ -390,9 +390,7 @@ def evaluate(
     length = abs(foot_position(zd.pinned, q[-1], zd.swing_foot)[0])
     feet = np.array([foot_position(zd.pinned, x, zd.swing_foot) for x in q])
     height = float(feet[1:-1, 2].min())
-    # from mid-step to touchdown (before, the kneeless legs cross: the compass-gait convention)
-    late = orbit.s[1:-1] >= 0.5
-    ahead_height = float(feet[1:-1][late, 2].min()) if late.any() else float("nan")
+    ahead_height = _ahead_height(zd, q, feet)
     impulse_normal, trailing_lift = _impact_checks(zd, alpha, theta_plus, theta_minus, rates[-1])
     norm = np.linalg.norm(u, axis=1)
     costs = {}
@@ -428,6 +426,27 @@ def evaluate(
         u=u,
         t=t,
     )
+
+
+def _ahead_height(zd: ZeroDynamics, q: np.ndarray, feet: np.ndarray) -> float:
+    """The lowest swing foot [m] where the hip and the swing foot are ahead of the stance foot.
+
+    There, with legs of one length, a foot below the ground has swung past its landing pose
+    (the stance leg's mirror image about the vertical through the hip): the real step would
+    end there, early. Elsewhere the kneeless legs must pass through the ground (the
+    compass-gait convention). NaN when the window is empty; the step's ends are left out.
+    """
+    model = zd.pinned.model
+    data = model.createData()
+    hip = model.getJointId("swing_hip")
+    hips = []
+    for x in q[1:-1]:
+        pin.forwardKinematics(model, data, x)
+        hips.append(data.oMi[hip].translation[0])
+    ahead = np.sign(feet[-1, 0])  # the direction of the step
+    inner = feet[1:-1]
+    window = (ahead * np.array(hips) > 0) & (ahead * inner[:, 0] > 0)
+    return float(inner[window, 2].min()) if window.any() else float("nan")
 
 
 def _impact_checks(
@@ -981,10 +1000,6 @@ def _walk_finding(r: Seed003Results, best: Gait) -> Finding:
             "all others smaller",
             abs(abs(lam[0]) - pace) <= 0.03 and bool(np.all(np.abs(lam[1:]) < abs(lam[0]))),
         ),
-        Check(
-            f"both walks stay in the friction cone: largest |F_x/F_z| {grip:.3f} ≤ μ {s.mu}",
-            grip <= s.mu,
-        ),
     ]
     binds = (
         f"{100 * r.saturated.saturated:.1f} % of samples at the limit"
@@ -1000,10 +1015,13 @@ def _walk_finding(r: Seed003Results, best: Gait) -> Finding:
         f"{r.torque_limit:.1f} N·m ({r.settings.saturation}× the orbit's peak; "
         f"{binds}): from {ds[0]:.3e} to "
         f"{ds[-1]:.3e} rad/s. Full-order return map (post-impact angles and rates) at the "
-        f"orbit: |λ| = {', '.join(f'{abs(x):.3g}' for x in lam)}.",
+        f"orbit: |λ| = {', '.join(f'{abs(x):.3g}' for x in lam)}. Largest |F_x/F_z| of "
+        f"both walks {grip:.3f} (pinleg's μ {s.mu}: "
+        + ("inside the cone)." if grip <= s.mu else "outside the cone)."),
         checks,
         "The controller brings the outputs to the manifold within the first step, impact "
-        "invariance keeps them there, and the zero dynamics set the pace.",
+        "invariance keeps them there, and the zero dynamics set the pace. The friction ratio "
+        "is reported, not judged: the paper states no friction coefficient.",
     )
 
 
@@ -1064,9 +1082,10 @@ def _paper_problem_row(r: Seed003Results) -> Finding:
             bool(g.min_normal > 0),
         ),
         Check(
-            "the swing foot stays above the ground from mid-step to touchdown (within "
-            f"{1e3 * TOUCHDOWN_TOL:g} mm; before, the kneeless legs cross: the compass-gait "
-            f"convention): lowest {1e3 * g.ahead_height:.1f} mm",
+            "the swing foot stays above the ground where it and the hip are ahead of the "
+            f"stance foot (within {1e3 * TOUCHDOWN_TOL:g} mm: below, it has swung past its "
+            "landing pose and the real step ends early; before, the kneeless legs must pass "
+            f"through the ground, the compass-gait convention): lowest {1e3 * g.ahead_height:.1f} mm",
             bool(g.ahead_height >= -TOUCHDOWN_TOL),
         ),
         Check(

@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -1669,9 +1670,22 @@ def _paper_rule_row(r: Seed004Results) -> Finding:
         "states no mesh: this is its law on the study's. The trapezoidal rule's defects are "
         "O(h²), Hermite–Simpson's O(h⁴): on the same intervals the trapezoidal optima are "
         "gaits of the discretized dynamics that the re-simulation (RK4, the true dynamics to "
-        "its step) does not close, which is why the study uses Hermite–Simpson; a verdict "
-        "against the claim here says the mesh is too coarse for the seed's law, not that "
-        "collocation fails.",
+        "its step) does not close, which is why the study uses Hermite–Simpson. The verdict "
+        "is the seed's law on this mesh: " + _mesh_needed(x, s.nodes) + ".",
+    )
+
+
+def _mesh_needed(x: dict[str, Gait], nodes: int) -> str:
+    """The intervals per phase each O(h²) solve would need for its re-simulation to close."""
+    open_ = {c: g.periodicity for c, g in x.items() if g.periodicity > RESIM_TOL}
+    if not open_:
+        return "every re-simulation closes on it"
+    need = {c: math.ceil(nodes * math.sqrt(p / RESIM_TOL)) for c, p in open_.items()}
+    return (
+        "a finer one would close it, at about "
+        + ", ".join(f"{LABELS[c]} {n}" for c, n in need.items())
+        + f" intervals per phase (the periodicity falling as h², from {nodes}; not solved "
+        "here: the seed states no mesh)"
     )
 
 
@@ -2220,38 +2234,33 @@ _NONE_NOTE = (
 
 
 def _negative_work_row(r: Seed004Results) -> Finding:
-    """Whether c_mech avoids negative actuator work.
+    """Whether c_mech avoids negative actuator work, over the stride its Fig. 5 plots.
 
-    In stance (the seed's argument) and over the stride (the span of its Fig. 5, whose
-    caption states it).
+    The caption's sentence describes its plots, which span the stride; the stance share
+    (the seed's argument) is reported beside it, not judged: one claim, one reading.
     """
     neg = negative_share(r.gaits["mech"])
     stance, flight = negative_split(r.gaits["mech"])
     return Finding.judge(
         "Negative actuator power is fully avoided when trying to minimize the positive "
-        "mechanical work c_mech (Fig. 5's caption; the seed argues it for stance, its plots "
-        "span the full stride).",
+        "mechanical work c_mech (Fig. 5's caption; its plots span the full stride).",
         "Negative over positive work of F_l u̇ over the stride: "
         + _by_cost(r, negative_share, ".1e")
-        + f"; c_mech's in stance {stance:.1e}, in flight {flight:.1e}.",
+        + f"; c_mech's in stance {stance:.1e}, in flight {flight:.1e}"
+        + (" (stance alone, the seed's argument, within the band)." if stance <= NONE else "."),
         [
             Check(
-                f"c_mech's negative work in stance at most {100 * NONE:.1f} % of its positive "
-                f"work: {100 * stance:.2f} %",
-                stance <= NONE,
-                "in stance (the seed's argument)",
-            ),
-            Check(
-                f"over the whole stride at most {100 * NONE:.1f} %: {100 * neg:.2f} %"
+                f"c_mech's negative work over the stride at most {100 * NONE:.1f} % of its "
+                f"positive work: {100 * neg:.2f} %"
                 + (", most of it in flight" if flight > stance else ""),
                 neg <= NONE,
-                "over the stride (Fig. 5's span)",
             ),
         ],
-        _NONE_BAND + " The seed's argument is about stance (the motor must not retract, u̇ ≥ "
-        "0, during stance while the spring pushes); the caption's sentence, read over the "
-        "stride its plots span, is the second part. In flight the motor swings the unloaded "
-        "lower leg back to its start.",
+        _NONE_BAND + " Judged over the stride: the caption describes its figure, whose plots "
+        "span the stride. The seed's argument is about stance (the motor must not retract, "
+        "u̇ ≥ 0, while the spring pushes), reported above and not judged apart: it is the "
+        "reason given, not a second claim. In flight the motor swings the unloaded lower leg "
+        "back to its start.",
     )
 
 
