@@ -70,6 +70,22 @@ def lagrangian_hessian(p, x: np.ndarray, lam: np.ndarray, factor: float):
     return hess, gradient
 
 
+def assert_directional_derivatives(p, x, rng, directions=3):
+    """Jacobian, gradient and Lagrangian Hessian along random directions against central
+    differences (every column at once: cheap on a large problem)."""
+    jac = p.jacobian(x)
+    hess, lagrangian_gradient = lagrangian_hessian(p, x, rng.normal(size=p.m), 0.7)
+    h = 1e-6
+    for _ in range(directions):
+        e = rng.normal(size=p.n)
+        ref = (p.constraint_values(x + h * e) - p.constraint_values(x - h * e)) / (2 * h)
+        assert np.abs(jac @ e - ref).max() <= 1e-6 * max(1.0, np.abs(ref).max())
+        gref = (p.objective(x + h * e) - p.objective(x - h * e)) / (2 * h)
+        assert abs(p.gradient(x) @ e - gref) <= 1e-6 * max(1.0, abs(gref))
+        href = (lagrangian_gradient(x + 1e-5 * e) - lagrangian_gradient(x - 1e-5 * e)) / 2e-5
+        assert np.abs(hess @ e - href).max() <= 1e-4 * max(1.0, np.abs(href).max())
+
+
 def assert_recorded_verdicts(name: str, results) -> None:
     """The quick study ``name``'s findings rows are the recorded ones, row by row."""
     import json

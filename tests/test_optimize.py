@@ -6,7 +6,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from conftest import mech
-from helpers import lagrangian_hessian
+from helpers import assert_directional_derivatives, lagrangian_hessian
 
 from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
@@ -277,6 +277,63 @@ def test_optimization_input_errors():
         t.problem.variable("a.T", 1)
     with pytest.raises(InvalidInput, match="guess"):
         opt.solve(t.problem, guess=np.zeros(3))
+
+
+def leg_stroke(pressure: float) -> tuple[opt.Transcription, int]:
+    """hybrid_quadruped_leg (three cylinders, loops, hip fixed) rest to rest in 0.3 s: cyl2
+    extends 1 cm, for the supply energy at ``pressure`` (a small effort term fixes the rest)."""
+    m = mech("hybrid_quadruped_leg")
+    t = opt.Transcription(m, [opt.Phase("stroke", (), 3, 0.3)])
+    opt.terms.hydraulic_supply(t, pressure)
+    opt.terms.effort(t, weight=1e-6)
+    p, pv = t.problem, t.vars["stroke"]
+    for x in pv.q:
+        p.set_guess(x, m.q0)
+    i = t.coordinate("cyl2")
+    lo, hi = p.bounds
+    for x, stroke in ((pv.q[0], 0.0), (pv.q[-1], 0.01)):
+        lower, upper = lo[x.index].copy(), hi[x.index].copy()
+        lower[i] = upper[i] = m.q0[i] + stroke
+        p.set_bounds(x, lower, upper)
+    for x in (pv.v[0], pv.v[-1]):
+        p.set_bounds(x, 0.0, 0.0)
+    return t, i
+
+
+def test_the_supply_energy_is_the_pressure_times_the_swept_volume(rng):
+    """``hydraulic_supply``: exact derivatives (off feasibility), force bounds within the
+    supply pressure, flow slacks guessed at the flows, and at the optimum the least supply
+    energy a 1 cm extension can take: ``p_s A_cap Δx`` (any monotone stroke sweeps the cap
+    chamber once), the slacks tight on the flows."""
+    pressure = 5e6
+    t, _ = leg_stroke(pressure)
+    p, pv = t.problem, t.vars["stroke"]
+    cyl = [t.mech.drives[a].cylinder for a in t.mech.actuators]
+    cap = np.array([c.cap_area for c in cyl])
+    ann = np.array([c.annulus_area for c in cyl])
+    lo, hi = p.bounds
+    for tau in pv.tau:
+        assert np.allclose(lo[tau.index], -pressure * ann)
+        assert np.allclose(hi[tau.index], pressure * cap)
+    assert_directional_derivatives(p, p.guess + 0.05 * rng.normal(size=p.n), rng)
+    for x in pv.v:
+        p.set_guess(x, rng.normal(size=t.nv))  # within the bounds (rest at both ends)
+    opt.terms.guess_slacks(t)
+    act = np.asarray(t.mech.actuated_v)
+    speeds = np.array([p.value(p.guess, x) for x in pv.v])
+    flows = np.maximum(cap * speeds[:, act], -ann * speeds[:, act])
+    guessed = [p.value(p.guess, v) for n, v in p.variables.items() if n.endswith(".flow")]
+    assert np.allclose(guessed, np.maximum(flows, 0.0))
+    sol = opt.solve(p, options={"hessian_approximation": "auto", "max_iter": 300})
+    tr = t.trajectory(sol.values, "stroke")
+    v = np.array(tr["v"])[:, act]
+    supply = pressure * tr["t"][-1] * pv.weights @ np.maximum(cap * v, -ann * v)
+    assert supply.sum() == pytest.approx(pressure * cap[0] * 0.01, rel=1e-3)
+    assert sol.objective == pytest.approx(supply.sum(), rel=1e-3)
+    with pytest.raises(InvalidInput, match="pressure"):
+        leg_stroke(0.0)
+    with pytest.raises(InvalidInput, match="no hydraulic cylinder"):
+        opt.terms.hydraulic_supply(opt.Transcription(mech("ostrich_leg"), [opt.Phase("a")]), 1e6)
 
 
 # -- hybrid zero dynamics (seed 003) ------------------------------------------------------

@@ -13,7 +13,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from conftest import mech
-from helpers import lagrangian_hessian
+from helpers import assert_directional_derivatives
 
 from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
@@ -136,22 +136,6 @@ def test_a_floating_transcription_has_exact_derivatives(method, mirror, rng):
     t = ostrich_gait(method, mirror)
     p = t.problem
     assert_directional_derivatives(p, p.guess + 0.05 * rng.normal(size=p.n), rng)
-
-
-def assert_directional_derivatives(p, x, rng, directions=3):
-    """Jacobian, gradient and Lagrangian Hessian along random directions against central
-    differences (every column at once: cheap on a large problem)."""
-    jac = p.jacobian(x)
-    hess, lagrangian_gradient = lagrangian_hessian(p, x, rng.normal(size=p.m), 0.7)
-    h = 1e-6
-    for _ in range(directions):
-        e = rng.normal(size=p.n)
-        ref = (p.constraint_values(x + h * e) - p.constraint_values(x - h * e)) / (2 * h)
-        assert np.abs(jac @ e - ref).max() <= 1e-6 * max(1.0, np.abs(ref).max())
-        gref = (p.objective(x + h * e) - p.objective(x - h * e)) / (2 * h)
-        assert abs(p.gradient(x) @ e - gref) <= 1e-6 * max(1.0, abs(gref))
-        href = (lagrangian_gradient(x + 1e-5 * e) - lagrangian_gradient(x - 1e-5 * e)) / 2e-5
-        assert np.abs(hess @ e - href).max() <= 1e-4 * max(1.0, np.abs(href).max())
 
 
 def tumble(nodes: int) -> tuple[float, float]:

@@ -7,7 +7,8 @@ Constraints hold at every sample. Every piece carries its exact derivatives.
 
 Costs: :func:`effort` (``∫‖τ‖² dt``, or ``∫‖τ‖ dt`` with ``power=1``, optionally per unit
 distance), :func:`positive_work` (``∫ Σ max(τ_i q̇_i, 0) dt``, exact through slack
-variables), :func:`cost_of_transport` (positive work over ``m g d``).
+variables), :func:`cost_of_transport` (positive work over ``m g d``), :func:`hydraulic_supply`
+(a constant-pressure supply's energy ``p_s ∫ Σ Q dt``, exact through flow slacks).
 Constraints: :func:`friction_cone` (unilateral normal force, pyramid friction at the held
 feet and on impact impulses), :func:`clearance` (swing-foot height), :func:`displacement`
 (step length or average speed).
@@ -22,7 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinleg.exceptions import InvalidInput, UnknownName
-from pinleg.model.drives import DCMotor, MotorScaling
+from pinleg.model.drives import DCMotor, HydraulicCylinder, MotorScaling
 from pinleg.numerics.jets import Jet
 from pinleg.optimize.collocation import PhaseVars, Transcription
 from pinleg.optimize.derivatives import Point, Points, foot_point
@@ -181,14 +182,14 @@ def _power_slacks(t: Transcription, phases) -> list[tuple[PhaseVars, list[Var]]]
 
 
 class _Sum:
-    def __init__(self, slacks: dict[str, list[Var]]):
-        self.slacks = slacks
+    def __init__(self, slacks: dict[str, list[Var]], scale: float = 1.0):
+        self.slacks, self.scale = slacks, scale
 
     def blocks(self, pv: PhaseVars) -> list[list[Var]]:
         return [[p] for p in self.slacks[pv.phase.name]]
 
     def __call__(self, p):
-        return float(np.sum(p)), [np.ones_like(p)]
+        return self.scale * float(np.sum(p)), [np.full_like(p, self.scale)]
 
 
 def positive_work(
@@ -204,6 +205,76 @@ def positive_work(
     """
     slacks = {pv.phase.name: s for pv, s in _power_slacks(t, phases)}
     _integral(t, "positive_work", _Sum(slacks), list(slacks), weight, per_distance)
+
+
+def _cylinders(t: Transcription, who: str) -> list[tuple[int, HydraulicCylinder]]:
+    """The transcription's hydraulic actuators: ``(actuator index, cylinder)``, in order."""
+    out = []
+    for k, name in enumerate(t.mech.actuators):
+        drive = t.mech.drives.get(name)
+        if drive is not None and drive.cylinder is not None:
+            out.append((k, drive.cylinder))
+    if not out:
+        raise InvalidInput(who, f"{t.mech.name} has no hydraulic cylinder (no drive to size)")
+    return out
+
+
+def hydraulic_supply(
+    t: Transcription,
+    pressure: float,
+    weight: float = 1.0,
+    phases: Sequence[str] | None = None,
+) -> None:
+    """Minimize the energy a constant-pressure supply spends, ``p_s ∫ Σ Q_i dt`` [J].
+
+    The hydraulic sizing's supply energy (:func:`pinleg.analysis.size_actuators`) at a given
+    supply pressure ``p_s = pressure`` [Pa]: ``Q_i`` is the flow into cylinder ``i``'s growing
+    chamber, ``A_cap ẋ`` extending and ``A_ann |ẋ|`` retracting, exact through a slack
+    ``Q_i ≥ max(A_cap ẋ_i, −A_ann ẋ_i)`` per cylinder and sample (at the optimum the flow
+    itself). Every cylinder's loaded chamber stays within the supply pressure: its force
+    bounds become ``−p_s A_ann ≤ F_i ≤ p_s A_cap`` where they were wider (at every sample,
+    braking too: the sizing asks the supply only for the driving samples, so this is the
+    conservative reading). The actuators without a cylinder are not costed.
+
+    Raises:
+        InvalidInput: A model without hydraulic cylinders, or ``pressure`` not positive.
+    """
+    if not (np.isfinite(pressure) and pressure > 0):
+        raise InvalidInput("pressure", f"the supply pressure must be > 0 Pa, got {pressure}")
+    cyl = _cylinders(t, "hydraulic_supply")
+    index = np.array([k for k, _ in cyl])
+    cap = np.array([c.cap_area for _, c in cyl])
+    ann = np.array([c.annulus_area for _, c in cyl])
+    sel = np.zeros((len(cyl), t.nv))
+    sel[np.arange(len(cyl)), np.asarray(t.mech.actuated_v)[index]] = 1.0
+    lo, hi = t.problem.bounds
+    flows: dict[str, list[Var]] = {}
+    for pv in _phases(t, phases, inputs=True):
+        flows[pv.phase.name] = []
+        for k in range(len(pv.tau)):
+            tau = pv.tau[k]
+            lower, upper = lo[tau.index].copy(), hi[tau.index].copy()
+            lower[index] = np.maximum(lower[index], -pressure * ann)
+            upper[index] = np.minimum(upper[index], pressure * cap)
+            t.problem.set_bounds(tau, lower, upper)
+            q = t.problem.variable(f"{pv.label(k)}.flow", len(cyl), 0.0)
+            for side, area in (("extending", cap), ("retracting", -ann)):
+
+                def above(q, v, area=area):  # Q ≥ A ẋ (A_ann enters with its sign)
+                    return q - area * (sel @ v), [np.eye(len(cyl)), -area[:, None] * sel]
+
+                con = t.problem.constrain(
+                    f"{pv.label(k)}.flow_{side}",
+                    [q, pv.v[k]],
+                    len(cyl),
+                    above,
+                    0.0,
+                    np.inf,
+                    linear=(0, 1),
+                )
+                t.slacks.append((q, con))
+            flows[pv.phase.name].append(q)
+    _integral(t, "hydraulic_supply", _Sum(flows, pressure), list(flows), weight, None)
 
 
 def cost_of_transport(t: Transcription, joint: str, weight: float = 1.0) -> None:
@@ -600,10 +671,15 @@ def guess_slacks(t: Transcription) -> None:
     violates ``p ≥ P`` by the power itself (call after the other variables' guesses).
     """
     p = t.problem
+    edges: dict[str, tuple[Var, np.ndarray]] = {}  # a slack above several rows: the highest
     for slack, con in t.slacks:
         val = np.atleast_1d(con.fn(*p._args(p.guess, con.blocks))[0])
-        current = p.value(p.guess, slack)
-        p.set_guess(slack, np.maximum(current - val, 0.0))
+        edge = p.value(p.guess, slack) - val
+        if slack.name in edges:
+            edge = np.maximum(edge, edges[slack.name][1])
+        edges[slack.name] = (slack, edge)
+    for slack, edge in edges.values():
+        p.set_guess(slack, np.maximum(edge, 0.0))
 
 
 def _motion(t: Transcription, actuator: str, who: str) -> Var:
