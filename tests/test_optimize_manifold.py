@@ -104,6 +104,36 @@ def test_the_mirror_relabelling_mirrors_the_robot(rng):
         dyn.mirror_relabel(mech("ostrich_leg"), [], np.zeros((0, 0)))
 
 
+def test_mirror_twins_finds_the_relabelling_from_the_names(rng):
+    """``mirror_twins``: the ostrich's swap is the hand-built one; the quadruped's twins
+    mirror every foot in position and velocity (its ab/ad and knee-side joints flip sign);
+    twins that are not mirror images, a missing twin or no match are refused by name."""
+    m = mech("ostrich")
+    for got, ref in zip(dyn.mirror_twins(m, {"left": "right"}), ostrich_mirror(m), strict=True):
+        assert np.array_equal(got, ref)
+    q4 = mech("hybrid_quadruped")
+    rq, rv = dyn.mirror_twins(q4, {"FL_": "FR_", "HL_": "HR_"})
+    q = pin.randomConfiguration(q4.model, -np.ones(q4.nq), np.ones(q4.nq))
+    q[7:] = q4.q0[7:] + 0.1 * rng.normal(size=q4.nq - 7)
+    v = rng.normal(size=q4.nv)
+    flip = np.diag([1.0, -1.0, 1.0])
+    for a, b in (("FL_foot", "FR_foot"), ("HR_foot", "HL_foot")):
+        assert np.allclose(kin.foot_position(q4, rq @ q, a), flip @ kin.foot_position(q4, q, b))
+        assert np.allclose(
+            kin.foot_velocity(q4, rq @ q, rv @ v, foot=a),
+            flip @ kin.foot_velocity(q4, q, v, foot=b),
+        )
+    abad = q4.model.joints[q4.model.getJointId("FL_abad")].idx_v
+    twin = q4.model.joints[q4.model.getJointId("FR_abad")].idx_v
+    assert rv[twin, abad] == -1.0
+    with pytest.raises(InvalidInput, match="'HL_abad' is not the mirror image of 'FL_abad'"):
+        dyn.mirror_twins(q4, {"FL_": "HL_"})
+    with pytest.raises(InvalidInput, match="no twin 'XX_abad'"):
+        dyn.mirror_twins(q4, {"FL_": "XX_"})
+    with pytest.raises(InvalidInput, match="no one-dof joint"):
+        dyn.mirror_twins(q4, {"left": "right"})
+
+
 def ostrich_gait(method: str = "trapezoidal", mirror: bool = False) -> opt.Transcription:
     """The ostrich (free-flyer, two loops): a stance on one wheel, then a flight, cycled
     with the base's world x free (continuously, or through the other wheel's impact and the

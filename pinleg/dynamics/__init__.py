@@ -55,6 +55,7 @@ from pinleg.dynamics.impact import (
     impact,
     linear_relabel,
     mirror_relabel,
+    mirror_twins,
     relabel_matrix,
     unilateral_impact,
 )
@@ -155,6 +156,7 @@ __all__ = [
     "state_from_feet",
     "linear_relabel",
     "mirror_relabel",
+    "mirror_twins",
     "relabel_matrix",
     "torque_law",
     "work",

@@ -14,7 +14,7 @@ map is checked against its raw-Jacobian overload where that is full rank.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -257,6 +257,82 @@ def mirror_relabel(
     rq[q0 : q0 + 7, q0 : q0 + 7] = np.diag([1.0, -1.0, 1.0, -1.0, 1.0, -1.0, 1.0])
     rv[v0 : v0 + 6, v0 : v0 + 6] = np.diag([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
     return rq, rv
+
+
+@keyword_only
+def mirror_twins(
+    mech: Mechanism,
+    twins: Mapping[str, str],
+    *,
+    base: str | None = None,
+    tol: float = 1e-9,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The left-right relabelling of a mirror-symmetric robot, found from its joint names.
+
+    ``twins`` maps name prefixes onto their mirror twins (``{"FL_": "FR_", "HL_": "HR_"}``):
+    every one-dof joint ``FL_x`` swaps with ``FR_x``, and each pair's sign is measured rather
+    than assumed. At the neutral configuration a joint's motion (its spatial Jacobian column
+    in world axes, ``(v, ω)``) mirrored across the x-z plane is ``(M v, −M ω)``,
+    ``M = diag(1, −1, 1)``; its twin's motion must be that times ``+1`` or ``−1`` (axes
+    built mirrored or the same way). A one-dof joint of no pair (on the plane of symmetry)
+    maps onto itself with its own sign. The result is :func:`mirror_relabel`'s pair
+    ``(R_q, R_v)`` with those signs, for an :class:`~pinleg.optimize.collocation.ImpactJoin`.
+
+    Raises:
+        InvalidInput: No joint with a prefix, a joint without its twin, a twin that is not its
+            mirror image (a sign fitting neither way to ``tol``, relative), or a joint of
+            more than one dof besides the free-flyer ``base``.
+        UnknownName: A ``base`` the model does not have (:func:`mirror_relabel`).
+    """
+    model = mech.model
+    data = model.createData()
+    pin.computeJointJacobians(model, data, pin.neutral(model))
+    one_dof = [j for j in range(1, model.njoints) if model.joints[j].nv == 1]
+    names = {model.names[j]: j for j in one_dof}
+    flip = np.diag([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
+
+    def motion(j: int) -> np.ndarray:
+        return pin.getJointJacobian(model, data, j, pin.WORLD)[:, model.joints[j].idx_v]
+
+    def sign(a: str, b: str) -> float:
+        mirrored, twin = flip @ motion(names[a]), motion(names[b])
+        scale = max(np.abs(twin).max(), 1.0)
+        for s in (1.0, -1.0):
+            if np.abs(twin - s * mirrored).max() <= tol * scale:
+                return s
+        what = "is not the mirror image of" if a != b else "is not mirror-symmetric about"
+        plane = "itself" if a == b else repr(a)
+        raise InvalidInput("twins", f"{mech.name}: joint {b!r} {what} {plane} (the x-z plane)")
+
+    left, right, signs = [], [], []
+    for a in names:
+        prefix = next((p for p in twins if a.startswith(p)), None)
+        if prefix is None:
+            continue
+        b = twins[prefix] + a[len(prefix) :]
+        if b not in names:
+            raise InvalidInput("twins", f"{mech.name}: joint {a!r} has no twin {b!r}")
+        left.append(a)
+        right.append(b)
+        signs.append(sign(a, b))
+    if not left:
+        raise InvalidInput("twins", f"{mech.name}: no one-dof joint starts with {list(twins)}")
+    paired = set(left) | set(right)
+    alone = [n for n in names if n not in paired]
+    for j in range(1, model.njoints):
+        flyer = "FreeFlyer" in model.joints[j].shortname() and base in (None, model.names[j])
+        if model.joints[j].nv > 1 and not flyer:
+            raise InvalidInput(
+                "twins", f"{mech.name}: joint {model.names[j]!r} is neither one-dof nor the base"
+            )
+    k = len(left)
+    matrix = np.zeros((2 * k + len(alone),) * 2)
+    d = np.diag(signs)
+    matrix[:k, k : 2 * k] = d
+    matrix[k : 2 * k, :k] = d
+    for i, n in enumerate(alone):
+        matrix[2 * k + i, 2 * k + i] = sign(n, n)
+    return mirror_relabel(mech, left + right + alone, matrix, base=base)
 
 
 def linear_relabel(
