@@ -321,7 +321,7 @@ def test_the_supply_energy_is_the_pressure_times_the_swept_volume(rng):
     opt.terms.guess_slacks(t)
     act = np.asarray(t.mech.actuated_v)
     speeds = np.array([p.value(p.guess, x) for x in pv.v])
-    flows = np.maximum(cap * speeds[:, act], -ann * speeds[:, act])
+    flows = np.maximum(speeds[:, act], -ann / cap * speeds[:, act])  # over the cap area
     guessed = [p.value(p.guess, v) for n, v in p.variables.items() if n.endswith(".flow")]
     assert np.allclose(guessed, np.maximum(flows, 0.0))
     sol = opt.solve(p, options={"hessian_approximation": "auto", "max_iter": 300})
@@ -334,6 +334,31 @@ def test_the_supply_energy_is_the_pressure_times_the_swept_volume(rng):
         leg_stroke(0.0)
     with pytest.raises(InvalidInput, match="no hydraulic cylinder"):
         opt.terms.hydraulic_supply(opt.Transcription(mech("ostrich_leg"), [opt.Phase("a")]), 1e6)
+
+
+def test_guessed_inputs_solve_the_equations_of_motion_of_a_guessed_motion(rng):
+    """``Transcription.guess_inputs``: from a guessed motion of the loop-closed leg (the loops
+    closed at every sample), accelerations by differences and efforts and loop forces that
+    satisfy every sample's equations of motion (the actuators and loops span the leg's
+    dofs); the phase by name."""
+    t, _ = leg_stroke(5e6)
+    m, p, pv = t.mech, t.problem, t.vars["stroke"]
+    lengths = m.q0[m.actuated_q] + np.outer(pv.fractions, [0.01, -0.005, 0.002])
+    for k, x in enumerate(pv.q):
+        p.set_guess(x, kin.assemble(m, lengths[k]))
+    qs = np.array([p.value(p.guess, x) for x in pv.q])
+    times = pv.fractions * 0.3
+    for x, v in zip(pv.v, np.gradient(qs, times, axis=0), strict=True):
+        p.set_guess(x, v)
+    t.guess_inputs("stroke")
+    for con in p.constraints:
+        if con.name.endswith(".dynamics"):
+            assert np.abs(con.fn(*p._args(p.guess, con.blocks))[0]).max() <= 1e-7
+    acc = np.gradient([p.value(p.guess, x) for x in pv.v], times, axis=0)
+    assert np.allclose([p.value(p.guess, x) for x in pv.a], acc)
+    assert np.abs(p.value(p.guess, pv.tau[1])).max() > 1.0  # the leg's weight is carried
+    with pytest.raises(UnknownName, match="swing"):
+        t.guess_inputs("swing")
 
 
 # -- hybrid zero dynamics (seed 003) ------------------------------------------------------

@@ -298,6 +298,16 @@ def test_a_quadruped_transcription_has_exact_jacobians(rng):
     )
     opt.terms.effort(t)
     p = t.problem
+    # the impact's guess solves its momentum rows, the loops' impulses included
+    for x in t.vars["trot"].v:
+        p.set_guess(x, 0.1 * rng.normal(size=m.nv))
+    t.guess_impacts()
+    (con,) = [c for c in p.constraints if c.name == "cycle.momentum"]
+    residual = con.fn(*p._args(p.guess, con.blocks))[0]
+    impulse = p.value(p.guess, "cycle.impulse")
+    feet = sum(len(keep) for keep, _ in t.impacts["cycle"][2].values())
+    assert np.abs(impulse[: len(impulse) - feet]).max() > 1e-6  # the loops' rows are guessed
+    assert np.abs(residual).max() <= 1e-8 * max(1.0, np.abs(impulse).max())
     x = p.guess + 0.02 * rng.normal(size=p.n)
     jac = p.jacobian(x)
     for _ in range(2):

@@ -306,6 +306,8 @@ class Transcription:
         self._loops = loop_points(mech)
         self.impacts: dict[str, tuple[Var, Var, dict]] = {}
         self._before_impact: dict[str, str] = {}  # impact tag -> the phase it ends
+        self._impact_points: dict[str, Points] = {}  # impact tag -> its rows (loops, feet)
+        self._phase_points: dict[str, Points] = {}  # phase -> its held rows (loops, feet)
         #: Fourier motor motions by actuator (:func:`pinleg.optimize.terms.series_elastic`).
         self.motions: dict[str, Var] = {}
         #: Positive-part slacks ``p ≥ P`` (:func:`~pinleg.optimize.terms.guess_slacks`).
@@ -465,6 +467,7 @@ class Transcription:
             pv.tau.append(prob.variable(f"{tag}.tau", self.n_act, -effort, effort))
             pv.forces.append(prob.variable(f"{tag}.mu", n_c))
             self._node(tag, pv, k, pts, n_loop_rows, skip if k == 0 else None)
+        self._phase_points[ph.name] = pts
         for k in range(ph.nodes):
             self._interval(f"{ph.name}[{k}:{k + 1}]", pv, k, pts)
         self.vars[ph.name] = pv
@@ -1023,14 +1026,16 @@ class Transcription:
             linear=(0, 1),
         )
         self.impacts[tag] = (vp, impulse, foot_rows)
+        self._impact_points[tag] = pts
         self._before_impact[tag] = a.phase.name
 
     def guess_impacts(self, phase: str | None = None) -> None:
         """Guess the impacts (``v⁺``, impulses) from the guessed pre-impact states.
 
         pinleg's impact map at the guessed last node of the phase each impact ends (only
-        those that end ``phase``, if given); an impact whose guessed state opens the loops
-        keeps its guess.
+        those that end ``phase``, if given), its impulses on every row (the loops' and the
+        feet's) the least-squares solution of the momentum rows ``M Δv = J_iᵀ Λ``; an impact
+        whose guessed state opens the loops keeps its guess.
         """
         p = self.problem
         for tag, (vp, impulse, rows) in self.impacts.items():
@@ -1047,10 +1052,48 @@ class Transcription:
             except LoopNotClosed:  # a guess that opens the loops: keep the zero guess
                 continue
             p.set_guess(vp, res.v_plus)
-            lam = np.asarray(res.contact_impulses).reshape(-1, 3)
-            p.set_guess(
-                impulse, np.concatenate([lam[i][axes] for i, (_, axes) in enumerate(rows.values())])
-            )
+            qn = self.chart.normalize(q)
+            jac = self._impact_points[tag].jacobian(qn)
+            momentum = self.dynamics.mass(qn) @ (res.v_plus - v)
+            p.set_guess(impulse, np.linalg.lstsq(jac.T, momentum, rcond=None)[0])
+
+    def guess_inputs(self, phase: str | None = None) -> None:
+        """Guess accelerations, efforts, constraint forces and anchors from the guessed motion.
+
+        For each phase (only ``phase``, if given), from its guessed ``q``, ``v`` and duration:
+        ``a`` by differences of the sampled velocities (second order inside, first at the
+        ends); at every sample ``(τ, μ)`` the least-squares, least-norm solution of the
+        equations of motion ``rnea(q, v, a) = Sᵀ τ + J_cᵀ μ`` (clipped to the effort bounds);
+        the held feet's free anchor axes at the feet's positions at the first sample. Call
+        after guessing the motion (:meth:`set_guess` or the problem's ``set_guess``), before
+        :meth:`guess_impacts` and :func:`~pinleg.optimize.terms.guess_slacks`.
+
+        Raises:
+            UnknownName: A phase the gait does not have.
+        """
+        if phase is not None and phase not in self.vars:
+            raise UnknownName("phase", phase, list(self.vars), self.mech.name)
+        p = self.problem
+        for name, pv in self.vars.items():
+            if phase is not None and name != phase:
+                continue
+            pts = self._phase_points[name]
+            qs = [self.chart.normalize(p.value(p.guess, x)) for x in pv.q]
+            vs = np.array([p.value(p.guess, x) for x in pv.v])
+            times = pv.fractions * float(p.value(p.guess, pv.duration)[0])
+            acc = np.gradient(vs, times, axis=0) if len(times) > 1 else np.zeros_like(vs)
+            for k, q in enumerate(qs):
+                tau = self.dynamics(q, vs[k], acc[k])[0]
+                jac = pts.jacobian(q) if pts.size else np.zeros((0, self.nv))
+                x = np.linalg.lstsq(np.hstack([self.selection, jac.T]), tau, rcond=None)[0]
+                p.set_guess(pv.a[k], acc[k])
+                p.set_guess(pv.tau[k], x[: self.n_act])
+                p.set_guess(pv.forces[k], x[self.n_act :])
+            if pv.anchors is not None:
+                lo, hi = p.bounds
+                free = lo[pv.anchors.index] < hi[pv.anchors.index]
+                at = pts.position(qs[0])[pts.size - pv.anchors.size :]  # the feet's rows
+                p.set_guess(pv.anchors, np.where(free, at, p.value(p.guess, pv.anchors)))
 
     # -- reading a solution ---------------------------------------------------------------
     def trajectory(self, values: dict[str, np.ndarray], phase: str) -> dict[str, np.ndarray]:

@@ -182,14 +182,17 @@ def _power_slacks(t: Transcription, phases) -> list[tuple[PhaseVars, list[Var]]]
 
 
 class _Sum:
-    def __init__(self, slacks: dict[str, list[Var]], scale: float = 1.0):
+    """``Σ_i w_i p_i`` of a sample's slacks (``scale``: the weights ``w``, one or per slack)."""
+
+    def __init__(self, slacks: dict[str, list[Var]], scale: float | np.ndarray = 1.0):
         self.slacks, self.scale = slacks, scale
 
     def blocks(self, pv: PhaseVars) -> list[list[Var]]:
         return [[p] for p in self.slacks[pv.phase.name]]
 
     def __call__(self, p):
-        return self.scale * float(np.sum(p)), [np.full_like(p, self.scale)]
+        w = np.broadcast_to(self.scale, p.shape)
+        return float(np.sum(w * p)), [np.array(w)]
 
 
 def positive_work(
@@ -230,10 +233,11 @@ def hydraulic_supply(
     The hydraulic sizing's supply energy (:func:`pinleg.analysis.size_actuators`) at a given
     supply pressure ``p_s = pressure`` [Pa]: ``Q_i`` is the flow into cylinder ``i``'s growing
     chamber, ``A_cap ẋ`` extending and ``A_ann |ẋ|`` retracting, exact through a slack
-    ``Q_i ≥ max(A_cap ẋ_i, −A_ann ẋ_i)`` per cylinder and sample (at the optimum the flow
-    itself). Every cylinder's loaded chamber stays within the supply pressure: its force
-    bounds become ``−p_s A_ann ≤ F_i ≤ p_s A_cap`` where they were wider (at every sample,
-    braking too: the sizing asks the supply only for the driving samples, so this is the
+    ``s_i ≥ max(ẋ_i, −(A_ann/A_cap) ẋ_i)`` per cylinder and sample, the flow over the cap
+    area (a speed [m/s], scaled like the velocities; at the optimum ``Q_i = A_cap s_i``).
+    Every cylinder's loaded chamber stays within the supply pressure: its force bounds
+    become ``−p_s A_ann ≤ F_i ≤ p_s A_cap`` where they were wider (at every sample, braking
+    too: the sizing asks the supply only for the driving samples, so this is the
     conservative reading). The actuators without a cylinder are not costed.
 
     Raises:
@@ -258,10 +262,10 @@ def hydraulic_supply(
             upper[index] = np.minimum(upper[index], pressure * cap)
             t.problem.set_bounds(tau, lower, upper)
             q = t.problem.variable(f"{pv.label(k)}.flow", len(cyl), 0.0)
-            for side, area in (("extending", cap), ("retracting", -ann)):
+            for side, ratio in (("extending", np.ones(len(cyl))), ("retracting", -ann / cap)):
 
-                def above(q, v, area=area):  # Q ≥ A ẋ (A_ann enters with its sign)
-                    return q - area * (sel @ v), [np.eye(len(cyl)), -area[:, None] * sel]
+                def above(q, v, ratio=ratio):  # Q/A_cap ≥ ẋ, and ≥ −(A_ann/A_cap) ẋ
+                    return q - ratio * (sel @ v), [np.eye(len(cyl)), -ratio[:, None] * sel]
 
                 con = t.problem.constrain(
                     f"{pv.label(k)}.flow_{side}",
@@ -274,7 +278,7 @@ def hydraulic_supply(
                 )
                 t.slacks.append((q, con))
             flows[pv.phase.name].append(q)
-    _integral(t, "hydraulic_supply", _Sum(flows, pressure), list(flows), weight, None)
+    _integral(t, "hydraulic_supply", _Sum(flows, pressure * cap), list(flows), weight, None)
 
 
 def cost_of_transport(t: Transcription, joint: str, weight: float = 1.0) -> None:
