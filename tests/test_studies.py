@@ -17,7 +17,15 @@ from pinleg.studies.findings import Check
 
 
 def test_every_study_is_registered_with_its_robot():
-    assert list(STUDIES) == ["seed000", "seed001", "seed002", "seed003", "seed004", "design000"]
+    assert list(STUDIES) == [
+        "seed000",
+        "seed001",
+        "seed002",
+        "seed003",
+        "seed004",
+        "design000",
+        "design001",
+    ]
     for name, study in STUDIES.items():
         assert isinstance(study, Study) and study.name == name
         assert study.robot in bundled_robots()

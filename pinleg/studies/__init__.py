@@ -15,7 +15,7 @@ require_installed(
     ("matplotlib", "tqdm", "cyipopt", "pymoo", "meshcat"), "The studies (pinleg.studies)"
 )
 
-from pinleg.studies import design000, seed000, seed001, seed002, seed003, seed004  # noqa: E402 (after the extras' check)
+from pinleg.studies import design000, design001, seed000, seed001, seed002, seed003, seed004  # noqa: E402 (after the extras' check)
 from pinleg.studies.base import Animation, Study  # noqa: E402 (after the extras' check)
 from pinleg.studies.cache import ResultsCache, compute  # noqa: E402 (after the extras' check)
 from pinleg.studies.findings import Finding  # noqa: E402 (after the extras' check)
@@ -30,6 +30,7 @@ STUDIES: dict[str, Study] = {
         seed003.STUDY,
         seed004.STUDY,
         design000.STUDY,
+        design001.STUDY,
     )
 }
 
