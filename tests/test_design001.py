@@ -88,3 +88,14 @@ def test_the_study_writes_its_figure_and_animation(quick, tmp_path):
     assert (tmp_path / "forces.png") in files and (tmp_path / "findings.md").exists()
     anim = design001.animation(quick)
     assert anim.robot == "hybrid_quadruped" and anim.q.shape[1] == load(anim.robot).nq
+
+
+@pytest.mark.slow
+def test_the_full_trot_is_found_and_confirmed_by_resimulation():
+    """Issue 35's acceptance: at full resolution the trot is a verified optimum, the
+    re-simulation lands it within its tolerances, and it takes less supply energy than the
+    prescribed path it starts from."""
+    full = studies.results("design001", processes=1)
+    rows = design001.findings(full)
+    assert [row.verdict for row in rows[:2]] == ["agree", "agree"], rows
+    assert full.supply < full.guess_supply

@@ -1033,9 +1033,9 @@ class Transcription:
         """Guess the impacts (``v⁺``, impulses) from the guessed pre-impact states.
 
         pinleg's impact map at the guessed last node of the phase each impact ends (only
-        those that end ``phase``, if given), its impulses on every row (the loops' and the
-        feet's) the least-squares solution of the momentum rows ``M Δv = J_iᵀ Λ``; an impact
-        whose guessed state opens the loops keeps its guess.
+        those that end ``phase``, if given): the feet's impulses the map's, the loops' rows
+        the least-squares solution of the momentum rows ``M Δv = J_iᵀ Λ`` for what the
+        feet's leave; an impact whose guessed state opens the loops keeps its guess.
         """
         p = self.problem
         for tag, (vp, impulse, rows) in self.impacts.items():
@@ -1052,10 +1052,19 @@ class Transcription:
             except LoopNotClosed:  # a guess that opens the loops: keep the zero guess
                 continue
             p.set_guess(vp, res.v_plus)
-            qn = self.chart.normalize(q)
-            jac = self._impact_points[tag].jacobian(qn)
-            momentum = self.dynamics.mass(qn) @ (res.v_plus - v)
-            p.set_guess(impulse, np.linalg.lstsq(jac.T, momentum, rcond=None)[0])
+            lam = np.asarray(res.contact_impulses).reshape(-1, 3)
+            guess = np.zeros(impulse.size)
+            for i, (keep, axes) in enumerate(rows.values()):
+                guess[keep] = lam[i][axes]
+            loops = np.setdiff1d(
+                np.arange(impulse.size), np.concatenate([k for k, _ in rows.values()])
+            )
+            if loops.size:  # the loops' rows: what the feet's impulses leave of M Δv
+                qn = self.chart.normalize(q)
+                jac = self._impact_points[tag].jacobian(qn)
+                rest = self.dynamics.mass(qn) @ (res.v_plus - v) - jac.T @ guess
+                guess[loops] = np.linalg.lstsq(jac[loops].T, rest, rcond=None)[0]
+            p.set_guess(impulse, guess)
 
     def guess_inputs(self, phase: str | None = None) -> None:
         """Guess accelerations, efforts, constraint forces and anchors from the guessed motion.
