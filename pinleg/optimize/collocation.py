@@ -1033,9 +1033,10 @@ class Transcription:
         """Guess the impacts (``v⁺``, impulses) from the guessed pre-impact states.
 
         pinleg's impact map at the guessed last node of the phase each impact ends (only
-        those that end ``phase``, if given): the feet's impulses the map's, the loops' rows
-        the least-squares solution of the momentum rows ``M Δv = J_iᵀ Λ`` for what the
-        feet's leave; an impact whose guessed state opens the loops keeps its guess.
+        those that end ``phase``, if given): its ``v⁺``, and the feet's impulses. With loops
+        (whose kept rows are the transcription's, not the map's) every impulse row, the
+        feet's too, is the least-squares solution of the momentum rows ``M Δv = J_iᵀ Λ``.
+        An impact whose guessed state opens the loops keeps its guess.
         """
         p = self.problem
         for tag, (vp, impulse, rows) in self.impacts.items():
@@ -1057,13 +1058,14 @@ class Transcription:
             for i, (keep, axes) in enumerate(rows.values()):
                 guess[keep] = lam[i][axes]
             loops = np.setdiff1d(
-                np.arange(impulse.size), np.concatenate([k for k, _ in rows.values()])
+                np.arange(impulse.size),
+                np.concatenate([k for k, _ in rows.values()] or [np.zeros(0, dtype=int)]),
             )
-            if loops.size:  # the loops' rows: what the feet's impulses leave of M Δv
+            if loops.size:  # with loops: every row on the transcription's own rows
                 qn = self.chart.normalize(q)
                 jac = self._impact_points[tag].jacobian(qn)
-                rest = self.dynamics.mass(qn) @ (res.v_plus - v) - jac.T @ guess
-                guess[loops] = np.linalg.lstsq(jac[loops].T, rest, rcond=None)[0]
+                momentum = self.dynamics.mass(qn) @ (res.v_plus - v)
+                guess = np.linalg.lstsq(jac.T, momentum, rcond=None)[0]
             p.set_guess(impulse, guess)
 
     def guess_inputs(self, phase: str | None = None) -> None:
