@@ -557,5 +557,5 @@ STUDY = Study(
     write=write,
     findings=lambda r: r.findings,
     animation=animation,
-    typical=120,  # s, measured on the 2-core machine
+    typical=255,  # s, measured on the 2-core machine (one BLAS thread, as in the report)
 )
