@@ -281,7 +281,7 @@ def _solve(name: str, problem, options: dict, warm=None) -> tuple[opt.Solution, 
     )
 
 
-def _resimulate(m: Mechanism, s: Settings, tr: dict, relabel) -> tuple:
+def _resimulate(m: Mechanism, s: Settings, tr: dict) -> tuple:
     """The optimum under its own forces plus a servo, to the swing pair's touchdown."""
     aq, av = np.asarray(m.actuated_q), np.asarray(m.actuated_v)
     ts, half = tr["t"], float(tr["t"][-1])
@@ -359,7 +359,7 @@ def run(settings: Settings | None = None, processes: int | None = None) -> Desig
         if polished.success or not sol.success:
             sol = polished  # else L-BFGS's point stands (the findings say which)
     tr = supply.trajectory(sol.values, "trot")
-    sim, hit, base_error, attitude, heights = _resimulate(m, s, tr, relabel)
+    sim, hit, base_error, attitude, heights = _resimulate(m, s, tr)
     energy = _supply_energy(m, sizing.supply_pressure, tr, supply.vars["trot"].weights)
     out = Design001Results(
         s,
