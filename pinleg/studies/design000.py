@@ -39,7 +39,7 @@ from pinleg.model.loader import load
 from pinleg.model.mechanism import Mechanism
 from pinleg.model.registry import bundled
 from pinleg.studies.base import Animation, Study, describe, gait_animation
-from pinleg.studies.findings import Check, Finding, save_figure, save_results
+from pinleg.studies.findings import Check, Finding, largest_of, save_figure, save_results
 
 ROBOT = "hybrid_quadruped_leg"
 #: The seed's lateral cylinder.
@@ -232,7 +232,7 @@ def _lateral_row(r: Design000Results) -> Finding:
     k8 = r.actuators.index(LATERAL)
     others = np.delete(r.baseline_peaks, k8)
     names = [a for a in r.actuators if a != LATERAL]
-    top = names[int(np.argmax(others))]
+    top = largest_of(others, names)
     base_share = float(r.baseline_peaks[k8] / others.max())
     return Finding.judge(
         "The lateral cylinder (8) is the most loaded actuator on lateral walking (seed 000).",

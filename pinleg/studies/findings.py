@@ -6,7 +6,7 @@ import json
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -127,6 +127,20 @@ class Finding:
         lacks) would measure.
         """
         return cls(claim, measured, "n/a", reason)
+
+
+def largest_of(values: Sequence[float] | Any, names: Sequence[str], rel: float = 1e-6) -> str:
+    """The name of the largest of ``values`` (by magnitude), or the tied ones as ``"a = b"``.
+
+    Values within ``rel`` (relative) of the largest tie with it: a symmetric leg's two
+    planar cylinders peak together, and naming the first as "the largest" would say more
+    than was measured.
+    """
+    import numpy as np
+
+    mag = np.abs(np.asarray(values, dtype=float))
+    top = float(mag.max())
+    return " = ".join(n for n, x in zip(names, mag, strict=True) if x >= top * (1 - rel))
 
 
 def within(value: float, target: float, rel: float) -> bool:

@@ -46,7 +46,7 @@ from pinleg.model.mechanism import Mechanism
 from pinleg.model.registry import parameters
 from pinleg.references import energy, pantograph
 from pinleg.studies.base import Animation, Study, describe, gait_animation
-from pinleg.studies.findings import Check, Finding, save_figure, save_results
+from pinleg.studies.findings import Check, Finding, largest_of, save_figure, save_results
 from pinleg.types import WorkMeasure
 
 ROBOT = "hybrid_quadruped_leg"
@@ -832,14 +832,15 @@ def _lateral_dominance_row(r: Seed000Results) -> Finding:
     mixed_largest = np.abs(r.peaks_mixed).argmax(axis=1) if len(r.peaks_mixed) else np.zeros(0, int)
     every = np.concatenate([largest, mixed_largest])
     n8 = int(np.sum(every == 2))
+    lateral = np.abs(r.peaks_lateral[:, _lift_index(s), :])
     mixed_text = ", ".join(
-        f"({1e3 * dx:.0f}, {1e3 * dy:.0f}) mm: {names[k]}"
-        for (dx, dy), k in zip(s.mixed, mixed_largest, strict=True)
+        f"({1e3 * dx:.0f}, {1e3 * dy:.0f}) mm: {largest_of(p, names)}"
+        for (dx, dy), p in zip(s.mixed, np.abs(r.peaks_mixed), strict=True)
     )
     return Finding.judge(
         "Across the motions with lateral stepping the lateral cylinder (τ8) carries "
         "the largest force",
-        f"the largest of the three per lateral step: {', '.join(names[k] for k in largest)}"
+        f"the largest of the three per lateral step: {', '.join(largest_of(p, names) for p in lateral)}"
         + (f"; per mixed step (dx, dy): {mixed_text}" if mixed_text else ""),
         [
             Check(
