@@ -1053,20 +1053,16 @@ class Transcription:
             except LoopNotClosed:  # a guess that opens the loops: keep the zero guess
                 continue
             p.set_guess(vp, res.v_plus)
-            lam = np.asarray(res.contact_impulses).reshape(-1, 3)
-            guess = np.zeros(impulse.size)
-            for i, (keep, axes) in enumerate(rows.values()):
-                guess[keep] = lam[i][axes]
-            loops = np.setdiff1d(
-                np.arange(impulse.size),
-                np.concatenate([k for k, _ in rows.values()] or [np.zeros(0, dtype=int)]),
-            )
-            if loops.size:  # with loops: every row on the transcription's own rows
+            pts = self._impact_points[tag]
+            if np.any(pts.rows < 3 * len(self._loops)):  # loops: every row on the kept rows
                 qn = self.chart.normalize(q)
-                jac = self._impact_points[tag].jacobian(qn)
                 momentum = self.dynamics.mass(qn) @ (res.v_plus - v)
-                guess = np.linalg.lstsq(jac.T, momentum, rcond=None)[0]
-            p.set_guess(impulse, guess)
+                p.set_guess(impulse, np.linalg.lstsq(pts.jacobian(qn).T, momentum, rcond=None)[0])
+                continue
+            lam = np.asarray(res.contact_impulses).reshape(-1, 3)
+            p.set_guess(
+                impulse, np.concatenate([lam[i][axes] for i, (_, axes) in enumerate(rows.values())])
+            )
 
     def guess_inputs(self, phase: str | None = None) -> None:
         """Guess accelerations, efforts, constraint forces and anchors from the guessed motion.

@@ -117,7 +117,17 @@ class Settings:
 
 @dataclass(frozen=True)
 class Solve:
-    """One IPOPT run of the study: what it minimised, how, and how it ended."""
+    """One IPOPT run of the study: what it minimised, how, and how it ended.
+
+    Attributes:
+        name: What the run was.
+        objective: Its final objective [J] (supply energy plus the small effort term).
+        iterations: IPOPT iterations.
+        seconds: Wall time [s].
+        status: IPOPT's status (0 converged, 1 acceptable level, negative: stopped short).
+        method: How its steps were made (:attr:`~pinleg.optimize.nlp.Solution.method`).
+        violation: Largest constraint or bound violation at its end [m, rad, N, ...].
+    """
 
     name: str
     objective: float
@@ -540,11 +550,8 @@ def write(r: Design001Results, out: Path) -> list[Path]:
 
 def animation(r: Design001Results) -> Animation:
     """The re-simulated half cycle of the whole robot."""
-    keep = np.r_[np.diff(r.sim_t) > 0, True]
-    t, q = r.sim_t[keep], r.sim_q[keep]
-    grid = np.linspace(t[0], t[-1], max(2, len(t)))
-    frames = np.array([q[int(np.argmin(np.abs(t - x)))] for x in grid])
-    return Animation(robot=ROBOT, q=frames, dt=float(grid[1] - grid[0]))
+    keep = np.r_[np.diff(r.sim_t) > 0, True]  # the event's second sample dropped
+    return Animation(robot=ROBOT, q=r.sim_q[keep], dt=float(np.median(np.diff(r.sim_t[keep]))))
 
 
 STUDY = Study(
