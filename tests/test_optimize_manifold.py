@@ -19,6 +19,7 @@ from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
 from pinleg import optimize as opt
 from pinleg.exceptions import InvalidInput, UnsupportedModel
+from pinleg.model.closures import residual
 from pinleg.optimize import derivatives as d
 from pinleg.optimize.manifold import Chart
 from pinleg.optimize.outputs import BezierOutputs
@@ -236,6 +237,45 @@ def cassie():
 
     with pytest.warns(UserWarning):  # the SDF's dropped limits and odd inertias, named
         return load_cassie()
+
+
+def test_mirror_twins_pairs_cassies_ball_joints(cassie, rng):
+    """Cassie's pitch rods end in ball joints: ``mirror_twins`` swaps them by a measured
+    diagonal (``diag(−1, −1, 1)`` here), and the relabelled closed posture has the feet
+    mirrored and the loops closed to the SDF's rounding (its legs are mirror images to about
+    1e-4: the default 1e-9 refuses it by name). A ball swapped without its signs opens the
+    loops by centimetres."""
+    with pytest.raises(InvalidInput, match="'right-knee-shin-joint' is not the mirror image"):
+        dyn.mirror_twins(cassie, {"left-": "right-"})
+    rq, rv = dyn.mirror_twins(cassie, {"left-": "right-"}, tol=1e-3)
+    assert np.array_equal(rq @ rq, np.eye(cassie.nq))
+    assert np.array_equal(rv @ rv, np.eye(cassie.nv))
+    left, right = (
+        cassie.model.joints[cassie.model.getJointId(f"{s}-pitch-rod-joint")]
+        for s in ("left", "right")
+    )
+    assert np.array_equal(
+        rv[right.idx_v : right.idx_v + 3, left.idx_v : left.idx_v + 3], np.diag([-1.0, -1.0, 1.0])
+    )
+    unsigned = rq.copy()
+    for a, b in ((left, right), (right, left)):
+        unsigned[a.idx_q : a.idx_q + 4, b.idx_q : b.idx_q + 4] = np.eye(4)
+    flip, data = np.diag([1.0, -1.0, 1.0]), cassie.model.createData()
+    lo, hi = cassie.actuator_limits
+    q_act = np.clip(cassie.q0[cassie.actuated_q] + 0.1 * rng.normal(size=cassie.n_act), lo, hi)
+    q = cassie.q0.copy()
+    q[:3], q[3:7] = rng.normal(size=3), rng.normal(size=4)
+    q = pin.normalize(cassie.model, q)
+    q = kin.assemble(cassie, q_act, q_guess=q)
+    mirrored = rq @ q
+    assert np.allclose(
+        kin.foot_position(cassie, mirrored, "left-foot"),
+        flip @ kin.foot_position(cassie, q, "right-foot"),
+        atol=1e-3,
+    )
+    opened = np.abs(residual(cassie.model, data, cassie.closures, mirrored)).max()
+    assert opened <= 1e-3  # measured 0.5 mm: the file's rounding
+    assert np.abs(residual(cassie.model, data, cassie.closures, unsigned @ q)).max() > 10 * opened
 
 
 def tangent_fd(model, f, q, h=1e-6):

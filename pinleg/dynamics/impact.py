@@ -275,64 +275,115 @@ def mirror_twins(
     in world axes, ``(v, ω)``) mirrored across the x-z plane is ``(M v, −M ω)``,
     ``M = diag(1, −1, 1)``; its twin's motion must be that times ``+1`` or ``−1`` (axes
     built mirrored or the same way). A one-dof joint of no pair (on the plane of symmetry)
-    maps onto itself with its own sign. The result is :func:`mirror_relabel`'s pair
+    maps onto itself with its own sign. A ball joint (Cassie's pitch rods) swaps with its
+    twin the same way, its three columns by a measured diagonal ``D`` of signs with
+    ``det D = +1`` (the rotation ``D R D`` of the twin's frame: its quaternion's vector part
+    times ``D``, its velocity times ``D``). The result is :func:`mirror_relabel`'s pair
     ``(R_q, R_v)`` with those signs, for an :class:`~pinleg.optimize.collocation.ImpactJoin`.
+
+    Args:
+        mech: The robot.
+        twins: Name prefixes onto their twins' (one direction; the swap is both ways).
+        base: The free-flyer mirrored across the x-z plane (default: the root free-flyer).
+        tol: How closely a twin's motion must match the mirrored one (relative): a robot
+            file whose numbers are rounded (Cassie's SDF: 1e-5) needs a looser one.
 
     Raises:
         InvalidInput: No joint with a prefix, a joint without its twin, a twin that is not its
-            mirror image (a sign fitting neither way to ``tol``, relative), or a joint of
-            more than one dof besides the free-flyer ``base``.
+            mirror image (signs fitting no way to ``tol``, relative), or a joint of more than
+            one dof besides the free-flyer ``base`` and the paired ball joints.
         UnknownName: A ``base`` the model does not have (:func:`mirror_relabel`).
     """
     model = mech.model
-    data = model.createData()
-    pin.computeJointJacobians(model, data, pin.neutral(model))
-    one_dof = [j for j in range(1, model.njoints) if model.joints[j].nv == 1]
-    names = {model.names[j]: j for j in one_dof}
-    flip = np.diag([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
-
-    def motion(j: int) -> np.ndarray:
-        return pin.getJointJacobian(model, data, j, pin.WORLD)[:, model.joints[j].idx_v]
-
-    def sign(a: str, b: str) -> float:
-        mirrored, twin = flip @ motion(names[a]), motion(names[b])
-        scale = max(np.abs(twin).max(), 1.0)
-        for s in (1.0, -1.0):
-            if np.abs(twin - s * mirrored).max() <= tol * scale:
-                return s
-        what = "is not the mirror image of" if a != b else "is not mirror-symmetric about"
-        plane = "itself" if a == b else repr(a)
-        raise InvalidInput("twins", f"{mech.name}: joint {b!r} {what} {plane} (the x-z plane)")
-
-    left, right, signs = [], [], []
+    signs = _MirrorSigns(mech, tol)
+    names = {model.names[j]: j for j in range(1, model.njoints) if _kind(model, j) != "other"}
+    pairs: list[tuple[str, str]] = []
     for a in names:
         prefix = next((p for p in twins if a.startswith(p)), None)
         if prefix is None:
             continue
         b = twins[prefix] + a[len(prefix) :]
-        if b not in names:
+        if b not in names or _kind(model, names[b]) != _kind(model, names[a]):
             raise InvalidInput("twins", f"{mech.name}: joint {a!r} has no twin {b!r}")
-        left.append(a)
-        right.append(b)
-        signs.append(sign(a, b))
-    if not left:
+        pairs.append((a, b))
+    if not pairs:
         raise InvalidInput("twins", f"{mech.name}: no one-dof joint starts with {list(twins)}")
-    paired = set(left) | set(right)
-    alone = [n for n in names if n not in paired]
-    for j in range(1, model.njoints):
-        flyer = "FreeFlyer" in model.joints[j].shortname() and base in (None, model.names[j])
-        if model.joints[j].nv > 1 and not flyer:
-            raise InvalidInput(
-                "twins", f"{mech.name}: joint {model.names[j]!r} is neither one-dof nor the base"
-            )
-    k = len(left)
+    paired = {n for pair in pairs for n in pair}
+    _check_mirror_joints(mech, paired, base)
+    ones = [(a, b) for a, b in pairs if _kind(model, names[a]) == "one"]
+    alone = [n for n in names if n not in paired and _kind(model, names[n]) == "one"]
+    k = len(ones)
     matrix = np.zeros((2 * k + len(alone),) * 2)
-    d = np.diag(signs)
+    d = np.diag([signs(a, b)[0] for a, b in ones])
     matrix[:k, k : 2 * k] = d
     matrix[k : 2 * k, :k] = d
     for i, n in enumerate(alone):
-        matrix[2 * k + i, 2 * k + i] = sign(n, n)
-    return mirror_relabel(mech, left + right + alone, matrix, base=base)
+        matrix[2 * k + i, 2 * k + i] = signs(n, n)[0]
+    joints = [a for a, _ in ones] + [b for _, b in ones] + alone
+    rq, rv = mirror_relabel(mech, joints, matrix, base=base)
+    for a, b in pairs:
+        if _kind(model, names[a]) == "ball":
+            ja, jb = model.joints[names[a]], model.joints[names[b]]
+            s = signs(a, b)
+            for x, y in ((ja, jb), (jb, ja)):
+                rq[x.idx_q : x.idx_q + 4] = 0.0
+                rq[x.idx_q : x.idx_q + 4, y.idx_q : y.idx_q + 4] = np.diag([*s, 1.0])
+                rv[x.idx_v : x.idx_v + 3] = 0.0
+                rv[x.idx_v : x.idx_v + 3, y.idx_v : y.idx_v + 3] = np.diag(s)
+    return rq, rv
+
+
+def _kind(model: pin.Model, j: int) -> str:
+    """``"one"`` (one-dof), ``"ball"`` (a quaternion ball joint) or ``"other"``."""
+    jm = model.joints[j]
+    if jm.nv == 1 and jm.nq == 1:
+        return "one"
+    if jm.nq == 4 and jm.nv == 3 and "Spherical" in jm.shortname():
+        return "ball"
+    return "other"
+
+
+def _check_mirror_joints(mech: Mechanism, paired: set[str], base: str | None) -> None:
+    """Refuse a joint :func:`mirror_twins` cannot map: more than one dof, unpaired, not the base."""
+    model = mech.model
+    for j in range(1, model.njoints):
+        flyer = "FreeFlyer" in model.joints[j].shortname() and base in (None, model.names[j])
+        ok = _kind(model, j) == "one" or (_kind(model, j) == "ball" and model.names[j] in paired)
+        if model.joints[j].nv and not (ok or flyer):
+            raise InvalidInput(
+                "twins",
+                f"{mech.name}: joint {model.names[j]!r} is neither one-dof, a paired ball "
+                "nor the base",
+            )
+
+
+class _MirrorSigns:
+    """The signs that map a joint's motion, mirrored across the x-z plane, onto its twin's."""
+
+    flip = np.diag([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
+
+    def __init__(self, mech: Mechanism, tol: float):
+        self.mech, self.tol = mech, tol
+        self.data = mech.model.createData()
+        pin.computeJointJacobians(mech.model, self.data, pin.neutral(mech.model))
+
+    def motion(self, name: str) -> np.ndarray:
+        model = self.mech.model
+        j = model.getJointId(name)
+        jm = model.joints[j]
+        return pin.getJointJacobian(model, self.data, j, pin.WORLD)[:, jm.idx_v : jm.idx_v + jm.nv]
+
+    def __call__(self, a: str, b: str) -> np.ndarray:
+        """Per column of ``b``, ``+1`` or ``−1`` (a ball's three with a positive product)."""
+        mirrored, twin = self.flip @ self.motion(a), self.motion(b)
+        scale = max(np.abs(twin).max(), 1.0)
+        d = np.sign(np.diag(np.linalg.lstsq(mirrored, twin, rcond=None)[0]))
+        fits = np.all(d != 0) and np.abs(twin - mirrored * d).max() <= self.tol * scale
+        if fits and (len(d) == 1 or np.prod(d) > 0):
+            return d
+        what = "is not the mirror image of" if a != b else "is not mirror-symmetric about"
+        plane = "itself" if a == b else repr(a)
+        raise InvalidInput("twins", f"{self.mech.name}: joint {b!r} {what} {plane} (the x-z plane)")
 
 
 def linear_relabel(
