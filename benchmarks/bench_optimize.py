@@ -234,7 +234,43 @@ def seed004(study: bool = False) -> None:
         print(f"  the whole study: {time.perf_counter() - t0:.0f} s (2 processes)")
 
 
+def quadruped_hessian(repeats: int = 3) -> None:
+    """One Lagrangian Hessian of design001's trot (hybrid_quadruped, 6 intervals), the
+    velocity and acceleration rows' exact ``v`` blocks against their forward differences
+    (the baseline, same process): what each of the study's Newton steps costs."""
+    import numpy as np
+
+    from pinleg import dynamics as dyn
+    from pinleg.model.loader import load
+    from pinleg.studies import design001 as d1
+
+    s, m = d1.Settings(), load(d1.ROBOT)
+    walls = {}
+    for label in ("exact v blocks", "differences"):
+        t = d1._transcription(m, s, 5.88e6, dyn.mirror_twins(m, d1.TWINS))
+        qs, vs = d1._prescribed_trot(m, s, t.vars["trot"].fractions)
+        d1._guess(t, qs, vs)
+        p = t.problem
+        if label == "differences":
+            rows = (".velocity", ".acceleration")
+            p.constraints[:] = [
+                dataclasses.replace(c, hessian=None) if c.name.endswith(rows) else c
+                for c in p.constraints
+            ]
+            if hasattr(p, "_layout"):
+                del p._layout
+        lam = np.random.default_rng(0).normal(size=p.m)
+        p.hessian_values(p.guess, lam, 1.0)  # the layout, once
+        t0 = time.perf_counter()
+        for _ in range(repeats):
+            p.hessian_values(p.guess, lam, 1.0)
+        walls[label] = (time.perf_counter() - t0) / repeats
+        print(f"design001 trot, one Hessian, {label:14s}: {walls[label]:.2f} s")
+    print(f"  differences / exact v blocks: {walls['differences'] / walls['exact v blocks']:.1f}x")
+
+
 if __name__ == "__main__":
+    quadruped_hessian()
     seed004("--study" in sys.argv)
     shooting()
     rules()

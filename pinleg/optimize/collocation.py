@@ -822,9 +822,15 @@ class Transcription:
             jac = pts.jacobian(q)
             return jac @ v, [pts.d_jac_times(q, v), jac]
 
+        group = not self.chart.flat
         if len(vel_rows):
             prob.constrain(
-                f"{tag}.velocity", [q, v], len(vel_rows), rows_of(velocity, vel_rows), linear=(1,)
+                f"{tag}.velocity",
+                [q, v],
+                len(vel_rows),
+                rows_of(velocity, vel_rows),
+                linear=(1,),
+                hessian=self._velocity_hessian(pts, vel_rows) if group else None,
             )
 
         def acceleration(q, v, a):
@@ -833,8 +839,79 @@ class Transcription:
 
         if not kinematic_only:
             prob.constrain(
-                f"{tag}.acceleration", [q, v, a], n_c, self.on_chart(acceleration), linear=(2,)
+                f"{tag}.acceleration",
+                [q, v, a],
+                n_c,
+                self.on_chart(acceleration),
+                linear=(2,),
+                hessian=self._acceleration_hessian(pts) if group else None,
             )
+
+    def _q_differences(self, h: np.ndarray, gradient, q: np.ndarray) -> None:
+        """Columns ``0..nq`` of ``h``: forward differences of ``gradient`` over raw ``q``."""
+        base = gradient(q)
+        rows = slice(0, len(base))
+        for j in range(self.nq):
+            z = q.copy()
+            step = 1e-7 * max(1.0, abs(q[j]))
+            z[j] += step
+            h[rows, j] = (gradient(z) - base) / step
+
+    def _acceleration_hessian(self, pts: Points):
+        """The acceleration rows' Hessian on the group (:data:`HessFn`).
+
+        ``λᵀ φ̈ = λᵀ (J a + J̇ v)`` with ``J̇ v = ∂(J v)/∂q · v`` (the derivative along
+        ``q ⊕ v t``), so ``λᵀ J̇ v = vᵀ K v`` with ``K = (∂(Jᵀλ)/∂q)ᵀ``: the ``v-v`` block
+        is ``K + Kᵀ`` and the ``a-q`` block ``∂(Jᵀλ)/∂q``, both exact from one
+        :meth:`~pinleg.optimize.derivatives.Points.d_jac_transpose_times` (two RNEA
+        derivative passes); only the ``q`` columns are differences of the exact gradient.
+        Differencing the ``v`` columns too cost one acceleration-derivative pass each (on
+        the quadruped, a third of an exact Hessian's time).
+        """
+        chart, nq, nv = self.chart, self.nq, self.nv
+        iq, iv, ia = slice(0, nq), slice(nq, nq + nv), slice(nq + nv, nq + 2 * nv)
+
+        def gradient(lam, q_raw, v, a):
+            _, dq, dv, _ = pts.acceleration(chart.normalize(q_raw), v, a)
+            return np.concatenate([lam @ chart.chain(q_raw, dq), lam @ dv])
+
+        def hessian(lam, q, v, a):
+            h = np.zeros((nq + 2 * nv, nq + 2 * nv))
+            self._q_differences(h, lambda z: gradient(lam, z, v, a), q)
+            dt = pts.d_jac_transpose_times(chart.normalize(q), lam)  # [j, i] = ∂ᵢ(Jᵀλ)ⱼ
+            h[iv, iv] = dt + dt.T
+            h[ia, iq] = chart.chain(q, dt)
+            h[iq, ia] = h[ia, iq].T
+            h[iq, iv] = h[iv, iq].T
+            h[iq, iq] = 0.5 * (h[iq, iq] + h[iq, iq].T)
+            return h
+
+        return hessian
+
+    def _velocity_hessian(self, pts: Points, rows: np.ndarray):
+        """The velocity rows' Hessian on the group (:data:`HessFn`), rows ``rows`` kept.
+
+        ``λᵀ J v`` is linear in ``v``: the ``v-q`` block ``∂(Jᵀλ)/∂q`` is exact, ``v-v`` is
+        zero, and only the ``q`` columns are differences.
+        """
+        chart, nq, nv = self.chart, self.nq, self.nv
+        iq, iv = slice(0, nq), slice(nq, nq + nv)
+
+        def hessian(lam, q, v):
+            full = np.zeros(pts.size)
+            full[rows] = lam
+            h = np.zeros((nq + nv, nq + nv))
+            self._q_differences(
+                h,
+                lambda z: full @ chart.chain(z, pts.d_jac_times(chart.normalize(z), v)),
+                q,
+            )
+            h[iv, iq] = chart.chain(q, pts.d_jac_transpose_times(chart.normalize(q), full))
+            h[iq, iv] = h[iv, iq].T
+            h[iq, iq] = 0.5 * (h[iq, iq] + h[iq, iq].T)
+            return h
+
+        return hessian
 
     def _dynamics_hessian(self, pts: Points):
         """The dynamics rows' Hessian on the group, term by term (:data:`HessFn`).
