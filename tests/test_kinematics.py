@@ -350,3 +350,29 @@ def test_a_dead_point_warns_by_its_force_amplification():
             if warns:
                 assert "force amplification" in str(near[0].message)
         assert dyn.inverse_dynamics(m, q, z, z, foot_forces_world=load).condition_number < 1e6
+
+
+def test_with_feet_adds_contact_points_to_a_copy(rng):
+    """``Mechanism.with_feet``: a point held by a frame's joint, where the frame places it,
+    moved by the same actuators; the original keeps its feet; bad names and points refused."""
+    m = mech("hybrid_quadruped_leg")
+    (foot,) = m.feet
+    toe = np.array([0.03, 0.0, -0.01])
+    two = m.with_feet({"toe": (foot, toe), "heel": (foot, -toe)})
+    assert two.feet == (foot, "toe", "heel") and m.feet == (foot,)
+    assert not m.model.existFrame("toe")
+    assert two.foot_actuators["toe"] == m.foot_actuators[foot]
+    (q,) = sample_actuators(m, rng, 1, 0.3)
+    data = two.model.createData()
+    pin.framesForwardKinematics(two.model, data, q)
+    placed = data.oMf[two.model.getFrameId(foot)].act(toe)
+    assert np.allclose(kin.foot_position(two, q, "toe"), placed, atol=1e-12)
+    assert m.with_feet({"toe": (foot, toe)}, replace=True).feet == ("toe",)
+    with pytest.raises(UnknownName, match="nowhere"):
+        m.with_feet({"toe": ("nowhere", toe)})
+    with pytest.raises(InvalidInput, match=f"already has a frame '{foot}'"):
+        m.with_feet({foot: (foot, toe)})
+    with pytest.raises(InvalidInput, match="toe"):
+        m.with_feet({"toe": (foot, [0.0, np.nan, 0.0])})
+    with pytest.raises(InvalidInput, match="positional"):
+        m.with_feet({"toe": (foot, toe)}, True)

@@ -200,3 +200,23 @@ def test_a_posture_where_the_motors_are_not_independent_is_named(tmp_path):
         ),
     ):
         pinleg.load(path)
+
+
+def test_the_bundled_cassies_motor_limits_are_menageries():
+    """``load_cassie(torque_limits=True)`` bounds the SDF's motors (10000 N·m placeholders) by
+    the real machine's limits, as MuJoCo Menagerie's motors give them (gear × control range)."""
+    pytest.importorskip("example_robot_data")
+    from pinleg.model.registry import CASSIE_TORQUE_LIMITS, load_cassie
+
+    mj = compiled()
+    menagerie = {"hip-roll": "roll-op", "hip-yaw": "yaw-op", "hip-pitch": "pitch-op"}
+    menagerie |= {"knee": "knee-op", "foot": "foot-op"}
+    with pytest.warns(UserWarning):
+        sdf = load_cassie(torque_limits=True)
+    for k in range(mj.nu):
+        side, joint = mj.actuator(k).name.split("-", 1)
+        limit = mj.actuator_gear[k, 0] * mj.actuator_ctrlrange[k, 1]
+        ours = CASSIE_TORQUE_LIMITS[menagerie[joint]]
+        assert ours == pytest.approx(limit, abs=0.05)  # 50 × 0.9 = 45 printed as 45.0
+        i = sdf.actuator_index(f"{side}-{menagerie[joint]}")
+        assert sdf.actuator_effort_limits[i] == ours

@@ -9,6 +9,8 @@ simulation, converging at the rule's order.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -411,3 +413,67 @@ def test_the_quadruped_raises_its_base_on_four_feet():
         assert np.abs(fd.a - a).max() <= 1e-8 * max(1.0, np.abs(a).max())
         assert abs(np.linalg.norm(q[3:7]) - 1.0) <= 1e-9
     assert abs(tr["q"][-1][2] - tr["q"][0][2] - 0.01) <= 1e-12
+
+
+def cassie_standing(m, knee: float = -0.8) -> np.ndarray:
+    """Cassie standing on both soles, flat, their middles' mean under its centre of mass (hip
+    roll and yaw zero, knees at ``knee``), the left sole's middle at the world x origin."""
+    import scipy.optimize
+
+    lo, hi = m.actuator_limits
+    act = np.clip(m.q0[m.actuated_q], lo, hi)
+    sides = ("left", "right")
+    pitch, feet = ([m.actuator_index(f"{s}-{j}") for s in sides] for j in ("pitch-op", "foot-op"))
+    act[[m.actuator_index(f"{s}-knee-op") for s in sides]] = knee
+    guess = [m.q0]
+
+    def pose(x):
+        u = act.copy()
+        u[pitch], u[feet] = x[0:2], x[2:4]
+        q = kin.assemble(m, u, q_guess=guess[0])
+        guess[0] = q
+        q = q.copy()
+        q[2] = x[4]
+        return q
+
+    def soles(q):
+        return [kin.foot_position(m, q, f"{s}-{e}") for s in sides for e in ("toe", "heel")]
+
+    def residual(x):
+        q = pose(x)
+        points = soles(q)
+        com = pin.centerOfMass(m.model, m.model.createData(), q)
+        return np.r_[[p[2] for p in points], np.mean([p[0] for p in points]) - com[0]]
+
+    x = scipy.optimize.least_squares(residual, [0.0, 0.0, -1.1, -1.1, 0.0], xtol=1e-14).x
+    q = pose(x)
+    q[0] -= 0.5 * (soles(q)[0][0] + soles(q)[1][0])
+    return q
+
+
+def test_cassies_soles_hold_a_line_contact(cassie_soles):
+    """``load_cassie(sole=True)``: standing flat, each sole's toe is 0.18 m ahead of its heel;
+    a phase holding both ends of a sole keeps five of their six rows (a line contact: the
+    roll about the sole stays free), the dropped one along the sole."""
+    m, stand = cassie_soles
+    for side in ("left", "right"):
+        toe, heel = (kin.foot_position(m, stand, f"{side}-{e}") for e in ("toe", "heel"))
+        assert abs(toe[2]) < 1e-9 and abs(heel[2]) < 1e-9  # flat
+        assert toe[0] - heel[0] == pytest.approx(0.18, abs=1e-6)  # the toe ahead
+        assert toe[1] == pytest.approx(heel[1], abs=1e-6)
+    m = dataclasses.replace(m, q0=stand)  # the redundant row chosen where the soles are flat
+    t = opt.Transcription(m, [opt.Phase("stance", ("left-toe", "left-heel"), 1, 0.3)])
+    rows = t.vars["stance"].foot_rows
+    kept = {f: set(axes.tolist()) for f, (_, axes) in rows.items()}
+    assert sum(len(a) for a in kept.values()) == 5
+    assert {0} in [{0, 1, 2} - a for a in kept.values()]  # an x (along-the-sole) row dropped
+
+
+@pytest.fixture(scope="module")
+def cassie_soles():
+    pytest.importorskip("example_robot_data")
+    from pinleg.model.registry import load_cassie
+
+    with pytest.warns(UserWarning):
+        m = load_cassie(torque_limits=True, sole=True)
+    return m, cassie_standing(m)

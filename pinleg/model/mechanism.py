@@ -26,7 +26,13 @@ import scipy.linalg
 from numpy.typing import ArrayLike
 
 from pinleg._api import keyword_only
-from pinleg.exceptions import DescriptionError, ShortStroke, UnknownName, UnsupportedLoop
+from pinleg.exceptions import (
+    DescriptionError,
+    InvalidInput,
+    ShortStroke,
+    UnknownName,
+    UnsupportedLoop,
+)
 from pinleg.model import closures as _closures
 from pinleg.model.drives import Drive
 from pinleg.model.passive import JointElements, PassiveElements
@@ -322,6 +328,50 @@ class Mechanism:
         model = self.model.copy()
         model.gravity.linear = as_vector(gravity, 3, "gravity")
         return dataclasses.replace(self, model=model)
+
+    @keyword_only
+    def with_feet(
+        self, points: Mapping[str, tuple[str, ArrayLike]], *, replace: bool = False
+    ) -> Mechanism:
+        """The same mechanism with contact points as feet (a line foot's toe and heel).
+
+        Args:
+            points: ``{name: (frame, xyz)}``: a new frame ``name`` at ``xyz`` [m] in the
+                frame ``frame``'s axes, held by its joint. A phase that holds two points of
+                one foot holds a line contact (the rotation about the line stays free: the
+                transcription drops the redundant row at :attr:`q0`, so give a ``q0`` with
+                the line where the gait has it).
+            replace: The new points are the only feet (default: added to :attr:`feet`).
+
+        Returns:
+            A new mechanism on a copy of the model; this one is left as it is.
+
+        Raises:
+            UnknownName: A ``frame`` the model does not have.
+            InvalidInput: A ``name`` the model already has, or ``xyz`` not a finite 3-vector.
+        """
+        model = self.model.copy()
+        for name, (frame, xyz) in points.items():
+            if model.existFrame(name):
+                raise InvalidInput("points", f"{self.name} already has a frame {name!r}")
+            parent = self.frame_id(frame)
+            f = model.frames[parent]
+            at = pin.SE3(np.eye(3), as_vector(xyz, 3, f"points[{name!r}]"))
+            model.addFrame(
+                pin.Frame(name, f.parentJoint, parent, f.placement * at, pin.FrameType.OP_FRAME),
+                False,
+            )
+        feet = tuple(points) if replace else self.feet + tuple(points)
+        data = model.createData()
+        if self.closures:
+            jac = _closures.jacobian(model, data, self.closures, self.q0)
+            g = velocity_basis_from(jac, self.independent_v)
+        else:
+            g = np.eye(model.nv)[:, self.independent_v]
+        foot_act = _foot_actuators(
+            model, data, feet, self.q0, g, self.independent_v, self.actuated_v
+        )
+        return dataclasses.replace(self, model=model, feet=feet, foot_actuators=foot_act)
 
     def actuator_index(self, name: str) -> int:
         """Position of an actuator in ``actuators``.
@@ -712,6 +762,30 @@ def choose_free_coordinates(jac: np.ndarray, candidates: np.ndarray) -> np.ndarr
     return np.sort(cand[np.setdiff1d(np.arange(len(cand)), piv[:rank])])
 
 
+def _foot_actuators(
+    model: pin.Model,
+    data: pin.Data,
+    feet: Sequence[str],
+    q: np.ndarray,
+    g: np.ndarray,
+    independent: Sequence[int] | np.ndarray,
+    av: Sequence[int] | np.ndarray,
+) -> dict[str, tuple[int, ...]]:
+    """Which actuators move which foot: nonzero columns of ``J_foot G`` in the actuated ones."""
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    out: dict[str, tuple[int, ...]] = {}
+    act_cols = _columns(np.array(independent), av)
+    for foot in feet:
+        jf = pin.getFrameJacobian(model, data, model.getFrameId(foot), pin.LOCAL_WORLD_ALIGNED)
+        jg = jf[:3] @ g
+        scale = max(1e-12, float(np.abs(jg).max(initial=0.0)))
+        out[foot] = tuple(
+            k for k in range(len(av)) if np.abs(jg[:, act_cols[k]]).max() > RANK_RTOL * scale
+        )
+    return out
+
+
 @keyword_only
 def build_mechanism(
     *,
@@ -862,18 +936,7 @@ def build_mechanism(
     else:
         g = np.eye(model.nv)[:, independent]
 
-    # Which actuators move which foot: nonzero columns of J_foot G in the actuated directions.
-    pin.computeJointJacobians(model, data, q)
-    pin.updateFramePlacements(model, data)
-    foot_act: dict[str, tuple[int, ...]] = {}
-    act_cols = _columns(np.array(independent), av)
-    for foot in feet:
-        jf = pin.getFrameJacobian(model, data, model.getFrameId(foot), pin.LOCAL_WORLD_ALIGNED)
-        jg = jf[:3] @ g
-        scale = max(1e-12, float(np.abs(jg).max(initial=0.0)))
-        foot_act[foot] = tuple(
-            k for k in range(len(av)) if np.abs(jg[:, act_cols[k]]).max() > RANK_RTOL * scale
-        )
+    foot_act = _foot_actuators(model, data, feet, q, g, independent, av)
 
     return Mechanism(
         name=name,

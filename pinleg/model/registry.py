@@ -277,7 +277,35 @@ CASSIE_SPRINGS = tuple(
 )
 
 
-def load_cassie(springs: bool = True, root: pin.JointModel | None = None) -> Mechanism:
+#: The sole of each Cassie foot: the ends of the foot link's collision cylinder's axis in
+#: ``cassie.sdf`` (centre ``(0.01, 0.045, 0)``, axis ``(cos 0.695, −sin 0.695, 0)``, length
+#: 0.18 m), in the foot frame [m]; the toe is the end forward when the foot is flat.
+CASSIE_SOLE = {
+    end: tuple(
+        float(c + s * 0.09 * d)
+        for c, d in zip((0.01, 0.045, 0.0), (math.cos(0.695), -math.sin(0.695), 0.0), strict=True)
+    )
+    for end, s in (("toe", -1.0), ("heel", 1.0))
+}
+#: Cassie's motor torque limits at its output joints [N·m]: gear × control range of MuJoCo
+#: Menagerie's ``agility_cassie`` (hip roll and yaw 25 × 4.5, hip pitch and knee 16 × 12.2,
+#: foot 50 × 0.9); ``cassie.sdf`` gives every joint a 10000 placeholder.
+CASSIE_TORQUE_LIMITS = {
+    "roll-op": 112.5,
+    "yaw-op": 112.5,
+    "pitch-op": 195.2,
+    "knee-op": 195.2,
+    "foot-op": 45.0,
+}
+
+
+def load_cassie(
+    springs: bool = True,
+    root: pin.JointModel | None = None,
+    *,
+    torque_limits: bool = False,
+    sole: bool = False,
+) -> Mechanism:
     """Cassie from the SDF in example-robot-data: gearbox motors, achilles and plantar loops.
 
     Read literally (``springs=False``), ``cassie.sdf``'s loops lock both leaf springs: the knee
@@ -301,6 +329,11 @@ def load_cassie(springs: bool = True, root: pin.JointModel | None = None) -> Mec
         springs: Read the springs' loops as the machine is built (default) or literally.
         root: The pelvis's joint (default a free flyer; ``pin.JointModelPZ()`` guides it
             vertically, as a drop-test rail does).
+        torque_limits: Bound the motors by :data:`CASSIE_TORQUE_LIMITS` (the real machine's)
+            instead of the SDF's placeholders.
+        sole: Add each foot's sole ends as feet ``left-toe``, ``left-heel``, ``right-toe``,
+            ``right-heel`` (:data:`CASSIE_SOLE`; :meth:`Mechanism.with_feet`): a phase that
+            holds both ends of a foot holds its line contact.
     """
     tol = CASSIE_ASSEMBLY_TOL
     # cassie.sdf's foot links have principal moments that no rigid body has (I1 + I2 < I3):
@@ -325,4 +358,18 @@ def load_cassie(springs: bool = True, root: pin.JointModel | None = None) -> Mec
         raise DescriptionError(
             mech.source, f"the loops do not close at the clipped cranks ({res.norm:.3e} m)"
         )
-    return dataclasses.replace(mech, q0=res.q)
+    mech = dataclasses.replace(mech, q0=res.q)
+    if torque_limits:
+        for side in ("left", "right"):
+            for joint, limit in CASSIE_TORQUE_LIMITS.items():
+                jm = mech.model.joints[mech.model.getJointId(f"{side}-{joint}")]
+                mech.model.effortLimit[jm.idx_v] = limit
+    if sole:
+        mech = mech.with_feet(
+            {
+                f"{side}-{end}": (f"{side}-foot", xyz)
+                for side in ("left", "right")
+                for end, xyz in CASSIE_SOLE.items()
+            }
+        )
+    return mech
