@@ -374,5 +374,7 @@ def test_with_feet_adds_contact_points_to_a_copy(rng):
         m.with_feet({foot: (foot, toe)})
     with pytest.raises(InvalidInput, match="toe"):
         m.with_feet({"toe": (foot, [0.0, np.nan, 0.0])})
+    with pytest.raises(InvalidInput, match="give \\(frame name"):
+        m.with_feet({"toe": foot})
     with pytest.raises(InvalidInput, match="positional"):
         m.with_feet({"toe": (foot, toe)}, True)

@@ -279,6 +279,20 @@ def test_optimization_input_errors():
         opt.solve(t.problem, guess=np.zeros(3))
 
 
+def test_the_acceleration_term_is_the_integral_of_the_squares(rng):
+    """``terms.acceleration``: ``weight · T Σ w_k ‖a_k‖²`` by the rule's quadrature weights,
+    exact derivatives off feasibility."""
+    _, t = five_bar_swing(4)
+    p, pv = t.problem, t.vars["swing"]
+    x = p.guess + 0.1 * rng.normal(size=p.n)
+    before = p.objective(x)
+    opt.terms.acceleration(t, weight=0.5)
+    squares = [float(p.value(x, a) @ p.value(x, a)) for a in pv.a]
+    duration = float(p.value(x, pv.duration)[0])  # x moved it off its fixed 0.4 s
+    assert p.objective(x) - before == pytest.approx(0.5 * duration * (pv.weights @ squares))
+    assert_directional_derivatives(p, x, rng)
+
+
 def leg_stroke(pressure: float) -> tuple[opt.Transcription, int]:
     """hybrid_quadruped_leg (three cylinders, loops, hip fixed) rest to rest in 0.3 s: cyl2
     extends 1 cm, for the supply energy at ``pressure`` (a small effort term fixes the rest)."""

@@ -21,7 +21,7 @@ from pinleg import dynamics as dyn
 from pinleg import kinematics as kin
 from pinleg import optimize as opt
 from pinleg.exceptions import InvalidInput, UnsupportedModel
-from pinleg.model.closures import residual
+from pinleg.model.closures import jacobian, residual
 from pinleg.optimize import derivatives as d
 from pinleg.optimize.manifold import Chart
 from pinleg.optimize.outputs import BezierOutputs
@@ -133,7 +133,7 @@ def test_mirror_twins_finds_the_relabelling_from_the_names(rng):
         dyn.mirror_twins(q4, {"FL_": "HL_"})
     with pytest.raises(InvalidInput, match="no twin 'XX_abad'"):
         dyn.mirror_twins(q4, {"FL_": "XX_"})
-    with pytest.raises(InvalidInput, match="no one-dof joint"):
+    with pytest.raises(InvalidInput, match="no one-dof or ball joint"):
         dyn.mirror_twins(q4, {"left": "right"})
 
 
@@ -278,6 +278,15 @@ def test_mirror_twins_pairs_cassies_ball_joints(cassie, rng):
     opened = np.abs(residual(cassie.model, data, cassie.closures, mirrored)).max()
     assert opened <= 1e-3  # measured 0.5 mm: the file's rounding
     assert np.abs(residual(cassie.model, data, cassie.closures, unsigned @ q)).max() > 10 * opened
+    # velocities: the mirrored loop-closing motion keeps the loops closed to the same rounding
+    v = kin.velocity_basis(cassie, q) @ rng.normal(size=len(cassie.independent_v))
+    unsigned_v = rv.copy()
+    for a, b in ((left, right), (right, left)):
+        unsigned_v[a.idx_v : a.idx_v + 3, b.idx_v : b.idx_v + 3] = np.eye(3)
+    loops = jacobian(cassie.model, data, cassie.closures, mirrored)
+    drift = np.abs(loops @ rv @ v).max()
+    assert drift <= 5e-3 * np.abs(v).max()
+    assert np.abs(loops @ unsigned_v @ v).max() > 10 * drift
 
 
 def tangent_fd(model, f, q, h=1e-6):
@@ -371,6 +380,47 @@ def test_a_cassie_transcription_has_exact_derivatives(cassie, rng):
     p = t.problem
     assert len(t.chart.units) == 3  # the base's quaternion and the two pitch rods' balls
     assert_directional_derivatives(p, p.guess + 0.02 * rng.normal(size=p.n), rng)
+
+
+def test_the_loop_and_foot_rows_exact_hessians_on_cassie(cassie, rng):
+    """The velocity and acceleration rows' Hessians on a 3-D robot (exact ``v`` blocks, ``q``
+    columns by differences) against central differences of their exact gradients, block by
+    block, each to its own scale (Cassie: quaternion base and balls, mimic rotors)."""
+    t = opt.Transcription(cassie, [opt.Phase("stance", (cassie.feet[0],), 1, 0.3)])
+    p = t.problem
+    x = p.guess + 0.02 * rng.normal(size=p.n)
+    checked = 0
+    for c in p.constraints:
+        if not c.name.endswith((".velocity", ".acceleration")) or c.hessian is None:
+            continue
+        args = [a.copy() for a in p._args(x, c.blocks)]
+        w = rng.normal(size=c.size)
+
+        def gradient(args, c=c, w=w):
+            return np.concatenate([w @ np.atleast_2d(j) for j in c.fn(*args)[1]])
+
+        sizes = [a.size for a in args]
+        starts = np.concatenate([[0], np.cumsum(sizes)])
+        ref = np.zeros((starts[-1], starts[-1]))
+        for b, a in enumerate(args):
+            for j in range(a.size):
+                up, down = [x.copy() for x in args], [x.copy() for x in args]
+                up[b][j] += 1e-6
+                down[b][j] -= 1e-6
+                ref[:, starts[b] + j] = (gradient(up) - gradient(down)) / 2e-6
+        got = c.hessian(w, *args)
+        for bi in range(len(args)):
+            for bj in range(len(args)):
+                rows = slice(starts[bi], starts[bi + 1])
+                cols = slice(starts[bj], starts[bj + 1])
+                scale = max(1.0, np.abs(ref[rows, cols]).max())
+                assert np.abs(got[rows, cols] - ref[rows, cols]).max() <= 1e-5 * scale, (
+                    c.name,
+                    bi,
+                    bj,
+                )
+        checked += 1
+    assert checked == 4  # two nodes, each with velocity and acceleration rows
 
 
 def _mimic():
@@ -477,3 +527,48 @@ def cassie_soles():
     with pytest.warns(UserWarning):
         m = load_cassie(torque_limits=True, sole=True)
     return m, cassie_standing(m)
+
+
+@pytest.mark.slow
+def test_cassie_finds_a_two_step_walking_cycle(cassie_soles):
+    """Issue 35's flagship, first part: a periodic walking cycle of Cassie (free-flyer, four
+    loops, leaf springs, mimic rotors, its motors' real limits) found by collocation from
+    standing still: two steps of 0.2 m on line feet (each sole's toe and heel), each ended
+    by the swing sole's inelastic impact, effort minimised (both steps transcribed: the
+    SDF's legs mirror only to its rounding). The achilles rods' ball damping (the SDF's
+    0.01 N·m·s/rad) is dropped: on the rods' spin about their own axes (3.75e-6 kg·m²) it
+    is a 0.4 ms time constant the trapezoidal rule rings on. Measured: 364 iterations,
+    about 4.5 min on the 2-core machine. Not yet re-simulated (issue 35 item 3)."""
+    from pinleg.model.passive import JointElements
+
+    m, stand = cassie_soles
+    m = m.with_passive({f"{s}-pitch-rod-joint": JointElements() for s in ("left", "right")})
+    m = dataclasses.replace(m, q0=stand)
+    left, right = ("left-toe", "left-heel"), ("right-toe", "right-heel")
+    step = 0.2
+    t = opt.Transcription(
+        m,
+        [opt.Phase("left", left, 3, (0.25, 0.5)), opt.Phase("right", right, 3, (0.25, 0.5))],
+        joins=[opt.ImpactJoin(right)],
+        cycle=opt.ImpactJoin(left),
+        free=["root_joint:x"],
+    )
+    opt.terms.effort(t)
+    opt.terms.displacement(t, "root_joint:x", 2 * step)
+    opt.terms.friction_cone(t, 0.7)
+    for phase, swing in (("left", right), ("right", left)):
+        for f in swing:
+            opt.terms.clearance(t, phase, f, 0.05)
+    p = t.problem
+    for phase in ("left", "right"):  # standing still: the guess IPOPT starts from
+        for x in t.vars[phase].q:
+            p.set_guess(x, stand)
+    t.guess_inputs()
+    t.guess_impacts()
+    sol = opt.solve(p, options={"max_iter": 800})
+    assert sol.status == 0 and sol.violation <= 1e-8
+    paths = [t.trajectory(sol.values, ph) for ph in ("left", "right")]
+    tau = np.concatenate([tr["tau"] for tr in paths])
+    assert np.all(np.abs(tau) <= m.actuator_effort_limits + 1e-6)
+    base = [tr["q"][:, 0] for tr in paths]
+    assert base[1][-1] - base[0][0] == pytest.approx(2 * step, abs=1e-8)

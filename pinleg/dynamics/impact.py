@@ -303,11 +303,17 @@ def mirror_twins(
         if prefix is None:
             continue
         b = twins[prefix] + a[len(prefix) :]
-        if b not in names or _kind(model, names[b]) != _kind(model, names[a]):
+        if b not in names:
             raise InvalidInput("twins", f"{mech.name}: joint {a!r} has no twin {b!r}")
+        if _kind(model, names[b]) != _kind(model, names[a]):
+            raise InvalidInput(
+                "twins", f"{mech.name}: joint {a!r} and its twin {b!r} are not the same kind"
+            )
         pairs.append((a, b))
     if not pairs:
-        raise InvalidInput("twins", f"{mech.name}: no one-dof joint starts with {list(twins)}")
+        raise InvalidInput(
+            "twins", f"{mech.name}: no one-dof or ball joint starts with {list(twins)}"
+        )
     paired = {n for pair in pairs for n in pair}
     _check_mirror_joints(mech, paired, base)
     ones = [(a, b) for a, b in pairs if _kind(model, names[a]) == "one"]

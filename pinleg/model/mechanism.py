@@ -337,21 +337,28 @@ class Mechanism:
 
         Args:
             points: ``{name: (frame, xyz)}``: a new frame ``name`` at ``xyz`` [m] in the
-                frame ``frame``'s axes, held by its joint. A phase that holds two points of
-                one foot holds a line contact (the rotation about the line stays free: the
-                transcription drops the redundant row at :attr:`q0`, so give a ``q0`` with
-                the line where the gait has it).
+                frame ``frame``'s axes (one of this mechanism's frames), held by its joint.
+                A phase that holds two points of one foot holds a line contact (the
+                rotation about the line stays free: the transcription drops the redundant
+                row at :attr:`q0`, so give a ``q0`` with the line where the gait has it).
             replace: The new points are the only feet (default: added to :attr:`feet`).
 
         Returns:
-            A new mechanism on a copy of the model; this one is left as it is.
+            A new mechanism on a copy of the model; this one is left as it is. Which
+            actuators move each foot (:attr:`foot_actuators`) is computed at :attr:`q0`.
 
         Raises:
             UnknownName: A ``frame`` the model does not have.
-            InvalidInput: A ``name`` the model already has, or ``xyz`` not a finite 3-vector.
+            InvalidInput: A ``name`` the model already has, an entry that is not
+                ``(frame, xyz)``, or ``xyz`` not a finite 3-vector.
         """
         model = self.model.copy()
-        for name, (frame, xyz) in points.items():
+        for name, point in points.items():
+            if not (isinstance(name, str) and isinstance(point, tuple | list) and len(point) == 2):
+                raise InvalidInput(
+                    "points", f"{name!r}: give (frame name, (x, y, z)), got {point!r}"
+                )
+            frame, xyz = point
             if model.existFrame(name):
                 raise InvalidInput("points", f"{self.name} already has a frame {name!r}")
             parent = self.frame_id(frame)

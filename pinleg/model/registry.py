@@ -360,6 +360,7 @@ def load_cassie(
         )
     mech = dataclasses.replace(mech, q0=res.q)
     if torque_limits:
+        mech = dataclasses.replace(mech, model=mech.model.copy())
         for side in ("left", "right"):
             for joint, limit in CASSIE_TORQUE_LIMITS.items():
                 jm = mech.model.joints[mech.model.getJointId(f"{side}-{joint}")]

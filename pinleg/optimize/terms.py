@@ -149,6 +149,34 @@ def effort(
     _integral(t, f"effort{power}", _Effort(power, smoothing), phases, weight, per_distance)
 
 
+class _Acceleration:
+    def blocks(self, pv: PhaseVars) -> list[list[Var]]:
+        return [[a] for a in pv.a]
+
+    def __call__(self, a):
+        return float(a @ a), [2 * a]
+
+
+def acceleration(
+    t: Transcription, weight: float = 1.0, phases: Sequence[str] | None = None
+) -> None:
+    """Minimize ``weight · ∫ ‖a‖² dt``, the tangent accelerations' squares [(m or rad)²/s³].
+
+    A regularisation: a small weight smooths what the rule leaves loose, e.g. the trapezoidal
+    rule's ringing on a stiff mode. Measured on Cassie (its achilles rods' SDF damping,
+    0.01 N·m·s/rad on their spin's 3.75e-6 kg·m²: a 0.4 ms time constant): the rods' spin
+    accelerations alternate ±2e4 rad/s² from node to node without it, ±4e2 with
+    ``weight = 1e-6``; it lowers the ringing but does not remove it (dropping that damping
+    does, ``Mechanism.with_passive``).
+
+    Args:
+        t: The transcription.
+        weight: Weight in the objective.
+        phases: The phases integrated over; all by default.
+    """
+    _integral(t, "acceleration", _Acceleration(), phases, weight, None)
+
+
 def _power_slacks(t: Transcription, phases) -> list[tuple[PhaseVars, list[Var]]]:
     out = []
     act = t.mech.actuated_v
