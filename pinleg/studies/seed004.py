@@ -1786,7 +1786,11 @@ def _conventions_row(r: Seed004Results) -> Finding:
         "'at least for the air phase'); each of its two actuators (leg and hip) driven by "
         "Eq. 10's motor at ρ_mot, the whole prototype's 0.6 kg scaling (the seed scales "
         "the motors' total mass and does not say how two actuators share it).",
-        "Not judged: these are pinleg's choices where the seed states nothing. The rows "
+        "Not judged: these are pinleg's choices where the seed states nothing, but for the "
+        "runner's speed, where it states another: the seed fixes ẋ at least in the air "
+        "phase, pinleg the stride's average, so every 2-D row is on that variant (another "
+        "problem, not a relaxation: under the seed's the stride's average may differ from "
+        "1, under pinleg's the flight's speed does). The rows "
         "that hinge on them say so: the stroke and the shortest phase bound c_F2's "
         "strategy under pinleg's bounds (its variants), Eq. 10's rounding moves ρ_mot, the "
         "damping's reading every energy number, the mesh every value; the runner's speed "
