@@ -848,14 +848,17 @@ class Transcription:
             )
 
     def _q_differences(self, h: np.ndarray, gradient, q: np.ndarray) -> None:
-        """Columns ``0..nq`` of ``h``: forward differences of ``gradient`` over raw ``q``."""
+        """Add forward differences of ``gradient`` over raw ``q`` to columns ``0..nq`` of ``h``.
+
+        The rows are the first ``len(gradient(q))``.
+        """
         base = gradient(q)
         rows = slice(0, len(base))
         for j in range(self.nq):
             z = q.copy()
             step = 1e-7 * max(1.0, abs(q[j]))
             z[j] += step
-            h[rows, j] = (gradient(z) - base) / step
+            h[rows, j] += (gradient(z) - base) / step
 
     def _acceleration_hessian(self, pts: Points):
         """The acceleration rows' Hessian on the group (:data:`HessFn`).
@@ -956,12 +959,7 @@ class Transcription:
                     z_v[j - nq] += step
                 h[rows, j] = (rnea_gradient(lam, z_q, z_v, a) - base) / step
             if n_c:
-                base_c = contact_gradient(lam, mu, q)
-                for j in range(nq):
-                    z_q = q.copy()
-                    step = 1e-7 * max(1.0, abs(q[j]))
-                    z_q[j] += step
-                    h[iq, j] += (contact_gradient(lam, mu, z_q) - base_c) / step
+                self._q_differences(h, lambda z: contact_gradient(lam, mu, z), q)
                 cross = -chart.chain(q, pts.d_jac_times(chart.normalize(q), lam))  # (n_c, nq)
                 h[im, iq] = cross
                 h[iq, im] = cross.T
